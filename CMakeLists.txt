@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)  # Debian 12
+project(skein VERSION 0.1.0 LANGUAGES CXX)
+
+option(SKEIN_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(SKEIN_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(SKEIN_WERROR "Treat warnings as errors" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Warnings: linked PRIVATE into our own targets only, never leaked to consumers.
+add_library(skein_warnings INTERFACE)
+target_compile_options(skein_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wnon-virtual-dtor
+  $<$<BOOL:${SKEIN_WERROR}>:-Werror>)
+
+add_subdirectory(guidance)
+add_subdirectory(scenario)
+add_subdirectory(sim)
+
+if(SKEIN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(SKEIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,98 @@
+// A scenario file (YAML, schema version 1) loaded into plain structs.
+//
+// The loader reports every problem with the file, line and key that caused it and throws
+// ScenarioError; it never returns a half-read scenario. Every process of a run (the reference
+// simulator, each agent, the radar, the supervisor) reads the same file; scenario_hash() of the
+// resolved scenario is what they compare.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "skein/guidance/params.hpp"
+#include "skein/guidance/types.hpp"
+
+namespace skein::scenario {
+
+inline constexpr int kSchemaVersion = 1;
+
+struct RadarConfig {
+  double range_noise_sigma = 0.0;   // standard deviation of the range noise [m]
+  double dropout_probability = 0.0; // probability that one track of one tick is not sent [-]
+  std::uint64_t seed = 1;           // seed of the noise and dropout draws
+};
+
+struct FormationConfig {
+  std::string shape = "v";        // "v" (paper V) or "custom" (slots from agents[].slot_m)
+  int count = 5;                  // number of UAVs N
+  double half_angle = 45.0 * guidance::kDegToRad;  // μ [rad]
+  double spacing = 30.0;          // ρ [m]
+  Eigen::Vector3d leader_start_W = Eigen::Vector3d::Zero();  // initial leader position [m]
+  double heading = 0.0;           // initial heading of the whole formation [rad]
+};
+
+struct Scenario {
+  int schema_version = kSchemaVersion;
+  std::string name;         // short identifier, used for default run-folder names
+  std::string description;  // free text
+
+  double dt = 0.01;               // step Δt [s]
+  double duration = 180.0;        // longest flight [s]
+  bool stop_when_arrived = true;  // end the run once every agent has arrived
+
+  guidance::VehicleLimits vehicle;  // defaults for every agent
+  FormationConfig formation;
+  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  // goal G [m]
+  std::vector<guidance::Obstacle> obstacles;  // ids 1, 2, … in file order
+  guidance::GuidanceParams guidance;
+  RadarConfig radar;
+  double min_inter_agent = 15.0;  // inter-agent separation below which a violation is logged [m]
+
+  // Resolved per-agent data (one entry per agent, sorted by id): slot and airframe after the
+  // per-agent overrides of the file's agents: list.
+  std::vector<guidance::AgentSpec> agents;
+
+  std::vector<std::string> warnings;  // e.g. R_rcg below the feasibility bound (GUIDANCE.md §4.4)
+  std::string source_path;            // the file it came from
+};
+
+// A problem in a scenario file. what() reads "FILE:LINE: KEY: message".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(std::string file, int line, std::string key, const std::string& message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }  // 1-based; 0 when no line applies
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string key_;
+};
+
+// Loads and validates a scenario file. overrides are "dotted.key=value" strings (the --set
+// option), applied before validation; value is parsed as YAML ("[800, 10, 0]", "false", "150").
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Same, from text (path is used in messages only).
+Scenario load_scenario_text(const std::string& text, const std::string& path,
+                            const std::vector<std::string>& overrides = {});
+
+// The resolved scenario as canonical YAML: every key, defaults filled in, user units (degrees,
+// the file's key names). load_scenario_text(to_yaml(s)) reproduces s.
+std::string to_yaml(const Scenario& s);
+
+// 16 hex digits identifying the resolved scenario (a hash of to_yaml()).
+std::string scenario_hash(const Scenario& s);
+
+// What the guidance core needs.
+guidance::SwarmSpec to_swarm_spec(const Scenario& s);
+
+// The initial state of every agent: formation slots around leader_start, heading, V = v_cruise.
+std::vector<guidance::AgentSnapshot> initial_snapshot(const Scenario& s);
+
+}  // namespace skein::scenario

@@ -1,0 +1,26 @@
+# Run folders: separations, summary.json, CSVs, gnuplot plots, comparison. Shared by the
+# reference simulator and (later) the supervisor.
+add_library(skein_run
+  src/run_folder.cpp
+  src/separations.cpp
+  src/summary.cpp
+  src/plots.cpp
+  src/compare.cpp)
+add_library(skein::run ALIAS skein_run)
+target_include_directories(skein_run PUBLIC include)
+target_link_libraries(skein_run PUBLIC skein_scenario skein_guidance nlohmann_json::nlohmann_json
+                      PRIVATE skein_warnings)
+
+# The single-process reference simulator and the Monte-Carlo driver. Never links DDS.
+add_library(skein_simulator
+  src/simulator.cpp
+  src/montecarlo.cpp)
+add_library(skein::simulator ALIAS skein_simulator)
+target_include_directories(skein_simulator PUBLIC include)
+target_link_libraries(skein_simulator PUBLIC skein_run skein_scenario skein_guidance
+                      PRIVATE skein_warnings)
+
+# The command-line front end: skein sim | montecarlo | compare.
+add_executable(skein src/main.cpp)
+target_link_libraries(skein PRIVATE skein_simulator skein_run skein_scenario CLI11::CLI11
+                      skein_warnings)

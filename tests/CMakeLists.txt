@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Each unit-test folder owns its CMakeLists.txt.
+add_subdirectory(unit/guidance)
+add_subdirectory(unit/scenario)
+add_subdirectory(unit/run)
+add_subdirectory(unit/sim)
+
+# guidance/ is pure: only the standard library, Eigen and its own headers.
+add_test(NAME guidance.purity
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/guidance
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_purity.cmake)
+set_tests_properties(guidance.purity PROPERTIES LABELS "unit")
+# The purity check itself must be able to fail: run it on a fixture that includes DDS and <chrono>.
+add_test(NAME guidance.purity_check_rejects_impure
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/impure
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_purity.cmake)
+set_tests_properties(guidance.purity_check_rejects_impure PROPERTIES WILL_FAIL TRUE LABELS "unit")

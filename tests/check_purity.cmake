@@ -1,0 +1,31 @@
+# Fails if any file under ROOT includes anything but the standard library, Eigen or
+# skein/guidance/ headers (Drake's header_dependency_test, as a CMake script).
+file(GLOB_RECURSE files "${ROOT}/*.hpp" "${ROOT}/*.h" "${ROOT}/*.cpp" "${ROOT}/*.cc")
+set(bad "")
+foreach(f IN LISTS files)
+  file(STRINGS "${f}" lines REGEX "^[ \t]*#[ \t]*include")
+  foreach(l IN LISTS lines)
+    if(l MATCHES "#[ \t]*include[ \t]*[<\"]([^>\"]+)[>\"]")
+      set(h "${CMAKE_MATCH_1}")
+      if(h MATCHES "^Eigen/" OR h MATCHES "^skein/guidance/")
+        continue()
+      endif()
+      # Standard headers have no extension and no slash (<vector>, <cmath>), but the core reads
+      # no clock, file, thread or stream: those standard headers are refused too.
+      if(h MATCHES "^[a-z_]+$" AND NOT h MATCHES
+         "^(chrono|ctime|thread|mutex|future|condition_variable|fstream|iostream|cstdio|filesystem|random_device|csignal)$")
+        continue()
+      endif()
+      list(APPEND bad "${f}: ${l}")
+    endif()
+  endforeach()
+endforeach()
+if(files STREQUAL "")
+  message(FATAL_ERROR "no sources found under ${ROOT}")
+endif()
+if(bad)
+  list(JOIN bad "\n  " msg)
+  message(FATAL_ERROR "guidance/ must include only std, Eigen and skein/guidance headers:\n  ${msg}")
+endif()
+list(LENGTH files n)
+message(STATUS "guidance purity: ${n} files checked, all clean")

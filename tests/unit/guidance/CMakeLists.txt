@@ -1,0 +1,1 @@
+# tests for guidance (owner adds targets here)

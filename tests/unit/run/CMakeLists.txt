@@ -1,0 +1,1 @@
+# tests for run (owner adds targets here)

@@ -1,0 +1,1 @@
+# tests for scenario (owner adds targets here)
