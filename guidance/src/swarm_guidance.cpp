@@ -1,1 +1,763 @@
-// placeholder
+#include "skein/guidance/swarm_guidance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "skein/guidance/angles.hpp"
+#include "skein/guidance/collision_cone.hpp"
+#include "skein/guidance/formation.hpp"
+
+namespace skein::guidance {
+
+// What a group knows about the obstacles at this tick: the union of its members' tracks (the
+// lowest member id's track wins for the position), ζ_G per obstacle as the OR over members.
+struct SwarmGuidance::Knowledge {
+  struct Entry {
+    ObstacleTrack track;
+    bool zeta = false;
+    bool fresh = true;  // false: propagated from the group's last track (radar dropout)
+  };
+  std::vector<Entry> entries;
+
+  const Entry* find(ObstacleId id) const {
+    for (const Entry& e : entries) {
+      if (e.track.obstacle_id == id) {
+        return &e;
+      }
+    }
+    return nullptr;
+  }
+};
+
+namespace {
+
+constexpr double kNever = -1e300;  // "no mode change yet"
+
+bool finite_state(const VehicleState& x) {
+  return x.p_W.allFinite() && std::isfinite(x.V) && std::isfinite(x.gamma) &&
+         std::isfinite(x.psi);
+}
+
+const TrackSet* find_tracks(std::span<const TrackSet> tracks, AgentId id) {
+  for (const TrackSet& t : tracks) {
+    if (t.agent_id == id) {
+      return &t;
+    }
+  }
+  return nullptr;
+}
+
+const ObstacleTrack* find_track(const TrackSet* set, ObstacleId id) {
+  if (set == nullptr) {
+    return nullptr;
+  }
+  for (const ObstacleTrack& t : set->tracks) {
+    if (t.obstacle_id == id) {
+      return &t;
+    }
+  }
+  return nullptr;
+}
+
+bool finite_track(const ObstacleTrack& t) {
+  return t.p_W.allFinite() && t.v_W.allFinite() && std::isfinite(t.safety_radius) &&
+         t.safety_radius > 0.0;
+}
+
+GuidanceEvent make_event(EventType type, const Group& g, double t) {
+  GuidanceEvent e;
+  e.type = type;
+  e.t = t;
+  e.group = g.id;
+  e.leader = g.leader;
+  e.members = g.members;
+  e.side = g.side;
+  e.plane = g.plane;
+  e.commanding = g.commanding;
+  e.obstacle = g.obstacle;
+  e.omega_lim = g.omega_lim;
+  return e;
+}
+
+void emit(std::vector<GuidanceEvent>* events, GuidanceEvent e) {
+  if (events != nullptr) {
+    events->push_back(std::move(e));
+  }
+}
+
+}  // namespace
+
+SwarmGuidance::SwarmGuidance(SwarmSpec spec) : spec_(std::move(spec)) {
+  const std::vector<std::string> problems = validate(spec_);
+  if (!problems.empty()) {
+    throw std::invalid_argument("SwarmSpec: " + problems.front());
+  }
+  models_.reserve(spec_.agents.size());
+  for (const AgentSpec& a : spec_.agents) {
+    models_.emplace_back(a.limits, spec_.dt);
+  }
+}
+
+int SwarmGuidance::index_of(AgentId id) const {
+  const auto it = std::lower_bound(spec_.agents.begin(), spec_.agents.end(), id,
+                                   [](const AgentSpec& a, AgentId v) { return a.id < v; });
+  if (it == spec_.agents.end() || it->id != id) {
+    return -1;
+  }
+  return static_cast<int>(it - spec_.agents.begin());
+}
+
+const AgentSnapshot* SwarmGuidance::snapshot(const StepInput& in, AgentId id) const {
+  const int idx = index_of(id);
+  if (idx >= 0 && static_cast<std::size_t>(idx) < in.agents.size() &&
+      in.agents[static_cast<std::size_t>(idx)].id == id) {
+    return &in.agents[static_cast<std::size_t>(idx)];
+  }
+  for (const AgentSnapshot& a : in.agents) {  // caller passed another order
+    if (a.id == id) {
+      return &a;
+    }
+  }
+  return nullptr;
+}
+
+Eigen::Vector3d SwarmGuidance::slot_rel(AgentId id, AgentId leader) const {
+  const int i = index_of(id);
+  const int l = index_of(leader);
+  if (i < 0 || l < 0) {
+    return Eigen::Vector3d::Zero();
+  }
+  return spec_.agents[static_cast<std::size_t>(i)].slot_B -
+         spec_.agents[static_cast<std::size_t>(l)].slot_B;
+}
+
+Eigen::Vector3d SwarmGuidance::group_goal(AgentId leader) const {
+  const Eigen::Vector3d off = slot_rel(leader, spec_.agents.front().id);
+  return slot_position(spec_.goal_W, spec_.formation_heading, off);
+}
+
+Eigen::Vector3d SwarmGuidance::agent_goal(AgentId id, const Group& g) const {
+  return slot_position(g.goal_W, spec_.formation_heading, slot_rel(id, g.leader));
+}
+
+double SwarmGuidance::turn_limit(const Group& g, double v_leader, int side) const {
+  std::vector<TurnMember> members;
+  members.reserve(g.members.size());
+  for (AgentId m : g.members) {
+    const int i = index_of(m);
+    if (i < 0 || m == g.leader) {
+      continue;
+    }
+    const Eigen::Vector3d rel = slot_rel(m, g.leader);
+    const VehicleLimits& l = spec_.agents[static_cast<std::size_t>(i)].limits;
+    members.push_back(TurnMember{rel.x(), rel.y(), l.v_min, l.v_max});
+  }
+  return formation_turn_limit(members, v_leader, side);
+}
+
+void SwarmGuidance::refresh_limits(Group& g) const {
+  const int l = index_of(g.leader);
+  const double v = l >= 0 ? spec_.agents[static_cast<std::size_t>(l)].limits.v_cruise : 0.0;
+  g.cruise_limit = std::min(turn_limit(g, v, 1), turn_limit(g, v, -1));
+}
+
+AgentId SwarmGuidance::outermost(const Group& g, int side) const {
+  // The member on the largest turn radius: the most negative s·b (ties: furthest back, then
+  // the lowest id). For the V: right turn → leftmost (UAV 4), left turn → rightmost (UAV 5).
+  AgentId best = g.leader;
+  double best_sb = 0.0;
+  double best_a = 0.0;
+  for (AgentId m : g.members) {
+    const Eigen::Vector3d rel = slot_rel(m, g.leader);
+    const double sb = side * rel.y();
+    if (sb < best_sb - 1e-9 || (std::abs(sb - best_sb) <= 1e-9 && rel.x() < best_a - 1e-9)) {
+      best = m;
+      best_sb = sb;
+      best_a = rel.x();
+    }
+  }
+  return best;
+}
+
+GroupTable SwarmGuidance::initial_groups() const {
+  GroupTable t;
+  Group g;
+  g.id = 1;
+  g.leader = spec_.agents.front().id;
+  for (const AgentSpec& a : spec_.agents) {
+    g.members.push_back(a.id);
+  }
+  g.mode = GroupMode::kCruise;
+  g.mode_since = kNever;
+  g.goal_W = group_goal(g.leader);
+  g.epoch = 1;
+  refresh_limits(g);
+  t.groups.push_back(g);
+  t.next_id = 2;
+  return t;
+}
+
+SwarmGuidance::Knowledge SwarmGuidance::gather(const Group& g, const StepInput& in) const {
+  Knowledge k;
+  for (AgentId m : g.members) {
+    const TrackSet* set = find_tracks(in.tracks, m);
+    if (set == nullptr) {
+      continue;
+    }
+    for (const ObstacleTrack& tr : set->tracks) {
+      if (!finite_track(tr)) {
+        continue;
+      }
+      bool found = false;
+      for (Knowledge::Entry& e : k.entries) {
+        if (e.track.obstacle_id == tr.obstacle_id) {
+          e.zeta = e.zeta || tr.zeta;
+          found = true;
+          break;
+        }
+      }
+      if (!found) {
+        k.entries.push_back(Knowledge::Entry{tr, tr.zeta, true});
+      }
+    }
+  }
+  // Keep avoiding an obstacle the radar stopped reporting: propagate the last track.
+  if (g.mode == GroupMode::kAvoid && g.obstacle != kNoObstacle && k.find(g.obstacle) == nullptr &&
+      g.track.obstacle_id == g.obstacle) {
+    Knowledge::Entry e{g.track, true, false};
+    e.track.p_W = g.track.p_W + (in.t - g.track_time) * g.track.v_W;
+    k.entries.push_back(e);
+  }
+  return k;
+}
+
+DgInput SwarmGuidance::dg_input(const Group& g, AgentId vehicle, const Knowledge& k,
+                                const StepInput& in, int side) const {
+  DgInput d;
+  d.side = side;
+  const AgentSnapshot* c = snapshot(in, vehicle);
+  const AgentSnapshot* l = snapshot(in, g.leader);
+  // §4.6: the commanding vehicle's position, the group's reference (leader's) velocity.
+  d.p_W = c != nullptr ? c->state.p_W : Eigen::Vector3d::Constant(std::nan(""));
+  d.v_ref_W = l != nullptr ? velocity_W(l->state) : Eigen::Vector3d::Constant(std::nan(""));
+  const ObstacleTrack* own = find_track(find_tracks(in.tracks, vehicle), g.obstacle);
+  const Knowledge::Entry* e = k.find(g.obstacle);
+  const ObstacleTrack* tr = (own != nullptr && finite_track(*own)) ? own
+                            : (e != nullptr ? &e->track : nullptr);
+  if (tr == nullptr) {
+    d.p_obs_W = Eigen::Vector3d::Constant(std::nan(""));
+    return d;
+  }
+  d.p_obs_W = tr->p_W;
+  d.v_obs_W = tr->v_W;
+  d.safety_radius = tr->safety_radius;
+  return d;
+}
+
+void SwarmGuidance::decide(Group g, const Knowledge& k, const StepInput& in, int forced_side,
+                           GroupTable& out, std::vector<GuidanceEvent>* events,
+                           GroupId parent) const {
+  const AvoidanceParams& p = spec_.params.avoidance;
+  const AgentSnapshot* lead = snapshot(in, g.leader);
+  const Knowledge::Entry* obs = k.find(g.obstacle);
+  if (lead == nullptr || obs == nullptr || !finite_state(lead->state)) {
+    out.groups.push_back(g);
+    return;
+  }
+  const Eigen::Vector3d v_l = velocity_W(lead->state);
+  int side = forced_side;
+  if (side == 0) {
+    // §3.3: the leader picks the closest tangent of its own relative velocity (tie → left).
+    side = closest_side(obs->track.p_W - lead->state.p_W, v_l - obs->track.v_W);
+  }
+  g.mode = GroupMode::kAvoid;
+  g.mode_since = in.t;
+  g.zeta_seen = obs->zeta;
+  g.latched_side = forced_side != 0;
+  g.track = obs->track;
+  g.track_time = in.t;
+  g.plane = AvoidPlane::kHorizontal;
+  g.side = side;
+  g.commanding = outermost(g, side);
+  DgOutput dg = dg_horizontal(dg_input(g, g.commanding, k, in, side), p);
+
+  if (p.vertical_enabled && forced_side == 0) {
+    // §8.1: the vertical plane, if it needs a smaller deflection and respects γ_max and the floor.
+    int best_side = 0;
+    AgentId best_c = kNoAgent;
+    DgOutput best;
+    for (int sv : {1, -1}) {
+      AgentId c_v = kNoAgent;
+      DgOutput worst;
+      for (AgentId m : g.members) {
+        const DgOutput o = dg_vertical(dg_input(g, m, k, in, sv), p);
+        if (o.status == DgStatus::kNoVerticalConflict || o.status == DgStatus::kNonFiniteInput) {
+          continue;
+        }
+        if (c_v == kNoAgent || std::abs(o.theta_e) > std::abs(worst.theta_e)) {
+          c_v = m;
+          worst = o;
+        }
+      }
+      if (c_v == kNoAgent) {
+        continue;
+      }
+      const int ci = index_of(c_v);
+      const double g_max = spec_.agents[static_cast<std::size_t>(std::max(ci, 0))].limits.gamma_max;
+      const double floor_needed = obs->track.p_W.z() - (1.0 + p.eps_g) * obs->track.safety_radius;
+      const bool feasible = std::abs(worst.theta_r_hat) <= g_max &&
+                            (sv > 0 || floor_needed >= p.altitude_floor);
+      if (feasible && (best_c == kNoAgent || std::abs(worst.theta_e) < std::abs(best.theta_e))) {
+        best_side = sv;
+        best_c = c_v;
+        best = worst;
+      }
+    }
+    if (best_c != kNoAgent && std::abs(best.theta_e) < std::abs(dg.theta_e)) {
+      g.plane = AvoidPlane::kVertical;
+      g.side = best_side;
+      g.commanding = best_c;
+      g.omega_lim = kNoLimit;  // a common climb or descent needs no speed change
+      GuidanceEvent e = make_event(EventType::kAvoidStart, g, in.t);
+      e.omega_c = best.rate;
+      e.detail = "vertical";
+      emit(events, e);
+      out.groups.push_back(g);
+      return;
+    }
+  }
+
+  g.omega_lim = turn_limit(g, lead->state.V, side);
+  const double omega_c = dg.rate;
+  GuidanceEvent start = make_event(EventType::kAvoidStart, g, in.t);
+  start.omega_c = omega_c;
+  start.parent = parent;
+  if (std::abs(omega_c) <= g.omega_lim) {
+    start.detail = "preserve";
+    emit(events, start);
+    out.groups.push_back(g);
+    return;
+  }
+  // §6.3 step 5: the branch opposite to the turn splits off.
+  std::vector<AgentId> b_out;
+  std::vector<AgentId> rest;
+  for (AgentId m : g.members) {
+    (side * slot_rel(m, g.leader).y() < -1e-9 ? b_out : rest).push_back(m);
+  }
+  if (!p.split_enabled || b_out.empty()) {
+    start.detail = p.split_enabled ? "clip" : "clip (split disabled)";
+    emit(events, start);
+    GuidanceEvent clip = make_event(EventType::kLimitClip, g, in.t);
+    clip.omega_c = omega_c;
+    clip.detail = start.detail;
+    emit(events, clip);
+    out.groups.push_back(g);
+    return;
+  }
+  start.detail = "split";
+  emit(events, start);
+  GuidanceEvent end = make_event(EventType::kAvoidEnd, g, in.t);
+  end.detail = "split";
+  emit(events, end);
+
+  Group r = g;
+  r.id = out.next_id++;
+  r.members = rest;
+  r.epoch = g.epoch + 1;
+  refresh_limits(r);
+
+  Group b = g;
+  b.id = out.next_id++;
+  b.members = b_out;
+  // New leader: the member nearest the old leader (ties: lowest id).
+  AgentId nl = b_out.front();
+  double nd = slot_rel(nl, g.leader).norm();
+  for (AgentId m : b_out) {
+    const double dm = slot_rel(m, g.leader).norm();
+    if (dm < nd - 1e-9) {
+      nl = m;
+      nd = dm;
+    }
+  }
+  b.leader = nl;
+  b.goal_W = group_goal(nl);
+  b.epoch = 1;
+  refresh_limits(b);
+
+  for (const Group* child : {&r, &b}) {
+    GuidanceEvent s = make_event(EventType::kSplit, *child, in.t);
+    s.parent = g.id;
+    s.side = child == &r ? side : -side;
+    s.commanding = kNoAgent;
+    emit(events, s);
+  }
+  decide(r, k, in, side, out, events, g.id);
+  decide(b, k, in, -side, out, events, g.id);
+}
+
+bool SwarmGuidance::exit_reason(const Group& g, const Knowledge& k, const StepInput& in,
+                                const char** reason) const {
+  const AvoidanceParams& p = spec_.params.avoidance;
+  const Knowledge::Entry* obs = k.find(g.obstacle);
+  if (obs == nullptr) {
+    return false;  // nothing known at all: keep avoiding
+  }
+  const bool zeta = obs->fresh && obs->zeta;
+  if (g.zeta_seen && !zeta && obs->fresh) {
+    *reason = "zeta_clear";
+    return true;
+  }
+  if (p.exit_rule == ExitRule::kZetaOnly) {
+    return false;
+  }
+  const AgentSnapshot* lead = snapshot(in, g.leader);
+  if (lead == nullptr) {
+    return false;
+  }
+  // Goal-safe: would every member be conflict-free (R_exit) flying the leader's goal bearing?
+  const Eigen::Vector3d to_goal = g.goal_W - lead->state.p_W;
+  const double lambda_g = std::atan2(to_goal.y(), to_goal.x());
+  bool goal_safe = true;
+  bool path_clear = true;
+  for (AgentId m : g.members) {
+    const AgentSnapshot* a = snapshot(in, m);
+    if (a == nullptr || !a->alive || a->arrived) {
+      continue;
+    }
+    const Eigen::Vector3d v_goal(a->state.V * std::cos(lambda_g), a->state.V * std::sin(lambda_g),
+                                 0.0);
+    for (const Knowledge::Entry& e : k.entries) {
+      const double r_exit = p.exit_margin * (1.0 + p.eps_g) * e.track.safety_radius;
+      if (analyze_cone(e.track.p_W - a->state.p_W, v_goal - e.track.v_W, r_exit).conflict) {
+        goal_safe = false;
+      }
+    }
+    const Eigen::Vector3d v = velocity_W(a->state);
+    if (analyze_cone(obs->track.p_W - a->state.p_W, v - obs->track.v_W, obs->track.safety_radius)
+            .conflict) {
+      path_clear = false;
+    }
+  }
+  if (goal_safe) {
+    *reason = "goal_safe";
+    return true;
+  }
+  // Passed: the commanding vehicle recedes and no member's straight path penetrates R_p.
+  const AgentSnapshot* c = snapshot(in, g.commanding);
+  if (c != nullptr && path_clear) {
+    const Eigen::Vector3d r = obs->track.p_W - c->state.p_W;
+    if (r.dot(velocity_W(c->state) - obs->track.v_W) <= 0.0) {
+      *reason = "passed";
+      return true;
+    }
+  }
+  return false;
+}
+
+GroupTable SwarmGuidance::update_groups(const GroupTable& prev, const StepInput& in,
+                                        std::vector<GuidanceEvent>* events) const {
+  const AvoidanceParams& p = spec_.params.avoidance;
+  GroupTable out;
+  out.next_id = prev.next_id;
+  out.groups.reserve(prev.groups.size() + 2);
+  for (Group g : prev.groups) {
+    // Drop members that are gone (lost, or not finite).
+    std::vector<AgentId> kept;
+    for (AgentId m : g.members) {
+      const AgentSnapshot* a = snapshot(in, m);
+      if (a != nullptr && a->alive && finite_state(a->state)) {
+        kept.push_back(m);
+      } else {
+        GuidanceEvent e = make_event(EventType::kMemberLost, g, in.t);
+        e.detail = "agent=" + std::to_string(m);
+        emit(events, e);
+      }
+    }
+    if (kept.empty()) {
+      continue;
+    }
+    if (kept.size() != g.members.size()) {
+      const AgentId old_leader = g.leader;
+      g.members = kept;
+      ++g.epoch;
+      if (std::find(kept.begin(), kept.end(), old_leader) == kept.end()) {
+        // Succession: the member whose slot is nearest the lost leader's (ties: lowest id).
+        AgentId nl = kept.front();
+        double nd = slot_rel(nl, old_leader).norm();
+        for (AgentId m : kept) {
+          const double dm = slot_rel(m, old_leader).norm();
+          if (dm < nd - 1e-9) {
+            nl = m;
+            nd = dm;
+          }
+        }
+        g.leader = nl;
+        g.goal_W = group_goal(nl);
+        emit(events, make_event(EventType::kLeaderChanged, g, in.t));
+      }
+      if (g.mode == GroupMode::kAvoid && g.plane == AvoidPlane::kHorizontal &&
+          std::find(kept.begin(), kept.end(), g.commanding) == kept.end()) {
+        g.commanding = outermost(g, g.side);
+      }
+      refresh_limits(g);
+    }
+    if (g.mode == GroupMode::kArrived) {
+      out.groups.push_back(g);
+      continue;
+    }
+    const bool all_arrived = std::all_of(g.members.begin(), g.members.end(), [&](AgentId m) {
+      const AgentSnapshot* a = snapshot(in, m);
+      return a != nullptr && a->arrived;
+    });
+    if (all_arrived) {
+      g.mode = GroupMode::kArrived;
+      g.mode_since = in.t;
+      emit(events, make_event(EventType::kArrived, g, in.t));
+      out.groups.push_back(g);
+      continue;
+    }
+    const Knowledge k = gather(g, in);
+    if (g.mode == GroupMode::kAvoid) {
+      const Knowledge::Entry* obs = k.find(g.obstacle);
+      if (obs != nullptr && obs->fresh) {
+        g.zeta_seen = g.zeta_seen || obs->zeta;
+        g.track = obs->track;
+        g.track_time = in.t;
+      }
+      const char* reason = "";
+      if (in.t - g.mode_since >= p.dwell - 1e-9 && exit_reason(g, k, in, &reason)) {
+        GuidanceEvent e = make_event(EventType::kAvoidEnd, g, in.t);
+        e.detail = reason;
+        emit(events, e);
+        g.mode = GroupMode::kCruise;
+        g.mode_since = in.t;
+        g.side = 0;
+        g.commanding = kNoAgent;
+        g.obstacle = kNoObstacle;
+        g.latched_side = false;
+        g.zeta_seen = false;
+      }
+      out.groups.push_back(g);
+      continue;
+    }
+    // CRUISE → AVOID: ζ_G and a member in conflict; the obstacle with the smallest t_cpa.
+    if (in.t - g.mode_since < p.dwell - 1e-9) {
+      out.groups.push_back(g);
+      continue;
+    }
+    ObstacleId chosen = kNoObstacle;
+    double chosen_t = 0.0;
+    for (const Knowledge::Entry& e : k.entries) {
+      if (!e.zeta) {
+        continue;
+      }
+      const double r_g = (1.0 + p.eps_g) * e.track.safety_radius;
+      for (AgentId m : g.members) {
+        const AgentSnapshot* a = snapshot(in, m);
+        if (a == nullptr || a->arrived) {
+          continue;
+        }
+        const ConeResult c =
+            analyze_cone(e.track.p_W - a->state.p_W, velocity_W(a->state) - e.track.v_W, r_g);
+        if (c.conflict && (chosen == kNoObstacle || c.t_cpa < chosen_t)) {
+          chosen = e.track.obstacle_id;
+          chosen_t = c.t_cpa;
+        }
+      }
+    }
+    if (chosen == kNoObstacle) {
+      out.groups.push_back(g);
+      continue;
+    }
+    g.obstacle = chosen;
+    decide(g, k, in, 0, out, events, 0);
+  }
+  std::sort(out.groups.begin(), out.groups.end(),
+            [](const Group& a, const Group& b) { return a.id < b.id; });
+  return out;
+}
+
+GroupCommand SwarmGuidance::group_command(const Group& g, const StepInput& in) const {
+  GroupCommand gc;
+  gc.group = g.id;
+  const AgentSnapshot* lead = snapshot(in, g.leader);
+  const int li = index_of(g.leader);
+  if (lead == nullptr || li < 0) {
+    gc.status = Status::kUnknownAgent;
+    return gc;
+  }
+  if (!finite_state(lead->state)) {
+    gc.status = Status::kNonFiniteInput;
+    return gc;
+  }
+  if (g.mode == GroupMode::kArrived || lead->arrived) {
+    return gc;
+  }
+  const VehicleModel& model = models_[static_cast<std::size_t>(li)];
+  const VehicleLimits& lim = model.limits();
+  const VehicleState& x = lead->state;
+  const Eigen::Vector3d to_goal = g.goal_W - x.p_W;
+  const double dist_xy = to_goal.head<2>().norm();
+  // u_G2 (§7): pure pursuit in ψ and γ.
+  const double lambda_g = dist_xy > kTiny ? std::atan2(to_goal.y(), to_goal.x()) : x.psi;
+  const double pursuit_avail = std::min(model.omega_eff(x), g.cruise_limit);
+  const double pursuit = clamp_abs(spec_.params.goal.gain_k_g * wrap(lambda_g - x.psi), pursuit_avail);
+  gc.gamma_c = clamp_abs(std::atan2(to_goal.z(), std::max(dist_xy, kTiny)), lim.gamma_max);
+  gc.omega = pursuit;
+  if (g.mode != GroupMode::kAvoid) {
+    return gc;
+  }
+  const Knowledge k = gather(g, in);
+  const DgInput di = dg_input(g, g.commanding, k, in, g.side);
+  const AvoidanceParams& p = spec_.params.avoidance;
+  if (g.plane == AvoidPlane::kVertical) {
+    gc.dg = dg_vertical(di, p);
+    if (gc.dg.status == DgStatus::kNonFiniteInput) {
+      gc.status = Status::kNonFiniteInput;
+      return gc;
+    }
+    gc.vertical = true;
+    gc.gamma_rate = gc.dg.status == DgStatus::kNoVerticalConflict ? 0.0 : gc.dg.rate;
+    gc.saturated = std::abs(gc.gamma_rate) > lim.q_max;
+    gc.gamma_rate = clamp_abs(gc.gamma_rate, lim.q_max);
+    gc.gamma_c = model.gamma_command_for_rate(x.gamma, gc.gamma_rate);
+    return gc;
+  }
+  gc.dg = dg_horizontal(di, p);
+  if (gc.dg.status == DgStatus::kNonFiniteInput) {
+    gc.status = Status::kNonFiniteInput;
+    return gc;
+  }
+  double omega_c = gc.dg.rate;
+  if (p.law == AvoidanceLaw::kHeadingHold) {
+    const HeadingSolution h =
+        heading_for_relative_direction(gc.dg.theta_r_hat, std::hypot(velocity_W(x).x(), velocity_W(x).y()), di.v_obs_W);
+    if (h.feasible) {
+      omega_c = wrap(h.psi - x.psi) / lim.tau_psi;
+    } else {
+      gc.status = Status::kNoFeasibleVelocity;
+    }
+  }
+  const double avail = std::min(model.omega_eff(x), g.omega_lim);
+  gc.saturated = std::abs(omega_c) > avail;
+  gc.omega = clamp_abs(omega_c, avail);
+  if (gc.dg.status == DgStatus::kIntrusion) {
+    gc.status = Status::kIntrusion;
+  } else if (gc.saturated && gc.status == Status::kOk) {
+    gc.status = Status::kClampedToLimit;
+  }
+  gc.gamma_c = clamp_abs(std::atan2(to_goal.z(), std::max(dist_xy, kTiny)), lim.gamma_max);
+  return gc;
+}
+
+AgentOutput SwarmGuidance::agent_command(AgentId id, const Group& g, const GroupCommand& gc,
+                                         const StepInput& in) const {
+  AgentOutput o;
+  o.group = g.id;
+  o.leader = g.leader;
+  o.mode = g.mode;
+  const AgentSnapshot* self = snapshot(in, id);
+  const int si = index_of(id);
+  if (self == nullptr || si < 0) {
+    o.status = Status::kUnknownAgent;
+    return o;
+  }
+  const VehicleModel& model = models_[static_cast<std::size_t>(si)];
+  const VehicleLimits& lim = model.limits();
+  const VehicleState& x = self->state;
+  if (!finite_state(x)) {
+    // A safe, finite command: cruise speed, level, straight on (or north if ψ is lost too).
+    o.status = Status::kNonFiniteInput;
+    o.command = VehicleCommand{lim.v_cruise, 0.0, std::isfinite(x.psi) ? wrap(x.psi) : 0.0};
+    return o;
+  }
+  if (self->arrived) {
+    o.mode = GroupMode::kArrived;
+    o.command = VehicleCommand{x.V, x.gamma, x.psi};
+    o.at_goal = true;
+    return o;
+  }
+  o.at_goal = (x.p_W - agent_goal(id, g)).norm() < spec_.params.goal.arrival_radius;
+  if (id == g.leader) {
+    o.status = gc.status;
+    o.omega_cmd = gc.omega;
+    o.command = VehicleCommand{lim.v_cruise, gc.gamma_c, model.heading_command_for_rate(x.psi, gc.omega)};
+    return o;
+  }
+  const AgentSnapshot* lead = snapshot(in, g.leader);
+  if (lead == nullptr || !finite_state(lead->state) || gc.status == Status::kNonFiniteInput ||
+      gc.status == Status::kUnknownAgent) {
+    // No usable leader: hold the current heading at cruise speed.
+    o.status = Status::kNonFiniteInput;
+    o.command = VehicleCommand{lim.v_cruise, 0.0, x.psi};
+    return o;
+  }
+  SlotInput si_in;
+  si_in.leader = lead->state;
+  si_in.leader_v_W = lead->arrived ? Eigen::Vector3d::Zero() : velocity_W(lead->state);
+  si_in.leader_rate = lead->arrived ? 0.0 : gc.omega;
+  si_in.slot_L = slot_rel(id, g.leader);
+  si_in.self = x;
+  const SlotOutput s = keep_slot(si_in, spec_.params.formation, lim);
+  o.omega_cmd = s.omega;
+  o.command = VehicleCommand{s.V_c, s.gamma_c, model.heading_command_for_rate(x.psi, s.omega)};
+  return o;
+}
+
+AgentOutput SwarmGuidance::command(AgentId id, const GroupTable& table, const StepInput& in) const {
+  for (const Group& g : table.groups) {
+    if (std::find(g.members.begin(), g.members.end(), id) != g.members.end()) {
+      return agent_command(id, g, group_command(g, in), in);
+    }
+  }
+  AgentOutput o;
+  o.status = Status::kUnknownAgent;
+  const AgentSnapshot* self = snapshot(in, id);
+  const int si = index_of(id);
+  if (self != nullptr && si >= 0 && finite_state(self->state)) {
+    o.command = VehicleCommand{spec_.agents[static_cast<std::size_t>(si)].limits.v_cruise, 0.0,
+                               self->state.psi};
+  }
+  return o;
+}
+
+OwnDgCommands SwarmGuidance::own_dg_commands(AgentId id, const GroupTable& table,
+                                             const StepInput& in) const {
+  OwnDgCommands out;
+  for (const Group& g : table.groups) {
+    if (std::find(g.members.begin(), g.members.end(), id) == g.members.end()) {
+      continue;
+    }
+    const Knowledge k = gather(g, in);
+    Group probe = g;
+    if (probe.obstacle == kNoObstacle) {
+      // Not avoiding: the nearest obstacle this agent's radar reports.
+      const TrackSet* set = find_tracks(in.tracks, id);
+      double best = 0.0;
+      if (set != nullptr) {
+        for (const ObstacleTrack& tr : set->tracks) {
+          if (finite_track(tr) && (probe.obstacle == kNoObstacle || tr.range < best)) {
+            probe.obstacle = tr.obstacle_id;
+            best = tr.range;
+          }
+        }
+      }
+    }
+    if (probe.obstacle == kNoObstacle) {
+      return out;
+    }
+    const DgOutput left = dg_horizontal(dg_input(probe, id, k, in, 1), spec_.params.avoidance);
+    const DgOutput right = dg_horizontal(dg_input(probe, id, k, in, -1), spec_.params.avoidance);
+    out.obstacle = probe.obstacle;
+    out.valid = left.status != DgStatus::kNonFiniteInput && right.status != DgStatus::kNonFiniteInput;
+    out.omega_left = left.rate;
+    out.omega_right = right.rate;
+    return out;
+  }
+  return out;
+}
+
+}  // namespace skein::guidance

@@ -1,1 +1,145 @@
-// placeholder
+#include "skein/sim/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "skein/guidance/sensing.hpp"
+#include "skein/sim/separations.hpp"
+
+namespace skein::sim {
+
+guidance::RadarModel radar_model(const scenario::Scenario& s) {
+  guidance::RadarModel m;
+  m.recognition_range = s.guidance.avoidance.recognition_range;
+  m.range_noise_sigma = s.radar.range_noise_sigma;
+  m.dropout_probability = s.radar.dropout_probability;
+  m.seed = s.radar.seed;
+  return m;
+}
+
+EventRecord to_record(const guidance::GuidanceEvent& e, std::uint64_t tick) {
+  EventRecord r;
+  r.t = e.t;
+  r.tick = tick;
+  r.type = guidance::to_string(e.type);
+  r.group = e.group;
+  r.leader = e.leader;
+  r.members = e.members;
+  r.side = e.side;
+  if (e.type == guidance::EventType::kAvoidStart || e.type == guidance::EventType::kAvoidEnd ||
+      e.type == guidance::EventType::kLimitClip) {
+    r.plane = guidance::to_string(e.plane);
+  }
+  r.commanding = e.commanding;
+  r.omega_c = e.omega_c;
+  r.omega_lim = std::isfinite(e.omega_lim) ? e.omega_lim : -1.0;
+  r.parent = e.parent;
+  r.detail = e.detail;
+  if (e.obstacle != guidance::kNoObstacle) {
+    r.detail += (r.detail.empty() ? "" : " ") + std::string("obstacle=") + std::to_string(e.obstacle);
+  }
+  return r;
+}
+
+Simulator::Simulator(const scenario::Scenario& s)
+    : scenario_(s), guidance_(scenario::to_swarm_spec(s)), radar_(radar_model(s)) {}
+
+RunRecord Simulator::run(const SimOptions& options, const TickObserver& observer) const {
+  using guidance::AgentSnapshot;
+  RunRecord rec;
+  rec.scenario = scenario_;
+  rec.producer = "sim";
+  std::vector<AgentSnapshot> agents = scenario::initial_snapshot(scenario_);
+  const std::size_t n = agents.size();
+  guidance::GroupTable table = guidance_.initial_groups();
+  std::vector<guidance::TrackSet> tracks(n);
+  std::vector<guidance::GroupCommand> group_cmds;
+  std::vector<guidance::AgentOutput> outputs(n);
+  std::vector<guidance::GuidanceEvent> events;
+  std::vector<std::size_t> group_of(n, 0);
+  ViolationMonitor monitor(scenario_);
+
+  const double dt = scenario_.dt;
+  const auto last_tick = static_cast<std::uint64_t>(std::floor(scenario_.duration / dt + 1e-9));
+  if (options.record) {
+    rec.states.reserve(n * (last_tick + 1));
+    rec.separations.reserve(last_tick + 1);
+  }
+  std::uint64_t k = 0;
+  for (;; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    for (std::size_t i = 0; i < n; ++i) {
+      tracks[i] = agents[i].alive ? guidance::radar_tracks(radar_, agents[i].id, agents[i].state,
+                                                           scenario_.obstacles, k, t)
+                                  : guidance::TrackSet{agents[i].id, {}};
+    }
+    const guidance::StepInput in{k, t, agents, tracks};
+    events.clear();
+    table = guidance_.update_groups(table, in, &events);
+    group_cmds.resize(table.groups.size());
+    for (std::size_t g = 0; g < table.groups.size(); ++g) {
+      group_cmds[g] = guidance_.group_command(table.groups[g], in);
+      for (guidance::AgentId m : table.groups[g].members) {
+        const int idx = guidance_.index_of(m);
+        if (idx >= 0) {
+          group_of[static_cast<std::size_t>(idx)] = g;
+        }
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!agents[i].alive) {
+        outputs[i] = guidance::AgentOutput{};
+        continue;
+      }
+      const std::size_t g = group_of[i];
+      outputs[i] = guidance_.agent_command(agents[i].id, table.groups[g], group_cmds[g], in);
+    }
+    if (observer) {
+      observer(TickView{k, t, &agents, &tracks, &table, &group_cmds, &outputs, &events});
+    }
+    if (options.record) {
+      for (const guidance::GuidanceEvent& e : events) {
+        rec.events.push_back(to_record(e, k));
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        AgentTickRecord r;
+        r.tick = k;
+        r.t = t;
+        r.id = agents[i].id;
+        r.state = agents[i].state;
+        r.command = outputs[i].command;
+        r.mode = agents[i].arrived ? guidance::GroupMode::kArrived : outputs[i].mode;
+        r.group = outputs[i].group;
+        r.leader = outputs[i].leader;
+        r.omega_cmd = outputs[i].omega_cmd;
+        r.alive = agents[i].alive;
+        r.arrived = agents[i].arrived;
+        rec.states.push_back(r);
+      }
+      rec.separations.push_back(measure_separations(k, t, agents, scenario_.obstacles));
+      for (EventRecord& e : monitor.update(rec.separations.back())) {
+        rec.events.push_back(std::move(e));
+      }
+    }
+    const bool all_arrived = std::all_of(agents.begin(), agents.end(), [](const AgentSnapshot& a) {
+      return a.arrived || !a.alive;
+    });
+    if (k >= last_tick || (scenario_.stop_when_arrived && all_arrived)) {
+      break;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!agents[i].alive || agents[i].arrived) {
+        continue;
+      }
+      agents[i].state = guidance_.model(i).step(agents[i].state, outputs[i].command);
+      agents[i].arrived = outputs[i].at_goal;
+    }
+  }
+  rec.final_groups = table;
+  rec.ticks = k + 1;
+  rec.end_time = static_cast<double>(k) * dt;
+  return rec;
+}
+
+}  // namespace skein::sim

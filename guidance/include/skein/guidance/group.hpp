@@ -44,6 +44,10 @@ struct Group {
   bool latched_side = false;             // side was imposed at birth (split subgroup)
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  // where the group leader flies [m]
   std::uint32_t epoch = 0;               // bumped on every change of membership or leader
+  double cruise_limit = 0.0;             // min(ω_lim,G(+1), ω_lim,G(−1)) at V_cruise [rad/s]
+  // Last track of the avoided obstacle seen by any member, kept through radar dropouts.
+  ObstacleTrack track;
+  double track_time = 0.0;  // sim time of that track [s]
 };
 
 struct GroupTable {
@@ -58,7 +62,7 @@ enum class EventType : std::uint8_t {
   kLimitClip,    // |ω_c| > ω_lim with nothing left to split off: command clipped
   kArrived,      // every member of a group reached its goal
   kMemberLost,   // a member stopped being alive and was dropped
-  kLeaderChanged,
+  kLeaderChanged,  // the leader was lost; a successor took over
 };
 
 const char* to_string(EventType e);

@@ -15,6 +15,7 @@ namespace skein::guidance {
 
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kDegToRad = kPi / 180.0;
+inline constexpr double kTinySpeed = 1e-6;  // below this a speed counts as zero [m/s]
 
 // Airframe limits and lags (GUIDANCE.md §2.1, §2.3).
 struct VehicleLimits {
@@ -54,7 +55,7 @@ struct AvoidanceParams {
   ExitRule exit_rule = ExitRule::kConflictCleared;
   AvoidanceLaw law = AvoidanceLaw::kDgBoundaryLayer;
   double dwell = 1.0;                // minimum time between AVOID exit and re-entry [s]
-  bool vertical_enabled = true;      // allow the vertical-plane channel of §8.1
+  bool vertical_enabled = false;     // allow the vertical-plane channel and plane choice of §8.1
   double altitude_floor = -std::numeric_limits<double>::infinity();  // lowest z allowed [m]
 };
 

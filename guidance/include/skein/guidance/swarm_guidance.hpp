@@ -1,0 +1,125 @@
+// The swarm guidance: group state machine (GUIDANCE.md §6), group commands (DG avoidance or
+// goal pursuit, §4.6, §7, §8) and per-agent commands (leader or slot keeping, §9).
+//
+// Everything is a pure function of (spec, previous group table, snapshot of tick k, radar tracks
+// of tick k). The reference simulator calls it once per tick for the whole swarm; every agent
+// process calls the same functions on the same inputs and takes its own command, so a
+// distributed run in lockstep is bit-identical to the simulator, and every agent holds the same
+// group table without a vote.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "skein/guidance/dg_law.hpp"
+#include "skein/guidance/group.hpp"
+#include "skein/guidance/params.hpp"
+#include "skein/guidance/point_mass.hpp"
+#include "skein/guidance/types.hpp"
+
+namespace skein::guidance {
+
+enum class Status : std::uint8_t {
+  kOk = 0,
+  kNonFiniteInput,      // own state not finite: a safe finite command was returned
+  kUnknownAgent,        // id not in the spec, or not in any group
+  kClampedToLimit,      // the group rate was clipped at ω_avail
+  kNoFeasibleVelocity,  // heading conversion infeasible (β ≥ 1)
+  kIntrusion,           // the commanding vehicle is inside R_p
+};
+
+const char* to_string(Status s);
+
+struct StepInput {
+  std::uint64_t tick = 0;
+  double t = 0.0;                       // sim time [s]
+  std::span<const AgentSnapshot> agents;  // every agent of the spec, in spec order
+  std::span<const TrackSet> tracks;       // radar tracks of this tick, any order, may miss agents
+};
+
+// The group-level command, the same for every member.
+struct GroupCommand {
+  GroupId group = 0;
+  double omega = 0.0;       // group heading rate applied by the leader [rad/s]
+  double gamma_rate = 0.0;  // vertical avoidance: γ̇ command of the leader [rad/s]
+  bool vertical = false;    // gamma_rate is in use
+  double gamma_c = 0.0;     // leader's flight-path command [rad]
+  DgOutput dg;              // diagnostics of the DG command (valid in AVOID)
+  bool saturated = false;   // |ω_c| > ω_avail: clipped
+  Status status = Status::kOk;
+};
+
+struct AgentOutput {
+  VehicleCommand command;
+  Status status = Status::kOk;
+  GroupId group = 0;
+  AgentId leader = kNoAgent;
+  GroupMode mode = GroupMode::kCruise;
+  double omega_cmd = 0.0;  // heading-rate command behind command.psi_c [rad/s]
+  bool at_goal = false;    // within arrival_radius of its goal: from the next tick on, arrived
+};
+
+// An agent's own DG commands for both pass sides, against the obstacle its group watches
+// (published in AgentState so a leader can choose a side without another round trip).
+struct OwnDgCommands {
+  ObstacleId obstacle = kNoObstacle;
+  double omega_left = 0.0;
+  double omega_right = 0.0;
+  bool valid = false;
+};
+
+class SwarmGuidance {
+ public:
+  // Throws std::invalid_argument when validate(spec) reports a problem.
+  explicit SwarmGuidance(SwarmSpec spec);
+
+  const SwarmSpec& spec() const { return spec_; }
+  const VehicleModel& model(std::size_t agent_index) const { return models_[agent_index]; }
+  // Index of an agent id in spec().agents, or −1.
+  int index_of(AgentId id) const;
+
+  // One group of every agent, led by agents[0], in CRUISE.
+  GroupTable initial_groups() const;
+
+  // Replicated group update for tick k (events appended when non-null). Never throws.
+  GroupTable update_groups(const GroupTable& prev, const StepInput& in,
+                           std::vector<GuidanceEvent>* events) const;
+
+  // The group command of one group of the (updated) table.
+  GroupCommand group_command(const Group& g, const StepInput& in) const;
+
+  // The command of one agent, given its group's command. Never throws; NaN-safe.
+  AgentOutput agent_command(AgentId id, const Group& g, const GroupCommand& gc,
+                            const StepInput& in) const;
+
+  // Convenience: find the agent's group, compute its group command and the agent's command.
+  AgentOutput command(AgentId id, const GroupTable& table, const StepInput& in) const;
+
+  OwnDgCommands own_dg_commands(AgentId id, const GroupTable& table, const StepInput& in) const;
+
+  // The goal of an agent: its group leader's goal plus the agent's slot relative to the leader.
+  Eigen::Vector3d agent_goal(AgentId id, const Group& g) const;
+
+ private:
+  struct Knowledge;  // per-group view of the obstacles, built from the members' tracks
+
+  Knowledge gather(const Group& g, const StepInput& in) const;
+  void decide(Group g, const Knowledge& k, const StepInput& in, int forced_side,
+              GroupTable& out, std::vector<GuidanceEvent>* events, GroupId parent) const;
+  bool exit_reason(const Group& g, const Knowledge& k, const StepInput& in,
+                   const char** reason) const;
+  DgInput dg_input(const Group& g, AgentId vehicle, const Knowledge& k, const StepInput& in,
+                   int side) const;
+  double turn_limit(const Group& g, double v_leader, int side) const;
+  void refresh_limits(Group& g) const;
+  AgentId outermost(const Group& g, int side) const;
+  Eigen::Vector3d slot_rel(AgentId id, AgentId leader) const;
+  const AgentSnapshot* snapshot(const StepInput& in, AgentId id) const;
+  Eigen::Vector3d group_goal(AgentId leader) const;
+
+  SwarmSpec spec_;
+  std::vector<VehicleModel> models_;
+};
+
+}  // namespace skein::guidance

@@ -1,0 +1,42 @@
+// Column-by-column comparison of the states.csv of two run folders (e.g. the reference
+// simulator against the distributed system, or two runs that must be bit-identical).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace skein::sim {
+
+struct ColumnDiff {
+  std::string column;
+  // Numeric column: max |a − b| over the rows (NaN against NaN counts as equal, NaN against a
+  // number as infinity). Text column: the number of rows that differ.
+  double max_abs_diff = 0.0;
+  // 1-based data row (the header is row 0) of the largest difference (text: the first
+  // differing row); 0 when the column does not differ.
+  std::uint64_t at_row = 0;
+  bool numeric = true;
+};
+
+struct CompareResult {
+  bool same_shape = false;  // same header and the same number of rows and cells
+  std::string message;      // what differs in shape (first differing row/column), or empty
+  // One entry per column of the header, in header order, over the rows both files have (empty
+  // when the headers differ).
+  std::vector<ColumnDiff> columns;
+  std::uint64_t rows_a = 0;
+  std::uint64_t rows_b = 0;
+
+  // Same shape and no column differs.
+  bool identical() const;
+};
+
+// Compares run_a/states.csv with run_b/states.csv. Throws std::runtime_error when a file cannot
+// be read.
+CompareResult compare_runs(const std::string& run_a, const std::string& run_b);
+
+// The result as a table for the command line.
+std::string format_compare(const CompareResult& r);
+
+}  // namespace skein::sim

@@ -1,0 +1,199 @@
+// The group state machine at the decision instant (check 14 of GUIDANCE.md §12.1, roles of
+// §6.3), NaN handling and succession.
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "skein/guidance/formation.hpp"
+#include "skein/guidance/sensing.hpp"
+#include "skein/guidance/swarm_guidance.hpp"
+
+namespace skein::guidance {
+namespace {
+
+SwarmSpec five_uav_spec() {
+  SwarmSpec s;
+  const std::vector<Eigen::Vector3d> slots = v_formation_slots(5, 45.0 * kDegToRad, 30.0);
+  for (int i = 0; i < 5; ++i) {
+    s.agents.push_back(AgentSpec{static_cast<AgentId>(i + 1), slots[static_cast<std::size_t>(i)], VehicleLimits{}});
+  }
+  s.goal_W = Eigen::Vector3d(3000, 0, 0);
+  return s;
+}
+
+struct World {
+  std::vector<AgentSnapshot> agents;
+  std::vector<TrackSet> tracks;
+};
+
+// The V with its leader at (x, 0), heading +x at 20 m/s, and the radar's tracks of one obstacle.
+World world_at(const SwarmSpec& spec, double leader_x, const Eigen::Vector3d& obstacle) {
+  World w;
+  std::vector<Obstacle> obs{Obstacle{1, obstacle, Eigen::Vector3d::Zero(), 40.0}};
+  for (const AgentSpec& a : spec.agents) {
+    AgentSnapshot s;
+    s.id = a.id;
+    s.state.p_W = slot_position(Eigen::Vector3d(leader_x, 0, 0), 0.0, a.slot_B);
+    s.state.V = 20.0;
+    w.agents.push_back(s);
+    w.tracks.push_back(radar_tracks(RadarModel{}, a.id, s.state, obs, 0, 0.0));
+  }
+  return w;
+}
+
+const Group* group_led_by(const GroupTable& t, AgentId leader) {
+  for (const Group& g : t.groups) {
+    if (g.leader == leader) {
+      return &g;
+    }
+  }
+  return nullptr;
+}
+
+TEST(SwarmGuidance, ScenarioAPreservesWithUav4Commanding) {
+  const SwarmGuidance sg(five_uav_spec());
+  const World w = world_at(sg.spec(), 506.1, Eigen::Vector3d(800, 60, 0));
+  std::vector<GuidanceEvent> ev;
+  const GroupTable t = sg.update_groups(sg.initial_groups(), StepInput{0, 25.3, w.agents, w.tracks}, &ev);
+  ASSERT_EQ(t.groups.size(), 1U);
+  const Group& g = t.groups[0];
+  EXPECT_EQ(g.mode, GroupMode::kAvoid);
+  EXPECT_EQ(g.side, -1);
+  EXPECT_EQ(g.commanding, 4U);
+  EXPECT_EQ(g.members.size(), 5U);
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev[0].type, EventType::kAvoidStart);
+  EXPECT_EQ(ev[0].detail, "preserve");
+  EXPECT_NEAR(std::abs(ev[0].omega_c), 0.071, 0.002);
+  EXPECT_NEAR(ev[0].omega_lim, 0.1079, 1e-4);
+  EXPECT_LT(std::abs(ev[0].omega_c), ev[0].omega_lim);
+}
+
+TEST(SwarmGuidance, ScenarioBSplitsIntoPaperGroups) {
+  const SwarmGuidance sg(five_uav_spec());
+  const World w = world_at(sg.spec(), 500.2, Eigen::Vector3d(800, 10, 0));
+  std::vector<GuidanceEvent> ev;
+  const GroupTable t = sg.update_groups(sg.initial_groups(), StepInput{0, 25.0, w.agents, w.tracks}, &ev);
+  ASSERT_EQ(t.groups.size(), 2U);
+  const Group* g1 = group_led_by(t, 1);
+  const Group* g2 = group_led_by(t, 2);
+  ASSERT_NE(g1, nullptr);
+  ASSERT_NE(g2, nullptr);
+  EXPECT_EQ(g1->members, (std::vector<AgentId>{1, 3, 5}));
+  EXPECT_EQ(g1->side, -1);
+  EXPECT_EQ(g1->commanding, 1U);
+  EXPECT_NEAR(g1->omega_lim, 0.152369, 1e-5);
+  EXPECT_EQ(g2->members, (std::vector<AgentId>{2, 4}));
+  EXPECT_EQ(g2->side, 1);
+  EXPECT_EQ(g2->commanding, 2U);
+  EXPECT_NEAR(g2->omega_lim, 0.3047, 1e-4);
+  EXPECT_EQ(g1->mode, GroupMode::kAvoid);
+  EXPECT_EQ(g2->mode, GroupMode::kAvoid);
+  // The first decision: UAV 4 commanding, |ω_c| ≈ 0.1255 > 0.1079.
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev[0].type, EventType::kAvoidStart);
+  EXPECT_EQ(ev[0].commanding, 4U);
+  EXPECT_EQ(ev[0].detail, "split");
+  EXPECT_NEAR(std::abs(ev[0].omega_c), 0.1255, 0.002);
+  EXPECT_GT(std::abs(ev[0].omega_c), 0.1079);
+  // {2,4} aims at G + slot of 2.
+  EXPECT_NEAR(g2->goal_W.y(), 21.2132, 1e-3);
+  const auto n_splits = std::count_if(ev.begin(), ev.end(), [](const GuidanceEvent& e) { return e.type == EventType::kSplit; });
+  EXPECT_EQ(n_splits, 2);
+}
+
+TEST(SwarmGuidance, MirrorSplitsRightBranchUnderUav3) {
+  const SwarmGuidance sg(five_uav_spec());
+  const World w = world_at(sg.spec(), 500.2, Eigen::Vector3d(800, -10, 0));
+  std::vector<GuidanceEvent> ev;
+  const GroupTable t = sg.update_groups(sg.initial_groups(), StepInput{0, 25.0, w.agents, w.tracks}, &ev);
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev[0].side, 1);
+  EXPECT_EQ(ev[0].commanding, 5U);
+  const Group* g3 = group_led_by(t, 3);
+  ASSERT_NE(g3, nullptr);
+  EXPECT_EQ(g3->members, (std::vector<AgentId>{3, 5}));
+  EXPECT_EQ(g3->side, -1);
+  const Group* g1 = group_led_by(t, 1);
+  ASSERT_NE(g1, nullptr);
+  EXPECT_EQ(g1->members, (std::vector<AgentId>{1, 2, 4}));
+}
+
+TEST(SwarmGuidance, SplitDisabledClipsInstead) {
+  SwarmSpec spec = five_uav_spec();
+  spec.params.avoidance.split_enabled = false;
+  const SwarmGuidance sg(spec);
+  const World w = world_at(sg.spec(), 500.2, Eigen::Vector3d(800, 10, 0));
+  std::vector<GuidanceEvent> ev;
+  const GroupTable t = sg.update_groups(sg.initial_groups(), StepInput{0, 25.0, w.agents, w.tracks}, &ev);
+  ASSERT_EQ(t.groups.size(), 1U);
+  EXPECT_TRUE(std::any_of(ev.begin(), ev.end(), [](const GuidanceEvent& e) { return e.type == EventType::kLimitClip; }));
+  const GroupCommand gc = sg.group_command(t.groups[0], StepInput{0, 25.0, w.agents, w.tracks});
+  EXPECT_LE(std::abs(gc.omega), 0.1079 + 1e-9);
+  EXPECT_TRUE(gc.saturated);
+}
+
+TEST(SwarmGuidance, NoConflictOutsideRecognitionRange) {
+  const SwarmGuidance sg(five_uav_spec());
+  const World w = world_at(sg.spec(), 100.0, Eigen::Vector3d(800, 10, 0));  // 700 m away
+  const GroupTable t = sg.update_groups(sg.initial_groups(), StepInput{0, 5.0, w.agents, w.tracks}, nullptr);
+  ASSERT_EQ(t.groups.size(), 1U);
+  EXPECT_EQ(t.groups[0].mode, GroupMode::kCruise);
+}
+
+TEST(SwarmGuidance, NonFiniteOwnStateGivesStatusAndFiniteCommand) {
+  const SwarmGuidance sg(five_uav_spec());
+  World w = world_at(sg.spec(), 100.0, Eigen::Vector3d(800, 10, 0));
+  w.agents[2].state.p_W.x() = std::nan("");
+  const StepInput in{0, 5.0, w.agents, w.tracks};
+  const GroupTable t0 = sg.initial_groups();
+  const AgentOutput o = sg.command(3, t0, in);
+  EXPECT_EQ(o.status, Status::kNonFiniteInput);
+  EXPECT_TRUE(std::isfinite(o.command.V_c) && std::isfinite(o.command.psi_c) && std::isfinite(o.command.gamma_c));
+  // The others drop it from their group and fly on.
+  std::vector<GuidanceEvent> ev;
+  const GroupTable t = sg.update_groups(t0, in, &ev);
+  ASSERT_EQ(t.groups.size(), 1U);
+  EXPECT_EQ(t.groups[0].members, (std::vector<AgentId>{1, 2, 4, 5}));
+  for (AgentId id : {1U, 2U, 4U, 5U}) {
+    const AgentOutput a = sg.command(id, t, in);
+    EXPECT_EQ(a.status, Status::kOk) << id;
+    EXPECT_TRUE(std::isfinite(a.command.psi_c));
+  }
+}
+
+TEST(SwarmGuidance, NaNLeaderIsReplacedBySuccessor) {
+  const SwarmGuidance sg(five_uav_spec());
+  World w = world_at(sg.spec(), 100.0, Eigen::Vector3d(800, 10, 0));
+  w.agents[0].alive = false;
+  std::vector<GuidanceEvent> ev;
+  const GroupTable t = sg.update_groups(sg.initial_groups(), StepInput{0, 5.0, w.agents, w.tracks}, &ev);
+  ASSERT_EQ(t.groups.size(), 1U);
+  EXPECT_EQ(t.groups[0].leader, 2U);  // nearest slot to the lost leader, lowest id on a tie
+  EXPECT_TRUE(std::any_of(ev.begin(), ev.end(), [](const GuidanceEvent& e) { return e.type == EventType::kLeaderChanged; }));
+}
+
+TEST(SwarmGuidance, NaNObstacleTrackIsIgnored) {
+  const SwarmGuidance sg(five_uav_spec());
+  World w = world_at(sg.spec(), 500.2, Eigen::Vector3d(800, 10, 0));
+  for (TrackSet& ts : w.tracks) {
+    ts.tracks[0].p_W.y() = std::numeric_limits<double>::infinity();
+  }
+  const StepInput in{0, 25.0, w.agents, w.tracks};
+  const GroupTable t = sg.update_groups(sg.initial_groups(), in, nullptr);
+  ASSERT_EQ(t.groups.size(), 1U);
+  EXPECT_EQ(t.groups[0].mode, GroupMode::kCruise);
+  for (const AgentSnapshot& a : w.agents) {
+    EXPECT_TRUE(std::isfinite(sg.command(a.id, t, in).command.psi_c));
+  }
+}
+
+TEST(SwarmGuidance, BadSpecThrows) {
+  SwarmSpec s = five_uav_spec();
+  s.agents[1].id = 1;
+  EXPECT_THROW(SwarmGuidance{s}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace skein::guidance
