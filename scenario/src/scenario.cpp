@@ -1,1 +1,395 @@
-// placeholder
+// Loading: YAML text → overrides → typed sections → cross-checks → resolved agents → guidance
+// validate() → warnings.
+#include "skein/scenario/scenario.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "overrides.hpp"
+#include "sections.hpp"
+#include "yaml_io.hpp"
+
+#include "skein/guidance/params.hpp"
+#include "skein/scenario/feasibility.hpp"
+
+namespace skein::scenario {
+namespace {
+
+using internal::Context;
+using internal::format_number;
+using internal::Reader;
+
+std::string format_error(const std::string& file, const std::string& where, const std::string& key,
+                         const std::string& message) {
+  std::string out = file;
+  if (!where.empty()) out += where;
+  out += ": ";
+  if (!key.empty()) out += key + ": ";
+  out += message;
+  return out;
+}
+
+// One entry of the file's agents: list, before it is merged into the resolved agents.
+struct AgentEntry {
+  std::string path;  // "agents[2]"
+  int id = 0;
+  YAML::Mark id_mark;
+  bool has_slot = false;
+  Eigen::Vector3d slot = Eigen::Vector3d::Zero();
+  bool has_vehicle = false;
+  guidance::VehicleLimits limits;  // the defaults with this entry's overrides
+};
+
+bool valid_name(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '.' || c == '-';
+  });
+}
+
+void check_speeds(const Context& ctx, const std::string& section,
+                  const guidance::VehicleLimits& v) {
+  if (v.v_min <= v.v_cruise && v.v_cruise <= v.v_max) return;
+  ctx.fail_at(section, "speeds must satisfy v_min_mps <= v_cruise_mps <= v_max_mps, got " +
+                           format_number(v.v_min) + ", " + format_number(v.v_cruise) + ", " +
+                           format_number(v.v_max));
+}
+
+void report_first(const Context& ctx, const std::string& section,
+                  const std::vector<std::string>& problems) {
+  if (!problems.empty()) ctx.fail_at(section, problems.front());
+}
+
+AgentEntry read_agent(Context& ctx, Reader& item, const guidance::VehicleLimits& defaults) {
+  AgentEntry e;
+  e.path = item.path();
+  if (!item.has("id")) ctx.fail_at(e.path, "id is required (the agent's number, 1..count)");
+  item.integer("id", e.id, INT_MIN, INT_MAX);
+  e.id_mark = item.key_mark("id");
+  e.has_slot = item.has("slot_m");
+  item.vector3("slot_m", e.slot);
+  e.has_vehicle = item.has("vehicle");
+  e.limits = defaults;
+  Reader vehicle = item.section("vehicle");
+  internal::visit_vehicle(vehicle, e.limits);
+  vehicle.finish();
+  item.finish();
+  return e;
+}
+
+// Scenario::agents from the formation and the agents: entries.
+void resolve_agents(const Context& ctx, Scenario& s, bool count_given,
+                    const std::vector<AgentEntry>& entries) {
+  const bool custom = s.formation.shape == "custom";
+  if (custom) {
+    if (entries.empty()) {
+      ctx.fail_at("formation.shape",
+                  "shape custom needs an agents: list giving every agent's id and slot_m");
+    }
+    if (entries.size() > static_cast<std::size_t>(internal::kMaxAgents)) {
+      ctx.fail_at("agents", "at most " + std::to_string(internal::kMaxAgents) + " agents, got " +
+                                std::to_string(entries.size()));
+    }
+    const int n = static_cast<int>(entries.size());
+    if (count_given && s.formation.count != n) {
+      ctx.fail_at("formation.count",
+                  "count " + std::to_string(s.formation.count) + " does not match the " +
+                      std::to_string(n) +
+                      " entries of agents: (with shape custom the agents: list sets the count; "
+                      "leave count out)");
+    }
+    s.formation.count = n;
+  }
+  const int n = s.formation.count;
+
+  std::vector<const AgentEntry*> by_id(static_cast<std::size_t>(n), nullptr);
+  for (const AgentEntry& e : entries) {
+    const std::string id_key = e.path + ".id";
+    if (e.id < 1 || e.id > n) {
+      ctx.fail(id_key, e.id_mark,
+               "agent id " + std::to_string(e.id) + " is out of range: must be in 1.." +
+                   std::to_string(n) +
+                   (custom ? " (the number of agents: entries)" : " (formation.count)"));
+    }
+    const AgentEntry*& slot = by_id[static_cast<std::size_t>(e.id - 1)];
+    if (slot != nullptr) {
+      ctx.fail(id_key, e.id_mark,
+               "duplicate agent id " + std::to_string(e.id) + " (also in " + slot->path + ")");
+    }
+    slot = &e;
+    if (custom && !e.has_slot) {
+      ctx.fail_at(e.path, "slot_m is required for every agent with formation.shape custom");
+    }
+  }
+
+  std::vector<Eigen::Vector3d> slots(static_cast<std::size_t>(n), Eigen::Vector3d::Zero());
+  if (!custom) {
+    slots = guidance::v_formation_slots(n, s.formation.half_angle, s.formation.spacing);
+    if (slots.size() != static_cast<std::size_t>(n)) {
+      throw std::logic_error("guidance::v_formation_slots returned " +
+                             std::to_string(slots.size()) + " slots for " + std::to_string(n));
+    }
+  }
+  s.agents.clear();
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    guidance::AgentSpec a;
+    a.id = static_cast<guidance::AgentId>(i + 1);
+    a.slot_B = slots[k];
+    a.limits = s.vehicle;
+    if (const AgentEntry* e = by_id[k]) {
+      if (e->has_slot) a.slot_B = e->slot;
+      a.limits = e->limits;
+    }
+    s.agents.push_back(a);
+  }
+}
+
+std::string fixed1(double x) {
+  std::array<char, 32> buf{};
+  std::snprintf(buf.data(), buf.size(), "%.1f", x);
+  return buf.data();
+}
+
+void add_warnings(const Scenario& s, std::vector<std::string>& warnings) {
+  if (s.agents.empty()) return;
+  const double v = s.agents.front().limits.v_cruise;
+  const double omega = available_turn_rate(s.agents);
+  const guidance::AvoidanceParams& avoidance = s.guidance.avoidance;
+  const bool can_split = s.agents.size() > 1 && avoidance.split_enabled;
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const guidance::Obstacle& o = s.obstacles[i];
+    const std::string name = "obstacle " + std::to_string(o.id);
+    const double speed = o.v_W.norm();
+    if (speed >= v) {
+      warnings.push_back("obstacles[" + std::to_string(i) + "].velocity_mps: " + name +
+                         " moves at " + format_number(speed) + " m/s, not slower than v_cruise " +
+                         format_number(v) +
+                         " m/s (beta >= 1): the DG law has no guarantee (GUIDANCE.md §10)");
+    }
+    const double d_req = feasibility_range(o.safety_radius, avoidance.eps_g, speed, v, omega);
+    if (!std::isfinite(d_req)) {
+      warnings.push_back("no feasible recognition range for " + name +
+                         ": a member cannot hold its slot at the leader's cruise speed "
+                         "(omega_avail = 0, GUIDANCE.md §5.3): expect a violation");
+    } else if (avoidance.recognition_range < d_req) {
+      warnings.push_back(
+          "avoidance.recognition_range_m = " + format_number(avoidance.recognition_range) +
+          " m is below the feasibility bound d_req = " + fixed1(d_req) + " m for " + name +
+          " (GUIDANCE.md §4.4): expect " + (can_split ? "a split or a violation" : "a violation"));
+    }
+  }
+  for (const guidance::AgentSpec& a : s.agents) {
+    if (a.limits.v_min <= v && v <= a.limits.v_max) continue;
+    warnings.push_back("agent " + std::to_string(a.id) + " cannot fly at the leader's v_cruise " +
+                       format_number(v) + " m/s (its speeds are " + format_number(a.limits.v_min) +
+                       ".." + format_number(a.limits.v_max) +
+                       " m/s): it cannot hold its slot even in straight flight");
+  }
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    for (std::size_t j = i + 1; j < s.agents.size(); ++j) {
+      const double d = (s.agents[i].slot_B - s.agents[j].slot_B).norm();
+      if (d < s.min_inter_agent) {
+        warnings.push_back("agents " + std::to_string(s.agents[i].id) + " and " +
+                           std::to_string(s.agents[j].id) + " start " + fixed1(d) +
+                           " m apart, closer than safety.min_inter_agent_m = " +
+                           format_number(s.min_inter_agent) + " m");
+      }
+    }
+  }
+}
+
+Scenario read_tree(Context& ctx, const YAML::Node& root) {
+  Scenario s;
+  Reader top(ctx, "", root, root.Mark());
+
+  // The version first: a file of another version is not judged by this version's keys.
+  if (!top.has("schema_version")) {
+    ctx.fail_at("schema_version",
+                "required key missing: a scenario file starts with 'schema_version: 1'");
+  }
+  int version = 0;
+  top.integer("schema_version", version, INT_MIN, INT_MAX);
+  if (version != kSchemaVersion) {
+    ctx.fail("schema_version", top.key_mark("schema_version"),
+             "unsupported schema version " + std::to_string(version) +
+                 ": this build reads schema_version " + std::to_string(kSchemaVersion));
+  }
+  s.schema_version = version;
+
+  if (!top.has("name")) ctx.fail_at("name", "required key missing (e.g. name: paper_split)");
+  top.text("name", s.name, false);
+  if (!valid_name(s.name)) {
+    ctx.fail("name", top.key_mark("name"),
+             "'" + s.name +
+                 "' is not a valid name: use letters, digits, '_', '.' and '-' only "
+                 "(it names run folders)");
+  }
+  top.text("description", s.description, true);
+
+  {
+    Reader r = top.section("time");
+    internal::visit_time(r, s);
+    r.finish();
+  }
+  {
+    Reader r = top.section("vehicle");
+    internal::visit_vehicle(r, s.vehicle);
+    r.finish();
+  }
+  bool count_given = false;
+  {
+    Reader r = top.section("formation");
+    internal::visit_formation(r, s.formation);
+    r.finish();
+    count_given = r.has("count");
+  }
+  {
+    Reader r = top.section("goal");
+    internal::visit_goal(r, s);
+    r.finish();
+  }
+  std::vector<Reader> obstacles = top.list("obstacles");
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    guidance::Obstacle o;
+    o.id = static_cast<guidance::ObstacleId>(i + 1);
+    internal::visit_obstacle(obstacles[i], o);
+    obstacles[i].finish();
+    s.obstacles.push_back(o);
+  }
+  {
+    Reader r = top.section("avoidance");
+    internal::visit_avoidance(r, s.guidance.avoidance);
+    r.finish();
+  }
+  {
+    Reader r = top.section("formation_keeping");
+    internal::visit_formation_keeping(r, s.guidance.formation);
+    r.finish();
+  }
+  {
+    Reader r = top.section("radar");
+    internal::visit_radar(r, s.radar);
+    r.finish();
+  }
+  {
+    Reader r = top.section("safety");
+    internal::visit_safety(r, s);
+    r.finish();
+  }
+  std::vector<AgentEntry> entries;
+  for (Reader& item : top.list("agents")) entries.push_back(read_agent(ctx, item, s.vehicle));
+  top.finish();
+
+  check_speeds(ctx, "vehicle", s.vehicle);
+  for (const AgentEntry& e : entries) {
+    if (e.has_vehicle) check_speeds(ctx, e.path + ".vehicle", e.limits);
+  }
+  resolve_agents(ctx, s, count_given, entries);
+
+  report_first(ctx, "vehicle", guidance::validate(s.vehicle));
+  for (const AgentEntry& e : entries) {
+    if (e.has_vehicle) report_first(ctx, e.path + ".vehicle", guidance::validate(e.limits));
+  }
+  report_first(ctx, "avoidance", guidance::validate(s.guidance.avoidance));
+  report_first(ctx, "goal", guidance::validate(s.guidance.goal));
+  report_first(ctx, "formation_keeping", guidance::validate(s.guidance.formation));
+  const std::vector<std::string> swarm_problems = guidance::validate(to_swarm_spec(s));
+  if (!swarm_problems.empty()) throw ScenarioError(ctx.file(), 0, "", swarm_problems.front());
+
+  add_warnings(s, ctx.warnings());
+  s.warnings = ctx.warnings();
+  return s;
+}
+
+}  // namespace
+
+ScenarioError::ScenarioError(std::string file, int line, std::string key,
+                             const std::string& message)
+    : std::runtime_error(
+          format_error(file, line > 0 ? ":" + std::to_string(line) : std::string(), key, message)),
+      file_(std::move(file)),
+      line_(line),
+      key_(std::move(key)) {}
+
+ScenarioError::ScenarioError(std::string file, std::string override_text, std::string key,
+                             const std::string& message)
+    : std::runtime_error(format_error(file, ": --set " + override_text, key, message)),
+      file_(std::move(file)),
+      key_(std::move(key)),
+      override_text_(std::move(override_text)) {}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ScenarioError(path, 0, "", "cannot read the scenario file: it is a directory");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in.is_open()) {
+    const int error = errno;
+    throw ScenarioError(path, 0, "",
+                        "cannot open the scenario file: " +
+                            std::error_code(error, std::generic_category()).message());
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError(path, 0, "", "cannot read the scenario file");
+  return load_scenario_text(text.str(), path, overrides);
+}
+
+Scenario load_scenario_text(const std::string& text, const std::string& path,
+                            const std::vector<std::string>& overrides) {
+  Context ctx(path);
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(
+        path, e.mark.is_null() ? 0 : e.mark.line + 1, "",
+        "YAML syntax error: " + e.msg +
+            (e.mark.is_null() ? std::string()
+                              : " (column " + std::to_string(e.mark.column + 1) + ")"));
+  }
+  if (documents.empty() || documents.front().IsNull()) {
+    throw ScenarioError(path, 0, "",
+                        "the file is empty: a scenario needs at least schema_version and name");
+  }
+  if (documents.size() > 1) {
+    const YAML::Mark mark = documents[1].Mark();
+    throw ScenarioError(path, mark.is_null() ? 0 : mark.line + 1, "",
+                        "more than one YAML document (---): a scenario file holds one");
+  }
+  YAML::Node root = documents.front();
+  if (!root.IsMap()) {
+    ctx.fail("", root.Mark(),
+             "a scenario file is a map of sections (key: value lines, starting with "
+             "'schema_version: 1')");
+  }
+
+  try {
+    for (const std::string& o : overrides) internal::apply_override(ctx, root, o);
+    Scenario s = read_tree(ctx, root);
+    s.source_path = path;
+    return s;
+  } catch (const YAML::Exception& e) {
+    // Not expected (the reader checks node types first); reported rather than leaked.
+    throw ScenarioError(path, e.mark.is_null() ? 0 : e.mark.line + 1, "",
+                        "unexpected YAML error: " + e.msg);
+  }
+}
+
+}  // namespace skein::scenario

@@ -21,18 +21,18 @@ namespace skein::scenario {
 inline constexpr int kSchemaVersion = 1;
 
 struct RadarConfig {
-  double range_noise_sigma = 0.0;   // standard deviation of the range noise [m]
-  double dropout_probability = 0.0; // probability that one track of one tick is not sent [-]
-  std::uint64_t seed = 1;           // seed of the noise and dropout draws
+  double range_noise_sigma = 0.0;    // standard deviation of the range noise [m]
+  double dropout_probability = 0.0;  // probability that one track of one tick is not sent [-]
+  std::uint64_t seed = 1;            // seed of the noise and dropout draws
 };
 
 struct FormationConfig {
-  std::string shape = "v";        // "v" (paper V) or "custom" (slots from agents[].slot_m)
-  int count = 5;                  // number of UAVs N
-  double half_angle = 45.0 * guidance::kDegToRad;  // μ [rad]
-  double spacing = 30.0;          // ρ [m]
+  std::string shape = "v";  // "v" (paper V) or "custom" (slots from agents[].slot_m)
+  int count = 5;            // number of UAVs N
+  double half_angle = 45.0 * guidance::kDegToRad;            // μ [rad]
+  double spacing = 30.0;                                     // ρ [m]
   Eigen::Vector3d leader_start_W = Eigen::Vector3d::Zero();  // initial leader position [m]
-  double heading = 0.0;           // initial heading of the whole formation [rad]
+  double heading = 0.0;  // initial heading of the whole formation [rad]
 };
 
 struct Scenario {
@@ -47,7 +47,7 @@ struct Scenario {
   guidance::VehicleLimits vehicle;  // defaults for every agent
   FormationConfig formation;
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  // goal G [m]
-  std::vector<guidance::Obstacle> obstacles;  // ids 1, 2, … in file order
+  std::vector<guidance::Obstacle> obstacles;         // ids 1, 2, … in file order
   guidance::GuidanceParams guidance;
   RadarConfig radar;
   double min_inter_agent = 15.0;  // inter-agent separation below which a violation is logged [m]
@@ -60,22 +60,33 @@ struct Scenario {
   std::string source_path;            // the file it came from
 };
 
-// A problem in a scenario file. what() reads "FILE:LINE: KEY: message".
+// A problem in a scenario file. what() reads "FILE:LINE: KEY: message"; ":LINE" is left out when
+// line is 0 (no line applies, e.g. a missing file) and "KEY: " when key is empty (a YAML syntax
+// error). KEY is a dotted path with 0-based list indices, e.g. "obstacles[1].position_m".
 class ScenarioError : public std::runtime_error {
  public:
   ScenarioError(std::string file, int line, std::string key, const std::string& message);
+  // A problem caused by a --set override: what() reads "FILE: --set KEY=VALUE: KEY: message".
+  ScenarioError(std::string file, std::string override_text, std::string key,
+                const std::string& message);
   const std::string& file() const { return file_; }
   int line() const { return line_; }  // 1-based; 0 when no line applies
   const std::string& key() const { return key_; }
+  // The override ("KEY=VALUE", as given to --set) that caused the problem; empty otherwise.
+  const std::string& override_text() const { return override_text_; }
 
  private:
   std::string file_;
-  int line_;
+  int line_ = 0;
   std::string key_;
+  std::string override_text_;
 };
 
 // Loads and validates a scenario file. overrides are "dotted.key=value" strings (the --set
 // option), applied before validation; value is parsed as YAML ("[800, 10, 0]", "false", "150").
+// List elements are addressed by 0-based index ("obstacles.0.position_m"); the index one past the
+// end appends a new element ("obstacles.1.position_m=[900, 0, 0]" on a file with one obstacle
+// adds a second one, its other keys at their defaults). docs/scenario-reference.md has the keys.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // Same, from text (path is used in messages only).

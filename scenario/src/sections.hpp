@@ -1,0 +1,132 @@
+// Internal to skein_scenario: the keys of every section of the file, in file order, with their
+// units and ranges. Each visit_*() runs with a Reader (loading) or a Writer (to_yaml()), so the
+// loader and the canonical form can never disagree on a key. docs/scenario-reference.md documents
+// the same list; keep the two in step.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "yaml_io.hpp"
+
+#include "skein/guidance/params.hpp"
+#include "skein/guidance/types.hpp"
+#include "skein/scenario/scenario.hpp"
+
+namespace skein::scenario::internal {
+
+inline constexpr int kMaxAgents = 64;
+
+inline const std::vector<std::pair<std::string_view, std::string>>& shape_options() {
+  static const std::vector<std::pair<std::string_view, std::string>> kOptions = {
+      {"v", "v"}, {"custom", "custom"}};
+  return kOptions;
+}
+
+inline const std::vector<std::pair<std::string_view, guidance::ExitRule>>& exit_rule_options() {
+  static const std::vector<std::pair<std::string_view, guidance::ExitRule>> kOptions = {
+      {"conflict_cleared", guidance::ExitRule::kConflictCleared},
+      {"zeta_only", guidance::ExitRule::kZetaOnly}};
+  return kOptions;
+}
+
+inline const std::vector<std::pair<std::string_view, guidance::AvoidanceLaw>>& law_options() {
+  static const std::vector<std::pair<std::string_view, guidance::AvoidanceLaw>> kOptions = {
+      {"dg_boundary_layer", guidance::AvoidanceLaw::kDgBoundaryLayer},
+      {"heading_hold", guidance::AvoidanceLaw::kHeadingHold}};
+  return kOptions;
+}
+
+// S is Scenario (Reader) or const Scenario (Writer); likewise for the other structs.
+
+template <typename V, typename S>
+void visit_time(V& v, S& s) {
+  v.number("dt_s", s.dt, Range::open_closed(0.0, 0.1));
+  v.number("duration_s", s.duration, Range::open_closed(0.0, 36000.0));
+  v.boolean("stop_when_arrived", s.stop_when_arrived);
+}
+
+// GUIDANCE.md §2.3. The order v_min ≤ v_cruise ≤ v_max is checked by the loader.
+template <typename V, typename L>
+void visit_vehicle(V& v, L& p) {
+  v.number("v_cruise_mps", p.v_cruise, Range::positive());
+  v.number("v_min_mps", p.v_min, Range::positive());
+  v.number("v_max_mps", p.v_max, Range::positive());
+  v.number("tau_v_s", p.tau_v, Range::positive());
+  v.number("a_x_max_mps2", p.a_x_max, Range::positive());
+  v.number("tau_psi_s", p.tau_psi, Range::positive());
+  v.number("tau_gamma_s", p.tau_gamma, Range::positive());
+  v.number("omega_max_radps", p.omega_max, Range::positive());
+  v.number("a_lat_max_mps2", p.a_lat_max, Range::positive());
+  v.angle_deg("gamma_max_deg", p.gamma_max, Range::open(0.0, 90.0));
+  v.number("q_max_radps", p.q_max, Range::positive());
+}
+
+template <typename V, typename F>
+void visit_formation(V& v, F& f) {
+  v.choice("shape", f.shape, shape_options());
+  v.integer("count", f.count, 1, kMaxAgents);
+  v.angle_deg("half_angle_deg", f.half_angle, Range::open(0.0, 90.0));
+  v.number("spacing_m", f.spacing, Range::positive());
+  v.vector3("leader_start_m", f.leader_start_W);
+  v.angle_deg("heading_deg", f.heading, Range::closed(-360.0, 360.0));
+}
+
+template <typename V, typename S>
+void visit_goal(V& v, S& s) {
+  v.vector3("position_m", s.goal_W);
+  v.number("arrival_radius_m", s.guidance.goal.arrival_radius, Range::positive());
+  v.number("gain_k_g_per_s", s.guidance.goal.gain_k_g, Range::positive());
+}
+
+template <typename V, typename O>
+void visit_obstacle(V& v, O& o) {
+  v.vector3("position_m", o.p0_W);
+  v.vector3("velocity_mps", o.v_W);
+  v.number("safety_radius_m", o.safety_radius, Range::positive());
+}
+
+// GUIDANCE.md §3–§6, §8.
+template <typename V, typename A>
+void visit_avoidance(V& v, A& p) {
+  v.number("guidance_margin", p.eps_g, Range::closed(0.0, 1.0));
+  v.number("recognition_range_m", p.recognition_range, Range::positive());
+  v.number("exit_margin", p.exit_margin, Range::at_least(1.0));
+  v.number("gain_k_per_s", p.gain_k, Range::positive());
+  v.number("boundary_layer_rad", p.boundary_layer, Range::open_closed(0.0, 1.0));
+  v.number("d0_margin", p.eps_d, Range::open_closed(0.0, 1.0));
+  v.number("inside_gain", p.c_in, Range::non_negative());
+  v.boolean("split_enabled", p.split_enabled);
+  v.choice("exit_rule", p.exit_rule, exit_rule_options());
+  v.choice("law", p.law, law_options());
+  v.number("dwell_s", p.dwell, Range::non_negative());
+  v.boolean("vertical_enabled", p.vertical_enabled);
+  v.number_or_null("altitude_floor_m", p.altitude_floor, -std::numeric_limits<double>::infinity(),
+                   Range::any());
+}
+
+// GUIDANCE.md §9.
+template <typename V, typename K>
+void visit_formation_keeping(V& v, K& p) {
+  v.number("k_f_per_s", p.k_f, Range::non_negative());
+  v.number("dv_max_mps", p.dv_max, Range::non_negative());
+  v.number("k_h_per_s", p.k_h, Range::positive());
+  v.number("k_z_per_s", p.k_z, Range::non_negative());
+}
+
+template <typename V, typename R>
+void visit_radar(V& v, R& r) {
+  v.number("range_noise_sigma_m", r.range_noise_sigma, Range::non_negative());
+  v.number("dropout_probability", r.dropout_probability, Range::closed_open(0.0, 1.0));
+  v.unsigned64("seed", r.seed);
+}
+
+template <typename V, typename S>
+void visit_safety(V& v, S& s) {
+  v.number("min_inter_agent_m", s.min_inter_agent, Range::non_negative());
+}
+
+}  // namespace skein::scenario::internal

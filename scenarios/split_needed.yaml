@@ -1,0 +1,47 @@
+# B-strict (GUIDANCE.md §11.3): scenario B detected late, at R_rcg = 150 m, below the formation's
+# feasibility bound d_req ≈ 190 m (a warning says so). With splitting on, every UAV stays ≥ R_p;
+# with --set avoidance.split_enabled=false the formation, clipped at ω_lim, collides (UAV 4 at
+# ≈ 16 m < R_p in the reference model).
+schema_version: 1
+name: split_needed
+description: "B-strict: scenario B with R_rcg = 150 m; the split is necessary"
+time:
+  dt_s: 0.01
+  duration_s: 180
+  stop_when_arrived: true
+vehicle:
+  v_cruise_mps: 20
+  v_min_mps: 15
+  v_max_mps: 25
+  tau_v_s: 1.0
+  a_x_max_mps2: 3
+  tau_psi_s: 0.5
+  omega_max_radps: 0.35
+formation:
+  shape: v
+  count: 5
+  half_angle_deg: 45
+  spacing_m: 30
+  leader_start_m: [0, 0, 0]
+  heading_deg: 0
+goal:
+  position_m: [3000, 0, 0]
+  arrival_radius_m: 50
+  gain_k_g_per_s: 0.5
+obstacles:
+  - position_m: [800, 10, 0]
+    velocity_mps: [0, 0, 0]
+    safety_radius_m: 40
+avoidance:
+  guidance_margin: 0.10
+  recognition_range_m: 150
+  exit_margin: 1.05
+  gain_k_per_s: 0.3
+  boundary_layer_rad: 0.10
+  d0_margin: 0.05
+  split_enabled: true
+  dwell_s: 1.0
+formation_keeping:
+  k_f_per_s: 0.4
+  dv_max_mps: 5
+  k_h_per_s: 1.5
