@@ -1,1 +1,213 @@
-// placeholder
+#include "skein/sim/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace skein::sim {
+namespace {
+
+using Row = std::vector<std::string>;
+
+// Splits one CSV line (RFC 4180 quoting; no line breaks inside fields).
+Row split_csv(const std::string& line) {
+  Row cells;
+  std::string cell;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.push_back(std::move(cell));
+      cell.clear();
+    } else {
+      cell += c;
+    }
+  }
+  cells.push_back(std::move(cell));
+  return cells;
+}
+
+struct Table {
+  Row header;
+  std::vector<Row> rows;
+};
+
+Table read_csv(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot read " + path);
+  Table t;
+  std::string line;
+  bool first = true;
+  while (std::getline(f, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (first) {
+      t.header = split_csv(line);
+      first = false;
+    } else if (!line.empty()) {
+      t.rows.push_back(split_csv(line));
+    }
+  }
+  if (f.bad()) throw std::runtime_error("error reading " + path);
+  if (first) throw std::runtime_error(path + " is empty (no header)");
+  return t;
+}
+
+bool parse_double(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size();
+}
+
+std::string join(const Row& r) {
+  std::string s;
+  for (std::size_t i = 0; i < r.size(); ++i) s += (i > 0 ? "," : "") + r[i];
+  return s;
+}
+
+}  // namespace
+
+bool CompareResult::identical() const {
+  if (!same_shape) return false;
+  for (const ColumnDiff& c : columns) {
+    if (c.max_abs_diff != 0.0) return false;
+  }
+  return true;
+}
+
+CompareResult compare_runs(const std::string& run_a, const std::string& run_b) {
+  const std::string path_a = run_a + "/states.csv";
+  const std::string path_b = run_b + "/states.csv";
+  const Table a = read_csv(path_a);
+  const Table b = read_csv(path_b);
+
+  CompareResult r;
+  r.rows_a = a.rows.size();
+  r.rows_b = b.rows.size();
+  r.same_shape = true;
+
+  if (a.header != b.header) {
+    r.same_shape = false;
+    std::size_t k = 0;
+    while (k < a.header.size() && k < b.header.size() && a.header[k] == b.header[k]) ++k;
+    const std::string ca = k < a.header.size() ? a.header[k] : "(none)";
+    const std::string cb = k < b.header.size() ? b.header[k] : "(none)";
+    r.message =
+        "headers differ at column " + std::to_string(k + 1) + ": '" + ca + "' vs '" + cb + "'";
+    return r;
+  }
+
+  const std::size_t n_cols = a.header.size();
+  const std::size_t n_rows = std::min(a.rows.size(), b.rows.size());
+  // Cell-count check first: a ragged row makes the comparison meaningless from there on.
+  std::size_t usable = n_rows;
+  for (std::size_t i = 0; i < n_rows; ++i) {
+    if (a.rows[i].size() != n_cols || b.rows[i].size() != n_cols) {
+      r.same_shape = false;
+      r.message = "row " + std::to_string(i + 1) + " has " + std::to_string(a.rows[i].size()) +
+                  " cells in A and " + std::to_string(b.rows[i].size()) + " in B, header has " +
+                  std::to_string(n_cols);
+      usable = i;
+      break;
+    }
+  }
+  if (r.same_shape && a.rows.size() != b.rows.size()) {
+    r.same_shape = false;
+    const bool a_longer = a.rows.size() > b.rows.size();
+    const Row& extra = a_longer ? a.rows[n_rows] : b.rows[n_rows];
+    r.message = "row counts differ: A has " + std::to_string(a.rows.size()) + ", B has " +
+                std::to_string(b.rows.size()) + "; first row only in " + (a_longer ? "A" : "B") +
+                ": row " + std::to_string(n_rows + 1) + " (" + join(extra) + ")";
+  }
+
+  // A column is numeric when every cell of it, in both files, parses as a number.
+  r.columns.resize(n_cols);
+  for (std::size_t c = 0; c < n_cols; ++c) {
+    ColumnDiff& d = r.columns[c];
+    d.column = a.header[c];
+    d.numeric = true;
+    for (std::size_t i = 0; i < usable && d.numeric; ++i) {
+      double x = 0.0;
+      d.numeric = parse_double(a.rows[i][c], x) && parse_double(b.rows[i][c], x);
+    }
+    for (std::size_t i = 0; i < usable; ++i) {
+      const std::string& sa = a.rows[i][c];
+      const std::string& sb = b.rows[i][c];
+      if (d.numeric) {
+        double x = 0.0;
+        double y = 0.0;
+        parse_double(sa, x);
+        parse_double(sb, y);
+        double diff = 0.0;
+        if (std::isnan(x) || std::isnan(y)) {
+          diff = std::isnan(x) && std::isnan(y) ? 0.0 : std::numeric_limits<double>::infinity();
+        } else if (x != y) {
+          diff = std::fabs(x - y);  // inf - inf of equal sign is handled by x != y
+          if (std::isnan(diff)) diff = std::numeric_limits<double>::infinity();
+        }
+        if (diff > d.max_abs_diff) {
+          d.max_abs_diff = diff;
+          d.at_row = i + 1;
+        }
+      } else if (sa != sb) {
+        d.max_abs_diff += 1.0;
+        if (d.at_row == 0) d.at_row = i + 1;
+      }
+    }
+  }
+  return r;
+}
+
+std::string format_compare(const CompareResult& r) {
+  std::ostringstream out;
+  out << "rows: A " << r.rows_a << ", B " << r.rows_b << "\n";
+  if (!r.same_shape) out << "shape differs: " << r.message << "\n";
+  if (r.columns.empty()) return out.str();
+
+  std::size_t width = 6;
+  for (const ColumnDiff& c : r.columns) width = std::max(width, c.column.size());
+  char line[256];
+  std::snprintf(line, sizeof line, "%-*s  %-22s  %s\n", static_cast<int>(width), "column",
+                "max |a-b|", "at row");
+  out << line;
+  std::size_t differing = 0;
+  for (const ColumnDiff& c : r.columns) {
+    char value[64];
+    if (c.numeric) {
+      std::snprintf(value, sizeof value, "%.6g", c.max_abs_diff);
+    } else {
+      std::snprintf(value, sizeof value, "%.0f rows differ", c.max_abs_diff);
+    }
+    const std::string at = c.at_row > 0 ? std::to_string(c.at_row) : std::string("-");
+    std::snprintf(line, sizeof line, "%-*s  %-22s  %s\n", static_cast<int>(width), c.column.c_str(),
+                  value, at.c_str());
+    out << line;
+    if (c.max_abs_diff != 0.0) ++differing;
+  }
+  if (r.identical()) {
+    out << "identical\n";
+  } else {
+    out << differing << " of " << r.columns.size() << " columns differ\n";
+  }
+  return out.str();
+}
+
+}  // namespace skein::sim

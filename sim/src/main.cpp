@@ -1,1 +1,216 @@
-int main() { return 0; }
+// skein — command-line front end of the reference simulator.
+//
+//   skein sim SCENARIO.yaml [--out DIR] [--set key=value …] [--force] [--no-plots] [--quiet]
+//   skein montecarlo [--runs N] [--seed S] [--scenario FILE] [--out DIR] [--set …]
+//   skein compare RUN_A RUN_B
+//
+// Exit codes: 0 success (no violation); 1 internal error; 2 bad usage or bad input (nothing
+// written); 3 the flight had a violation (agent closer than R_p, or the Monte-Carlo envelope
+// was breached); 4 compare found differences.
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "skein/scenario/scenario.hpp"
+#include "skein/sim/compare.hpp"
+#include "skein/sim/montecarlo.hpp"
+#include "skein/sim/plots.hpp"
+#include "skein/sim/run_folder.hpp"
+#include "skein/sim/simulator.hpp"
+#include "skein/sim/summary.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitViolation = 3;
+constexpr int kExitDifferent = 4;
+
+std::string default_out(const std::string& name) {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  return "runs/" + name + "-" + stamp;
+}
+
+void print_warnings(const skein::scenario::Scenario& s) {
+  for (const std::string& w : s.warnings) {
+    std::cerr << "warning: " << s.source_path << ": " << w << "\n";
+  }
+}
+
+int cmd_sim(const std::string& path, std::string out, const std::vector<std::string>& sets,
+            bool force, bool no_plots, bool quiet) {
+  const skein::scenario::Scenario s = skein::scenario::load_scenario(path, sets);
+  print_warnings(s);
+  if (!no_plots && !skein::sim::gnuplot_available()) {
+    std::cerr << "error: gnuplot not found: install the Debian package gnuplot-nox (./skein setup "
+                 "does), or pass --no-plots\n";
+    return kExitBadInput;
+  }
+  if (out.empty()) {
+    out = default_out(s.name);
+  }
+  if (!force && std::filesystem::exists(out) && !std::filesystem::is_empty(out)) {
+    std::cerr << "error: " << out << " exists and is not empty (pass --force to replace it)\n";
+    return kExitBadInput;
+  }
+  const skein::sim::Simulator sim(s);
+  const auto t0 = std::chrono::steady_clock::now();
+  skein::sim::RunRecord rec = sim.run();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rec.scenario_hash = skein::scenario::scenario_hash(s);
+  skein::sim::WriteOptions wo;
+  wo.plots = !no_plots;
+  wo.overwrite = force;
+  skein::sim::write_run_folder(out, rec, skein::scenario::to_yaml(s), wo);
+  const nlohmann::json summary = skein::sim::summarize(rec);
+  if (!quiet) {
+    std::cout << skein::sim::text_summary(summary);
+    std::printf("flew %.1f s of simulated time in %.3f s wall (%.0fx real time)\n", rec.end_time,
+                wall, wall > 0 ? rec.end_time / wall : 0.0);
+    std::cout << "run folder: " << out << "\n";
+    if (!no_plots) {
+      std::cout << "plots: " << out << "/trajectory.png " << out << "/distance.png\n";
+    }
+  }
+  const long violations = summary.at("overall").at("violations").get<long>();
+  return violations > 0 ? kExitViolation : kExitOk;
+}
+
+int cmd_montecarlo(int runs, std::uint64_t seed, const std::string& scenario_path,
+                   const std::vector<std::string>& sets, std::string out, bool force, double dt) {
+  const skein::scenario::Scenario base = skein::scenario::load_scenario(scenario_path, sets);
+  skein::sim::MonteCarloConfig cfg;
+  cfg.runs = runs;
+  cfg.seed = seed;
+  cfg.dt = dt;
+  if (out.empty()) {
+    out = default_out("montecarlo");
+  }
+  if (!force && std::filesystem::exists(out) && !std::filesystem::is_empty(out)) {
+    std::cerr << "error: " << out << " exists and is not empty (pass --force to replace it)\n";
+    return kExitBadInput;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<skein::sim::EncounterResult> results;
+  results.reserve(static_cast<std::size_t>(runs));
+  for (int i = 0; i < runs; ++i) {
+    results.push_back(skein::sim::fly_encounter(base, cfg, i));
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const skein::sim::MonteCarloSummary m = skein::sim::summarize(results);
+  skein::sim::write_montecarlo_folder(out, results, m, cfg, force);
+  std::printf("Monte Carlo: %d runs, seed %llu, base %s, dt %.3f s\n", m.runs,
+              static_cast<unsigned long long>(seed), scenario_path.c_str(), dt);
+  std::printf("  avoidance episodes: %d (%.1f%%), splits: %d (%.1f%% of runs)\n", m.avoided,
+              100.0 * m.avoided / std::max(1, m.runs), m.splits,
+              100.0 * m.splits / std::max(1, m.runs));
+  std::printf("  collisions (closer than R_p): %d of %d (%.2f%%)\n", m.violations, m.runs,
+              100.0 * m.violations / std::max(1, m.runs));
+  std::printf(
+      "  inside the envelope (beta <= %.2f, R_rcg >= d_req): %d runs, %d collisions, "
+      "smallest min-distance / R_p = %.3f\n",
+      cfg.beta_max, m.in_envelope, m.violations_in_envelope, m.min_margin_in_envelope);
+  std::printf("  %.2f s wall, %.0f runs/s, %.0f agent-steps/s\n", wall, runs / wall,
+              static_cast<double>(m.agent_steps) / wall);
+  std::cout << "folder: " << out << " (montecarlo.csv, summary.json, outcome_vs_offset.png)\n";
+  return m.violations_in_envelope > 0 ? kExitViolation : kExitOk;
+}
+
+int cmd_compare(const std::string& a, const std::string& b) {
+  const skein::sim::CompareResult r = skein::sim::compare_runs(a, b);
+  std::cout << skein::sim::format_compare(r);
+  if (!r.same_shape) {
+    return kExitDifferent;
+  }
+  for (const skein::sim::ColumnDiff& c : r.columns) {
+    if (c.max_abs_diff != 0.0) {
+      return kExitDifferent;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Skein: V-formation UAV swarm with differential-geometry collision avoidance"};
+  app.require_subcommand(1);
+
+  std::string scenario;
+  std::string out;
+  std::vector<std::string> sets;
+  bool force = false;
+  bool no_plots = false;
+  bool quiet = false;
+  CLI::App* sim =
+      app.add_subcommand("sim", "Fly a scenario in the single-process reference simulator");
+  sim->add_option("scenario", scenario, "Scenario YAML file")->required();
+  sim->add_option("--out", out, "Run folder to write (default runs/<name>-<time>)");
+  sim->add_option("--set", sets,
+                  "Override a scenario key: --set avoidance.recognition_range_m=150");
+  sim->add_flag("--force", force, "Replace an existing run folder");
+  sim->add_flag("--no-plots", no_plots, "Do not render PNG plots (no gnuplot needed)");
+  sim->add_flag("--quiet", quiet, "Print nothing on success");
+
+  int runs = 1000;
+  std::uint64_t seed = 1;
+  double dt = 0.01;
+  std::string mc_scenario = "scenarios/paper_preserved.yaml";
+  CLI::App* mc = app.add_subcommand("montecarlo",
+                                    "Random encounters: collision and split rates, safe envelope");
+  mc->add_option("--runs", runs, "Number of encounters")->check(CLI::Range(1, 10000000));
+  mc->add_option("--seed", seed, "Seed of the draws");
+  mc->add_option("--scenario", mc_scenario, "Base scenario (formation and gains)");
+  mc->add_option("--dt", dt, "Step [s]")->check(CLI::Range(0.001, 0.1));
+  mc->add_option("--out", out, "Folder to write (default runs/montecarlo-<time>)");
+  mc->add_option("--set", sets, "Override a key of the base scenario");
+  mc->add_flag("--force", force, "Replace an existing folder");
+
+  std::string run_a;
+  std::string run_b;
+  CLI::App* cmp =
+      app.add_subcommand("compare", "Largest difference per column of two runs' states.csv");
+  cmp->add_option("run_a", run_a, "First run folder")->required();
+  cmp->add_option("run_b", run_b, "Second run folder")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitBadInput;
+  }
+  try {
+    if (sim->parsed()) {
+      return cmd_sim(scenario, out, sets, force, no_plots, quiet);
+    }
+    if (mc->parsed()) {
+      return cmd_montecarlo(runs, seed, mc_scenario, sets, out, force, dt);
+    }
+    if (cmp->parsed()) {
+      return cmd_compare(run_a, run_b);
+    }
+  } catch (const skein::scenario::ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  return kExitInternal;
+}

@@ -1,1 +1,218 @@
-// placeholder
+#include "skein/sim/montecarlo.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "skein/guidance/formation.hpp"
+#include "skein/guidance/sensing.hpp"
+#include "skein/guidance/swarm_guidance.hpp"
+#include "skein/sim/plots.hpp"
+#include "skein/sim/simulator.hpp"
+
+namespace skein::sim {
+
+double feasibility_range(double r_g, double beta, double v_r, double omega_avail) {
+  const double k = (1.0 + beta) * v_r / omega_avail;
+  return std::sqrt(r_g * r_g + k * k);
+}
+
+EncounterResult fly_encounter(const scenario::Scenario& base, const MonteCarloConfig& config,
+                              int run) {
+  using guidance::uniform01;
+  const auto stream = static_cast<std::uint64_t>(run);
+  EncounterResult r;
+  r.run = run;
+  r.offset = (2.0 * uniform01(config.seed, 11U, stream, 0U) - 1.0) * config.offset_max;
+  r.radius = config.radius_min +
+             (config.radius_max - config.radius_min) * uniform01(config.seed, 11U, stream, 1U);
+  const double v_cruise = base.vehicle.v_cruise;
+  r.speed = config.beta_max * v_cruise * uniform01(config.seed, 11U, stream, 2U);
+  r.heading = (2.0 * uniform01(config.seed, 11U, stream, 3U) - 1.0) * guidance::kPi;
+
+  scenario::Scenario s = base;
+  s.dt = config.dt;
+  s.stop_when_arrived = false;
+  s.radar = scenario::RadarConfig{};
+  const guidance::SwarmSpec spec0 = scenario::to_swarm_spec(s);
+  std::vector<guidance::TurnMember> members;
+  for (const guidance::AgentSpec& a : spec0.agents) {
+    members.push_back(
+        guidance::TurnMember{a.slot_B.x(), a.slot_B.y(), a.limits.v_min, a.limits.v_max});
+  }
+  const double w_lim =
+      std::min({guidance::formation_turn_limit(members, v_cruise, 1),
+                guidance::formation_turn_limit(members, v_cruise, -1), base.vehicle.omega_max});
+  const double beta = r.speed / v_cruise;
+  const double r_g = (1.0 + s.guidance.avoidance.eps_g) * r.radius;
+  r.d_req = feasibility_range(r_g, beta, v_cruise + r.speed, w_lim);
+  r.recognition_range = r.d_req + config.range_margin_max * uniform01(config.seed, 11U, stream, 4U);
+  r.in_envelope = beta <= config.beta_max + 1e-12 && r.recognition_range >= r.d_req;
+  s.guidance.avoidance.recognition_range = r.recognition_range;
+
+  // The leader starts at the origin heading +x; the obstacle would sit at (x_enc, offset) when
+  // the leader, flying straight, reaches x_enc.
+  const double x_enc = r.recognition_range + 150.0;
+  const double t_enc = x_enc / v_cruise;
+  s.formation.leader_start_W = Eigen::Vector3d::Zero();
+  s.formation.heading = 0.0;
+  s.goal_W = Eigen::Vector3d(x_enc + 3000.0, 0.0, 0.0);
+  const Eigen::Vector3d v_o(r.speed * std::cos(r.heading), r.speed * std::sin(r.heading), 0.0);
+  s.obstacles = {
+      guidance::Obstacle{1, Eigen::Vector3d(x_enc, r.offset, 0.0) - t_enc * v_o, v_o, r.radius}};
+  s.duration = t_enc + (2.0 * r.radius + 200.0) / v_cruise;
+
+  const Simulator sim(s);
+  r.min_distance = std::numeric_limits<double>::infinity();
+  r.min_inter_agent = std::numeric_limits<double>::infinity();
+  const TickObserver observer = [&](const TickView& v) {
+    for (const guidance::GuidanceEvent& e : *v.events) {
+      r.avoided = r.avoided || e.type == guidance::EventType::kAvoidStart;
+      r.split = r.split || e.type == guidance::EventType::kSplit;
+    }
+    const Eigen::Vector3d p_o = s.obstacles[0].position_at(v.t);
+    const std::vector<guidance::AgentSnapshot>& a = *v.agents;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      r.min_distance = std::min(r.min_distance, (a[i].state.p_W - p_o).norm());
+      for (std::size_t j = i + 1; j < a.size(); ++j) {
+        r.min_inter_agent = std::min(r.min_inter_agent, (a[i].state.p_W - a[j].state.p_W).norm());
+      }
+    }
+    r.agent_steps += a.size();
+  };
+  SimOptions opt;
+  opt.record = false;
+  (void)sim.run(opt, observer);
+  r.violation = r.min_distance < r.radius;
+  return r;
+}
+
+MonteCarloSummary summarize(const std::vector<EncounterResult>& results) {
+  MonteCarloSummary m;
+  m.runs = static_cast<int>(results.size());
+  m.min_margin_in_envelope = std::numeric_limits<double>::infinity();
+  for (const EncounterResult& r : results) {
+    m.in_envelope += r.in_envelope ? 1 : 0;
+    m.violations += r.violation ? 1 : 0;
+    m.violations_in_envelope += (r.violation && r.in_envelope) ? 1 : 0;
+    m.splits += r.split ? 1 : 0;
+    m.avoided += r.avoided ? 1 : 0;
+    m.agent_steps += r.agent_steps;
+    if (r.in_envelope) {
+      m.min_margin_in_envelope = std::min(m.min_margin_in_envelope, r.min_distance / r.radius);
+    }
+  }
+  return m;
+}
+
+namespace {
+
+void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary);
+  f << text;
+  f.close();
+  if (!f) {
+    throw std::runtime_error("cannot write " + p.string());
+  }
+}
+
+std::string outcome(const EncounterResult& r) {
+  if (r.violation) {
+    return "violation";
+  }
+  if (r.split) {
+    return "split";
+  }
+  return r.avoided ? "preserved" : "no_conflict";
+}
+
+}  // namespace
+
+void write_montecarlo_folder(const std::string& dir, const std::vector<EncounterResult>& results,
+                             const MonteCarloSummary& m, const MonteCarloConfig& cfg,
+                             bool overwrite) {
+  namespace fs = std::filesystem;
+  const fs::path final_dir(dir);
+  if (fs::exists(final_dir) && !overwrite && !fs::is_empty(final_dir)) {
+    throw std::runtime_error(dir + " exists and is not empty");
+  }
+  const fs::path tmp = final_dir.string() + ".partial-" + std::to_string(::getpid());
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  try {
+    std::string csv =
+        "run,offset_m,radius_m,speed_mps,heading_rad,recognition_range_m,d_req_m,in_envelope,"
+        "outcome,avoided,split,violation,min_distance_m,margin,min_inter_agent_m\n";
+    char line[512];
+    for (const EncounterResult& r : results) {
+      std::snprintf(
+          line, sizeof line, "%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%s,%d,%d,%d,%.6g,%.6g,%.6g\n",
+          r.run, r.offset, r.radius, r.speed, r.heading, r.recognition_range, r.d_req,
+          r.in_envelope ? 1 : 0, outcome(r).c_str(), r.avoided ? 1 : 0, r.split ? 1 : 0,
+          r.violation ? 1 : 0, r.min_distance, r.min_distance / r.radius, r.min_inter_agent);
+      csv += line;
+    }
+    write_text(tmp / "montecarlo.csv", csv);
+    nlohmann::json j;
+    j["schema_version"] = 1;
+    j["runs"] = m.runs;
+    j["seed"] = cfg.seed;
+    j["dt_s"] = cfg.dt;
+    j["draws"] = {{"offset_max_m", cfg.offset_max},
+                  {"radius_min_m", cfg.radius_min},
+                  {"radius_max_m", cfg.radius_max},
+                  {"beta_max", cfg.beta_max},
+                  {"range_margin_max_m", cfg.range_margin_max}};
+    j["collision_rate"] = m.runs > 0 ? static_cast<double>(m.violations) / m.runs : 0.0;
+    j["split_rate"] = m.runs > 0 ? static_cast<double>(m.splits) / m.runs : 0.0;
+    j["avoidance_rate"] = m.runs > 0 ? static_cast<double>(m.avoided) / m.runs : 0.0;
+    j["violations"] = m.violations;
+    j["envelope"] = {{"definition", "beta <= beta_max and R_rcg >= d_req (GUIDANCE.md 4.4)"},
+                     {"runs", m.in_envelope},
+                     {"violations", m.violations_in_envelope},
+                     {"min_distance_over_safety_radius", m.min_margin_in_envelope}};
+    j["agent_steps"] = m.agent_steps;
+    write_text(tmp / "summary.json", j.dump(2) + "\n");
+    const std::string script =
+        "set terminal pngcairo size 1200,700 noenhanced\n"
+        "set output 'outcome_vs_offset.png'\n"
+        "set datafile separator ','\n"
+        "set title 'Monte Carlo: closest approach against obstacle offset (" + std::to_string(m.runs) +
+        " runs)'\n"
+        "set xlabel 'obstacle offset across the leader path [m]'\n"
+        "set ylabel 'min distance / R_p'\n"
+        "set grid\n"
+        "set key outside right\n"
+        "plot 1 with lines lw 2 lc rgb 'red' title 'R_p', \\\n"
+        "  'montecarlo.csv' every ::1 using ((strcol(9) eq 'no_conflict') ? $2 : 1/0):14 with points pt 7 ps 0.4 lc rgb '#999999' title 'no conflict', \\\n"
+        "  '' every ::1 using ((strcol(9) eq 'preserved') ? $2 : 1/0):14 with points pt 7 ps 0.4 lc rgb '#1f77b4' title 'avoided, formation preserved', \\\n"
+        "  '' every ::1 using ((strcol(9) eq 'split') ? $2 : 1/0):14 with points pt 7 ps 0.4 lc rgb '#2ca02c' title 'avoided with a split', \\\n"
+        "  '' every ::1 using ((strcol(9) eq 'violation') ? $2 : 1/0):14 with points pt 9 ps 1.2 lc rgb 'red' title 'violation'\n";
+    write_text(tmp / "plot_outcome.gp", script);
+    if (gnuplot_available()) {
+      run_gnuplot_script(tmp.string(), "plot_outcome.gp");
+    }
+    if (fs::exists(final_dir)) {
+      fs::remove_all(final_dir);
+    }
+    if (final_dir.has_parent_path()) {
+      fs::create_directories(final_dir.parent_path());
+    }
+    fs::rename(tmp, final_dir);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+}  // namespace skein::sim

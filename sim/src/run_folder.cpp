@@ -1,1 +1,352 @@
-// placeholder
+#include "skein/sim/run_folder.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "skein/sim/plots.hpp"
+#include "skein/sim/summary.hpp"
+
+namespace skein::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Doubles with 17 significant digits: parsing the text gives back the same bits.
+void put_double(std::string& out, double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  out += buf;
+}
+
+void put_uint(std::string& out, std::uint64_t v) { out += std::to_string(v); }
+
+// A CSV field, quoted (with doubled quotes) when it holds a comma, quote or line break.
+std::string csv_field(const std::string& s, bool always_quote = false) {
+  if (!always_quote && s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  q += '"';
+  return q;
+}
+
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw std::runtime_error("cannot create " + path.string());
+  f.write(text.data(), static_cast<std::streamsize>(text.size()));
+  f.close();
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+std::string states_csv(const RunRecord& rec) {
+  std::string out;
+  out.reserve(rec.states.size() * 220 + 256);
+  out += kStatesHeader;
+  out += '\n';
+  for (const AgentTickRecord& r : rec.states) {
+    put_uint(out, r.tick);
+    out += ',';
+    put_double(out, r.t);
+    out += ',';
+    put_uint(out, r.id);
+    for (double v : {r.state.p_W.x(), r.state.p_W.y(), r.state.p_W.z(), r.state.V, r.state.gamma,
+                     r.state.psi}) {
+      out += ',';
+      put_double(out, v);
+    }
+    out += ',';
+    out += guidance::to_string(r.mode);
+    out += ',';
+    put_uint(out, r.group);
+    out += ',';
+    put_uint(out, r.leader);
+    for (double v : {r.command.V_c, r.command.gamma_c, r.command.psi_c, r.omega_cmd}) {
+      out += ',';
+      put_double(out, v);
+    }
+    out += r.alive ? ",1" : ",0";
+    out += r.arrived ? ",1\n" : ",0\n";
+  }
+  return out;
+}
+
+std::vector<guidance::AgentId> scenario_agent_ids(const RunRecord& rec) {
+  std::vector<guidance::AgentId> ids;
+  for (const guidance::AgentSpec& a : rec.scenario.agents) ids.push_back(a.id);
+  if (ids.empty()) {
+    for (const AgentTickRecord& r : rec.states) {
+      bool known = false;
+      for (guidance::AgentId id : ids) known = known || id == r.id;
+      if (!known) ids.push_back(r.id);
+    }
+  }
+  return ids;
+}
+
+std::string separations_csv(const RunRecord& rec) {
+  const std::vector<guidance::AgentId> ids = scenario_agent_ids(rec);
+  const std::size_t n_o = rec.scenario.obstacles.size();
+  std::string out = "tick,t_s";
+  for (guidance::AgentId a : ids) {
+    for (const guidance::Obstacle& o : rec.scenario.obstacles) {
+      out += ",d_" + std::to_string(a) + "_" + std::to_string(o.id) + "_m";
+    }
+  }
+  out += ",min_inter_agent_m,closest_a,closest_b\n";
+  for (const SeparationRecord& s : rec.separations) {
+    if (s.obstacle_distance.size() != ids.size() * n_o) {
+      throw std::runtime_error("separations of tick " + std::to_string(s.tick) + ": " +
+                               std::to_string(s.obstacle_distance.size()) +
+                               " distances, expected " + std::to_string(ids.size() * n_o));
+    }
+    put_uint(out, s.tick);
+    out += ',';
+    put_double(out, s.t);
+    for (double d : s.obstacle_distance) {
+      out += ',';
+      put_double(out, d);
+    }
+    out += ',';
+    put_double(out, s.min_inter_agent);
+    out += ',';
+    put_uint(out, s.closest_a);
+    out += ',';
+    put_uint(out, s.closest_b);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string events_csv(const RunRecord& rec) {
+  std::string out = kEventsHeader;
+  out += '\n';
+  for (const EventRecord& e : rec.events) {
+    put_double(out, e.t);
+    out += ',';
+    put_uint(out, e.tick);
+    out += ',' + csv_field(e.type) + ',';
+    put_uint(out, e.group);
+    out += ',';
+    put_uint(out, e.agent);
+    out += ',';
+    put_uint(out, e.leader);
+    out += ',';
+    for (std::size_t i = 0; i < e.members.size(); ++i) {
+      if (i > 0) out += ' ';
+      put_uint(out, e.members[i]);
+    }
+    out += ',' + std::to_string(e.side) + ',' + csv_field(e.plane) + ',';
+    put_uint(out, e.commanding);
+    out += ',';
+    put_double(out, e.omega_c);
+    out += ',';
+    put_double(out, e.omega_lim);
+    out += ',';
+    put_uint(out, e.parent);
+    out += ',' + csv_field(e.detail, true) + '\n';
+  }
+  return out;
+}
+
+// dir without trailing separators ("runs/a/" → "runs/a").
+fs::path normalized(const std::string& dir) {
+  fs::path p(dir);
+  while (!p.empty() && !p.has_filename() && p.has_parent_path() && p != p.root_path()) {
+    p = p.parent_path();
+  }
+  return p;
+}
+
+}  // namespace
+
+void write_run_folder(const std::string& dir, const RunRecord& rec,
+                      const std::string& scenario_yaml, const WriteOptions& opts) {
+  const fs::path target = normalized(dir);
+  if (target.empty() || !target.has_filename()) {
+    throw std::runtime_error("run folder '" + dir + "': not a usable folder name");
+  }
+  std::error_code ec;
+  const bool exists = fs::exists(fs::symlink_status(target, ec));
+  if (exists) {
+    if (!fs::is_directory(target)) {
+      throw std::runtime_error("run folder '" + dir + "' exists and is not a directory");
+    }
+    if (!fs::is_empty(target) && !opts.overwrite) {
+      throw std::runtime_error("run folder '" + dir +
+                               "' exists and is not empty (choose another folder or overwrite)");
+    }
+  }
+
+  const std::string pid = std::to_string(static_cast<long>(::getpid()));
+  const fs::path partial = target.string() + ".partial-" + pid;
+  try {
+    if (target.has_parent_path()) fs::create_directories(target.parent_path());
+    fs::remove_all(partial);  // a leftover of an earlier process with the same pid
+    fs::create_directory(partial);
+
+    write_file(partial / "scenario.yaml", scenario_yaml);
+    write_file(partial / "states.csv", states_csv(rec));
+    write_file(partial / "separations.csv", separations_csv(rec));
+    write_file(partial / "events.csv", events_csv(rec));
+    write_file(partial / "summary.json", summarize(rec).dump(2) + "\n");
+    if (opts.plots) render_plots(partial.string(), rec);
+
+    if (!fs::exists(fs::symlink_status(target, ec))) {
+      fs::rename(partial, target);
+    } else if (fs::is_empty(target)) {
+      fs::remove(target);
+      fs::rename(partial, target);
+    } else {
+      // overwrite: move the old folder aside, put the new one in place, then drop the old one.
+      const fs::path old = target.string() + ".old-" + pid;
+      fs::remove_all(old);
+      fs::rename(target, old);
+      try {
+        fs::rename(partial, target);
+      } catch (...) {
+        std::error_code restore_ec;
+        fs::rename(old, target, restore_ec);
+        throw;
+      }
+      fs::remove_all(old, ec);
+    }
+  } catch (const std::exception& e) {
+    fs::remove_all(partial, ec);
+    throw std::runtime_error("writing run folder '" + dir + "' failed: " + e.what());
+  }
+}
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// A JSON number with a printf format, or "-" for null/missing.
+std::string num(const json& j, const char* f = "%.1f") {
+  return j.is_number() ? fmt(f, j.get<double>()) : std::string("-");
+}
+
+json abs_of(const json& j) { return j.is_number() ? json(std::fabs(j.get<double>())) : j; }
+
+std::string members_text(const json& m) {
+  std::string s = "{";
+  if (m.is_array()) {
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      if (i > 0) s += ",";
+      s += std::to_string(m[i].get<long long>());
+    }
+  }
+  return s + "}";
+}
+
+std::string side_text(const json& side, const json& plane) {
+  const int s = side.is_number() ? side.get<int>() : 0;
+  const bool vertical = plane.is_string() && plane.get<std::string>() == "vertical";
+  if (s == 0) return "none";
+  if (vertical) return s > 0 ? "up" : "down";
+  return s > 0 ? "left" : "right";
+}
+
+std::string str(const json& j) {
+  if (j.is_string()) return j.get<std::string>();
+  if (j.is_null()) return "-";
+  return j.dump();
+}
+
+}  // namespace
+
+std::string text_summary(const json& s) {
+  std::string out;
+  const json sc = s.value("scenario", json::object());
+  const json ov = s.value("overall", json::object());
+  out += "scenario    " + str(sc.value("name", json())) + "  (hash " +
+         str(sc.value("hash", json())) + ", " + str(sc.value("source", json())) + ")\n";
+  out += "run         " + str(s.value("ticks", json())) + " ticks, " +
+         num(s.value("end_time_s", json()), "%.2f") + " s at dt " +
+         num(s.value("dt_s", json()), "%g") + " s, producer " + str(s.value("producer", json())) +
+         "\n";
+
+  const json avoidance = s.value("avoidance", json::array());
+  if (avoidance.empty()) out += "decision    no avoidance\n";
+  for (const json& a : avoidance) {
+    out += "decision    t=" + num(a.value("start_s", json()), "%.2f") + " s group " +
+           str(a.value("group", json())) + ": " + str(a.value("decision", json())) + ", side " +
+           side_text(a.value("side", json()), a.value("plane", json())) + ", commanding UAV " +
+           str(a.value("commanding", json())) + ", |omega_c| " +
+           num(abs_of(a.value("omega_c_radps", json())), "%.4f") + " vs omega_lim " +
+           num(a.value("omega_lim_radps", json()), "%.4f") + " rad/s, until " +
+           (a.value("end_s", json()).is_number() ? num(a["end_s"], "%.2f") + " s"
+                                                 : std::string("the end")) +
+           "\n";
+  }
+  for (const json& sp : s.value("splits", json::array())) {
+    out += "split       t=" + num(sp.value("time_s", json()), "%.2f") + " s group " +
+           str(sp.value("parent", json())) + " ->";
+    bool first = true;
+    for (const json& g : sp.value("groups", json::array())) {
+      out += first ? " " : "; ";
+      first = false;
+      out += "group " + str(g.value("id", json())) + " " +
+             members_text(g.value("members", json())) + " leader " +
+             str(g.value("leader", json())) + " " +
+             side_text(g.value("side", json()), json("horizontal"));
+    }
+    out += "\n";
+  }
+  std::string groups;
+  for (const json& g : s.value("groups", json::array())) {
+    if (!groups.empty()) groups += "; ";
+    groups += "group " + str(g.value("id", json())) + " " +
+              members_text(g.value("members", json())) + " leader " +
+              str(g.value("leader", json())) + " " + str(g.value("mode", json()));
+  }
+  out += "groups      " + (groups.empty() ? std::string("-") : groups) + "\n";
+
+  const json rp = ov.value("safety_radius_m", json());
+  std::string dists;
+  for (const json& a : s.value("agents", json::array())) {
+    const json d = a.value("min_obstacle_distance_m", json());
+    if (!dists.empty()) dists += ", ";
+    dists += "UAV " + str(a.value("id", json())) + " " + num(d);
+    const json v = a.value("violations", json());
+    if (v.is_number() && v.get<double>() > 0.0) dists += " (!)";  // inside some obstacle's R_p
+  }
+  out += "min dist    " + (dists.empty() ? std::string("-") : dists) + " m  (R_p " + num(rp, "%g") +
+         " m)\n";
+  out += "violations  " + str(ov.value("violations", json())) + " agent-ticks inside R_p, " +
+         str(ov.value("separation_violations", json())) +
+         " ticks below the inter-agent minimum (closest pair " +
+         num(ov.value("min_inter_agent_distance_m", json())) + " m)\n";
+  out += "slot error  max " + num(ov.value("max_slot_error_m", json()), "%.2f") + " m\n";
+
+  int reached = 0;
+  int total = 0;
+  for (const json& a : s.value("agents", json::array())) {
+    ++total;
+    if (a.value("reached_goal", false)) ++reached;
+  }
+  if (ov.value("all_reached_goal", false)) {
+    out += "goal        all " + std::to_string(total) +
+           " reached, the last at t=" + num(ov.value("time_to_goal_s", json()), "%.2f") + " s\n";
+  } else {
+    out += "goal        " + std::to_string(reached) + " of " + std::to_string(total) + " reached\n";
+  }
+  return out;
+}
+
+}  // namespace skein::sim

@@ -1,1 +1,289 @@
-// placeholder
+#include "skein/sim/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace skein::sim {
+namespace {
+
+using guidance::AgentId;
+using nlohmann::json;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kRadToDeg = 180.0 / guidance::kPi;
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json number_or_null(const std::optional<double>& v) {
+  return v ? number_or_null(*v) : json(nullptr);
+}
+
+// The agents of the run in scenario order: scenario.agents, or (when the scenario lists none)
+// the ids of the state records in order of first appearance.
+std::vector<AgentId> agent_ids(const RunRecord& rec) {
+  std::vector<AgentId> ids;
+  if (!rec.scenario.agents.empty()) {
+    for (const guidance::AgentSpec& a : rec.scenario.agents) ids.push_back(a.id);
+    return ids;
+  }
+  for (const AgentTickRecord& r : rec.states) {
+    if (std::find(ids.begin(), ids.end(), r.id) == ids.end()) ids.push_back(r.id);
+  }
+  return ids;
+}
+
+double wrap_deg(double deg) {
+  double w = std::remainder(deg, 360.0);  // [-180, 180]
+  if (w <= -180.0) w += 360.0;
+  return w;
+}
+
+struct AgentStats {
+  double min_obstacle = kInf;
+  std::optional<std::size_t> closest_obstacle;  // index
+  std::uint64_t violations = 0;
+  double max_slot_error = 0.0;
+  std::optional<double> time_to_goal;
+  double v_min = kInf;
+  double v_max = -kInf;
+  std::optional<double> final_heading_deg;
+  // Slot-error bookkeeping.
+  bool seen = false;
+  AgentId last_leader = guidance::kNoAgent;
+  double leader_since = -kInf;
+};
+
+// Slot errors, speeds, arrival and heading from the per-tick states (tick-major).
+void scan_states(const RunRecord& rec, const std::unordered_map<AgentId, std::size_t>& index,
+                 std::vector<AgentStats>& stats) {
+  std::unordered_map<AgentId, Eigen::Vector3d> slot;
+  for (const guidance::AgentSpec& a : rec.scenario.agents) slot[a.id] = a.slot_B;
+
+  std::unordered_map<AgentId, const AgentTickRecord*> in_tick;
+  std::size_t begin = 0;
+  while (begin < rec.states.size()) {
+    std::size_t end = begin;
+    in_tick.clear();
+    while (end < rec.states.size() && rec.states[end].tick == rec.states[begin].tick) {
+      in_tick[rec.states[end].id] = &rec.states[end];
+      ++end;
+    }
+    for (std::size_t k = begin; k < end; ++k) {
+      const AgentTickRecord& r = rec.states[k];
+      const auto it = index.find(r.id);
+      if (it == index.end()) continue;
+      AgentStats& st = stats[it->second];
+
+      if (!st.seen) {
+        st.seen = true;
+        st.last_leader = r.leader;
+      } else if (r.leader != st.last_leader) {
+        st.last_leader = r.leader;
+        st.leader_since = r.t;
+      }
+      if (!r.alive) continue;
+
+      st.final_heading_deg = wrap_deg(r.state.psi * kRadToDeg);
+      if (r.arrived) {
+        if (!st.time_to_goal) st.time_to_goal = r.t;
+        continue;
+      }
+      st.v_min = std::min(st.v_min, r.state.V);
+      st.v_max = std::max(st.v_max, r.state.V);
+
+      if (r.leader == guidance::kNoAgent || r.leader == r.id) continue;
+      if (r.t < kSlotErrorSettling || r.t < st.leader_since + kSlotErrorSettling) continue;
+      const auto lit = in_tick.find(r.leader);
+      if (lit == in_tick.end() || !lit->second->alive) continue;
+      const auto sj = slot.find(r.id);
+      const auto sl = slot.find(r.leader);
+      if (sj == slot.end() || sl == slot.end()) continue;
+      const AgentTickRecord& leader = *lit->second;
+      const Eigen::Vector3d rel = sj->second - sl->second;  // (a, b, c) relative to the leader
+      const Eigen::Vector3d offset = Eigen::AngleAxisd(leader.state.psi, Eigen::Vector3d::UnitZ()) *
+                                     Eigen::Vector3d(rel.x(), rel.y(), 0.0);
+      const Eigen::Vector3d target = leader.state.p_W + offset + Eigen::Vector3d(0.0, 0.0, rel.z());
+      st.max_slot_error = std::max(st.max_slot_error, (r.state.p_W - target).norm());
+    }
+    begin = end;
+  }
+}
+
+json members_json(const std::vector<AgentId>& members) {
+  json m = json::array();
+  for (AgentId id : members) m.push_back(id);
+  return m;
+}
+
+}  // namespace
+
+json summarize(const RunRecord& rec) {
+  const scenario::Scenario& sc = rec.scenario;
+  const std::vector<AgentId> ids = agent_ids(rec);
+  const std::size_t n_a = ids.size();
+  const std::size_t n_o = sc.obstacles.size();
+  std::unordered_map<AgentId, std::size_t> index;
+  for (std::size_t a = 0; a < n_a; ++a) index[ids[a]] = a;
+
+  std::vector<AgentStats> stats(n_a);
+
+  // Separations.
+  std::uint64_t violations = 0;
+  std::uint64_t separation_violations = 0;
+  double min_inter_agent = kInf;
+  for (const SeparationRecord& sep : rec.separations) {
+    if (sep.obstacle_distance.size() != n_a * n_o) {
+      throw std::invalid_argument("separation record of tick " + std::to_string(sep.tick) +
+                                  " has " + std::to_string(sep.obstacle_distance.size()) +
+                                  " distances, expected " + std::to_string(n_a) + " agents x " +
+                                  std::to_string(n_o) + " obstacles");
+    }
+    for (std::size_t a = 0; a < n_a; ++a) {
+      bool inside = false;
+      for (std::size_t o = 0; o < n_o; ++o) {
+        const double d = sep.obstacle_distance[a * n_o + o];
+        if (std::isnan(d)) continue;
+        if (d < stats[a].min_obstacle) {
+          stats[a].min_obstacle = d;
+          stats[a].closest_obstacle = o;
+        }
+        if (d < sc.obstacles[o].safety_radius) inside = true;
+      }
+      if (inside) {
+        ++stats[a].violations;
+        ++violations;
+      }
+    }
+    if (!std::isnan(sep.min_inter_agent)) {
+      min_inter_agent = std::min(min_inter_agent, sep.min_inter_agent);
+      if (sep.min_inter_agent < sc.min_inter_agent) ++separation_violations;
+    }
+  }
+
+  scan_states(rec, index, stats);
+
+  json out;
+  out["schema_version"] = kSummarySchemaVersion;
+  out["producer"] = rec.producer.empty() ? std::string("sim") : rec.producer;
+  out["scenario"] = {{"name", sc.name}, {"hash", rec.scenario_hash}, {"source", sc.source_path}};
+  out["ticks"] = rec.ticks;
+  out["end_time_s"] = rec.end_time;
+  out["dt_s"] = sc.dt;
+
+  // Agents.
+  json agents = json::array();
+  double overall_min_obstacle = kInf;
+  double safety_radius = kInf;
+  for (const guidance::Obstacle& o : sc.obstacles) {
+    safety_radius = std::min(safety_radius, o.safety_radius);
+  }
+  double max_slot_error = 0.0;
+  bool all_reached = n_a > 0;
+  double last_arrival = -kInf;
+  for (std::size_t a = 0; a < n_a; ++a) {
+    const AgentStats& st = stats[a];
+    overall_min_obstacle = std::min(overall_min_obstacle, st.min_obstacle);
+    max_slot_error = std::max(max_slot_error, st.max_slot_error);
+    if (st.time_to_goal) {
+      last_arrival = std::max(last_arrival, *st.time_to_goal);
+    } else {
+      all_reached = false;
+    }
+    json j;
+    j["id"] = ids[a];
+    j["min_obstacle_distance_m"] = number_or_null(st.min_obstacle);
+    j["closest_obstacle"] =
+        st.closest_obstacle ? json(sc.obstacles[*st.closest_obstacle].id) : json(nullptr);
+    j["violations"] = st.violations;
+    j["max_slot_error_m"] = st.max_slot_error;
+    j["reached_goal"] = st.time_to_goal.has_value();
+    j["time_to_goal_s"] = number_or_null(st.time_to_goal);
+    j["v_min_mps"] = number_or_null(st.v_min);
+    j["v_max_mps"] = number_or_null(st.v_max);
+    j["final_heading_deg"] = number_or_null(st.final_heading_deg);
+    agents.push_back(std::move(j));
+  }
+
+  // Splits: one "split" event per new group; the events of one split share (tick, parent).
+  json splits = json::array();
+  std::map<std::pair<std::uint64_t, guidance::GroupId>, std::size_t> split_index;
+  for (const EventRecord& e : rec.events) {
+    if (e.type != "split") continue;
+    const auto key = std::make_pair(e.tick, e.parent);
+    auto it = split_index.find(key);
+    if (it == split_index.end()) {
+      it = split_index.emplace(key, splits.size()).first;
+      splits.push_back({{"time_s", e.t}, {"parent", e.parent}, {"groups", json::array()}});
+    }
+    splits[it->second]["groups"].push_back({{"id", e.group},
+                                            {"leader", e.leader},
+                                            {"members", members_json(e.members)},
+                                            {"side", e.side}});
+  }
+
+  // Avoidance episodes: avoid_start paired with the next avoid_end of the same group.
+  json avoidance = json::array();
+  std::vector<bool> used(rec.events.size(), false);
+  for (std::size_t i = 0; i < rec.events.size(); ++i) {
+    const EventRecord& s = rec.events[i];
+    if (s.type != "avoid_start") continue;
+    json row = {{"group", s.group},           {"start_s", s.t},
+                {"end_s", nullptr},           {"side", s.side},
+                {"plane", s.plane},           {"commanding", s.commanding},
+                {"omega_c_radps", s.omega_c}, {"omega_lim_radps", s.omega_lim},
+                {"decision", s.detail},       {"end_reason", nullptr}};
+    for (std::size_t k = i + 1; k < rec.events.size(); ++k) {
+      const EventRecord& e = rec.events[k];
+      if (e.group != s.group) continue;
+      if (e.type == "avoid_start") break;  // a new episode began without an end
+      if (e.type == "avoid_end" && !used[k]) {
+        used[k] = true;
+        row["end_s"] = e.t;
+        row["end_reason"] = e.detail;
+        break;
+      }
+    }
+    avoidance.push_back(std::move(row));
+  }
+
+  json groups = json::array();
+  for (const guidance::Group& g : rec.final_groups.groups) {
+    groups.push_back({{"id", g.id},
+                      {"leader", g.leader},
+                      {"members", members_json(g.members)},
+                      {"mode", guidance::to_string(g.mode)}});
+  }
+
+  json overall;
+  overall["min_obstacle_distance_m"] = number_or_null(overall_min_obstacle);
+  overall["safety_radius_m"] = number_or_null(safety_radius);
+  overall["violations"] = violations;
+  overall["separation_violations"] = separation_violations;
+  overall["min_inter_agent_distance_m"] = number_or_null(min_inter_agent);
+  overall["max_slot_error_m"] = max_slot_error;
+  overall["all_reached_goal"] = all_reached;
+  overall["time_to_goal_s"] = all_reached ? number_or_null(last_arrival) : json(nullptr);
+  overall["splits"] = splits.size();
+
+  out["overall"] = std::move(overall);
+  out["agents"] = std::move(agents);
+  out["groups"] = std::move(groups);
+  out["splits"] = std::move(splits);
+  out["avoidance"] = std::move(avoidance);
+  out["events"] = rec.events.size();
+  return out;
+}
+
+}  // namespace skein::sim

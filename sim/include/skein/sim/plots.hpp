@@ -17,4 +17,8 @@ bool gnuplot_available();
 // not installed or fails (with its error output).
 void render_plots(const std::string& dir, const RunRecord& rec);
 
+// Runs gnuplot on script (a file name relative to dir) with dir as the working directory, for
+// other plots (e.g. the Monte-Carlo summary). Throws std::runtime_error like render_plots().
+void run_gnuplot_script(const std::string& dir, const std::string& script);
+
 }  // namespace skein::sim

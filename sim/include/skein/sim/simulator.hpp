@@ -7,6 +7,7 @@
 #include <functional>
 #include <vector>
 
+#include "skein/guidance/sensing.hpp"
 #include "skein/guidance/swarm_guidance.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/sim/run_record.hpp"
