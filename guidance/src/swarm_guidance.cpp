@@ -257,10 +257,12 @@ DgInput SwarmGuidance::dg_input(const Group& g, AgentId vehicle, const Knowledge
   return d;
 }
 
-void SwarmGuidance::decide(Group g, const Knowledge& k, const StepInput& in, int forced_side,
-                           GroupTable& out, std::vector<GuidanceEvent>* events,
-                           GroupId parent) const {
+void SwarmGuidance::decide(Group g, const StepInput& in, int forced_side, GroupTable& out,
+                           std::vector<GuidanceEvent>* events, GroupId parent) const {
   const AvoidanceParams& p = spec_.params.avoidance;
+  // This group's own view: a subgroup born out of range has ζ_G = 0 and must not take the
+  // ζ = 0 exit before ζ_G has been 1 (GUIDANCE.md §10).
+  const Knowledge k = gather(g, in);
   const AgentSnapshot* lead = snapshot(in, g.leader);
   const Knowledge::Entry* obs = k.find(g.obstacle);
   if (lead == nullptr || obs == nullptr || !finite_state(lead->state)) {
@@ -297,12 +299,14 @@ void SwarmGuidance::decide(Group g, const Knowledge& k, const StepInput& in, int
         if (o.status == DgStatus::kNoVerticalConflict || o.status == DgStatus::kNonFiniteInput) {
           continue;
         }
-        if (c_v == kNoAgent || std::abs(o.theta_e) > std::abs(worst.theta_e)) {
+        // The most demanding member in the direction s_v (a member already clear of the
+        // tangent has s_v·θ_e < 0 and does not constrain the climb or descent).
+        if (c_v == kNoAgent || sv * o.theta_e > sv * worst.theta_e) {
           c_v = m;
           worst = o;
         }
       }
-      if (c_v == kNoAgent) {
+      if (c_v == kNoAgent || sv * worst.theta_e <= 0.0) {
         continue;
       }
       const int ci = index_of(c_v);
@@ -394,8 +398,8 @@ void SwarmGuidance::decide(Group g, const Knowledge& k, const StepInput& in, int
     s.commanding = kNoAgent;
     emit(events, s);
   }
-  decide(r, k, in, side, out, events, g.id);
-  decide(b, k, in, -side, out, events, g.id);
+  decide(r, in, side, out, events, g.id);
+  decide(b, in, -side, out, events, g.id);
 }
 
 bool SwarmGuidance::exit_reason(const Group& g, const Knowledge& k, const StepInput& in,
@@ -573,7 +577,7 @@ GroupTable SwarmGuidance::update_groups(const GroupTable& prev, const StepInput&
       continue;
     }
     g.obstacle = chosen;
-    decide(g, k, in, 0, out, events, 0);
+    decide(g, in, 0, out, events, 0);
   }
   std::sort(out.groups.begin(), out.groups.end(),
             [](const Group& a, const Group& b) { return a.id < b.id; });

@@ -33,11 +33,14 @@ EventRecord to_record(const guidance::GuidanceEvent& e, std::uint64_t tick) {
   }
   r.commanding = e.commanding;
   r.omega_c = e.omega_c;
-  r.omega_lim = std::isfinite(e.omega_lim) ? e.omega_lim : -1.0;
+  r.omega_lim = std::isfinite(e.omega_lim) ? e.omega_lim : std::nan("");  // none (vertical)
   r.parent = e.parent;
   r.detail = e.detail;
   if (e.obstacle != guidance::kNoObstacle) {
-    r.detail += (r.detail.empty() ? "" : " ") + std::string("obstacle=") + std::to_string(e.obstacle);
+    if (!r.detail.empty()) {
+      r.detail.push_back(' ');
+    }
+    r.detail.append("obstacle=").append(std::to_string(e.obstacle));
   }
   return r;
 }

@@ -105,8 +105,8 @@ class SwarmGuidance {
   struct Knowledge;  // per-group view of the obstacles, built from the members' tracks
 
   Knowledge gather(const Group& g, const StepInput& in) const;
-  void decide(Group g, const Knowledge& k, const StepInput& in, int forced_side,
-              GroupTable& out, std::vector<GuidanceEvent>* events, GroupId parent) const;
+  void decide(Group g, const StepInput& in, int forced_side, GroupTable& out,
+              std::vector<GuidanceEvent>* events, GroupId parent) const;
   bool exit_reason(const Group& g, const Knowledge& k, const StepInput& in,
                    const char** reason) const;
   DgInput dg_input(const Group& g, AgentId vehicle, const Knowledge& k, const StepInput& in,
