@@ -34,8 +34,15 @@ double standard_normal(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std
 TrackSet radar_tracks(const RadarModel& model, AgentId agent, const VehicleState& x,
                       const std::vector<Obstacle>& obstacles, std::uint64_t tick, double t) {
   TrackSet set;
+  radar_tracks_into(model, agent, x, obstacles, tick, t, set);
+  return set;
+}
+
+void radar_tracks_into(const RadarModel& model, AgentId agent, const VehicleState& x,
+                       const std::vector<Obstacle>& obstacles, std::uint64_t tick, double t,
+                       TrackSet& set) {
   set.agent_id = agent;
-  set.tracks.reserve(obstacles.size());
+  set.tracks.clear();
   for (const Obstacle& o : obstacles) {
     const std::uint64_t stream = (static_cast<std::uint64_t>(agent) << 20U) ^ o.id;
     if (model.dropout_probability > 0.0 &&
@@ -60,7 +67,6 @@ TrackSet radar_tracks(const RadarModel& model, AgentId agent, const VehicleState
     tr.zeta = tr.range <= model.recognition_range;
     set.tracks.push_back(tr);
   }
-  return set;
 }
 
 }  // namespace skein::guidance

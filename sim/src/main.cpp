@@ -8,6 +8,7 @@
 // written); 3 the flight had a violation (agent closer than R_p, or the Monte-Carlo envelope
 // was breached); 4 compare found differences.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -90,12 +91,14 @@ int cmd_sim(const std::string& path, std::string out, const std::vector<std::str
 }
 
 int cmd_montecarlo(int runs, std::uint64_t seed, const std::string& scenario_path,
-                   const std::vector<std::string>& sets, std::string out, bool force, double dt) {
+                   const std::vector<std::string>& sets, std::string out, bool force, double dt,
+                   double range_factor_min) {
   const skein::scenario::Scenario base = skein::scenario::load_scenario(scenario_path, sets);
   skein::sim::MonteCarloConfig cfg;
   cfg.runs = runs;
   cfg.seed = seed;
   cfg.dt = dt;
+  cfg.range_factor_min = range_factor_min;
   if (out.empty()) {
     out = default_out("montecarlo");
   }
@@ -123,6 +126,18 @@ int cmd_montecarlo(int runs, std::uint64_t seed, const std::string& scenario_pat
       "  inside the envelope (beta <= %.2f, R_rcg >= d_req): %d runs, %d collisions, "
       "smallest min-distance / R_p = %.3f\n",
       cfg.beta_max, m.in_envelope, m.violations_in_envelope, m.min_margin_in_envelope);
+  std::printf("  outside it (R_rcg < d_req): %d runs, %d collisions\n", m.runs - m.in_envelope,
+              m.violations - m.violations_in_envelope);
+  std::printf("  |offset| [m]  no conflict  preserved  split  violation\n");
+  for (int b = 0; b * 10.0 < cfg.offset_max; ++b) {
+    int c[4] = {0, 0, 0, 0};
+    for (const skein::sim::EncounterResult& r : results) {
+      if (std::abs(r.offset) >= b * 10.0 && std::abs(r.offset) < (b + 1) * 10.0) {
+        ++c[r.violation ? 3 : r.split ? 2 : r.avoided ? 1 : 0];
+      }
+    }
+    std::printf("  %4d-%-4d     %8d  %9d  %5d  %9d\n", b * 10, (b + 1) * 10, c[0], c[1], c[2], c[3]);
+  }
   std::printf("  %.2f s wall, %.0f runs/s, %.0f agent-steps/s\n", wall, runs / wall,
               static_cast<double>(m.agent_steps) / wall);
   std::cout << "folder: " << out << " (montecarlo.csv, summary.json, outcome_vs_offset.png)\n";
@@ -175,6 +190,11 @@ int main(int argc, char** argv) {
   mc->add_option("--seed", seed, "Seed of the draws");
   mc->add_option("--scenario", mc_scenario, "Base scenario (formation and gains)");
   mc->add_option("--dt", dt, "Step [s]")->check(CLI::Range(0.001, 0.1));
+  double range_factor_min = 1.0;
+  mc->add_option("--range-factor-min", range_factor_min,
+                 "Draw R_rcg from this fraction of the feasibility bound d_req upwards (below 1 "
+                 "probes outside the envelope)")
+      ->check(CLI::Range(0.1, 1.0));
   mc->add_option("--out", out, "Folder to write (default runs/montecarlo-<time>)");
   mc->add_option("--set", sets, "Override a key of the base scenario");
   mc->add_flag("--force", force, "Replace an existing folder");
@@ -197,7 +217,7 @@ int main(int argc, char** argv) {
       return cmd_sim(scenario, out, sets, force, no_plots, quiet);
     }
     if (mc->parsed()) {
-      return cmd_montecarlo(runs, seed, mc_scenario, sets, out, force, dt);
+      return cmd_montecarlo(runs, seed, mc_scenario, sets, out, force, dt, range_factor_min);
     }
     if (cmp->parsed()) {
       return cmd_compare(run_a, run_b);

@@ -55,13 +55,15 @@ EncounterResult fly_encounter(const scenario::Scenario& base, const MonteCarloCo
   const double beta = r.speed / v_cruise;
   const double r_g = (1.0 + s.guidance.avoidance.eps_g) * r.radius;
   r.d_req = feasibility_range(r_g, beta, v_cruise + r.speed, w_lim);
-  r.recognition_range = r.d_req + config.range_margin_max * uniform01(config.seed, 11U, stream, 4U);
+  const double range_lo = config.range_factor_min * r.d_req;
+  r.recognition_range = range_lo + (r.d_req + config.range_margin_max - range_lo) *
+                                       uniform01(config.seed, 11U, stream, 4U);
   r.in_envelope = beta <= config.beta_max + 1e-12 && r.recognition_range >= r.d_req;
   s.guidance.avoidance.recognition_range = r.recognition_range;
 
   // The leader starts at the origin heading +x; the obstacle would sit at (x_enc, offset) when
   // the leader, flying straight, reaches x_enc.
-  const double x_enc = r.recognition_range + 150.0;
+  const double x_enc = r.recognition_range + 40.0;  // detection 2 s after the start
   const double t_enc = x_enc / v_cruise;
   s.formation.leader_start_W = Eigen::Vector3d::Zero();
   s.formation.heading = 0.0;
@@ -88,6 +90,17 @@ EncounterResult fly_encounter(const scenario::Scenario& base, const MonteCarloCo
       }
     }
     r.agent_steps += a.size();
+    // Done once every group is back in CRUISE and every agent recedes from the obstacle: with
+    // β < 1 nothing can close in again.
+    bool done = v.t > 1.0;
+    for (const guidance::Group& g : v.groups->groups) {
+      done = done && g.mode != guidance::GroupMode::kAvoid;
+    }
+    for (std::size_t i = 0; done && i < a.size(); ++i) {
+      const Eigen::Vector3d rel = p_o - a[i].state.p_W;
+      done = rel.dot(guidance::velocity_W(a[i].state) - v_o) < 0.0 && rel.norm() > 2.0 * r.radius;
+    }
+    *v.stop = done;
   };
   SimOptions opt;
   opt.record = false;
@@ -181,6 +194,21 @@ void write_montecarlo_folder(const std::string& dir, const std::vector<Encounter
                      {"violations", m.violations_in_envelope},
                      {"min_distance_over_safety_radius", m.min_margin_in_envelope}};
     j["agent_steps"] = m.agent_steps;
+    j["draws"]["range_factor_min"] = cfg.range_factor_min;
+    // Outcome against |offset| in 10 m bins: where the formation is preserved, split, untouched.
+    nlohmann::json bins = nlohmann::json::array();
+    for (int b = 0; b * 10.0 < cfg.offset_max; ++b) {
+      int counts[4] = {0, 0, 0, 0};
+      for (const EncounterResult& r : results) {
+        if (std::abs(r.offset) >= b * 10.0 && std::abs(r.offset) < (b + 1) * 10.0) {
+          ++counts[r.violation ? 3 : r.split ? 2 : r.avoided ? 1 : 0];
+        }
+      }
+      bins.push_back({{"abs_offset_from_m", b * 10.0}, {"abs_offset_to_m", (b + 1) * 10.0},
+                      {"no_conflict", counts[0]}, {"preserved", counts[1]}, {"split", counts[2]},
+                      {"violation", counts[3]}});
+    }
+    j["outcome_by_offset"] = bins;
     write_text(tmp / "summary.json", j.dump(2) + "\n");
     const std::string script =
         "set terminal pngcairo size 1200,700 noenhanced\n"

@@ -73,9 +73,13 @@ RunRecord Simulator::run(const SimOptions& options, const TickObserver& observer
   for (;; ++k) {
     const double t = static_cast<double>(k) * dt;
     for (std::size_t i = 0; i < n; ++i) {
-      tracks[i] = agents[i].alive ? guidance::radar_tracks(radar_, agents[i].id, agents[i].state,
-                                                           scenario_.obstacles, k, t)
-                                  : guidance::TrackSet{agents[i].id, {}};
+      if (agents[i].alive) {
+        guidance::radar_tracks_into(radar_, agents[i].id, agents[i].state, scenario_.obstacles, k,
+                                    t, tracks[i]);
+      } else {
+        tracks[i].agent_id = agents[i].id;
+        tracks[i].tracks.clear();
+      }
     }
     const guidance::StepInput in{k, t, agents, tracks};
     events.clear();
@@ -98,8 +102,9 @@ RunRecord Simulator::run(const SimOptions& options, const TickObserver& observer
       const std::size_t g = group_of[i];
       outputs[i] = guidance_.agent_command(agents[i].id, table.groups[g], group_cmds[g], in);
     }
+    bool stop = false;
     if (observer) {
-      observer(TickView{k, t, &agents, &tracks, &table, &group_cmds, &outputs, &events});
+      observer(TickView{k, t, &agents, &tracks, &table, &group_cmds, &outputs, &events, &stop});
     }
     if (options.record) {
       for (const guidance::GuidanceEvent& e : events) {
@@ -128,7 +133,7 @@ RunRecord Simulator::run(const SimOptions& options, const TickObserver& observer
     const bool all_arrived = std::all_of(agents.begin(), agents.end(), [](const AgentSnapshot& a) {
       return a.arrived || !a.alive;
     });
-    if (k >= last_tick || (scenario_.stop_when_arrived && all_arrived)) {
+    if (stop || k >= last_tick || (scenario_.stop_when_arrived && all_arrived)) {
       break;
     }
     for (std::size_t i = 0; i < n; ++i) {

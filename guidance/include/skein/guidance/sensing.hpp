@@ -20,6 +20,11 @@ struct RadarModel {
 TrackSet radar_tracks(const RadarModel& model, AgentId agent, const VehicleState& x,
                       const std::vector<Obstacle>& obstacles, std::uint64_t tick, double t);
 
+// The same into an existing TrackSet, reusing its storage (no allocation in steady state).
+void radar_tracks_into(const RadarModel& model, AgentId agent, const VehicleState& x,
+                       const std::vector<Obstacle>& obstacles, std::uint64_t tick, double t,
+                       TrackSet& out);
+
 // Counter-based pseudo-random numbers (splitmix64): u ∈ [0, 1) and a standard normal.
 double uniform01(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c);
 double standard_normal(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c);

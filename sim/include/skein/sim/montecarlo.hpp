@@ -18,7 +18,8 @@ struct MonteCarloConfig {
   double radius_min = 20.0;       // R_p range [m]
   double radius_max = 60.0;
   double beta_max = 0.5;          // obstacle speed ≤ β_max · V_cruise
-  double range_margin_max = 250.0;  // R_rcg ∈ [d_req, d_req + this] [m]
+  double range_margin_max = 250.0;  // R_rcg ∈ [f · d_req, d_req + this] [m]
+  double range_factor_min = 1.0;    // f: below 1 also draws ranges under the feasibility bound
   double dt = 0.01;               // [s]
 };
 

@@ -28,6 +28,7 @@ struct TickView {
   const std::vector<guidance::GroupCommand>* group_commands = nullptr;
   const std::vector<guidance::AgentOutput>* outputs = nullptr;
   const std::vector<guidance::GuidanceEvent>* events = nullptr;
+  bool* stop = nullptr;  // the observer may set *stop = true to end the run after this tick
 };
 using TickObserver = std::function<void(const TickView&)>;
 
