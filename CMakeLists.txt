@@ -25,6 +25,9 @@ target_compile_options(skein_warnings INTERFACE
 add_subdirectory(guidance)
 add_subdirectory(scenario)
 add_subdirectory(sim)
+# The distributed system (Fast DDS 2.9): wire types, adapters, the processes.
+add_subdirectory(idl)
+add_subdirectory(transport)
 
 if(SKEIN_BUILD_BENCH)
   add_subdirectory(bench)

@@ -1,0 +1,1 @@
+# wire types (owner: transport helper)

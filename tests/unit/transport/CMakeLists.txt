@@ -1,0 +1,1 @@
+# transport tests (owner: transport helper)

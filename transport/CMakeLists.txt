@@ -1,0 +1,1 @@
+# adapters (owner: transport helper)
