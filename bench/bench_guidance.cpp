@@ -104,17 +104,18 @@ BENCHMARK(BM_PaperScenario)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // One Monte-Carlo encounter (the mix of geometries of `skein montecarlo`).
 void BM_MonteCarloRun(benchmark::State& state) {
-  const Scenario base = skein::scenario::load_scenario(std::string(SKEIN_SCENARIO_DIR) + "/paper_preserved.yaml");
+  const Scenario base =
+      skein::scenario::load_scenario(std::string(SKEIN_SCENARIO_DIR) + "/paper_preserved.yaml");
   skein::sim::MonteCarloConfig cfg;
   int run = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(skein::sim::fly_encounter(base, cfg, run++ % 1000).min_distance);
   }
-  state.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                    benchmark::Counter::kIsRate);
-  state.counters["s_per_10000_runs"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) / 10000.0,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["runs_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["s_per_10000_runs"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) / 10000.0,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_MonteCarloRun)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 

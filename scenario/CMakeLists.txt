@@ -10,9 +10,3 @@ add_library(skein_scenario
 add_library(skein::scenario ALIAS skein_scenario)
 target_include_directories(skein_scenario PUBLIC include)
 target_link_libraries(skein_scenario PUBLIC skein_guidance PRIVATE yaml-cpp skein_warnings)
-# GCC 12 at -O2 reports -Wdangling-pointer inside yaml-cpp 0.7's own node/impl.h (a known false
-# positive of that GCC release on yaml-cpp's Node::operator[]); the diagnostic ignores the system
-# header, so it is switched off for this library only.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(skein_scenario PRIVATE -Wno-dangling-pointer)
-endif()

@@ -18,3 +18,10 @@ add_test(NAME guidance.purity_check_rejects_impure
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/impure
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_purity.cmake)
 set_tests_properties(guidance.purity_check_rejects_impure PROPERTIES WILL_FAIL TRUE LABELS "unit")
+
+# The command line end to end: exit codes, error messages, nothing written on bad input.
+add_test(NAME cli.end_to_end
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:skein>
+                 ${PROJECT_SOURCE_DIR}/scenarios)
+set_tests_properties(cli.end_to_end PROPERTIES LABELS "cli" TIMEOUT 120)
+add_subdirectory(lint)

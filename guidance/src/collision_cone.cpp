@@ -40,8 +40,8 @@ bool polar_conflict(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double
   if (d < kTiny) {
     return true;
   }
-  const double v_rad = -(r.x() * v_r.x() + r.y() * v_r.y()) / d;   // V_R = ḋ
-  const double v_tan = -(r.x() * v_r.y() - r.y() * v_r.x()) / d;   // V_θ = d λ̇
+  const double v_rad = -(r.x() * v_r.x() + r.y() * v_r.y()) / d;  // V_R = ḋ
+  const double v_tan = -(r.x() * v_r.y() - r.y() * v_r.x()) / d;  // V_θ = d λ̇
   return v_rad < 0.0 && d * d * v_tan * v_tan < radius * radius * (v_rad * v_rad + v_tan * v_tan);
 }
 
@@ -98,13 +98,12 @@ double tangent_rate_bound(double v_r, double d, double radius) {
   return v_r / std::sqrt(d * d - radius * radius);
 }
 
-double tangent_rate(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius,
-                    int side) {
+double tangent_rate(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius, int side) {
   const double d = std::hypot(r.x(), r.y());
   const double v = std::hypot(v_r.x(), v_r.y());
   const double sigma = std::atan2(v_r.y(), v_r.x()) - std::atan2(r.y(), r.x());
-  return (v / d) *
-         (-std::sin(sigma) + side * (radius / std::sqrt(d * d - radius * radius)) * std::cos(sigma));
+  return (v / d) * (-std::sin(sigma) +
+                    side * (radius / std::sqrt(d * d - radius * radius)) * std::cos(sigma));
 }
 
 }  // namespace skein::guidance

@@ -32,8 +32,8 @@ DgOutput planar_law(const Eigen::Vector2d& r, const Eigen::Vector2d& v_r, double
   const double d_eff = std::max(o.d, (1.0 + p.eps_d) * radius);
   o.m_eff = v_rel / std::sqrt(d_eff * d_eff - radius * radius);
   // Near ±π the sign of θ_e is ambiguous: keep turning towards the latched side (§10).
-  const double switching =
-      std::abs(o.theta_e) > kPi - 0.05 ? static_cast<double>(side) : sat(o.theta_e / p.boundary_layer);
+  const double switching = std::abs(o.theta_e) > kPi - 0.05 ? static_cast<double>(side)
+                                                            : sat(o.theta_e / p.boundary_layer);
   o.rate = (1.0 + beta) * o.m_eff * switching + p.gain_k * o.theta_e;
   return o;
 }
@@ -70,7 +70,7 @@ DgOutput dg_vertical(const DgInput& in, const AvoidanceParams& p) {
   }
   const Eigen::Vector2d v_ref_h = in.v_ref_W.head<2>();
   const Eigen::Vector2d xi = v_ref_h.norm() > kTinySpeed ? Eigen::Vector2d(v_ref_h.normalized())
-                                                          : Eigen::Vector2d::UnitX();
+                                                         : Eigen::Vector2d::UnitX();
   const Eigen::Vector3d r = in.p_obs_W - in.p_W;
   const Eigen::Vector2d r_h = r.head<2>();
   const double r_xi = r_h.dot(xi);

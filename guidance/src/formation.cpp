@@ -17,7 +17,8 @@ double formation_turn_limit(const std::vector<TurnMember>& members, double v_lea
     }
     const double sb = s * m.b;
     // Upper bound: V_j ≤ V_max.
-    const double up_disc = m.b * m.b * v_leader * v_leader + rho2 * (m.v_max * m.v_max - v_leader * v_leader);
+    const double up_disc =
+        m.b * m.b * v_leader * v_leader + rho2 * (m.v_max * m.v_max - v_leader * v_leader);
     const double omega_up = up_disc >= 0.0 ? (sb * v_leader + std::sqrt(up_disc)) / rho2 : 0.0;
     limit = std::min(limit, std::max(0.0, omega_up));
     // Lower bound: V_j ≥ V_min, only for members on the inside of the turn.
@@ -34,7 +35,8 @@ double formation_turn_limit(const std::vector<TurnMember>& members, double v_lea
 
 double omega_lim_outer(double v_leader, double v_max, double half_angle, double rho_t) {
   const double s = std::sin(half_angle);
-  return (-v_leader * s + std::sqrt(v_leader * v_leader * s * s + v_max * v_max - v_leader * v_leader)) /
+  return (-v_leader * s +
+          std::sqrt(v_leader * v_leader * s * s + v_max * v_max - v_leader * v_leader)) /
          rho_t;
 }
 
@@ -43,7 +45,8 @@ double omega_lim_inner(double v_leader, double v_min, double half_angle, double 
   if (v_leader * c >= v_min) {
     return kNoLimit;
   }
-  return (v_leader * std::sin(half_angle) - std::sqrt(v_min * v_min - v_leader * v_leader * c * c)) /
+  return (v_leader * std::sin(half_angle) -
+          std::sqrt(v_min * v_min - v_leader * v_leader * c * c)) /
          rho_t;
 }
 
@@ -65,7 +68,8 @@ SlotOutput keep_slot(const SlotInput& in, const FormationKeepingParams& p,
   SlotOutput o;
   const double c = std::cos(in.leader.psi);
   const double s = std::sin(in.leader.psi);
-  const Eigen::Vector2d arm(c * in.slot_L.x() - s * in.slot_L.y(), s * in.slot_L.x() + c * in.slot_L.y());
+  const Eigen::Vector2d arm(c * in.slot_L.x() - s * in.slot_L.y(),
+                            s * in.slot_L.x() + c * in.slot_L.y());
   o.slot_W = Eigen::Vector3d(in.leader.p_W.x() + arm.x(), in.leader.p_W.y() + arm.y(),
                              in.leader.p_W.z() + in.slot_L.z());
   // Rigid-body slot velocity: v_L + ω_L ẑ × arm.

@@ -29,8 +29,7 @@ std::vector<std::string> validate(const VehicleLimits& p) {
   require(e, p.tau_gamma > 0.0, "tau_gamma", p.tau_gamma, "> 0");
   require(e, p.omega_max > 0.0, "omega_max", p.omega_max, "> 0");
   require(e, p.a_lat_max > 0.0, "a_lat_max", p.a_lat_max, "> 0");
-  require(e, p.gamma_max > 0.0 && p.gamma_max < kPi / 2.0, "gamma_max", p.gamma_max,
-          "in (0, π/2)");
+  require(e, p.gamma_max > 0.0 && p.gamma_max < kPi / 2.0, "gamma_max", p.gamma_max, "in (0, π/2)");
   require(e, p.q_max > 0.0, "q_max", p.q_max, "> 0");
   return e;
 }
@@ -41,8 +40,8 @@ std::vector<std::string> validate(const AvoidanceParams& p) {
   require(e, p.recognition_range > 0.0, "recognition_range", p.recognition_range, "> 0");
   require(e, p.exit_margin >= 1.0, "exit_margin", p.exit_margin, ">= 1");
   require(e, p.gain_k > 0.0, "gain_k", p.gain_k, "> 0");
-  require(e, p.boundary_layer > 0.0 && p.boundary_layer < kPi, "boundary_layer",
-          p.boundary_layer, "in (0, π)");
+  require(e, p.boundary_layer > 0.0 && p.boundary_layer < kPi, "boundary_layer", p.boundary_layer,
+          "in (0, π)");
   require(e, p.eps_d > 0.0, "eps_d", p.eps_d, "> 0");
   require(e, p.c_in >= 0.0, "c_in", p.c_in, ">= 0");
   require(e, p.dwell >= 0.0, "dwell", p.dwell, ">= 0");
@@ -119,7 +118,7 @@ std::vector<Eigen::Vector3d> v_formation_slots(int count, double half_angle, dou
   slots.reserve(static_cast<std::size_t>(count));
   slots.emplace_back(0.0, 0.0, 0.0);
   for (int i = 2; i <= count; ++i) {
-    const int level = i / 2;                   // 2, 3 → 1; 4, 5 → 2; ...
+    const int level = i / 2;                        // 2, 3 → 1; 4, 5 → 2; ...
     const double side = (i % 2 == 0) ? 1.0 : -1.0;  // even ids left (b > 0), odd right
     const double rho = level * spacing;
     slots.emplace_back(-rho * std::cos(half_angle), side * rho * std::sin(half_angle), 0.0);

@@ -26,7 +26,7 @@ double uniform01(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint
 
 double standard_normal(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
   // Box–Muller on two independent uniforms.
-  const double u1 = 1.0 - uniform01(seed, a, b, c * 2U);       // (0, 1]
+  const double u1 = 1.0 - uniform01(seed, a, b, c * 2U);  // (0, 1]
   const double u2 = uniform01(seed, a, b, c * 2U + 1U);
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
 }

@@ -37,8 +37,7 @@ namespace {
 constexpr double kNever = -1e300;  // "no mode change yet"
 
 bool finite_state(const VehicleState& x) {
-  return x.p_W.allFinite() && std::isfinite(x.V) && std::isfinite(x.gamma) &&
-         std::isfinite(x.psi);
+  return x.p_W.allFinite() && std::isfinite(x.V) && std::isfinite(x.gamma) && std::isfinite(x.psi);
 }
 
 const TrackSet* find_tracks(std::span<const TrackSet> tracks, AgentId id) {
@@ -164,6 +163,20 @@ void SwarmGuidance::refresh_limits(Group& g) const {
   g.cruise_limit = std::min(turn_limit(g, v, 1), turn_limit(g, v, -1));
 }
 
+AgentId SwarmGuidance::nearest_member(const std::vector<AgentId>& members, AgentId ref) const {
+  // Deterministic on every agent: the smallest slot distance, ties to the lowest id.
+  AgentId best = members.front();
+  double best_d = slot_rel(best, ref).norm();
+  for (AgentId m : members) {
+    const double d = slot_rel(m, ref).norm();
+    if (d < best_d - 1e-9) {
+      best = m;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
 AgentId SwarmGuidance::outermost(const Group& g, int side) const {
   // The member on the largest turn radius: the most negative s·b (ties: furthest back, then
   // the lowest id). For the V: right turn → leftmost (UAV 4), left turn → rightmost (UAV 5).
@@ -245,8 +258,8 @@ DgInput SwarmGuidance::dg_input(const Group& g, AgentId vehicle, const Knowledge
   d.v_ref_W = l != nullptr ? velocity_W(l->state) : Eigen::Vector3d::Constant(std::nan(""));
   const ObstacleTrack* own = find_track(find_tracks(in.tracks, vehicle), g.obstacle);
   const Knowledge::Entry* e = k.find(g.obstacle);
-  const ObstacleTrack* tr = (own != nullptr && finite_track(*own)) ? own
-                            : (e != nullptr ? &e->track : nullptr);
+  const ObstacleTrack* tr =
+      (own != nullptr && finite_track(*own)) ? own : (e != nullptr ? &e->track : nullptr);
   if (tr == nullptr) {
     d.p_obs_W = Eigen::Vector3d::Constant(std::nan(""));
     return d;
@@ -312,8 +325,8 @@ void SwarmGuidance::decide(Group g, const StepInput& in, int forced_side, GroupT
       const int ci = index_of(c_v);
       const double g_max = spec_.agents[static_cast<std::size_t>(std::max(ci, 0))].limits.gamma_max;
       const double floor_needed = obs->track.p_W.z() - (1.0 + p.eps_g) * obs->track.safety_radius;
-      const bool feasible = std::abs(worst.theta_r_hat) <= g_max &&
-                            (sv > 0 || floor_needed >= p.altitude_floor);
+      const bool feasible =
+          std::abs(worst.theta_r_hat) <= g_max && (sv > 0 || floor_needed >= p.altitude_floor);
       if (feasible && (best_c == kNoAgent || std::abs(worst.theta_e) < std::abs(best.theta_e))) {
         best_side = sv;
         best_c = c_v;
@@ -376,18 +389,8 @@ void SwarmGuidance::decide(Group g, const StepInput& in, int forced_side, GroupT
   Group b = g;
   b.id = out.next_id++;
   b.members = b_out;
-  // New leader: the member nearest the old leader (ties: lowest id).
-  AgentId nl = b_out.front();
-  double nd = slot_rel(nl, g.leader).norm();
-  for (AgentId m : b_out) {
-    const double dm = slot_rel(m, g.leader).norm();
-    if (dm < nd - 1e-9) {
-      nl = m;
-      nd = dm;
-    }
-  }
-  b.leader = nl;
-  b.goal_W = group_goal(nl);
+  b.leader = nearest_member(b_out, g.leader);  // the member nearest the old leader
+  b.goal_W = group_goal(b.leader);
   b.epoch = 1;
   refresh_limits(b);
 
@@ -488,18 +491,9 @@ GroupTable SwarmGuidance::update_groups(const GroupTable& prev, const StepInput&
       g.members = kept;
       ++g.epoch;
       if (std::find(kept.begin(), kept.end(), old_leader) == kept.end()) {
-        // Succession: the member whose slot is nearest the lost leader's (ties: lowest id).
-        AgentId nl = kept.front();
-        double nd = slot_rel(nl, old_leader).norm();
-        for (AgentId m : kept) {
-          const double dm = slot_rel(m, old_leader).norm();
-          if (dm < nd - 1e-9) {
-            nl = m;
-            nd = dm;
-          }
-        }
-        g.leader = nl;
-        g.goal_W = group_goal(nl);
+        // Succession: the member whose slot is nearest the lost leader's.
+        g.leader = nearest_member(kept, old_leader);
+        g.goal_W = group_goal(g.leader);
         emit(events, make_event(EventType::kLeaderChanged, g, in.t));
       }
       if (g.mode == GroupMode::kAvoid && g.plane == AvoidPlane::kHorizontal &&
@@ -608,7 +602,8 @@ GroupCommand SwarmGuidance::group_command(const Group& g, const StepInput& in) c
   // u_G2 (§7): pure pursuit in ψ and γ.
   const double lambda_g = dist_xy > kTiny ? std::atan2(to_goal.y(), to_goal.x()) : x.psi;
   const double pursuit_avail = std::min(model.omega_eff(x), g.cruise_limit);
-  const double pursuit = clamp_abs(spec_.params.goal.gain_k_g * wrap(lambda_g - x.psi), pursuit_avail);
+  const double pursuit =
+      clamp_abs(spec_.params.goal.gain_k_g * wrap(lambda_g - x.psi), pursuit_avail);
   gc.gamma_c = clamp_abs(std::atan2(to_goal.z(), std::max(dist_xy, kTiny)), lim.gamma_max);
   gc.omega = pursuit;
   if (g.mode != GroupMode::kAvoid) {
@@ -637,8 +632,8 @@ GroupCommand SwarmGuidance::group_command(const Group& g, const StepInput& in) c
   }
   double omega_c = gc.dg.rate;
   if (p.law == AvoidanceLaw::kHeadingHold) {
-    const HeadingSolution h =
-        heading_for_relative_direction(gc.dg.theta_r_hat, std::hypot(velocity_W(x).x(), velocity_W(x).y()), di.v_obs_W);
+    const HeadingSolution h = heading_for_relative_direction(
+        gc.dg.theta_r_hat, std::hypot(velocity_W(x).x(), velocity_W(x).y()), di.v_obs_W);
     if (h.feasible) {
       omega_c = wrap(h.psi - x.psi) / lim.tau_psi;
     } else {
@@ -688,7 +683,8 @@ AgentOutput SwarmGuidance::agent_command(AgentId id, const Group& g, const Group
   if (id == g.leader) {
     o.status = gc.status;
     o.omega_cmd = gc.omega;
-    o.command = VehicleCommand{lim.v_cruise, gc.gamma_c, model.heading_command_for_rate(x.psi, gc.omega)};
+    o.command =
+        VehicleCommand{lim.v_cruise, gc.gamma_c, model.heading_command_for_rate(x.psi, gc.omega)};
     return o;
   }
   const AgentSnapshot* lead = snapshot(in, g.leader);
@@ -756,7 +752,8 @@ OwnDgCommands SwarmGuidance::own_dg_commands(AgentId id, const GroupTable& table
     const DgOutput left = dg_horizontal(dg_input(probe, id, k, in, 1), spec_.params.avoidance);
     const DgOutput right = dg_horizontal(dg_input(probe, id, k, in, -1), spec_.params.avoidance);
     out.obstacle = probe.obstacle;
-    out.valid = left.status != DgStatus::kNonFiniteInput && right.status != DgStatus::kNonFiniteInput;
+    out.valid =
+        left.status != DgStatus::kNonFiniteInput && right.status != DgStatus::kNonFiniteInput;
     out.omega_left = left.rate;
     out.omega_right = right.rate;
     return out;

@@ -264,18 +264,21 @@ Reader::Reader(Context& ctx, std::string path, const YAML::Node& node, const YAM
                    ", got " + describe(node));
   }
   for (auto it = node.begin(); it != node.end(); ++it) {
-    const YAML::Node& key = it->first;
+    // yaml-cpp's iterator returns its key/value pair by value: copy the nodes (they are handles),
+    // a reference to it->first would dangle (ASan: stack-use-after-scope).
+    const YAML::Node key = it->first;
+    const YAML::Node value = it->second;
     if (!key.IsScalar()) {
       ctx_->fail(path_, key.Mark(), "keys must be plain names, got " + describe(key));
     }
-    const std::string& name = key.Scalar();
+    const std::string name = key.Scalar();
     for (const Entry& e : entries_) {
       if (e.key == name) {
         ctx_->fail(key_path(name), key.Mark(),
                    "duplicate key (first given at line " + std::to_string(e.mark.line + 1) + ")");
       }
     }
-    entries_.push_back({name, it->second, key.Mark(), false});
+    entries_.push_back({name, value, key.Mark(), false});
     ctx_->record(key_path(name), key.Mark());
   }
 }

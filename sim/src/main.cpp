@@ -136,7 +136,8 @@ int cmd_montecarlo(int runs, std::uint64_t seed, const std::string& scenario_pat
         ++c[r.violation ? 3 : r.split ? 2 : r.avoided ? 1 : 0];
       }
     }
-    std::printf("  %4d-%-4d     %8d  %9d  %5d  %9d\n", b * 10, (b + 1) * 10, c[0], c[1], c[2], c[3]);
+    std::printf("  %4d-%-4d     %8d  %9d  %5d  %9d\n", b * 10, (b + 1) * 10, c[0], c[1], c[2],
+                c[3]);
   }
   std::printf("  %.2f s wall, %.0f runs/s, %.0f agent-steps/s\n", wall, runs / wall,
               static_cast<double>(m.agent_steps) / wall);

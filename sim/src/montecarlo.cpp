@@ -17,6 +17,7 @@
 #include "skein/guidance/sensing.hpp"
 #include "skein/guidance/swarm_guidance.hpp"
 #include "skein/sim/plots.hpp"
+#include "skein/sim/run_folder.hpp"
 #include "skein/sim/simulator.hpp"
 
 namespace skein::sim {
@@ -154,14 +155,7 @@ void write_montecarlo_folder(const std::string& dir, const std::vector<Encounter
                              const MonteCarloSummary& m, const MonteCarloConfig& cfg,
                              bool overwrite) {
   namespace fs = std::filesystem;
-  const fs::path final_dir(dir);
-  if (fs::exists(final_dir) && !overwrite && !fs::is_empty(final_dir)) {
-    throw std::runtime_error(dir + " exists and is not empty");
-  }
-  const fs::path tmp = final_dir.string() + ".partial-" + std::to_string(::getpid());
-  fs::remove_all(tmp);
-  fs::create_directories(tmp);
-  try {
+  write_folder_atomically(dir, overwrite, [&](const std::string& tmp) {
     std::string csv =
         "run,offset_m,radius_m,speed_mps,heading_rad,recognition_range_m,d_req_m,in_envelope,"
         "outcome,avoided,split,violation,min_distance_m,margin,min_inter_agent_m\n";
@@ -174,7 +168,7 @@ void write_montecarlo_folder(const std::string& dir, const std::vector<Encounter
           r.violation ? 1 : 0, r.min_distance, r.min_distance / r.radius, r.min_inter_agent);
       csv += line;
     }
-    write_text(tmp / "montecarlo.csv", csv);
+    write_text(fs::path(tmp) / "montecarlo.csv", csv);
     nlohmann::json j;
     j["schema_version"] = 1;
     j["runs"] = m.runs;
@@ -204,43 +198,40 @@ void write_montecarlo_folder(const std::string& dir, const std::vector<Encounter
           ++counts[r.violation ? 3 : r.split ? 2 : r.avoided ? 1 : 0];
         }
       }
-      bins.push_back({{"abs_offset_from_m", b * 10.0}, {"abs_offset_to_m", (b + 1) * 10.0},
-                      {"no_conflict", counts[0]}, {"preserved", counts[1]}, {"split", counts[2]},
+      bins.push_back({{"abs_offset_from_m", b * 10.0},
+                      {"abs_offset_to_m", (b + 1) * 10.0},
+                      {"no_conflict", counts[0]},
+                      {"preserved", counts[1]},
+                      {"split", counts[2]},
                       {"violation", counts[3]}});
     }
     j["outcome_by_offset"] = bins;
-    write_text(tmp / "summary.json", j.dump(2) + "\n");
+    write_text(fs::path(tmp) / "summary.json", j.dump(2) + "\n");
     const std::string script =
         "set terminal pngcairo size 1200,700 noenhanced\n"
         "set output 'outcome_vs_offset.png'\n"
         "set datafile separator ','\n"
-        "set title 'Monte Carlo: closest approach against obstacle offset (" + std::to_string(m.runs) +
+        "set title 'Monte Carlo: closest approach against obstacle offset (" +
+        std::to_string(m.runs) +
         " runs)'\n"
         "set xlabel 'obstacle offset across the leader path [m]'\n"
         "set ylabel 'min distance / R_p'\n"
         "set grid\n"
         "set key outside right\n"
         "plot 1 with lines lw 2 lc rgb 'red' title 'R_p', \\\n"
-        "  'montecarlo.csv' every ::1 using ((strcol(9) eq 'no_conflict') ? $2 : 1/0):14 with points pt 7 ps 0.4 lc rgb '#999999' title 'no conflict', \\\n"
-        "  '' every ::1 using ((strcol(9) eq 'preserved') ? $2 : 1/0):14 with points pt 7 ps 0.4 lc rgb '#1f77b4' title 'avoided, formation preserved', \\\n"
-        "  '' every ::1 using ((strcol(9) eq 'split') ? $2 : 1/0):14 with points pt 7 ps 0.4 lc rgb '#2ca02c' title 'avoided with a split', \\\n"
-        "  '' every ::1 using ((strcol(9) eq 'violation') ? $2 : 1/0):14 with points pt 9 ps 1.2 lc rgb 'red' title 'violation'\n";
-    write_text(tmp / "plot_outcome.gp", script);
+        "  'montecarlo.csv' every ::1 using ((strcol(9) eq 'no_conflict') ? $2 : 1/0):14 with "
+        "points pt 7 ps 0.4 lc rgb '#999999' title 'no conflict', \\\n"
+        "  '' every ::1 using ((strcol(9) eq 'preserved') ? $2 : 1/0):14 with points pt 7 ps 0.4 "
+        "lc rgb '#1f77b4' title 'avoided, formation preserved', \\\n"
+        "  '' every ::1 using ((strcol(9) eq 'split') ? $2 : 1/0):14 with points pt 7 ps 0.4 lc "
+        "rgb '#2ca02c' title 'avoided with a split', \\\n"
+        "  '' every ::1 using ((strcol(9) eq 'violation') ? $2 : 1/0):14 with points pt 9 ps 1.2 "
+        "lc rgb 'red' title 'violation'\n";
+    write_text(fs::path(tmp) / "plot_outcome.gp", script);
     if (gnuplot_available()) {
-      run_gnuplot_script(tmp.string(), "plot_outcome.gp");
+      run_gnuplot_script(tmp, "plot_outcome.gp");
     }
-    if (fs::exists(final_dir)) {
-      fs::remove_all(final_dir);
-    }
-    if (final_dir.has_parent_path()) {
-      fs::create_directories(final_dir.parent_path());
-    }
-    fs::rename(tmp, final_dir);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  });
 }
 
 }  // namespace skein::sim

@@ -7,6 +7,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -171,20 +172,20 @@ fs::path normalized(const std::string& dir) {
 
 }  // namespace
 
-void write_run_folder(const std::string& dir, const RunRecord& rec,
-                      const std::string& scenario_yaml, const WriteOptions& opts) {
+void write_folder_atomically(const std::string& dir, bool overwrite,
+                             const std::function<void(const std::string&)>& fill) {
   const fs::path target = normalized(dir);
   if (target.empty() || !target.has_filename()) {
-    throw std::runtime_error("run folder '" + dir + "': not a usable folder name");
+    throw std::runtime_error("folder '" + dir + "': not a usable folder name");
   }
   std::error_code ec;
   const bool exists = fs::exists(fs::symlink_status(target, ec));
   if (exists) {
     if (!fs::is_directory(target)) {
-      throw std::runtime_error("run folder '" + dir + "' exists and is not a directory");
+      throw std::runtime_error("folder '" + dir + "' exists and is not a directory");
     }
-    if (!fs::is_empty(target) && !opts.overwrite) {
-      throw std::runtime_error("run folder '" + dir +
+    if (!fs::is_empty(target) && !overwrite) {
+      throw std::runtime_error("folder '" + dir +
                                "' exists and is not empty (choose another folder or overwrite)");
     }
   }
@@ -196,12 +197,7 @@ void write_run_folder(const std::string& dir, const RunRecord& rec,
     fs::remove_all(partial);  // a leftover of an earlier process with the same pid
     fs::create_directory(partial);
 
-    write_file(partial / "scenario.yaml", scenario_yaml);
-    write_file(partial / "states.csv", states_csv(rec));
-    write_file(partial / "separations.csv", separations_csv(rec));
-    write_file(partial / "events.csv", events_csv(rec));
-    write_file(partial / "summary.json", summarize(rec).dump(2) + "\n");
-    if (opts.plots) render_plots(partial.string(), rec);
+    fill(partial.string());
 
     if (!fs::exists(fs::symlink_status(target, ec))) {
       fs::rename(partial, target);
@@ -224,8 +220,21 @@ void write_run_folder(const std::string& dir, const RunRecord& rec,
     }
   } catch (const std::exception& e) {
     fs::remove_all(partial, ec);
-    throw std::runtime_error("writing run folder '" + dir + "' failed: " + e.what());
+    throw std::runtime_error("writing folder '" + dir + "' failed: " + e.what());
   }
+}
+
+void write_run_folder(const std::string& dir, const RunRecord& rec,
+                      const std::string& scenario_yaml, const WriteOptions& opts) {
+  write_folder_atomically(dir, opts.overwrite, [&](const std::string& partial_dir) {
+    const fs::path partial(partial_dir);
+    write_file(partial / "scenario.yaml", scenario_yaml);
+    write_file(partial / "states.csv", states_csv(rec));
+    write_file(partial / "separations.csv", separations_csv(rec));
+    write_file(partial / "events.csv", events_csv(rec));
+    write_file(partial / "summary.json", summarize(rec).dump(2) + "\n");
+    if (opts.plots) render_plots(partial.string(), rec);
+  });
 }
 
 namespace {

@@ -130,9 +130,8 @@ RunRecord Simulator::run(const SimOptions& options, const TickObserver& observer
         rec.events.push_back(std::move(e));
       }
     }
-    const bool all_arrived = std::all_of(agents.begin(), agents.end(), [](const AgentSnapshot& a) {
-      return a.arrived || !a.alive;
-    });
+    const bool all_arrived = std::all_of(
+        agents.begin(), agents.end(), [](const AgentSnapshot& a) { return a.arrived || !a.alive; });
     if (stop || k >= last_tick || (scenario_.stop_when_arrived && all_arrived)) {
       break;
     }

@@ -239,11 +239,16 @@ json summarize(const RunRecord& rec) {
   for (std::size_t i = 0; i < rec.events.size(); ++i) {
     const EventRecord& s = rec.events[i];
     if (s.type != "avoid_start") continue;
-    json row = {{"group", s.group},           {"start_s", s.t},
-                {"end_s", nullptr},           {"side", s.side},
-                {"plane", s.plane},           {"commanding", s.commanding},
-                {"omega_c_radps", number_or_null(s.omega_c)}, {"omega_lim_radps", number_or_null(s.omega_lim)},
-                {"decision", s.detail},       {"end_reason", nullptr}};
+    json row = {{"group", s.group},
+                {"start_s", s.t},
+                {"end_s", nullptr},
+                {"side", s.side},
+                {"plane", s.plane},
+                {"commanding", s.commanding},
+                {"omega_c_radps", number_or_null(s.omega_c)},
+                {"omega_lim_radps", number_or_null(s.omega_lim)},
+                {"decision", s.detail},
+                {"end_reason", nullptr}};
     for (std::size_t k = i + 1; k < rec.events.size(); ++k) {
       const EventRecord& e = rec.events[k];
       if (e.group != s.group) continue;

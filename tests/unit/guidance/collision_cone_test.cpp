@@ -1,11 +1,12 @@
 // Checks 1–5 of GUIDANCE.md §12.1: cone test, tangents, heading conversion, κ, rate bound.
+#include "skein/guidance/collision_cone.hpp"
+
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "skein/guidance/angles.hpp"
-#include "skein/guidance/collision_cone.hpp"
 
 namespace skein::guidance {
 namespace {
@@ -110,7 +111,8 @@ TEST(Tangent, SideChoicePicksSmallerRotationAndTieIsLeft) {
   // The chosen side needs the smaller |θ_e|.
   const double th = -0.05;
   const int s = closest_side(r, polar(20, th));
-  EXPECT_LT(std::abs(wrap(tangent_angle(r, 44, s) - th)), std::abs(wrap(tangent_angle(r, 44, -s) - th)));
+  EXPECT_LT(std::abs(wrap(tangent_angle(r, 44, s) - th)),
+            std::abs(wrap(tangent_angle(r, 44, -s) - th)));
 }
 
 // Check 3: for β < 1, ψ̂ gives |v_u| = V_u and v_u − v_o along θ̂_r; β > 1 can be infeasible.

@@ -1,4 +1,6 @@
 // Check 8 of GUIDANCE.md §12.1 (the DG law reduces W outside the layer) and the law's edge cases.
+#include "skein/guidance/dg_law.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -6,7 +8,6 @@
 
 #include "skein/guidance/angles.hpp"
 #include "skein/guidance/collision_cone.hpp"
-#include "skein/guidance/dg_law.hpp"
 
 namespace skein::guidance {
 namespace {
@@ -112,7 +113,7 @@ TEST(DgLaw, VerticalChannel) {
   DgInput in;
   in.v_ref_W = Vector3d(20, 0, 0);
   in.p_obs_W = Vector3d(300, 0, -30);  // sphere 30 m below the path
-  in.side = 1;                          // climb over
+  in.side = 1;                         // climb over
   const DgOutput up = dg_vertical(in, p);
   EXPECT_EQ(up.status, DgStatus::kOk);
   EXPECT_GT(up.theta_e, 0.0);

@@ -1,9 +1,9 @@
 // Check 7 of GUIDANCE.md §12.1 (formation limit) and slot keeping.
+#include "skein/guidance/formation.hpp"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
-
-#include "skein/guidance/formation.hpp"
 
 namespace skein::guidance {
 namespace {

@@ -1,10 +1,11 @@
 // GUIDANCE.md §2 and check 6 of §12.1: the vehicle model and the exact lag inversion.
+#include "skein/guidance/point_mass.hpp"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "skein/guidance/angles.hpp"
-#include "skein/guidance/point_mass.hpp"
 
 namespace skein::guidance {
 namespace {

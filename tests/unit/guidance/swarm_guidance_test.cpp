@@ -1,5 +1,7 @@
 // The group state machine at the decision instant (check 14 of GUIDANCE.md §12.1, roles of
 // §6.3), NaN handling and succession.
+#include "skein/guidance/swarm_guidance.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -7,7 +9,6 @@
 
 #include "skein/guidance/formation.hpp"
 #include "skein/guidance/sensing.hpp"
-#include "skein/guidance/swarm_guidance.hpp"
 
 namespace skein::guidance {
 namespace {
@@ -16,7 +17,8 @@ SwarmSpec five_uav_spec() {
   SwarmSpec s;
   const std::vector<Eigen::Vector3d> slots = v_formation_slots(5, 45.0 * kDegToRad, 30.0);
   for (int i = 0; i < 5; ++i) {
-    s.agents.push_back(AgentSpec{static_cast<AgentId>(i + 1), slots[static_cast<std::size_t>(i)], VehicleLimits{}});
+    s.agents.push_back(AgentSpec{static_cast<AgentId>(i + 1), slots[static_cast<std::size_t>(i)],
+                                 VehicleLimits{}});
   }
   s.goal_W = Eigen::Vector3d(3000, 0, 0);
   return s;
@@ -55,7 +57,8 @@ TEST(SwarmGuidance, ScenarioAPreservesWithUav4Commanding) {
   const SwarmGuidance sg(five_uav_spec());
   const World w = world_at(sg.spec(), 506.1, Eigen::Vector3d(800, 60, 0));
   std::vector<GuidanceEvent> ev;
-  const GroupTable t = sg.update_groups(sg.initial_groups(), StepInput{0, 25.3, w.agents, w.tracks}, &ev);
+  const GroupTable t =
+      sg.update_groups(sg.initial_groups(), StepInput{0, 25.3, w.agents, w.tracks}, &ev);
   ASSERT_EQ(t.groups.size(), 1U);
   const Group& g = t.groups[0];
   EXPECT_EQ(g.mode, GroupMode::kAvoid);
@@ -74,7 +77,8 @@ TEST(SwarmGuidance, ScenarioBSplitsIntoPaperGroups) {
   const SwarmGuidance sg(five_uav_spec());
   const World w = world_at(sg.spec(), 500.2, Eigen::Vector3d(800, 10, 0));
   std::vector<GuidanceEvent> ev;
-  const GroupTable t = sg.update_groups(sg.initial_groups(), StepInput{0, 25.0, w.agents, w.tracks}, &ev);
+  const GroupTable t =
+      sg.update_groups(sg.initial_groups(), StepInput{0, 25.0, w.agents, w.tracks}, &ev);
   ASSERT_EQ(t.groups.size(), 2U);
   const Group* g1 = group_led_by(t, 1);
   const Group* g2 = group_led_by(t, 2);
@@ -99,7 +103,8 @@ TEST(SwarmGuidance, ScenarioBSplitsIntoPaperGroups) {
   EXPECT_GT(std::abs(ev[0].omega_c), 0.1079);
   // {2,4} aims at G + slot of 2.
   EXPECT_NEAR(g2->goal_W.y(), 21.2132, 1e-3);
-  const auto n_splits = std::count_if(ev.begin(), ev.end(), [](const GuidanceEvent& e) { return e.type == EventType::kSplit; });
+  const auto n_splits = std::count_if(
+      ev.begin(), ev.end(), [](const GuidanceEvent& e) { return e.type == EventType::kSplit; });
   EXPECT_EQ(n_splits, 2);
 }
 
@@ -107,7 +112,8 @@ TEST(SwarmGuidance, MirrorSplitsRightBranchUnderUav3) {
   const SwarmGuidance sg(five_uav_spec());
   const World w = world_at(sg.spec(), 500.2, Eigen::Vector3d(800, -10, 0));
   std::vector<GuidanceEvent> ev;
-  const GroupTable t = sg.update_groups(sg.initial_groups(), StepInput{0, 25.0, w.agents, w.tracks}, &ev);
+  const GroupTable t =
+      sg.update_groups(sg.initial_groups(), StepInput{0, 25.0, w.agents, w.tracks}, &ev);
   ASSERT_FALSE(ev.empty());
   EXPECT_EQ(ev[0].side, 1);
   EXPECT_EQ(ev[0].commanding, 5U);
@@ -126,9 +132,11 @@ TEST(SwarmGuidance, SplitDisabledClipsInstead) {
   const SwarmGuidance sg(spec);
   const World w = world_at(sg.spec(), 500.2, Eigen::Vector3d(800, 10, 0));
   std::vector<GuidanceEvent> ev;
-  const GroupTable t = sg.update_groups(sg.initial_groups(), StepInput{0, 25.0, w.agents, w.tracks}, &ev);
+  const GroupTable t =
+      sg.update_groups(sg.initial_groups(), StepInput{0, 25.0, w.agents, w.tracks}, &ev);
   ASSERT_EQ(t.groups.size(), 1U);
-  EXPECT_TRUE(std::any_of(ev.begin(), ev.end(), [](const GuidanceEvent& e) { return e.type == EventType::kLimitClip; }));
+  EXPECT_TRUE(std::any_of(ev.begin(), ev.end(),
+                          [](const GuidanceEvent& e) { return e.type == EventType::kLimitClip; }));
   const GroupCommand gc = sg.group_command(t.groups[0], StepInput{0, 25.0, w.agents, w.tracks});
   EXPECT_LE(std::abs(gc.omega), 0.1079 + 1e-9);
   EXPECT_TRUE(gc.saturated);
@@ -137,7 +145,8 @@ TEST(SwarmGuidance, SplitDisabledClipsInstead) {
 TEST(SwarmGuidance, NoConflictOutsideRecognitionRange) {
   const SwarmGuidance sg(five_uav_spec());
   const World w = world_at(sg.spec(), 100.0, Eigen::Vector3d(800, 10, 0));  // 700 m away
-  const GroupTable t = sg.update_groups(sg.initial_groups(), StepInput{0, 5.0, w.agents, w.tracks}, nullptr);
+  const GroupTable t =
+      sg.update_groups(sg.initial_groups(), StepInput{0, 5.0, w.agents, w.tracks}, nullptr);
   ASSERT_EQ(t.groups.size(), 1U);
   EXPECT_EQ(t.groups[0].mode, GroupMode::kCruise);
 }
@@ -150,7 +159,8 @@ TEST(SwarmGuidance, NonFiniteOwnStateGivesStatusAndFiniteCommand) {
   const GroupTable t0 = sg.initial_groups();
   const AgentOutput o = sg.command(3, t0, in);
   EXPECT_EQ(o.status, Status::kNonFiniteInput);
-  EXPECT_TRUE(std::isfinite(o.command.V_c) && std::isfinite(o.command.psi_c) && std::isfinite(o.command.gamma_c));
+  EXPECT_TRUE(std::isfinite(o.command.V_c) && std::isfinite(o.command.psi_c) &&
+              std::isfinite(o.command.gamma_c));
   // The others drop it from their group and fly on.
   std::vector<GuidanceEvent> ev;
   const GroupTable t = sg.update_groups(t0, in, &ev);
@@ -168,10 +178,13 @@ TEST(SwarmGuidance, NaNLeaderIsReplacedBySuccessor) {
   World w = world_at(sg.spec(), 100.0, Eigen::Vector3d(800, 10, 0));
   w.agents[0].alive = false;
   std::vector<GuidanceEvent> ev;
-  const GroupTable t = sg.update_groups(sg.initial_groups(), StepInput{0, 5.0, w.agents, w.tracks}, &ev);
+  const GroupTable t =
+      sg.update_groups(sg.initial_groups(), StepInput{0, 5.0, w.agents, w.tracks}, &ev);
   ASSERT_EQ(t.groups.size(), 1U);
   EXPECT_EQ(t.groups[0].leader, 2U);  // nearest slot to the lost leader, lowest id on a tie
-  EXPECT_TRUE(std::any_of(ev.begin(), ev.end(), [](const GuidanceEvent& e) { return e.type == EventType::kLeaderChanged; }));
+  EXPECT_TRUE(std::any_of(ev.begin(), ev.end(), [](const GuidanceEvent& e) {
+    return e.type == EventType::kLeaderChanged;
+  }));
 }
 
 TEST(SwarmGuidance, NaNObstacleTrackIsIgnored) {

@@ -1,9 +1,10 @@
 // Monte-Carlo encounters: no violation inside the envelope (a small sample here; the README's
 // figures come from `skein montecarlo --runs 10000`).
+#include "skein/sim/montecarlo.hpp"
+
 #include <gtest/gtest.h>
 
 #include "sim_support.hpp"
-#include "skein/sim/montecarlo.hpp"
 
 namespace skein::sim::test {
 namespace {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "sim_support.hpp"
+
 #include "skein/guidance/angles.hpp"
 
 namespace skein::sim::test {
@@ -69,7 +70,8 @@ TEST(PaperScenarioA, HeadingOnGoalBearingAt90s) {
   EXPECT_NEAR(leader->t, 90.0, 1e-9);
   for (const AgentTickRecord& r : f.record.states) {
     if (r.tick == leader->tick) {
-      const double bearing = std::atan2(0.0 - leader->state.p_W.y(), 3000.0 - leader->state.p_W.x());
+      const double bearing =
+          std::atan2(0.0 - leader->state.p_W.y(), 3000.0 - leader->state.p_W.x());
       EXPECT_LT(std::abs(guidance::wrap(r.state.psi - bearing)), 5.0 * guidance::kDegToRad)
           << "UAV " << r.id;
     }
@@ -123,7 +125,8 @@ TEST(PaperScenarioB, SplitsIntoPaperGroupsAndIsSafe) {
 // Check 13: the decisions and safety do not change with Δt.
 TEST(Robustness, DecisionsUnchangedAtOtherTimeSteps) {
   for (const char* dt : {"0.005", "0.02"}) {
-    expect_scenario_a(fly(load("paper_preserved", {std::string("time.dt_s=") + dt})), std::stod(dt));
+    expect_scenario_a(fly(load("paper_preserved", {std::string("time.dt_s=") + dt})),
+                      std::stod(dt));
     expect_scenario_b(fly(load("paper_split", {std::string("time.dt_s=") + dt})), std::stod(dt));
   }
 }

@@ -45,9 +45,9 @@ struct SlotInput {
 };
 
 struct SlotOutput {
-  double omega = 0.0;     // heading-rate command ω_j [rad/s]
-  double V_c = 0.0;       // speed command [m/s]
-  double gamma_c = 0.0;   // flight-path command [rad]
+  double omega = 0.0;                                // heading-rate command ω_j [rad/s]
+  double V_c = 0.0;                                  // speed command [m/s]
+  double gamma_c = 0.0;                              // flight-path command [rad]
   Eigen::Vector3d slot_W = Eigen::Vector3d::Zero();  // p_j* [m]
 };
 

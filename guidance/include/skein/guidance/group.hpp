@@ -34,17 +34,17 @@ struct Group {
   std::vector<AgentId> members;  // sorted by id; includes the leader
   GroupMode mode = GroupMode::kCruise;
   // Avoidance episode (valid while mode == kAvoid):
-  int side = 0;                          // s_G: +1 left, −1 right (vertical: +1 up, −1 down)
+  int side = 0;  // s_G: +1 left, −1 right (vertical: +1 up, −1 down)
   AvoidPlane plane = AvoidPlane::kHorizontal;
-  AgentId commanding = kNoAgent;         // c_G, whose DG command steers the group
-  ObstacleId obstacle = kNoObstacle;     // the obstacle being avoided
-  double omega_lim = 0.0;                // ω_lim,G(s_G) at decision [rad/s]
-  bool zeta_seen = false;                // ζ_G has been 1 in this episode
-  double mode_since = 0.0;               // sim time of the last mode change [s]
-  bool latched_side = false;             // side was imposed at birth (split subgroup)
+  AgentId commanding = kNoAgent;                     // c_G, whose DG command steers the group
+  ObstacleId obstacle = kNoObstacle;                 // the obstacle being avoided
+  double omega_lim = 0.0;                            // ω_lim,G(s_G) at decision [rad/s]
+  bool zeta_seen = false;                            // ζ_G has been 1 in this episode
+  double mode_since = 0.0;                           // sim time of the last mode change [s]
+  bool latched_side = false;                         // side was imposed at birth (split subgroup)
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  // where the group leader flies [m]
-  std::uint32_t epoch = 0;               // bumped on every change of membership or leader
-  double cruise_limit = 0.0;             // min(ω_lim,G(+1), ω_lim,G(−1)) at V_cruise [rad/s]
+  std::uint32_t epoch = 0;    // bumped on every change of membership or leader
+  double cruise_limit = 0.0;  // min(ω_lim,G(+1), ω_lim,G(−1)) at V_cruise [rad/s]
   // Last track of the avoided obstacle seen by any member, kept through radar dropouts.
   ObstacleTrack track;
   double track_time = 0.0;  // sim time of that track [s]
@@ -56,12 +56,12 @@ struct GroupTable {
 };
 
 enum class EventType : std::uint8_t {
-  kAvoidStart,   // group entered AVOID (side, commanding, ω_c, ω_lim, decision)
-  kAvoidEnd,     // group left AVOID (reason)
-  kSplit,        // a group split: parent and the new groups with leaders and sides
-  kLimitClip,    // |ω_c| > ω_lim with nothing left to split off: command clipped
-  kArrived,      // every member of a group reached its goal
-  kMemberLost,   // a member stopped being alive and was dropped
+  kAvoidStart,     // group entered AVOID (side, commanding, ω_c, ω_lim, decision)
+  kAvoidEnd,       // group left AVOID (reason)
+  kSplit,          // a group split: parent and the new groups with leaders and sides
+  kLimitClip,      // |ω_c| > ω_lim with nothing left to split off: command clipped
+  kArrived,        // every member of a group reached its goal
+  kMemberLost,     // a member stopped being alive and was dropped
   kLeaderChanged,  // the leader was lost; a successor took over
 };
 

@@ -34,7 +34,7 @@ struct VehicleLimits {
 
 enum class ExitRule {
   kConflictCleared,  // GUIDANCE.md §6.3: ζ = 0, goal-safe or passed (default)
-  kZetaOnly,         // the paper's literal Eq. 18: leave AVOID only when ζ = 0 (orbits; regression)
+  kZetaOnly,  // the paper's literal Eq. 18: leave AVOID only when ζ = 0 (orbits; regression)
 };
 
 enum class AvoidanceLaw {
@@ -54,8 +54,8 @@ struct AvoidanceParams {
   bool split_enabled = true;         // allow the formation split of §6.3 step 5
   ExitRule exit_rule = ExitRule::kConflictCleared;
   AvoidanceLaw law = AvoidanceLaw::kDgBoundaryLayer;
-  double dwell = 1.0;                // minimum time between AVOID exit and re-entry [s]
-  bool vertical_enabled = false;     // allow the vertical-plane channel and plane choice of §8.1
+  double dwell = 1.0;             // minimum time between AVOID exit and re-entry [s]
+  bool vertical_enabled = false;  // allow the vertical-plane channel and plane choice of §8.1
   double altitude_floor = -std::numeric_limits<double>::infinity();  // lowest z allowed [m]
 };
 

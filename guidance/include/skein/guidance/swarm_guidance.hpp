@@ -33,7 +33,7 @@ const char* to_string(Status s);
 
 struct StepInput {
   std::uint64_t tick = 0;
-  double t = 0.0;                       // sim time [s]
+  double t = 0.0;                         // sim time [s]
   std::span<const AgentSnapshot> agents;  // every agent of the spec, in spec order
   std::span<const TrackSet> tracks;       // radar tracks of this tick, any order, may miss agents
 };
@@ -114,6 +114,7 @@ class SwarmGuidance {
   double turn_limit(const Group& g, double v_leader, int side) const;
   void refresh_limits(Group& g) const;
   AgentId outermost(const Group& g, int side) const;
+  AgentId nearest_member(const std::vector<AgentId>& members, AgentId ref) const;
   Eigen::Vector3d slot_rel(AgentId id, AgentId leader) const;
   const AgentSnapshot* snapshot(const StepInput& in, AgentId id) const;
   Eigen::Vector3d group_goal(AgentId leader) const;

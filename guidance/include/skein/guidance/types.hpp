@@ -18,7 +18,7 @@ using AgentId = std::uint32_t;
 using ObstacleId = std::uint32_t;
 using GroupId = std::uint32_t;
 
-inline constexpr AgentId kNoAgent = 0;       // ids start at 1 (paper numbering)
+inline constexpr AgentId kNoAgent = 0;        // ids start at 1 (paper numbering)
 inline constexpr ObstacleId kNoObstacle = 0;  // obstacle ids start at 1
 
 // State X = [x, y, z, V, γ, ψ] of one point-mass UAV (paper Eq. 1, GUIDANCE.md §2).
@@ -69,8 +69,8 @@ struct TrackSet {
 struct AgentSnapshot {
   AgentId id = kNoAgent;
   VehicleState state;
-  bool alive = true;    // false: lost (fault) or excluded; guidance ignores it
-  bool arrived = false; // reached its goal; holds position, takes no part in avoidance
+  bool alive = true;     // false: lost (fault) or excluded; guidance ignores it
+  bool arrived = false;  // reached its goal; holds position, takes no part in avoidance
 };
 
 }  // namespace skein::guidance

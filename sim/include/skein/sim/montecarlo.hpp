@@ -14,25 +14,25 @@ namespace skein::sim {
 struct MonteCarloConfig {
   int runs = 1000;
   std::uint64_t seed = 1;
-  double offset_max = 120.0;      // |obstacle offset| across the leader's path ≤ this [m]
-  double radius_min = 20.0;       // R_p range [m]
+  double offset_max = 120.0;  // |obstacle offset| across the leader's path ≤ this [m]
+  double radius_min = 20.0;   // R_p range [m]
   double radius_max = 60.0;
-  double beta_max = 0.5;          // obstacle speed ≤ β_max · V_cruise
+  double beta_max = 0.5;            // obstacle speed ≤ β_max · V_cruise
   double range_margin_max = 250.0;  // R_rcg ∈ [f · d_req, d_req + this] [m]
   double range_factor_min = 1.0;    // f: below 1 also draws ranges under the feasibility bound
-  double dt = 0.01;               // [s]
+  double dt = 0.01;                 // [s]
 };
 
 struct EncounterResult {
   int run = 0;
-  double offset = 0.0;        // [m]
-  double radius = 0.0;        // R_p [m]
-  double speed = 0.0;         // obstacle speed [m/s]
-  double heading = 0.0;       // obstacle heading [rad]
+  double offset = 0.0;             // [m]
+  double radius = 0.0;             // R_p [m]
+  double speed = 0.0;              // obstacle speed [m/s]
+  double heading = 0.0;            // obstacle heading [rad]
   double recognition_range = 0.0;  // [m]
-  double d_req = 0.0;         // feasibility bound for the whole formation [m]
-  bool in_envelope = false;   // β ≤ β_max and R_rcg ≥ d_req
-  bool avoided = false;       // an avoidance episode started
+  double d_req = 0.0;              // feasibility bound for the whole formation [m]
+  bool in_envelope = false;        // β ≤ β_max and R_rcg ≥ d_req
+  bool avoided = false;            // an avoidance episode started
   bool split = false;
   bool violation = false;     // some agent closer than R_p
   double min_distance = 0.0;  // smallest agent–obstacle distance [m]

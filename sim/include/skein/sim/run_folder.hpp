@@ -9,6 +9,7 @@
 //   data files, unless WriteOptions::plots is false.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -29,6 +30,12 @@ struct WriteOptions {
 //   * on any failure while writing (the partial folder is removed; dir is left as it was).
 void write_run_folder(const std::string& dir, const RunRecord& rec,
                       const std::string& scenario_yaml, const WriteOptions& opts = {});
+
+// The mechanism behind write_run_folder(), for any folder: refuses a non-empty dir unless
+// overwrite (before writing anything), lets fill() write into a sibling dir + ".partial-<pid>",
+// then renames it into place; on failure the partial folder is removed and dir left as it was.
+void write_folder_atomically(const std::string& dir, bool overwrite,
+                             const std::function<void(const std::string& partial_dir)>& fill);
 
 // A short human-readable account of a summary (as from summarize()) for stdout: scenario,
 // decisions, splits, minimum distances against R_p, violations, time to goal.

@@ -63,12 +63,12 @@ struct EventRecord {
 struct RunRecord {
   scenario::Scenario scenario;
   std::string scenario_hash;
-  std::string producer;  // "sim" or "supervisor"
-  std::vector<AgentTickRecord> states;       // tick-major, agents in scenario order
+  std::string producer;                       // "sim" or "supervisor"
+  std::vector<AgentTickRecord> states;        // tick-major, agents in scenario order
   std::vector<SeparationRecord> separations;  // one per tick
   std::vector<EventRecord> events;            // in time order
   guidance::GroupTable final_groups;
-  double end_time = 0.0;   // sim time at the end of the run [s]
+  double end_time = 0.0;  // sim time at the end of the run [s]
   std::uint64_t ticks = 0;
 };
 

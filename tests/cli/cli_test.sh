@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# End-to-end checks of the `skein` command line: exit codes, error messages naming the file,
+# line and key, nothing written on bad input, compare of two runs. Usage: cli_test.sh SKEIN SCENARIOS
+set -u
+skein=$1
+scenarios=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+check() {  # check NAME EXPECTED_RC ACTUAL_RC
+  if [ "$2" != "$3" ]; then echo "FAIL $1: exit code $3, expected $2"; fail=1; else echo "ok   $1"; fi
+}
+
+"$skein" --help > "$work/help.txt" 2>&1; check "help" 0 $?
+grep -q "sim" "$work/help.txt" || { echo "FAIL help lists no sim"; fail=1; }
+
+# A malformed scenario: an unknown key on line 6 → exit 2, message with file:line: key, no folder.
+printf 'schema_version: 1\nname: bad\nformation:\n  count: 5\navoidance:\n  gain_k_per_sec: 0.3\n' > "$work/bad.yaml"
+"$skein" sim "$work/bad.yaml" --out "$work/out_bad" > "$work/bad.txt" 2>&1; check "unknown key" 2 $?
+grep -q "bad.yaml:6: avoidance.gain_k_per_sec" "$work/bad.txt" || { echo "FAIL message: $(cat "$work/bad.txt")"; fail=1; }
+[ ! -e "$work/out_bad" ] || { echo "FAIL a folder was written for a bad scenario"; fail=1; }
+ls "$work" | grep -q partial && { echo "FAIL a partial folder was left"; fail=1; }
+
+# A NaN where a number belongs.
+printf 'schema_version: 1\nname: nan\ngoal:\n  position_m: [.nan, 0, 0]\n' > "$work/nan.yaml"
+"$skein" sim "$work/nan.yaml" --out "$work/out_nan" > "$work/nan.txt" 2>&1; check "NaN value" 2 $?
+grep -q "nan.yaml:4" "$work/nan.txt" || { echo "FAIL NaN message: $(cat "$work/nan.txt")"; fail=1; }
+
+# A missing file and a bad override.
+"$skein" sim "$work/none.yaml" --out "$work/o1" > /dev/null 2>&1; check "missing file" 2 $?
+"$skein" sim "$scenarios/paper_split.yaml" --set avoidance.gain_k_per_s=abc --out "$work/o2" > "$work/set.txt" 2>&1
+check "bad override" 2 $?
+grep -q -- "--set avoidance.gain_k_per_s=abc" "$work/set.txt" || { echo "FAIL override message: $(cat "$work/set.txt")"; fail=1; }
+
+# A good flight → exit 0 and a complete folder; an existing folder is refused.
+"$skein" sim "$scenarios/paper_split.yaml" --out "$work/run_a" --no-plots --quiet; check "paper_split" 0 $?
+for f in scenario.yaml states.csv separations.csv events.csv summary.json; do
+  [ -s "$work/run_a/$f" ] || { echo "FAIL run folder lacks $f"; fail=1; }
+done
+"$skein" sim "$scenarios/paper_split.yaml" --out "$work/run_a" --no-plots --quiet 2> /dev/null
+check "existing folder refused" 2 $?
+
+# Splitting off in B-strict → a violation → exit 3, and the violation is in events.csv.
+"$skein" sim "$scenarios/split_needed.yaml" --set avoidance.split_enabled=false --out "$work/run_v" --no-plots --quiet 2> /dev/null
+check "violation exit code" 3 $?
+grep -q ",violation," "$work/run_v/events.csv" || { echo "FAIL no violation event"; fail=1; }
+
+# compare: identical runs → 0; different runs → 4.
+"$skein" sim "$scenarios/paper_split.yaml" --out "$work/run_b" --no-plots --quiet
+"$skein" compare "$work/run_a" "$work/run_b" > "$work/cmp.txt"; check "compare identical" 0 $?
+"$skein" compare "$work/run_a" "$work/run_v" > /dev/null; check "compare different" 4 $?
+
+if [ $fail -ne 0 ]; then echo "cli_test: FAILED"; exit 1; fi
+echo "cli_test: all checks passed"
