@@ -28,6 +28,7 @@ add_subdirectory(sim)
 # The distributed system (Fast DDS 2.9): wire types, adapters, the processes.
 add_subdirectory(idl)
 add_subdirectory(transport)
+add_subdirectory(agent)
 
 if(SKEIN_BUILD_BENCH)
   add_subdirectory(bench)

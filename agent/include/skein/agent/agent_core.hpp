@@ -1,0 +1,97 @@
+// One UAV of the distributed swarm, without DDS: the lockstep barrier and the guidance step.
+//
+// Tick k uses exactly every live agent's state of tick k and the radar tracks computed from
+// them (DESIGN.md §2). Every agent runs the replicated group update of the guidance core on the
+// same inputs, so all hold the same group table; each takes its own command and integrates its
+// own vehicle. The result is bit-identical to the reference simulator (sim::Simulator), which
+// performs the same computations in the same order.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "skein/guidance/sensing.hpp"
+#include "skein/guidance/swarm_guidance.hpp"
+#include "skein/scenario/scenario.hpp"
+
+namespace skein::agent {
+
+// What one AgentState sample carries, as plain values. Sample k holds the state at tick k and
+// the decisions of tick k − 1 (the command that was applied to reach it, mode and group).
+struct PeerState {
+  guidance::AgentId id = guidance::kNoAgent;
+  std::uint64_t tick = 0;
+  double t = 0.0;
+  guidance::VehicleState state;
+  guidance::VehicleCommand command;  // computed at tick − 1 (zero at tick 0)
+  double omega_cmd = 0.0;
+  guidance::GroupMode mode = guidance::GroupMode::kCruise;
+  guidance::GroupId group = 0;
+  guidance::AgentId leader = guidance::kNoAgent;
+  std::uint32_t group_epoch = 0;
+  bool arrived = false;
+  bool final = false;  // the last sample of the run: state unchanged, command of the last tick
+  guidance::OwnDgCommands dg;
+  bool zeta = false;
+};
+
+struct StepResult {
+  PeerState next;                             // to publish: tick + 1 (or final)
+  std::vector<guidance::GuidanceEvent> events;  // this tick's group events (same on every agent)
+  guidance::AgentOutput output;
+  bool finished = false;  // the run ends at this tick (next.final is set)
+};
+
+class AgentCore {
+ public:
+  // Throws std::invalid_argument when self is not an agent of the scenario.
+  AgentCore(const scenario::Scenario& s, guidance::AgentId self);
+
+  guidance::AgentId self() const { return self_; }
+  std::uint64_t tick() const { return tick_; }
+  const guidance::GroupTable& groups() const { return table_; }
+  const guidance::SwarmGuidance& guidance() const { return guidance_; }
+  const std::vector<guidance::AgentId>& agent_ids() const { return ids_; }
+
+  // The sample of tick 0.
+  PeerState initial_state() const;
+
+  // Hands over a validated peer (or own) state, or the radar's tracks for one agent. Samples of
+  // past ticks are ignored; samples of future ticks are kept until their tick comes.
+  void offer_state(const PeerState& s);
+  void offer_tracks(std::uint64_t tick, const guidance::TrackSet& tracks);
+
+  // The barrier: every agent in live has its state of the current tick, and (when the radar is
+  // live) the radar's tracks of this tick for every live agent.
+  bool ready(const std::set<guidance::AgentId>& live, bool radar_live) const;
+  // Which of live are still missing (for diagnostics).
+  std::vector<guidance::AgentId> missing(const std::set<guidance::AgentId>& live,
+                                         bool radar_live) const;
+
+  // Computes the current tick and advances to the next. Call only when ready().
+  StepResult step(const std::set<guidance::AgentId>& live);
+
+ private:
+  struct TickInbox {
+    std::map<guidance::AgentId, PeerState> states;
+    std::map<guidance::AgentId, guidance::TrackSet> tracks;
+  };
+
+  scenario::Scenario scenario_;
+  guidance::SwarmGuidance guidance_;
+  guidance::AgentId self_;
+  std::size_t self_index_;
+  std::vector<guidance::AgentId> ids_;
+  std::uint64_t tick_ = 0;
+  std::uint64_t last_tick_ = 0;
+  guidance::GroupTable table_;
+  std::vector<guidance::AgentSnapshot> last_known_;  // every agent's latest state
+  std::map<std::uint64_t, TickInbox> inbox_;
+  guidance::VehicleState own_;
+  bool own_arrived_ = false;
+};
+
+}  // namespace skein::agent

@@ -1,0 +1,123 @@
+// N AgentCores exchanging their samples in memory (each in its own order) fly exactly the
+// reference simulator's trajectory: the replicated design of the lockstep mode, without DDS.
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "skein/agent/agent_core.hpp"
+#include "skein/sim/simulator.hpp"
+
+namespace skein::agent {
+namespace {
+
+scenario::Scenario load(const std::string& name, const std::vector<std::string>& sets = {}) {
+  return scenario::load_scenario(std::string(SKEIN_SCENARIO_DIR) + "/" + name + ".yaml", sets);
+}
+
+// Flies the scenario with one AgentCore per agent and a radar computed from the published
+// states; returns every agent's published samples, tick-major.
+std::vector<PeerState> fly_replicated(const scenario::Scenario& s, std::uint64_t shuffle_seed) {
+  std::vector<AgentCore> cores;
+  for (const guidance::AgentSpec& a : s.agents) {
+    cores.emplace_back(s, a.id);
+  }
+  const guidance::RadarModel radar = sim::radar_model(s);
+  std::set<guidance::AgentId> live;
+  for (const guidance::AgentSpec& a : s.agents) {
+    live.insert(a.id);
+  }
+  std::vector<PeerState> current;
+  for (const AgentCore& c : cores) {
+    current.push_back(c.initial_state());
+  }
+  std::vector<PeerState> published = current;
+  std::mt19937_64 rng(shuffle_seed);
+  for (int guard = 0; guard < 100000; ++guard) {
+    // Delivery in a different order to every core.
+    for (AgentCore& c : cores) {
+      std::vector<PeerState> order = current;
+      std::shuffle(order.begin(), order.end(), rng);
+      for (const PeerState& p : order) {
+        c.offer_state(p);
+      }
+      for (const PeerState& p : order) {
+        c.offer_tracks(p.tick, guidance::radar_tracks(radar, p.id, p.state, s.obstacles, p.tick, p.t));
+      }
+    }
+    std::vector<PeerState> next;
+    bool finished = false;
+    for (AgentCore& c : cores) {
+      EXPECT_TRUE(c.ready(live, true));
+      const StepResult r = c.step(live);
+      next.push_back(r.next);
+      finished = r.finished;
+    }
+    for (const PeerState& p : next) {
+      published.push_back(p);
+    }
+    if (finished) {
+      break;
+    }
+    current = next;
+  }
+  return published;
+}
+
+void expect_identical_to_simulator(const char* name) {
+  // 50 s cover detection, the decision, the split and both exits (≈ 22–46 s) at a third of the
+  // cost of the whole flight.
+  const scenario::Scenario s = load(name, {"time.duration_s=50"});
+  const sim::RunRecord rec = sim::Simulator(s).run();
+  const std::vector<PeerState> pub = fly_replicated(s, 42);
+  const std::size_t n = s.agents.size();
+  // Sample k of agent i carries the state of row k; sample k + 1 the command of row k.
+  ASSERT_EQ(pub.size(), rec.states.size() + n) << name;
+  for (std::size_t row = 0; row < rec.states.size(); ++row) {
+    const sim::AgentTickRecord& r = rec.states[row];
+    const PeerState& here = pub[row];
+    const PeerState& after = pub[row + n];
+    ASSERT_EQ(here.id, r.id);
+    ASSERT_EQ(here.tick, r.tick);
+    ASSERT_EQ(here.state.p_W, r.state.p_W) << name << " row " << row;
+    ASSERT_EQ(here.state.V, r.state.V) << name << " row " << row;
+    ASSERT_EQ(here.state.psi, r.state.psi) << name << " row " << row;
+    ASSERT_EQ(here.state.gamma, r.state.gamma) << name << " row " << row;
+    ASSERT_EQ(after.command.psi_c, r.command.psi_c) << name << " row " << row;
+    ASSERT_EQ(after.command.V_c, r.command.V_c) << name << " row " << row;
+    ASSERT_EQ(after.mode, r.mode) << name << " row " << row;
+    ASSERT_EQ(after.group, r.group) << name << " row " << row;
+    ASSERT_EQ(after.leader, r.leader) << name << " row " << row;
+    ASSERT_EQ(here.arrived, r.arrived) << name << " row " << row;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_TRUE(pub[pub.size() - n + i].final);
+  }
+}
+
+TEST(AgentCore, ReplicatedFlightEqualsSimulatorBitForBit) {
+  for (const char* name : {"paper_preserved", "paper_split", "v9"}) {
+    expect_identical_to_simulator(name);
+  }
+}
+
+TEST(AgentCore, BarrierWaitsForEveryLiveAgentAndTheRadar) {
+  const scenario::Scenario s = load("paper_split");
+  AgentCore c(s, 3);
+  const std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
+  EXPECT_FALSE(c.ready(live, true));
+  AgentCore other(s, 1);
+  c.offer_state(other.initial_state());
+  c.offer_state(c.initial_state());
+  EXPECT_EQ(c.missing(live, false), (std::vector<guidance::AgentId>{2, 4, 5}));
+  EXPECT_FALSE(c.ready({1, 3}, true));  // tracks missing
+  EXPECT_TRUE(c.ready({1, 3}, false));  // radar not live: states suffice
+}
+
+TEST(AgentCore, UnknownSelfIdThrows) {
+  EXPECT_THROW(AgentCore(load("paper_split"), 9), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace skein::agent
