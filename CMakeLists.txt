@@ -29,6 +29,7 @@ add_subdirectory(sim)
 add_subdirectory(idl)
 add_subdirectory(transport)
 add_subdirectory(agent)
+add_subdirectory(supervisor)
 
 if(SKEIN_BUILD_BENCH)
   add_subdirectory(bench)

@@ -108,9 +108,9 @@ StepResult AgentCore::step(const std::set<guidance::AgentId>& live) {
   } else {
     r.output = guidance_.command(self_, table_, in);
   }
-  const bool all_arrived = std::all_of(agents.begin(), agents.end(), [](const guidance::AgentSnapshot& a) {
-    return a.arrived || !a.alive;
-  });
+  const bool all_arrived =
+      std::all_of(agents.begin(), agents.end(),
+                  [](const guidance::AgentSnapshot& a) { return a.arrived || !a.alive; });
   r.finished = k >= last_tick_ || (scenario_.stop_when_arrived && all_arrived);
 
   PeerState& p = r.next;

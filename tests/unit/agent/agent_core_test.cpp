@@ -1,13 +1,15 @@
 // N AgentCores exchanging their samples in memory (each in its own order) fly exactly the
 // reference simulator's trajectory: the replicated design of the lockstep mode, without DDS.
+#include "skein/agent/agent_core.hpp"
+
 #include <algorithm>
 #include <random>
 #include <set>
 
 #include <gtest/gtest.h>
 
-#include "skein/agent/agent_core.hpp"
 #include "skein/sim/simulator.hpp"
+#include "skein/supervisor/record_assembler.hpp"
 
 namespace skein::agent {
 namespace {
@@ -18,7 +20,9 @@ scenario::Scenario load(const std::string& name, const std::vector<std::string>&
 
 // Flies the scenario with one AgentCore per agent and a radar computed from the published
 // states; returns every agent's published samples, tick-major.
-std::vector<PeerState> fly_replicated(const scenario::Scenario& s, std::uint64_t shuffle_seed) {
+std::vector<PeerState> fly_replicated(
+    const scenario::Scenario& s, std::uint64_t shuffle_seed,
+    std::vector<std::vector<guidance::GuidanceEvent>>* events = nullptr) {
   std::vector<AgentCore> cores;
   for (const guidance::AgentSpec& a : s.agents) {
     cores.emplace_back(s, a.id);
@@ -43,7 +47,8 @@ std::vector<PeerState> fly_replicated(const scenario::Scenario& s, std::uint64_t
         c.offer_state(p);
       }
       for (const PeerState& p : order) {
-        c.offer_tracks(p.tick, guidance::radar_tracks(radar, p.id, p.state, s.obstacles, p.tick, p.t));
+        c.offer_tracks(p.tick,
+                       guidance::radar_tracks(radar, p.id, p.state, s.obstacles, p.tick, p.t));
       }
     }
     std::vector<PeerState> next;
@@ -53,6 +58,9 @@ std::vector<PeerState> fly_replicated(const scenario::Scenario& s, std::uint64_t
       const StepResult r = c.step(live);
       next.push_back(r.next);
       finished = r.finished;
+      if (events != nullptr && c.self() == cores.front().self()) {
+        events->push_back(r.events);
+      }
     }
     for (const PeerState& p : next) {
       published.push_back(p);
@@ -100,6 +108,47 @@ TEST(AgentCore, ReplicatedFlightEqualsSimulatorBitForBit) {
   for (const char* name : {"paper_preserved", "paper_split", "v9"}) {
     expect_identical_to_simulator(name);
   }
+}
+
+// The supervisor's assembler, fed the samples in a scrambled order, rebuilds the simulator's
+// record: the same states, separations and events.
+TEST(RecordAssembler, RebuildsTheSimulatorRecordFromSamples) {
+  const scenario::Scenario s = load("paper_split", {"time.duration_s=50"});
+  const sim::RunRecord rec = sim::Simulator(s).run();
+  std::vector<std::vector<guidance::GuidanceEvent>> events;
+  std::vector<PeerState> pub = fly_replicated(s, 7, &events);
+  std::mt19937_64 rng(3);
+  // Scramble within windows of a few ticks, as a network would.
+  for (std::size_t i = 0; i + 20 < pub.size(); i += 20) {
+    std::shuffle(pub.begin() + static_cast<std::ptrdiff_t>(i),
+                 pub.begin() + static_cast<std::ptrdiff_t>(i + 20), rng);
+  }
+  supervisor::RecordAssembler as(s);
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    for (std::size_t j = 0; j < events[k].size(); ++j) {
+      as.add_event(k, static_cast<std::uint32_t>(j), sim::to_record(events[k][j], k));
+    }
+  }
+  for (const PeerState& p : pub) {
+    as.add_state(p);
+    as.flush();
+  }
+  const sim::RunRecord got = as.finish();
+  EXPECT_TRUE(as.gaps().empty());
+  ASSERT_EQ(got.states.size(), rec.states.size());
+  for (std::size_t i = 0; i < rec.states.size(); ++i) {
+    ASSERT_EQ(got.states[i].state.p_W, rec.states[i].state.p_W) << i;
+    ASSERT_EQ(got.states[i].command.psi_c, rec.states[i].command.psi_c) << i;
+    ASSERT_EQ(got.states[i].group, rec.states[i].group) << i;
+  }
+  ASSERT_EQ(got.events.size(), rec.events.size());
+  for (std::size_t i = 0; i < rec.events.size(); ++i) {
+    EXPECT_EQ(got.events[i].type, rec.events[i].type) << i;
+    EXPECT_EQ(got.events[i].tick, rec.events[i].tick) << i;
+    EXPECT_EQ(got.events[i].group, rec.events[i].group) << i;
+  }
+  ASSERT_EQ(got.separations.size(), rec.separations.size());
+  EXPECT_EQ(got.separations.back().obstacle_distance, rec.separations.back().obstacle_distance);
 }
 
 TEST(AgentCore, BarrierWaitsForEveryLiveAgentAndTheRadar) {

@@ -39,7 +39,7 @@ struct PeerState {
 };
 
 struct StepResult {
-  PeerState next;                             // to publish: tick + 1 (or final)
+  PeerState next;                               // to publish: tick + 1 (or final)
   std::vector<guidance::GuidanceEvent> events;  // this tick's group events (same on every agent)
   guidance::AgentOutput output;
   bool finished = false;  // the run ends at this tick (next.final is set)

@@ -1,0 +1,4 @@
+# The supervisor's bookkeeping without DDS: rebuilds the simulator's RunRecord from samples.
+add_library(skein_supervisor_core src/record_assembler.cpp)
+target_include_directories(skein_supervisor_core PUBLIC include)
+target_link_libraries(skein_supervisor_core PUBLIC skein_agent_core skein_run PRIVATE skein_warnings)

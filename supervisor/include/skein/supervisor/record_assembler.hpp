@@ -1,0 +1,72 @@
+// The supervisor's bookkeeping, without DDS: rebuilds the reference simulator's RunRecord from
+// the agents' samples so the distributed run folder has the same rows, columns and summary.
+//
+// Row k of agent i needs two samples: sample k (the state at tick k) and sample k + 1 (the
+// command, mode and group computed at tick k). A tick is complete when every agent alive at that
+// tick has both; complete ticks are appended in order, each exactly once. Separations and
+// violations are measured as the simulator measures them; the agents' group events are put in
+// the order in which every agent computed them (their index within the tick).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "skein/agent/agent_core.hpp"
+#include "skein/sim/run_record.hpp"
+#include "skein/sim/separations.hpp"
+
+namespace skein::supervisor {
+
+struct Gap {
+  guidance::AgentId agent = guidance::kNoAgent;
+  std::uint64_t from_tick = 0;  // first missing tick
+  std::uint64_t to_tick = 0;    // last missing tick
+};
+
+class RecordAssembler {
+ public:
+  explicit RecordAssembler(const scenario::Scenario& s);
+
+  // A validated agent sample (any order, duplicates ignored).
+  void add_state(const agent::PeerState& p);
+  // A group event of tick `tick`, `index` its position in that tick's list.
+  void add_event(std::uint64_t tick, std::uint32_t index, const sim::EventRecord& e);
+  // The agent is no longer expected from tick `tick` on (lost, or its run ended).
+  void mark_lost(guidance::AgentId id, std::uint64_t tick);
+
+  // Appends every complete tick; returns how many were appended.
+  std::size_t flush();
+  // Ends the run: appends what is complete, reports the rest as gaps.
+  sim::RunRecord finish();
+
+  std::uint64_t next_tick() const { return next_tick_; }
+  const std::vector<Gap>& gaps() const { return gaps_; }
+  const sim::RunRecord& record() const { return record_; }
+  // Minimum distance so far (for live status) [m].
+  double min_obstacle_distance() const { return min_obstacle_; }
+  std::size_t violation_ticks() const { return violation_ticks_; }
+  bool finished() const { return finished_; }
+
+ private:
+  bool complete(std::uint64_t k) const;
+  void append(std::uint64_t k);
+
+  scenario::Scenario scenario_;
+  std::vector<guidance::AgentId> ids_;
+  std::map<std::uint64_t, std::map<guidance::AgentId, agent::PeerState>> samples_;
+  std::map<std::uint64_t, std::map<std::uint32_t, sim::EventRecord>> events_;
+  std::map<guidance::AgentId, std::uint64_t> lost_from_;
+  std::uint64_t next_tick_ = 0;
+  sim::RunRecord record_;
+  sim::ViolationMonitor monitor_;
+  std::vector<Gap> gaps_;
+  double min_obstacle_ = 1e300;
+  std::size_t violation_ticks_ = 0;
+  bool finished_ = false;
+  std::uint64_t final_tick_ = UINT64_MAX;  // tick of the agents' final samples
+};
+
+}  // namespace skein::supervisor

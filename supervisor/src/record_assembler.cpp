@@ -1,0 +1,150 @@
+#include "skein/supervisor/record_assembler.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace skein::supervisor {
+
+RecordAssembler::RecordAssembler(const scenario::Scenario& s) : scenario_(s), monitor_(s) {
+  for (const guidance::AgentSpec& a : s.agents) {
+    ids_.push_back(a.id);
+  }
+  record_.scenario = s;
+  record_.scenario_hash = scenario::scenario_hash(s);
+  record_.producer = "supervisor";
+}
+
+void RecordAssembler::add_state(const agent::PeerState& p) {
+  if (p.tick < next_tick_) {
+    return;  // already logged (exactly once)
+  }
+  samples_[p.tick].emplace(p.id, p);
+  if (p.final) {
+    final_tick_ = std::min(final_tick_, p.tick);
+  }
+}
+
+void RecordAssembler::add_event(std::uint64_t tick, std::uint32_t index,
+                                const sim::EventRecord& e) {
+  if (tick < next_tick_) {
+    return;
+  }
+  events_[tick].emplace(index, e);
+}
+
+void RecordAssembler::mark_lost(guidance::AgentId id, std::uint64_t tick) {
+  const auto it = lost_from_.find(id);
+  if (it == lost_from_.end() || tick < it->second) {
+    lost_from_[id] = tick;
+  }
+}
+
+bool RecordAssembler::complete(std::uint64_t k) const {
+  const auto here = samples_.find(k);
+  const auto after = samples_.find(k + 1);
+  for (guidance::AgentId id : ids_) {
+    const auto lost = lost_from_.find(id);
+    if (lost != lost_from_.end() && k >= lost->second) {
+      continue;
+    }
+    if (here == samples_.end() || here->second.count(id) == 0 || after == samples_.end() ||
+        after->second.count(id) == 0) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void RecordAssembler::append(std::uint64_t k) {
+  const std::size_t n = ids_.size();
+  std::vector<guidance::AgentSnapshot> snap(n);
+  const auto& here = samples_[k];
+  const auto& after = samples_[k + 1];
+  const double t = static_cast<double>(k) * scenario_.dt;
+  for (const auto& [tick_index, ev] : events_[k]) {
+    (void)tick_index;
+    record_.events.push_back(ev);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const guidance::AgentId id = ids_[i];
+    snap[i].id = id;
+    const auto h = here.find(id);
+    const auto a = after.find(id);
+    if (h == here.end() || a == after.end()) {
+      snap[i].alive = false;
+      snap[i].state.p_W = Eigen::Vector3d::Constant(std::nan(""));
+      continue;
+    }
+    snap[i].state = h->second.state;
+    snap[i].arrived = h->second.arrived;
+    sim::AgentTickRecord r;
+    r.tick = k;
+    r.t = t;
+    r.id = id;
+    r.state = h->second.state;
+    r.command = a->second.command;
+    r.mode = a->second.mode;
+    r.group = a->second.group;
+    r.leader = a->second.leader;
+    r.omega_cmd = a->second.omega_cmd;
+    r.alive = true;
+    r.arrived = h->second.arrived;
+    record_.states.push_back(r);
+  }
+  record_.separations.push_back(sim::measure_separations(k, t, snap, scenario_.obstacles));
+  const sim::SeparationRecord& sep = record_.separations.back();
+  bool violating = false;
+  for (std::size_t j = 0; j < sep.obstacle_distance.size(); ++j) {
+    const double d = sep.obstacle_distance[j];
+    if (std::isfinite(d)) {
+      min_obstacle_ = std::min(min_obstacle_, d);
+      violating =
+          violating || d < scenario_.obstacles[j % scenario_.obstacles.size()].safety_radius;
+    }
+  }
+  violation_ticks_ += violating ? 1 : 0;
+  for (sim::EventRecord& e : monitor_.update(sep)) {
+    record_.events.push_back(std::move(e));
+  }
+  samples_.erase(samples_.begin(), samples_.upper_bound(k));
+  events_.erase(events_.begin(), events_.upper_bound(k));
+  record_.ticks = k + 1;
+  record_.end_time = t;
+  next_tick_ = k + 1;
+  if (k + 1 >= final_tick_) {
+    finished_ = true;
+  }
+}
+
+std::size_t RecordAssembler::flush() {
+  std::size_t appended = 0;
+  while (!finished_ && complete(next_tick_)) {
+    append(next_tick_);
+    ++appended;
+  }
+  return appended;
+}
+
+sim::RunRecord RecordAssembler::finish() {
+  flush();
+  // Whatever is left is a hole in the record: say which agents and ticks.
+  if (!finished_) {
+    for (guidance::AgentId id : ids_) {
+      std::uint64_t first = UINT64_MAX;
+      std::uint64_t last = 0;
+      for (const auto& [k, m] : samples_) {
+        (void)m;
+        if (k >= next_tick_ && samples_.at(k).count(id) == 0) {
+          first = std::min(first, k);
+          last = std::max(last, k);
+        }
+      }
+      if (first != UINT64_MAX) {
+        gaps_.push_back(Gap{id, first, last});
+      }
+    }
+  }
+  return record_;
+}
+
+}  // namespace skein::supervisor
