@@ -1,1 +1,39 @@
-# wire types (owner: transport helper)
+# The wire contract: one topic type per .idl (module skein::msg), generated into C++ by
+# fastddsgen at BUILD time and compiled into skein_idl. Generated code is never committed.
+# fastddsgen 2.3.0 writes four files per IDL:
+#   <Name>.h  <Name>.cxx  <Name>PubSubTypes.h  <Name>PubSubTypes.cxx
+# (no TypeObject files without -typeobject), and needs the output directory to exist.
+# They go to ${CMAKE_CURRENT_BINARY_DIR}/gen/skein/msg, so that users write
+# #include "skein/msg/Event.h" and names as generic as Event.h or Control.h cannot collide.
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_program(SKEIN_FASTDDSGEN fastddsgen REQUIRED DOC "eProsima fastddsgen (Debian package fastddsgen)")
+
+set(SKEIN_IDL_TYPES AgentState RadarTrack GroupDecision Event Control)
+set(SKEIN_IDL_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(SKEIN_IDL_GEN_DIR ${SKEIN_IDL_INCLUDE_DIR}/skein/msg)
+
+set(SKEIN_IDL_SOURCES)
+foreach(type IN LISTS SKEIN_IDL_TYPES)
+  set(idl ${CMAKE_CURRENT_SOURCE_DIR}/${type}.idl)
+  set(outputs
+    ${SKEIN_IDL_GEN_DIR}/${type}.h
+    ${SKEIN_IDL_GEN_DIR}/${type}.cxx
+    ${SKEIN_IDL_GEN_DIR}/${type}PubSubTypes.h
+    ${SKEIN_IDL_GEN_DIR}/${type}PubSubTypes.cxx)
+  add_custom_command(
+    OUTPUT ${outputs}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${SKEIN_IDL_GEN_DIR}
+    COMMAND ${SKEIN_FASTDDSGEN} -replace -d ${SKEIN_IDL_GEN_DIR} ${idl}
+    DEPENDS ${idl}
+    COMMENT "fastddsgen ${type}.idl"
+    VERBATIM)
+  list(APPEND SKEIN_IDL_SOURCES ${outputs})
+endforeach()
+
+add_library(skein_idl STATIC ${SKEIN_IDL_SOURCES})
+add_library(skein::idl ALIAS skein_idl)
+# The generated code is not warnings-clean: SYSTEM include directory, no skein_warnings.
+target_include_directories(skein_idl SYSTEM PUBLIC ${SKEIN_IDL_INCLUDE_DIR})
+target_link_libraries(skein_idl PUBLIC fastrtps fastcdr)
+set_target_properties(skein_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -19,8 +19,3 @@ add_library(skein::simulator ALIAS skein_simulator)
 target_include_directories(skein_simulator PUBLIC include)
 target_link_libraries(skein_simulator PUBLIC skein_run skein_scenario skein_guidance
                       PRIVATE skein_warnings)
-
-# The command-line front end: skein sim | montecarlo | compare.
-add_executable(skein src/main.cpp)
-target_link_libraries(skein PRIVATE skein_simulator skein_run skein_scenario CLI11::CLI11
-                      skein_warnings)

@@ -2,3 +2,9 @@
 add_library(skein_supervisor_core src/record_assembler.cpp)
 target_include_directories(skein_supervisor_core PUBLIC include)
 target_link_libraries(skein_supervisor_core PUBLIC skein_agent_core skein_run PRIVATE skein_warnings)
+
+# The supervisor process.
+add_library(skein_supervisor_app src/supervisor_app.cpp)
+target_include_directories(skein_supervisor_app PUBLIC include)
+target_link_libraries(skein_supervisor_app PUBLIC skein_supervisor_core skein_app_common
+                      PRIVATE skein_warnings)

@@ -26,3 +26,4 @@ add_test(NAME cli.end_to_end
                  ${PROJECT_SOURCE_DIR}/scenarios)
 set_tests_properties(cli.end_to_end PROPERTIES LABELS "cli" TIMEOUT 120)
 add_subdirectory(lint)
+add_subdirectory(process)

@@ -122,6 +122,9 @@ StepResult AgentCore::step(const std::set<guidance::AgentId>& live) {
   p.leader = r.output.leader;
   p.group_epoch = mine != nullptr ? mine->epoch : 0;
   p.dg = guidance_.own_dg_commands(self_, table_, in);
+  for (const guidance::GuidanceEvent& e : r.events) {
+    p.event_count += e.leader == self_ ? 1U : 0U;
+  }
   for (const guidance::ObstacleTrack& tr : tracks[self_index_].tracks) {
     p.zeta = p.zeta || tr.zeta;
   }

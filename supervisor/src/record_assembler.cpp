@@ -51,6 +51,21 @@ bool RecordAssembler::complete(std::uint64_t k) const {
         after->second.count(id) == 0) {
       return false;
     }
+    // The agent's group events of tick k travel on another topic: wait for all it announced.
+    const std::uint32_t expected = after->second.at(id).event_count;
+    if (expected > 0) {
+      std::uint32_t have = 0;
+      const auto ev = events_.find(k);
+      if (ev != events_.end()) {
+        for (const auto& [index, e] : ev->second) {
+          (void)index;
+          have += e.leader == id ? 1U : 0U;
+        }
+      }
+      if (have < expected) {
+        return false;
+      }
+    }
   }
   return true;
 }
@@ -127,6 +142,25 @@ std::size_t RecordAssembler::flush() {
 
 sim::RunRecord RecordAssembler::finish() {
   flush();
+  // The groups at the end, from every agent's last row.
+  record_.final_groups.groups.clear();
+  std::map<guidance::GroupId, guidance::Group> groups;
+  std::map<guidance::AgentId, const sim::AgentTickRecord*> last_row;
+  for (const sim::AgentTickRecord& r : record_.states) {
+    last_row[r.id] = &r;
+  }
+  for (const auto& [id, r] : last_row) {
+    guidance::Group& g = groups[r->group];
+    g.id = r->group;
+    g.leader = r->leader;
+    g.members.push_back(id);
+    g.mode = r->mode;
+  }
+  for (auto& [gid, g] : groups) {
+    (void)gid;
+    std::sort(g.members.begin(), g.members.end());
+    record_.final_groups.groups.push_back(g);
+  }
   // Whatever is left is a hole in the record: say which agents and ticks.
   if (!finished_) {
     for (guidance::AgentId id : ids_) {

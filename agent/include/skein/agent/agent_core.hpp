@@ -36,6 +36,7 @@ struct PeerState {
   bool final = false;  // the last sample of the run: state unchanged, command of the last tick
   guidance::OwnDgCommands dg;
   bool zeta = false;
+  std::uint32_t event_count = 0;  // group events this agent publishes for tick − 1 (as leader)
 };
 
 struct StepResult {

@@ -1,8 +1,12 @@
-// skein — command-line front end of the reference simulator.
+// skein — the command line: the reference simulator and the distributed swarm.
 //
 //   skein sim SCENARIO.yaml [--out DIR] [--set key=value …] [--force] [--no-plots] [--quiet]
 //   skein montecarlo [--runs N] [--seed S] [--scenario FILE] [--out DIR] [--set …]
 //   skein compare RUN_A RUN_B
+//   skein run SCENARIO.yaml [--out DIR] [--domain D] [--set …]     (every role as a process)
+//   skein agent --id N --scenario FILE [--domain D] …               (one role alone)
+//   skein radar --scenario FILE …
+//   skein supervisor --scenario FILE --out DIR …
 //
 // Exit codes: 0 success (no violation); 1 internal error; 2 bad usage or bad input (nothing
 // written); 3 the flight had a violation (agent closer than R_p, or the Monte-Carlo envelope
@@ -20,6 +24,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "skein/agent/agent_app.hpp"
+#include "skein/launcher/run.hpp"
+#include "skein/obstacle_sensor/radar_app.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/sim/compare.hpp"
 #include "skein/sim/montecarlo.hpp"
@@ -27,6 +34,7 @@
 #include "skein/sim/run_folder.hpp"
 #include "skein/sim/simulator.hpp"
 #include "skein/sim/summary.hpp"
+#include "skein/supervisor/supervisor_app.hpp"
 
 namespace {
 
@@ -207,6 +215,59 @@ int main(int argc, char** argv) {
   cmp->add_option("run_a", run_a, "First run folder")->required();
   cmp->add_option("run_b", run_b, "Second run folder")->required();
 
+  // The distributed roles share these options.
+  skein::app::CommonOptions common;
+  auto add_common = [&common](CLI::App* c, bool scenario_positional) {
+    if (scenario_positional) {
+      c->add_option("scenario", common.scenario_path, "Scenario YAML file")->required();
+    } else {
+      c->add_option("--scenario", common.scenario_path, "Scenario YAML file")->required();
+    }
+    c->add_option("--set", common.sets,
+                  "Override a scenario key (every process must get the same)");
+    c->add_option("--domain", common.domain_id, "DDS domain id")->check(CLI::Range(0, 101));
+    c->add_flag("--loopback", common.loopback, "Loopback-only transport profile (tests)");
+    c->add_option("--startup-timeout", common.startup_timeout_s,
+                  "Discovery wait before tick 0 [s]");
+    c->add_option("--stall-timeout", common.stall_timeout_s,
+                  "Longest wait for one lockstep tick [s]");
+  };
+  skein::launcher::RunOptions run_opts;
+  CLI::App* run =
+      app.add_subcommand("run", "Fly a scenario as separate processes over DDS (lockstep)");
+  add_common(run, true);
+  run->add_option("--out", run_opts.out, "Run folder (default runs/<name>-<time>)");
+  run->add_flag("--force", run_opts.force, "Replace an existing run folder");
+  run->add_option("--start-order", run_opts.start_order,
+                  "default | agents-first | reverse | random");
+  run->add_option("--start-gap-ms", run_opts.start_gap_ms, "Pause between two process starts [ms]");
+  bool run_no_plots = false;
+  run->add_flag("--no-plots", run_no_plots, "Do not render PNG plots");
+  std::string mode = "lockstep";
+  run->add_option("--mode", mode, "lockstep (realtime: not yet)")
+      ->check(CLI::IsMember({"lockstep"}));
+
+  skein::agent::AgentOptions agent_opts;
+  CLI::App* agent = app.add_subcommand("agent", "One UAV as its own process");
+  add_common(agent, false);
+  agent->add_option("--id", agent_opts.id, "Agent id (1..N)")->required();
+  bool no_supervisor = false;
+  agent->add_flag("--no-supervisor", no_supervisor, "Do not wait for a supervisor before tick 0");
+
+  skein::obstacle_sensor::RadarOptions radar_opts;
+  CLI::App* radar = app.add_subcommand("radar", "The simulated radar as its own process");
+  add_common(radar, false);
+  radar->add_flag("--no-supervisor", no_supervisor, "Do not wait for a supervisor");
+
+  skein::supervisor::SupervisorOptions sup_opts;
+  CLI::App* sup = app.add_subcommand("supervisor", "Log the run and write the run folder");
+  add_common(sup, false);
+  sup->add_option("--out", sup_opts.out, "Run folder")->required();
+  sup->add_flag("--force", sup_opts.force, "Replace an existing run folder");
+  bool sup_no_plots = false;
+  sup->add_flag("--no-plots", sup_no_plots, "Do not render PNG plots");
+  sup->add_flag("--quiet", sup_opts.quiet, "No live status");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -222,6 +283,30 @@ int main(int argc, char** argv) {
     }
     if (cmp->parsed()) {
       return cmd_compare(run_a, run_b);
+    }
+    if (run->parsed()) {
+      run_opts.common = common;
+      run_opts.plots = !run_no_plots;
+      if (run_opts.out.empty()) {
+        run_opts.out =
+            default_out(skein::scenario::load_scenario(common.scenario_path, common.sets).name);
+      }
+      return skein::launcher::run_swarm(run_opts);
+    }
+    if (agent->parsed()) {
+      agent_opts.common = common;
+      agent_opts.expect_supervisor = !no_supervisor;
+      return skein::agent::run_agent(agent_opts);
+    }
+    if (radar->parsed()) {
+      radar_opts.common = common;
+      radar_opts.expect_supervisor = !no_supervisor;
+      return skein::obstacle_sensor::run_radar(radar_opts);
+    }
+    if (sup->parsed()) {
+      sup_opts.common = common;
+      sup_opts.plots = !sup_no_plots;
+      return skein::supervisor::run_supervisor(sup_opts);
     }
   } catch (const skein::scenario::ScenarioError& e) {
     std::cerr << "error: " << e.what() << "\n";

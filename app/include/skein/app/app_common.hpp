@@ -1,0 +1,74 @@
+// What every Skein process shares: its command-line options, the scenario it flies, its DDS
+// participant and the one receive path (ReceiveGate) every sample passes before guidance or the
+// supervisor sees it. Thin wiring only: no guidance maths here.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "skein/agent/agent_core.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/sim/run_record.hpp"
+#include "skein/transport/convert.hpp"
+#include "skein/transport/participant.hpp"
+#include "skein/transport/receive_gate.hpp"
+
+namespace skein::app {
+
+struct CommonOptions {
+  std::string scenario_path;
+  std::vector<std::string> sets;  // --set overrides
+  int domain_id = 0;
+  bool loopback = false;            // the loopback-only participant profile (tests)
+  double startup_timeout_s = 30.0;  // discovery wait before tick 0
+  double stall_timeout_s = 20.0;    // a lockstep tick that waits longer is an error
+};
+
+// The resolved scenario, its hash as text and as the number on the wire.
+struct LoadedScenario {
+  scenario::Scenario s;
+  std::string hash_text;
+  std::uint64_t hash = 0;
+};
+LoadedScenario load(const CommonOptions& o);
+
+transport::Participant make_participant(const CommonOptions& o, const std::string& role,
+                                        std::uint32_t id);
+transport::GateConfig gate_config(const LoadedScenario& ls);
+
+// Logs a rejected sample on stderr: "<role>: rejected <stream> (<reason>, n so far): message".
+transport::RejectLog reject_logger(const std::string& who);
+
+// AgentState ⇄ the agent core's PeerState.
+msg::AgentState to_msg(const agent::PeerState& p, const LoadedScenario& ls,
+                       std::uint64_t incarnation);
+agent::PeerState peer_from_msg(const msg::AgentState& m);
+
+// Event ⇄ the run folder's EventRecord (index: position within its tick's list).
+msg::Event to_msg(const sim::EventRecord& e, const LoadedScenario& ls, const std::string& source,
+                  std::uint32_t index);
+sim::EventRecord event_from_msg(const msg::Event& m, std::uint32_t* index);
+
+// Writes msg, retrying while the writer's history is full of samples a slow reliable reader
+// (typically the supervisor) has not acknowledged yet: lockstep samples must never be lost, so a
+// slow reader slows the writer down instead. false after timeout_s.
+template <class Msg>
+bool write_reliably(transport::Writer<Msg>& w, const Msg& m, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(timeout_s));
+  while (!w.write(m)) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::uint64_t random_incarnation();
+std::int64_t realtime_ns();
+
+}  // namespace skein::app

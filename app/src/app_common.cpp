@@ -1,0 +1,161 @@
+#include "skein/app/app_common.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <stdexcept>
+
+namespace skein::app {
+
+LoadedScenario load(const CommonOptions& o) {
+  LoadedScenario ls;
+  ls.s = scenario::load_scenario(o.scenario_path, o.sets);
+  ls.hash_text = scenario::scenario_hash(ls.s);
+  const std::optional<std::uint64_t> h = transport::parse_scenario_hash(ls.hash_text);
+  if (!h) {
+    throw std::runtime_error("cannot parse scenario hash " + ls.hash_text);
+  }
+  ls.hash = *h;
+  return ls;
+}
+
+transport::Participant make_participant(const CommonOptions& o, const std::string& role,
+                                        std::uint32_t id) {
+  transport::ParticipantOptions po;
+  po.domain_id = o.domain_id;
+  po.profile = o.loopback ? std::string(transport::kLoopbackProfile)
+                          : std::string(transport::kParticipantProfile);
+  po.role = role;
+  po.id = id;
+  return transport::Participant(po);
+}
+
+transport::GateConfig gate_config(const LoadedScenario& ls) {
+  transport::GateConfig c;
+  c.scenario_hash = ls.hash;
+  c.agents = ls.s.agents;
+  for (const guidance::Obstacle& ob : ls.s.obstacles) {
+    c.obstacles.push_back(ob.id);
+  }
+  return c;
+}
+
+transport::RejectLog reject_logger(const std::string& who) {
+  return [who](const transport::Rejection& r) {
+    std::fprintf(stderr, "%s: rejected %s (%s, %llu so far): %s\n", who.c_str(),
+                 transport::to_string(r.stream), transport::to_string(r.reason),
+                 static_cast<unsigned long long>(r.count), r.message.c_str());
+  };
+}
+
+msg::AgentState to_msg(const agent::PeerState& p, const LoadedScenario& ls,
+                       std::uint64_t incarnation) {
+  transport::AgentStateValues v;
+  v.tick = p.tick;
+  v.t = p.t;
+  v.scenario_hash = ls.hash;
+  v.incarnation = incarnation;
+  v.snapshot.id = p.id;
+  v.snapshot.state = p.state;
+  v.snapshot.alive = true;
+  v.snapshot.arrived = p.arrived;
+  v.command = p.command;
+  v.omega_cmd = p.omega_cmd;
+  v.mode = p.mode;
+  v.group = p.group;
+  v.leader = p.leader;
+  v.group_epoch = p.group_epoch;
+  v.zeta = p.zeta;
+  v.dg = p.dg;
+  v.publish_time_ns = realtime_ns();
+  msg::AgentState m = transport::to_msg(v);
+  m.last_sample(p.final);
+  m.event_count(p.event_count);
+  return m;
+}
+
+agent::PeerState peer_from_msg(const msg::AgentState& m) {
+  const transport::AgentStateValues v = transport::from_msg(m);
+  agent::PeerState p;
+  p.id = v.snapshot.id;
+  p.tick = v.tick;
+  p.t = v.t;
+  p.state = v.snapshot.state;
+  p.command = v.command;
+  p.omega_cmd = v.omega_cmd;
+  p.mode = v.mode;
+  p.group = v.group;
+  p.leader = v.leader;
+  p.group_epoch = v.group_epoch;
+  p.arrived = v.snapshot.arrived;
+  p.final = m.last_sample();
+  p.event_count = m.event_count();
+  p.dg = v.dg;
+  p.zeta = v.zeta;
+  return p;
+}
+
+msg::Event to_msg(const sim::EventRecord& e, const LoadedScenario& ls, const std::string& source,
+                  std::uint32_t index) {
+  transport::EventValues v;
+  v.tick = e.tick;
+  v.t = e.t;
+  v.scenario_hash = ls.hash;
+  v.source = source;
+  v.type = e.type;
+  v.group = e.group;
+  v.agent = e.agent;
+  v.leader = e.leader;
+  v.members = e.members;
+  v.side = e.side;
+  v.plane = e.plane;
+  v.commanding = e.commanding;
+  v.omega_c = e.omega_c;
+  v.omega_lim = e.omega_lim;
+  v.parent = e.parent;
+  v.detail = e.detail;
+  msg::Event m;
+  if (!transport::to_msg(v, m)) {
+    throw std::runtime_error("event " + e.type + " does not fit the Event type's bounds");
+  }
+  m.index_in_tick(index);
+  return m;
+}
+
+sim::EventRecord event_from_msg(const msg::Event& m, std::uint32_t* index) {
+  const transport::EventValues v = transport::from_msg(m);
+  sim::EventRecord e;
+  e.t = v.t;
+  e.tick = v.tick;
+  e.type = v.type;
+  e.group = v.group;
+  e.agent = v.agent;
+  e.leader = v.leader;
+  e.members = v.members;
+  e.side = v.side;
+  e.plane = v.plane;
+  e.commanding = v.commanding;
+  e.omega_c = v.omega_c;
+  e.omega_lim = v.omega_lim;
+  e.parent = v.parent;
+  e.detail = v.detail;
+  if (index != nullptr) {
+    *index = m.index_in_tick();
+  }
+  return e;
+}
+
+std::uint64_t random_incarnation() {
+  std::random_device rd;
+  return (static_cast<std::uint64_t>(rd()) << 32U) ^ rd() ^
+         static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+}
+
+std::int64_t realtime_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace skein::app

@@ -1,0 +1,9 @@
+# The launcher (skein run) and the command line of every role.
+add_library(skein_launcher src/processes.cpp src/run.cpp)
+target_include_directories(skein_launcher PUBLIC include)
+target_link_libraries(skein_launcher PUBLIC skein_app_common PRIVATE skein_warnings)
+
+add_executable(skein src/main.cpp)
+target_link_libraries(skein PRIVATE skein_launcher skein_agent_app skein_radar_app
+                      skein_supervisor_app skein_simulator skein_run skein_scenario CLI11::CLI11
+                      skein_warnings)

@@ -1,0 +1,57 @@
+// Child processes of the launcher: start by fork/exec, signal by PID, reap, and clean up the
+// shared-memory files that Fast DDS leaves behind when a process is killed.
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace skein::launcher {
+
+struct Child {
+  std::string name;  // "agent 3", "radar", "supervisor"
+  pid_t pid = -1;
+  bool running = false;
+  int status = 0;  // waitpid status once reaped
+};
+
+class ProcessGroup {
+ public:
+  ProcessGroup();   // blocks SIGCHLD, SIGINT and SIGTERM in this thread (for sigtimedwait)
+  ~ProcessGroup();  // SIGTERM then SIGKILL to every child still running, reaps them
+  ProcessGroup(const ProcessGroup&) = delete;
+  ProcessGroup& operator=(const ProcessGroup&) = delete;
+
+  // Starts argv[0] (a path) with argv; throws std::runtime_error when fork or exec fails.
+  pid_t spawn(const std::string& name, const std::vector<std::string>& argv);
+
+  // Waits for a child to end or for SIGINT/SIGTERM, up to timeout. Returns the name of the child
+  // that ended ("" on timeout); *interrupted is set when a signal asked us to stop.
+  std::string wait_any(std::chrono::milliseconds timeout, bool* interrupted);
+
+  void signal_all(int sig);  // only our own children, by PID
+  // SIGTERM, wait up to grace, then SIGKILL what is left; reaps all.
+  void stop_all(std::chrono::milliseconds grace);
+
+  const std::vector<Child>& children() const { return children_; }
+  bool all_done() const;
+  const Child* find(const std::string& name) const;
+  // Exit code of a reaped child: its exit status, or 128 + signal.
+  static int exit_code(const Child& c);
+
+ private:
+  bool reap(bool block);
+  std::vector<Child> children_;
+  sigset_t old_mask_{};
+};
+
+// Names of the Fast DDS files in /dev/shm now.
+std::set<std::string> shm_files();
+// Removes the Fast DDS files of /dev/shm that appeared since `before` and that no process holds
+// open any more (those of our killed children). Returns how many were removed.
+int remove_stale_shm(const std::set<std::string>& before);
+
+}  // namespace skein::launcher

@@ -1,0 +1,26 @@
+// `skein run SCENARIO.yaml …`: starts the supervisor, the radar and N agents as separate
+// processes on their own DDS domain, waits for them, stops everything cleanly (SIGINT/SIGTERM
+// forwarded, no orphans, the shared-memory files of our killed processes removed) and returns
+// the supervisor's verdict.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "skein/app/app_common.hpp"
+
+namespace skein::launcher {
+
+struct RunOptions {
+  app::CommonOptions common;
+  std::string out;
+  bool force = false;
+  bool plots = true;
+  std::string start_order = "default";  // default | agents-first | reverse | random
+  int start_gap_ms = 0;                 // pause between two starts (makes the order matter)
+  std::string self_exe;                 // the skein binary (default /proc/self/exe)
+};
+
+int run_swarm(const RunOptions& o);
+
+}  // namespace skein::launcher

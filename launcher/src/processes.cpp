@@ -1,0 +1,239 @@
+#include "skein/launcher/processes.hpp"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <pthread.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+namespace skein::launcher {
+
+ProcessGroup::ProcessGroup() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGCHLD);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, &old_mask_);
+}
+
+ProcessGroup::~ProcessGroup() {
+  stop_all(std::chrono::milliseconds(2000));
+  pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
+}
+
+pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  args.reserve(argv.size() + 1);
+  for (const std::string& a : argv) {
+    args.push_back(const_cast<char*>(a.c_str()));
+  }
+  args.push_back(nullptr);
+  int pipefd[2];
+  if (pipe2(pipefd, O_CLOEXEC) != 0) {
+    throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
+  }
+  const pid_t pid = fork();
+  if (pid < 0) {
+    throw std::runtime_error("fork: " + std::string(std::strerror(errno)));
+  }
+  if (pid == 0) {
+    // Child: default signal mask, then exec. On failure, tell the parent through the pipe.
+    pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
+    close(pipefd[0]);
+    execv(args[0], args.data());
+    const int err = errno;
+    (void)!write(pipefd[1], &err, sizeof err);
+    _exit(127);
+  }
+  close(pipefd[1]);
+  int err = 0;
+  const ssize_t n = read(pipefd[0], &err, sizeof err);
+  close(pipefd[0]);
+  if (n == static_cast<ssize_t>(sizeof err)) {
+    waitpid(pid, nullptr, 0);
+    throw std::runtime_error("cannot start " + name + " (" + argv[0] + "): " + std::strerror(err));
+  }
+  children_.push_back(Child{name, pid, true, 0});
+  return pid;
+}
+
+bool ProcessGroup::reap(bool block) {
+  bool any = false;
+  for (Child& c : children_) {
+    if (!c.running) {
+      continue;
+    }
+    int status = 0;
+    const pid_t r = waitpid(c.pid, &status, block ? 0 : WNOHANG);
+    if (r == c.pid) {
+      c.running = false;
+      c.status = status;
+      any = true;
+    }
+  }
+  return any;
+}
+
+std::string ProcessGroup::wait_any(std::chrono::milliseconds timeout, bool* interrupted) {
+  std::vector<bool> was;
+  for (const Child& c : children_) {
+    was.push_back(c.running);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGCHLD);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  for (;;) {
+    reap(false);
+    for (std::size_t i = 0; i < children_.size(); ++i) {
+      if (was[i] && !children_[i].running) {
+        return children_[i].name;
+      }
+    }
+    const auto left = deadline - std::chrono::steady_clock::now();
+    if (left <= std::chrono::nanoseconds(0)) {
+      return "";
+    }
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+    timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
+    const int sig = sigtimedwait(&set, nullptr, &ts);
+    if (sig == SIGINT || sig == SIGTERM) {
+      if (interrupted != nullptr) {
+        *interrupted = true;
+      }
+      return "";
+    }
+  }
+}
+
+void ProcessGroup::signal_all(int sig) {
+  for (const Child& c : children_) {
+    if (c.running) {
+      kill(c.pid, sig);
+    }
+  }
+}
+
+void ProcessGroup::stop_all(std::chrono::milliseconds grace) {
+  reap(false);
+  if (all_done()) {
+    return;
+  }
+  signal_all(SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  while (!all_done() && std::chrono::steady_clock::now() < deadline) {
+    bool ignored = false;
+    wait_any(std::chrono::milliseconds(50), &ignored);
+  }
+  signal_all(SIGKILL);
+  reap(true);
+}
+
+bool ProcessGroup::all_done() const {
+  for (const Child& c : children_) {
+    if (c.running) {
+      return false;
+    }
+  }
+  return true;
+}
+
+const Child* ProcessGroup::find(const std::string& name) const {
+  for (const Child& c : children_) {
+    if (c.name == name) {
+      return &c;
+    }
+  }
+  return nullptr;
+}
+
+int ProcessGroup::exit_code(const Child& c) {
+  if (WIFEXITED(c.status)) {
+    return WEXITSTATUS(c.status);
+  }
+  if (WIFSIGNALED(c.status)) {
+    return 128 + WTERMSIG(c.status);
+  }
+  return 1;
+}
+
+std::set<std::string> shm_files() {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("fastrtps_", 0) == 0 || n.rfind("fastdds_", 0) == 0 ||
+        n.rfind("sem.fastrtps_", 0) == 0) {
+      out.insert(n);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// /dev/shm files some process still holds open (via /proc/*/fd and /proc/*/maps).
+std::set<std::string> shm_in_use() {
+  std::set<std::string> used;
+  std::error_code ec;
+  for (const auto& p : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string pid = p.path().filename().string();
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    std::error_code ec2;
+    for (const auto& fd : std::filesystem::directory_iterator(p.path() / "fd", ec2)) {
+      std::error_code ec3;
+      const std::filesystem::path target = std::filesystem::read_symlink(fd.path(), ec3);
+      if (!ec3 && target.parent_path() == "/dev/shm") {
+        used.insert(target.filename().string());
+      }
+    }
+    FILE* maps = std::fopen((p.path() / "maps").c_str(), "r");
+    if (maps != nullptr) {
+      char line[1024];
+      while (std::fgets(line, sizeof line, maps) != nullptr) {
+        const char* at = std::strstr(line, "/dev/shm/");
+        if (at != nullptr) {
+          std::string name(at + 9);
+          while (!name.empty() && (name.back() == '\n' || name.back() == ' ')) {
+            name.pop_back();
+          }
+          const std::size_t del = name.find(" (deleted)");
+          used.insert(del == std::string::npos ? name : name.substr(0, del));
+        }
+      }
+      std::fclose(maps);
+    }
+  }
+  return used;
+}
+
+}  // namespace
+
+int remove_stale_shm(const std::set<std::string>& before) {
+  const std::set<std::string> now = shm_files();
+  const std::set<std::string> used = shm_in_use();
+  int removed = 0;
+  for (const std::string& n : now) {
+    if (before.count(n) > 0 || used.count(n) > 0) {
+      continue;
+    }
+    std::error_code ec;
+    if (std::filesystem::remove(std::filesystem::path("/dev/shm") / n, ec)) {
+      ++removed;
+    }
+  }
+  return removed;
+}
+
+}  // namespace skein::launcher

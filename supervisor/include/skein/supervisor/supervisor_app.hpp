@@ -1,0 +1,23 @@
+// `skein supervisor --scenario FILE --out DIR …`: reads every agent's states and group events,
+// prints live status, flags violations as they happen, and writes the same run folder as
+// `skein sim` (RecordAssembler + sim::write_run_folder).
+#pragma once
+
+#include <string>
+
+#include "skein/app/app_common.hpp"
+
+namespace skein::supervisor {
+
+struct SupervisorOptions {
+  app::CommonOptions common;
+  std::string out;     // run folder
+  bool force = false;  // replace an existing run folder
+  bool plots = true;
+  bool quiet = false;  // no live status
+};
+
+// 0 ok, 3 a violation was logged, 2 bad input, 1 failure (gaps are reported in the folder).
+int run_supervisor(const SupervisorOptions& o);
+
+}  // namespace skein::supervisor

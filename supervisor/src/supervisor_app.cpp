@@ -1,0 +1,127 @@
+#include "skein/supervisor/supervisor_app.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <vector>
+
+#include "skein/sim/plots.hpp"
+#include "skein/sim/run_folder.hpp"
+#include "skein/sim/summary.hpp"
+#include "skein/supervisor/record_assembler.hpp"
+
+namespace skein::supervisor {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+int run_supervisor(const SupervisorOptions& o) {
+  const app::LoadedScenario ls = app::load(o.common);
+  if (o.plots && !sim::gnuplot_available()) {
+    std::fprintf(stderr, "supervisor: gnuplot not found: install gnuplot-nox or pass --no-plots\n");
+    return 2;
+  }
+  if (!o.force && std::filesystem::exists(o.out) && !std::filesystem::is_empty(o.out)) {
+    std::fprintf(stderr, "supervisor: %s exists and is not empty (pass --force)\n", o.out.c_str());
+    return 2;
+  }
+  const std::size_t n = ls.s.agents.size();
+  transport::Participant part = app::make_participant(o.common, "supervisor", 0);
+  auto wake = std::make_shared<transport::WakeSignal>();
+  transport::Reader<msg::AgentState> states_r =
+      part.make_reader<msg::AgentState>({.max_instances = n, .wake = wake});
+  transport::Reader<msg::Event> events_r = part.make_reader<msg::Event>({.wake = wake});
+  transport::ReceiveGate gate(app::gate_config(ls), app::reject_logger("supervisor"));
+  RecordAssembler as(ls.s);
+
+  std::vector<transport::Sample<msg::AgentState>> states;
+  std::vector<transport::Sample<msg::Event>> events;
+  const Clock::time_point t_start = Clock::now();
+  Clock::time_point last_status = t_start;
+  Clock::time_point last_sample = t_start;
+  std::size_t events_seen = 0;
+  bool stalled = false;
+  while (!as.finished()) {
+    const std::uint64_t gen = wake->generation();
+    states.clear();
+    events.clear();
+    states_r.drain(states);
+    events_r.drain(events);
+    const transport::GateTime now{as.next_tick(), seconds_since(t_start)};
+    for (const auto& s : states) {
+      gate.accept(s.msg, now);
+    }
+    for (const auto& e : events) {
+      gate.accept(e.msg, now);
+    }
+    transport::Released released;
+    gate.release(now, released);
+    for (const msg::AgentState& m : released.agent_states) {
+      as.add_state(app::peer_from_msg(m));
+    }
+    for (const msg::Event& m : released.events) {
+      std::uint32_t index = 0;
+      const sim::EventRecord e = app::event_from_msg(m, &index);
+      as.add_event(e.tick, index, e);
+    }
+    as.flush();
+    const std::vector<sim::EventRecord>& log = as.record().events;
+    for (; events_seen < log.size(); ++events_seen) {
+      const sim::EventRecord& e = log[events_seen];
+      if (!o.quiet || e.type.find("violation") != std::string::npos) {
+        std::printf("EVENT %s t=%.2f group=%u leader=%u %s\n", e.type.c_str(), e.t, e.group,
+                    e.leader, e.detail.c_str());
+      }
+    }
+    if (!states.empty() || !events.empty()) {
+      last_sample = Clock::now();
+    }
+    if (!o.quiet && seconds_since(last_status) >= 1.0) {
+      last_status = Clock::now();
+      std::printf(
+          "supervisor: tick %llu (t=%.1f s), min obstacle distance so far %.1f m, %zu "
+          "violation ticks\n",
+          static_cast<unsigned long long>(as.next_tick()),
+          static_cast<double>(as.next_tick()) * ls.s.dt, as.min_obstacle_distance(),
+          as.violation_ticks());
+      std::fflush(stdout);
+    }
+    if (seconds_since(last_sample) > o.common.stall_timeout_s) {
+      std::fprintf(stderr, "supervisor: nothing received for %.0f s at tick %llu: ending the run\n",
+                   o.common.stall_timeout_s, static_cast<unsigned long long>(as.next_tick()));
+      stalled = true;
+      break;
+    }
+    if (states.empty() && events.empty()) {
+      wake->wait_for_change(gen, std::chrono::milliseconds(200));
+    }
+  }
+  sim::RunRecord rec = as.finish();
+  for (const Gap& g : as.gaps()) {
+    std::fprintf(stderr, "supervisor: gap: agent %u, ticks %llu..%llu missing\n", g.agent,
+                 static_cast<unsigned long long>(g.from_tick),
+                 static_cast<unsigned long long>(g.to_tick));
+  }
+  sim::WriteOptions wo;
+  wo.plots = o.plots;
+  wo.overwrite = o.force;
+  sim::write_run_folder(o.out, rec, scenario::to_yaml(ls.s), wo);
+  const nlohmann::json summary = sim::summarize(rec);
+  if (!o.quiet) {
+    std::cout << sim::text_summary(summary);
+    std::cout << "run folder: " << o.out << "\n";
+  }
+  if (stalled || !as.gaps().empty()) {
+    return 1;
+  }
+  return summary.at("overall").at("violations").get<long>() > 0 ? 3 : 0;
+}
+
+}  // namespace skein::supervisor

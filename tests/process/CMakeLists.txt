@@ -1,0 +1,15 @@
+# Process tests: real processes over Fast DDS, loopback only, one DDS domain per test, a hard
+# timeout each; the launcher reaps its children and removes its stale /dev/shm files.
+set(_lockstep ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_equals_sim.sh)
+set(_scen ${PROJECT_SOURCE_DIR}/scenarios)
+function(skein_process_test name scenario domain order)
+  add_test(NAME process.${name}
+           COMMAND bash ${_lockstep} $<TARGET_FILE:skein> ${_scen}/${scenario}.yaml ${domain} ${order}
+                   ${ARGN})
+  set_tests_properties(process.${name} PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
+endfunction()
+# 50 s of flight cover detection, decision, split and both exits.
+skein_process_test(lockstep_preserved paper_preserved 21 default --set time.duration_s=50)
+skein_process_test(lockstep_split_agents_first paper_split 22 agents-first --set time.duration_s=50)
+skein_process_test(lockstep_v9_reverse v9 23 reverse --set time.duration_s=40)
+skein_process_test(lockstep_split_random paper_split 24 random --set time.duration_s=30)

@@ -1,0 +1,650 @@
+// In-process DDS tests: two participants in one binary on the loopback profile, a domain id
+// derived from the PID, topics suffixed per test. Every wait has a hard timeout; nothing sleeps
+// to synchronise. Each test deletes its participants and then checks that none of this
+// process's shared-memory files is left in /dev/shm.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <bit>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <gtest/gtest.h>
+
+#include "dds_test_util.hpp"
+
+#include "skein/transport/convert.hpp"
+#include "skein/transport/participant.hpp"
+#include "skein/transport/qos_profiles.hpp"
+
+namespace skein::transport {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+constexpr auto kMatchTimeout = 10s;
+constexpr auto kDataTimeout = 10s;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+class DdsTest : public ::testing::Test {
+ protected:
+  std::string tag() const {
+    return ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  }
+  ParticipantOptions options(const std::string& role, std::uint32_t id) const {
+    return test::loopback(role, id, tag());
+  }
+  // Call while the test's participants exist: remembers which /dev/shm files are this
+  // process's, so that TearDown checks exactly those.
+  void record_shm() { shm_.record_own(); }
+
+  void TearDown() override {
+    // The test's participants are gone (they are locals of the test body).
+    EXPECT_FALSE(shm_.empty()) << "record_shm() was not called while participants existed";
+    const std::set<std::string> left = shm_.leftovers();
+    shm_.remove(left);  // only our own files, never another process's
+    std::string names;
+    for (const std::string& n : left) {
+      names += " " + n;
+    }
+    EXPECT_TRUE(left.empty()) << "left in /dev/shm after deleting the participants:" << names;
+  }
+
+  // Every status event a reader reported, and how far the test has looked.
+  struct EventLog {
+    std::vector<ReaderEvent> all;
+    std::size_t next = 0;
+  };
+
+  // Waits for the next event of a kind after the ones already looked at; nullopt on timeout.
+  template <class Msg>
+  static std::optional<ReaderEvent> wait_event(Reader<Msg>& r, ReaderEventKind kind,
+                                               std::chrono::nanoseconds timeout, EventLog& log) {
+    const Clock::time_point deadline = Clock::now() + timeout;
+    for (;;) {
+      r.drain_events(log.all);
+      for (; log.next < log.all.size(); ++log.next) {
+        if (log.all[log.next].kind == kind) {
+          return log.all[log.next++];
+        }
+      }
+      const Clock::time_point now = Clock::now();
+      if (now >= deadline) {
+        return std::nullopt;
+      }
+      r.wait_for([](const MailboxView<Msg>& v) { return !v.events.empty(); }, deadline - now);
+    }
+  }
+
+  test::ShmFiles shm_;
+};
+
+msg::AgentState agent_state(std::uint32_t id, std::uint64_t tick) {
+  AgentStateValues v;
+  v.tick = tick;
+  v.t = 0.1 + 0.2 * static_cast<double>(id);  // not representable exactly: bit-exactness check
+  v.scenario_hash = 0x0123456789abcdefULL;
+  v.incarnation = 1000U + id;
+  v.snapshot.id = id;
+  v.snapshot.state.p_W = Eigen::Vector3d(1.0 / 3.0 * id, -2.0 / 7.0, std::nextafter(10.0, 11.0));
+  v.snapshot.state.V = 20.0 + 1e-13 * id;
+  v.snapshot.state.psi = -3.141592653589793;
+  v.command.V_c = 21.0;
+  v.group = 1;
+  v.leader = 1;
+  return to_msg(v);
+}
+
+TEST_F(DdsTest, GivenTwelveAgentsWhenEachPublishesThenAllArriveBitExactWithWriterGuid) {
+  constexpr std::uint32_t kAgents = 12;  // more than Fast DDS's default 10 instances
+  const Clock::time_point t0 = Clock::now();
+  Participant pub(options("test", 1));
+  Participant sub(options("test", 2));
+  EXPECT_EQ(pub.name(), "skein/test/1");
+  EXPECT_EQ(pub.topic_name(TopicId::kAgentState).rfind("skein/agent_state_", 0), 0U);
+  auto writer = pub.make_writer<msg::AgentState>({.max_instances = kAgents});
+  auto reader = sub.make_reader<msg::AgentState>({.max_instances = kAgents});
+  record_shm();
+  ASSERT_TRUE(writer.wait_matched(1, kMatchTimeout));
+  ASSERT_TRUE(reader.wait_matched(1, kMatchTimeout));
+  const double discovery_ms = ms_since(t0);
+  RecordProperty("discovery_ms", std::to_string(discovery_ms));
+  std::printf("[ measured ] two participants created and matched in %.1f ms\n", discovery_ms);
+
+  for (std::uint32_t id = 1; id <= kAgents; ++id) {
+    ASSERT_TRUE(writer.write(agent_state(id, 7)));
+  }
+  ASSERT_TRUE(reader.wait_for(
+      [&](const MailboxView<msg::AgentState>& v) { return v.samples.size() >= kAgents; },
+      kDataTimeout))
+      << "only " << reader.pending() << " of " << kAgents << " samples arrived";
+  std::vector<Sample<msg::AgentState>> got;
+  reader.drain(got);
+  ASSERT_EQ(got.size(), kAgents);
+  std::set<std::uint32_t> ids;
+  for (const Sample<msg::AgentState>& s : got) {
+    ids.insert(s.msg.agent_id());
+    EXPECT_TRUE(s.msg == agent_state(s.msg.agent_id(), 7));  // every field, doubles bit for bit
+    EXPECT_EQ(s.writer_guid, writer.guid());
+    EXPECT_GT(s.source_timestamp_ns, 0);
+  }
+  EXPECT_EQ(ids.size(), kAgents);
+  std::vector<ReaderEvent> events;
+  reader.drain_events(events);
+  for (const ReaderEvent& e : events) {
+    EXPECT_NE(e.kind, ReaderEventKind::kSampleRejected) << e.detail;
+    EXPECT_NE(e.kind, ReaderEventKind::kListenerError) << e.detail;
+  }
+}
+
+// The pitfall behind WriterOptions/ReaderOptions::max_instances (DESIGN.md §5): a reader that
+// keeps 10 instances loses the 11th and 12th agent for good, even though its listener takes every
+// sample at once. The only trace is a sample-rejected status, which the reader reports.
+TEST_F(DdsTest, GivenAReaderSizedForTenWhenTwelveAgentsPublishThenTwoAreRejectedAndReported) {
+  Participant pub(options("test", 1));
+  Participant sub(options("test", 2));
+  auto writer = pub.make_writer<msg::AgentState>({.max_instances = 12});
+  auto reader = sub.make_reader<msg::AgentState>({.max_instances = 10});
+  record_shm();
+  ASSERT_TRUE(reader.wait_matched(1, kMatchTimeout));
+  for (std::uint32_t id = 1; id <= 12; ++id) {
+    ASSERT_TRUE(writer.write(agent_state(id, 1)));
+  }
+  EventLog seen;
+  const std::optional<ReaderEvent> rejected =
+      wait_event(reader, ReaderEventKind::kSampleRejected, kDataTimeout, seen);
+  ASSERT_TRUE(rejected.has_value());
+  EXPECT_NE(rejected->detail.find("max_instances"), std::string::npos) << rejected->detail;
+  ASSERT_TRUE(reader.wait_for(
+      [](const MailboxView<msg::AgentState>& v) { return v.samples.size() >= 10; }, kDataTimeout));
+  std::vector<msg::AgentState> got;
+  reader.drain(got);
+  EXPECT_EQ(got.size(), 10U);
+}
+
+// The shipped XML as Fast DDS 2.9.1's own parser reads it (strict: an unknown element or value
+// fails the whole file), value by value. The Debian package ships no XSD; see the report.
+TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
+  namespace dds = eprosima::fastdds::dds;
+  using eprosima::fastrtps::Duration_t;
+  Participant p(options("test", 1));
+  record_shm();
+  EXPECT_FALSE(p.profiles().file.empty());
+
+  const dds::DomainParticipantQos pq = p.participant_qos();
+  EXPECT_EQ(pq.name().to_string(), "skein/test/1");
+  const auto& disc = pq.wire_protocol().builtin.discovery_config;
+  EXPECT_EQ(disc.leaseDuration, Duration_t(4, 0));
+  EXPECT_EQ(disc.leaseDuration_announcementperiod, Duration_t(0, 500000000));
+  EXPECT_EQ(disc.initial_announcements.count, 5U);
+  EXPECT_EQ(disc.initial_announcements.period, Duration_t(0, 100000000));
+  EXPECT_FALSE(pq.transport().use_builtin_transports);
+  ASSERT_EQ(pq.transport().user_transports.size(), 2U);
+  bool shm = false;
+  bool udp_loopback_only = false;
+  for (const auto& t : pq.transport().user_transports) {
+    if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) {
+      shm = true;
+    }
+    if (auto udp =
+            std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      udp_loopback_only = udp->interfaceWhiteList == std::vector<std::string>{"127.0.0.1"};
+    }
+  }
+  EXPECT_TRUE(shm);
+  EXPECT_TRUE(udp_loopback_only);  // skein_loopback: test traffic stays on 127.0.0.1
+
+  const Duration_t half_s(0, 500000000);
+  const Duration_t one_s(1, 0);
+  const Duration_t hb(0, 100000000);
+  {
+    const dds::DataWriterQos w = p.writer_qos<msg::AgentState>({.max_instances = 1});
+    const dds::DataReaderQos r = p.reader_qos<msg::AgentState>({.max_instances = 30});
+    EXPECT_EQ(w.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
+    EXPECT_EQ(w.durability().kind, dds::VOLATILE_DURABILITY_QOS);
+    EXPECT_EQ(w.history().kind, dds::KEEP_LAST_HISTORY_QOS);
+    EXPECT_EQ(w.history().depth, 32);
+    EXPECT_EQ(w.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
+    EXPECT_EQ(w.liveliness().lease_duration, half_s);
+    EXPECT_EQ(w.deadline().period, one_s);
+    EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, hb);
+    EXPECT_EQ(w.data_sharing().kind(), dds::OFF);
+    EXPECT_EQ(r.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
+    EXPECT_EQ(r.liveliness().lease_duration, half_s);
+    EXPECT_EQ(r.deadline().period, one_s);
+    EXPECT_EQ(r.durability().kind, dds::VOLATILE_DURABILITY_QOS);
+    // Sized from the swarm: 30 agents × depth 32.
+    EXPECT_EQ(r.resource_limits().max_instances, 30);
+    EXPECT_EQ(r.resource_limits().max_samples_per_instance, 32);
+    EXPECT_EQ(r.resource_limits().max_samples, 30 * 32);
+    // Options override the profile's timing.
+    const dds::DataReaderQos r2 = p.reader_qos<msg::AgentState>(
+        {.max_instances = 2, .liveliness_lease_s = 0.75, .deadline_s = 0.0});
+    EXPECT_EQ(r2.liveliness().lease_duration, Duration_t(0, 750000000));
+    EXPECT_EQ(r2.deadline().period, eprosima::fastrtps::c_TimeInfinite);
+  }
+  {
+    const dds::DataWriterQos w = p.writer_qos<msg::RadarTrack>({.max_instances = 5});
+    const dds::DataReaderQos r = p.reader_qos<msg::RadarTrack>({.max_instances = 5});
+    EXPECT_EQ(w.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
+    EXPECT_EQ(w.history().depth, 32);
+    EXPECT_EQ(w.deadline().period, one_s);
+    EXPECT_EQ(r.deadline().period, one_s);
+    EXPECT_EQ(w.resource_limits().max_instances, 5);
+  }
+  {
+    const dds::DataWriterQos w = p.writer_qos<msg::GroupDecision>({.max_instances = 5});
+    const dds::DataReaderQos r = p.reader_qos<msg::GroupDecision>({.max_instances = 5});
+    EXPECT_EQ(w.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
+    EXPECT_EQ(w.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
+    EXPECT_EQ(r.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
+    EXPECT_EQ(w.history().kind, dds::KEEP_LAST_HISTORY_QOS);
+    EXPECT_EQ(w.history().depth, 1);
+    EXPECT_EQ(r.history().depth, 1);
+  }
+  {
+    const dds::DataWriterQos w = p.writer_qos<msg::Event>();
+    const dds::DataReaderQos r = p.reader_qos<msg::Event>();
+    EXPECT_EQ(w.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
+    EXPECT_EQ(w.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
+    EXPECT_EQ(w.history().kind, dds::KEEP_ALL_HISTORY_QOS);
+    EXPECT_EQ(r.history().kind, dds::KEEP_ALL_HISTORY_QOS);
+    EXPECT_EQ(w.resource_limits().max_samples, 4096);
+    EXPECT_EQ(r.resource_limits().max_samples, 4096);
+  }
+  {
+    const dds::DataWriterQos w = p.writer_qos<msg::Control>();
+    const dds::DataReaderQos r = p.reader_qos<msg::Control>();
+    EXPECT_EQ(w.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
+    EXPECT_EQ(r.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
+    EXPECT_EQ(w.history().depth, 1);
+    EXPECT_EQ(w.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
+  }
+}
+
+TEST_F(DdsTest, GivenKeyedEndpointsWithoutMaxInstancesWhenMadeThenTheyThrow) {
+  Participant p(options("test", 1));
+  record_shm();
+  EXPECT_THROW(p.make_writer<msg::AgentState>(), std::invalid_argument);
+  EXPECT_THROW(p.make_reader<msg::RadarTrack>(), std::invalid_argument);
+  EXPECT_THROW(p.make_reader<msg::GroupDecision>({.max_instances = kMaxInstancesLimit + 1}),
+               std::invalid_argument);
+  EXPECT_NO_THROW(p.make_reader<msg::Event>());  // unkeyed: bounded by the profile
+  EXPECT_THROW(p.make_writer<msg::Control>({.profile = "no_such_profile"}), std::runtime_error);
+}
+
+TEST_F(DdsTest, GivenBadParticipantOptionsWhenConstructedThenThrowsNamingTheValue) {
+  ParticipantOptions o = options("test", 1);
+  o.domain_id = 102;
+  try {
+    Participant p(o);
+    ADD_FAILURE() << "domain 102 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("102"), std::string::npos) << e.what();
+  }
+  o.domain_id = -1;
+  EXPECT_THROW(Participant{o}, std::invalid_argument);
+  o = options("test", 1);
+  o.profile = "no_such_participant_profile";
+  EXPECT_THROW(Participant{o}, std::runtime_error);
+  o = options("test", 1);
+  o.profiles_file = "/nonexistent/skein_profiles.xml";
+  if (std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE") == nullptr) {
+    EXPECT_THROW(Participant{o}, std::runtime_error);
+  }
+  // A good one, so that TearDown has files to check.
+  Participant ok(options("test", 1));
+  record_shm();
+}
+
+TEST_F(DdsTest, GivenALiveWriterWhenItStopsWritingThenLivelinessLostWithinTheLease) {
+  Participant pub(options("agent", 4));
+  Participant sub(options("supervisor", 0));
+  auto writer = pub.make_writer<msg::AgentState>({.max_instances = 1});
+  auto reader = sub.make_reader<msg::AgentState>({.max_instances = 4});
+  record_shm();
+  ASSERT_TRUE(reader.wait_matched(1, kMatchTimeout));
+  ASSERT_TRUE(writer.write(agent_state(4, 1)));
+  EventLog seen;
+  const std::optional<ReaderEvent> alive =
+      wait_event(reader, ReaderEventKind::kWriterAlive, kDataTimeout, seen);
+  ASSERT_TRUE(alive.has_value());
+  EXPECT_EQ(alive->writer_guid, writer.guid());
+
+  // A writer that writes nothing but asserts its liveliness well within the lease (an agent
+  // waiting at a lockstep barrier) stays alive: no loss over three leases.
+  for (int i = 0; i < 15; ++i) {
+    ASSERT_TRUE(writer.assert_liveliness());
+    EXPECT_FALSE(wait_event(reader, ReaderEventKind::kWriterLost, 100ms, seen).has_value())
+        << "lost although it asserted liveliness every 100 ms";
+  }
+
+  // MANUAL_BY_TOPIC, lease 0.5 s (profile): a writer that falls silent is lost ~0.5 s later.
+  const Clock::time_point last = Clock::now();  // the lease runs from the last assertion
+  ASSERT_TRUE(writer.assert_liveliness());
+  const std::optional<ReaderEvent> lost =
+      wait_event(reader, ReaderEventKind::kWriterLost, 5s, seen);
+  ASSERT_TRUE(lost.has_value()) << "no liveliness loss within 5 s";
+  const double lost_ms = ms_since(last);
+  RecordProperty("liveliness_lost_ms", std::to_string(lost_ms));
+  std::printf("[ measured ] writer silent -> liveliness lost after %.1f ms (lease 500 ms)\n",
+              lost_ms);
+  EXPECT_GE(lost_ms, 450.0);   // never before the lease
+  EXPECT_LE(lost_ms, 3000.0);  // generous: ctest -j on two busy cores
+  EXPECT_EQ(lost->writer_guid, writer.guid());
+  ASSERT_TRUE(lost->key.has_value());
+  EXPECT_EQ(*lost->key, 4U);  // the agent id, through the writer → key map
+  EXPECT_FALSE(lost->alive);
+
+  // Not checked here: that writing again brings the writer back. With both participants in
+  // one process, Fast DDS 2.9.1 reports the loss twice and then no recovery in about half the
+  // runs (across processes it reports one loss and the recovery at the next sample, see
+  // GivenAWriterProcessWhenKilledThenLivelinessLostWithinTheLease).
+}
+
+// The child process of the next test: this same binary, started with
+// --gtest_filter=DdsChild.DISABLED_WriterUntilKilled --gtest_also_run_disabled_tests and
+// SKEIN_DDS_CHILD_DOMAIN / SKEIN_DDS_CHILD_SUFFIX. It writes for 0.5 s, falls silent for 1.2 s,
+// then writes until it is killed (and gives up by itself after 30 s).
+TEST(DdsChild, DISABLED_WriterUntilKilled) {
+  const char* domain = std::getenv("SKEIN_DDS_CHILD_DOMAIN");
+  const char* suffix = std::getenv("SKEIN_DDS_CHILD_SUFFIX");
+  if (domain == nullptr || suffix == nullptr) {
+    GTEST_SKIP() << "only run by GivenAWriterProcessWhenKilledThenLivelinessLostWithinTheLease";
+  }
+  ParticipantOptions o;
+  o.domain_id = std::atoi(domain);
+  o.profile = std::string(kLoopbackProfile);
+  o.role = "agent";
+  o.id = 5;
+  o.topic_suffix = suffix;
+  Participant p(o);
+  auto writer = p.make_writer<msg::AgentState>({.max_instances = 1});
+  ASSERT_TRUE(writer.wait_matched(1, kMatchTimeout));
+  std::uint64_t tick = 0;
+  auto write_for = [&](std::chrono::milliseconds span) {
+    const Clock::time_point end = Clock::now() + span;
+    while (Clock::now() < end) {
+      writer.write(agent_state(5, tick++));
+      std::this_thread::sleep_for(10ms);  // the writer's own rate, not synchronisation
+    }
+  };
+  write_for(500ms);
+  std::this_thread::sleep_for(1200ms);  // silent: the reader must see the loss
+  write_for(30s);
+}
+
+// Across processes, as the swarm runs: a writer that falls silent is lost within the lease and
+// comes back with its next sample; a SIGKILLed writer is lost within the lease, and its
+// /dev/shm files stay behind (DESIGN.md §4): the test removes exactly those.
+TEST_F(DdsTest, GivenAWriterProcessWhenKilledThenLivelinessLostWithinTheLease) {
+  const std::string suffix = "_" + std::to_string(::getpid()) + "_" + tag();
+  test::ShmFiles child_files;
+  {
+    Participant sub(options("supervisor", 0));
+    auto reader = sub.make_reader<msg::AgentState>({.max_instances = 8});
+    record_shm();
+    ParticipantOptions o = options("supervisor", 0);  // same domain and topic suffix
+    const std::string domain_env = "SKEIN_DDS_CHILD_DOMAIN=" + std::to_string(o.domain_id);
+    const std::string suffix_env = "SKEIN_DDS_CHILD_SUFFIX=" + o.topic_suffix;
+    std::vector<std::string> env_strings;
+    env_strings.reserve(64);
+    for (char** e = environ; *e != nullptr; ++e) {
+      env_strings.emplace_back(*e);
+    }
+    env_strings.push_back(domain_env);
+    env_strings.push_back(suffix_env);
+    std::vector<char*> envp;
+    envp.reserve(env_strings.size() + 1);
+    for (std::string& e : env_strings) {
+      envp.push_back(e.data());
+    }
+    envp.push_back(nullptr);
+    std::string exe = "/proc/self/exe";
+    std::string filter = "--gtest_filter=DdsChild.DISABLED_WriterUntilKilled";
+    std::string disabled = "--gtest_also_run_disabled_tests";
+    std::vector<char*> argv{exe.data(), filter.data(), disabled.data(), nullptr};
+    pid_t child = 0;
+    ASSERT_EQ(::posix_spawn(&child, exe.c_str(), nullptr, nullptr, argv.data(), envp.data()), 0);
+    struct Reap {  // never leave the child behind, whatever fails below
+      pid_t pid;
+      explicit Reap(pid_t p) : pid(p) {}
+      Reap(const Reap&) = delete;
+      Reap& operator=(const Reap&) = delete;
+      Reap(Reap&&) = delete;
+      Reap& operator=(Reap&&) = delete;
+      ~Reap() {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, nullptr, 0);
+      }
+    } const reap(child);
+
+    EventLog seen;
+    const std::optional<ReaderEvent> alive =
+        wait_event(reader, ReaderEventKind::kWriterAlive, 20s, seen);
+    ASSERT_TRUE(alive.has_value()) << "the writer process never became alive";
+    child_files.record(std::to_string(child));
+    ASSERT_TRUE(wait_event(reader, ReaderEventKind::kWriterLost, 5s, seen).has_value())
+        << "its silence was not detected";
+    const std::optional<ReaderEvent> back =
+        wait_event(reader, ReaderEventKind::kWriterAlive, 5s, seen);
+    ASSERT_TRUE(back.has_value()) << "not alive again after it resumed writing";
+    EXPECT_EQ(back->writer_guid, alive->writer_guid);
+    EXPECT_EQ(back->key, std::optional<std::uint32_t>(5U));
+
+    child_files.record(std::to_string(child));
+    const Clock::time_point killed = Clock::now();
+    ASSERT_EQ(::kill(child, SIGKILL), 0);
+    const std::optional<ReaderEvent> lost =
+        wait_event(reader, ReaderEventKind::kWriterLost, 5s, seen);
+    ASSERT_TRUE(lost.has_value()) << "the SIGKILL was not detected within 5 s";
+    const double lost_ms = ms_since(killed);
+    RecordProperty("sigkill_to_lost_ms", std::to_string(lost_ms));
+    std::printf("[ measured ] writer process SIGKILLed -> liveliness lost after %.1f ms\n",
+                lost_ms);
+    EXPECT_LE(lost_ms, 3000.0);
+    EXPECT_EQ(lost->writer_guid, alive->writer_guid);
+  }
+  // Our participant is gone: the killed child's files are mapped by nobody now. They are
+  // the child's (recorded from its /proc entries), so removing them removes nobody else's.
+  const std::set<std::string> left = child_files.leftovers();
+  std::printf("[ measured ] the SIGKILLed writer left %zu files in /dev/shm (removed)\n",
+              left.size());
+  child_files.remove(left);
+  EXPECT_TRUE(child_files.leftovers().empty());
+}
+
+TEST_F(DdsTest, GivenALiveWriterWhenItsParticipantIsDeletedThenTheReaderIsTold) {
+  auto pub = std::make_unique<Participant>(options("agent", 2));
+  Participant sub(options("supervisor", 0));
+  auto writer = pub->make_writer<msg::AgentState>({.max_instances = 1});
+  auto reader = sub.make_reader<msg::AgentState>({.max_instances = 4});
+  record_shm();
+  ASSERT_TRUE(reader.wait_matched(1, kMatchTimeout));
+  ASSERT_TRUE(writer.write(agent_state(2, 1)));
+  EventLog seen;
+  ASSERT_TRUE(wait_event(reader, ReaderEventKind::kWriterAlive, kDataTimeout, seen));
+  const std::string guid = writer.guid();
+
+  const Clock::time_point deleted = Clock::now();
+  pub.reset();  // deletes the writer's DDS entity and the participant; `writer` is now inert
+  EXPECT_FALSE(writer.write(agent_state(2, 2)));
+  const std::optional<ReaderEvent> lost =
+      wait_event(reader, ReaderEventKind::kWriterLost, 5s, seen);
+  ASSERT_TRUE(lost.has_value());
+  const double lost_ms = ms_since(deleted);
+  RecordProperty("deleted_to_lost_ms", std::to_string(lost_ms));
+  std::printf("[ measured ] writer participant deleted -> liveliness lost after %.1f ms\n",
+              lost_ms);
+  EXPECT_EQ(lost->writer_guid, guid);
+  EXPECT_EQ(lost->key, std::optional<std::uint32_t>(2U));
+  EXPECT_TRUE(wait_event(reader, ReaderEventKind::kWriterUnmatched, 5s, seen).has_value());
+}
+
+TEST_F(DdsTest, GivenADeadlineWhenAnInstanceFallsSilentThenDeadlineMissedNamesItsKey) {
+  Participant pub(options("radar", 0));
+  Participant sub(options("agent", 3));
+  auto writer = pub.make_writer<msg::RadarTrack>({.max_instances = 8, .deadline_s = 0.3});
+  auto reader = sub.make_reader<msg::RadarTrack>({.max_instances = 8, .deadline_s = 0.3});
+  record_shm();
+  ASSERT_TRUE(reader.wait_matched(1, kMatchTimeout));
+  RadarTrackValues v;
+  v.tracks.agent_id = 3;
+  msg::RadarTrack m;
+  ASSERT_TRUE(to_msg(v, m));
+  ASSERT_TRUE(writer.write(m));
+  ASSERT_TRUE(reader.take(kDataTimeout).has_value());
+  EventLog seen;
+  const std::optional<ReaderEvent> missed =
+      wait_event(reader, ReaderEventKind::kDeadlineMissed, 5s, seen);
+  ASSERT_TRUE(missed.has_value());
+  EXPECT_EQ(missed->key, std::optional<std::uint32_t>(3U));
+}
+
+TEST_F(DdsTest, GivenDecisionsPublishedBeforeAReaderExistsWhenItJoinsThenItGetsTheLastOfEach) {
+  Participant leader(options("agent", 1));
+  auto writer = leader.make_writer<msg::GroupDecision>({.max_instances = 8});
+  auto decision = [](std::uint32_t group, std::uint32_t epoch) {
+    GroupDecisionValues v;
+    v.tick = epoch;
+    v.group.id = group;
+    v.group.epoch = epoch;
+    v.group.leader = group;
+    v.group.members = {group, group + 2};
+    msg::GroupDecision m;
+    EXPECT_TRUE(to_msg(v, m));
+    return m;
+  };
+  ASSERT_TRUE(writer.write(decision(1, 1)));
+  ASSERT_TRUE(writer.write(decision(1, 2)));  // keep-last 1: replaces epoch 1
+  ASSERT_TRUE(writer.write(decision(2, 1)));
+
+  // Events and the launcher's control: transient local too.
+  auto events = leader.make_writer<msg::Event>();
+  for (int i = 0; i < 20; ++i) {
+    EventValues ev;
+    ev.tick = static_cast<std::uint64_t>(i);
+    ev.type = "avoid_start";
+    ev.source = "agent 1";
+    msg::Event e;
+    ASSERT_TRUE(to_msg(ev, e));
+    ASSERT_TRUE(events.write(e));
+  }
+  auto control = leader.make_writer<msg::Control>();
+  ControlValues c;
+  ASSERT_TRUE(control.write(to_msg(c)));
+  c.command = ControlCommand::kStop;
+  ASSERT_TRUE(control.write(to_msg(c)));
+
+  // The late joiner.
+  Participant late(options("supervisor", 0));
+  auto reader = late.make_reader<msg::GroupDecision>({.max_instances = 8});
+  auto event_reader = late.make_reader<msg::Event>();
+  auto control_reader = late.make_reader<msg::Control>();
+  record_shm();
+  ASSERT_TRUE(reader.wait_for(
+      [](const MailboxView<msg::GroupDecision>& v) { return v.samples.size() >= 2; },
+      kDataTimeout));
+  std::vector<msg::GroupDecision> got;
+  reader.drain(got);
+  std::map<std::uint32_t, std::uint32_t> epoch_of;
+  for (const msg::GroupDecision& d : got) {
+    epoch_of[d.group_id()] = d.epoch();
+  }
+  EXPECT_EQ(got.size(), 2U);
+  EXPECT_EQ(epoch_of[1], 2U);
+  EXPECT_EQ(epoch_of[2], 1U);
+  // A group that ceases to exist is disposed; the reader is told which one.
+  ASSERT_TRUE(writer.dispose(decision(2, 1)));
+  EventLog seen;
+  const std::optional<ReaderEvent> disposed =
+      wait_event(reader, ReaderEventKind::kInstanceDisposed, kDataTimeout, seen);
+  ASSERT_TRUE(disposed.has_value());
+  EXPECT_EQ(disposed->key, std::optional<std::uint32_t>(2U));
+
+  ASSERT_TRUE(event_reader.wait_for(
+      [](const MailboxView<msg::Event>& v) { return v.samples.size() >= 20; }, kDataTimeout));
+  std::vector<msg::Event> evs;
+  event_reader.drain(evs);
+  ASSERT_EQ(evs.size(), 20U);
+  for (std::size_t i = 0; i < evs.size(); ++i) {
+    EXPECT_EQ(evs[i].tick(), i);  // in order
+  }
+  const std::optional<Sample<msg::Control>> last = control_reader.take(kDataTimeout);
+  ASSERT_TRUE(last.has_value());
+  EXPECT_EQ(last->msg.command(), msg::CONTROL_COMMAND_STOP);
+  EXPECT_FALSE(control_reader.take(200ms).has_value());  // keep-last 1: only the stop
+}
+
+TEST_F(DdsTest, GivenWritersThatOutliveTheirParticipantWhenUsedThenInertNotCrashing) {
+  auto p = std::make_unique<Participant>(options("test", 1));
+  auto writer = p->make_writer<msg::AgentState>({.max_instances = 1});
+  auto reader = p->make_reader<msg::AgentState>({.max_instances = 1});
+  record_shm();
+  p->close();
+  EXPECT_FALSE(writer.write(agent_state(1, 1)));
+  EXPECT_FALSE(writer.assert_liveliness());
+  EXPECT_FALSE(reader.take(10ms).has_value());
+  p.reset();
+  // writer and reader are destroyed after the participant: nothing to delete twice.
+}
+
+TEST_F(DdsTest, GivenFastrtpsDefaultProfilesFileWhenSetThenItIsUsedInsteadOfOurs) {
+  // Fast DDS reads FASTRTPS_DEFAULT_PROFILES_FILE once per process, at its first participant:
+  // this test must run in a process of its own (ctest runs each test so).
+  const std::filesystem::path xml = std::filesystem::temp_directory_path() /
+                                    ("skein_env_profiles_" + std::to_string(::getpid()) + ".xml");
+  {
+    std::ifstream ours(profiles_path());
+    std::string text((std::istreambuf_iterator<char>(ours)), std::istreambuf_iterator<char>());
+    // A user's copy with one more participant profile.
+    const std::string extra =
+        "<participant profile_name=\"user_env_profile\"><rtps><useBuiltinTransports>true"
+        "</useBuiltinTransports></rtps></participant>\n    <participant "
+        "profile_name=\"skein_participant\">";
+    text.replace(text.find("<participant profile_name=\"skein_participant\">"),
+                 std::string("<participant profile_name=\"skein_participant\">").size(), extra);
+    std::ofstream(xml) << text;
+  }
+  ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", xml.c_str(), 1);
+  ParticipantOptions o = options("test", 1);
+  o.profile = "user_env_profile";
+  o.profiles_file = "/nonexistent/ignored_when_the_variable_is_set.xml";
+  std::optional<Participant> p;
+  try {
+    p.emplace(o);
+  } catch (const std::runtime_error& e) {
+    ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+    std::filesystem::remove(xml);
+    Participant fallback(options("test", 1));
+    record_shm();
+    GTEST_SKIP() << "Fast DDS already read its default profiles in this process (run this test "
+                    "alone, as ctest does): "
+                 << e.what();
+  }
+  ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+  std::filesystem::remove(xml);
+  record_shm();
+  EXPECT_TRUE(p->profiles().from_env);
+  EXPECT_EQ(p->profiles().file, xml.string());
+  EXPECT_NO_THROW(p->make_reader<msg::Event>());
+}
+
+}  // namespace
+}  // namespace skein::transport

@@ -1,0 +1,75 @@
+// The listener → application hand-over, without DDS.
+#include "skein/transport/mailbox.hpp"
+
+#include <chrono>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "skein/transport/topic_names.hpp"
+
+namespace skein::transport {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(Mailbox, GivenSamplesWhenTakenThenOldestFirstAndTimeoutWhenEmpty) {
+  Mailbox<int> box(8);
+  box.push({1, "w", 0, {}});
+  box.push({2, "w", 0, {}});
+  EXPECT_EQ(box.take(0ms)->msg, 1);
+  EXPECT_EQ(box.take(0ms)->msg, 2);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(box.take(20ms).has_value());
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 20ms);
+}
+
+TEST(Mailbox, GivenFullMailboxWhenPushedThenOldestDroppedAndCounted) {
+  Mailbox<int> box(2);
+  for (int i = 0; i < 5; ++i) {
+    box.push({i, "", 0, {}});
+  }
+  std::vector<int> out;
+  EXPECT_EQ(box.drain(out), 2U);
+  EXPECT_EQ(out, (std::vector<int>{3, 4}));
+  EXPECT_EQ(box.overflow(), 3U);
+  EXPECT_EQ(box.received(), 5U);
+}
+
+TEST(Mailbox, GivenAnotherThreadWhenItPushesThenWaitForAndWakeSignalSeeIt) {
+  auto wake = std::make_shared<WakeSignal>();
+  Mailbox<int> box(16, wake);
+  const std::uint64_t seen = wake->generation();
+  std::thread producer([&] {
+    for (int i = 0; i < 3; ++i) {
+      box.push({i, "", 0, {}});
+    }
+    box.push_event({ReaderEventKind::kWriterMatched, std::nullopt, "g", true, 1, "", {}});
+  });
+  EXPECT_TRUE(box.wait_for(
+      [](const MailboxView<int>& v) { return v.samples.size() == 3 && v.matched_writers == 1; },
+      5s));
+  producer.join();
+  EXPECT_NE(wake->wait_for_change(seen, 1s), seen);
+  std::vector<ReaderEvent> events;
+  EXPECT_EQ(box.drain_events(events), 1U);
+  EXPECT_EQ(events[0].kind, ReaderEventKind::kWriterMatched);
+  EXPECT_FALSE(box.wait_for([](const MailboxView<int>& v) { return v.samples.size() > 3; }, 10ms));
+}
+
+TEST(TopicNames, GivenEveryTopicThenNamesAndProfilesAreDistinctAndScoped) {
+  for (std::size_t i = 0; i < kTopicCount; ++i) {
+    const auto id = static_cast<TopicId>(i);
+    EXPECT_EQ(topic_name(id).substr(0, 6), "skein/");
+    EXPECT_NE(writer_profile(id), reader_profile(id));
+    for (std::size_t j = 0; j < i; ++j) {
+      EXPECT_NE(topic_name(id), topic_name(static_cast<TopicId>(j)));
+    }
+  }
+  EXPECT_EQ(topic_name(TopicId::kAgentState), "skein/agent_state");
+  EXPECT_EQ(topic_name(TopicId::kControl), "skein/control");
+  EXPECT_EQ(std::string(to_string(ReaderEventKind::kWriterLost)), "writer_lost");
+}
+
+}  // namespace
+}  // namespace skein::transport

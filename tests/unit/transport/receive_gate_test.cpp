@@ -1,0 +1,341 @@
+// The receive gate: validation, reject counting and logging, and the link emulation.
+#include "skein/transport/receive_gate.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "skein/transport/convert.hpp"
+
+namespace skein::transport {
+namespace {
+
+constexpr std::uint64_t kOurHash = 0x0123456789abcdefULL;
+constexpr std::uint64_t kOtherHash = 0xfedcba9876543210ULL;
+
+GateConfig config(int n_agents = 5) {
+  GateConfig c;
+  c.scenario_hash = kOurHash;
+  for (int i = 1; i <= n_agents; ++i) {
+    guidance::AgentSpec a;
+    a.id = static_cast<guidance::AgentId>(i);
+    a.limits.v_max = 25.0;
+    c.agents.push_back(a);
+  }
+  c.obstacles = {1, 2};
+  c.position_bound_m = 1.0e5;
+  return c;
+}
+
+msg::AgentState state(std::uint32_t id, std::uint64_t tick, std::uint64_t incarnation = 1) {
+  AgentStateValues v;
+  v.tick = tick;
+  v.t = 0.01 * static_cast<double>(tick);
+  v.scenario_hash = kOurHash;
+  v.incarnation = incarnation;
+  v.snapshot.id = id;
+  v.snapshot.state.p_W = Eigen::Vector3d(100.0, -50.0, 10.0);
+  v.snapshot.state.V = 20.0;
+  v.snapshot.state.gamma = 0.1;
+  v.snapshot.state.psi = 3.0;
+  v.command.V_c = 21.0;
+  v.group = 1;
+  v.leader = 1;
+  return to_msg(v);
+}
+
+msg::RadarTrack radar(std::uint32_t id, std::uint64_t tick) {
+  RadarTrackValues v;
+  v.tick = tick;
+  v.scenario_hash = kOurHash;
+  v.incarnation = 9;
+  v.tracks.agent_id = id;
+  guidance::ObstacleTrack t;
+  t.obstacle_id = 1;
+  t.p_W = Eigen::Vector3d(800.0, 0.0, 0.0);
+  t.safety_radius = 40.0;
+  t.range = 700.0;
+  v.tracks.tracks.push_back(t);
+  msg::RadarTrack m;
+  EXPECT_TRUE(to_msg(v, m));
+  return m;
+}
+
+msg::GroupDecision decision(std::uint32_t group, std::uint64_t tick) {
+  GroupDecisionValues v;
+  v.tick = tick;
+  v.scenario_hash = kOurHash;
+  v.group.id = group;
+  v.group.leader = 1;
+  v.group.members = {1, 3, 5};
+  v.group.omega_lim = std::numeric_limits<double>::infinity();
+  v.group.goal_W = Eigen::Vector3d(1500.0, 0.0, 0.0);
+  msg::GroupDecision m;
+  EXPECT_TRUE(to_msg(v, m));
+  return m;
+}
+
+struct Logged {
+  std::vector<Rejection> rejections;
+  RejectLog sink() {
+    return [this](const Rejection& r) { rejections.push_back(r); };
+  }
+};
+
+TEST(ReceiveGate, GivenInRangeSamplesWhenAcceptedThenReleasedAtOnceInOrder) {
+  ReceiveGate gate(config());
+  const GateTime now{10, 0.1};
+  EXPECT_TRUE(gate.accept(state(1, 9), now).accepted());
+  EXPECT_TRUE(gate.accept(state(2, 9), now).accepted());
+  EXPECT_TRUE(gate.accept(radar(1, 9), now).accepted());
+  EXPECT_TRUE(gate.accept(decision(1, 9), now).accepted());
+  EXPECT_EQ(gate.pending(), 4U);
+  const Released r = gate.release(now);
+  ASSERT_EQ(r.agent_states.size(), 2U);
+  EXPECT_EQ(r.agent_states[0].agent_id(), 1U);
+  EXPECT_EQ(r.agent_states[1].agent_id(), 2U);
+  EXPECT_EQ(r.radar_tracks.size(), 1U);
+  EXPECT_EQ(r.group_decisions.size(), 1U);
+  EXPECT_EQ(gate.pending(), 0U);
+  EXPECT_EQ(gate.rejected_total(), 0U);
+  EXPECT_EQ(gate.accepted(Stream::kAgentState), 2U);
+}
+
+TEST(ReceiveGate, GivenNaNWhenAcceptedThenRejectedAsNonFiniteAndNeverReleased) {
+  Logged log;
+  ReceiveGate gate(config(), log.sink());
+  msg::AgentState m = state(1, 1);
+  m.v_mps(std::numeric_limits<double>::quiet_NaN());
+  const Verdict v = gate.accept(m, {});
+  EXPECT_EQ(v.kind, Verdict::Kind::kRejected);
+  EXPECT_EQ(v.reason, RejectReason::kNonFinite);
+  EXPECT_EQ(gate.rejected(RejectReason::kNonFinite), 1U);
+  EXPECT_TRUE(gate.release({}).empty());
+  ASSERT_EQ(log.rejections.size(), 1U);
+  EXPECT_NE(log.rejections[0].message.find("v_mps"), std::string::npos);
+
+  msg::RadarTrack r = radar(1, 1);
+  r.tracks()[0].range_m(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(gate.accept(r, {}).reason, RejectReason::kNonFinite);
+  msg::GroupDecision d = decision(1, 1);
+  d.omega_lim_radps(std::numeric_limits<double>::quiet_NaN());  // +inf is fine, NaN is not
+  EXPECT_EQ(gate.accept(d, {}).reason, RejectReason::kNonFinite);
+}
+
+TEST(ReceiveGate, GivenUnknownAgentIdWhenAcceptedThenRejected) {
+  ReceiveGate gate(config(5));
+  EXPECT_EQ(gate.accept(state(6, 1), {}).reason, RejectReason::kUnknownAgent);
+  EXPECT_EQ(gate.accept(state(0, 1), {}).reason, RejectReason::kUnknownAgent);
+  EXPECT_EQ(gate.accept(radar(42, 1), {}).reason, RejectReason::kUnknownAgent);
+  msg::GroupDecision d = decision(1, 1);
+  d.members({1, 3, 9});
+  EXPECT_EQ(gate.accept(d, {}).reason, RejectReason::kUnknownAgent);
+  msg::AgentState s = state(2, 1);
+  s.leader_id(77);
+  EXPECT_EQ(gate.accept(s, {}).reason, RejectReason::kUnknownAgent);
+  EXPECT_EQ(gate.rejected(RejectReason::kUnknownAgent), 5U);
+}
+
+TEST(ReceiveGate, GivenTickGoingBackwardsWhenAcceptedThenRejectedPerAgentAndIncarnation) {
+  ReceiveGate gate(config());
+  EXPECT_TRUE(gate.accept(state(1, 10), {}).accepted());
+  EXPECT_EQ(gate.accept(state(1, 9), {}).reason, RejectReason::kTickBackwards);
+  EXPECT_EQ(gate.accept(state(1, 10), {}).reason, RejectReason::kTickRepeated);
+  EXPECT_TRUE(gate.accept(state(1, 11), {}).accepted());
+  // Another agent has its own tick history.
+  EXPECT_TRUE(gate.accept(state(2, 3), {}).accepted());
+  // A restarted agent (new incarnation) starts over at tick 0.
+  EXPECT_TRUE(gate.accept(state(1, 0, /*incarnation=*/2), {}).accepted());
+  // Group decisions: backwards rejected, a repeat at the same tick accepted (new leader).
+  EXPECT_TRUE(gate.accept(decision(1, 5), {}).accepted());
+  EXPECT_TRUE(gate.accept(decision(1, 5), {}).accepted());
+  EXPECT_EQ(gate.accept(decision(1, 4), {}).reason, RejectReason::kTickBackwards);
+  EXPECT_EQ(gate.accept(radar(1, 4), {}).kind, Verdict::Kind::kAccepted);
+  EXPECT_EQ(gate.accept(radar(1, 3), {}).reason, RejectReason::kTickBackwards);
+}
+
+TEST(ReceiveGate, GivenAnotherScenarioHashWhenAcceptedThenRejectedNamingBothHashes) {
+  Logged log;
+  ReceiveGate gate(config(), log.sink());
+  msg::AgentState m = state(3, 1);
+  m.scenario_hash(kOtherHash);
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kScenarioHash);
+  ASSERT_EQ(log.rejections.size(), 1U);
+  const std::string& text = log.rejections[0].message;
+  EXPECT_NE(text.find("fedcba9876543210"), std::string::npos) << text;
+  EXPECT_NE(text.find("0123456789abcdef"), std::string::npos) << text;
+  EXPECT_NE(text.find("agent 3"), std::string::npos) << text;
+
+  msg::Control c = to_msg(ControlValues{});
+  c.scenario_hash(kOtherHash);
+  EXPECT_EQ(gate.accept(c, {}).reason, RejectReason::kScenarioHash);
+  msg::Event e;
+  EventValues ev;
+  ev.scenario_hash = kOtherHash;
+  ASSERT_TRUE(to_msg(ev, e));
+  EXPECT_EQ(gate.accept(e, {}).reason, RejectReason::kScenarioHash);
+  EXPECT_EQ(gate.reject_counts().at("scenario_hash"), 3U);
+}
+
+TEST(ReceiveGate, GivenOutOfRangePhysicsWhenAcceptedThenRejectedPerReason) {
+  ReceiveGate gate(config());
+  msg::AgentState m = state(1, 1);
+  m.v_mps(50.000001);  // > 2 v_max
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kSpeedRange);
+  m = state(1, 2);
+  m.v_mps(-0.1);
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kSpeedRange);
+  m = state(1, 3);
+  m.gamma_rad(1.6);  // > π/2
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kAngleRange);
+  m = state(1, 4);
+  m.psi_rad(3.2);  // > π
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kAngleRange);
+  m = state(1, 5);
+  m.y_m(-1.0e5 - 1.0);
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kPositionRange);
+  m = state(1, 6);
+  m.mode(3);
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kEnumRange);
+  m = state(1, 7);
+  m.version(msg::AGENT_STATE_VERSION + 1);
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kVersion);
+  // Boundary values are accepted: V = 2 v_max, γ = π/2, ψ = π.
+  m = state(1, 8);
+  m.v_mps(50.0);
+  m.gamma_rad(guidance::kPi / 2.0);
+  m.psi_rad(guidance::kPi);
+  EXPECT_TRUE(gate.accept(m, {}).accepted());
+  EXPECT_EQ(gate.rejected_total(), 7U);
+}
+
+TEST(ReceiveGate, GivenMalformedDecisionsAndTracksWhenAcceptedThenRejected) {
+  ReceiveGate gate(config());
+  msg::GroupDecision d = decision(1, 1);
+  d.members({3, 1, 5});  // unsorted
+  EXPECT_EQ(gate.accept(d, {}).reason, RejectReason::kBadMembers);
+  d = decision(1, 1);
+  d.members({3, 5});  // without its leader 1
+  EXPECT_EQ(gate.accept(d, {}).reason, RejectReason::kBadMembers);
+  d = decision(0, 1);
+  EXPECT_EQ(gate.accept(d, {}).reason, RejectReason::kBadValue);
+  d = decision(1, 1);
+  d.side(2);
+  EXPECT_EQ(gate.accept(d, {}).reason, RejectReason::kEnumRange);
+  msg::RadarTrack r = radar(2, 1);
+  r.tracks()[0].obstacle_id(3);  // scenario has obstacles 1, 2
+  EXPECT_EQ(gate.accept(r, {}).reason, RejectReason::kUnknownObstacle);
+  r = radar(2, 2);
+  r.tracks().resize(msg::RADAR_TRACK_MAX_TRACKS + 1, r.tracks()[0]);  // a peer ignoring the bound
+  EXPECT_EQ(gate.accept(r, {}).reason, RejectReason::kTooManyTracks);
+}
+
+TEST(ReceiveGate, GivenManyRejectsWhenLoggedThenOnlyTheFirstFewPerReasonAreReported) {
+  Logged log;
+  GateConfig c = config();
+  c.log_first = 3;
+  ReceiveGate gate(c, log.sink());
+  for (int i = 0; i < 10; ++i) {
+    gate.accept(state(99, static_cast<std::uint64_t>(i)), {});
+  }
+  msg::AgentState m = state(1, 1);
+  m.scenario_hash(kOtherHash);
+  gate.accept(m, {});
+  EXPECT_EQ(gate.rejected(RejectReason::kUnknownAgent), 10U);
+  ASSERT_EQ(log.rejections.size(), 4U);  // 3 unknown-agent + 1 hash
+  EXPECT_EQ(log.rejections[2].count, 3U);
+  EXPECT_EQ(log.rejections[3].reason, RejectReason::kScenarioHash);
+}
+
+TEST(ReceiveGate, GivenBadConfigWhenConstructedThenThrows) {
+  GateConfig c = config();
+  c.agents.clear();
+  EXPECT_THROW(ReceiveGate{c}, std::invalid_argument);
+  c = config();
+  c.link.loss_probability = 1.5;
+  EXPECT_THROW(ReceiveGate{c}, std::invalid_argument);
+  c = config();
+  c.agents.push_back(c.agents.front());  // duplicate id
+  EXPECT_FALSE(validate(c).empty());
+}
+
+TEST(ReceiveGateLink, GivenDelayInTicksWhenReleasedThenDueAtSampleTickPlusDelay) {
+  GateConfig c = config();
+  c.link.unit = LinkEmulation::Unit::kTicks;
+  c.link.delay = 2.0;
+  ReceiveGate gate(c);
+  // Arrival time does not matter in ticks: the state of tick 10 is due at receiver tick 12.
+  ASSERT_TRUE(gate.accept(state(1, 10), {11, 0.0}).accepted());
+  ASSERT_TRUE(gate.accept(state(2, 10), {10, 0.0}).accepted());
+  EXPECT_TRUE(gate.release({11, 0.0}).empty());
+  const Released r = gate.release({12, 0.0});
+  ASSERT_EQ(r.agent_states.size(), 2U);
+  EXPECT_EQ(r.agent_states[0].agent_id(), 1U);  // acceptance order kept
+  // Events and control pass through unless included.
+  msg::Event e;
+  EventValues ev;
+  ev.scenario_hash = kOurHash;
+  ASSERT_TRUE(to_msg(ev, e));
+  ASSERT_TRUE(gate.accept(e, {0, 0.0}).accepted());
+  EXPECT_EQ(gate.release({0, 0.0}).events.size(), 1U);
+}
+
+TEST(ReceiveGateLink, GivenDelayInSecondsWhenReleasedThenDueAtArrivalPlusDelay) {
+  GateConfig c = config();
+  c.link.unit = LinkEmulation::Unit::kSeconds;
+  c.link.delay = 0.05;
+  ReceiveGate gate(c);
+  ASSERT_TRUE(gate.accept(state(1, 1), {0, 1.00}).accepted());
+  EXPECT_TRUE(gate.release({0, 1.04}).empty());
+  EXPECT_EQ(gate.release({0, 1.05}).agent_states.size(), 1U);
+}
+
+TEST(ReceiveGateLink, GivenLossWhenSeededThenRepeatableAndAboutTheConfiguredRate) {
+  GateConfig c = config(1);
+  c.link.loss_probability = 0.3;
+  c.link.seed = 12345;
+  auto run = [&c](std::vector<std::uint64_t>& kept) {
+    ReceiveGate gate(c);
+    for (std::uint64_t k = 0; k < 2000; ++k) {
+      if (gate.accept(state(1, k), {k, 0.0}).accepted()) {
+        kept.push_back(k);
+      }
+    }
+    return gate.dropped(Stream::kAgentState);
+  };
+  std::vector<std::uint64_t> a;
+  std::vector<std::uint64_t> b;
+  const std::uint64_t dropped = run(a);
+  run(b);
+  EXPECT_EQ(a, b);  // same seed, same losses
+  EXPECT_NEAR(static_cast<double>(dropped) / 2000.0, 0.3, 0.05);
+  c.link.seed = 54321;
+  std::vector<std::uint64_t> other;
+  run(other);
+  EXPECT_NE(a, other);
+}
+
+TEST(ReceiveGateLink, GivenJitterWhenReleasedThenEachSampleWithinDelayPlusJitter) {
+  GateConfig c = config(1);
+  c.link.delay = 1.0;
+  c.link.jitter = 3.0;
+  ReceiveGate gate(c);
+  for (std::uint64_t k = 0; k < 50; ++k) {
+    ASSERT_TRUE(gate.accept(state(1, k), {k, 0.0}).accepted());
+  }
+  std::size_t released = 0;
+  for (std::uint64_t now = 0; now <= 60; ++now) {
+    for (const msg::AgentState& s : gate.release({now, 0.0}).agent_states) {
+      EXPECT_GE(now, s.tick() + 1);
+      EXPECT_LE(now, s.tick() + 4);
+      ++released;
+    }
+  }
+  EXPECT_EQ(released, 50U);
+}
+
+}  // namespace
+}  // namespace skein::transport

@@ -1,0 +1,112 @@
+// The DDS entities behind a Participant, shared with the Writers and Readers made from it.
+// Not for direct use by applications: use Participant, Writer and Reader.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <shared_mutex>
+#include <string>
+
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include "skein/transport/dds_util.hpp"
+#include "skein/transport/endpoint_options.hpp"
+#include "skein/transport/qos_profiles.hpp"
+#include "skein/transport/topic_names.hpp"
+
+namespace skein::transport {
+
+inline constexpr int kMinDomainId = 0;
+inline constexpr int kMaxDomainId = 101;  // from ~102 the ports collide with ephemeral ones
+
+struct ParticipantOptions {
+  int domain_id = 0;  // DDS domain, kMinDomainId..kMaxDomainId (DESIGN.md §5)
+  std::string profile{kParticipantProfile};  // participant profile: kParticipantProfile or
+                                             // kLoopbackProfile (tests)
+  std::string role = "process";  // "agent", "radar", "supervisor", "launcher", "test", ...
+  std::uint32_t id = 0;          // the process's number within its role (an agent's id)
+  std::string topic_suffix;      // appended to every topic name (tests: per-PID topics)
+  std::string profiles_file;     // empty: profiles_path(); ignored when
+                                 // FASTRTPS_DEFAULT_PROFILES_FILE is set
+  ErrorSink on_error;            // errors that cannot be thrown; empty: error_to_stderr
+};
+
+namespace detail {
+
+class ParticipantCore {
+ public:
+  // Loads the profiles, creates the participant, a publisher, a subscriber and the five topics.
+  // Throws std::invalid_argument (bad options) or std::runtime_error (DDS refused).
+  explicit ParticipantCore(ParticipantOptions options);
+  ~ParticipantCore();
+  ParticipantCore(const ParticipantCore&) = delete;
+  ParticipantCore& operator=(const ParticipantCore&) = delete;
+  ParticipantCore(ParticipantCore&&) = delete;
+  ParticipantCore& operator=(ParticipantCore&&) = delete;
+
+  // Deletes every entity and the participant; afterwards endpoints are inert. Idempotent.
+  void close() noexcept;
+
+  // Create an endpoint on a topic with its profile and the options applied. Throw
+  // std::invalid_argument / std::runtime_error. The listener must outlive the endpoint.
+  eprosima::fastdds::dds::DataWriter* create_writer(
+      TopicId topic, bool keyed, const WriterOptions& options,
+      eprosima::fastdds::dds::DataWriterListener* listener,
+      const eprosima::fastdds::dds::StatusMask& mask);
+  eprosima::fastdds::dds::DataReader* create_reader(
+      TopicId topic, bool keyed, const ReaderOptions& options,
+      eprosima::fastdds::dds::DataReaderListener* listener,
+      const eprosima::fastdds::dds::StatusMask& mask);
+  // The QoS such an endpoint gets: its profile with the options applied (resource limits sized
+  // for max_instances, lease and deadline overrides). Throws like create_*.
+  eprosima::fastdds::dds::DataWriterQos writer_qos(TopicId topic, bool keyed,
+                                                   const WriterOptions& options) const;
+  eprosima::fastdds::dds::DataReaderQos reader_qos(TopicId topic, bool keyed,
+                                                   const ReaderOptions& options) const;
+  // Delete one endpoint (nothing when already closed). Errors go to the error sink.
+  void delete_writer(eprosima::fastdds::dds::DataWriter* writer) noexcept;
+  void delete_reader(eprosima::fastdds::dds::DataReader* reader) noexcept;
+
+  // Shared while an endpoint is used, exclusive while entities are created or deleted.
+  std::shared_mutex& mutex() const { return mutex_; }
+  bool closed() const { return closed_; }  // read under mutex()
+
+  const std::string& name() const { return name_; }
+  int domain_id() const { return options_.domain_id; }
+  std::string guid() const { return guid_; }
+  const std::string& topic_name(TopicId t) const { return topic_names_[index(t)]; }
+  const LoadedProfiles& profiles() const { return profiles_; }
+  const ErrorSink& error_sink() const { return options_.on_error; }
+  // The participant's QoS as created (profile plus name).
+  eprosima::fastdds::dds::DomainParticipantQos participant_qos() const;
+
+ private:
+  static std::size_t index(TopicId t) { return static_cast<std::size_t>(t); }
+  void destroy() noexcept;  // with mutex_ held exclusively (or during construction)
+
+  ParticipantOptions options_;
+  LoadedProfiles profiles_;
+  std::string name_;
+  std::string guid_;
+  mutable std::shared_mutex mutex_;
+  bool closed_ = false;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::array<eprosima::fastdds::dds::Topic*, kTopicCount> topics_{};
+  std::array<std::string, kTopicCount> topic_names_;
+};
+
+}  // namespace detail
+}  // namespace skein::transport

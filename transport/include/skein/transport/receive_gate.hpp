@@ -1,0 +1,204 @@
+// ReceiveGate: the one receive path every sample passes before guidance sees it (DESIGN.md §4).
+//
+//   accept(msg, now) -> Verdict   validates the sample; a valid one is queued, an invalid one is
+//                                 counted per reason (the first few are reported through the
+//                                 application's RejectLog callback) and never used
+//   release(now)     -> Released  the queued samples that are due at now, in arrival order
+//
+// Checks: the type's version constant, the scenario hash equal to ours (a mismatch names both
+// hashes), known agent ids (the scenario's agent list), finite numbers, the tick not going
+// backwards per (agent, incarnation) (per group for GroupDecision), physical ranges (speed in
+// [0, 2·v_max] of that agent, |γ| ≤ π/2, |ψ| ≤ π, position within a bound), enum bytes and
+// sequence bounds.
+//
+// Link emulation sits between accept and release: a delay (in ticks for lockstep, in seconds for
+// real time), a uniform jitter and a loss probability, all seeded. The loss and jitter draws are
+// a hash of (seed, stream, key, tick), not of arrival order, so a lockstep run with emulation is
+// as repeatable as one without; and in ticks a sample of tick k is due at the receiver's tick
+// k + delay (+ jitter), whenever it happened to arrive. Off by default: pass-through.
+//
+// Pure: no DDS, no clocks (the caller passes now), no logging (the callback does). Not
+// thread-safe: call it from the application's loop thread only.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "skein/guidance/params.hpp"
+#include "skein/guidance/types.hpp"
+#include "skein/msg/AgentState.h"
+#include "skein/msg/Control.h"
+#include "skein/msg/Event.h"
+#include "skein/msg/GroupDecision.h"
+#include "skein/msg/RadarTrack.h"
+
+namespace skein::transport {
+
+enum class Stream : std::uint8_t { kAgentState, kRadarTrack, kGroupDecision, kEvent, kControl };
+inline constexpr std::size_t kStreamCount = 5;
+const char* to_string(Stream s);  // "agent_state", ...
+
+enum class RejectReason : std::uint8_t {
+  kVersion,          // the type's version constant differs from ours
+  kScenarioHash,     // the peer flies another scenario
+  kUnknownAgent,     // an agent id not in the scenario (agent_id, leader, members, ...)
+  kUnknownObstacle,  // an obstacle id not in the scenario
+  kNonFinite,        // NaN or ±inf where a number must be finite
+  kTickBackwards,    // tick lower than the last one of the same (agent, incarnation) / group
+  kTickRepeated,     // the same tick again from the same (agent, incarnation)
+  kSpeedRange,       // speed outside [0, 2·v_max]
+  kAngleRange,       // |γ| > π/2 or |ψ| > π
+  kPositionRange,    // a coordinate beyond the position bound
+  kEnumRange,        // mode, plane, side, command byte out of range
+  kBadMembers,       // member list empty, unsorted, duplicated, too long, or without its leader
+  kTooManyTracks,    // more tracks than RADAR_TRACK_MAX_TRACKS
+  kBadValue,         // any other field out of its range (group 0, negative radius, rate ≤ 0, ...)
+};
+inline constexpr std::size_t kRejectReasonCount = 14;
+const char* to_string(RejectReason r);  // "version", "scenario_hash", ...
+
+struct Verdict {
+  enum class Kind : std::uint8_t {
+    kAccepted,  // valid; queued for release()
+    kRejected,  // invalid; counted under reason, never released
+    kDropped,   // valid, but lost by the link emulation
+  };
+  Kind kind = Kind::kAccepted;
+  RejectReason reason = RejectReason::kBadValue;  // meaningful for kRejected only
+  bool accepted() const { return kind == Kind::kAccepted; }
+};
+
+// The receiver's notion of now.
+struct GateTime {
+  std::uint64_t tick = 0;  // the receiver's current lockstep tick
+  double time_s = 0.0;     // the receiver's clock [s] (e.g. steady clock since start)
+};
+
+struct LinkEmulation {
+  enum class Unit : std::uint8_t {
+    kTicks,    // delay and jitter in ticks (lockstep): due at receiver tick ≥ sample tick + delay
+    kSeconds,  // delay and jitter in seconds (real time): due at arrival time + delay
+  };
+  Unit unit = Unit::kTicks;
+  double delay = 0.0;             // fixed delay [ticks or s], ≥ 0
+  double jitter = 0.0;            // extra delay drawn uniformly in [0, jitter] [ticks or s], ≥ 0
+  double loss_probability = 0.0;  // probability that a sample is lost [-], in [0, 1]
+  std::uint64_t seed = 1;         // seed of the loss and jitter draws
+  bool include_event_and_control = false;  // also delay/lose Event and Control samples
+
+  bool enabled() const { return delay > 0.0 || jitter > 0.0 || loss_probability > 0.0; }
+};
+
+struct GateConfig {
+  std::uint64_t scenario_hash = 0;              // ours: parse_scenario_hash(scenario_hash(s))
+  std::vector<guidance::AgentSpec> agents;      // the scenario's agents (ids, v_max)
+  std::vector<guidance::ObstacleId> obstacles;  // the scenario's obstacle ids; empty: unchecked
+  double position_bound_m = 1.0e6;              // |x|, |y|, |z| (and goals) must not exceed [m]
+  std::size_t log_first = 5;  // rejects reported per reason, the rest only counted
+  LinkEmulation link;         // off by default
+};
+
+// Problems with a config (empty when it is usable).
+std::vector<std::string> validate(const GateConfig& c);
+
+// One reported rejection.
+struct Rejection {
+  RejectReason reason = RejectReason::kBadValue;
+  Stream stream = Stream::kAgentState;
+  std::string message;  // e.g. "agent_state from agent 3: scenario hash 1f… differs from ours 0c…"
+  std::uint64_t count = 0;  // rejections for this reason so far, this one included
+};
+using RejectLog = std::function<void(const Rejection&)>;
+
+// Samples that are due, per stream, each in the order they were accepted (jitter can reorder).
+struct Released {
+  std::vector<msg::AgentState> agent_states;
+  std::vector<msg::RadarTrack> radar_tracks;
+  std::vector<msg::GroupDecision> group_decisions;
+  std::vector<msg::Event> events;
+  std::vector<msg::Control> controls;
+  bool empty() const {
+    return agent_states.empty() && radar_tracks.empty() && group_decisions.empty() &&
+           events.empty() && controls.empty();
+  }
+};
+
+class ReceiveGate {
+ public:
+  // Throws std::invalid_argument listing validate(config)'s problems.
+  explicit ReceiveGate(GateConfig config, RejectLog log = {});
+
+  Verdict accept(const msg::AgentState& m, const GateTime& now);
+  Verdict accept(const msg::RadarTrack& m, const GateTime& now);
+  Verdict accept(const msg::GroupDecision& m, const GateTime& now);
+  Verdict accept(const msg::Event& m, const GateTime& now);
+  Verdict accept(const msg::Control& m, const GateTime& now);
+
+  // Moves the samples due at now into out (appending); returns how many.
+  std::size_t release(const GateTime& now, Released& out);
+  Released release(const GateTime& now) {
+    Released r;
+    release(now, r);
+    return r;
+  }
+
+  std::uint64_t rejected(RejectReason r) const { return rejects_[static_cast<std::size_t>(r)]; }
+  std::uint64_t rejected_total() const;
+  // Non-zero reject counts by reason name ("scenario_hash" → 3), for summaries.
+  std::map<std::string, std::uint64_t> reject_counts() const;
+  std::uint64_t accepted(Stream s) const { return accepted_[static_cast<std::size_t>(s)]; }
+  std::uint64_t dropped(Stream s) const { return dropped_[static_cast<std::size_t>(s)]; }
+  std::size_t pending() const;  // accepted, not released yet
+  const GateConfig& config() const { return config_; }
+
+ private:
+  template <class Msg>
+  struct Pending {
+    Msg msg;
+    std::uint64_t due_tick = 0;  // Unit::kTicks
+    double due_time = 0.0;       // Unit::kSeconds
+    std::uint64_t seq = 0;       // acceptance order
+  };
+
+  Verdict reject(Stream s, RejectReason r, const std::string& message);
+  // Applies the link emulation; queues the sample or drops it.
+  template <class Msg>
+  Verdict admit(Stream s, std::uint32_t key, std::uint64_t tick, const Msg& m, const GateTime& now,
+                std::deque<Pending<Msg>>& queue);
+  template <class Msg>
+  void release_queue(const GateTime& now, std::deque<Pending<Msg>>& queue, std::vector<Msg>& out,
+                     std::size_t& n) const;
+  bool due(std::uint64_t due_tick, double due_time, const GateTime& now) const;
+
+  const guidance::AgentSpec* agent(std::uint32_t id) const;
+  bool known_agent_or_none(std::uint32_t id) const;
+  bool known_obstacle(std::uint32_t id) const;
+  bool check_hash(Stream s, std::uint64_t theirs, const std::string& who, Verdict& v);
+
+  GateConfig config_;
+  RejectLog log_;
+  std::array<std::uint64_t, kRejectReasonCount> rejects_{};
+  std::array<std::uint64_t, kStreamCount> accepted_{};
+  std::array<std::uint64_t, kStreamCount> dropped_{};
+  std::uint64_t seq_ = 0;
+
+  // Last tick per (agent, incarnation), per (radar incarnation, agent), per group.
+  std::map<std::pair<std::uint32_t, std::uint64_t>, std::uint64_t> agent_ticks_;
+  std::map<std::pair<std::uint32_t, std::uint64_t>, std::uint64_t> radar_ticks_;
+  std::map<std::uint32_t, std::uint64_t> group_ticks_;
+
+  std::deque<Pending<msg::AgentState>> agent_states_;
+  std::deque<Pending<msg::RadarTrack>> radar_tracks_;
+  std::deque<Pending<msg::GroupDecision>> group_decisions_;
+  std::deque<Pending<msg::Event>> events_;
+  std::deque<Pending<msg::Control>> controls_;
+};
+
+}  // namespace skein::transport

@@ -1,0 +1,207 @@
+// A typed DDS data writer on one of Skein's topics (RAII: construct or throw; the destructor
+// deletes the DataWriter). Made by Participant::make_writer<Msg>().
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <shared_mutex>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+
+#include "skein/transport/dds_util.hpp"
+#include "skein/transport/endpoint_options.hpp"
+#include "skein/transport/participant_core.hpp"
+#include "skein/transport/topic_traits.hpp"
+
+namespace skein::transport {
+
+namespace detail {
+
+// Counts matched readers for Writer::matched() / wait_matched(). Never throws.
+class WriterListener final : public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  void on_publication_matched(
+      eprosima::fastdds::dds::DataWriter* /*writer*/,
+      const eprosima::fastdds::dds::PublicationMatchedStatus& info) override {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      matched_ = info.current_count;
+    }
+    cv_.notify_all();
+  }
+
+  int matched() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return matched_;
+  }
+
+  bool wait_matched(int n, std::chrono::nanoseconds timeout) const {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return matched_ >= n; });
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable cv_;
+  int matched_ = 0;
+};
+
+}  // namespace detail
+
+template <class Msg>
+class Writer {
+ public:
+  using Traits = TopicTraits<Msg>;
+
+  // Throws std::invalid_argument (bad options, e.g. max_instances 0 on a keyed topic) or
+  // std::runtime_error (the profile is missing or DDS refused the QoS).
+  Writer(std::shared_ptr<detail::ParticipantCore> core, const WriterOptions& options)
+      : core_(std::move(core)),
+        listener_(std::make_unique<detail::WriterListener>()),
+        writer_(core_->create_writer(Traits::kTopic, Traits::kKeyed, options, listener_.get(),
+                                     eprosima::fastdds::dds::StatusMask::publication_matched())),
+        guid_(detail::to_string(writer_->guid())) {}
+
+  ~Writer() { reset(); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+  Writer(Writer&& o) noexcept
+      : core_(std::move(o.core_)),
+        listener_(std::move(o.listener_)),
+        writer_(std::exchange(o.writer_, nullptr)),
+        guid_(std::move(o.guid_)) {}
+  Writer& operator=(Writer&& o) noexcept {
+    if (this != &o) {
+      reset();
+      core_ = std::move(o.core_);
+      listener_ = std::move(o.listener_);
+      writer_ = std::exchange(o.writer_, nullptr);
+      guid_ = std::move(o.guid_);
+    }
+    return *this;
+  }
+
+  // Publishes msg. false: not written (the participant was closed, the history was full past
+  // max_blocking_time, or a key beyond max_instances); the reason goes to the error sink.
+  bool write(const Msg& msg) {
+    if (!core_) {
+      return false;
+    }
+    const std::shared_lock<std::shared_mutex> lock(core_->mutex());
+    if (writer_ == nullptr || core_->closed()) {
+      return false;
+    }
+    // DataWriter::write takes void*; it does not modify the sample. Careful: in Fast DDS 2.9
+    // write(void*) returns bool, and ReturnCode_t converts implicitly from an integer, so
+    // `ReturnCode_t rc = w->write(p)` compiles and turns success into RETCODE_ERROR (1). The
+    // two-argument write returns a real ReturnCode_t (HANDLE_NIL: instance from the key).
+    const auto rc =
+        writer_->write(const_cast<Msg*>(&msg),  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+                       eprosima::fastrtps::rtps::InstanceHandle_t{});
+    static_assert(
+        std::is_same_v<std::remove_const_t<decltype(rc)>, eprosima::fastrtps::types::ReturnCode_t>);
+    if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      detail::report(core_->error_sink(),
+                     "write on " + topic_name() + " failed: " + detail::to_string(rc));
+      return false;
+    }
+    return true;
+  }
+
+  // Disposes the instance with msg's key (keyed topics): readers see kInstanceDisposed.
+  bool dispose(const Msg& key_holder) {
+    if (!core_ || !Traits::kKeyed) {
+      return false;
+    }
+    const std::shared_lock<std::shared_mutex> lock(core_->mutex());
+    if (writer_ == nullptr || core_->closed()) {
+      return false;
+    }
+    const auto rc = writer_->dispose(
+        const_cast<Msg*>(&key_holder),  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+        eprosima::fastrtps::rtps::InstanceHandle_t{});
+    static_assert(
+        std::is_same_v<std::remove_const_t<decltype(rc)>, eprosima::fastrtps::types::ReturnCode_t>);
+    if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      detail::report(core_->error_sink(),
+                     "dispose on " + topic_name() + " failed: " + detail::to_string(rc));
+      return false;
+    }
+    return true;
+  }
+
+  // Asserts liveliness without writing (MANUAL_BY_TOPIC: e.g. while a lockstep barrier waits
+  // longer than the lease). A write asserts it too.
+  bool assert_liveliness() {
+    if (!core_) {
+      return false;
+    }
+    const std::shared_lock<std::shared_mutex> lock(core_->mutex());
+    if (writer_ == nullptr || core_->closed()) {
+      return false;
+    }
+    const auto rc = writer_->assert_liveliness();
+    static_assert(
+        std::is_same_v<std::remove_const_t<decltype(rc)>, eprosima::fastrtps::types::ReturnCode_t>);
+    if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      detail::report(core_->error_sink(),
+                     "assert_liveliness on " + topic_name() + " failed: " + detail::to_string(rc));
+      return false;
+    }
+    return true;
+  }
+
+  // Blocks until every matched reliable reader has acknowledged every sample written, or
+  // timeout; true if they have (e.g. before a process exits after its last sample).
+  bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) {
+    if (!core_) {
+      return false;
+    }
+    const std::shared_lock<std::shared_mutex> lock(core_->mutex());
+    if (writer_ == nullptr || core_->closed()) {
+      return false;
+    }
+    const std::chrono::nanoseconds t = std::max(timeout, std::chrono::nanoseconds::zero());
+    const auto secs = std::chrono::duration_cast<std::chrono::seconds>(t);
+    const auto nsec = std::chrono::duration_cast<std::chrono::nanoseconds>(t - secs);
+    const eprosima::fastrtps::Duration_t d(static_cast<std::int32_t>(secs.count()),
+                                           static_cast<std::uint32_t>(nsec.count()));
+    const auto rc = writer_->wait_for_acknowledgments(d);
+    static_assert(
+        std::is_same_v<std::remove_const_t<decltype(rc)>, eprosima::fastrtps::types::ReturnCode_t>);
+    return rc == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
+  // Readers currently matched.
+  int matched() const { return listener_ ? listener_->matched() : 0; }
+  // Waits until at least n readers are matched, or timeout; true if they are.
+  bool wait_matched(int n, std::chrono::nanoseconds timeout) const {
+    return listener_ && listener_->wait_matched(n, timeout);
+  }
+
+  const std::string& guid() const { return guid_; }  // this writer's GUID, Fast DDS notation
+  const std::string& topic_name() const { return core_->topic_name(Traits::kTopic); }
+
+ private:
+  void reset() noexcept {
+    if (core_ && writer_ != nullptr) {
+      core_->delete_writer(writer_);
+    }
+    writer_ = nullptr;
+  }
+
+  std::shared_ptr<detail::ParticipantCore> core_;
+  std::unique_ptr<detail::WriterListener> listener_;  // outlives writer_
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::string guid_;
+};
+
+}  // namespace skein::transport

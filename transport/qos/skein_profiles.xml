@@ -1,0 +1,390 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  Skein's QoS profiles for Fast DDS 2.9 (the Debian 12 package).
+
+  Loaded by skein::transport::Participant from profiles_path() (SKEIN_QOS_FILE overrides it),
+  unless FASTRTPS_DEFAULT_PROFILES_FILE is set: then Fast DDS loads that file instead and it must
+  define every profile named here (copy this file and edit it).
+
+  Participant profiles
+    skein_participant  shared memory + UDPv4 on every interface: runs on one host or a network.
+    skein_loopback     shared memory + UDPv4 on 127.0.0.1 only: tests; traffic stays on loopback.
+  Both: a participant lease of 4 s announced every 0.5 s (Fast DDS defaults are 20 s and 3 s: a
+  late joiner waited up to 3 s to be discovered, a dead process lingered 20 s), and 5 initial
+  announcements 100 ms apart.
+
+  Endpoint profiles: skein_<topic>_writer / skein_<topic>_reader, one pair per topic.
+  The code raises resource_limits (max_instances, max_samples) from the swarm size after loading
+  these: a keyed endpoint keeps only 10 instances by default and silently drops the 11th agent.
+  Data sharing is OFF everywhere: with keyed types Fast DDS 2.9 silently falls back anyway, and one
+  transport path (shared memory or UDP) for every topic is easier to reason about.
+  A reliable writer's heartbeat period is 100 ms (default 3 s): a sample lost under load is
+  repaired within about 100 ms, which is what a lockstep barrier waits for.
+  Every reader requests what its writer offers (RxO: offered lease ≤ requested lease, offered
+  deadline ≤ requested deadline).
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>skein_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>skein_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>skein_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="skein_participant">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>4</sec>
+              <nanosec>0</nanosec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>0</sec>
+              <nanosec>500000000</nanosec>
+            </leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period>
+                <sec>0</sec>
+                <nanosec>100000000</nanosec>
+              </period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+        <userTransports>
+          <transport_id>skein_shm</transport_id>
+          <transport_id>skein_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="skein_loopback">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>4</sec>
+              <nanosec>0</nanosec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>0</sec>
+              <nanosec>500000000</nanosec>
+            </leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period>
+                <sec>0</sec>
+                <nanosec>100000000</nanosec>
+              </period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+        <userTransports>
+          <transport_id>skein_shm</transport_id>
+          <transport_id>skein_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- skein/agent_state: each agent's own state, keyed by agent_id. Liveliness MANUAL_BY_TOPIC:
+         every write asserts it; a writer that stops writing (killed, hung, cut off) is reported
+         lost within the lease. AUTOMATIC liveliness does not report a killed writer in 2.9.1
+         while another participant of the domain lives (upstream issue #4373). Leases under
+         ~250 ms gave false losses under CPU load. -->
+    <data_writer profile_name="skein_agent_state_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </lease_duration>
+        </liveliness>
+        <deadline>
+          <period>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </period>
+        </deadline>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="skein_agent_state_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </lease_duration>
+        </liveliness>
+        <deadline>
+          <period>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </period>
+        </deadline>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- skein/radar_track: the radar's tracks for each agent, keyed by agent_id (one writer, N
+         instances). The deadline reports a silent radar. -->
+    <data_writer profile_name="skein_radar_track_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <deadline>
+          <period>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </period>
+        </deadline>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="skein_radar_track_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <deadline>
+          <period>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </period>
+        </deadline>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- skein/group_decision: the current decision of every group, keyed by group_id; a late
+         joiner gets the last one of each group (transient local, keep last 1). -->
+    <data_writer profile_name="skein_group_decision_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="skein_group_decision_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- skein/event: the run's event log, no key; a late joiner (the supervisor) gets the last
+         4096 events (transient local, keep all, bounded). -->
+    <data_writer profile_name="skein_event_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>4096</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>4096</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>200000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="skein_event_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>4096</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>4096</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- skein/control: the launcher's last start or stop command (transient local, keep last 1:
+         a process that starts after the command still gets it). -->
+    <data_writer profile_name="skein_control_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="skein_control_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

@@ -1,0 +1,280 @@
+#include "skein/transport/participant.hpp"
+
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/dds/topic/qos/TopicQos.hpp>
+
+#include "skein/transport/topic_traits.hpp"
+
+namespace skein::transport {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+std::string participant_name(const std::string& role, std::uint32_t id) {
+  return "skein/" + role + "/" + std::to_string(id);
+}
+
+namespace detail {
+
+namespace {
+
+bool ok(const ReturnCode_t& rc) { return rc == ReturnCode_t::RETCODE_OK; }
+
+template <class Msg>
+void register_type(dds::DomainParticipant* p, std::string& type_name) {
+  dds::TypeSupport type(new typename TopicTraits<Msg>::PubSubType());
+  type_name = type.get_type_name();
+  const ReturnCode_t rc = type.register_type(p);
+  if (!ok(rc)) {
+    throw std::runtime_error("cannot register type " + type_name + ": " + to_string(rc));
+  }
+}
+
+template <class Qos>
+void apply_timing(Qos& qos, const std::optional<double>& lease_s,
+                  const std::optional<double>& deadline_s) {
+  if (lease_s) {
+    if (!(*lease_s > 0.0)) {
+      throw std::invalid_argument("liveliness_lease_s must be > 0, got " +
+                                  std::to_string(*lease_s));
+    }
+    qos.liveliness().lease_duration = duration_from_seconds(*lease_s);
+  }
+  if (deadline_s) {
+    qos.deadline().period = duration_from_seconds(*deadline_s);  // ≤ 0: none
+  }
+}
+
+void check_instances(TopicId topic, bool keyed, std::size_t max_instances) {
+  if (!keyed) {
+    return;
+  }
+  if (max_instances == 0 || max_instances > kMaxInstancesLimit) {
+    throw std::invalid_argument(std::string(transport::topic_name(topic)) +
+                                ": max_instances must be in 1.." +
+                                std::to_string(kMaxInstancesLimit) +
+                                " (set it from the swarm size: Fast DDS keeps only "
+                                "10 instances by default and silently drops the rest), got " +
+                                std::to_string(max_instances));
+  }
+}
+
+}  // namespace
+
+ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::move(options)) {
+  if (options_.domain_id < kMinDomainId || options_.domain_id > kMaxDomainId) {
+    throw std::invalid_argument("domain id must be in " + std::to_string(kMinDomainId) + ".." +
+                                std::to_string(kMaxDomainId) + " (from ~102 Fast DDS ports " +
+                                "collide with ephemeral ones), got " +
+                                std::to_string(options_.domain_id));
+  }
+  if (options_.role.empty()) {
+    throw std::invalid_argument("participant role must not be empty");
+  }
+  name_ = participant_name(options_.role, options_.id);
+  for (std::size_t i = 0; i < kTopicCount; ++i) {
+    topic_names_[i] =
+        std::string(transport::topic_name(static_cast<TopicId>(i))) + options_.topic_suffix;
+  }
+  profiles_ = load_profiles(options_.profiles_file);
+
+  dds::DomainParticipantFactory* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos pqos;
+  ReturnCode_t rc = factory->get_participant_qos_from_profile(options_.profile, pqos);
+  if (!ok(rc)) {
+    throw std::runtime_error("no participant profile '" + options_.profile + "' in " +
+                             profiles_.file + " (" + to_string(rc) + ")");
+  }
+  pqos.name(name_);
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options_.domain_id), pqos,
+                                             nullptr, dds::StatusMask::none());
+  if (participant_ == nullptr) {
+    throw std::runtime_error("cannot create participant " + name_ + " on domain " +
+                             std::to_string(options_.domain_id) + " with profile '" +
+                             options_.profile + "'");
+  }
+  try {
+    guid_ = to_string(participant_->guid());
+    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT, nullptr,
+                                                dds::StatusMask::none());
+    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT, nullptr,
+                                                  dds::StatusMask::none());
+    if (publisher_ == nullptr || subscriber_ == nullptr) {
+      throw std::runtime_error("cannot create the publisher and subscriber of " + name_);
+    }
+    std::array<std::string, kTopicCount> type_names;
+    register_type<msg::AgentState>(participant_, type_names[index(TopicId::kAgentState)]);
+    register_type<msg::RadarTrack>(participant_, type_names[index(TopicId::kRadarTrack)]);
+    register_type<msg::GroupDecision>(participant_, type_names[index(TopicId::kGroupDecision)]);
+    register_type<msg::Event>(participant_, type_names[index(TopicId::kEvent)]);
+    register_type<msg::Control>(participant_, type_names[index(TopicId::kControl)]);
+    for (std::size_t i = 0; i < kTopicCount; ++i) {
+      topics_[i] = participant_->create_topic(
+          topic_names_[i], type_names[i], dds::TOPIC_QOS_DEFAULT, nullptr, dds::StatusMask::none());
+      if (topics_[i] == nullptr) {
+        throw std::runtime_error("cannot create topic '" + topic_names_[i] + "' of type " +
+                                 type_names[i]);
+      }
+    }
+  } catch (...) {
+    destroy();
+    throw;
+  }
+}
+
+ParticipantCore::~ParticipantCore() { close(); }
+
+dds::DomainParticipantQos ParticipantCore::participant_qos() const {
+  const std::shared_lock<std::shared_mutex> lock(mutex_);
+  dds::DomainParticipantQos qos;
+  if (participant_ != nullptr) {
+    const ReturnCode_t rc = participant_->get_qos(qos);
+    if (!ok(rc)) {
+      throw std::runtime_error(name_ + ": get_qos failed: " + to_string(rc));
+    }
+  }
+  return qos;
+}
+
+void ParticipantCore::close() noexcept {
+  const std::unique_lock<std::shared_mutex> lock(mutex_);
+  destroy();
+}
+
+void ParticipantCore::destroy() noexcept {
+  if (closed_) {
+    return;
+  }
+  closed_ = true;
+  if (participant_ == nullptr) {
+    return;
+  }
+  ReturnCode_t rc = participant_->delete_contained_entities();
+  if (!ok(rc)) {
+    report(options_.on_error, name_ + ": delete_contained_entities failed: " + to_string(rc));
+  }
+  rc = dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  if (!ok(rc)) {
+    report(options_.on_error, name_ + ": delete_participant failed: " + to_string(rc));
+  }
+  participant_ = nullptr;
+  publisher_ = nullptr;
+  subscriber_ = nullptr;
+  topics_.fill(nullptr);
+}
+
+dds::DataWriterQos ParticipantCore::writer_qos(TopicId topic, bool keyed,
+                                               const WriterOptions& options) const {
+  check_instances(topic, keyed, options.max_instances);
+  const std::string profile =
+      options.profile.empty() ? std::string(writer_profile(topic)) : options.profile;
+  const std::shared_lock<std::shared_mutex> lock(mutex_);
+  if (closed_) {
+    throw std::runtime_error(name_ + " is closed: no writer on " + topic_name(topic));
+  }
+  dds::DataWriterQos qos;
+  const ReturnCode_t rc = publisher_->get_datawriter_qos_from_profile(profile, qos);
+  if (!ok(rc)) {
+    throw std::runtime_error("no data writer profile '" + profile + "' in " + profiles_.file +
+                             " (" + to_string(rc) + ")");
+  }
+  apply_timing(qos, options.liveliness_lease_s, options.deadline_s);
+  if (keyed) {
+    size_resource_limits(qos.history(), qos.resource_limits(), options.max_instances);
+  }
+  return qos;
+}
+
+dds::DataWriter* ParticipantCore::create_writer(TopicId topic, bool keyed,
+                                                const WriterOptions& options,
+                                                dds::DataWriterListener* listener,
+                                                const dds::StatusMask& mask) {
+  const dds::DataWriterQos qos = writer_qos(topic, keyed, options);
+  const std::unique_lock<std::shared_mutex> lock(mutex_);
+  if (closed_) {
+    throw std::runtime_error(name_ + " is closed: cannot create a writer on " + topic_name(topic));
+  }
+  dds::DataWriter* w = publisher_->create_datawriter(topics_[index(topic)], qos, listener, mask);
+  if (w == nullptr) {
+    throw std::runtime_error(
+        "cannot create a writer on " + topic_name(topic) + " (inconsistent QoS? profile '" +
+        (options.profile.empty() ? std::string(writer_profile(topic)) : options.profile) + "')");
+  }
+  return w;
+}
+
+dds::DataReaderQos ParticipantCore::reader_qos(TopicId topic, bool keyed,
+                                               const ReaderOptions& options) const {
+  check_instances(topic, keyed, options.max_instances);
+  const std::string profile =
+      options.profile.empty() ? std::string(reader_profile(topic)) : options.profile;
+  const std::shared_lock<std::shared_mutex> lock(mutex_);
+  if (closed_) {
+    throw std::runtime_error(name_ + " is closed: no reader on " + topic_name(topic));
+  }
+  dds::DataReaderQos qos;
+  const ReturnCode_t rc = subscriber_->get_datareader_qos_from_profile(profile, qos);
+  if (!ok(rc)) {
+    throw std::runtime_error("no data reader profile '" + profile + "' in " + profiles_.file +
+                             " (" + to_string(rc) + ")");
+  }
+  apply_timing(qos, options.liveliness_lease_s, options.deadline_s);
+  if (keyed) {
+    size_resource_limits(qos.history(), qos.resource_limits(), options.max_instances);
+  }
+  return qos;
+}
+
+dds::DataReader* ParticipantCore::create_reader(TopicId topic, bool keyed,
+                                                const ReaderOptions& options,
+                                                dds::DataReaderListener* listener,
+                                                const dds::StatusMask& mask) {
+  const dds::DataReaderQos qos = reader_qos(topic, keyed, options);
+  const std::unique_lock<std::shared_mutex> lock(mutex_);
+  if (closed_) {
+    throw std::runtime_error(name_ + " is closed: cannot create a reader on " + topic_name(topic));
+  }
+  dds::DataReader* r = subscriber_->create_datareader(topics_[index(topic)], qos, listener, mask);
+  if (r == nullptr) {
+    throw std::runtime_error(
+        "cannot create a reader on " + topic_name(topic) + " (inconsistent QoS? profile '" +
+        (options.profile.empty() ? std::string(reader_profile(topic)) : options.profile) + "')");
+  }
+  return r;
+}
+
+void ParticipantCore::delete_writer(dds::DataWriter* writer) noexcept {
+  const std::unique_lock<std::shared_mutex> lock(mutex_);
+  if (closed_ || writer == nullptr) {
+    return;  // close() deleted it with everything else
+  }
+  const ReturnCode_t rc = publisher_->delete_datawriter(writer);
+  if (!ok(rc)) {
+    report(options_.on_error, name_ + ": delete_datawriter failed: " + to_string(rc));
+  }
+}
+
+void ParticipantCore::delete_reader(dds::DataReader* reader) noexcept {
+  const std::unique_lock<std::shared_mutex> lock(mutex_);
+  if (closed_ || reader == nullptr) {
+    return;
+  }
+  const ReturnCode_t rc = subscriber_->delete_datareader(reader);
+  if (!ok(rc)) {
+    report(options_.on_error, name_ + ": delete_datareader failed: " + to_string(rc));
+  }
+}
+
+}  // namespace detail
+}  // namespace skein::transport
