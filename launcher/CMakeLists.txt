@@ -1,5 +1,5 @@
 # The launcher (skein run) and the command line of every role.
-add_library(skein_launcher src/processes.cpp src/run.cpp)
+add_library(skein_launcher src/processes.cpp src/run.cpp src/inject.cpp)
 target_include_directories(skein_launcher PUBLIC include)
 target_link_libraries(skein_launcher PUBLIC skein_app_common PRIVATE skein_warnings)
 

@@ -31,10 +31,10 @@ int run_agent(const AgentOptions& o) {
   transport::Writer<msg::AgentState> state_w =
       part.make_writer<msg::AgentState>({.max_instances = 1});
   transport::Writer<msg::Event> event_w = part.make_writer<msg::Event>({});
-  transport::Reader<msg::AgentState> states_r =
-      part.make_reader<msg::AgentState>({.max_instances = n, .wake = wake});
-  transport::Reader<msg::RadarTrack> tracks_r =
-      part.make_reader<msg::RadarTrack>({.max_instances = n, .wake = wake});
+  transport::Reader<msg::AgentState> states_r = part.make_reader<msg::AgentState>(
+      {.max_instances = n + app::kUnknownInstanceHeadroom, .wake = wake});
+  transport::Reader<msg::RadarTrack> tracks_r = part.make_reader<msg::RadarTrack>(
+      {.max_instances = n + app::kUnknownInstanceHeadroom, .wake = wake});
   transport::ReceiveGate gate(app::gate_config(ls), app::reject_logger(who));
   const std::uint64_t incarnation = app::random_incarnation();
 

@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/agent/agent_app.hpp"
+#include "skein/launcher/inject.hpp"
 #include "skein/launcher/run.hpp"
 #include "skein/obstacle_sensor/radar_app.hpp"
 #include "skein/scenario/scenario.hpp"
@@ -268,6 +269,11 @@ int main(int argc, char** argv) {
   sup->add_flag("--no-plots", sup_no_plots, "Do not render PNG plots");
   sup->add_flag("--quiet", sup_opts.quiet, "No live status");
 
+  skein::launcher::InjectOptions inject_opts;
+  CLI::App* inject = app.add_subcommand("inject", "Test publisher of bad AgentState samples");
+  add_common(inject, false);
+  inject->add_option("--repeat", inject_opts.repeat, "Samples of each bad kind");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -292,6 +298,10 @@ int main(int argc, char** argv) {
             default_out(skein::scenario::load_scenario(common.scenario_path, common.sets).name);
       }
       return skein::launcher::run_swarm(run_opts);
+    }
+    if (inject->parsed()) {
+      inject_opts.common = common;
+      return skein::launcher::run_injector(inject_opts);
     }
     if (agent->parsed()) {
       agent_opts.common = common;

@@ -27,8 +27,8 @@ int run_radar(const RadarOptions& o) {
   auto wake = std::make_shared<transport::WakeSignal>();
   transport::Writer<msg::RadarTrack> tracks_w =
       part.make_writer<msg::RadarTrack>({.max_instances = n});
-  transport::Reader<msg::AgentState> states_r =
-      part.make_reader<msg::AgentState>({.max_instances = n, .wake = wake});
+  transport::Reader<msg::AgentState> states_r = part.make_reader<msg::AgentState>(
+      {.max_instances = n + app::kUnknownInstanceHeadroom, .wake = wake});
   transport::ReceiveGate gate(app::gate_config(ls), app::reject_logger("radar"));
   const std::uint64_t incarnation = app::random_incarnation();
 

@@ -35,8 +35,8 @@ int run_supervisor(const SupervisorOptions& o) {
   const std::size_t n = ls.s.agents.size();
   transport::Participant part = app::make_participant(o.common, "supervisor", 0);
   auto wake = std::make_shared<transport::WakeSignal>();
-  transport::Reader<msg::AgentState> states_r =
-      part.make_reader<msg::AgentState>({.max_instances = n, .wake = wake});
+  transport::Reader<msg::AgentState> states_r = part.make_reader<msg::AgentState>(
+      {.max_instances = n + app::kUnknownInstanceHeadroom, .wake = wake});
   transport::Reader<msg::Event> events_r = part.make_reader<msg::Event>({.wake = wake});
   transport::ReceiveGate gate(app::gate_config(ls), app::reject_logger("supervisor"));
   RecordAssembler as(ls.s);

@@ -13,3 +13,9 @@ skein_process_test(lockstep_preserved paper_preserved 21 default --set time.dura
 skein_process_test(lockstep_split_agents_first paper_split 22 agents-first --set time.duration_s=50)
 skein_process_test(lockstep_v9_reverse v9 23 reverse --set time.duration_s=40)
 skein_process_test(lockstep_split_random paper_split 24 random --set time.duration_s=30)
+# A test publisher injects bad samples (NaN, unknown id, tick going backwards, another hash):
+# rejected and counted by the receive gates, the flight unchanged.
+add_test(NAME process.bad_samples_rejected
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_samples_rejected.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 25 --set time.duration_s=30)
+set_tests_properties(process.bad_samples_rejected PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)

@@ -105,7 +105,9 @@
          every write asserts it; a writer that stops writing (killed, hung, cut off) is reported
          lost within the lease. AUTOMATIC liveliness does not report a killed writer in 2.9.1
          while another participant of the domain lives (upstream issue #4373). Leases under
-         ~250 ms gave false losses under CPU load. -->
+         ~250 ms gave false losses under CPU load. TRANSIENT_LOCAL (with the keep-last history):
+         a reader that matches late — a peer still in discovery, a late supervisor — still gets
+         the samples written before the match, so no lockstep tick can be lost at start-up. -->
     <data_writer profile_name="skein_agent_state_writer">
       <topic>
         <historyQos>
@@ -118,7 +120,7 @@
           <kind>RELIABLE</kind>
         </reliability>
         <durability>
-          <kind>VOLATILE</kind>
+          <kind>TRANSIENT_LOCAL</kind>
         </durability>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
@@ -156,7 +158,7 @@
           <kind>RELIABLE</kind>
         </reliability>
         <durability>
-          <kind>VOLATILE</kind>
+          <kind>TRANSIENT_LOCAL</kind>
         </durability>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
@@ -191,7 +193,7 @@
           <kind>RELIABLE</kind>
         </reliability>
         <durability>
-          <kind>VOLATILE</kind>
+          <kind>TRANSIENT_LOCAL</kind>
         </durability>
         <deadline>
           <period>
@@ -222,7 +224,7 @@
           <kind>RELIABLE</kind>
         </reliability>
         <durability>
-          <kind>VOLATILE</kind>
+          <kind>TRANSIENT_LOCAL</kind>
         </durability>
         <deadline>
           <period>

@@ -217,7 +217,7 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     const dds::DataWriterQos w = p.writer_qos<msg::AgentState>({.max_instances = 1});
     const dds::DataReaderQos r = p.reader_qos<msg::AgentState>({.max_instances = 30});
     EXPECT_EQ(w.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
-    EXPECT_EQ(w.durability().kind, dds::VOLATILE_DURABILITY_QOS);
+    EXPECT_EQ(w.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
     EXPECT_EQ(w.history().kind, dds::KEEP_LAST_HISTORY_QOS);
     EXPECT_EQ(w.history().depth, 32);
     EXPECT_EQ(w.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
@@ -228,7 +228,7 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_EQ(r.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
     EXPECT_EQ(r.liveliness().lease_duration, half_s);
     EXPECT_EQ(r.deadline().period, one_s);
-    EXPECT_EQ(r.durability().kind, dds::VOLATILE_DURABILITY_QOS);
+    EXPECT_EQ(r.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
     // Sized from the swarm: 30 agents × depth 32.
     EXPECT_EQ(r.resource_limits().max_instances, 30);
     EXPECT_EQ(r.resource_limits().max_samples_per_instance, 32);

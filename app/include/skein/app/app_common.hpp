@@ -18,6 +18,11 @@
 
 namespace skein::app {
 
+// Keyed readers keep this many instances beyond the swarm, so that samples with unknown agent
+// ids reach the receive gate (and are rejected and counted there) instead of being dropped
+// silently by DDS resource limits.
+inline constexpr std::size_t kUnknownInstanceHeadroom = 8;
+
 struct CommonOptions {
   std::string scenario_path;
   std::vector<std::string> sets;  // --set overrides

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Process test: while `skein run` flies in lockstep, `skein inject` publishes bad AgentState
+# samples on the same domain (a NaN position, an unknown agent id, a tick going backwards,
+# another scenario hash). Every kind must be rejected and counted by the receive gates (their
+# log lines), and the flight must be unchanged: states.csv equal to `skein sim`'s.
+# Usage: bad_samples_rejected.sh SKEIN SCENARIO DOMAIN [--set k=v ...]
+set -u
+skein=$1 scenario=$2 domain=$3
+shift 3
+work=$(mktemp -d)
+run_pid=""
+cleanup() { [ -n "$run_pid" ] && kill "$run_pid" 2> /dev/null; wait 2> /dev/null; rm -rf "$work"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; tail -n 20 "$work/run.log" 2> /dev/null; exit 1; }
+
+"$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || fail "skein sim failed"
+"$skein" run "$scenario" --out "$work/run" --no-plots --domain "$domain" --loopback "$@" \
+  > "$work/run.log" 2>&1 &
+run_pid=$!
+"$skein" inject --scenario "$scenario" --domain "$domain" --loopback "$@" > "$work/inject.log" 2>&1 \
+  || { cat "$work/inject.log"; fail "skein inject failed"; }
+cat "$work/inject.log"
+wait "$run_pid"
+rc=$?
+run_pid=""
+[ $rc -eq 0 ] || fail "skein run exited $rc"
+for reason in non_finite unknown_agent tick_backwards scenario_hash; do
+  grep -q "rejected agent_state ($reason" "$work/run.log" || fail "no '$reason' rejection logged"
+  echo "ok   rejected: $reason ($(grep -c "rejected agent_state ($reason" "$work/run.log") log lines)"
+done
+"$skein" compare "$work/sim" "$work/run" > "$work/cmp.txt" || { cat "$work/cmp.txt"; fail "the flight changed"; }
+echo "bad_samples_rejected: every bad kind rejected, the flight is unchanged"
