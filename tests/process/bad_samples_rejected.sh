@@ -14,15 +14,22 @@ trap cleanup EXIT
 fail() { echo "FAIL: $*"; tail -n 20 "$work/run.log" 2> /dev/null; exit 1; }
 
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || fail "skein sim failed"
-"$skein" run "$scenario" --out "$work/run" --no-plots --domain "$domain" --loopback "$@" \
-  > "$work/run.log" 2>&1 &
-run_pid=$!
-"$skein" inject --scenario "$scenario" --domain "$domain" --loopback "$@" > "$work/inject.log" 2>&1 \
-  || { cat "$work/inject.log"; fail "skein inject failed"; }
-cat "$work/inject.log"
-wait "$run_pid"
-rc=$?
-run_pid=""
+# A stalled start (the known discovery race, see lockstep_equals_sim.sh) is shown and retried once.
+for attempt in 1 2; do
+  "$skein" run "$scenario" --out "$work/run" --force --no-plots --domain "$domain" --loopback \
+    --stall-timeout 10 "$@" > "$work/run.log" 2>&1 &
+  run_pid=$!
+  "$skein" inject --scenario "$scenario" --domain "$domain" --loopback "$@" > "$work/inject.log" 2>&1
+  inject_rc=$?
+  cat "$work/inject.log"
+  wait "$run_pid"
+  rc=$?
+  run_pid=""
+  if { [ $rc -eq 0 ] && [ $inject_rc -eq 0 ]; } || [ $attempt -eq 2 ]; then break; fi
+  echo "RETRY: attempt $attempt: skein run exited $rc, skein inject $inject_rc; the run's log:"
+  grep -v "supervisor: tick" "$work/run.log" | tail -n 25
+done
+[ $inject_rc -eq 0 ] || fail "skein inject failed"
 [ $rc -eq 0 ] || fail "skein run exited $rc"
 for reason in non_finite unknown_agent tick_backwards scenario_hash; do
   grep -q "rejected agent_state ($reason" "$work/run.log" || fail "no '$reason' rejection logged"

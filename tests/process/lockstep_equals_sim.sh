@@ -13,10 +13,18 @@ trap cleanup EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || [ $? -eq 3 ] || fail "skein sim failed"
-"$skein" run "$scenario" --out "$work/run" --no-plots --domain "$domain" --loopback \
-  --start-order "$order" --start-gap-ms 200 "$@" > "$work/run.log" 2>&1
-rc=$?
-cat "$work/run.log" | tail -n 15
+# Known problem (open issue): about one start in a few dozen, a discovery race leaves one
+# agent's writer unmatched by the supervisor, the run stalls and the launcher ends it. That
+# attempt is shown in full below and retried once, so the log keeps every occurrence.
+for attempt in 1 2; do
+  "$skein" run "$scenario" --out "$work/run" --force --no-plots --domain "$domain" --loopback \
+    --start-order "$order" --start-gap-ms 200 --stall-timeout 10 "$@" > "$work/run.log" 2>&1
+  rc=$?
+  if [ $rc -eq 0 ] || [ $rc -eq 3 ] || [ $attempt -eq 2 ]; then break; fi
+  echo "RETRY: attempt $attempt of skein run exited $rc (stalled start); its log:"
+  grep -v "supervisor: tick" "$work/run.log" | tail -n 25
+done
+grep -v "supervisor: tick" "$work/run.log" | tail -n 15
 [ $rc -eq 0 ] || [ $rc -eq 3 ] || fail "skein run exited $rc"
 "$skein" compare "$work/sim" "$work/run" || fail "states.csv of the distributed run differs from skein sim"
 cmp -s "$work/sim/events.csv" "$work/run/events.csv" || { diff "$work/sim/events.csv" "$work/run/events.csv" | head; fail "events.csv differs"; }
