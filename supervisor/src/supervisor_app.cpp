@@ -85,12 +85,15 @@ int run_supervisor(const SupervisorOptions& o) {
     }
     if (!o.quiet && seconds_since(last_status) >= 1.0) {
       last_status = Clock::now();
+      char min_text[32] = "none yet";
+      if (as.min_obstacle_distance() < 1e299) {
+        std::snprintf(min_text, sizeof min_text, "%.1f m", as.min_obstacle_distance());
+      }
       std::printf(
-          "supervisor: tick %llu (t=%.1f s), min obstacle distance so far %.1f m, %zu "
+          "supervisor: tick %llu (t=%.1f s), min obstacle distance so far %s, %zu "
           "violation ticks\n",
           static_cast<unsigned long long>(as.next_tick()),
-          static_cast<double>(as.next_tick()) * ls.s.dt, as.min_obstacle_distance(),
-          as.violation_ticks());
+          static_cast<double>(as.next_tick()) * ls.s.dt, min_text, as.violation_ticks());
       std::fflush(stdout);
     }
     if (seconds_since(last_sample) > o.common.stall_timeout_s) {
