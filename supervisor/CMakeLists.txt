@@ -1,5 +1,5 @@
 # The supervisor's bookkeeping without DDS: rebuilds the simulator's RunRecord from samples.
-add_library(skein_supervisor_core src/record_assembler.cpp)
+add_library(skein_supervisor_core src/record_assembler.cpp src/timing_report.cpp)
 target_include_directories(skein_supervisor_core PUBLIC include)
 target_link_libraries(skein_supervisor_core PUBLIC skein_agent_core skein_run PRIVATE skein_warnings)
 

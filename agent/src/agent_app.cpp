@@ -1,5 +1,8 @@
 #include "skein/agent/agent_app.hpp"
 
+#include <time.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <set>
@@ -7,6 +10,7 @@
 #include <vector>
 
 #include "skein/agent/agent_core.hpp"
+#include "skein/agent/decision_check.hpp"
 #include "skein/sim/simulator.hpp"
 
 namespace skein::agent {
@@ -18,118 +22,291 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// Sleeps until the CLOCK_REALTIME instant t_ns (the common clock of a real-time swarm).
+void sleep_until_realtime(std::int64_t t_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
+  while (clock_nanosleep(CLOCK_REALTIME, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  }
+}
+
+// One agent process: its DDS endpoints, receive gate and core, and the two time modes.
+class AgentProcess {
+ public:
+  explicit AgentProcess(const AgentOptions& o)
+      : o_(o),
+        ls_(app::load(o.common)),
+        core_(ls_.s, o.id),
+        n_(ls_.s.agents.size()),
+        who_("agent " + std::to_string(o.id)),
+        part_(app::make_participant(o.common, "agent", o.id)),
+        wake_(std::make_shared<transport::WakeSignal>()),
+        state_w_(part_.make_writer<msg::AgentState>({.max_instances = 1})),
+        event_w_(part_.make_writer<msg::Event>({})),
+        decision_w_(part_.make_writer<msg::GroupDecision>({.max_instances = 64})),
+        states_r_(part_.make_reader<msg::AgentState>(
+            {.max_instances = n_ + app::kUnknownInstanceHeadroom, .wake = wake_})),
+        tracks_r_(part_.make_reader<msg::RadarTrack>(
+            {.max_instances = n_ + app::kUnknownInstanceHeadroom, .wake = wake_})),
+        decisions_r_(part_.make_reader<msg::GroupDecision>({.max_instances = 64, .wake = wake_})),
+        gate_(app::gate_config(ls_), app::reject_logger(who_)),
+        incarnation_(app::random_incarnation()),
+        live_(core_.agent_ids().begin(), core_.agent_ids().end()) {}
+
+  int run() {
+    if (!discover()) {
+      return 1;
+    }
+    if (!write_state(core_.initial_state(), {})) {
+      return 1;
+    }
+    return o_.common.mode == app::TimeMode::kRealtime ? run_realtime() : run_lockstep();
+  }
+
+ private:
+  // Every agent's state writer (ours included), the radar, and the readers of all peers, the
+  // radar and (if expected) the supervisor.
+  bool discover() {
+    const int writers_needed = static_cast<int>(n_);
+    const int readers_needed = static_cast<int>(n_) + 1 + (o_.expect_supervisor ? 1 : 0);
+    for (;;) {
+      const std::uint64_t gen = wake_->generation();
+      if (states_r_.matched() >= writers_needed && tracks_r_.matched() >= 1 &&
+          state_w_.matched() >= readers_needed) {
+        return true;
+      }
+      if (seconds_since(t_start_) > o_.common.startup_timeout_s) {
+        std::fprintf(stderr,
+                     "%s: discovery timed out after %.0f s: %d of %d agent-state writers, %d "
+                     "radar, %d of %d state readers matched (domain %d)\n",
+                     who_.c_str(), o_.common.startup_timeout_s, states_r_.matched(), writers_needed,
+                     tracks_r_.matched(), state_w_.matched(), readers_needed, o_.common.domain_id);
+        return false;
+      }
+      wake_->wait_for_change(gen, std::chrono::milliseconds(20));
+    }
+  }
+
+  // Hands everything received so far through the receive gate to the core; returns whether
+  // anything arrived. Tracks the latest tick-0 publish time (the real-time epoch).
+  bool pump() {
+    states_.clear();
+    tracks_.clear();
+    decisions_.clear();
+    states_r_.drain(states_);
+    tracks_r_.drain(tracks_);
+    decisions_r_.drain(decisions_);
+    const transport::GateTime now{core_.tick(), seconds_since(t_start_)};
+    for (const auto& s : states_) {
+      gate_.accept(s.msg, now);
+    }
+    for (const auto& t : tracks_) {
+      gate_.accept(t.msg, now);
+    }
+    for (const auto& d : decisions_) {
+      gate_.accept(d.msg, now);
+    }
+    released_ = transport::Released{};
+    gate_.release(now, released_);
+    for (const msg::AgentState& m : released_.agent_states) {
+      const PeerState p = app::peer_from_msg(m);
+      if (p.tick == 0) {
+        latest_tick0_ns_ = std::max(latest_tick0_ns_, p.publish_ns);
+      }
+      core_.offer_state(p);
+    }
+    for (const msg::RadarTrack& m : released_.radar_tracks) {
+      const transport::RadarTrackValues v = transport::from_msg(m);
+      core_.offer_tracks(v.tick, v.tracks, v.publish_time_ns);
+    }
+    for (const msg::GroupDecision& m : released_.group_decisions) {
+      const transport::GroupDecisionValues v = transport::from_msg(m);
+      if (v.group.leader != o_.id) {
+        pending_decisions_.push_back(v);
+      }
+    }
+    check_decisions();
+    return !states_.empty() || !tracks_.empty() || !decisions_.empty();
+  }
+
+  void check_decisions() {
+    auto it = pending_decisions_.begin();
+    while (it != pending_decisions_.end()) {
+      std::string why;
+      const DecisionCheck::Verdict v = check_.check(it->tick, key_of(it->group), &why);
+      if (v == DecisionCheck::Verdict::kPending) {
+        ++it;
+        continue;
+      }
+      if (v == DecisionCheck::Verdict::kMismatch) {
+        check_.count_mismatch();
+        std::fprintf(stderr, "%s: group decision differs (%u so far): %s\n", who_.c_str(),
+                     check_.mismatches(), why.c_str());
+      }
+      it = pending_decisions_.erase(it);
+    }
+  }
+
+  bool write_state(const PeerState& p, const app::TickTiming& timing) {
+    if (app::write_reliably(state_w_, app::to_msg(p, ls_, incarnation_, timing),
+                            o_.common.stall_timeout_s)) {
+      return true;
+    }
+    std::fprintf(stderr, "%s: could not publish tick %llu for %.0f s\n", who_.c_str(),
+                 static_cast<unsigned long long>(p.tick), o_.common.stall_timeout_s);
+    return false;
+  }
+
+  // Publishes what step k produced: the next state, the events and decisions of the groups
+  // this agent leads.
+  bool publish(std::uint64_t k, const StepResult& r, app::TickTiming timing) {
+    timing.decision_mismatches = check_.mismatches();
+    if (!write_state(r.next, timing)) {
+      return false;
+    }
+    // Each group event is published once, by the leader of the group it names.
+    for (std::size_t i = 0; i < r.events.size(); ++i) {
+      if (r.events[i].leader == o_.id) {
+        app::write_reliably(
+            event_w_,
+            app::to_msg(sim::to_record(r.events[i], k), ls_, who_, static_cast<std::uint32_t>(i)),
+            o_.common.stall_timeout_s);
+      }
+    }
+    for (const guidance::Group* g : check_.record(k, core_.groups(), o_.id)) {
+      transport::GroupDecisionValues v;
+      v.tick = k;
+      v.t = static_cast<double>(k) * ls_.s.dt;
+      v.scenario_hash = ls_.hash;
+      v.group = *g;
+      msg::GroupDecision m;
+      if (transport::to_msg(v, m)) {
+        app::write_reliably(decision_w_, m, o_.common.stall_timeout_s);
+      }
+    }
+    check_decisions();
+    return true;
+  }
+
+  int finish() {
+    // Linger until every reader has acknowledged the final samples (bounded).
+    state_w_.wait_for_acknowledgments(std::chrono::seconds(5));
+    event_w_.wait_for_acknowledgments(std::chrono::seconds(5));
+    decision_w_.wait_for_acknowledgments(std::chrono::seconds(5));
+    return 0;
+  }
+
+  std::string missing_text() const {
+    std::string miss;
+    for (guidance::AgentId id : core_.missing(live_, true)) {
+      miss += ' ';
+      miss += std::to_string(id);
+    }
+    return miss;
+  }
+
+  int run_lockstep() {
+    Clock::time_point tick_started = Clock::now();
+    for (;;) {
+      const std::uint64_t gen = wake_->generation();
+      pump();
+      bool progressed = false;
+      while (core_.ready(live_, true)) {
+        const std::uint64_t k = core_.tick();
+        const StepResult r = core_.step(live_);
+        if (!publish(k, r, app::timing_of(r, app::realtime_ns(), k))) {
+          return 1;
+        }
+        progressed = true;
+        tick_started = Clock::now();
+        if (r.finished) {
+          return finish();
+        }
+      }
+      if (!progressed && seconds_since(tick_started) > o_.common.stall_timeout_s) {
+        std::fprintf(stderr, "%s: tick %llu waited %.0f s for agents%s (states or radar tracks)\n",
+                     who_.c_str(), static_cast<unsigned long long>(core_.tick()),
+                     o_.common.stall_timeout_s, missing_text().c_str());
+        return 1;
+      }
+      if (!progressed) {
+        wake_->wait_for_change(gen, std::chrono::milliseconds(100));
+      }
+    }
+  }
+
+  int run_realtime() {
+    // Tick 0 is a barrier (every agent's initial state and its tracks), which also agrees the
+    // epoch: every agent sees the same tick-0 samples, hence the same latest publish time.
+    const Clock::time_point t0 = Clock::now();
+    for (;;) {
+      const std::uint64_t gen = wake_->generation();
+      pump();
+      if (core_.ready(live_, true)) {
+        break;
+      }
+      if (seconds_since(t0) > o_.common.stall_timeout_s) {
+        std::fprintf(stderr, "%s: real-time start waited %.0f s for the tick-0 states of%s\n",
+                     who_.c_str(), o_.common.stall_timeout_s, missing_text().c_str());
+        return 1;
+      }
+      wake_->wait_for_change(gen, std::chrono::milliseconds(50));
+    }
+    const std::int64_t epoch =
+        o_.common.start_at_ns > 0 ? o_.common.start_at_ns : latest_tick0_ns_ + kEpochMarginNs;
+    const double period_ns = ls_.s.dt / o_.common.speedup * 1e9;
+    for (;;) {
+      const std::uint64_t k = core_.tick();
+      const std::int64_t boundary =
+          epoch + static_cast<std::int64_t>(static_cast<double>(k) * period_ns);
+      sleep_until_realtime(boundary);
+      pump();
+      const std::int64_t now = app::realtime_ns();
+      const StepResult r = core_.step_newest(live_);
+      app::TickTiming timing = app::timing_of(r, now, k);
+      timing.lateness_us = (now - boundary) / 1000;
+      timing.deadline_missed = static_cast<double>(now - boundary) >= period_ns;
+      if (!publish(k, r, timing)) {
+        return 1;
+      }
+      if (r.finished) {
+        return finish();
+      }
+    }
+  }
+
+  const AgentOptions o_;
+  const app::LoadedScenario ls_;
+  AgentCore core_;
+  const std::size_t n_;
+  const std::string who_;
+  const Clock::time_point t_start_ = Clock::now();
+  transport::Participant part_;
+  std::shared_ptr<transport::WakeSignal> wake_;
+  transport::Writer<msg::AgentState> state_w_;
+  transport::Writer<msg::Event> event_w_;
+  transport::Writer<msg::GroupDecision> decision_w_;
+  transport::Reader<msg::AgentState> states_r_;
+  transport::Reader<msg::RadarTrack> tracks_r_;
+  transport::Reader<msg::GroupDecision> decisions_r_;
+  transport::ReceiveGate gate_;
+  const std::uint64_t incarnation_;
+  std::set<guidance::AgentId> live_;
+  DecisionCheck check_;
+  std::vector<transport::GroupDecisionValues> pending_decisions_;
+  std::int64_t latest_tick0_ns_ = 0;
+  std::vector<transport::Sample<msg::AgentState>> states_;
+  std::vector<transport::Sample<msg::RadarTrack>> tracks_;
+  std::vector<transport::Sample<msg::GroupDecision>> decisions_;
+  transport::Released released_;
+};
+
 }  // namespace
 
 int run_agent(const AgentOptions& o) {
-  const app::LoadedScenario ls = app::load(o.common);
-  AgentCore core(ls.s, o.id);
-  const std::size_t n = ls.s.agents.size();
-  const std::string who = "agent " + std::to_string(o.id);
-
-  transport::Participant part = app::make_participant(o.common, "agent", o.id);
-  auto wake = std::make_shared<transport::WakeSignal>();
-  transport::Writer<msg::AgentState> state_w =
-      part.make_writer<msg::AgentState>({.max_instances = 1});
-  transport::Writer<msg::Event> event_w = part.make_writer<msg::Event>({});
-  transport::Reader<msg::AgentState> states_r = part.make_reader<msg::AgentState>(
-      {.max_instances = n + app::kUnknownInstanceHeadroom, .wake = wake});
-  transport::Reader<msg::RadarTrack> tracks_r = part.make_reader<msg::RadarTrack>(
-      {.max_instances = n + app::kUnknownInstanceHeadroom, .wake = wake});
-  transport::ReceiveGate gate(app::gate_config(ls), app::reject_logger(who));
-  const std::uint64_t incarnation = app::random_incarnation();
-
-  // Discovery: every agent's state writer (ours included), the radar, and the readers of all
-  // peers, the radar and (if expected) the supervisor.
-  const int writers_needed = static_cast<int>(n);
-  const int readers_needed = static_cast<int>(n) + 1 + (o.expect_supervisor ? 1 : 0);
-  const Clock::time_point t_start = Clock::now();
-  for (;;) {
-    const std::uint64_t gen = wake->generation();
-    if (states_r.matched() >= writers_needed && tracks_r.matched() >= 1 &&
-        state_w.matched() >= readers_needed) {
-      break;
-    }
-    if (seconds_since(t_start) > o.common.startup_timeout_s) {
-      std::fprintf(stderr,
-                   "%s: discovery timed out after %.0f s: %d of %d agent-state writers, %d radar, "
-                   "%d of %d state readers matched (domain %d)\n",
-                   who.c_str(), o.common.startup_timeout_s, states_r.matched(), writers_needed,
-                   tracks_r.matched(), state_w.matched(), readers_needed, o.common.domain_id);
-      return 1;
-    }
-    wake->wait_for_change(gen, std::chrono::milliseconds(20));
-  }
-
-  std::set<guidance::AgentId> live(core.agent_ids().begin(), core.agent_ids().end());
-  std::vector<transport::Sample<msg::AgentState>> states;
-  std::vector<transport::Sample<msg::RadarTrack>> tracks;
-  transport::Released released;
-  state_w.write(app::to_msg(core.initial_state(), ls, incarnation));
-  Clock::time_point tick_started = Clock::now();
-  for (;;) {
-    const std::uint64_t gen = wake->generation();
-    states.clear();
-    tracks.clear();
-    states_r.drain(states);
-    tracks_r.drain(tracks);
-    const transport::GateTime now{core.tick(), seconds_since(t_start)};
-    for (const auto& s : states) {
-      gate.accept(s.msg, now);
-    }
-    for (const auto& t : tracks) {
-      gate.accept(t.msg, now);
-    }
-    released = transport::Released{};
-    gate.release(now, released);
-    for (const msg::AgentState& m : released.agent_states) {
-      core.offer_state(app::peer_from_msg(m));
-    }
-    for (const msg::RadarTrack& m : released.radar_tracks) {
-      const transport::RadarTrackValues v = transport::from_msg(m);
-      core.offer_tracks(v.tick, v.tracks);
-    }
-    bool progressed = false;
-    while (core.ready(live, true)) {
-      const std::uint64_t k = core.tick();
-      const StepResult r = core.step(live);
-      if (!app::write_reliably(state_w, app::to_msg(r.next, ls, incarnation),
-                               o.common.stall_timeout_s)) {
-        std::fprintf(stderr, "%s: could not publish tick %llu for %.0f s\n", who.c_str(),
-                     static_cast<unsigned long long>(r.next.tick), o.common.stall_timeout_s);
-        return 1;
-      }
-      // Each group event is published once, by the leader of the group it names.
-      for (std::size_t i = 0; i < r.events.size(); ++i) {
-        if (r.events[i].leader == o.id) {
-          app::write_reliably(
-              event_w,
-              app::to_msg(sim::to_record(r.events[i], k), ls, who, static_cast<std::uint32_t>(i)),
-              o.common.stall_timeout_s);
-        }
-      }
-      progressed = true;
-      tick_started = Clock::now();
-      if (r.finished) {
-        // Linger until every reader has acknowledged the final sample (bounded).
-        state_w.wait_for_acknowledgments(std::chrono::seconds(5));
-        event_w.wait_for_acknowledgments(std::chrono::seconds(5));
-        return 0;
-      }
-    }
-    if (!progressed && seconds_since(tick_started) > o.common.stall_timeout_s) {
-      std::string miss;
-      for (guidance::AgentId id : core.missing(live, true)) {
-        miss += " " + std::to_string(id);
-      }
-      std::fprintf(stderr, "%s: tick %llu waited %.0f s for agents%s (states or radar tracks)\n",
-                   who.c_str(), static_cast<unsigned long long>(core.tick()),
-                   o.common.stall_timeout_s, miss.c_str());
-      return 1;
-    }
-    if (!progressed) {
-      wake->wait_for_change(gen, std::chrono::milliseconds(100));
-    }
-  }
+  AgentProcess p(o);
+  return p.run();
 }
 
 }  // namespace skein::agent

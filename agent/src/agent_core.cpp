@@ -22,6 +22,7 @@ AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self)
   last_known_ = scenario::initial_snapshot(s);
   own_ = last_known_[self_index_].state;
   table_ = guidance_.initial_groups();
+  newest_.assign(ids_.size(), Newest{});
   last_tick_ = static_cast<std::uint64_t>(std::floor(s.duration / s.dt + 1e-9));
 }
 
@@ -38,17 +39,36 @@ PeerState AgentCore::initial_state() const {
 }
 
 void AgentCore::offer_state(const PeerState& s) {
-  if (s.tick < tick_ || s.final) {
+  if (s.final) {
+    return;
+  }
+  if (s.tick < tick_) {
+    // Too late for lockstep, but in real time still the newest news of that agent.
+    const int idx = guidance_.index_of(s.id);
+    if (idx >= 0) {
+      std::optional<PeerState>& nw = newest_[static_cast<std::size_t>(idx)].state;
+      if (!nw || nw->tick < s.tick) {
+        nw = s;
+      }
+    }
     return;
   }
   inbox_[s.tick].states[s.id] = s;
 }
 
-void AgentCore::offer_tracks(std::uint64_t tick, const guidance::TrackSet& tracks) {
+void AgentCore::offer_tracks(std::uint64_t tick, const guidance::TrackSet& tracks,
+                             std::int64_t publish_ns) {
   if (tick < tick_) {
+    const int idx = guidance_.index_of(tracks.agent_id);
+    if (idx >= 0) {
+      std::optional<TimedTracks>& nw = newest_[static_cast<std::size_t>(idx)].tracks;
+      if (!nw || nw->tick < tick) {
+        nw = TimedTracks{tracks, publish_ns, tick};
+      }
+    }
     return;
   }
-  inbox_[tick].tracks[tracks.agent_id] = tracks;
+  inbox_[tick].tracks[tracks.agent_id] = TimedTracks{tracks, publish_ns, tick};
 }
 
 std::vector<guidance::AgentId> AgentCore::missing(const std::set<guidance::AgentId>& live,
@@ -70,13 +90,13 @@ bool AgentCore::ready(const std::set<guidance::AgentId>& live, bool radar_live) 
 }
 
 StepResult AgentCore::step(const std::set<guidance::AgentId>& live) {
-  StepResult r;
-  const std::uint64_t k = tick_;
-  const double t = static_cast<double>(k) * scenario_.dt;
-  TickInbox& box = inbox_[k];
   const std::size_t n = ids_.size();
+  TickInbox& box = inbox_[tick_];
   std::vector<guidance::AgentSnapshot> agents(n);
   std::vector<guidance::TrackSet> tracks(n);
+  std::vector<std::int64_t> state_ns(n, 0);
+  std::vector<std::uint64_t> state_tick(n, tick_);
+  std::int64_t track_ns = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const guidance::AgentId id = ids_[i];
     const auto st = box.states.find(id);
@@ -84,17 +104,92 @@ StepResult AgentCore::step(const std::set<guidance::AgentId>& live) {
       last_known_[i].state = st->second.state;
       last_known_[i].arrived = st->second.arrived;
       last_known_[i].alive = true;
+      state_ns[i] = i == self_index_ ? 0 : st->second.publish_ns;
     } else {
       last_known_[i].alive = false;  // lost: guidance drops it from its group
     }
     agents[i] = last_known_[i];
     const auto tr = box.tracks.find(id);
     if (agents[i].alive && tr != box.tracks.end()) {
-      tracks[i] = tr->second;
+      tracks[i] = tr->second.tracks;
+      track_ns = i == self_index_ ? tr->second.publish_ns : track_ns;
     } else {
       tracks[i] = guidance::TrackSet{id, {}};
     }
   }
+  StepResult r = compute(agents, tracks);
+  r.state_publish_ns = std::move(state_ns);
+  r.state_tick = std::move(state_tick);
+  r.track_publish_ns = track_ns;
+  return r;
+}
+
+StepResult AgentCore::step_newest(const std::set<guidance::AgentId>& live) {
+  const std::size_t n = ids_.size();
+  // Fold every sample of this tick or earlier into the newest per agent, in tick order.
+  for (auto it = inbox_.begin(); it != inbox_.end() && it->first <= tick_;) {
+    for (auto& [id, st] : it->second.states) {
+      const int idx = guidance_.index_of(id);
+      std::optional<PeerState>* nw =
+          idx >= 0 ? &newest_[static_cast<std::size_t>(idx)].state : nullptr;
+      if (nw != nullptr && (!*nw || (*nw)->tick <= st.tick)) {
+        *nw = st;
+      }
+    }
+    for (auto& [id, tr] : it->second.tracks) {
+      const int idx = guidance_.index_of(id);
+      std::optional<TimedTracks>* nw =
+          idx >= 0 ? &newest_[static_cast<std::size_t>(idx)].tracks : nullptr;
+      if (nw != nullptr && (!*nw || (*nw)->tick <= tr.tick)) {
+        *nw = tr;
+      }
+    }
+    it = inbox_.erase(it);
+  }
+  std::vector<guidance::AgentSnapshot> agents(n);
+  std::vector<guidance::TrackSet> tracks(n);
+  StepResult pre;
+  pre.state_publish_ns.assign(n, 0);
+  pre.state_tick.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const guidance::AgentId id = ids_[i];
+    const Newest& nw = newest_[i];
+    if (i == self_index_) {
+      last_known_[i].state = own_;
+      last_known_[i].arrived = own_arrived_;
+      last_known_[i].alive = true;
+      pre.state_tick[i] = tick_;
+    } else if (nw.state) {
+      last_known_[i].state = nw.state->state;
+      last_known_[i].arrived = nw.state->arrived;
+      last_known_[i].alive = live.count(id) > 0;
+      pre.state_publish_ns[i] = nw.state->publish_ns;
+      pre.state_tick[i] = nw.state->tick;
+    } else {
+      last_known_[i].alive = live.count(id) > 0;  // never heard from: its initial state
+    }
+    agents[i] = last_known_[i];
+    if (agents[i].alive && nw.tracks) {
+      tracks[i] = nw.tracks->tracks;
+      if (i == self_index_) {
+        pre.track_publish_ns = nw.tracks->publish_ns;
+      }
+    } else {
+      tracks[i] = guidance::TrackSet{id, {}};
+    }
+  }
+  StepResult r = compute(agents, tracks);
+  r.state_publish_ns = std::move(pre.state_publish_ns);
+  r.state_tick = std::move(pre.state_tick);
+  r.track_publish_ns = pre.track_publish_ns;
+  return r;
+}
+
+StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents,
+                              const std::vector<guidance::TrackSet>& tracks) {
+  StepResult r;
+  const std::uint64_t k = tick_;
+  const double t = static_cast<double>(k) * scenario_.dt;
   const guidance::StepInput in{k, t, agents, tracks};
   table_ = guidance_.update_groups(table_, in, &r.events);
   const guidance::Group* mine = nullptr;

@@ -1,5 +1,6 @@
 #include "skein/app/app_common.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,9 +9,20 @@
 
 namespace skein::app {
 
+const char* to_string(TimeMode m) { return m == TimeMode::kRealtime ? "realtime" : "lockstep"; }
+
 LoadedScenario load(const CommonOptions& o) {
   LoadedScenario ls;
-  ls.s = scenario::load_scenario(o.scenario_path, o.sets);
+  std::vector<std::string> sets = o.sets;
+  if (o.rate_hz > 0.0) {
+    char dt[64];
+    std::snprintf(dt, sizeof dt, "time.dt_s=%.17g", 1.0 / o.rate_hz);
+    sets.emplace_back(dt);
+  }
+  if (!(o.speedup > 0.0) || !std::isfinite(o.speedup)) {
+    throw std::invalid_argument("--speedup must be a positive number");
+  }
+  ls.s = scenario::load_scenario(o.scenario_path, sets);
   ls.hash_text = scenario::scenario_hash(ls.s);
   const std::optional<std::uint64_t> h = transport::parse_scenario_hash(ls.hash_text);
   if (!h) {
@@ -49,8 +61,26 @@ transport::RejectLog reject_logger(const std::string& who) {
   };
 }
 
+TickTiming timing_of(const agent::StepResult& r, std::int64_t now_ns, std::uint64_t tick) {
+  auto micros = [now_ns](std::int64_t published) {
+    const double us = std::max(0.0, static_cast<double>(now_ns - published) / 1e3);
+    return static_cast<std::uint32_t>(std::min(us, 4.0e9));
+  };
+  TickTiming t;
+  for (std::size_t i = 0; i < r.state_publish_ns.size(); ++i) {
+    if (r.state_publish_ns[i] > 0) {
+      t.state_age_us.push_back(micros(r.state_publish_ns[i]));
+      t.stale_states += i < r.state_tick.size() && r.state_tick[i] < tick ? 1U : 0U;
+    }
+  }
+  if (r.track_publish_ns > 0) {
+    t.track_age_us = micros(r.track_publish_ns);
+  }
+  return t;
+}
+
 msg::AgentState to_msg(const agent::PeerState& p, const LoadedScenario& ls,
-                       std::uint64_t incarnation) {
+                       std::uint64_t incarnation, const TickTiming& timing) {
   transport::AgentStateValues v;
   v.tick = p.tick;
   v.t = p.t;
@@ -72,6 +102,15 @@ msg::AgentState to_msg(const agent::PeerState& p, const LoadedScenario& ls,
   msg::AgentState m = transport::to_msg(v);
   m.last_sample(p.final);
   m.event_count(p.event_count);
+  const std::size_t n_ages =
+      std::min<std::size_t>(timing.state_age_us.size(), msg::AGENT_STATE_MAX_PEERS);
+  m.state_age_us().assign(timing.state_age_us.begin(),
+                          timing.state_age_us.begin() + static_cast<std::ptrdiff_t>(n_ages));
+  m.track_age_us(timing.track_age_us);
+  m.stale_states(timing.stale_states);
+  m.tick_lateness_us(timing.lateness_us);
+  m.deadline_missed(timing.deadline_missed);
+  m.decision_mismatches(timing.decision_mismatches);
   return m;
 }
 
@@ -93,6 +132,7 @@ agent::PeerState peer_from_msg(const msg::AgentState& m) {
   p.event_count = m.event_count();
   p.dg = v.dg;
   p.zeta = v.zeta;
+  p.publish_ns = m.publish_time_ns();
   return p;
 }
 

@@ -2,11 +2,13 @@
 //
 //   skein sim SCENARIO.yaml [--out DIR] [--set key=value …] [--force] [--no-plots] [--quiet]
 //   skein montecarlo [--runs N] [--seed S] [--scenario FILE] [--out DIR] [--set …]
-//   skein compare RUN_A RUN_B
-//   skein run SCENARIO.yaml [--out DIR] [--domain D] [--set …]     (every role as a process)
+//   skein compare RUN_A RUN_B [--decisions]
+//   skein run SCENARIO.yaml [--mode lockstep|realtime] [--rate HZ] [--speedup X] [--out DIR]
+//             [--domain D] [--set …]                              (every role as a process)
 //   skein agent --id N --scenario FILE [--domain D] …               (one role alone)
 //   skein radar --scenario FILE …
 //   skein supervisor --scenario FILE --out DIR …
+//   skein rtt | skein swarm-bench                                   (figures of the swarm)
 //
 // Exit codes: 0 success (no violation); 1 internal error; 2 bad usage or bad input (nothing
 // written); 3 the flight had a violation (agent closer than R_p, or the Monte-Carlo envelope
@@ -18,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/agent/agent_app.hpp"
+#include "skein/launcher/bench.hpp"
 #include "skein/launcher/inject.hpp"
 #include "skein/launcher/run.hpp"
 #include "skein/obstacle_sensor/radar_app.hpp"
@@ -154,7 +158,12 @@ int cmd_montecarlo(int runs, std::uint64_t seed, const std::string& scenario_pat
   return m.violations_in_envelope > 0 ? kExitViolation : kExitOk;
 }
 
-int cmd_compare(const std::string& a, const std::string& b) {
+int cmd_compare(const std::string& a, const std::string& b, bool decisions) {
+  if (decisions) {
+    const skein::sim::DecisionCompare d = skein::sim::compare_decisions(a, b);
+    std::cout << skein::sim::format_decisions(d);
+    return d.differences.empty() ? kExitOk : kExitDifferent;
+  }
   const skein::sim::CompareResult r = skein::sim::compare_runs(a, b);
   std::cout << skein::sim::format_compare(r);
   if (!r.same_shape) {
@@ -215,6 +224,10 @@ int main(int argc, char** argv) {
       app.add_subcommand("compare", "Largest difference per column of two runs' states.csv");
   cmp->add_option("run_a", run_a, "First run folder")->required();
   cmp->add_option("run_b", run_b, "Second run folder")->required();
+  bool cmp_decisions = false;
+  cmp->add_flag("--decisions", cmp_decisions,
+                "Compare the decisions instead (summary.json: avoidance episodes, splits, final "
+                "groups), e.g. real time against lockstep");
 
   // The distributed roles share these options.
   skein::app::CommonOptions common;
@@ -232,10 +245,27 @@ int main(int argc, char** argv) {
                   "Discovery wait before tick 0 [s]");
     c->add_option("--stall-timeout", common.stall_timeout_s,
                   "Longest wait for one lockstep tick [s]");
+    c->add_option("--mode", common.mode,
+                  "Time mode: lockstep (deterministic, equals skein sim) or realtime (own clock, "
+                  "newest data)")
+        ->transform(CLI::CheckedTransformer(
+            std::map<std::string, skein::app::TimeMode>{
+                {"lockstep", skein::app::TimeMode::kLockstep},
+                {"realtime", skein::app::TimeMode::kRealtime}},
+            CLI::ignore_case));
+    c->add_option("--rate", common.rate_hz,
+                  "Step rate [Hz]: sets time.dt_s = 1/rate for every process (default: the "
+                  "scenario's dt)")
+        ->check(CLI::Range(10.0, 1000.0));
+    c->add_option("--speedup", common.speedup,
+                  "Real time: wall clock this many times faster than simulated time")
+        ->check(CLI::Range(0.01, 1000.0));
+    c->add_option("--start-at-ns", common.start_at_ns,
+                  "Real time: tick 0 at this CLOCK_REALTIME instant [ns since the Unix epoch] "
+                  "(default: agreed by the agents at start)");
   };
   skein::launcher::RunOptions run_opts;
-  CLI::App* run =
-      app.add_subcommand("run", "Fly a scenario as separate processes over DDS (lockstep)");
+  CLI::App* run = app.add_subcommand("run", "Fly a scenario as separate processes over DDS");
   add_common(run, true);
   run->add_option("--out", run_opts.out, "Run folder (default runs/<name>-<time>)");
   run->add_flag("--force", run_opts.force, "Replace an existing run folder");
@@ -244,9 +274,7 @@ int main(int argc, char** argv) {
   run->add_option("--start-gap-ms", run_opts.start_gap_ms, "Pause between two process starts [ms]");
   bool run_no_plots = false;
   run->add_flag("--no-plots", run_no_plots, "Do not render PNG plots");
-  std::string mode = "lockstep";
-  run->add_option("--mode", mode, "lockstep (realtime: not yet)")
-      ->check(CLI::IsMember({"lockstep"}));
+  run->add_flag("--quiet", run_opts.quiet, "No live status, events or summary from the supervisor");
 
   skein::agent::AgentOptions agent_opts;
   CLI::App* agent = app.add_subcommand("agent", "One UAV as its own process");
@@ -268,6 +296,31 @@ int main(int argc, char** argv) {
   bool sup_no_plots = false;
   sup->add_flag("--no-plots", sup_no_plots, "Do not render PNG plots");
   sup->add_flag("--quiet", sup_opts.quiet, "No live status");
+  sup->add_option("--launched-at-ns", sup_opts.launched_at_ns,
+                  "When the launcher started the run [CLOCK_REALTIME ns] (for launch -> first "
+                  "tick)");
+
+  skein::launcher::RttOptions rtt_opts;
+  CLI::App* rtt = app.add_subcommand("rtt", "Fast DDS round trip between two processes");
+  rtt->add_option("--domain", rtt_opts.domain_id, "DDS domain id")->check(CLI::Range(0, 101));
+  bool rtt_default_profile = false;
+  rtt->add_flag("--default-profile", rtt_default_profile,
+                "Use the participant profile of real runs instead of the loopback one");
+  rtt->add_option("--samples", rtt_opts.samples, "Round trips to time")
+      ->check(CLI::Range(10, 10000000));
+  rtt->add_flag("--echo", rtt_opts.echo, "Be the echo side (started by the measuring side)");
+
+  skein::launcher::SwarmBenchOptions sb_opts;
+  CLI::App* sb =
+      app.add_subcommand("swarm-bench",
+                         "Figures of the distributed swarm: DDS round trip, lockstep ticks/s for 5 "
+                         "and 9 agents, launch to first tick, CPU/RSS per agent at 50 Hz");
+  sb->add_option("--scenarios", sb_opts.scenarios_dir, "Folder of the scenario files");
+  sb->add_option("--out", sb_opts.out, "Also write the figures to this JSON file");
+  sb->add_option("--domain", sb_opts.domain_id, "First of the four DDS domain ids it uses")
+      ->check(CLI::Range(0, 98));
+  sb->add_option("--realtime-s", sb_opts.realtime_s, "Length of the 50 Hz real-time run [s]")
+      ->check(CLI::Range(2.0, 600.0));
 
   skein::launcher::InjectOptions inject_opts;
   CLI::App* inject = app.add_subcommand("inject", "Test publisher of bad AgentState samples");
@@ -288,7 +341,7 @@ int main(int argc, char** argv) {
       return cmd_montecarlo(runs, seed, mc_scenario, sets, out, force, dt, range_factor_min);
     }
     if (cmp->parsed()) {
-      return cmd_compare(run_a, run_b);
+      return cmd_compare(run_a, run_b, cmp_decisions);
     }
     if (run->parsed()) {
       run_opts.common = common;
@@ -298,6 +351,13 @@ int main(int argc, char** argv) {
             default_out(skein::scenario::load_scenario(common.scenario_path, common.sets).name);
       }
       return skein::launcher::run_swarm(run_opts);
+    }
+    if (rtt->parsed()) {
+      rtt_opts.loopback = !rtt_default_profile;
+      return skein::launcher::run_rtt(rtt_opts, nullptr);
+    }
+    if (sb->parsed()) {
+      return skein::launcher::run_swarm_bench(sb_opts);
     }
     if (inject->parsed()) {
       inject_opts.common = common;

@@ -3,9 +3,11 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <pthread.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -60,8 +62,34 @@ pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string
     waitpid(pid, nullptr, 0);
     throw std::runtime_error("cannot start " + name + " (" + argv[0] + "): " + std::strerror(err));
   }
-  children_.push_back(Child{name, pid, true, 0});
+  Child c;
+  c.name = name;
+  c.pid = pid;
+  c.running = true;
+  c.started = std::chrono::steady_clock::now();
+  children_.push_back(c);
   return pid;
+}
+
+void ProcessGroup::sample_memory() {
+  for (Child& c : children_) {
+    if (!c.running) {
+      continue;
+    }
+    std::FILE* f = std::fopen(("/proc/" + std::to_string(c.pid) + "/smaps_rollup").c_str(), "r");
+    if (f == nullptr) {
+      continue;
+    }
+    char line[256];
+    while (std::fgets(line, sizeof line, f) != nullptr) {
+      long kb = 0;
+      if (std::sscanf(line, "Pss: %ld kB", &kb) == 1) {
+        c.max_pss_kb = std::max(c.max_pss_kb, kb);
+        break;
+      }
+    }
+    std::fclose(f);
+  }
 }
 
 bool ProcessGroup::reap(bool block) {
@@ -71,10 +99,15 @@ bool ProcessGroup::reap(bool block) {
       continue;
     }
     int status = 0;
-    const pid_t r = waitpid(c.pid, &status, block ? 0 : WNOHANG);
+    rusage ru{};
+    const pid_t r = wait4(c.pid, &status, block ? 0 : WNOHANG, &ru);
     if (r == c.pid) {
       c.running = false;
       c.status = status;
+      c.ended = std::chrono::steady_clock::now();
+      c.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e6;
+      c.max_rss_kb = ru.ru_maxrss;
       any = true;
     }
   }

@@ -4,8 +4,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "skein/launcher/processes.hpp"
 
@@ -16,6 +19,50 @@ struct Planned {
   std::string name;
   std::vector<std::string> argv;
 };
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// Prints every process's CPU time and peak RSS and, when the run folder exists, writes them to
+// its processes.json (atomically: a temporary file renamed into place).
+void report_resources(const ProcessGroup& pg, const std::string& out) {
+  nlohmann::json procs = nlohmann::json::array();
+  std::printf("%-12s %6s %8s %8s %8s %11s %11s\n", "process", "exit", "wall s", "CPU s", "CPU %",
+              "max RSS MB", "max PSS MB");
+  for (const Child& c : pg.children()) {
+    const double wall = std::chrono::duration<double>(c.ended - c.started).count();
+    const double rss_mb = static_cast<double>(c.max_rss_kb) / 1024.0;
+    const int code = c.running ? -1 : ProcessGroup::exit_code(c);
+    const double pss_mb = static_cast<double>(c.max_pss_kb) / 1024.0;
+    std::printf("%-12s %6d %8.2f %8.2f %8.1f %11.1f %11.1f\n", c.name.c_str(), code, wall, c.cpu_s,
+                wall > 0.0 ? 100.0 * c.cpu_s / wall : 0.0, rss_mb, pss_mb);
+    procs.push_back({{"name", c.name},
+                     {"pid", c.pid},
+                     {"exit_code", code},
+                     {"wall_s", wall},
+                     {"cpu_s", c.cpu_s},
+                     {"cpu_percent", wall > 0.0 ? 100.0 * c.cpu_s / wall : 0.0},
+                     {"max_rss_mb", rss_mb},
+                     {"max_pss_mb", pss_mb}});
+  }
+  std::fflush(stdout);
+  if (!std::filesystem::is_directory(out)) {
+    return;
+  }
+  const std::filesystem::path tmp = std::filesystem::path(out) / ".processes.json.tmp";
+  {
+    std::ofstream f(tmp);
+    f << procs.dump(2) << "\n";
+    if (!f) {
+      std::fprintf(stderr, "skein run: cannot write %s\n", tmp.c_str());
+      return;
+    }
+  }
+  std::filesystem::rename(tmp, std::filesystem::path(out) / "processes.json");
+}
 
 }  // namespace
 
@@ -34,7 +81,17 @@ int run_swarm(const RunOptions& o) {
     common.emplace_back("--loopback");
   }
   common.insert(common.end(), {"--startup-timeout", std::to_string(o.common.startup_timeout_s),
-                               "--stall-timeout", std::to_string(o.common.stall_timeout_s)});
+                               "--stall-timeout", std::to_string(o.common.stall_timeout_s),
+                               "--mode", app::to_string(o.common.mode)});
+  if (o.common.rate_hz > 0.0) {
+    common.insert(common.end(), {"--rate", fmt("%.17g", o.common.rate_hz)});
+  }
+  if (o.common.mode == app::TimeMode::kRealtime) {
+    common.insert(common.end(), {"--speedup", fmt("%.17g", o.common.speedup)});
+    if (o.common.start_at_ns > 0) {
+      common.insert(common.end(), {"--start-at-ns", std::to_string(o.common.start_at_ns)});
+    }
+  }
   for (const std::string& s : o.common.sets) {
     common.emplace_back("--set");
     common.push_back(s);
@@ -44,12 +101,17 @@ int run_swarm(const RunOptions& o) {
     head.insert(head.end(), common.begin(), common.end());
     return head;
   };
-  Planned sup{"supervisor", with({"supervisor", "--out", o.out})};
+  const std::int64_t launched_at = app::realtime_ns();
+  Planned sup{"supervisor", with({"supervisor", "--out", o.out, "--launched-at-ns",
+                                  std::to_string(launched_at)})};
   if (o.force) {
     sup.argv.emplace_back("--force");
   }
   if (!o.plots) {
     sup.argv.emplace_back("--no-plots");
+  }
+  if (o.quiet) {
+    sup.argv.emplace_back("--quiet");
   }
   std::vector<Planned> plan{sup, Planned{"radar", with({"radar"})}};
   for (const guidance::AgentSpec& a : ls.s.agents) {
@@ -73,8 +135,12 @@ int run_swarm(const RunOptions& o) {
   int rc = 0;
   {
     ProcessGroup pg;
-    std::printf("skein run: %s (hash %s), %zu agents, lockstep, domain %d\n", ls.s.name.c_str(),
-                ls.hash_text.c_str(), ls.s.agents.size(), o.common.domain_id);
+    std::printf(
+        "skein run: %s (hash %s), %zu agents, %s at %g Hz%s, domain %d\n", ls.s.name.c_str(),
+        ls.hash_text.c_str(), ls.s.agents.size(), app::to_string(o.common.mode), 1.0 / ls.s.dt,
+        o.common.mode == app::TimeMode::kRealtime ? (" x" + fmt("%g", o.common.speedup)).c_str()
+                                                  : "",
+        o.common.domain_id);
     std::fflush(stdout);
     for (const Planned& p : plan) {
       pg.spawn(p.name, p.argv);
@@ -84,7 +150,8 @@ int run_swarm(const RunOptions& o) {
     }
     bool interrupted = false;
     while (!pg.all_done()) {
-      const std::string ended = pg.wait_any(std::chrono::seconds(1), &interrupted);
+      const std::string ended = pg.wait_any(std::chrono::milliseconds(500), &interrupted);
+      pg.sample_memory();
       if (interrupted) {
         std::fprintf(stderr, "skein run: interrupted: stopping every process\n");
         pg.stop_all(std::chrono::seconds(3));
@@ -110,6 +177,7 @@ int run_swarm(const RunOptions& o) {
         rc = 1;
       }
     }
+    report_resources(pg, o.out);
   }
   const int removed = remove_stale_shm(shm_before);
   if (removed > 0) {

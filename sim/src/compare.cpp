@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace skein::sim {
 namespace {
 
@@ -208,6 +210,107 @@ std::string format_compare(const CompareResult& r) {
     out << differing << " of " << r.columns.size() << " columns differ\n";
   }
   return out.str();
+}
+
+namespace {
+
+nlohmann::json read_summary(const std::string& run) {
+  const std::string path = run + "/summary.json";
+  std::ifstream f(path);
+  if (!f) {
+    throw std::runtime_error("cannot read " + path);
+  }
+  try {
+    return nlohmann::json::parse(f);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not valid JSON: " + e.what());
+  }
+}
+
+// The decision-relevant fields of a list of summary rows, as text (one line per row).
+std::vector<std::string> decision_lines(const nlohmann::json& rows,
+                                        const std::vector<std::string>& keys) {
+  std::vector<std::string> out;
+  if (!rows.is_array()) {
+    return out;
+  }
+  for (const nlohmann::json& r : rows) {
+    std::string line;
+    for (const std::string& k : keys) {
+      if (!line.empty()) {
+        line += ' ';
+      }
+      line += k;
+      line += '=';
+      line += r.contains(k) ? r.at(k).dump() : std::string("-");
+    }
+    out.push_back(line);
+  }
+  return out;
+}
+
+void compare_lists(const std::string& what, const std::vector<std::string>& a,
+                   const std::vector<std::string>& b, DecisionCompare& d) {
+  const std::size_t n = std::max(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string la = i < a.size() ? a[i] : "(none)";
+    const std::string lb = i < b.size() ? b[i] : "(none)";
+    if (la != lb) {
+      d.differences.push_back(what + " " + std::to_string(i + 1) + ": A " + la + " | B " + lb);
+    }
+  }
+}
+
+void time_diffs(const nlohmann::json& a, const nlohmann::json& b, const char* key,
+                DecisionCompare& d) {
+  if (!a.is_array() || !b.is_array()) {
+    return;
+  }
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    if (a[i].value(key, nlohmann::json()).is_number() &&
+        b[i].value(key, nlohmann::json()).is_number()) {
+      d.max_time_diff_s =
+          std::max(d.max_time_diff_s, std::abs(a[i][key].get<double>() - b[i][key].get<double>()));
+    }
+  }
+}
+
+}  // namespace
+
+DecisionCompare compare_decisions(const std::string& run_a, const std::string& run_b) {
+  const nlohmann::json a = read_summary(run_a);
+  const nlohmann::json b = read_summary(run_b);
+  DecisionCompare d;
+  const nlohmann::json empty = nlohmann::json::array();
+  const nlohmann::json& av_a = a.contains("avoidance") ? a["avoidance"] : empty;
+  const nlohmann::json& av_b = b.contains("avoidance") ? b["avoidance"] : empty;
+  const nlohmann::json& sp_a = a.contains("splits") ? a["splits"] : empty;
+  const nlohmann::json& sp_b = b.contains("splits") ? b["splits"] : empty;
+  const std::vector<std::string> avoid_keys{"group", "decision",   "side",
+                                            "plane", "commanding", "end_reason"};
+  compare_lists("avoidance", decision_lines(av_a, avoid_keys), decision_lines(av_b, avoid_keys), d);
+  compare_lists("split", decision_lines(sp_a, {"parent", "groups"}),
+                decision_lines(sp_b, {"parent", "groups"}), d);
+  compare_lists("final group",
+                decision_lines(a.value("groups", empty), {"id", "leader", "members"}),
+                decision_lines(b.value("groups", empty), {"id", "leader", "members"}), d);
+  time_diffs(av_a, av_b, "start_s", d);
+  time_diffs(sp_a, sp_b, "time_s", d);
+  d.decisions = std::max(av_a.size(), av_b.size()) + std::max(sp_a.size(), sp_b.size());
+  return d;
+}
+
+std::string format_decisions(const DecisionCompare& d) {
+  std::string out = std::to_string(d.decisions) + " decisions compared";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "; largest decision time difference %.3f s\n", d.max_time_diff_s);
+  out += buf;
+  for (const std::string& s : d.differences) {
+    out += "differs: " + s + "\n";
+  }
+  out += d.differences.empty() ? "same decisions\n"
+                               : std::to_string(d.differences.size()) + " differences\n";
+  return out;
 }
 
 }  // namespace skein::sim

@@ -355,6 +355,20 @@ std::string text_summary(const json& s) {
   } else {
     out += "goal        " + std::to_string(reached) + " of " + std::to_string(total) + " reached\n";
   }
+  const json tm = s.value("timing", json());
+  if (tm.is_object()) {
+    const json age = tm.value("state_age_ms", json::object());
+    out += "timing      " + str(tm.value("mode", json())) + " at " +
+           num(tm.value("rate_hz", json()), "%g") + " Hz" +
+           (tm.value("speedup", json()).is_number() ? " x" + num(tm["speedup"], "%g") : "") +
+           ": state age p50 " + num(age.value("p50", json()), "%.2f") + " / p99 " +
+           num(age.value("p99", json()), "%.2f") + " ms, " +
+           str(tm.value("missed_deadlines", json())) + " missed deadlines, " +
+           str(tm.value("decision_mismatches", json())) + " decision mismatches\n";
+    out += "pace        " + num(tm.value("ticks_per_s", json()), "%.0f") + " ticks/s over " +
+           num(tm.value("wall_s", json()), "%.2f") + " s wall; launch -> first tick " +
+           num(tm.value("launch_to_first_tick_s", json()), "%.2f") + " s\n";
+  }
   return out;
 }
 

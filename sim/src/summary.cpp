@@ -288,6 +288,9 @@ json summarize(const RunRecord& rec) {
   out["splits"] = std::move(splits);
   out["avoidance"] = std::move(avoidance);
   out["events"] = rec.events.size();
+  if (!rec.timing.is_null()) {
+    out["timing"] = rec.timing;
+  }
   return out;
 }
 

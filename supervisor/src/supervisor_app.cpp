@@ -6,10 +6,12 @@
 #include <iostream>
 #include <vector>
 
+#include "skein/agent/decision_check.hpp"
 #include "skein/sim/plots.hpp"
 #include "skein/sim/run_folder.hpp"
 #include "skein/sim/summary.hpp"
 #include "skein/supervisor/record_assembler.hpp"
+#include "skein/supervisor/timing_report.hpp"
 
 namespace skein::supervisor {
 namespace {
@@ -18,6 +20,21 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+SampleTiming timing_from_msg(const msg::AgentState& m) {
+  SampleTiming t;
+  t.agent = m.agent_id();
+  t.tick = m.tick();
+  t.publish_ns = m.publish_time_ns();
+  t.final = m.last_sample();
+  t.state_age_us.assign(m.state_age_us().begin(), m.state_age_us().end());
+  t.track_age_us = m.track_age_us();
+  t.stale_states = m.stale_states();
+  t.lateness_us = m.tick_lateness_us();
+  t.deadline_missed = m.deadline_missed();
+  t.decision_mismatches = m.decision_mismatches();
+  return t;
 }
 
 }  // namespace
@@ -38,11 +55,16 @@ int run_supervisor(const SupervisorOptions& o) {
   transport::Reader<msg::AgentState> states_r = part.make_reader<msg::AgentState>(
       {.max_instances = n + app::kUnknownInstanceHeadroom, .wake = wake});
   transport::Reader<msg::Event> events_r = part.make_reader<msg::Event>({.wake = wake});
+  transport::Reader<msg::GroupDecision> decisions_r =
+      part.make_reader<msg::GroupDecision>({.max_instances = 64, .wake = wake});
   transport::ReceiveGate gate(app::gate_config(ls), app::reject_logger("supervisor"));
   RecordAssembler as(ls.s);
+  TimingReport timing(
+      TimingSetup{app::to_string(o.common.mode), ls.s.dt, o.common.speedup, o.launched_at_ns});
 
   std::vector<transport::Sample<msg::AgentState>> states;
   std::vector<transport::Sample<msg::Event>> events;
+  std::vector<transport::Sample<msg::GroupDecision>> decisions;
   const Clock::time_point t_start = Clock::now();
   Clock::time_point last_status = t_start;
   Clock::time_point last_sample = t_start;
@@ -52,8 +74,10 @@ int run_supervisor(const SupervisorOptions& o) {
     const std::uint64_t gen = wake->generation();
     states.clear();
     events.clear();
+    decisions.clear();
     states_r.drain(states);
     events_r.drain(events);
+    decisions_r.drain(decisions);
     const transport::GateTime now{as.next_tick(), seconds_since(t_start)};
     for (const auto& s : states) {
       gate.accept(s.msg, now);
@@ -61,10 +85,21 @@ int run_supervisor(const SupervisorOptions& o) {
     for (const auto& e : events) {
       gate.accept(e.msg, now);
     }
+    for (const auto& d : decisions) {
+      gate.accept(d.msg, now);
+    }
     transport::Released released;
     gate.release(now, released);
     for (const msg::AgentState& m : released.agent_states) {
       as.add_state(app::peer_from_msg(m));
+      timing.add(timing_from_msg(m));
+    }
+    for (const msg::GroupDecision& m : released.group_decisions) {
+      timing.count_group_decision();
+      if (!o.quiet) {
+        const transport::GroupDecisionValues v = transport::from_msg(m);
+        std::printf("DECISION t=%.2f %s\n", v.t, agent::describe(agent::key_of(v.group)).c_str());
+      }
     }
     for (const msg::Event& m : released.events) {
       std::uint32_t index = 0;
@@ -80,7 +115,7 @@ int run_supervisor(const SupervisorOptions& o) {
                     e.leader, e.detail.c_str());
       }
     }
-    if (!states.empty() || !events.empty()) {
+    if (!states.empty() || !events.empty() || !decisions.empty()) {
       last_sample = Clock::now();
     }
     if (!o.quiet && seconds_since(last_status) >= 1.0) {
@@ -102,11 +137,12 @@ int run_supervisor(const SupervisorOptions& o) {
       stalled = true;
       break;
     }
-    if (states.empty() && events.empty()) {
+    if (states.empty() && events.empty() && decisions.empty()) {
       wake->wait_for_change(gen, std::chrono::milliseconds(200));
     }
   }
   sim::RunRecord rec = as.finish();
+  rec.timing = timing.report();
   for (const Gap& g : as.gaps()) {
     std::fprintf(stderr, "supervisor: gap: agent %u, ticks %llu..%llu missing\n", g.agent,
                  static_cast<unsigned long long>(g.from_tick),

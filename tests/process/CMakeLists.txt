@@ -19,3 +19,14 @@ add_test(NAME process.bad_samples_rejected
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_samples_rejected.sh $<TARGET_FILE:skein>
                  ${_scen}/paper_split.yaml 25 --set time.duration_s=30)
 set_tests_properties(process.bad_samples_rejected PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
+# Real time at 50 Hz, speed-up 1 and 5: the same decisions as skein sim at that step, no
+# violation, the timing report in summary.json.
+function(skein_realtime_test name scenario domain speedup)
+  add_test(NAME process.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/realtime_decisions.sh $<TARGET_FILE:skein>
+                   ${_scen}/${scenario}.yaml ${domain} 50 ${speedup} ${ARGN})
+  set_tests_properties(process.${name} PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
+endfunction()
+skein_realtime_test(realtime_split_x1 paper_split 26 1 --set time.duration_s=45)
+skein_realtime_test(realtime_split_x5 paper_split 27 5 --set time.duration_s=50)
+skein_realtime_test(realtime_preserved_x5 paper_preserved 28 5 --set time.duration_s=50)

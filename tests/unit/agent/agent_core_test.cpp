@@ -20,9 +20,11 @@ scenario::Scenario load(const std::string& name, const std::vector<std::string>&
 
 // Flies the scenario with one AgentCore per agent and a radar computed from the published
 // states; returns every agent's published samples, tick-major.
+// With newest = true the cores take the real-time step (newest data, never blocking) on the
+// same complete deliveries.
 std::vector<PeerState> fly_replicated(
     const scenario::Scenario& s, std::uint64_t shuffle_seed,
-    std::vector<std::vector<guidance::GuidanceEvent>>* events = nullptr) {
+    std::vector<std::vector<guidance::GuidanceEvent>>* events = nullptr, bool newest = false) {
   std::vector<AgentCore> cores;
   for (const guidance::AgentSpec& a : s.agents) {
     cores.emplace_back(s, a.id);
@@ -55,7 +57,7 @@ std::vector<PeerState> fly_replicated(
     bool finished = false;
     for (AgentCore& c : cores) {
       EXPECT_TRUE(c.ready(live, true));
-      const StepResult r = c.step(live);
+      const StepResult r = newest ? c.step_newest(live) : c.step(live);
       next.push_back(r.next);
       finished = r.finished;
       if (events != nullptr && c.self() == cores.front().self()) {
@@ -73,12 +75,12 @@ std::vector<PeerState> fly_replicated(
   return published;
 }
 
-void expect_identical_to_simulator(const char* name) {
+void expect_identical_to_simulator(const char* name, bool newest = false) {
   // 50 s cover detection, the decision, the split and both exits (≈ 22–46 s) at a third of the
   // cost of the whole flight.
   const scenario::Scenario s = load(name, {"time.duration_s=50"});
   const sim::RunRecord rec = sim::Simulator(s).run();
-  const std::vector<PeerState> pub = fly_replicated(s, 42);
+  const std::vector<PeerState> pub = fly_replicated(s, 42, nullptr, newest);
   const std::size_t n = s.agents.size();
   // Sample k of agent i carries the state of row k; sample k + 1 the command of row k.
   ASSERT_EQ(pub.size(), rec.states.size() + n) << name;
@@ -162,6 +164,47 @@ TEST(AgentCore, BarrierWaitsForEveryLiveAgentAndTheRadar) {
   EXPECT_EQ(c.missing(live, false), (std::vector<guidance::AgentId>{2, 4, 5}));
   EXPECT_FALSE(c.ready({1, 3}, true));  // tracks missing
   EXPECT_TRUE(c.ready({1, 3}, false));  // radar not live: states suffice
+}
+
+// The real-time step on complete data is the lockstep step: newest = this tick's.
+TEST(AgentCore, RealTimeStepOnCompleteDataEqualsSimulator) {
+  expect_identical_to_simulator("paper_split", true);
+}
+
+// The real-time step never waits: with the peers' states one tick late it uses the previous
+// ones, says so (state_tick, publish times), and its own state stays exact.
+TEST(AgentCore, RealTimeStepUsesNewestDataAndReportsItsAge) {
+  const scenario::Scenario s = load("paper_split");
+  const std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
+  std::vector<AgentCore> cores;
+  for (guidance::AgentId id = 1; id <= 5; ++id) {
+    cores.emplace_back(s, id);
+  }
+  AgentCore& me = cores[2];  // agent 3
+  // Nothing received at all: it still steps, from the initial states.
+  StepResult r = me.step_newest(live);
+  EXPECT_EQ(r.next.tick, 1U);
+  EXPECT_EQ(r.state_publish_ns, std::vector<std::int64_t>(5, 0));
+  EXPECT_EQ(r.track_publish_ns, 0);
+  // Tick 1: the peers' tick-0 samples arrive only now (one tick late), stamped.
+  for (AgentCore& c : cores) {
+    PeerState p = c.initial_state();
+    p.publish_ns = 1000 + p.id;
+    me.offer_state(p);
+  }
+  me.offer_tracks(0, guidance::TrackSet{3, {}}, 777);
+  r = me.step_newest(live);
+  EXPECT_EQ(r.next.tick, 2U);
+  EXPECT_EQ(r.state_tick, (std::vector<std::uint64_t>{0, 0, 1, 0, 0}));  // own: exact, tick 1
+  EXPECT_EQ(r.state_publish_ns, (std::vector<std::int64_t>{1001, 1002, 0, 1004, 1005}));
+  EXPECT_EQ(r.track_publish_ns, 777);
+  // A sample of a future tick waits for its tick.
+  PeerState future = cores[0].initial_state();
+  future.tick = 9;
+  future.publish_ns = 5555;
+  me.offer_state(future);
+  r = me.step_newest(live);
+  EXPECT_EQ(r.state_publish_ns[0], 1001);
 }
 
 TEST(AgentCore, UnknownSelfIdThrows) {

@@ -127,5 +127,49 @@ TEST(CompareRuns, MissingFileThrows) {
   EXPECT_THROW(compare_runs(a, a), std::runtime_error);
 }
 
+// Decisions from summary.json: same structure passes whatever the times; another side, another
+// split or other final groups are named.
+void write_summary(const std::string& dir, const std::string& text) {
+  fs::create_directories(dir);
+  std::ofstream(dir + "/summary.json") << text;
+}
+
+const char* kSummary = R"({
+  "avoidance": [{"group": 1, "start_s": 25.0, "side": -1, "plane": "horizontal",
+                 "commanding": 4, "decision": "split", "end_reason": "split"}],
+  "splits": [{"time_s": 25.0, "parent": 1,
+              "groups": [{"id": 2, "leader": 1, "members": [1, 3, 5], "side": -1}]}],
+  "groups": [{"id": 2, "leader": 1, "members": [1, 3, 5], "mode": "arrived"}]
+})";
+
+TEST(CompareDecisions, SameDecisionsOtherTimes) {
+  const std::string a = fresh_path("dec_a");
+  const std::string b = fresh_path("dec_b");
+  write_summary(a, kSummary);
+  std::string later = kSummary;
+  later.replace(later.find("25.0"), 4, "25.1");
+  later.replace(later.find("\"arrived\""), 9, "\"cruise\"");  // mode is not a decision
+  write_summary(b, later);
+  const DecisionCompare d = compare_decisions(a, b);
+  EXPECT_TRUE(d.differences.empty()) << format_decisions(d);
+  EXPECT_NEAR(d.max_time_diff_s, 0.1, 1e-9);
+  EXPECT_EQ(d.decisions, 2U);
+}
+
+TEST(CompareDecisions, OtherSideAndOtherGroupsAreNamed) {
+  const std::string a = fresh_path("dec_c");
+  const std::string b = fresh_path("dec_d");
+  write_summary(a, kSummary);
+  std::string other = kSummary;
+  other.replace(other.find("\"side\": -1"), 10, "\"side\": 1");
+  other.replace(other.find("[1, 3, 5]"), 9, "[1, 3]");
+  write_summary(b, other);
+  const DecisionCompare d = compare_decisions(a, b);
+  ASSERT_EQ(d.differences.size(), 2U) << format_decisions(d);
+  EXPECT_EQ(d.differences[0].rfind("avoidance 1:", 0), 0U) << d.differences[0];
+  EXPECT_EQ(d.differences[1].rfind("split 1:", 0), 0U) << d.differences[1];
+  EXPECT_THROW(compare_decisions(a, fresh_path("dec_none")), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace skein::sim

@@ -37,6 +37,7 @@ struct PeerState {
   guidance::OwnDgCommands dg;
   bool zeta = false;
   std::uint32_t event_count = 0;  // group events this agent publishes for tick − 1 (as leader)
+  std::int64_t publish_ns = 0;    // CLOCK_REALTIME at publish (timing only, not guidance)
 };
 
 struct StepResult {
@@ -44,6 +45,12 @@ struct StepResult {
   std::vector<guidance::GuidanceEvent> events;  // this tick's group events (same on every agent)
   guidance::AgentOutput output;
   bool finished = false;  // the run ends at this tick (next.final is set)
+  // What this tick used, for the timing report: per agent (scenario order) the publish time of
+  // the state used (0 for self and for agents without a state), the tick of that state, and
+  // the publish time of this agent's own radar tracks (0: none).
+  std::vector<std::int64_t> state_publish_ns;
+  std::vector<std::uint64_t> state_tick;
+  std::int64_t track_publish_ns = 0;
 };
 
 class AgentCore {
@@ -61,9 +68,11 @@ class AgentCore {
   PeerState initial_state() const;
 
   // Hands over a validated peer (or own) state, or the radar's tracks for one agent. Samples of
-  // past ticks are ignored; samples of future ticks are kept until their tick comes.
+  // future ticks are kept until their tick comes; samples of past ticks are too late for the
+  // lockstep barrier but update the newest data of the real-time step.
   void offer_state(const PeerState& s);
-  void offer_tracks(std::uint64_t tick, const guidance::TrackSet& tracks);
+  void offer_tracks(std::uint64_t tick, const guidance::TrackSet& tracks,
+                    std::int64_t publish_ns = 0);
 
   // The barrier: every agent in live has its state of the current tick, and (when the radar is
   // live) the radar's tracks of this tick for every live agent.
@@ -72,14 +81,34 @@ class AgentCore {
   std::vector<guidance::AgentId> missing(const std::set<guidance::AgentId>& live,
                                          bool radar_live) const;
 
-  // Computes the current tick and advances to the next. Call only when ready().
+  // Lockstep: computes the current tick from exactly the states and tracks of this tick, and
+  // advances to the next. Call only when ready().
   StepResult step(const std::set<guidance::AgentId>& live);
 
+  // Real time: computes the current tick from the newest state of every agent and the newest
+  // tracks received so far (of this tick or earlier; later ones wait for their tick), its own
+  // state being exact. An agent never heard from keeps its initial state. Never blocks.
+  StepResult step_newest(const std::set<guidance::AgentId>& live);
+
  private:
+  struct TimedTracks {
+    guidance::TrackSet tracks;
+    std::int64_t publish_ns = 0;
+    std::uint64_t tick = 0;
+  };
   struct TickInbox {
     std::map<guidance::AgentId, PeerState> states;
-    std::map<guidance::AgentId, guidance::TrackSet> tracks;
+    std::map<guidance::AgentId, TimedTracks> tracks;
   };
+  // The newest state and tracks of one agent (real time).
+  struct Newest {
+    std::optional<PeerState> state;
+    std::optional<TimedTracks> tracks;
+  };
+
+  // The guidance step of tick tick_ on the given inputs (both modes); advances tick_.
+  StepResult compute(const std::vector<guidance::AgentSnapshot>& agents,
+                     const std::vector<guidance::TrackSet>& tracks);
 
   scenario::Scenario scenario_;
   guidance::SwarmGuidance guidance_;
@@ -91,6 +120,7 @@ class AgentCore {
   guidance::GroupTable table_;
   std::vector<guidance::AgentSnapshot> last_known_;  // every agent's latest state
   std::map<std::uint64_t, TickInbox> inbox_;
+  std::vector<Newest> newest_;  // real time
   guidance::VehicleState own_;
   bool own_arrived_ = false;
 };

@@ -23,9 +23,16 @@ namespace skein::app {
 // silently by DDS resource limits.
 inline constexpr std::size_t kUnknownInstanceHeadroom = 8;
 
+enum class TimeMode { kLockstep, kRealtime };
+const char* to_string(TimeMode m);
+
 struct CommonOptions {
   std::string scenario_path;
   std::vector<std::string> sets;  // --set overrides
+  TimeMode mode = TimeMode::kLockstep;
+  double rate_hz = 0.0;          // > 0: step at this rate (sets time.dt_s = 1/rate for everyone)
+  double speedup = 1.0;          // real time: wall clock runs this many times faster than sim time
+  std::int64_t start_at_ns = 0;  // real time: tick 0 at this CLOCK_REALTIME instant; 0: agreed
   int domain_id = 0;
   bool loopback = false;            // the loopback-only participant profile (tests)
   double startup_timeout_s = 30.0;  // discovery wait before tick 0
@@ -47,9 +54,21 @@ transport::GateConfig gate_config(const LoadedScenario& ls);
 // Logs a rejected sample on stderr: "<role>: rejected <stream> (<reason>, n so far): message".
 transport::RejectLog reject_logger(const std::string& who);
 
+// The timing of one tick as the agent saw it (the AgentState timing fields).
+struct TickTiming {
+  std::vector<std::uint32_t> state_age_us;  // publish → use of every peer state used [µs]
+  std::uint32_t track_age_us = msg::AGENT_STATE_NO_AGE;
+  std::uint32_t stale_states = 0;
+  std::int64_t lateness_us = 0;
+  bool deadline_missed = false;
+  std::uint32_t decision_mismatches = 0;  // cumulative
+};
+// Ages and staleness of what a step used, measured at now_ns (CLOCK_REALTIME).
+TickTiming timing_of(const agent::StepResult& r, std::int64_t now_ns, std::uint64_t tick);
+
 // AgentState ⇄ the agent core's PeerState.
 msg::AgentState to_msg(const agent::PeerState& p, const LoadedScenario& ls,
-                       std::uint64_t incarnation);
+                       std::uint64_t incarnation, const TickTiming& timing = {});
 agent::PeerState peer_from_msg(const msg::AgentState& m);
 
 // Event ⇄ the run folder's EventRecord (index: position within its tick's list).

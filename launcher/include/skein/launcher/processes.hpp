@@ -16,6 +16,13 @@ struct Child {
   pid_t pid = -1;
   bool running = false;
   int status = 0;  // waitpid status once reaped
+  std::chrono::steady_clock::time_point started;
+  std::chrono::steady_clock::time_point ended;  // once reaped
+  double cpu_s = 0.0;                           // user + system CPU time, once reaped (wait4) [s]
+  long max_rss_kb = 0;                          // peak resident set size, once reaped [KiB]
+  // Largest proportional set size seen by sample_memory(): the resident pages with the shared
+  // ones (library code, shared memory) divided among the processes sharing them [KiB].
+  long max_pss_kb = 0;
 };
 
 class ProcessGroup {
@@ -33,6 +40,8 @@ class ProcessGroup {
   std::string wait_any(std::chrono::milliseconds timeout, bool* interrupted);
 
   void signal_all(int sig);  // only our own children, by PID
+  // Reads every running child's /proc/PID/smaps_rollup and keeps its largest PSS.
+  void sample_memory();
   // SIGTERM, wait up to grace, then SIGKILL what is left; reaps all.
   void stop_all(std::chrono::milliseconds grace);
 

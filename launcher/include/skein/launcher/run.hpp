@@ -16,6 +16,7 @@ struct RunOptions {
   std::string out;
   bool force = false;
   bool plots = true;
+  bool quiet = false;                   // the supervisor prints no live status, events or summary
   std::string start_order = "default";  // default | agents-first | reverse | random
   int start_gap_ms = 0;                 // pause between two starts (makes the order matter)
   std::string self_exe;                 // the skein binary (default /proc/self/exe)

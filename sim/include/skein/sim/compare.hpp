@@ -39,4 +39,16 @@ CompareResult compare_runs(const std::string& run_a, const std::string& run_b);
 // The result as a table for the command line.
 std::string format_compare(const CompareResult& r);
 
+// Whether two runs took the same decisions, from their summary.json: every avoidance episode
+// (group, preserve or split, side, plane, commanding vehicle, end reason), every split (parent,
+// new groups with members, leaders and sides) and the groups at the end, in order. Times may
+// differ (real time against lockstep); the largest difference of a decision time is reported.
+struct DecisionCompare {
+  std::vector<std::string> differences;  // empty: the same decisions
+  double max_time_diff_s = 0.0;          // over the matched avoidance starts and splits
+  std::size_t decisions = 0;             // avoidance episodes + splits compared
+};
+DecisionCompare compare_decisions(const std::string& run_a, const std::string& run_b);
+std::string format_decisions(const DecisionCompare& d);
+
 }  // namespace skein::sim

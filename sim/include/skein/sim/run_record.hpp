@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "skein/guidance/group.hpp"
 #include "skein/guidance/types.hpp"
 #include "skein/scenario/scenario.hpp"
@@ -70,6 +72,9 @@ struct RunRecord {
   guidance::GroupTable final_groups;
   double end_time = 0.0;  // sim time at the end of the run [s]
   std::uint64_t ticks = 0;
+  // Distributed runs only (null otherwise): the timing report of the supervisor (time mode,
+  // state ages, missed deadlines, ticks/s, launch to first tick), summary.json's "timing".
+  nlohmann::json timing;
 };
 
 }  // namespace skein::sim

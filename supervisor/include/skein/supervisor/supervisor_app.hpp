@@ -15,6 +15,8 @@ struct SupervisorOptions {
   bool force = false;  // replace an existing run folder
   bool plots = true;
   bool quiet = false;  // no live status
+  std::int64_t launched_at_ns =
+      0;  // when the launcher started the run (CLOCK_REALTIME; 0: unknown)
 };
 
 // 0 ok, 3 a violation was logged, 2 bad input, 1 failure (gaps are reported in the folder).

@@ -1,0 +1,44 @@
+// `skein rtt` and `skein swarm-bench`: the figures of the distributed swarm on this machine.
+//
+// rtt: the Fast DDS round trip between two processes on Skein's own agent_state QoS (reliable,
+// transient local, manual liveliness), through the same reader mailbox and thread wake-up the
+// agents use: the yardstick for lockstep speed (a lockstep tick costs at least one state hop and
+// one radar round trip).
+// swarm-bench: rtt, then `skein run` in lockstep for 5 and for 9 agents (ticks/s, launch → first
+// tick), then real time at 50 Hz (CPU, RSS and PSS per agent process); prints one table and
+// writes it as JSON.
+#pragma once
+
+#include <string>
+
+#include "skein/app/app_common.hpp"
+
+namespace skein::launcher {
+
+struct RttOptions {
+  int domain_id = 90;
+  bool loopback = true;
+  int samples = 2000;
+  bool echo = false;      // be the echo side (started by the measuring side)
+  std::string self_exe;   // the skein binary (default /proc/self/exe)
+};
+struct RttResult {
+  double p50_us = 0.0;
+  double p99_us = 0.0;
+  double max_us = 0.0;
+  int samples = 0;
+};
+// The measuring side starts the echo process itself; returns the exit code, fills *result.
+int run_rtt(const RttOptions& o, RttResult* result);
+
+struct SwarmBenchOptions {
+  std::string scenarios_dir = "scenarios";
+  std::string out;          // JSON report (default: bench/results/swarm-<time>.json is not
+                            // written; the table is printed)
+  int domain_id = 91;       // rtt on this domain, the runs on the next ones
+  double realtime_s = 20.0; // simulated (= wall) seconds of the 50 Hz real-time run
+  std::string self_exe;
+};
+int run_swarm_bench(const SwarmBenchOptions& o);
+
+}  // namespace skein::launcher

@@ -1,0 +1,286 @@
+#include "skein/launcher/bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <vector>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "skein/launcher/processes.hpp"
+#include "skein/launcher/run.hpp"
+#include "skein/supervisor/timing_report.hpp"
+
+namespace skein::launcher {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr guidance::AgentId kPing = 1;
+constexpr guidance::AgentId kEcho = 2;
+
+app::CommonOptions rtt_common(const RttOptions& o) {
+  app::CommonOptions c;
+  c.domain_id = o.domain_id;
+  c.loopback = o.loopback;
+  return c;
+}
+
+std::string self_exe(const std::string& given) {
+  return given.empty() ? std::filesystem::read_symlink("/proc/self/exe").string() : given;
+}
+
+// Takes the next sample of `from` from r (others are skipped); nullopt after timeout.
+std::optional<msg::AgentState> take_from(transport::Reader<msg::AgentState>& r,
+                                         guidance::AgentId from, std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    const auto s = r.take(std::chrono::duration_cast<std::chrono::nanoseconds>(deadline -
+                                                                               Clock::now()));
+    if (s && s->msg.agent_id() == from) {
+      return s->msg;
+    }
+  }
+  return std::nullopt;
+}
+
+int rtt_echo(const RttOptions& o) {
+  transport::Participant part = app::make_participant(rtt_common(o), "rtt-echo", kEcho);
+  transport::Writer<msg::AgentState> w = part.make_writer<msg::AgentState>({.max_instances = 1});
+  transport::Reader<msg::AgentState> r = part.make_reader<msg::AgentState>({.max_instances = 4});
+  for (;;) {
+    const std::optional<msg::AgentState> m = take_from(r, kPing, std::chrono::seconds(10));
+    if (!m) {
+      return 1;  // the measuring side is gone
+    }
+    msg::AgentState back = *m;
+    back.agent_id(kEcho);
+    while (!w.write(back)) {
+    }
+    if (m->last_sample()) {
+      w.wait_for_acknowledgments(std::chrono::seconds(2));
+      return 0;
+    }
+  }
+}
+
+}  // namespace
+
+int run_rtt(const RttOptions& o, RttResult* result) {
+  if (o.echo) {
+    return rtt_echo(o);
+  }
+  ProcessGroup pg;
+  const std::set<std::string> shm_before = shm_files();
+  std::vector<std::string> argv{self_exe(o.self_exe), "rtt", "--echo", "--domain",
+                                std::to_string(o.domain_id)};
+  if (!o.loopback) {
+    argv.emplace_back("--default-profile");
+  }
+  int rc = 0;
+  {
+    transport::Participant part = app::make_participant(rtt_common(o), "rtt", kPing);
+    transport::Writer<msg::AgentState> w =
+        part.make_writer<msg::AgentState>({.max_instances = 1});
+    transport::Reader<msg::AgentState> r =
+        part.make_reader<msg::AgentState>({.max_instances = 4});
+    pg.spawn("rtt echo", argv);
+    if (!w.wait_matched(2, std::chrono::seconds(20)) || !r.wait_matched(2, std::chrono::seconds(20))) {
+      std::fprintf(stderr, "rtt: the echo process was not discovered on domain %d\n", o.domain_id);
+      return 1;
+    }
+    const int warmup = 200;
+    std::vector<double> us;
+    us.reserve(static_cast<std::size_t>(o.samples));
+    msg::AgentState m;
+    m.version(msg::AGENT_STATE_VERSION);
+    m.agent_id(kPing);
+    for (int i = 0; i < warmup + o.samples; ++i) {
+      m.tick(static_cast<std::uint64_t>(i));
+      m.last_sample(i + 1 == warmup + o.samples);
+      const auto t0 = Clock::now();
+      while (!w.write(m)) {
+      }
+      std::optional<msg::AgentState> back;
+      do {
+        back = take_from(r, kEcho, std::chrono::seconds(2));
+      } while (back && back->tick() != m.tick());
+      if (!back) {
+        std::fprintf(stderr, "rtt: no echo of sample %d within 2 s\n", i);
+        rc = 1;
+        break;
+      }
+      if (i >= warmup) {
+        us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      }
+    }
+    const supervisor::Percentiles p = supervisor::percentiles(us);
+    if (result != nullptr) {
+      *result = RttResult{p.p50, p.p99, p.max, static_cast<int>(p.count)};
+    }
+    std::printf("rtt: Fast DDS round trip between two processes (agent_state QoS, %s): p50 %.0f "
+                "us, p99 %.0f us, max %.0f us over %zu samples\n",
+                o.loopback ? "loopback profile" : "default profile", p.p50, p.p99, p.max, p.count);
+    bool interrupted = false;
+    while (!pg.all_done()) {
+      if (pg.wait_any(std::chrono::seconds(5), &interrupted).empty() || interrupted) {
+        pg.stop_all(std::chrono::seconds(1));
+      }
+    }
+  }
+  remove_stale_shm(shm_before);
+  return rc;
+}
+
+namespace {
+
+nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  if (!f) {
+    throw std::runtime_error("cannot read " + p.string());
+  }
+  return nlohmann::json::parse(f);
+}
+
+struct RunFigures {
+  nlohmann::json timing;
+  nlohmann::json processes;
+  int rc = 0;
+};
+
+RunFigures fly(const SwarmBenchOptions& o, const std::string& scenario,
+               const std::vector<std::string>& sets, app::TimeMode mode, double rate, int domain,
+               const std::filesystem::path& out) {
+  RunOptions r;
+  r.common.scenario_path = o.scenarios_dir + "/" + scenario + ".yaml";
+  r.common.sets = sets;
+  r.common.mode = mode;
+  r.common.rate_hz = rate;
+  r.common.domain_id = domain;
+  r.common.loopback = true;
+  r.out = out.string();
+  r.force = true;
+  r.plots = false;
+  r.quiet = true;
+  r.self_exe = o.self_exe;
+  std::printf("swarm-bench: %s %s%s ...\n", app::to_string(mode), scenario.c_str(),
+              rate > 0 ? (" at " + std::to_string(static_cast<int>(rate)) + " Hz").c_str() : "");
+  std::fflush(stdout);
+  RunFigures f;
+  f.rc = run_swarm(r);
+  if (f.rc != 0 && f.rc != 3) {
+    throw std::runtime_error("skein run " + scenario + " failed (exit " + std::to_string(f.rc) +
+                             ")");
+  }
+  f.timing = read_json(out / "summary.json").at("timing");
+  f.processes = read_json(out / "processes.json");
+  return f;
+}
+
+double num(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : -1.0;
+}
+
+}  // namespace
+
+int run_swarm_bench(const SwarmBenchOptions& o) {
+  const std::filesystem::path work =
+      std::filesystem::temp_directory_path() /
+      ("skein-swarm-bench-" + std::to_string(static_cast<long>(getpid())));
+  std::filesystem::create_directories(work);
+  struct Cleanup {
+    std::filesystem::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      std::filesystem::remove_all(p, ec);
+    }
+  } cleanup{work};
+
+  RttOptions ro;
+  ro.domain_id = o.domain_id;
+  ro.self_exe = o.self_exe;
+  RttResult rtt;
+  if (run_rtt(ro, &rtt) != 0) {
+    return 1;
+  }
+  const RunFigures l5 = fly(o, "paper_split", {"time.duration_s=50"}, app::TimeMode::kLockstep,
+                            0.0, o.domain_id + 1, work / "l5");
+  const RunFigures l9 =
+      fly(o, "v9", {"time.duration_s=40"}, app::TimeMode::kLockstep, 0.0, o.domain_id + 2,
+          work / "l9");
+  const RunFigures rt = fly(o, "paper_split", {"time.duration_s=" + std::to_string(o.realtime_s)},
+                            app::TimeMode::kRealtime, 50.0, o.domain_id + 3, work / "rt");
+
+  // Per agent process in real time: the mean and the largest over the agents.
+  double cpu_sum = 0.0;
+  double cpu_max = 0.0;
+  double rss_max = 0.0;
+  double pss_max = 0.0;
+  int agents = 0;
+  for (const nlohmann::json& p : rt.processes) {
+    if (p.at("name").get<std::string>().rfind("agent", 0) != 0) {
+      continue;
+    }
+    ++agents;
+    cpu_sum += num(p, "cpu_percent");
+    cpu_max = std::max(cpu_max, num(p, "cpu_percent"));
+    rss_max = std::max(rss_max, num(p, "max_rss_mb"));
+    pss_max = std::max(pss_max, num(p, "max_pss_mb"));
+  }
+  const double hop_bound = rtt.p50_us > 0 ? 1e6 / (1.5 * rtt.p50_us) : -1.0;  // 3 hops = 1.5 RTT
+  nlohmann::json report = {
+      {"rtt_us", {{"p50", rtt.p50_us}, {"p99", rtt.p99_us}, {"max", rtt.max_us}}},
+      {"three_hop_bound_ticks_per_s", hop_bound},
+      {"lockstep_5_agents",
+       {{"ticks_per_s", num(l5.timing, "ticks_per_s")},
+        {"launch_to_first_tick_s", num(l5.timing, "launch_to_first_tick_s")},
+        {"state_age_ms_p50", num(l5.timing.at("state_age_ms"), "p50")}}},
+      {"lockstep_9_agents",
+       {{"ticks_per_s", num(l9.timing, "ticks_per_s")},
+        {"launch_to_first_tick_s", num(l9.timing, "launch_to_first_tick_s")}}},
+      {"realtime_50hz_5_agents",
+       {{"agent_cpu_percent_mean", agents > 0 ? cpu_sum / agents : -1.0},
+        {"agent_cpu_percent_max", cpu_max},
+        {"agent_max_rss_mb", rss_max},
+        {"agent_max_pss_mb", pss_max},
+        {"missed_deadlines", rt.timing.value("missed_deadlines", -1)},
+        {"state_age_ms_p50", num(rt.timing.at("state_age_ms"), "p50")},
+        {"state_age_ms_p99", num(rt.timing.at("state_age_ms"), "p99")},
+        {"launch_to_first_tick_s", num(rt.timing, "launch_to_first_tick_s")}}}};
+
+  std::printf("\nswarm-bench (this machine, loopback profile; targets in brackets)\n");
+  std::printf("  Fast DDS round trip            p50 %.0f us, p99 %.0f us (3 hops/tick allow ~%.0f "
+              "ticks/s)\n",
+              rtt.p50_us, rtt.p99_us, hop_bound);
+  std::printf("  lockstep, 5 agents             %.0f ticks/s  [>= 2000]\n",
+              num(l5.timing, "ticks_per_s"));
+  std::printf("  lockstep, 9 agents             %.0f ticks/s\n", num(l9.timing, "ticks_per_s"));
+  std::printf("  launch -> first tick, 7 procs  %.2f s  [<= 1 s]   (9 agents, 11 procs: %.2f s)\n",
+              num(l5.timing, "launch_to_first_tick_s"), num(l9.timing, "launch_to_first_tick_s"));
+  std::printf("  real time 50 Hz, per agent     CPU %.1f %% mean (%.1f %% max), RSS %.1f MB max "
+              "[<= 20 MB], PSS %.1f MB max\n",
+              agents > 0 ? cpu_sum / agents : -1.0, cpu_max, rss_max, pss_max);
+  std::printf("  real time 50 Hz, state age     p50 %.2f ms, p99 %.2f ms, %d missed deadlines\n",
+              num(rt.timing.at("state_age_ms"), "p50"), num(rt.timing.at("state_age_ms"), "p99"),
+              rt.timing.value("missed_deadlines", -1));
+  if (!o.out.empty()) {
+    std::ofstream f(o.out);
+    f << report.dump(2) << "\n";
+    if (!f) {
+      std::fprintf(stderr, "swarm-bench: cannot write %s\n", o.out.c_str());
+      return 1;
+    }
+    std::printf("  written to %s\n", o.out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace skein::launcher

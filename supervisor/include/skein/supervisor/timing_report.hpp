@@ -1,0 +1,81 @@
+// The supervisor's timing report of a distributed run (summary.json "timing"), without DDS.
+//
+// Every AgentState sample carries the timing of the tick whose command it holds: the age
+// (publish → use) of every peer state and of the agent's own radar tracks used, how many of
+// those states were older than the tick, how late the tick began (real time) and whether its
+// deadline was missed. The report gives p50/p99/max over all of them, per agent and overall,
+// plus the run's pace: launch → first tick, wall time and ticks per second.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "skein/guidance/types.hpp"
+
+namespace skein::supervisor {
+
+// The timing fields of one AgentState sample (tick ≥ 1 describes tick − 1).
+struct SampleTiming {
+  guidance::AgentId agent = guidance::kNoAgent;
+  std::uint64_t tick = 0;
+  std::int64_t publish_ns = 0;  // CLOCK_REALTIME
+  bool final = false;
+  std::vector<std::uint32_t> state_age_us;
+  std::uint32_t track_age_us = 0xFFFFFFFFU;  // 0xFFFFFFFF: none
+  std::uint32_t stale_states = 0;
+  std::int64_t lateness_us = 0;
+  bool deadline_missed = false;
+  std::uint32_t decision_mismatches = 0;  // cumulative
+};
+
+struct TimingSetup {
+  std::string mode = "lockstep";  // "lockstep" | "realtime"
+  double dt_s = 0.01;
+  double speedup = 1.0;
+  std::int64_t launched_at_ns = 0;  // 0: unknown (no launch → first tick)
+};
+
+// p50, p99, max (nearest rank) of values; {0,0,0} when empty.
+struct Percentiles {
+  double p50 = 0.0;
+  double p99 = 0.0;
+  double max = 0.0;
+  std::size_t count = 0;
+};
+Percentiles percentiles(std::vector<double> values);
+
+class TimingReport {
+ public:
+  explicit TimingReport(TimingSetup setup) : setup_(std::move(setup)) {}
+
+  // Each (agent, tick) counts once; repeats are ignored.
+  void add(const SampleTiming& s);
+  void count_group_decision() { ++group_decisions_; }
+
+  nlohmann::json report() const;
+
+ private:
+  struct PerAgent {
+    std::vector<double> state_age_ms;
+    std::vector<double> track_age_ms;
+    std::vector<double> lateness_ms;
+    std::size_t ticks = 0;
+    std::size_t stale = 0;
+    std::size_t missed = 0;
+    std::uint32_t mismatches = 0;
+    std::set<std::uint64_t> seen;
+  };
+  TimingSetup setup_;
+  std::map<guidance::AgentId, PerAgent> agents_;
+  std::map<guidance::AgentId, std::int64_t> first_step_ns_;  // publish of sample 1
+  std::int64_t last_publish_ns_ = 0;
+  std::uint64_t last_tick_ = 0;
+  std::size_t group_decisions_ = 0;
+};
+
+}  // namespace skein::supervisor

@@ -1,0 +1,122 @@
+#include "skein/supervisor/timing_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace skein::supervisor {
+
+Percentiles percentiles(std::vector<double> values) {
+  Percentiles p;
+  p.count = values.size();
+  if (values.empty()) {
+    return p;
+  }
+  std::sort(values.begin(), values.end());
+  auto rank = [&](double q) {
+    const std::size_t i =
+        static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size()))) - 1;
+    return values[std::min(i, values.size() - 1)];
+  };
+  p.p50 = rank(0.50);
+  p.p99 = rank(0.99);
+  p.max = values.back();
+  return p;
+}
+
+void TimingReport::add(const SampleTiming& s) {
+  if (s.tick == 0) {
+    return;  // the initial state: no step behind it
+  }
+  PerAgent& a = agents_[s.agent];
+  if (!a.seen.insert(s.tick).second) {
+    return;
+  }
+  for (std::uint32_t us : s.state_age_us) {
+    a.state_age_ms.push_back(us / 1e3);
+  }
+  if (s.track_age_us != 0xFFFFFFFFU) {
+    a.track_age_ms.push_back(s.track_age_us / 1e3);
+  }
+  a.lateness_ms.push_back(static_cast<double>(s.lateness_us) / 1e3);
+  ++a.ticks;
+  a.stale += s.stale_states;
+  a.missed += s.deadline_missed ? 1 : 0;
+  a.mismatches = std::max(a.mismatches, s.decision_mismatches);
+  if (s.tick == 1) {
+    first_step_ns_[s.agent] = s.publish_ns;
+  }
+  last_publish_ns_ = std::max(last_publish_ns_, s.publish_ns);
+  last_tick_ = std::max(last_tick_, s.tick);
+}
+
+namespace {
+
+nlohmann::json to_json(const Percentiles& p) {
+  return {{"p50", p.p50}, {"p99", p.p99}, {"max", p.max}, {"samples", p.count}};
+}
+
+}  // namespace
+
+nlohmann::json TimingReport::report() const {
+  using nlohmann::json;
+  json out;
+  out["mode"] = setup_.mode;
+  out["rate_hz"] = 1.0 / setup_.dt_s;
+  out["speedup"] = setup_.mode == "realtime" ? json(setup_.speedup) : json(nullptr);
+  std::vector<double> all_state;
+  std::vector<double> all_track;
+  std::vector<double> all_late;
+  std::size_t ticks = 0;
+  std::size_t stale = 0;
+  std::size_t missed = 0;
+  std::size_t mismatches = 0;
+  json per_agent = json::array();
+  for (const auto& [id, a] : agents_) {
+    all_state.insert(all_state.end(), a.state_age_ms.begin(), a.state_age_ms.end());
+    all_track.insert(all_track.end(), a.track_age_ms.begin(), a.track_age_ms.end());
+    all_late.insert(all_late.end(), a.lateness_ms.begin(), a.lateness_ms.end());
+    ticks += a.ticks;
+    stale += a.stale;
+    missed += a.missed;
+    mismatches += a.mismatches;
+    const Percentiles sa = percentiles(a.state_age_ms);
+    per_agent.push_back({{"id", id},
+                         {"ticks", a.ticks},
+                         {"state_age_ms_p50", sa.p50},
+                         {"state_age_ms_p99", sa.p99},
+                         {"stale_states", a.stale},
+                         {"missed_deadlines", a.missed},
+                         {"decision_mismatches", a.mismatches}});
+  }
+  out["state_age_ms"] = to_json(percentiles(all_state));
+  out["track_age_ms"] = to_json(percentiles(all_track));
+  out["tick_lateness_ms"] = to_json(percentiles(all_late));
+  out["agent_ticks"] = ticks;
+  out["stale_states"] = stale;
+  out["missed_deadlines"] = missed;
+  out["decision_mismatches"] = mismatches;
+  out["group_decisions"] = group_decisions_;
+  // The swarm's first tick is done when every agent has stepped tick 0.
+  std::int64_t first_tick_ns = 0;
+  for (const auto& [id, t] : first_step_ns_) {
+    (void)id;
+    first_tick_ns = std::max(first_tick_ns, t);
+  }
+  if (first_tick_ns > 0 && setup_.launched_at_ns > 0) {
+    out["launch_to_first_tick_s"] = static_cast<double>(first_tick_ns - setup_.launched_at_ns) / 1e9;
+  } else {
+    out["launch_to_first_tick_s"] = nullptr;
+  }
+  const double wall = static_cast<double>(last_publish_ns_ - first_tick_ns) / 1e9;
+  if (first_tick_ns > 0 && wall > 0.0 && last_tick_ > 1) {
+    out["wall_s"] = wall;
+    out["ticks_per_s"] = static_cast<double>(last_tick_ - 1) / wall;
+  } else {
+    out["wall_s"] = nullptr;
+    out["ticks_per_s"] = nullptr;
+  }
+  out["agents"] = std::move(per_agent);
+  return out;
+}
+
+}  // namespace skein::supervisor
