@@ -1,5 +1,7 @@
 #include "skein/launcher/bench.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,8 +12,6 @@
 #include <set>
 #include <stdexcept>
 #include <vector>
-
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -40,11 +40,12 @@ std::string self_exe(const std::string& given) {
 
 // Takes the next sample of `from` from r (others are skipped); nullopt after timeout.
 std::optional<msg::AgentState> take_from(transport::Reader<msg::AgentState>& r,
-                                         guidance::AgentId from, std::chrono::milliseconds timeout) {
+                                         guidance::AgentId from,
+                                         std::chrono::milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {
-    const auto s = r.take(std::chrono::duration_cast<std::chrono::nanoseconds>(deadline -
-                                                                               Clock::now()));
+    const auto s =
+        r.take(std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now()));
     if (s && s->msg.agent_id() == from) {
       return s->msg;
     }
@@ -88,12 +89,11 @@ int run_rtt(const RttOptions& o, RttResult* result) {
   int rc = 0;
   {
     transport::Participant part = app::make_participant(rtt_common(o), "rtt", kPing);
-    transport::Writer<msg::AgentState> w =
-        part.make_writer<msg::AgentState>({.max_instances = 1});
-    transport::Reader<msg::AgentState> r =
-        part.make_reader<msg::AgentState>({.max_instances = 4});
+    transport::Writer<msg::AgentState> w = part.make_writer<msg::AgentState>({.max_instances = 1});
+    transport::Reader<msg::AgentState> r = part.make_reader<msg::AgentState>({.max_instances = 4});
     pg.spawn("rtt echo", argv);
-    if (!w.wait_matched(2, std::chrono::seconds(20)) || !r.wait_matched(2, std::chrono::seconds(20))) {
+    if (!w.wait_matched(2, std::chrono::seconds(20)) ||
+        !r.wait_matched(2, std::chrono::seconds(20))) {
       std::fprintf(stderr, "rtt: the echo process was not discovered on domain %d\n", o.domain_id);
       return 1;
     }
@@ -126,9 +126,10 @@ int run_rtt(const RttOptions& o, RttResult* result) {
     if (result != nullptr) {
       *result = RttResult{p.p50, p.p99, p.max, static_cast<int>(p.count)};
     }
-    std::printf("rtt: Fast DDS round trip between two processes (agent_state QoS, %s): p50 %.0f "
-                "us, p99 %.0f us, max %.0f us over %zu samples\n",
-                o.loopback ? "loopback profile" : "default profile", p.p50, p.p99, p.max, p.count);
+    std::printf(
+        "rtt: Fast DDS round trip between two processes (agent_state QoS, %s): p50 %.0f "
+        "us, p99 %.0f us, max %.0f us over %zu samples\n",
+        o.loopback ? "loopback profile" : "default profile", p.p50, p.p99, p.max, p.count);
     bool interrupted = false;
     while (!pg.all_done()) {
       if (pg.wait_any(std::chrono::seconds(5), &interrupted).empty() || interrupted) {
@@ -211,11 +212,10 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
   if (run_rtt(ro, &rtt) != 0) {
     return 1;
   }
-  const RunFigures l5 = fly(o, "paper_split", {"time.duration_s=50"}, app::TimeMode::kLockstep,
-                            0.0, o.domain_id + 1, work / "l5");
-  const RunFigures l9 =
-      fly(o, "v9", {"time.duration_s=40"}, app::TimeMode::kLockstep, 0.0, o.domain_id + 2,
-          work / "l9");
+  const RunFigures l5 = fly(o, "paper_split", {"time.duration_s=50"}, app::TimeMode::kLockstep, 0.0,
+                            o.domain_id + 1, work / "l5");
+  const RunFigures l9 = fly(o, "v9", {"time.duration_s=40"}, app::TimeMode::kLockstep, 0.0,
+                            o.domain_id + 2, work / "l9");
   const RunFigures rt = fly(o, "paper_split", {"time.duration_s=" + std::to_string(o.realtime_s)},
                             app::TimeMode::kRealtime, 50.0, o.domain_id + 3, work / "rt");
 
@@ -257,17 +257,19 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
         {"launch_to_first_tick_s", num(rt.timing, "launch_to_first_tick_s")}}}};
 
   std::printf("\nswarm-bench (this machine, loopback profile; targets in brackets)\n");
-  std::printf("  Fast DDS round trip            p50 %.0f us, p99 %.0f us (3 hops/tick allow ~%.0f "
-              "ticks/s)\n",
-              rtt.p50_us, rtt.p99_us, hop_bound);
+  std::printf(
+      "  Fast DDS round trip            p50 %.0f us, p99 %.0f us (3 hops/tick allow ~%.0f "
+      "ticks/s)\n",
+      rtt.p50_us, rtt.p99_us, hop_bound);
   std::printf("  lockstep, 5 agents             %.0f ticks/s  [>= 2000]\n",
               num(l5.timing, "ticks_per_s"));
   std::printf("  lockstep, 9 agents             %.0f ticks/s\n", num(l9.timing, "ticks_per_s"));
   std::printf("  launch -> first tick, 7 procs  %.2f s  [<= 1 s]   (9 agents, 11 procs: %.2f s)\n",
               num(l5.timing, "launch_to_first_tick_s"), num(l9.timing, "launch_to_first_tick_s"));
-  std::printf("  real time 50 Hz, per agent     CPU %.1f %% mean (%.1f %% max), RSS %.1f MB max "
-              "[<= 20 MB], PSS %.1f MB max\n",
-              agents > 0 ? cpu_sum / agents : -1.0, cpu_max, rss_max, pss_max);
+  std::printf(
+      "  real time 50 Hz, per agent     CPU %.1f %% mean (%.1f %% max), RSS %.1f MB max "
+      "[<= 20 MB], PSS %.1f MB max\n",
+      agents > 0 ? cpu_sum / agents : -1.0, cpu_max, rss_max, pss_max);
   std::printf("  real time 50 Hz, state age     p50 %.2f ms, p99 %.2f ms, %d missed deadlines\n",
               num(rt.timing.at("state_age_ms"), "p50"), num(rt.timing.at("state_age_ms"), "p99"),
               rt.timing.value("missed_deadlines", -1));

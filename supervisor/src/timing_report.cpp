@@ -103,7 +103,8 @@ nlohmann::json TimingReport::report() const {
     first_tick_ns = std::max(first_tick_ns, t);
   }
   if (first_tick_ns > 0 && setup_.launched_at_ns > 0) {
-    out["launch_to_first_tick_s"] = static_cast<double>(first_tick_ns - setup_.launched_at_ns) / 1e9;
+    out["launch_to_first_tick_s"] =
+        static_cast<double>(first_tick_ns - setup_.launched_at_ns) / 1e9;
   } else {
     out["launch_to_first_tick_s"] = nullptr;
   }

@@ -208,36 +208,6 @@ GroupDecisionValues from_msg(const msg::GroupDecision& m) {
 
 // ---- Event --------------------------------------------------------------------------------------
 
-EventValues to_event_values(const guidance::GuidanceEvent& e, std::uint64_t tick,
-                            std::uint64_t scenario_hash, const std::string& source) {
-  EventValues r;
-  r.tick = tick;
-  r.t = e.t;
-  r.scenario_hash = scenario_hash;
-  r.source = source;
-  r.type = guidance::to_string(e.type);
-  r.group = e.group;
-  r.leader = e.leader;
-  r.members = e.members;
-  r.side = e.side;
-  if (e.type == guidance::EventType::kAvoidStart || e.type == guidance::EventType::kAvoidEnd ||
-      e.type == guidance::EventType::kLimitClip) {
-    r.plane = guidance::to_string(e.plane);
-  }
-  r.commanding = e.commanding;
-  r.omega_c = e.omega_c;
-  r.omega_lim = std::isfinite(e.omega_lim) ? e.omega_lim : std::numeric_limits<double>::quiet_NaN();
-  r.parent = e.parent;
-  r.detail = e.detail;
-  if (e.obstacle != guidance::kNoObstacle) {
-    if (!r.detail.empty()) {
-      r.detail.push_back(' ');
-    }
-    r.detail.append("obstacle=").append(std::to_string(e.obstacle));
-  }
-  return r;
-}
-
 namespace {
 
 // Copies s into a bounded wire string; false when it had to cut.

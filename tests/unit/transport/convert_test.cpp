@@ -230,32 +230,6 @@ TEST(GroupDecisionConvert, GivenTooManyMembersWhenConvertedThenFalse) {
   EXPECT_EQ(m.members().size(), msg::GROUP_DECISION_MAX_MEMBERS);
 }
 
-TEST(EventConvert, GivenGuidanceEventWhenRecordedThenLikeTheSimulatorsEventRecord) {
-  guidance::GuidanceEvent e;
-  e.type = guidance::EventType::kAvoidStart;
-  e.t = 12.4;
-  e.group = 1;
-  e.leader = 1;
-  e.members = {1, 2, 3};
-  e.side = 1;
-  e.plane = guidance::AvoidPlane::kHorizontal;
-  e.commanding = 3;
-  e.obstacle = 2;
-  e.omega_c = 0.2;
-  e.omega_lim = std::numeric_limits<double>::infinity();
-  e.detail = "preserved";
-  const EventValues v = to_event_values(e, 1240, 0x77, "agent 1");
-  EXPECT_EQ(v.type, "avoid_start");
-  EXPECT_EQ(v.plane, "horizontal");
-  EXPECT_TRUE(std::isnan(v.omega_lim));
-  EXPECT_EQ(v.detail, "preserved obstacle=2");
-  EXPECT_EQ(v.tick, 1240U);
-  EXPECT_EQ(v.source, "agent 1");
-
-  e.type = guidance::EventType::kSplit;
-  EXPECT_EQ(to_event_values(e, 1, 0, "x").plane, "");  // plane only for avoid/limit events
-}
-
 TEST(EventConvert, GivenEventWhenSentThroughCdrThenRoundTrips) {
   EventValues in;
   in.tick = 9;

@@ -19,8 +19,8 @@ struct RttOptions {
   int domain_id = 90;
   bool loopback = true;
   int samples = 2000;
-  bool echo = false;      // be the echo side (started by the measuring side)
-  std::string self_exe;   // the skein binary (default /proc/self/exe)
+  bool echo = false;     // be the echo side (started by the measuring side)
+  std::string self_exe;  // the skein binary (default /proc/self/exe)
 };
 struct RttResult {
   double p50_us = 0.0;
@@ -33,10 +33,10 @@ int run_rtt(const RttOptions& o, RttResult* result);
 
 struct SwarmBenchOptions {
   std::string scenarios_dir = "scenarios";
-  std::string out;          // JSON report (default: bench/results/swarm-<time>.json is not
-                            // written; the table is printed)
-  int domain_id = 91;       // rtt on this domain, the runs on the next ones
-  double realtime_s = 20.0; // simulated (= wall) seconds of the 50 Hz real-time run
+  std::string out;           // JSON report (default: bench/results/swarm-<time>.json is not
+                             // written; the table is printed)
+  int domain_id = 91;        // rtt on this domain, the runs on the next ones
+  double realtime_s = 20.0;  // simulated (= wall) seconds of the 50 Hz real-time run
   std::string self_exe;
 };
 int run_swarm_bench(const SwarmBenchOptions& o);

@@ -115,12 +115,6 @@ struct EventValues {
   std::string detail;  // ≤ 256 characters
 };
 
-// The event record of a guidance event, exactly as the reference simulator writes it
-// (sim::to_record): plane only for avoid_start/avoid_end/limit_clip, a non-finite ω_lim as NaN,
-// the obstacle appended to detail as "obstacle=N".
-EventValues to_event_values(const guidance::GuidanceEvent& e, std::uint64_t tick,
-                            std::uint64_t scenario_hash, const std::string& source);
-
 // false: a string or the member list was longer than the wire allows; out holds what fits.
 [[nodiscard]] bool to_msg(const EventValues& v, msg::Event& out);
 EventValues from_msg(const msg::Event& m);
