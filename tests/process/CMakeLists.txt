@@ -30,3 +30,8 @@ endfunction()
 skein_realtime_test(realtime_split_x1 paper_split 26 1 --set time.duration_s=45)
 skein_realtime_test(realtime_split_x5 paper_split 27 5 --set time.duration_s=50)
 skein_realtime_test(realtime_preserved_x5 paper_preserved 28 5 --set time.duration_s=50)
+# The container entry point, run directly (there is no Docker engine on the test machines).
+add_test(NAME process.docker_roles
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_roles.sh $<TARGET_FILE:skein>
+                 ${PROJECT_SOURCE_DIR}/docker/entrypoint.sh ${_scen}/paper_split.yaml 29)
+set_tests_properties(process.docker_roles PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)

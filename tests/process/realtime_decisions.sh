@@ -10,21 +10,14 @@ shift 5
 work=$(mktemp -d)
 cleanup() { rm -rf "$work"; }
 trap cleanup EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+. "$(dirname "$0")/common.sh"
 
 dt=$(awk "BEGIN { printf \"%.17g\", 1 / $rate }")
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet --set "time.dt_s=$dt" "$@" ||
   fail "skein sim failed (exit $?)"
-# A stalled start (the open discovery race, see lockstep_equals_sim.sh) is shown and retried once.
-for attempt in 1 2; do
-  "$skein" run "$scenario" --mode realtime --rate "$rate" --speedup "$speedup" --out "$work/run" \
-    --force --no-plots --domain "$domain" --loopback --stall-timeout 10 "$@" > "$work/run.log" 2>&1
-  rc=$?
-  if [ $rc -eq 0 ] || [ $rc -eq 3 ] || [ $attempt -eq 2 ]; then break; fi
-  echo "RETRY: attempt $attempt of skein run exited $rc (stalled start); its log:"
-  grep -v "supervisor: tick" "$work/run.log" | tail -n 25
-done
-grep -v "supervisor: tick" "$work/run.log" | tail -n 22
+run_skein_with_retry "$work/run.log" "$scenario" --mode realtime --rate "$rate" \
+  --speedup "$speedup" --out "$work/run" --force --no-plots --domain "$domain" --loopback \
+  --stall-timeout 10 "$@"
 [ $rc -eq 0 ] || fail "skein run exited $rc (3: a violation)"
 "$skein" compare --decisions "$work/sim" "$work/run" || fail "real time took other decisions than skein sim"
 for key in '"timing"' '"state_age_ms"' '"p50"' '"p99"' '"missed_deadlines"' '"mode": "realtime"'; do
@@ -32,7 +25,5 @@ for key in '"timing"' '"state_age_ms"' '"p50"' '"p99"' '"missed_deadlines"' '"mo
 done
 grep -q '"decision_mismatches": 0' "$work/run/summary.json" ||
   echo "note: the agents' tables disagreed with a leader's decision for a while (see summary.json)"
-if pgrep -f -- "--domain $domain( |$)" > /dev/null; then
-  pgrep -af -- "--domain $domain( |$)"; fail "processes of domain $domain are still running"
-fi
+check_no_processes "$domain"
 echo "realtime_decisions: $scenario at $rate Hz x$speedup: same decisions as skein sim, no violation"
