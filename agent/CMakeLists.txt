@@ -1,5 +1,5 @@
 # The agent's logic without DDS (lockstep barrier + guidance step): testable in one process.
-add_library(skein_agent_core src/agent_core.cpp src/decision_check.cpp)
+add_library(skein_agent_core src/agent_core.cpp src/decision_check.cpp src/peer_watch.cpp)
 target_include_directories(skein_agent_core PUBLIC include)
 target_link_libraries(skein_agent_core PUBLIC skein_guidance skein_scenario PRIVATE skein_warnings)
 

@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "skein/agent/agent_core.hpp"
 #include "skein/agent/decision_check.hpp"
+#include "skein/agent/peer_watch.hpp"
 #include "skein/sim/simulator.hpp"
 
 namespace skein::agent {
@@ -42,17 +44,19 @@ class AgentProcess {
         who_("agent " + std::to_string(o.id)),
         part_(app::make_participant(o.common, "agent", o.id)),
         wake_(std::make_shared<transport::WakeSignal>()),
-        state_w_(part_.make_writer<msg::AgentState>({.max_instances = 1})),
+        state_w_(part_.make_writer<msg::AgentState>(
+            {.max_instances = 1, .liveliness_lease_s = ls_.s.faults.lease_s})),
         event_w_(part_.make_writer<msg::Event>({})),
         decision_w_(part_.make_writer<msg::GroupDecision>({.max_instances = 64})),
-        states_r_(part_.make_reader<msg::AgentState>(
-            {.max_instances = n_ + app::kUnknownInstanceHeadroom, .wake = wake_})),
-        tracks_r_(part_.make_reader<msg::RadarTrack>(
-            {.max_instances = n_ + app::kUnknownInstanceHeadroom, .wake = wake_})),
+        states_r_(app::make_state_reader(part_, ls_, wake_)),
+        tracks_r_(
+            part_.make_reader<msg::RadarTrack>({.max_instances = n_ + app::kUnknownInstanceHeadroom,
+                                                .liveliness_lease_s = ls_.s.faults.lease_s,
+                                                .wake = wake_})),
         decisions_r_(part_.make_reader<msg::GroupDecision>({.max_instances = 64, .wake = wake_})),
         gate_(app::gate_config(ls_), app::reject_logger(who_)),
         incarnation_(app::random_incarnation()),
-        live_(core_.agent_ids().begin(), core_.agent_ids().end()) {}
+        watch_(core_.agent_ids()) {}
 
   int run() {
     if (!discover()) {
@@ -99,7 +103,13 @@ class AgentProcess {
     decisions_r_.drain(decisions_);
     const transport::GateTime now{core_.tick(), seconds_since(t_start_)};
     for (const auto& s : states_) {
-      gate_.accept(s.msg, now);
+      if (gate_.accept(s.msg, now).accepted()) {
+        watch_.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
+                         s.msg.last_sample());
+        if (s.msg.agent_id() != o_.id) {
+          newest_peer_tick_ = std::max<std::uint64_t>(newest_peer_tick_, s.msg.tick());
+        }
+      }
     }
     for (const auto& t : tracks_) {
       gate_.accept(t.msg, now);
@@ -127,7 +137,79 @@ class AgentProcess {
       }
     }
     check_decisions();
+    handle_liveliness();
     return !states_.empty() || !tracks_.empty() || !decisions_.empty();
+  }
+
+  // Losses of peers (their state writer's lease expired) and of the radar (its track writer's):
+  // the barrier stops waiting for them, and every detection is logged and published as an event.
+  void handle_liveliness() {
+    for (const Loss& loss : app::take_losses(states_r_, watch_)) {
+      const Loss* l = &loss;
+      if (l->id == o_.id) {
+        continue;
+      }
+      std::fprintf(stderr,
+                   "%s: agent %u lost at tick %llu: silent for %.0f ms since its sample of "
+                   "tick %llu (lease %.0f ms)\n",
+                   who_.c_str(), l->id, static_cast<unsigned long long>(core_.tick()),
+                   static_cast<double>(l->silence_ns) / 1e6,
+                   static_cast<unsigned long long>(l->last_tick), ls_.s.faults.lease_s * 1e3);
+      sim::EventRecord ev;
+      ev.type = "agent_lost";
+      ev.tick = core_.tick();
+      ev.t = static_cast<double>(core_.tick()) * ls_.s.dt;
+      ev.agent = l->id;
+      ev.detail = "silent_ms=" + std::to_string(l->silence_ns / 1'000'000) +
+                  " last_tick=" + std::to_string(l->last_tick) + " by " + who_;
+      publish_fault_event(ev);
+    }
+    events_.clear();
+    tracks_r_.drain_events(events_);
+    for (const transport::ReaderEvent& e : events_) {
+      if (e.kind == transport::ReaderEventKind::kWriterLost && radar_live_) {
+        radar_live_ = false;
+        std::fprintf(stderr,
+                     "%s: the radar is silent at tick %llu: holding the last tracks for "
+                     "%.1f s, then flying on without (guidance keeps the avoided obstacle's "
+                     "last track)\n",
+                     who_.c_str(), static_cast<unsigned long long>(core_.tick()),
+                     ls_.s.faults.radar_hold_s);
+        sim::EventRecord ev;
+        ev.type = "radar_silent";
+        ev.tick = core_.tick();
+        ev.t = static_cast<double>(core_.tick()) * ls_.s.dt;
+        ev.detail = "hold_s=" + app::number_text(ls_.s.faults.radar_hold_s) + " by " + who_;
+        publish_fault_event(ev);
+      } else if (e.kind == transport::ReaderEventKind::kWriterAlive && !radar_live_) {
+        radar_live_ = true;
+        std::fprintf(stderr, "%s: the radar is back at tick %llu\n", who_.c_str(),
+                     static_cast<unsigned long long>(core_.tick()));
+      }
+    }
+  }
+
+  // A fault event (agent_lost, radar_silent): every agent that detects it says so, so its index
+  // within the tick comes after the group events, by detector.
+  void publish_fault_event(const sim::EventRecord& ev) {
+    app::write_reliably(
+        event_w_,
+        app::to_msg(ev, ls_, who_, app::kFaultEventIndexBase + o_.id + 1000U * fault_events_++),
+        o_.common.stall_timeout_s);
+  }
+
+  // While waiting, say we are alive: MANUAL_BY_TOPIC liveliness is renewed by every write, and a
+  // lockstep swarm waiting for a lost peer writes nothing for up to a lease. DataWriter::
+  // assert_liveliness() alone did not renew it across processes here (peers waiting for a killed
+  // agent were declared lost with it in 3 of 15 runs), so the last sample is written again: a
+  // duplicate that every reader ignores (same agent, same tick).
+  void keep_alive() {
+    const auto now = Clock::now();
+    if (last_written_ &&
+        now - last_assert_ > std::chrono::duration<double>(ls_.s.faults.lease_s / 4.0)) {
+      state_w_.write(*last_written_);
+      last_assert_ = now;
+    }
   }
 
   void check_decisions() {
@@ -149,8 +231,9 @@ class AgentProcess {
   }
 
   bool write_state(const PeerState& p, const app::TickTiming& timing) {
-    if (app::write_reliably(state_w_, app::to_msg(p, ls_, incarnation_, timing),
-                            o_.common.stall_timeout_s)) {
+    last_written_ = app::to_msg(p, ls_, incarnation_, timing);
+    last_assert_ = Clock::now();
+    if (app::write_reliably(state_w_, *last_written_, o_.common.stall_timeout_s)) {
       return true;
     }
     std::fprintf(stderr, "%s: could not publish tick %llu for %.0f s\n", who_.c_str(),
@@ -199,7 +282,7 @@ class AgentProcess {
 
   std::string missing_text() const {
     std::string miss;
-    for (guidance::AgentId id : core_.missing(live_, true)) {
+    for (guidance::AgentId id : core_.missing(watch_.live(), radar_live_)) {
       miss += ' ';
       miss += std::to_string(id);
     }
@@ -211,10 +294,20 @@ class AgentProcess {
     for (;;) {
       const std::uint64_t gen = wake_->generation();
       pump();
+      // In lockstep no peer can be more than one tick ahead of us, unless it stopped waiting for
+      // us: we were frozen (SIGSTOP) or cut off longer than the lease and declared lost.
+      if (newest_peer_tick_ > core_.tick() + 1) {
+        std::fprintf(stderr,
+                     "%s: the swarm is at tick %llu and this agent at %llu: it was declared lost "
+                     "while frozen or cut off; leaving the run (rejoining is not implemented)\n",
+                     who_.c_str(), static_cast<unsigned long long>(newest_peer_tick_),
+                     static_cast<unsigned long long>(core_.tick()));
+        return kExitLeftBehind;
+      }
       bool progressed = false;
-      while (core_.ready(live_, true)) {
+      while (core_.ready(watch_.live(), radar_live_)) {
         const std::uint64_t k = core_.tick();
-        const StepResult r = core_.step(live_);
+        const StepResult r = core_.step(watch_.live(), radar_live_);
         if (!publish(k, r, app::timing_of(r, app::realtime_ns(), k))) {
           return 1;
         }
@@ -231,7 +324,8 @@ class AgentProcess {
         return 1;
       }
       if (!progressed) {
-        wake_->wait_for_change(gen, std::chrono::milliseconds(100));
+        keep_alive();
+        wake_->wait_for_change(gen, std::chrono::milliseconds(20));
       }
     }
   }
@@ -243,9 +337,10 @@ class AgentProcess {
     for (;;) {
       const std::uint64_t gen = wake_->generation();
       pump();
-      if (core_.ready(live_, true)) {
+      if (core_.ready(watch_.live(), radar_live_)) {
         break;
       }
+      keep_alive();
       if (seconds_since(t0) > o_.common.stall_timeout_s) {
         std::fprintf(stderr, "%s: real-time start waited %.0f s for the tick-0 states of%s\n",
                      who_.c_str(), o_.common.stall_timeout_s, missing_text().c_str());
@@ -263,7 +358,7 @@ class AgentProcess {
       sleep_until_realtime(boundary);
       pump();
       const std::int64_t now = app::realtime_ns();
-      const StepResult r = core_.step_newest(live_);
+      const StepResult r = core_.step_newest(watch_.live(), radar_live_);
       app::TickTiming timing = app::timing_of(r, now, k);
       timing.lateness_us = (now - boundary) / 1000;
       timing.deadline_missed = static_cast<double>(now - boundary) >= period_ns;
@@ -292,7 +387,13 @@ class AgentProcess {
   transport::Reader<msg::GroupDecision> decisions_r_;
   transport::ReceiveGate gate_;
   const std::uint64_t incarnation_;
-  std::set<guidance::AgentId> live_;
+  PeerWatch watch_;
+  bool radar_live_ = true;
+  Clock::time_point last_assert_ = Clock::now();
+  std::uint32_t fault_events_ = 0;
+  std::uint64_t newest_peer_tick_ = 0;
+  std::optional<msg::AgentState> last_written_;
+  std::vector<transport::ReaderEvent> events_;
   DecisionCheck check_;
   std::vector<transport::GroupDecisionValues> pending_decisions_;
   std::int64_t latest_tick0_ns_ = 0;

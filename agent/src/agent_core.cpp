@@ -23,6 +23,7 @@ AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self)
   own_ = last_known_[self_index_].state;
   table_ = guidance_.initial_groups();
   newest_.assign(ids_.size(), Newest{});
+  last_tracks_.assign(ids_.size(), std::nullopt);
   last_tick_ = static_cast<std::uint64_t>(std::floor(s.duration / s.dt + 1e-9));
 }
 
@@ -85,11 +86,16 @@ std::vector<guidance::AgentId> AgentCore::missing(const std::set<guidance::Agent
   return out;
 }
 
+bool AgentCore::track_held(std::uint64_t track_tick) const {
+  return static_cast<double>(tick_ - std::min(track_tick, tick_)) * scenario_.dt <=
+         scenario_.faults.radar_hold_s + 1e-9;
+}
+
 bool AgentCore::ready(const std::set<guidance::AgentId>& live, bool radar_live) const {
   return missing(live, radar_live).empty();
 }
 
-StepResult AgentCore::step(const std::set<guidance::AgentId>& live) {
+StepResult AgentCore::step(const std::set<guidance::AgentId>& live, bool radar_live) {
   const std::size_t n = ids_.size();
   TickInbox& box = inbox_[tick_];
   std::vector<guidance::AgentSnapshot> agents(n);
@@ -110,9 +116,16 @@ StepResult AgentCore::step(const std::set<guidance::AgentId>& live) {
     }
     agents[i] = last_known_[i];
     const auto tr = box.tracks.find(id);
-    if (agents[i].alive && tr != box.tracks.end()) {
-      tracks[i] = tr->second.tracks;
-      track_ns = i == self_index_ ? tr->second.publish_ns : track_ns;
+    const TimedTracks* use = nullptr;
+    if (tr != box.tracks.end()) {
+      last_tracks_[i] = tr->second;
+      use = &tr->second;
+    } else if (!radar_live && last_tracks_[i] && track_held(last_tracks_[i]->tick)) {
+      use = &*last_tracks_[i];
+    }
+    if (agents[i].alive && use != nullptr) {
+      tracks[i] = use->tracks;
+      track_ns = i == self_index_ ? use->publish_ns : track_ns;
     } else {
       tracks[i] = guidance::TrackSet{id, {}};
     }
@@ -124,7 +137,7 @@ StepResult AgentCore::step(const std::set<guidance::AgentId>& live) {
   return r;
 }
 
-StepResult AgentCore::step_newest(const std::set<guidance::AgentId>& live) {
+StepResult AgentCore::step_newest(const std::set<guidance::AgentId>& live, bool radar_live) {
   const std::size_t n = ids_.size();
   // Fold every sample of this tick or earlier into the newest per agent, in tick order.
   for (auto it = inbox_.begin(); it != inbox_.end() && it->first <= tick_;) {
@@ -169,7 +182,7 @@ StepResult AgentCore::step_newest(const std::set<guidance::AgentId>& live) {
       last_known_[i].alive = live.count(id) > 0;  // never heard from: its initial state
     }
     agents[i] = last_known_[i];
-    if (agents[i].alive && nw.tracks) {
+    if (agents[i].alive && nw.tracks && (radar_live || track_held(nw.tracks->tick))) {
       tracks[i] = nw.tracks->tracks;
       if (i == self_index_) {
         pre.track_publish_ns = nw.tracks->publish_ns;

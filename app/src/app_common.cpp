@@ -53,8 +53,44 @@ transport::GateConfig gate_config(const LoadedScenario& ls) {
   return c;
 }
 
+std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s) {
+  std::vector<guidance::AgentId> ids;
+  for (const guidance::AgentSpec& a : s.agents) {
+    ids.push_back(a.id);
+  }
+  return ids;
+}
+
+transport::Reader<msg::AgentState> make_state_reader(const transport::Participant& part,
+                                                     const LoadedScenario& ls,
+                                                     std::shared_ptr<transport::WakeSignal> wake) {
+  return part.make_reader<msg::AgentState>(
+      {.max_instances = ls.s.agents.size() + kUnknownInstanceHeadroom,
+       .liveliness_lease_s = ls.s.faults.lease_s,
+       .wake = std::move(wake)});
+}
+
+std::vector<agent::Loss> take_losses(transport::Reader<msg::AgentState>& r,
+                                     agent::PeerWatch& watch) {
+  std::vector<transport::ReaderEvent> events;
+  r.drain_events(events);
+  std::vector<agent::Loss> out;
+  const std::int64_t now = realtime_ns();
+  for (const transport::ReaderEvent& e : events) {
+    if (e.kind == transport::ReaderEventKind::kWriterLost) {
+      if (const std::optional<agent::Loss> l = watch.on_writer_lost(e.key, e.writer_guid, now)) {
+        out.push_back(*l);
+      }
+    }
+  }
+  return out;
+}
+
 transport::RejectLog reject_logger(const std::string& who) {
   return [who](const transport::Rejection& r) {
+    if (r.reason == transport::RejectReason::kTickRepeated) {
+      return;  // a waiting process writes its last sample again to stay alive: expected, counted
+    }
     std::fprintf(stderr, "%s: rejected %s (%s, %llu so far): %s\n", who.c_str(),
                  transport::to_string(r.stream), transport::to_string(r.reason),
                  static_cast<unsigned long long>(r.count), r.message.c_str());
@@ -184,6 +220,12 @@ sim::EventRecord event_from_msg(const msg::Event& m, std::uint32_t* index) {
     *index = m.index_in_tick();
   }
   return e;
+}
+
+std::string number_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
 }
 
 std::uint64_t random_incarnation() {

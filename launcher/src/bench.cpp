@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_files.hpp"
+
 #include "skein/launcher/processes.hpp"
 #include "skein/launcher/run.hpp"
 #include "skein/supervisor/timing_report.hpp"
@@ -142,14 +144,6 @@ int run_rtt(const RttOptions& o, RttResult* result) {
 }
 
 namespace {
-
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  if (!f) {
-    throw std::runtime_error("cannot read " + p.string());
-  }
-  return nlohmann::json::parse(f);
-}
 
 struct RunFigures {
   nlohmann::json timing;

@@ -9,6 +9,7 @@
 //   skein radar --scenario FILE …
 //   skein supervisor --scenario FILE --out DIR …
 //   skein rtt | skein swarm-bench                                   (figures of the swarm)
+//   skein faults SCENARIO.yaml [--agents 1,4] [--moments during]    (the fault matrix)
 //
 // Exit codes: 0 success (no violation); 1 internal error; 2 bad usage or bad input (nothing
 // written); 3 the flight had a violation (agent closer than R_p, or the Monte-Carlo envelope
@@ -29,6 +30,7 @@
 
 #include "skein/agent/agent_app.hpp"
 #include "skein/launcher/bench.hpp"
+#include "skein/launcher/faults_matrix.hpp"
 #include "skein/launcher/inject.hpp"
 #include "skein/launcher/run.hpp"
 #include "skein/obstacle_sensor/radar_app.hpp"
@@ -275,6 +277,9 @@ int main(int argc, char** argv) {
   bool run_no_plots = false;
   run->add_flag("--no-plots", run_no_plots, "Do not render PNG plots");
   run->add_flag("--quiet", run_opts.quiet, "No live status, events or summary from the supervisor");
+  run->add_option("--faults", run_opts.faults,
+                  "Fault plan in simulated time, e.g. kill:4@30s,stop:1@25s+5s,kill:radar@20s "
+                  "(becomes the scenario's faults.plan)");
 
   skein::agent::AgentOptions agent_opts;
   CLI::App* agent = app.add_subcommand("agent", "One UAV as its own process");
@@ -322,6 +327,18 @@ int main(int argc, char** argv) {
   sb->add_option("--realtime-s", sb_opts.realtime_s, "Length of the 50 Hz real-time run [s]")
       ->check(CLI::Range(2.0, 600.0));
 
+  skein::launcher::FaultsMatrixOptions fm_opts;
+  CLI::App* fm = app.add_subcommand(
+      "faults", "The fault matrix: every agent killed before, during and after the avoidance");
+  add_common(fm, true);
+  fm->add_option("--out", fm_opts.out,
+                 "Folder for faults.csv and the cases (default runs/<name>-faults)");
+  fm->add_flag("--keep", fm_opts.keep, "Keep every case's whole run folder (with plots)");
+  fm->add_option("--agents", fm_opts.agents, "Only these agent ids")->delimiter(',');
+  fm->add_option("--moments", fm_opts.moments, "Only these moments: before, during, after")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"before", "during", "after"}));
+
   skein::launcher::InjectOptions inject_opts;
   CLI::App* inject = app.add_subcommand("inject", "Test publisher of bad AgentState samples");
   add_common(inject, false);
@@ -358,6 +375,10 @@ int main(int argc, char** argv) {
     }
     if (sb->parsed()) {
       return skein::launcher::run_swarm_bench(sb_opts);
+    }
+    if (fm->parsed()) {
+      fm_opts.common = common;
+      return skein::launcher::run_faults_matrix(fm_opts);
     }
     if (inject->parsed()) {
       inject_opts.common = common;

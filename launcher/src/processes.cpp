@@ -156,6 +156,15 @@ void ProcessGroup::signal_all(int sig) {
   }
 }
 
+pid_t ProcessGroup::signal(const std::string& name, int sig) {
+  for (const Child& c : children_) {
+    if (c.name == name && c.running) {
+      return kill(c.pid, sig) == 0 ? c.pid : -1;
+    }
+  }
+  return -1;
+}
+
 void ProcessGroup::stop_all(std::chrono::milliseconds grace) {
   reap(false);
   if (all_done()) {

@@ -5,11 +5,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <memory>
 #include <random>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "json_files.hpp"
+
+#include "skein/launcher/fault_injector.hpp"
 #include "skein/launcher/processes.hpp"
 
 namespace skein::launcher {
@@ -25,6 +30,8 @@ std::string fmt(const char* f, double v) {
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
 }
+
+using Clock = std::chrono::steady_clock;
 
 // Prints every process's CPU time and peak RSS and, when the run folder exists, writes them to
 // its processes.json (atomically: a temporary file renamed into place).
@@ -49,24 +56,27 @@ void report_resources(const ProcessGroup& pg, const std::string& out) {
                      {"max_pss_mb", pss_mb}});
   }
   std::fflush(stdout);
-  if (!std::filesystem::is_directory(out)) {
-    return;
-  }
-  const std::filesystem::path tmp = std::filesystem::path(out) / ".processes.json.tmp";
-  {
-    std::ofstream f(tmp);
-    f << procs.dump(2) << "\n";
-    if (!f) {
-      std::fprintf(stderr, "skein run: cannot write %s\n", tmp.c_str());
-      return;
-    }
-  }
-  std::filesystem::rename(tmp, std::filesystem::path(out) / "processes.json");
+  write_json_atomically(std::filesystem::path(out) / "processes.json", procs);
 }
 
 }  // namespace
 
-int run_swarm(const RunOptions& o) {
+int run_swarm(const RunOptions& opts) {
+  RunOptions o = opts;
+  if (!o.faults.empty()) {
+    // --faults becomes part of the scenario (faults.plan), so every process and the hash agree.
+    std::string list;
+    for (const scenario::Fault& f :
+         scenario::parse_fault_plan(o.faults, std::numeric_limits<int>::max())) {
+      list += (list.empty() ? "[\"" : ", \"");
+      list += f.text;
+      list += '"';
+    }
+    list += ']';
+    std::string set = "faults.plan=";
+    set += list;
+    o.common.sets.push_back(set);
+  }
   const app::LoadedScenario ls = app::load(o.common);  // bad input: throws before anything starts
   if (!o.force && std::filesystem::exists(o.out) && !std::filesystem::is_empty(o.out)) {
     std::fprintf(stderr, "error: %s exists and is not empty (pass --force to replace it)\n",
@@ -135,6 +145,10 @@ int run_swarm(const RunOptions& o) {
   int rc = 0;
   {
     ProcessGroup pg;
+    std::unique_ptr<FaultInjector> faults;
+    if (!ls.s.faults.plan.empty()) {
+      faults = std::make_unique<FaultInjector>(o.common, ls);  // throws for what it cannot do
+    }
     std::printf(
         "skein run: %s (hash %s), %zu agents, %s at %g Hz%s, domain %d\n", ls.s.name.c_str(),
         ls.hash_text.c_str(), ls.s.agents.size(), app::to_string(o.common.mode), 1.0 / ls.s.dt,
@@ -149,9 +163,17 @@ int run_swarm(const RunOptions& o) {
       }
     }
     bool interrupted = false;
+    auto last_memory_sample = Clock::now();
     while (!pg.all_done()) {
-      const std::string ended = pg.wait_any(std::chrono::milliseconds(500), &interrupted);
-      pg.sample_memory();
+      const std::string ended =
+          pg.wait_any(std::chrono::milliseconds(faults ? 5 : 500), &interrupted);
+      if (faults) {
+        faults->poll(pg);
+      }
+      if (Clock::now() - last_memory_sample > std::chrono::milliseconds(500)) {
+        pg.sample_memory();
+        last_memory_sample = Clock::now();
+      }
       if (interrupted) {
         std::fprintf(stderr, "skein run: interrupted: stopping every process\n");
         pg.stop_all(std::chrono::seconds(3));
@@ -163,6 +185,11 @@ int run_swarm(const RunOptions& o) {
       }
       const Child* c = pg.find(ended);
       const int code = ProcessGroup::exit_code(*c);
+      if (faults && faults->affected(ended)) {
+        std::printf("skein run: %s ended (exit %d) after its fault\n", ended.c_str(), code);
+        std::fflush(stdout);
+        continue;
+      }
       if (ended == "supervisor") {
         rc = code;
         if (code != 0 && code != 3) {
@@ -178,6 +205,10 @@ int run_swarm(const RunOptions& o) {
       }
     }
     report_resources(pg, o.out);
+    if (faults) {
+      faults->print_report();
+      write_json_atomically(std::filesystem::path(o.out) / "faults.json", faults->report());
+    }
   }
   const int removed = remove_stale_shm(shm_before);
   if (removed > 0) {

@@ -2,9 +2,11 @@
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <set>
 #include <vector>
 
+#include "skein/agent/peer_watch.hpp"
 #include "skein/guidance/sensing.hpp"
 #include "skein/sim/simulator.hpp"
 
@@ -25,10 +27,13 @@ int run_radar(const RadarOptions& o) {
   const guidance::RadarModel model = sim::radar_model(ls.s);
   transport::Participant part = app::make_participant(o.common, "radar", 0);
   auto wake = std::make_shared<transport::WakeSignal>();
-  transport::Writer<msg::RadarTrack> tracks_w =
-      part.make_writer<msg::RadarTrack>({.max_instances = n});
-  transport::Reader<msg::AgentState> states_r = part.make_reader<msg::AgentState>(
-      {.max_instances = n + app::kUnknownInstanceHeadroom, .wake = wake});
+  transport::Writer<msg::RadarTrack> tracks_w = part.make_writer<msg::RadarTrack>(
+      {.max_instances = n, .liveliness_lease_s = ls.s.faults.lease_s});
+  transport::Reader<msg::AgentState> states_r = app::make_state_reader(part, ls, wake);
+  const std::vector<guidance::AgentId> ids = app::agent_ids(ls.s);
+  agent::PeerWatch watch(ids);
+  Clock::time_point last_assert = Clock::now();
+  std::optional<msg::RadarTrack> last_written;
   transport::ReceiveGate gate(app::gate_config(ls), app::reject_logger("radar"));
   const std::uint64_t incarnation = app::random_incarnation();
 
@@ -51,13 +56,36 @@ int run_radar(const RadarOptions& o) {
   std::vector<transport::Sample<msg::AgentState>> states;
   guidance::TrackSet set;
   Clock::time_point last_sample = Clock::now();
-  while (done.size() < n) {
+  // Runs until every agent has ended its run or is lost.
+  auto remaining = [&] {
+    std::size_t r = 0;
+    for (guidance::AgentId id : ids) {
+      r += done.count(id) == 0 && !watch.lost(id) ? 1U : 0U;
+    }
+    return r;
+  };
+  while (remaining() > 0) {
     const std::uint64_t gen = wake->generation();
     states.clear();
     states_r.drain(states);
     const transport::GateTime now{0, seconds_since(t_start)};
     for (const auto& s : states) {
-      gate.accept(s.msg, now);
+      if (gate.accept(s.msg, now).accepted()) {
+        watch.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
+                        s.msg.last_sample());
+      }
+    }
+    for (const agent::Loss& l : app::take_losses(states_r, watch)) {
+      std::fprintf(stderr, "radar: agent %u lost (silent %.0f ms): no more tracks for it\n", l.id,
+                   static_cast<double>(l.silence_ns) / 1e6);
+    }
+    // The radar writes only when agents step: while the swarm waits, it writes its last track
+    // again (a duplicate readers ignore) to renew its liveliness (assert_liveliness() alone did
+    // not, across processes; see the agent).
+    if (last_written &&
+        Clock::now() - last_assert > std::chrono::duration<double>(ls.s.faults.lease_s / 4.0)) {
+      tracks_w.write(*last_written);
+      last_assert = Clock::now();
     }
     transport::Released released;
     gate.release(now, released);
@@ -81,6 +109,8 @@ int run_radar(const RadarOptions& o) {
                      v.tracks.tracks.size());
         return 2;
       }
+      last_written = out;
+      last_assert = Clock::now();
       if (!app::write_reliably(tracks_w, out, o.common.stall_timeout_s)) {
         std::fprintf(stderr, "radar: could not publish tick %llu\n",
                      static_cast<unsigned long long>(p.tick));
@@ -90,12 +120,13 @@ int run_radar(const RadarOptions& o) {
     if (!states.empty()) {
       last_sample = Clock::now();
     } else if (seconds_since(last_sample) > o.common.stall_timeout_s) {
-      std::fprintf(stderr, "radar: no agent state for %.0f s; %zu of %zu agents finished\n",
-                   o.common.stall_timeout_s, done.size(), n);
+      std::fprintf(stderr,
+                   "radar: no agent state for %.0f s; %zu of %zu agents finished, %zu lost\n",
+                   o.common.stall_timeout_s, done.size(), n, watch.losses().size());
       return 1;
     }
     if (states.empty()) {
-      wake->wait_for_change(gen, std::chrono::milliseconds(100));
+      wake->wait_for_change(gen, std::chrono::milliseconds(20));
     }
   }
   tracks_w.wait_for_acknowledgments(std::chrono::seconds(5));

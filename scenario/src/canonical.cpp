@@ -71,6 +71,10 @@ std::string to_yaml(const Scenario& s) {
       internal::visit_vehicle(v, a.limits);
     }
   }
+  {
+    Writer w = top.section("faults");
+    internal::visit_faults(w, s.faults, s.formation.count);
+  }
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -24,6 +25,7 @@
 #include "yaml_io.hpp"
 
 #include "skein/guidance/params.hpp"
+#include "skein/scenario/faults.hpp"
 #include "skein/scenario/feasibility.hpp"
 
 namespace skein::scenario {
@@ -165,7 +167,28 @@ std::string fixed1(double x) {
   return buf.data();
 }
 
+// The plan read in file order: the order rules (reported at the item that breaks one), then the
+// sort by time.
+void resolve_fault_plan(const Context& ctx, FaultConfig& faults) {
+  if (const std::optional<FaultPlanProblem> p = check_fault_plan(faults.plan)) {
+    std::string key = "faults.plan[";
+    key += std::to_string(p->index);
+    key += ']';
+    ctx.fail_at(key, p->message);
+  }
+  faults.plan = sorted_fault_plan(std::move(faults.plan));
+}
+
 void add_warnings(const Scenario& s, std::vector<std::string>& warnings) {
+  for (const Fault& f : s.faults.plan) {
+    if (f.at_s < s.duration) continue;
+    std::string w = "faults.plan: fault '";
+    w += f.text;
+    w += "' is at or after the end of the run (time.duration_s = ";
+    w += format_number(s.duration);
+    w += " s): it never happens";
+    warnings.push_back(w);
+  }
   if (s.agents.empty()) return;
   const double v = s.agents.front().limits.v_cruise;
   const double omega = available_turn_rate(s.agents);
@@ -293,6 +316,7 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
   }
   std::vector<AgentEntry> entries;
   for (Reader& item : top.list("agents")) entries.push_back(read_agent(ctx, item, s.vehicle));
+  Reader faults = top.section("faults");  // read once the agents are known
   top.finish();
 
   check_speeds(ctx, "vehicle", s.vehicle);
@@ -300,6 +324,9 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
     if (e.has_vehicle) check_speeds(ctx, e.path + ".vehicle", e.limits);
   }
   resolve_agents(ctx, s, count_given, entries);
+  internal::visit_faults(faults, s.faults, s.formation.count);
+  faults.finish();
+  resolve_fault_plan(ctx, s.faults);
 
   report_first(ctx, "vehicle", guidance::validate(s.vehicle));
   for (const AgentEntry& e : entries) {

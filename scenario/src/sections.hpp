@@ -14,6 +14,7 @@
 
 #include "skein/guidance/params.hpp"
 #include "skein/guidance/types.hpp"
+#include "skein/scenario/faults.hpp"
 #include "skein/scenario/scenario.hpp"
 
 namespace skein::scenario::internal {
@@ -127,6 +128,22 @@ void visit_radar(V& v, R& r) {
 template <typename V, typename S>
 void visit_safety(V& v, S& s) {
   v.number("min_inter_agent_m", s.min_inter_agent, Range::non_negative());
+}
+
+// One item of faults.plan: its canonical text in the file. The order rules over the whole plan
+// (check_fault_plan) and the sort by time are applied by the loader after reading.
+struct FaultCodec {
+  int agent_count = 0;  // N: agent targets must be 1..N
+  Fault parse(const std::string& text) const { return parse_fault(text, agent_count); }
+  static std::string format(const Fault& f) { return to_string(f); }
+};
+
+// agent_count is the resolved formation.count (with shape custom, the agents: entries).
+template <typename V, typename F>
+void visit_faults(V& v, F& f, int agent_count) {
+  v.number("lease_s", f.lease_s, Range::open_closed(0.05, 60.0));
+  v.number("radar_hold_s", f.radar_hold_s, Range::closed(0.0, 600.0));
+  v.text_list("plan", f.plan, FaultCodec{agent_count});
 }
 
 }  // namespace skein::scenario::internal

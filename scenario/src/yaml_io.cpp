@@ -458,6 +458,38 @@ int Reader::choice_index(std::string_view key, const std::vector<std::string_vie
   ctx_->fail(key_path(key), e->mark, message);
 }
 
+std::string Reader::item_path(std::string_view key, std::size_t index) const {
+  std::string out = key_path(key);
+  out += '[';
+  out += std::to_string(index);
+  out += ']';
+  return out;
+}
+
+bool Reader::read_texts(std::string_view key, std::vector<std::string>& texts,
+                        std::vector<YAML::Mark>& marks) {
+  const Entry* e = find(key);
+  if (e == nullptr) return false;
+  texts.clear();
+  marks.clear();
+  if (e->value.IsNull()) return true;
+  if (!e->value.IsSequence()) {
+    ctx_->fail(
+        key_path(key), e->mark,
+        "expected a list of text items ([a, b] or \"- a\" lines), got " + describe(e->value));
+  }
+  for (std::size_t i = 0; i < e->value.size(); ++i) {
+    const YAML::Node item = e->value[i];
+    const std::string path = item_path(key, i);
+    const YAML::Mark mark = item.Mark().is_null() ? e->mark : item.Mark();
+    ctx_->record(path, mark);
+    if (!item.IsScalar()) ctx_->fail(path, mark, "expected text, got " + describe(item));
+    texts.push_back(item.Scalar());
+    marks.push_back(mark);
+  }
+  return true;
+}
+
 Reader Reader::section(std::string_view key) {
   const Entry* e = find(key);
   if (e == nullptr) return {*ctx_, key_path(key), YAML::Node(), YAML::Mark::null_mark()};
@@ -548,6 +580,21 @@ void Writer::vector3(std::string_view key, const Eigen::Vector3d& field) {
 
 void Writer::text(std::string_view key, const std::string& field, bool /*allow_null*/) {
   line(key, quote(field));
+}
+
+void Writer::write_texts(std::string_view key, const std::vector<std::string>& texts) {
+  if (texts.empty()) {
+    line(key, "[]");
+    return;
+  }
+  line(key, "");
+  const std::string prefix(static_cast<std::size_t>(indent_ + 2), ' ');
+  for (const std::string& item : texts) {
+    *out_ += prefix;
+    *out_ += "- ";
+    *out_ += quote(item);
+    *out_ += '\n';
+  }
 }
 
 Writer Writer::section(std::string_view key) {

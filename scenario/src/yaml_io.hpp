@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -115,6 +116,27 @@ class Reader {
     if (index >= 0) field = options[static_cast<std::size_t>(index)].second;
   }
 
+  // A list of strings ([a, "b"] or "- a" lines), each converted with codec.parse(text) -> T,
+  // which throws std::invalid_argument with the message for a bad item; it is reported at that
+  // item ("key[i]: message"). Absent: field unchanged; null or []: empty. Each item's line is
+  // recorded under "key[i]", for later checks over the whole list (Context::fail_at).
+  template <typename T, typename Codec>
+  void text_list(std::string_view key, std::vector<T>& field, const Codec& codec) {
+    std::vector<std::string> texts;
+    std::vector<YAML::Mark> marks;
+    if (!read_texts(key, texts, marks)) return;
+    std::vector<T> items;
+    items.reserve(texts.size());
+    for (std::size_t i = 0; i < texts.size(); ++i) {
+      try {
+        items.push_back(codec.parse(texts[i]));
+      } catch (const std::invalid_argument& e) {
+        ctx_->fail(item_path(key, i), marks[i], e.what());
+      }
+    }
+    field = std::move(items);
+  }
+
   // A sub-map (empty reader when absent or null).
   Reader section(std::string_view key);
   // A list of maps (empty when absent or null).
@@ -133,6 +155,10 @@ class Reader {
 
   const Entry* find(std::string_view key);  // registers key as allowed; marks the entry used
   int choice_index(std::string_view key, const std::vector<std::string_view>& names);
+  std::string item_path(std::string_view key, std::size_t index) const;  // "path.key[index]"
+  // The items of a list of strings and their marks; false when key is absent.
+  bool read_texts(std::string_view key, std::vector<std::string>& texts,
+                  std::vector<YAML::Mark>& marks);
   double scalar_number(const std::string& key, const YAML::Node& value, const YAML::Mark& mark,
                        bool allow_non_finite) const;
 
@@ -159,6 +185,14 @@ class Writer {
   void boolean(std::string_view key, bool field);
   void vector3(std::string_view key, const Eigen::Vector3d& field);
   void text(std::string_view key, const std::string& field, bool allow_null);
+  // "key: []", or "key:" followed by one "- \"text\"" line per item, text = codec.format(item).
+  template <typename T, typename Codec>
+  void text_list(std::string_view key, const std::vector<T>& field, const Codec& codec) {
+    std::vector<std::string> texts;
+    texts.reserve(field.size());
+    for (const T& item : field) texts.push_back(codec.format(item));
+    write_texts(key, texts);
+  }
 
   template <typename E>
   void choice(std::string_view key, const E& field,
@@ -182,6 +216,7 @@ class Writer {
 
  private:
   void line(std::string_view key, const std::string& value);
+  void write_texts(std::string_view key, const std::vector<std::string>& texts);
 
   std::string* out_;
   int indent_;

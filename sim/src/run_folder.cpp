@@ -349,11 +349,27 @@ std::string text_summary(const json& s) {
     ++total;
     if (a.value("reached_goal", false)) ++reached;
   }
-  if (ov.value("all_reached_goal", false)) {
+  const std::size_t n_lost = ov.value("lost_agents", json::array()).size();
+  if (ov.value("all_reached_goal", false) && n_lost > 0) {
+    out += "goal        all " + std::to_string(total - static_cast<int>(n_lost)) +
+           " not lost reached, the last at t=" + num(ov.value("time_to_goal_s", json()), "%.2f") +
+           " s\n";
+  } else if (ov.value("all_reached_goal", false)) {
     out += "goal        all " + std::to_string(total) +
            " reached, the last at t=" + num(ov.value("time_to_goal_s", json()), "%.2f") + " s\n";
   } else {
     out += "goal        " + std::to_string(reached) + " of " + std::to_string(total) + " reached\n";
+  }
+  std::string lost;
+  for (const json& a : s.value("agents", json::array())) {
+    if (a.value("lost", false)) {
+      if (!lost.empty()) lost += ", ";
+      lost += "UAV " + str(a.value("id", json())) +
+              " (last logged at t=" + num(a.value("last_row_s", json()), "%.2f") + " s)";
+    }
+  }
+  if (!lost.empty()) {
+    out += "lost        " + lost + "; the goal line counts the others\n";
   }
   const json tm = s.value("timing", json());
   if (tm.is_object()) {

@@ -192,14 +192,27 @@ json summarize(const RunRecord& rec) {
   double max_slot_error = 0.0;
   bool all_reached = n_a > 0;
   double last_arrival = -kInf;
+  // An agent whose rows end before the run's last tick was lost (a fault: the supervisor stops
+  // logging it at its last sample); the goal is judged on the agents that were not.
+  std::map<guidance::AgentId, std::uint64_t> last_row;
+  for (const AgentTickRecord& r : rec.states) {
+    last_row[r.id] = std::max(last_row[r.id], r.tick);
+  }
+  const std::uint64_t last_tick = rec.ticks > 0 ? rec.ticks - 1 : 0;
+  json lost_agents = json::array();
   for (std::size_t a = 0; a < n_a; ++a) {
     const AgentStats& st = stats[a];
+    const auto lr = last_row.find(ids[a]);
+    const bool lost = lr == last_row.end() || lr->second < last_tick;
     overall_min_obstacle = std::min(overall_min_obstacle, st.min_obstacle);
     max_slot_error = std::max(max_slot_error, st.max_slot_error);
     if (st.time_to_goal) {
       last_arrival = std::max(last_arrival, *st.time_to_goal);
-    } else {
+    } else if (!lost) {
       all_reached = false;
+    }
+    if (lost) {
+      lost_agents.push_back(ids[a]);
     }
     json j;
     j["id"] = ids[a];
@@ -213,6 +226,9 @@ json summarize(const RunRecord& rec) {
     j["v_min_mps"] = number_or_null(st.v_min);
     j["v_max_mps"] = number_or_null(st.v_max);
     j["final_heading_deg"] = number_or_null(st.final_heading_deg);
+    j["lost"] = lost;
+    j["last_row_s"] =
+        lr == last_row.end() ? json(nullptr) : json(static_cast<double>(lr->second) * sc.dt);
     agents.push_back(std::move(j));
   }
 
@@ -281,6 +297,7 @@ json summarize(const RunRecord& rec) {
   overall["all_reached_goal"] = all_reached;
   overall["time_to_goal_s"] = all_reached ? number_or_null(last_arrival) : json(nullptr);
   overall["splits"] = splits.size();
+  overall["lost_agents"] = std::move(lost_agents);
 
   out["overall"] = std::move(overall);
   out["agents"] = std::move(agents);

@@ -24,9 +24,12 @@ void RecordAssembler::add_state(const agent::PeerState& p) {
   }
 }
 
-void RecordAssembler::add_event(std::uint64_t tick, std::uint32_t index,
-                                const sim::EventRecord& e) {
+void RecordAssembler::add_event(std::uint64_t tick, std::uint32_t index, const sim::EventRecord& e,
+                                bool keep_if_late) {
   if (tick < next_tick_) {
+    if (keep_if_late) {
+      record_.events.push_back(e);
+    }
     return;
   }
   events_[tick].emplace(index, e);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "skein/agent/decision_check.hpp"
+#include "skein/agent/peer_watch.hpp"
 #include "skein/sim/plots.hpp"
 #include "skein/sim/run_folder.hpp"
 #include "skein/sim/summary.hpp"
@@ -49,11 +50,10 @@ int run_supervisor(const SupervisorOptions& o) {
     std::fprintf(stderr, "supervisor: %s exists and is not empty (pass --force)\n", o.out.c_str());
     return 2;
   }
-  const std::size_t n = ls.s.agents.size();
   transport::Participant part = app::make_participant(o.common, "supervisor", 0);
   auto wake = std::make_shared<transport::WakeSignal>();
-  transport::Reader<msg::AgentState> states_r = part.make_reader<msg::AgentState>(
-      {.max_instances = n + app::kUnknownInstanceHeadroom, .wake = wake});
+  transport::Reader<msg::AgentState> states_r = app::make_state_reader(part, ls, wake);
+  agent::PeerWatch watch(app::agent_ids(ls.s));
   transport::Reader<msg::Event> events_r = part.make_reader<msg::Event>({.wake = wake});
   transport::Reader<msg::GroupDecision> decisions_r =
       part.make_reader<msg::GroupDecision>({.max_instances = 64, .wake = wake});
@@ -80,8 +80,12 @@ int run_supervisor(const SupervisorOptions& o) {
     decisions_r.drain(decisions);
     const transport::GateTime now{as.next_tick(), seconds_since(t_start)};
     for (const auto& s : states) {
-      gate.accept(s.msg, now);
+      if (gate.accept(s.msg, now).accepted()) {
+        watch.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
+                        s.msg.last_sample());
+      }
     }
+    const std::vector<agent::Loss> losses = app::take_losses(states_r, watch);
     for (const auto& e : events) {
       gate.accept(e.msg, now);
     }
@@ -104,7 +108,14 @@ int run_supervisor(const SupervisorOptions& o) {
     for (const msg::Event& m : released.events) {
       std::uint32_t index = 0;
       const sim::EventRecord e = app::event_from_msg(m, &index);
-      as.add_event(e.tick, index, e);
+      as.add_event(e.tick, index, e, index >= app::kFaultEventIndexBase);
+    }
+    // A lost agent is no longer expected from its last sample on: its rows end there.
+    for (const agent::Loss& l : losses) {
+      as.mark_lost(l.id, l.last_tick);
+      std::printf("LOST agent %u after its sample of tick %llu (silent %.0f ms)\n", l.id,
+                  static_cast<unsigned long long>(l.last_tick),
+                  static_cast<double>(l.silence_ns) / 1e6);
     }
     as.flush();
     const std::vector<sim::EventRecord>& log = as.record().events;

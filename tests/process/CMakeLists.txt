@@ -35,3 +35,18 @@ add_test(NAME process.docker_roles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_roles.sh $<TARGET_FILE:skein>
                  ${PROJECT_SOURCE_DIR}/docker/entrypoint.sh ${_scen}/paper_split.yaml 29)
 set_tests_properties(process.docker_roles PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
+# Faults: an agent SIGKILLed by the launcher during the avoidance manoeuvre (a follower of
+# paper_split, the leader of paper_preserved): detected by every survivor, the survivors reach the
+# goal (moved to 1500 m to keep the test short) with no violation, a killed leader has a successor.
+function(skein_fault_test name scenario domain victim at)
+  add_test(NAME process.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_kill.sh $<TARGET_FILE:skein>
+                   ${_scen}/${scenario}.yaml ${domain} ${victim} ${at} --set goal.position_m=[1500,0,0])
+  set_tests_properties(process.${name} PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
+endfunction()
+skein_fault_test(fault_kill_follower_split paper_split 31 4 27)
+skein_fault_test(fault_kill_leader_preserved paper_preserved 32 1 28)
+set_tests_properties(process.fault_kill_leader_preserved PROPERTIES ENVIRONMENT EXPECT_LEADER_CHANGE=1)
+# A stop shorter than the lease is no loss: nothing is declared and the run still equals skein sim.
+skein_process_test(fault_short_stop_is_no_loss paper_split 33 default --set time.duration_s=30
+                   --set "faults.plan=[\"stop:2@20s+0.2s\"]")

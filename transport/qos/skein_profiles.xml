@@ -180,7 +180,9 @@
     </data_reader>
 
     <!-- skein/radar_track: the radar's tracks for each agent, keyed by agent_id (one writer, N
-         instances). The deadline reports a silent radar. -->
+         instances). Liveliness MANUAL_BY_TOPIC like agent_state (the radar asserts it while it
+         waits): a killed or frozen radar is reported within the lease (the scenario's
+         faults.lease_s overrides it). The deadline reports a silent radar too. -->
     <data_writer profile_name="skein_radar_track_writer">
       <topic>
         <historyQos>
@@ -195,6 +197,13 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </lease_duration>
+        </liveliness>
         <deadline>
           <period>
             <sec>1</sec>
@@ -226,6 +235,13 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </lease_duration>
+        </liveliness>
         <deadline>
           <period>
             <sec>1</sec>

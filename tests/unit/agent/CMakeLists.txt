@@ -12,3 +12,7 @@ add_executable(timing_report_test timing_report_test.cpp)
 target_link_libraries(timing_report_test PRIVATE skein_supervisor_core GTest::gtest_main
                       skein_warnings)
 gtest_discover_tests(timing_report_test PROPERTIES LABELS "unit" TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+
+add_executable(peer_watch_test peer_watch_test.cpp)
+target_link_libraries(peer_watch_test PRIVATE skein_agent_core GTest::gtest_main skein_warnings)
+gtest_discover_tests(peer_watch_test PROPERTIES LABELS "unit" TIMEOUT 60 DISCOVERY_TIMEOUT 60)

@@ -207,6 +207,31 @@ TEST(AgentCore, RealTimeStepUsesNewestDataAndReportsItsAge) {
   EXPECT_EQ(r.state_publish_ns[0], 1001);
 }
 
+// The radar lost: the barrier no longer needs tracks; the last ones are kept for
+// faults.radar_hold_s of simulated time, then there are none.
+TEST(AgentCore, RadarLostHoldsTheLastTracksThenNone) {
+  const scenario::Scenario s = load("paper_split", {"faults.radar_hold_s=0.02"});  // 2 ticks
+  const std::set<guidance::AgentId> live{1};
+  AgentCore c(s, 1);
+  const guidance::RadarModel radar = sim::radar_model(s);
+  PeerState p = c.initial_state();
+  guidance::TrackSet tr = guidance::radar_tracks(radar, 1, p.state, s.obstacles, 0, 0.0);
+  ASSERT_FALSE(tr.tracks.empty());
+  c.offer_state(p);
+  c.offer_tracks(0, tr, 42);
+  StepResult r = c.step(live, true);
+  EXPECT_EQ(r.track_publish_ns, 42);
+  for (std::uint64_t k = 1; k <= 3; ++k) {
+    PeerState next = r.next;
+    c.offer_state(next);
+    EXPECT_FALSE(c.ready(live, true));  // no tracks of tick k
+    EXPECT_TRUE(c.ready(live, false));  // the radar is lost: states suffice
+    r = c.step(live, false);
+    // Held at ticks 1 and 2 (0.01 and 0.02 s old), gone at tick 3.
+    EXPECT_EQ(r.track_publish_ns, k <= 2 ? 42 : 0) << "tick " << k;
+  }
+}
+
 TEST(AgentCore, UnknownSelfIdThrows) {
   EXPECT_THROW(AgentCore(load("paper_split"), 9), std::invalid_argument);
 }

@@ -13,6 +13,7 @@
 #include "test_support.hpp"
 
 #include "skein/guidance/params.hpp"
+#include "skein/scenario/faults.hpp"
 #include "skein/scenario/scenario.hpp"
 
 namespace skein::scenario {
@@ -151,10 +152,11 @@ agents:
     slot_m: [0, 0, 0]
     vehicle:
 )") + vehicle + "  - id: 2\n    slot_m: [-30, 30, 0]\n    vehicle:\n" +
-                            vehicle_24);
+                            vehicle_24 +
+                            "faults:\n  lease_s: 0.5\n  radar_hold_s: 2\n  plan: []\n");
   // Pinned: FNV-1a 64 of the text above. The canonical form (and so every hash) changes only on
   // purpose.
-  EXPECT_EQ(scenario_hash(s), "337125628b001090");  // cross-checked with a Python FNV-1a
+  EXPECT_EQ(scenario_hash(s), "0aea26ce817e0515");  // cross-checked with a Python FNV-1a
 }
 
 TEST(ScenarioHash, SixteenLowercaseHexDigits) {
@@ -203,6 +205,9 @@ TEST(ScenarioHash, ChangesWhenAnyOneValueChanges) {
   const Scenario base = load_scenario_text(full_yaml(), "full.yaml");
   ASSERT_GE(base.obstacles.size(), 2U);
   ASSERT_GE(base.agents.size(), 3U);
+  ASSERT_EQ(base.faults.plan.size(), 5U);
+  ASSERT_EQ(base.faults.plan[0].text, "kill:supervisor@10s");
+  ASSERT_EQ(base.faults.plan[2].action, FaultAction::kStop);
 
   using Mutation = std::pair<std::string, std::function<void(Scenario&)>>;
   std::vector<Mutation> mutations = {
@@ -257,6 +262,14 @@ TEST(ScenarioHash, ChangesWhenAnyOneValueChanges) {
       {"radar.seed", [](Scenario& s) { s.radar.seed -= 1; }},
       {"min_inter_agent", [](Scenario& s) { s.min_inter_agent += 1; }},
       {"agents (one fewer)", [](Scenario& s) { s.agents.pop_back(); }},
+      {"faults.lease_s", [](Scenario& s) { s.faults.lease_s += 0.1; }},
+      {"faults.radar_hold_s", [](Scenario& s) { s.faults.radar_hold_s += 0.1; }},
+      {"faults.plan (one fewer)", [](Scenario& s) { s.faults.plan.pop_back(); }},
+      {"faults.plan[0].action",
+       [](Scenario& s) { s.faults.plan[0].action = FaultAction::kRestart; }},
+      {"faults.plan[0].target", [](Scenario& s) { s.faults.plan[0].target = "radar"; }},
+      {"faults.plan[0].at_s", [](Scenario& s) { s.faults.plan[0].at_s += 0.5; }},
+      {"faults.plan[2].duration_s", [](Scenario& s) { s.faults.plan[2].duration_s += 0.5; }},
   };
   for (int k = 0; k < 3; ++k) {
     const auto index = static_cast<Eigen::Index>(k);

@@ -362,7 +362,11 @@ INSTANTIATE_TEST_SUITE_P(
         RangeCase{"formation_keeping:\n  k_h_per_s: 0\n", 4, "formation_keeping.k_h_per_s",
                   "> 0 1/s"},
         RangeCase{"radar:\n  dropout_probability: 1\n", 4, "radar.dropout_probability", "[0, 1)"},
-        RangeCase{"safety:\n  min_inter_agent_m: -1\n", 4, "safety.min_inter_agent_m", ">= 0 m"}),
+        RangeCase{"safety:\n  min_inter_agent_m: -1\n", 4, "safety.min_inter_agent_m", ">= 0 m"},
+        RangeCase{"faults:\n  lease_s: 0.05\n", 4, "faults.lease_s", "(0.05, 60] s"},
+        RangeCase{"faults:\n  lease_s: 61\n", 4, "faults.lease_s", "(0.05, 60] s"},
+        RangeCase{"faults:\n  radar_hold_s: -1\n", 4, "faults.radar_hold_s", "[0, 600] s"},
+        RangeCase{"faults:\n  radar_hold_s: 600.5\n", 4, "faults.radar_hold_s", "[0, 600] s"}),
     case_name);
 
 // --- cross-key checks --------------------------------------------------------------------------

@@ -3,6 +3,9 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <string>
+
+#include "skein/scenario/faults.hpp"
 
 namespace skein::scenario::testing {
 
@@ -84,6 +87,10 @@ agents:
   - id: 2
     vehicle:
       gamma_max_deg: 10
+faults:
+  lease_s: 1.5
+  radar_hold_s: 0
+  plan: [restart:4@40s, kill:4@30.25s, "stop:1@25s+5s", kill:radar@20, kill:supervisor@10s]
 )");
 }
 
@@ -214,6 +221,24 @@ void expect_same(const Scenario& a, const Scenario& b) {
     EXPECT_EQ(a.agents[i].id, b.agents[i].id) << where;
     expect_same_vector(a.agents[i].slot_B, b.agents[i].slot_B, where);
     expect_same_limits(a.agents[i].limits, b.agents[i].limits, where);
+  }
+
+  EXPECT_EQ(a.faults.lease_s, b.faults.lease_s);
+  EXPECT_EQ(a.faults.radar_hold_s, b.faults.radar_hold_s);
+  ASSERT_EQ(a.faults.plan.size(), b.faults.plan.size());
+  for (std::size_t i = 0; i < a.faults.plan.size(); ++i) {
+    const Fault& f = a.faults.plan[i];
+    const Fault& g = b.faults.plan[i];
+    std::string where = "faults.plan[";
+    where += std::to_string(i);
+    where += ']';
+    SCOPED_TRACE(where);
+    EXPECT_EQ(f.action, g.action);
+    EXPECT_EQ(f.target, g.target);
+    EXPECT_EQ(f.agent, g.agent);
+    EXPECT_EQ(f.at_s, g.at_s);
+    EXPECT_EQ(f.duration_s, g.duration_s);
+    EXPECT_EQ(f.text, g.text);
   }
   EXPECT_EQ(a.warnings, b.warnings);
 }

@@ -19,8 +19,8 @@ std::string yaml(const char* text);
 // The smallest valid file.
 std::string minimal_yaml();
 
-// A file that sets every key to a value other than its default (and has two obstacles and two
-// agents: entries).
+// A file that sets every key to a value other than its default (and has two obstacles, two
+// agents: entries and a fault plan of five faults, not in time order).
 std::string full_yaml();
 
 // A fixture with a fresh temporary directory per test, removed afterwards.

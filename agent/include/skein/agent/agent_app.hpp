@@ -25,7 +25,12 @@ struct AgentOptions {
 // Margin between the last agent's tick-0 publish time and the agreed real-time epoch [ns].
 inline constexpr std::int64_t kEpochMarginNs = 200'000'000;
 
-// Flies until the run ends. Returns the process exit code (0 ok, 2 bad input, 1 failure).
+// Exit code of an agent that finds the swarm has moved on without it (it was frozen or cut off
+// longer than the lease, and declared lost).
+inline constexpr int kExitLeftBehind = 5;
+
+// Flies until the run ends. Returns the process exit code (0 ok, 2 bad input, 1 failure,
+// kExitLeftBehind).
 int run_agent(const AgentOptions& o);
 
 }  // namespace skein::agent

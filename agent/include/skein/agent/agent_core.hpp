@@ -82,13 +82,16 @@ class AgentCore {
                                          bool radar_live) const;
 
   // Lockstep: computes the current tick from exactly the states and tracks of this tick, and
-  // advances to the next. Call only when ready().
-  StepResult step(const std::set<guidance::AgentId>& live);
+  // advances to the next. Call only when ready(live, radar_live). Agents not in live are lost
+  // (guidance drops them from their groups). With the radar lost (radar_live false) an agent
+  // without tracks of this tick keeps its last tracks for faults.radar_hold_s of simulated time,
+  // then has none (guidance then propagates the avoided obstacle's last track, GUIDANCE.md §10).
+  StepResult step(const std::set<guidance::AgentId>& live, bool radar_live = true);
 
   // Real time: computes the current tick from the newest state of every agent and the newest
   // tracks received so far (of this tick or earlier; later ones wait for their tick), its own
   // state being exact. An agent never heard from keeps its initial state. Never blocks.
-  StepResult step_newest(const std::set<guidance::AgentId>& live);
+  StepResult step_newest(const std::set<guidance::AgentId>& live, bool radar_live = true);
 
  private:
   struct TimedTracks {
@@ -106,6 +109,8 @@ class AgentCore {
     std::optional<TimedTracks> tracks;
   };
 
+  // A radar track of track_tick is still usable at tick_ while the radar is lost.
+  bool track_held(std::uint64_t track_tick) const;
   // The guidance step of tick tick_ on the given inputs (both modes); advances tick_.
   StepResult compute(const std::vector<guidance::AgentSnapshot>& agents,
                      const std::vector<guidance::TrackSet>& tracks);
@@ -120,7 +125,8 @@ class AgentCore {
   guidance::GroupTable table_;
   std::vector<guidance::AgentSnapshot> last_known_;  // every agent's latest state
   std::map<std::uint64_t, TickInbox> inbox_;
-  std::vector<Newest> newest_;  // real time
+  std::vector<Newest> newest_;                           // real time
+  std::vector<std::optional<TimedTracks>> last_tracks_;  // lockstep: each agent's last tracks
   guidance::VehicleState own_;
   bool own_arrived_ = false;
 };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "skein/agent/agent_core.hpp"
+#include "skein/agent/peer_watch.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/sim/run_record.hpp"
 #include "skein/transport/convert.hpp"
@@ -22,6 +23,13 @@ namespace skein::app {
 // ids reach the receive gate (and are rejected and counted there) instead of being dropped
 // silently by DDS resource limits.
 inline constexpr std::size_t kUnknownInstanceHeadroom = 8;
+
+// Event.index_in_tick of fault events (agent_lost, radar_silent): after every group event of the
+// tick (those count from 0), ordered by detector.
+inline constexpr std::uint32_t kFaultEventIndexBase = 1U << 20U;
+
+// Shortest text of a number ("0.5", "2").
+std::string number_text(double x);
 
 enum class TimeMode { kLockstep, kRealtime };
 const char* to_string(TimeMode m);
@@ -50,6 +58,17 @@ LoadedScenario load(const CommonOptions& o);
 transport::Participant make_participant(const CommonOptions& o, const std::string& role,
                                         std::uint32_t id);
 transport::GateConfig gate_config(const LoadedScenario& ls);
+
+// The agents' ids in scenario order.
+std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s);
+// The skein/agent_state reader of every role: sized from the swarm (with headroom for unknown
+// ids), with the scenario's liveliness lease.
+transport::Reader<msg::AgentState> make_state_reader(
+    const transport::Participant& part, const LoadedScenario& ls,
+    std::shared_ptr<transport::WakeSignal> wake = nullptr);
+// The losses among the reader's liveliness events since the last call, as watch decides them.
+std::vector<agent::Loss> take_losses(transport::Reader<msg::AgentState>& r,
+                                     agent::PeerWatch& watch);
 
 // Logs a rejected sample on stderr: "<role>: rejected <stream> (<reason>, n so far): message".
 transport::RejectLog reject_logger(const std::string& who);

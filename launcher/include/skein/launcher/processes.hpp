@@ -40,6 +40,8 @@ class ProcessGroup {
   std::string wait_any(std::chrono::milliseconds timeout, bool* interrupted);
 
   void signal_all(int sig);  // only our own children, by PID
+  // Sends sig to the running child of that name (by its PID); its PID, or -1 if none runs.
+  pid_t signal(const std::string& name, int sig);
   // Reads every running child's /proc/PID/smaps_rollup and keeps its largest PSS.
   void sample_memory();
   // SIGTERM, wait up to grace, then SIGKILL what is left; reaps all.

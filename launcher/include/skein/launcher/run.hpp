@@ -16,7 +16,8 @@ struct RunOptions {
   std::string out;
   bool force = false;
   bool plots = true;
-  bool quiet = false;                   // the supervisor prints no live status, events or summary
+  bool quiet = false;  // the supervisor prints no live status, events or summary
+  std::string faults;  // a fault plan ("kill:4@30s,stop:1@25s+5s"), added to faults.plan
   std::string start_order = "default";  // default | agents-first | reverse | random
   int start_gap_ms = 0;                 // pause between two starts (makes the order matter)
   std::string self_exe;                 // the skein binary (default /proc/self/exe)

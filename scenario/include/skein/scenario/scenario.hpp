@@ -15,6 +15,7 @@
 
 #include "skein/guidance/params.hpp"
 #include "skein/guidance/types.hpp"
+#include "skein/scenario/faults.hpp"
 
 namespace skein::scenario {
 
@@ -55,6 +56,8 @@ struct Scenario {
   // Resolved per-agent data (one entry per agent, sorted by id): slot and airframe after the
   // per-agent overrides of the file's agents: list.
   std::vector<guidance::AgentSpec> agents;
+
+  FaultConfig faults;  // fault injection (skein/scenario/faults.hpp): the plan and the leases
 
   std::vector<std::string> warnings;  // e.g. R_rcg below the feasibility bound (GUIDANCE.md §4.4)
   std::string source_path;            // the file it came from

@@ -32,8 +32,10 @@ class RecordAssembler {
 
   // A validated agent sample (any order, duplicates ignored).
   void add_state(const agent::PeerState& p);
-  // A group event of tick `tick`, `index` its position in that tick's list.
-  void add_event(std::uint64_t tick, std::uint32_t index, const sim::EventRecord& e);
+  // A group event of tick `tick`, `index` its position in that tick's list. A fault event
+  // (keep_if_late) that comes after its tick was logged is appended where it is, not dropped.
+  void add_event(std::uint64_t tick, std::uint32_t index, const sim::EventRecord& e,
+                 bool keep_if_late = false);
   // The agent is no longer expected from tick `tick` on (lost, or its run ended).
   void mark_lost(guidance::AgentId id, std::uint64_t tick);
 

@@ -1,0 +1,61 @@
+// Who of the swarm is still alive, as one process sees it (no DDS here: the app feeds it the
+// validated samples with their writer GUIDs and the readers' liveliness events).
+//
+// An agent is lost when the liveliness of its current writer expires (MANUAL_BY_TOPIC: every
+// sample asserts it, and a waiting agent asserts it explicitly, so only a dead, frozen or cut-off
+// agent goes silent for a whole lease; DESIGN.md §4). Its current writer is the one whose samples
+// were accepted last: a restarted agent has a new writer GUID, so the expiry of its dead
+// predecessor's lease — which Fast DDS may report after the new one started — is not a loss.
+// An agent that ended its run normally (its final sample) is finished, never lost.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "skein/guidance/types.hpp"
+
+namespace skein::agent {
+
+struct Loss {
+  guidance::AgentId id = guidance::kNoAgent;
+  std::uint64_t last_tick = 0;       // tick of its last sample received
+  std::int64_t last_publish_ns = 0;  // when that sample was published (CLOCK_REALTIME)
+  std::int64_t silence_ns = 0;       // from that publish to the detection
+};
+
+class PeerWatch {
+ public:
+  explicit PeerWatch(const std::vector<guidance::AgentId>& ids);
+
+  // An accepted sample of agent id from writer guid.
+  void on_sample(guidance::AgentId id, const std::string& guid, std::uint64_t tick,
+                 std::int64_t publish_ns, bool final);
+  // The readers reported that writer guid (of key, when known) lost its liveliness at now_ns.
+  // Returns the loss when it was the current writer of a live, unfinished agent.
+  std::optional<Loss> on_writer_lost(std::optional<std::uint32_t> key, const std::string& guid,
+                                     std::int64_t now_ns);
+
+  // Agents not lost (finished ones included: the barrier still needs their samples up to their
+  // final one, after which the run ends anyway).
+  const std::set<guidance::AgentId>& live() const { return live_; }
+  bool lost(guidance::AgentId id) const { return lost_.count(id) > 0; }
+  const std::vector<Loss>& losses() const { return losses_; }
+
+ private:
+  struct Peer {
+    std::string guid;
+    std::uint64_t last_tick = 0;
+    std::int64_t last_publish_ns = 0;
+    bool final = false;
+  };
+  std::map<guidance::AgentId, Peer> peers_;
+  std::set<guidance::AgentId> live_;
+  std::set<guidance::AgentId> lost_;
+  std::vector<Loss> losses_;
+};
+
+}  // namespace skein::agent

@@ -1,0 +1,63 @@
+// The launcher's fault plan (scenario faults.plan, or skein run --faults): fires each fault at
+// its simulated time on the process itself, by PID (SIGKILL; SIGSTOP then SIGCONT), and records
+// what happened: when it fired (tick, wall clock) and when each agent reported the loss
+// (agent_lost events), so detection latency is measured from the signal, not guessed.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "skein/app/app_common.hpp"
+#include "skein/launcher/processes.hpp"
+#include "skein/scenario/faults.hpp"
+
+namespace skein::launcher {
+
+class FaultInjector {
+ public:
+  // Throws std::invalid_argument for a fault the launcher cannot carry out (restart: not yet).
+  FaultInjector(const app::CommonOptions& common, const app::LoadedScenario& ls);
+
+  bool empty() const { return faults_.empty(); }
+  // Reads the swarm's progress and fires every fault that is due. Call often.
+  void poll(ProcessGroup& pg);
+  // Whether this child was hit by a fault (its exit, whatever the code, is expected).
+  bool affected(const std::string& child) const;
+
+  // [{fault, process, fired_tick, fired_t_s, pid, detections: [{by, tick, latency_ms}]}]
+  nlohmann::json report() const;
+  void print_report() const;
+
+ private:
+  struct Detection {
+    std::string by;
+    std::uint64_t tick = 0;
+    double latency_ms = 0.0;  // from the signal to the event's arrival here
+  };
+  struct Planned {
+    scenario::Fault fault;
+    std::string process;  // "agent 4", "radar", "supervisor"
+    bool fired = false;
+    std::uint64_t fired_tick = 0;
+    std::int64_t fired_ns = 0;
+    pid_t pid = -1;
+    bool resumed = false;  // stop: SIGCONT sent
+    std::vector<Detection> detections;
+  };
+  void pump();
+
+  const app::LoadedScenario& ls_;
+  std::vector<Planned> faults_;
+  transport::Participant part_;
+  transport::Reader<msg::AgentState> states_r_;
+  transport::Reader<msg::Event> events_r_;
+  std::uint64_t tick_ = 0;  // the newest tick any agent reached
+  std::vector<transport::Sample<msg::AgentState>> states_;
+  std::vector<transport::Sample<msg::Event>> events_;
+};
+
+}  // namespace skein::launcher

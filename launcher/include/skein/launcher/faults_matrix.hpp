@@ -1,0 +1,29 @@
+// `skein faults SCENARIO.yaml`: the fault matrix. For every agent, killed at three moments
+// (before, during and after the first avoidance manoeuvre, found by flying the scenario once in
+// the reference simulator), flies the scenario as separate processes with that fault and prints
+// one row per case: detection latency (SIGKILL → each survivor's agent_lost event, wall clock),
+// reconfiguration (simulated time from the kill to the group's member_lost / leader_changed),
+// the minimum separations, and the outcome (survivors at the goal, no violation, a new leader when
+// the leader died). Ends with detection latency p50/p99 over the matrix. Writes faults.csv.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "skein/app/app_common.hpp"
+
+namespace skein::launcher {
+
+struct FaultsMatrixOptions {
+  app::CommonOptions common;  // scenario, --set, domain (the first of ten it cycles through)
+  std::string out;            // folder for faults.csv and the case run folders (kept with --keep)
+  bool keep = false;          // keep every case's run folder
+  std::vector<std::string> agents;   // restrict to these agent ids (default all)
+  std::vector<std::string> moments;  // restrict to before|during|after (default all three)
+  std::string self_exe;
+};
+
+// 0 when every case passed, 3 when a case failed its outcome check, 2 bad input, 1 failure.
+int run_faults_matrix(const FaultsMatrixOptions& o);
+
+}  // namespace skein::launcher

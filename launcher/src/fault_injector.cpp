@@ -1,0 +1,134 @@
+#include "skein/launcher/fault_injector.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <stdexcept>
+
+namespace skein::launcher {
+namespace {
+
+std::string process_of(const scenario::Fault& f) {
+  return f.agent != 0 ? "agent " + std::to_string(f.agent) : f.target;
+}
+
+}  // namespace
+
+FaultInjector::FaultInjector(const app::CommonOptions& common, const app::LoadedScenario& ls)
+    : ls_(ls),
+      part_(app::make_participant(common, "launcher", 0)),
+      states_r_(part_.make_reader<msg::AgentState>(
+          {.max_instances = ls.s.agents.size() + app::kUnknownInstanceHeadroom,
+           .liveliness_lease_s = ls.s.faults.lease_s})),
+      events_r_(part_.make_reader<msg::Event>({})) {
+  for (const scenario::Fault& f : ls.s.faults.plan) {
+    if (f.action == scenario::FaultAction::kRestart) {
+      throw std::invalid_argument("fault " + f.text +
+                                  ": restart is not implemented yet (kill and stop are)");
+    }
+    Planned p;
+    p.fault = f;
+    p.process = process_of(f);
+    faults_.push_back(p);
+  }
+}
+
+void FaultInjector::pump() {
+  states_.clear();
+  states_r_.drain(states_);
+  for (const auto& s : states_) {
+    if (s.msg.scenario_hash() == ls_.hash && !s.msg.last_sample()) {
+      tick_ = std::max<std::uint64_t>(tick_, s.msg.tick());
+    }
+  }
+  events_.clear();
+  events_r_.drain(events_);
+  const std::int64_t now = app::realtime_ns();
+  for (const auto& e : events_) {
+    if (e.msg.type().to_string() != "agent_lost" && e.msg.type().to_string() != "radar_silent") {
+      continue;
+    }
+    for (Planned& p : faults_) {
+      const bool about_it = e.msg.type().to_string() == "agent_lost"
+                                ? p.fault.agent != 0 && e.msg.agent_id() == p.fault.agent
+                                : p.fault.target == "radar";
+      if (p.fired && about_it) {
+        p.detections.push_back(Detection{e.msg.source().to_string(), e.msg.tick(),
+                                         static_cast<double>(now - p.fired_ns) / 1e6});
+      }
+    }
+  }
+}
+
+void FaultInjector::poll(ProcessGroup& pg) {
+  pump();
+  const double t = static_cast<double>(tick_) * ls_.s.dt;
+  const std::int64_t now = app::realtime_ns();
+  for (Planned& p : faults_) {
+    if (!p.fired && t + 1e-9 >= p.fault.at_s) {
+      const int sig = p.fault.action == scenario::FaultAction::kStop ? SIGSTOP : SIGKILL;
+      p.pid = pg.signal(p.process, sig);
+      p.fired = true;
+      p.fired_tick = tick_;
+      p.fired_ns = app::realtime_ns();
+      std::printf("FAULT %s: %s (pid %d) at tick %llu (t=%.2f s)%s\n", p.fault.text.c_str(),
+                  sig == SIGSTOP ? "SIGSTOP" : "SIGKILL", static_cast<int>(p.pid),
+                  static_cast<unsigned long long>(tick_), t, p.pid < 0 ? ": not running" : "");
+      std::fflush(stdout);
+    }
+    // The stop's length is wall-clock time: a lockstep swarm waiting for the stopped agent does
+    // not advance simulated time until it declares the agent lost.
+    if (p.fired && !p.resumed && p.fault.action == scenario::FaultAction::kStop &&
+        now - p.fired_ns >= static_cast<std::int64_t>(p.fault.duration_s * 1e9)) {
+      pg.signal(p.process, SIGCONT);
+      p.resumed = true;
+      std::printf("FAULT %s: SIGCONT (pid %d) after %.2f s, at tick %llu\n", p.fault.text.c_str(),
+                  static_cast<int>(p.pid), static_cast<double>(now - p.fired_ns) / 1e9,
+                  static_cast<unsigned long long>(tick_));
+      std::fflush(stdout);
+    }
+  }
+}
+
+bool FaultInjector::affected(const std::string& child) const {
+  for (const Planned& p : faults_) {
+    if (p.fired && p.process == child) {
+      return true;
+    }
+  }
+  return false;
+}
+
+nlohmann::json FaultInjector::report() const {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Planned& p : faults_) {
+    nlohmann::json d = nlohmann::json::array();
+    for (const Detection& x : p.detections) {
+      d.push_back({{"by", x.by}, {"tick", x.tick}, {"latency_ms", x.latency_ms}});
+    }
+    out.push_back({{"fault", p.fault.text},
+                   {"process", p.process},
+                   {"fired", p.fired},
+                   {"fired_tick", p.fired_tick},
+                   {"fired_t_s", static_cast<double>(p.fired_tick) * ls_.s.dt},
+                   {"pid", p.pid},
+                   {"lease_s", ls_.s.faults.lease_s},
+                   {"detections", d}});
+  }
+  return out;
+}
+
+void FaultInjector::print_report() const {
+  for (const Planned& p : faults_) {
+    double worst = 0.0;
+    for (const Detection& x : p.detections) {
+      worst = std::max(worst, x.latency_ms);
+    }
+    std::printf(
+        "fault %-22s fired at t=%.2f s; reported lost by %zu processes, the last after "
+        "%.0f ms (lease %.0f ms)\n",
+        p.fault.text.c_str(), static_cast<double>(p.fired_tick) * ls_.s.dt, p.detections.size(),
+        worst, ls_.s.faults.lease_s * 1e3);
+  }
+}
+
+}  // namespace skein::launcher

@@ -1,0 +1,45 @@
+// Who is alive: losses from liveliness events, told apart from a restarted agent's dead
+// predecessor and from an agent that finished its run.
+#include "skein/agent/peer_watch.hpp"
+
+#include <gtest/gtest.h>
+
+namespace skein::agent {
+namespace {
+
+TEST(PeerWatch, TheCurrentWritersExpiryIsALoss) {
+  PeerWatch w({1, 2, 3});
+  w.on_sample(2, "guid-2", 40, 1'000'000'000, false);
+  w.on_sample(2, "guid-2", 41, 1'010'000'000, false);
+  const std::optional<Loss> l = w.on_writer_lost(2U, "guid-2", 1'600'000'000);
+  ASSERT_TRUE(l.has_value());
+  EXPECT_EQ(l->id, 2U);
+  EXPECT_EQ(l->last_tick, 41U);
+  EXPECT_EQ(l->silence_ns, 590'000'000);
+  EXPECT_TRUE(w.lost(2));
+  EXPECT_EQ(w.live(), (std::set<guidance::AgentId>{1, 3}));
+  // Reported twice (two readers): one loss.
+  EXPECT_FALSE(w.on_writer_lost(2U, "guid-2", 1'700'000'000).has_value());
+  EXPECT_EQ(w.losses().size(), 1U);
+}
+
+TEST(PeerWatch, ADeadPredecessorOrAStrangerIsNoLoss) {
+  PeerWatch w({1, 2});
+  w.on_sample(1, "old", 5, 100, false);
+  w.on_sample(1, "new", 0, 200, false);  // restarted: a new writer GUID
+  EXPECT_FALSE(w.on_writer_lost(1U, "old", 300).has_value());
+  EXPECT_FALSE(w.on_writer_lost(std::nullopt, "never-seen", 300).has_value());
+  EXPECT_FALSE(w.on_writer_lost(2U, "", 300).has_value());  // agent 2 never sent anything
+  EXPECT_EQ(w.live().size(), 2U);
+  EXPECT_TRUE(w.on_writer_lost(std::nullopt, "new", 400).has_value());  // key unknown: by GUID
+}
+
+TEST(PeerWatch, AFinishedAgentIsNeverLost) {
+  PeerWatch w({1, 2});
+  w.on_sample(2, "g", 100, 100, true);
+  EXPECT_FALSE(w.on_writer_lost(2U, "g", 900).has_value());
+  EXPECT_FALSE(w.lost(2));
+}
+
+}  // namespace
+}  // namespace skein::agent
