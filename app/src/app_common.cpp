@@ -70,13 +70,38 @@ transport::Reader<msg::AgentState> make_state_reader(const transport::Participan
        .wake = std::move(wake)});
 }
 
-std::vector<agent::Loss> take_losses(transport::Reader<msg::AgentState>& r,
-                                     agent::PeerWatch& watch) {
+std::string ReaderTally::describe() const {
+  return std::to_string(writers_matched) + " writers matched, " + std::to_string(samples_lost) +
+         " samples lost, " + std::to_string(samples_rejected) + " rejected, " +
+         std::to_string(incompatible_qos) + " with incompatible QoS";
+}
+
+std::vector<agent::Loss> take_losses(transport::Reader<msg::AgentState>& r, agent::PeerWatch& watch,
+                                     ReaderTally* tally) {
   std::vector<transport::ReaderEvent> events;
   r.drain_events(events);
   std::vector<agent::Loss> out;
   const std::int64_t now = realtime_ns();
   for (const transport::ReaderEvent& e : events) {
+    if (tally != nullptr) {
+      switch (e.kind) {
+        case transport::ReaderEventKind::kWriterMatched:
+        case transport::ReaderEventKind::kWriterUnmatched:
+          tally->writers_matched = e.count;
+          break;
+        case transport::ReaderEventKind::kSampleLost:
+          tally->samples_lost = e.count;
+          break;
+        case transport::ReaderEventKind::kSampleRejected:
+          tally->samples_rejected = e.count;
+          break;
+        case transport::ReaderEventKind::kIncompatibleQos:
+          tally->incompatible_qos = e.count;
+          break;
+        default:
+          break;
+      }
+    }
     if (e.kind == transport::ReaderEventKind::kWriterLost) {
       if (const std::optional<agent::Loss> l = watch.on_writer_lost(e.key, e.writer_guid, now)) {
         out.push_back(*l);

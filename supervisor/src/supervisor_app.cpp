@@ -54,6 +54,7 @@ int run_supervisor(const SupervisorOptions& o) {
   auto wake = std::make_shared<transport::WakeSignal>();
   transport::Reader<msg::AgentState> states_r = app::make_state_reader(part, ls, wake);
   agent::PeerWatch watch(app::agent_ids(ls.s));
+  app::ReaderTally tally;
   transport::Reader<msg::Event> events_r = part.make_reader<msg::Event>({.wake = wake});
   transport::Reader<msg::GroupDecision> decisions_r =
       part.make_reader<msg::GroupDecision>({.max_instances = 64, .wake = wake});
@@ -85,7 +86,7 @@ int run_supervisor(const SupervisorOptions& o) {
                         s.msg.last_sample());
       }
     }
-    const std::vector<agent::Loss> losses = app::take_losses(states_r, watch);
+    const std::vector<agent::Loss> losses = app::take_losses(states_r, watch, &tally);
     for (const auto& e : events) {
       gate.accept(e.msg, now);
     }
@@ -143,8 +144,13 @@ int run_supervisor(const SupervisorOptions& o) {
       std::fflush(stdout);
     }
     if (seconds_since(last_sample) > o.common.stall_timeout_s) {
-      std::fprintf(stderr, "supervisor: nothing received for %.0f s at tick %llu: ending the run\n",
-                   o.common.stall_timeout_s, static_cast<unsigned long long>(as.next_tick()));
+      // What the agent_state reader saw, to tell a discovery problem (a writer never matched)
+      // from lost or rejected samples.
+      std::fprintf(stderr,
+                   "supervisor: nothing received for %.0f s at tick %llu: ending the run "
+                   "(agent_state reader: %s)\n",
+                   o.common.stall_timeout_s, static_cast<unsigned long long>(as.next_tick()),
+                   tally.describe().c_str());
       stalled = true;
       break;
     }

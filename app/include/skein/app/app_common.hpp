@@ -66,9 +66,18 @@ std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s);
 transport::Reader<msg::AgentState> make_state_reader(
     const transport::Participant& part, const LoadedScenario& ls,
     std::shared_ptr<transport::WakeSignal> wake = nullptr);
-// The losses among the reader's liveliness events since the last call, as watch decides them.
-std::vector<agent::Loss> take_losses(transport::Reader<msg::AgentState>& r,
-                                     agent::PeerWatch& watch);
+// What a reader reported beside its samples, counted (for diagnosing a stall).
+struct ReaderTally {
+  int writers_matched = 0;  // current count, from the last match event
+  int samples_lost = 0;     // total, from the last kSampleLost
+  int samples_rejected = 0;
+  int incompatible_qos = 0;
+  std::string describe() const;  // "5 writers matched, 0 samples lost, 0 rejected, 0 bad QoS"
+};
+// The losses among the reader's liveliness events since the last call, as watch decides them;
+// the other events are counted into *tally when given.
+std::vector<agent::Loss> take_losses(transport::Reader<msg::AgentState>& r, agent::PeerWatch& watch,
+                                     ReaderTally* tally = nullptr);
 
 // Logs a rejected sample on stderr: "<role>: rejected <stream> (<reason>, n so far): message".
 transport::RejectLog reject_logger(const std::string& who);
