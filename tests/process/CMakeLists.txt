@@ -50,3 +50,8 @@ set_tests_properties(process.fault_kill_leader_preserved PROPERTIES ENVIRONMENT 
 # A stop shorter than the lease is no loss: nothing is declared and the run still equals skein sim.
 skein_process_test(fault_short_stop_is_no_loss paper_split 33 default --set time.duration_s=30
                    --set "faults.plan=[\"stop:2@20s+0.2s\"]")
+# The radar killed during the avoidance: every agent logs radar_silent, all reach the goal.
+add_test(NAME process.fault_radar_kill
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_radar_kill.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 34 27 --set goal.position_m=[1500,0,0])
+set_tests_properties(process.fault_radar_kill PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
