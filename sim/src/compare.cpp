@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -227,51 +228,130 @@ nlohmann::json read_summary(const std::string& run) {
   }
 }
 
-// The decision-relevant fields of a list of summary rows, as text (one line per row).
-std::vector<std::string> decision_lines(const nlohmann::json& rows,
-                                        const std::vector<std::string>& keys) {
-  std::vector<std::string> out;
+// One decision as text (its decision-relevant fields) and the time it was taken.
+struct Decision {
+  std::string line;
+  double time_s = std::numeric_limits<double>::quiet_NaN();
+};
+
+std::string decision_line(const nlohmann::json& r, const std::vector<std::string>& keys) {
+  std::string line;
+  for (const std::string& k : keys) {
+    if (!line.empty()) {
+      line += ' ';
+    }
+    line += k;
+    line += '=';
+    line += r.contains(k) ? r.at(k).dump() : std::string("-");
+  }
+  return line;
+}
+
+double number_or_nan(const nlohmann::json& r, const char* key) {
+  const auto it = r.find(key);
+  return it != r.end() && it->is_number() ? it->get<double>()
+                                          : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<Decision> decisions_of(const nlohmann::json& rows, const std::vector<std::string>& keys,
+                                   const char* time_key) {
+  std::vector<Decision> out;
   if (!rows.is_array()) {
     return out;
   }
   for (const nlohmann::json& r : rows) {
-    std::string line;
-    for (const std::string& k : keys) {
-      if (!line.empty()) {
-        line += ' ';
-      }
-      line += k;
-      line += '=';
-      line += r.contains(k) ? r.at(k).dump() : std::string("-");
-    }
-    out.push_back(line);
+    out.push_back(Decision{decision_line(r, keys), number_or_nan(r, time_key)});
   }
   return out;
 }
 
-void compare_lists(const std::string& what, const std::vector<std::string>& a,
-                   const std::vector<std::string>& b, DecisionCompare& d) {
-  const std::size_t n = std::max(a.size(), b.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::string la = i < a.size() ? a[i] : "(none)";
-    const std::string lb = i < b.size() ? b[i] : "(none)";
-    if (la != lb) {
-      d.differences.push_back(what + " " + std::to_string(i + 1) + ": A " + la + " | B " + lb);
+// The splits, one per parent group: in real time the agents of one split may take it a tick
+// apart, so that each new group's leader reports its part in an event of its own. The new groups
+// of a parent are merged (ordered by id); the time is the earliest part's. Each new group's
+// creation time is kept for the time difference.
+struct Splits {
+  std::vector<Decision> merged;
+  std::map<long long, double> created_s;  // new group id -> time
+};
+
+Splits splits_of(const nlohmann::json& rows) {
+  Splits out;
+  if (!rows.is_array()) {
+    return out;
+  }
+  std::map<std::string, std::pair<nlohmann::json, double>> by_parent;  // in order of parent
+  std::vector<std::string> order;
+  for (const nlohmann::json& r : rows) {
+    const std::string parent = r.contains("parent") ? r.at("parent").dump() : std::string("-");
+    const double t = number_or_nan(r, "time_s");
+    auto [it, fresh] = by_parent.try_emplace(parent, nlohmann::json::array(), t);
+    if (fresh) {
+      order.push_back(parent);
+    } else if (t < it->second.second) {
+      it->second.second = t;
     }
+    for (const nlohmann::json& g : r.value("groups", nlohmann::json::array())) {
+      it->second.first.push_back(g);
+      if (g.contains("id") && g["id"].is_number_integer()) {
+        out.created_s[g["id"].get<long long>()] = t;
+      }
+    }
+  }
+  for (const std::string& parent : order) {
+    nlohmann::json& groups = by_parent[parent].first;
+    std::stable_sort(groups.begin(), groups.end(),
+                     [](const nlohmann::json& x, const nlohmann::json& y) {
+                       return x.value("id", 0LL) < y.value("id", 0LL);
+                     });
+    nlohmann::json row{{"parent", nlohmann::json::parse(parent)}, {"groups", groups}};
+    out.merged.push_back(
+        Decision{decision_line(row, {"parent", "groups"}), by_parent[parent].second});
+  }
+  return out;
+}
+
+void note_time_diff(double a, double b, DecisionCompare& d) {
+  if (std::isfinite(a) && std::isfinite(b)) {
+    d.max_time_diff_s = std::max(d.max_time_diff_s, std::abs(a - b));
   }
 }
 
-void time_diffs(const nlohmann::json& a, const nlohmann::json& b, const char* key,
-                DecisionCompare& d) {
-  if (!a.is_array() || !b.is_array()) {
-    return;
-  }
-  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
-    if (a[i].value(key, nlohmann::json()).is_number() &&
-        b[i].value(key, nlohmann::json()).is_number()) {
-      d.max_time_diff_s =
-          std::max(d.max_time_diff_s, std::abs(a[i][key].get<double>() - b[i][key].get<double>()));
+// Pairs equal decisions whatever their order (each with the nearest-in-time equal one still
+// free) and names the rest: the i-th unmatched decision of A against the i-th of B.
+void compare_decisions_of(const std::string& what, const std::vector<Decision>& a,
+                          const std::vector<Decision>& b, bool time_diffs, DecisionCompare& d) {
+  std::vector<bool> used(b.size(), false);
+  std::vector<std::string> only_a;
+  for (const Decision& x : a) {
+    std::size_t best = b.size();
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      if (used[j] || b[j].line != x.line) {
+        continue;
+      }
+      if (best == b.size() ||
+          std::abs(b[j].time_s - x.time_s) < std::abs(b[best].time_s - x.time_s)) {
+        best = j;
+      }
     }
+    if (best == b.size()) {
+      only_a.push_back(x.line);
+      continue;
+    }
+    used[best] = true;
+    if (time_diffs) {
+      note_time_diff(x.time_s, b[best].time_s, d);
+    }
+  }
+  std::vector<std::string> only_b;
+  for (std::size_t j = 0; j < b.size(); ++j) {
+    if (!used[j]) {
+      only_b.push_back(b[j].line);
+    }
+  }
+  for (std::size_t i = 0; i < std::max(only_a.size(), only_b.size()); ++i) {
+    const std::string la = i < only_a.size() ? only_a[i] : "(none)";
+    const std::string lb = i < only_b.size() ? only_b[i] : "(none)";
+    d.differences.push_back(what + " " + std::to_string(i + 1) + ": A " + la + " | B " + lb);
   }
 }
 
@@ -282,21 +362,27 @@ DecisionCompare compare_decisions(const std::string& run_a, const std::string& r
   const nlohmann::json b = read_summary(run_b);
   DecisionCompare d;
   const nlohmann::json empty = nlohmann::json::array();
-  const nlohmann::json& av_a = a.contains("avoidance") ? a["avoidance"] : empty;
-  const nlohmann::json& av_b = b.contains("avoidance") ? b["avoidance"] : empty;
-  const nlohmann::json& sp_a = a.contains("splits") ? a["splits"] : empty;
-  const nlohmann::json& sp_b = b.contains("splits") ? b["splits"] : empty;
   const std::vector<std::string> avoid_keys{"group", "decision",   "side",
                                             "plane", "commanding", "end_reason"};
-  compare_lists("avoidance", decision_lines(av_a, avoid_keys), decision_lines(av_b, avoid_keys), d);
-  compare_lists("split", decision_lines(sp_a, {"parent", "groups"}),
-                decision_lines(sp_b, {"parent", "groups"}), d);
-  compare_lists("final group",
-                decision_lines(a.value("groups", empty), {"id", "leader", "members"}),
-                decision_lines(b.value("groups", empty), {"id", "leader", "members"}), d);
-  time_diffs(av_a, av_b, "start_s", d);
-  time_diffs(sp_a, sp_b, "time_s", d);
-  d.decisions = std::max(av_a.size(), av_b.size()) + std::max(sp_a.size(), sp_b.size());
+  const std::vector<Decision> av_a =
+      decisions_of(a.value("avoidance", empty), avoid_keys, "start_s");
+  const std::vector<Decision> av_b =
+      decisions_of(b.value("avoidance", empty), avoid_keys, "start_s");
+  const Splits sp_a = splits_of(a.value("splits", empty));
+  const Splits sp_b = splits_of(b.value("splits", empty));
+  compare_decisions_of("avoidance", av_a, av_b, true, d);
+  compare_decisions_of("split", sp_a.merged, sp_b.merged, false, d);
+  for (const auto& [id, t] : sp_a.created_s) {
+    const auto it = sp_b.created_s.find(id);
+    if (it != sp_b.created_s.end()) {
+      note_time_diff(t, it->second, d);
+    }
+  }
+  compare_decisions_of(
+      "final group", decisions_of(a.value("groups", empty), {"id", "leader", "members"}, "-"),
+      decisions_of(b.value("groups", empty), {"id", "leader", "members"}, "-"), false, d);
+  d.decisions =
+      std::max(av_a.size(), av_b.size()) + std::max(sp_a.merged.size(), sp_b.merged.size());
   return d;
 }
 

@@ -156,6 +156,48 @@ TEST(CompareDecisions, SameDecisionsOtherTimes) {
   EXPECT_EQ(d.decisions, 2U);
 }
 
+// Real time, as seen in CI: the new group {2,4} took its split a tick before {1,3,5}, so the
+// split came in two events and the avoidance episodes in another order. Same decisions.
+TEST(CompareDecisions, ASplitTakenATickApartIsTheSameSplit) {
+  const std::string a = fresh_path("dec_e");
+  const std::string b = fresh_path("dec_f");
+  write_summary(a, R"({
+    "avoidance": [{"group": 1, "start_s": 25.04, "decision": "split", "side": -1},
+                  {"group": 2, "start_s": 25.04, "decision": "preserve", "side": -1},
+                  {"group": 3, "start_s": 25.04, "decision": "preserve", "side": 1}],
+    "splits": [{"time_s": 25.04, "parent": 1,
+                "groups": [{"id": 2, "leader": 1, "members": [1, 3, 5], "side": -1},
+                           {"id": 3, "leader": 2, "members": [2, 4], "side": 1}]}],
+    "groups": [{"id": 2, "leader": 1, "members": [1, 3, 5]},
+               {"id": 3, "leader": 2, "members": [2, 4]}]})");
+  write_summary(b, R"({
+    "avoidance": [{"group": 3, "start_s": 25.02, "decision": "preserve", "side": 1},
+                  {"group": 1, "start_s": 25.04, "decision": "split", "side": -1},
+                  {"group": 2, "start_s": 25.04, "decision": "preserve", "side": -1}],
+    "splits": [{"time_s": 25.02, "parent": 1,
+                "groups": [{"id": 3, "leader": 2, "members": [2, 4], "side": 1}]},
+               {"time_s": 25.04, "parent": 1,
+                "groups": [{"id": 2, "leader": 1, "members": [1, 3, 5], "side": -1}]}],
+    "groups": [{"id": 2, "leader": 1, "members": [1, 3, 5]},
+               {"id": 3, "leader": 2, "members": [2, 4]}]})");
+  const DecisionCompare d = compare_decisions(a, b);
+  EXPECT_TRUE(d.differences.empty()) << format_decisions(d);
+  EXPECT_NEAR(d.max_time_diff_s, 0.02, 1e-9);
+  EXPECT_EQ(d.decisions, 4U);
+  // Half a split is not the split.
+  write_summary(b, R"({
+    "avoidance": [{"group": 1, "start_s": 25.04, "decision": "split", "side": -1},
+                  {"group": 2, "start_s": 25.04, "decision": "preserve", "side": -1},
+                  {"group": 3, "start_s": 25.04, "decision": "preserve", "side": 1}],
+    "splits": [{"time_s": 25.02, "parent": 1,
+                "groups": [{"id": 3, "leader": 2, "members": [2, 4], "side": 1}]}],
+    "groups": [{"id": 2, "leader": 1, "members": [1, 3, 5]},
+               {"id": 3, "leader": 2, "members": [2, 4]}]})");
+  const DecisionCompare half = compare_decisions(a, b);
+  ASSERT_EQ(half.differences.size(), 1U) << format_decisions(half);
+  EXPECT_EQ(half.differences[0].rfind("split 1:", 0), 0U) << half.differences[0];
+}
+
 TEST(CompareDecisions, OtherSideAndOtherGroupsAreNamed) {
   const std::string a = fresh_path("dec_c");
   const std::string b = fresh_path("dec_d");

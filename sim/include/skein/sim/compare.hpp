@@ -41,8 +41,11 @@ std::string format_compare(const CompareResult& r);
 
 // Whether two runs took the same decisions, from their summary.json: every avoidance episode
 // (group, preserve or split, side, plane, commanding vehicle, end reason), every split (parent,
-// new groups with members, leaders and sides) and the groups at the end, in order. Times may
-// differ (real time against lockstep); the largest difference of a decision time is reported.
+// new groups with members, leaders and sides) and the groups at the end. Decisions are matched
+// by content, not by position: in real time two groups may take theirs a tick apart, in either
+// order, and the new groups of one split may be reported in one event per new leader (they are
+// merged per parent). Times may differ (real time against lockstep); the largest difference of
+// a decision time (avoidance start, new group creation) is reported.
 struct DecisionCompare {
   std::vector<std::string> differences;  // empty: the same decisions
   double max_time_diff_s = 0.0;          // over the matched avoidance starts and splits
