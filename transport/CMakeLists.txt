@@ -6,6 +6,7 @@ include(GNUInstallDirs)
 add_library(skein_transport
   src/convert.cpp
   src/dds_util.cpp
+  src/journal.cpp
   src/participant.cpp
   src/qos_profiles.cpp
   src/reader.cpp

@@ -36,8 +36,13 @@ transport::Participant make_participant(const CommonOptions& o, const std::strin
                                         std::uint32_t id) {
   transport::ParticipantOptions po;
   po.domain_id = o.domain_id;
-  po.profile = o.loopback ? std::string(transport::kLoopbackProfile)
-                          : std::string(transport::kParticipantProfile);
+  if (o.shm) {
+    po.profile = o.loopback ? std::string(transport::kLoopbackShmProfile)
+                            : std::string(transport::kParticipantShmProfile);
+  } else {
+    po.profile = o.loopback ? std::string(transport::kLoopbackProfile)
+                            : std::string(transport::kParticipantProfile);
+  }
   po.role = role;
   po.id = id;
   return transport::Participant(po);

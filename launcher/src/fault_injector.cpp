@@ -21,15 +21,20 @@ FaultInjector::FaultInjector(const app::CommonOptions& common, const app::Loaded
            .liveliness_lease_s = ls.s.faults.lease_s})),
       events_r_(part_.make_reader<msg::Event>({})) {
   for (const scenario::Fault& f : ls.s.faults.plan) {
-    if (f.action == scenario::FaultAction::kRestart) {
+    if (f.action == scenario::FaultAction::kRestart && f.target != "supervisor") {
       throw std::invalid_argument("fault " + f.text +
-                                  ": restart is not implemented yet (kill and stop are)");
+                                  ": restarting an agent or the radar is not implemented yet "
+                                  "(kill, stop and restart:supervisor are)");
     }
     Planned p;
     p.fault = f;
     p.process = process_of(f);
     faults_.push_back(p);
   }
+}
+
+void FaultInjector::restartable(const std::string& process, std::vector<std::string> argv) {
+  restart_argv_[process] = std::move(argv);
 }
 
 void FaultInjector::pump() {
@@ -70,10 +75,28 @@ void FaultInjector::poll(ProcessGroup& pg) {
       p.fired = true;
       p.fired_tick = tick_;
       p.fired_ns = app::realtime_ns();
+      const bool restart = p.fault.action == scenario::FaultAction::kRestart;
       std::printf("FAULT %s: %s (pid %d) at tick %llu (t=%.2f s)%s\n", p.fault.text.c_str(),
                   sig == SIGSTOP ? "SIGSTOP" : "SIGKILL", static_cast<int>(p.pid),
-                  static_cast<unsigned long long>(tick_), t, p.pid < 0 ? ": not running" : "");
+                  static_cast<unsigned long long>(tick_), t,
+                  p.pid >= 0 ? ""
+                  : restart  ? ": not running (already killed)"
+                             : ": not running");
       std::fflush(stdout);
+    }
+    if (p.fired && !p.resumed && p.fault.action == scenario::FaultAction::kRestart) {
+      const Child* old = pg.find(p.process);
+      if (old == nullptr || !old->running) {  // reaped: its files are closed
+        const auto argv = restart_argv_.find(p.process);
+        if (argv == restart_argv_.end()) {
+          throw std::logic_error("fault " + p.fault.text + ": no way to restart " + p.process);
+        }
+        p.new_pid = pg.spawn(restarted_name(p.process), argv->second);
+        p.resumed = true;
+        std::printf("FAULT %s: started again (pid %d), at tick %llu\n", p.fault.text.c_str(),
+                    static_cast<int>(p.new_pid), static_cast<unsigned long long>(tick_));
+        std::fflush(stdout);
+      }
     }
     // The stop's length is wall-clock time: a lockstep swarm waiting for the stopped agent does
     // not advance simulated time until it declares the agent lost.
@@ -111,6 +134,7 @@ nlohmann::json FaultInjector::report() const {
                    {"fired_tick", p.fired_tick},
                    {"fired_t_s", static_cast<double>(p.fired_tick) * ls_.s.dt},
                    {"pid", p.pid},
+                   {"restarted_pid", p.new_pid},
                    {"lease_s", ls_.s.faults.lease_s},
                    {"detections", d}});
   }
@@ -119,6 +143,12 @@ nlohmann::json FaultInjector::report() const {
 
 void FaultInjector::print_report() const {
   for (const Planned& p : faults_) {
+    if (p.fault.agent == 0 && p.fault.target == "supervisor") {
+      std::printf("fault %-22s fired at t=%.2f s%s\n", p.fault.text.c_str(),
+                  static_cast<double>(p.fired_tick) * ls_.s.dt,
+                  p.new_pid >= 0 ? "; started again (see the run folder's missing ticks)" : "");
+      continue;
+    }
     double worst = 0.0;
     for (const Detection& x : p.detections) {
       worst = std::max(worst, x.latency_ms);

@@ -11,6 +11,7 @@
 
 #include "json_files.hpp"
 
+#include "skein/launcher/processes.hpp"
 #include "skein/launcher/run.hpp"
 #include "skein/sim/simulator.hpp"
 #include "skein/supervisor/timing_report.hpp"
@@ -34,6 +35,7 @@ struct Row {
   double min_obstacle_m = NAN;
   double min_inter_agent_m = NAN;
   bool leader_changed = false;
+  std::size_t false_losses = 0;  // agent_lost of another agent, radar_silent
   std::string outcome;
 };
 
@@ -99,6 +101,10 @@ int run_faults_matrix(const FaultsMatrixOptions& o) {
       ls.s.name.c_str(), cases.size(), t_start, t_end, ls.s.faults.lease_s * 1e3);
   std::fflush(stdout);
 
+  const CpuLoad load(o.cpu_load);
+  if (load.size() > 0) {
+    std::printf("skein faults: %zu busy-looping processes run through the matrix\n", load.size());
+  }
   std::vector<Row> rows;
   std::vector<double> all_latencies;
   for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -146,6 +152,22 @@ int run_faults_matrix(const FaultsMatrixOptions& o) {
           row.reconfig_s = std::stod(line.substr(0, line.find(','))) - fired_t;
         }
         row.leader_changed = row.leader_changed || changed;
+        // events.csv: t_s,tick,event,group,agent,...: a loss of anyone but the killed agent, or
+        // the radar reported silent, is false.
+        const bool agent_lost = line.find(",agent_lost,") != std::string::npos;
+        if (agent_lost || line.find(",radar_silent,") != std::string::npos) {
+          std::size_t comma = 0;
+          for (int field = 0; field < 4 && comma != std::string::npos; ++field) {
+            comma = line.find(',', comma + 1);
+          }
+          const std::string who =
+              comma == std::string::npos
+                  ? ""
+                  : line.substr(comma + 1, line.find(',', comma + 1) - comma - 1);
+          if (!agent_lost || who != std::to_string(c.agent)) {
+            ++row.false_losses;
+          }
+        }
       }
       const bool reached = ov.value("all_reached_goal", false);
       const bool violation =
@@ -155,6 +177,7 @@ int run_faults_matrix(const FaultsMatrixOptions& o) {
       if (violation) why += "violation; ";
       if (!reached) why += "survivors not all at the goal; ";
       if (row.detectors + 1 < ls.s.agents.size()) why += "not every survivor detected it; ";
+      if (row.false_losses > 0) why += std::to_string(row.false_losses) + " false losses; ";
       row.outcome = why.empty() ? "ok" : "FAIL: " + why.substr(0, why.size() - 2);
     } catch (const std::exception& e) {
       row.outcome = std::string("FAIL: ") + e.what();
@@ -170,20 +193,24 @@ int run_faults_matrix(const FaultsMatrixOptions& o) {
 
   std::ofstream csv(out / "faults.csv");
   csv << "fault,moment,detectors,detect_p50_ms,detect_max_ms,reconfig_s,leader_changed,"
-         "min_obstacle_m,min_inter_agent_m,outcome\n";
-  std::printf("\n%-18s %-7s %9s %12s %12s %11s %7s %9s %9s  %s\n", "fault", "moment", "detected",
-              "latency p50", "latency max", "reconfig", "leader", "min obs", "min pair", "outcome");
+         "min_obstacle_m,min_inter_agent_m,false_losses,outcome\n";
+  std::printf("\n%-18s %-7s %9s %12s %12s %11s %7s %9s %9s %6s  %s\n", "fault", "moment",
+              "detected", "latency p50", "latency max", "reconfig", "leader", "min obs", "min pair",
+              "false", "outcome");
+  std::size_t false_losses = 0;
   bool all_ok = true;
   for (const Row& r : rows) {
     char fault[32];
     std::snprintf(fault, sizeof fault, "kill:%u@%.2fs", r.c.agent, r.c.at_s);
-    std::printf("%-18s %-7s %9zu %9.0f ms %9.0f ms %9.2f s %7s %7.1f m %7.1f m  %s\n", fault,
+    std::printf("%-18s %-7s %9zu %9.0f ms %9.0f ms %9.2f s %7s %7.1f m %7.1f m %6zu  %s\n", fault,
                 r.c.moment.c_str(), r.detectors, r.detect_p50_ms, r.detect_max_ms, r.reconfig_s,
                 r.leader_changed ? "new" : "-", r.min_obstacle_m, r.min_inter_agent_m,
-                r.outcome.c_str());
+                r.false_losses, r.outcome.c_str());
     csv << fault << "," << r.c.moment << "," << r.detectors << "," << r.detect_p50_ms << ","
         << r.detect_max_ms << "," << r.reconfig_s << "," << (r.leader_changed ? 1 : 0) << ","
-        << r.min_obstacle_m << "," << r.min_inter_agent_m << ",\"" << r.outcome << "\"\n";
+        << r.min_obstacle_m << "," << r.min_inter_agent_m << "," << r.false_losses << ",\""
+        << r.outcome << "\"\n";
+    false_losses += r.false_losses;
     all_ok = all_ok && r.outcome == "ok";
   }
   const supervisor::Percentiles p = supervisor::percentiles(all_latencies);
@@ -191,6 +218,13 @@ int run_faults_matrix(const FaultsMatrixOptions& o) {
       "\ndetection latency over the matrix (SIGKILL -> agent_lost at each survivor, lease "
       "%.0f ms): p50 %.0f ms, p99 %.0f ms, max %.0f ms over %zu detections\n",
       ls.s.faults.lease_s * 1e3, p.p50, p.p99, p.max, p.count);
+  std::printf(
+      "false losses (a healthy agent reported lost, or the radar silent): %zu over %zu "
+      "cases%s\n",
+      false_losses, rows.size(),
+      load.size() > 0
+          ? (", with " + std::to_string(load.size()) + " busy-looping processes").c_str()
+          : "");
   std::printf("%zu of %zu cases ok; table in %s\n",
               static_cast<std::size_t>(std::count_if(
                   rows.begin(), rows.end(), [](const Row& r) { return r.outcome == "ok"; })),

@@ -160,13 +160,13 @@ int cmd_montecarlo(int runs, std::uint64_t seed, const std::string& scenario_pat
   return m.violations_in_envelope > 0 ? kExitViolation : kExitOk;
 }
 
-int cmd_compare(const std::string& a, const std::string& b, bool decisions) {
+int cmd_compare(const std::string& a, const std::string& b, bool decisions, bool skip_missing) {
   if (decisions) {
     const skein::sim::DecisionCompare d = skein::sim::compare_decisions(a, b);
     std::cout << skein::sim::format_decisions(d);
     return d.differences.empty() ? kExitOk : kExitDifferent;
   }
-  const skein::sim::CompareResult r = skein::sim::compare_runs(a, b);
+  const skein::sim::CompareResult r = skein::sim::compare_runs(a, b, skip_missing);
   std::cout << skein::sim::format_compare(r);
   if (!r.same_shape) {
     return kExitDifferent;
@@ -230,6 +230,10 @@ int main(int argc, char** argv) {
   cmp->add_flag("--decisions", cmp_decisions,
                 "Compare the decisions instead (summary.json: avoidance episodes, splits, final "
                 "groups), e.g. real time against lockstep");
+  bool cmp_skip_missing = false;
+  cmp->add_flag("--skip-missing", cmp_skip_missing,
+                "Leave out the ticks either run names missing (summary.json \"missing\": a "
+                "supervisor that was down): the rest must still be identical");
 
   // The distributed roles share these options.
   skein::app::CommonOptions common;
@@ -243,6 +247,9 @@ int main(int argc, char** argv) {
                   "Override a scenario key (every process must get the same)");
     c->add_option("--domain", common.domain_id, "DDS domain id")->check(CLI::Range(0, 101));
     c->add_flag("--loopback", common.loopback, "Loopback-only transport profile (tests)");
+    c->add_flag("--shm", common.shm,
+                "Shared memory as well as UDP: faster on one host, but a SIGKILLed process "
+                "stalls its peers' writes (runs without faults only)");
     c->add_option("--startup-timeout", common.startup_timeout_s,
                   "Discovery wait before tick 0 [s]");
     c->add_option("--stall-timeout", common.stall_timeout_s,
@@ -301,6 +308,9 @@ int main(int argc, char** argv) {
   bool sup_no_plots = false;
   sup->add_flag("--no-plots", sup_no_plots, "Do not render PNG plots");
   sup->add_flag("--quiet", sup_opts.quiet, "No live status");
+  sup->add_flag("--resume", sup_opts.resume,
+                "Carry on from the journal DIR.journal of a supervisor that was killed; the "
+                "ticks flown meanwhile are named missing in the run folder");
   sup->add_option("--launched-at-ns", sup_opts.launched_at_ns,
                   "When the launcher started the run [CLOCK_REALTIME ns] (for launch -> first "
                   "tick)");
@@ -338,6 +348,10 @@ int main(int argc, char** argv) {
   fm->add_option("--moments", fm_opts.moments, "Only these moments: before, during, after")
       ->delimiter(',')
       ->check(CLI::IsMember({"before", "during", "after"}));
+  fm->add_option("--cpu-load", fm_opts.cpu_load,
+                 "Keep N extra busy-looping processes running through the matrix (false losses "
+                 "under load)")
+      ->check(CLI::Range(0, 64));
 
   skein::launcher::InjectOptions inject_opts;
   CLI::App* inject = app.add_subcommand("inject", "Test publisher of bad AgentState samples");
@@ -358,7 +372,7 @@ int main(int argc, char** argv) {
       return cmd_montecarlo(runs, seed, mc_scenario, sets, out, force, dt, range_factor_min);
     }
     if (cmp->parsed()) {
-      return cmd_compare(run_a, run_b, cmp_decisions);
+      return cmd_compare(run_a, run_b, cmp_decisions, cmp_skip_missing);
     }
     if (run->parsed()) {
       run_opts.common = common;

@@ -3,6 +3,7 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <pthread.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -206,6 +207,33 @@ int ProcessGroup::exit_code(const Child& c) {
     return 128 + WTERMSIG(c.status);
   }
   return 1;
+}
+
+CpuLoad::CpuLoad(int n) {
+  for (int i = 0; i < n; ++i) {
+    const pid_t pid = fork();
+    if (pid < 0) {
+      throw std::runtime_error("fork: " + std::string(std::strerror(errno)));
+    }
+    if (pid == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      volatile unsigned long spin = 0;
+      for (;;) {
+        spin = spin + 1;
+      }
+    }
+    pids_.push_back(pid);
+  }
+}
+
+CpuLoad::~CpuLoad() {
+  for (pid_t pid : pids_) {
+    kill(pid, SIGKILL);
+  }
+  for (pid_t pid : pids_) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+  }
 }
 
 std::set<std::string> shm_files() {

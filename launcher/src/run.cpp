@@ -37,15 +37,19 @@ using Clock = std::chrono::steady_clock;
 // its processes.json (atomically: a temporary file renamed into place).
 void report_resources(const ProcessGroup& pg, const std::string& out) {
   nlohmann::json procs = nlohmann::json::array();
-  std::printf("%-12s %6s %8s %8s %8s %11s %11s\n", "process", "exit", "wall s", "CPU s", "CPU %",
-              "max RSS MB", "max PSS MB");
+  int width = 12;
+  for (const Child& c : pg.children()) {
+    width = std::max(width, static_cast<int>(c.name.size()));
+  }
+  std::printf("%-*s %6s %8s %8s %8s %11s %11s\n", width, "process", "exit", "wall s", "CPU s",
+              "CPU %", "max RSS MB", "max PSS MB");
   for (const Child& c : pg.children()) {
     const double wall = std::chrono::duration<double>(c.ended - c.started).count();
     const double rss_mb = static_cast<double>(c.max_rss_kb) / 1024.0;
     const int code = c.running ? -1 : ProcessGroup::exit_code(c);
     const double pss_mb = static_cast<double>(c.max_pss_kb) / 1024.0;
-    std::printf("%-12s %6d %8.2f %8.2f %8.1f %11.1f %11.1f\n", c.name.c_str(), code, wall, c.cpu_s,
-                wall > 0.0 ? 100.0 * c.cpu_s / wall : 0.0, rss_mb, pss_mb);
+    std::printf("%-*s %6d %8.2f %8.2f %8.1f %11.1f %11.1f\n", width, c.name.c_str(), code, wall,
+                c.cpu_s, wall > 0.0 ? 100.0 * c.cpu_s / wall : 0.0, rss_mb, pss_mb);
     procs.push_back({{"name", c.name},
                      {"pid", c.pid},
                      {"exit_code", code},
@@ -89,6 +93,9 @@ int run_swarm(const RunOptions& opts) {
                                   std::to_string(o.common.domain_id)};
   if (o.common.loopback) {
     common.emplace_back("--loopback");
+  }
+  if (o.common.shm) {
+    common.emplace_back("--shm");
   }
   common.insert(common.end(), {"--startup-timeout", std::to_string(o.common.startup_timeout_s),
                                "--stall-timeout", std::to_string(o.common.stall_timeout_s),
@@ -148,6 +155,9 @@ int run_swarm(const RunOptions& opts) {
     std::unique_ptr<FaultInjector> faults;
     if (!ls.s.faults.plan.empty()) {
       faults = std::make_unique<FaultInjector>(o.common, ls);  // throws for what it cannot do
+      std::vector<std::string> again = sup.argv;
+      again.emplace_back("--resume");
+      faults->restartable("supervisor", std::move(again));
     }
     std::printf(
         "skein run: %s (hash %s), %zu agents, %s at %g Hz%s, domain %d\n", ls.s.name.c_str(),
@@ -190,7 +200,7 @@ int run_swarm(const RunOptions& opts) {
         std::fflush(stdout);
         continue;
       }
-      if (ended == "supervisor") {
+      if (ended == "supervisor" || ended == FaultInjector::restarted_name("supervisor")) {
         rc = code;
         if (code != 0 && code != 3) {
           std::fprintf(stderr, "skein run: the supervisor failed (exit %d): stopping the swarm\n",

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -86,6 +87,42 @@ std::string join(const Row& r) {
   return s;
 }
 
+nlohmann::json read_summary(const std::string& run);  // below
+
+// The intervals a run folder names missing (summary.json "missing"; none without a summary).
+nlohmann::json missing_of(const std::string& run) {
+  if (!std::filesystem::exists(run + "/summary.json")) {
+    return nlohmann::json::array();
+  }
+  const nlohmann::json s = read_summary(run);
+  return s.value("missing", nlohmann::json::array());
+}
+
+// Drops the rows whose tick lies in one of the holes; returns how many.
+std::uint64_t drop_ticks(Table& t,
+                         const std::vector<std::pair<std::uint64_t, std::uint64_t>>& holes,
+                         const std::string& path) {
+  if (holes.empty()) {
+    return 0;
+  }
+  const auto col = std::find(t.header.begin(), t.header.end(), "tick");
+  if (col == t.header.end()) {
+    throw std::runtime_error(path + ": no tick column to skip missing ticks by");
+  }
+  const auto c = static_cast<std::size_t>(col - t.header.begin());
+  const std::size_t before = t.rows.size();
+  std::erase_if(t.rows, [&](const Row& row) {
+    double k = 0.0;
+    if (c >= row.size() || !parse_double(row[c], k)) {
+      return false;
+    }
+    return std::any_of(holes.begin(), holes.end(), [&](const auto& h) {
+      return k >= static_cast<double>(h.first) && k <= static_cast<double>(h.second);
+    });
+  });
+  return before - t.rows.size();
+}
+
 }  // namespace
 
 bool CompareResult::identical() const {
@@ -96,13 +133,23 @@ bool CompareResult::identical() const {
   return true;
 }
 
-CompareResult compare_runs(const std::string& run_a, const std::string& run_b) {
+CompareResult compare_runs(const std::string& run_a, const std::string& run_b, bool skip_missing) {
   const std::string path_a = run_a + "/states.csv";
   const std::string path_b = run_b + "/states.csv";
-  const Table a = read_csv(path_a);
-  const Table b = read_csv(path_b);
+  Table a = read_csv(path_a);
+  Table b = read_csv(path_b);
 
   CompareResult r;
+  if (skip_missing) {
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> holes;
+    for (const std::string& run : {run_a, run_b}) {
+      for (const nlohmann::json& m : missing_of(run)) {
+        holes.emplace_back(m.at("first_tick").get<std::uint64_t>(),
+                           m.at("last_tick").get<std::uint64_t>());
+      }
+    }
+    r.rows_skipped = drop_ticks(a, holes, path_a) + drop_ticks(b, holes, path_b);
+  }
   r.rows_a = a.rows.size();
   r.rows_b = b.rows.size();
   r.same_shape = true;
@@ -181,7 +228,11 @@ CompareResult compare_runs(const std::string& run_a, const std::string& run_b) {
 
 std::string format_compare(const CompareResult& r) {
   std::ostringstream out;
-  out << "rows: A " << r.rows_a << ", B " << r.rows_b << "\n";
+  out << "rows: A " << r.rows_a << ", B " << r.rows_b;
+  if (r.rows_skipped > 0) {
+    out << " (" << r.rows_skipped << " rows of ticks named missing left out)";
+  }
+  out << "\n";
   if (!r.same_shape) out << "shape differs: " << r.message << "\n";
   if (r.columns.empty()) return out.str();
 

@@ -371,6 +371,12 @@ std::string text_summary(const json& s) {
   if (!lost.empty()) {
     out += "lost        " + lost + "; the goal line counts the others\n";
   }
+  for (const json& m : s.value("missing", json::array())) {
+    out += "missing     ticks " + str(m.value("first_tick", json())) + ".." +
+           str(m.value("last_tick", json())) + " (t " + num(m.value("from_s", json()), "%.2f") +
+           "–" + num(m.value("to_s", json()), "%.2f") +
+           " s) are not in the record: " + m.value("why", std::string()) + "\n";
+  }
   const json tm = s.value("timing", json());
   if (tm.is_object()) {
     const json age = tm.value("state_age_ms", json::object());

@@ -298,6 +298,7 @@ json summarize(const RunRecord& rec) {
   overall["time_to_goal_s"] = all_reached ? number_or_null(last_arrival) : json(nullptr);
   overall["splits"] = splits.size();
   overall["lost_agents"] = std::move(lost_agents);
+  overall["complete"] = rec.missing.empty();
 
   out["overall"] = std::move(overall);
   out["agents"] = std::move(agents);
@@ -308,6 +309,15 @@ json summarize(const RunRecord& rec) {
   if (!rec.timing.is_null()) {
     out["timing"] = rec.timing;
   }
+  json missing = json::array();
+  for (const MissingTicks& m : rec.missing) {
+    missing.push_back({{"first_tick", m.first_tick},
+                       {"last_tick", m.last_tick},
+                       {"from_s", static_cast<double>(m.first_tick) * rec.scenario.dt},
+                       {"to_s", static_cast<double>(m.last_tick) * rec.scenario.dt},
+                       {"why", m.why}});
+  }
+  out["missing"] = std::move(missing);
   return out;
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace skein::supervisor {
 
@@ -27,7 +29,11 @@ void RecordAssembler::add_state(const agent::PeerState& p) {
 void RecordAssembler::add_event(std::uint64_t tick, std::uint32_t index, const sim::EventRecord& e,
                                 bool keep_if_late) {
   if (tick < next_tick_) {
-    if (keep_if_late) {
+    // A restarted supervisor hears the transient-local events again: keep each once.
+    if (keep_if_late && late_events_
+                            .insert(std::to_string(tick) + ' ' + std::to_string(index) + ' ' +
+                                    e.type + ' ' + e.detail)
+                            .second) {
       record_.events.push_back(e);
     }
     return;
@@ -39,6 +45,31 @@ void RecordAssembler::mark_lost(guidance::AgentId id, std::uint64_t tick) {
   const auto it = lost_from_.find(id);
   if (it == lost_from_.end() || tick < it->second) {
     lost_from_[id] = tick;
+  }
+}
+
+void RecordAssembler::skip_to(std::uint64_t tick, const std::string& why) {
+  if (tick <= next_tick_ || finished_) {
+    return;
+  }
+  const sim::MissingTicks m{next_tick_, tick - 1, why};
+  record_.missing.push_back(m);
+  sim::EventRecord e;
+  e.tick = next_tick_;
+  e.t = static_cast<double>(next_tick_) * scenario_.dt;
+  e.type = "supervisor_gap";
+  char text[160];
+  std::snprintf(text, sizeof text, "ticks %llu..%llu (t %.2f-%.2f s) not in the record: ",
+                static_cast<unsigned long long>(m.first_tick),
+                static_cast<unsigned long long>(m.last_tick), e.t,
+                static_cast<double>(m.last_tick) * scenario_.dt);
+  e.detail = text + why;
+  record_.events.push_back(e);
+  samples_.erase(samples_.begin(), samples_.lower_bound(tick));
+  events_.erase(events_.begin(), events_.lower_bound(tick));
+  next_tick_ = tick;
+  if (next_tick_ >= final_tick_) {
+    finished_ = true;
   }
 }
 

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <variant>
 #include <vector>
 
 #include "skein/agent/decision_check.hpp"
@@ -13,6 +15,7 @@
 #include "skein/sim/summary.hpp"
 #include "skein/supervisor/record_assembler.hpp"
 #include "skein/supervisor/timing_report.hpp"
+#include "skein/transport/journal.hpp"
 
 namespace skein::supervisor {
 namespace {
@@ -38,7 +41,28 @@ SampleTiming timing_from_msg(const msg::AgentState& m) {
   return t;
 }
 
+// A resumed supervisor: where the record goes on. The first sample heard from each agent (its
+// writer's transient-local history comes first) bounds what can still be logged; the largest of
+// them is the first tick every agent can still complete.
+struct Resume {
+  bool pending = false;
+  std::map<guidance::AgentId, std::uint64_t> first_tick;
+  Clock::time_point first_heard{};
+};
+
+// How long a resumed supervisor waits to hear every agent before deciding where to go on: an
+// agent that is not heard from within it died while no supervisor ran.
+constexpr double kResumeListenS = 2.0;
+
 }  // namespace
+
+std::string journal_path(const std::string& out) {
+  std::string p = out;
+  while (p.size() > 1 && p.back() == '/') {
+    p.pop_back();
+  }
+  return p + ".journal";
+}
 
 int run_supervisor(const SupervisorOptions& o) {
   const app::LoadedScenario ls = app::load(o.common);
@@ -50,6 +74,25 @@ int run_supervisor(const SupervisorOptions& o) {
     std::fprintf(stderr, "supervisor: %s exists and is not empty (pass --force)\n", o.out.c_str());
     return 2;
   }
+  const std::string journal_file = journal_path(o.out);
+  const bool journal_exists = std::filesystem::exists(journal_file);
+  if (o.resume && !journal_exists) {
+    std::fprintf(stderr, "supervisor: --resume: no journal %s to carry on from\n",
+                 journal_file.c_str());
+    return 2;
+  }
+  if (!o.resume && journal_exists && !o.force) {
+    std::fprintf(stderr,
+                 "supervisor: %s exists: the journal of an interrupted run (pass --resume to "
+                 "carry on from it, or --force to start afresh)\n",
+                 journal_file.c_str());
+    return 2;
+  }
+  transport::JournalContents replay;
+  if (o.resume) {
+    replay = transport::read_journal(journal_file);  // throws naming the file and offset
+  }
+  transport::JournalWriter journal(journal_file, o.resume);
   transport::Participant part = app::make_participant(o.common, "supervisor", 0);
   auto wake = std::make_shared<transport::WakeSignal>();
   transport::Reader<msg::AgentState> states_r = app::make_state_reader(part, ls, wake);
@@ -62,6 +105,43 @@ int run_supervisor(const SupervisorOptions& o) {
   RecordAssembler as(ls.s);
   TimingReport timing(
       TimingSetup{app::to_string(o.common.mode), ls.s.dt, o.common.speedup, o.launched_at_ns});
+
+  auto log_state = [&](const msg::AgentState& m) {
+    as.add_state(app::peer_from_msg(m));
+    timing.add(timing_from_msg(m));
+  };
+  auto log_event = [&](const msg::Event& m) {
+    std::uint32_t index = 0;
+    const sim::EventRecord e = app::event_from_msg(m, &index);
+    as.add_event(e.tick, index, e, index >= app::kFaultEventIndexBase);
+  };
+  const std::string gap_why = "the supervisor was down";
+  Resume resume;
+  if (o.resume) {
+    // The journal was validated when it was written: straight to the record, in its order.
+    std::size_t n_states = 0;
+    for (const transport::JournalRecord& r : replay.records) {
+      if (const auto* m = std::get_if<msg::AgentState>(&r)) {
+        log_state(*m);
+        ++n_states;
+      } else if (const auto* e = std::get_if<msg::Event>(&r)) {
+        log_event(*e);
+      } else {
+        const auto& g = std::get<transport::JournalGap>(r);
+        as.flush();
+        as.skip_to(g.last_tick + 1, gap_why);
+      }
+    }
+    as.flush();
+    resume.pending = true;
+    std::printf(
+        "supervisor: resumed from %s: %zu records (%zu states), record complete up to tick "
+        "%llu%s\n",
+        journal_file.c_str(), replay.records.size(), n_states,
+        static_cast<unsigned long long>(as.next_tick()),
+        replay.truncated_bytes > 0 ? "; a last record cut short was dropped" : "");
+    std::fflush(stdout);
+  }
 
   std::vector<transport::Sample<msg::AgentState>> states;
   std::vector<transport::Sample<msg::Event>> events;
@@ -96,8 +176,14 @@ int run_supervisor(const SupervisorOptions& o) {
     transport::Released released;
     gate.release(now, released);
     for (const msg::AgentState& m : released.agent_states) {
-      as.add_state(app::peer_from_msg(m));
-      timing.add(timing_from_msg(m));
+      journal.add(m);
+      log_state(m);
+      if (resume.pending) {
+        if (resume.first_tick.empty()) {
+          resume.first_heard = Clock::now();
+        }
+        resume.first_tick.try_emplace(m.agent_id(), m.tick());
+      }
     }
     for (const msg::GroupDecision& m : released.group_decisions) {
       timing.count_group_decision();
@@ -107,9 +193,42 @@ int run_supervisor(const SupervisorOptions& o) {
       }
     }
     for (const msg::Event& m : released.events) {
-      std::uint32_t index = 0;
-      const sim::EventRecord e = app::event_from_msg(m, &index);
-      as.add_event(e.tick, index, e, index >= app::kFaultEventIndexBase);
+      journal.add(m);
+      log_event(m);
+    }
+    if (resume.pending && !resume.first_tick.empty()) {
+      std::vector<guidance::AgentId> unheard;
+      for (const guidance::AgentSpec& a : ls.s.agents) {
+        if (as.expected(a.id) && resume.first_tick.count(a.id) == 0) {
+          unheard.push_back(a.id);
+        }
+      }
+      if (unheard.empty() || seconds_since(resume.first_heard) > kResumeListenS) {
+        std::uint64_t from = as.next_tick();
+        for (const auto& [id, k] : resume.first_tick) {
+          (void)id;
+          from = std::max(from, k);
+        }
+        for (guidance::AgentId id : unheard) {
+          std::printf(
+              "supervisor: agent %u not heard since the restart: its rows end at tick %llu\n", id,
+              static_cast<unsigned long long>(from));
+          as.mark_lost(id, from);
+        }
+        if (from > as.next_tick()) {
+          journal.add(transport::JournalGap{as.next_tick(), from - 1});
+          std::printf(
+              "supervisor: ticks %llu..%llu were flown while no supervisor ran: named "
+              "missing in the run folder\n",
+              static_cast<unsigned long long>(as.next_tick()),
+              static_cast<unsigned long long>(from - 1));
+        }
+        as.skip_to(from, gap_why);
+        resume.pending = false;
+      }
+    }
+    if (!released.agent_states.empty() || !released.events.empty()) {
+      journal.flush();
     }
     // A lost agent is no longer expected from its last sample on: its rows end there.
     for (const agent::Loss& l : losses) {
@@ -169,6 +288,8 @@ int run_supervisor(const SupervisorOptions& o) {
   wo.plots = o.plots;
   wo.overwrite = o.force;
   sim::write_run_folder(o.out, rec, scenario::to_yaml(ls.s), wo);
+  std::error_code ec;
+  std::filesystem::remove(journal_file, ec);  // the run folder has everything now
   const nlohmann::json summary = sim::summarize(rec);
   if (!o.quiet) {
     std::cout << sim::text_summary(summary);

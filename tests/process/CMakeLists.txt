@@ -55,3 +55,18 @@ add_test(NAME process.fault_radar_kill
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_radar_kill.sh $<TARGET_FILE:skein>
                  ${_scen}/paper_split.yaml 34 27 --set goal.position_m=[1500,0,0])
 set_tests_properties(process.fault_radar_kill PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
+# The supervisor killed and restarted: the run folder names the missing ticks, the rest is
+# identical to skein sim.
+add_test(NAME process.fault_supervisor_restart
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_supervisor_restart.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 35 10 15 --set time.duration_s=35)
+set_tests_properties(process.fault_supervisor_restart PROPERTIES LABELS "process" TIMEOUT 300
+                     RUN_SERIAL TRUE)
+# A busy machine (two busy-looping processes per core on top of the swarm): no false loss, in
+# lockstep with a real kill, and in real time without one. (With 4 on 2 cores lockstep slowed to
+# 48 ticks/s: 20 s of flight instead of the whole scenario keeps the test short.)
+add_test(NAME process.no_false_loss_under_load
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_false_loss_under_load.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 36 4 10 --set time.duration_s=20)
+set_tests_properties(process.no_false_loss_under_load PROPERTIES LABELS "process" TIMEOUT 400
+                     RUN_SERIAL TRUE)

@@ -7,9 +7,18 @@
   define every profile named here (copy this file and edit it).
 
   Participant profiles
-    skein_participant  shared memory + UDPv4 on every interface: runs on one host or a network.
-    skein_loopback     shared memory + UDPv4 on 127.0.0.1 only: tests; traffic stays on loopback.
-  Both: a participant lease of 4 s announced every 0.5 s (Fast DDS defaults are 20 s and 3 s: a
+    skein_participant      UDPv4 on every interface: runs on one host or a network (default).
+    skein_loopback         UDPv4 on 127.0.0.1 only (--loopback): tests; traffic stays on loopback.
+    skein_participant_shm  the same plus shared memory (--shm), and
+    skein_loopback_shm     with --loopback --shm.
+  UDP is the default because Skein kills processes on purpose. A process SIGKILLed while it
+  holds a shared-memory port leaves the port inoperative: every writer that sends to it blocks in
+  the port's health check (measured: healthy agents silent for 2-4 s after the supervisor was
+  killed, so the radar declared all five lost), and a process restarted on the same port could
+  stay deaf (a restarted supervisor matched no writer in 1 of 6 runs). Over UDP a dead peer's
+  datagrams are simply dropped. Shared memory is about 17 % faster in lockstep (5 agents, 2
+  cores); use it (--shm) for runs without faults.
+  All: a participant lease of 4 s announced every 0.5 s (Fast DDS defaults are 20 s and 3 s: a
   late joiner waited up to 3 s to be discovered, a dead process lingered 20 s), and 5 initial
   announcements 100 ms apart.
 
@@ -65,7 +74,6 @@
           </discovery_config>
         </builtin>
         <userTransports>
-          <transport_id>skein_shm</transport_id>
           <transport_id>skein_udp</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -73,6 +81,63 @@
     </participant>
 
     <participant profile_name="skein_loopback">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>4</sec>
+              <nanosec>0</nanosec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>0</sec>
+              <nanosec>500000000</nanosec>
+            </leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period>
+                <sec>0</sec>
+                <nanosec>100000000</nanosec>
+              </period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+        <userTransports>
+          <transport_id>skein_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="skein_participant_shm">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>4</sec>
+              <nanosec>0</nanosec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>0</sec>
+              <nanosec>500000000</nanosec>
+            </leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period>
+                <sec>0</sec>
+                <nanosec>100000000</nanosec>
+              </period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+        <userTransports>
+          <transport_id>skein_shm</transport_id>
+          <transport_id>skein_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="skein_loopback_shm">
       <rtps>
         <builtin>
           <discovery_config>

@@ -5,7 +5,8 @@ add_executable(transport_test
   convert_test.cpp
   receive_gate_test.cpp
   mailbox_test.cpp
-  profiles_test.cpp)
+  profiles_test.cpp
+  journal_test.cpp)
 target_link_libraries(transport_test PRIVATE skein_transport GTest::gtest_main skein_warnings)
 gtest_discover_tests(transport_test PROPERTIES LABELS "unit" TIMEOUT 60 DISCOVERY_TIMEOUT 60)
 

@@ -1,6 +1,7 @@
-// In-process DDS tests: two participants in one binary on the loopback profile, a domain id
-// derived from the PID, topics suffixed per test. Every wait has a hard timeout; nothing sleeps
-// to synchronise. Each test deletes its participants and then checks that none of this
+// In-process DDS tests: two participants in one binary on the loopback profile with shared
+// memory (skein_loopback_shm: what --shm runs use; the process tests cover the UDP default), a
+// domain id derived from the PID, topics suffixed per test. Every wait has a hard timeout; nothing
+// sleeps to synchronise. Each test deletes its participants and then checks that none of this
 // process's shared-memory files is left in /dev/shm.
 #include <spawn.h>
 #include <sys/wait.h>
@@ -195,20 +196,36 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
   EXPECT_EQ(disc.initial_announcements.count, 5U);
   EXPECT_EQ(disc.initial_announcements.period, Duration_t(0, 100000000));
   EXPECT_FALSE(pq.transport().use_builtin_transports);
-  ASSERT_EQ(pq.transport().user_transports.size(), 2U);
+  // skein_loopback_shm (the fixture's): shared memory and UDP on 127.0.0.1 only; skein_loopback,
+  // the default: UDP on 127.0.0.1 only (no shared memory, see the XML). Test traffic stays on
+  // loopback.
+  auto transports = [](const dds::DomainParticipantQos& q, bool* shm, bool* udp_loopback_only) {
+    *shm = false;
+    *udp_loopback_only = false;
+    for (const auto& t : q.transport().user_transports) {
+      if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) {
+        *shm = true;
+      }
+      if (auto udp =
+              std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+        *udp_loopback_only = udp->interfaceWhiteList == std::vector<std::string>{"127.0.0.1"};
+      }
+    }
+    return q.transport().user_transports.size();
+  };
   bool shm = false;
   bool udp_loopback_only = false;
-  for (const auto& t : pq.transport().user_transports) {
-    if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) {
-      shm = true;
-    }
-    if (auto udp =
-            std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
-      udp_loopback_only = udp->interfaceWhiteList == std::vector<std::string>{"127.0.0.1"};
-    }
-  }
+  EXPECT_EQ(transports(pq, &shm, &udp_loopback_only), 2U);
   EXPECT_TRUE(shm);
-  EXPECT_TRUE(udp_loopback_only);  // skein_loopback: test traffic stays on 127.0.0.1
+  EXPECT_TRUE(udp_loopback_only);
+  {
+    ParticipantOptions udp = options("test", 2);
+    udp.profile = std::string(kLoopbackProfile);
+    Participant pu(udp);
+    EXPECT_EQ(transports(pu.participant_qos(), &shm, &udp_loopback_only), 1U);
+    EXPECT_FALSE(shm);
+    EXPECT_TRUE(udp_loopback_only);
+  }
 
   const Duration_t half_s(0, 500000000);
   const Duration_t one_s(1, 0);
@@ -370,7 +387,7 @@ TEST(DdsChild, DISABLED_WriterUntilKilled) {
   }
   ParticipantOptions o;
   o.domain_id = std::atoi(domain);
-  o.profile = std::string(kLoopbackProfile);
+  o.profile = std::string(kLoopbackShmProfile);
   o.role = "agent";
   o.id = 5;
   o.topic_suffix = suffix;

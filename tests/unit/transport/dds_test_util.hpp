@@ -50,7 +50,7 @@ inline ParticipantOptions loopback(const std::string& role, std::uint32_t id,
                                    const std::string& tag) {
   ParticipantOptions o;
   o.domain_id = test_domain();
-  o.profile = std::string(kLoopbackProfile);
+  o.profile = std::string(kLoopbackShmProfile);  // the in-process tests also check SHM cleanup
   o.role = role;
   o.id = id;
   o.topic_suffix = "_" + std::to_string(::getpid()) + "_" + tag;

@@ -43,6 +43,7 @@ struct CommonOptions {
   std::int64_t start_at_ns = 0;  // real time: tick 0 at this CLOCK_REALTIME instant; 0: agreed
   int domain_id = 0;
   bool loopback = false;            // the loopback-only participant profile (tests)
+  bool shm = false;                 // shared memory as well as UDP (the *_shm profiles)
   double startup_timeout_s = 30.0;  // discovery wait before tick 0
   double stall_timeout_s = 20.0;    // a lockstep tick that waits longer is an error
 };

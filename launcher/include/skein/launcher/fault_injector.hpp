@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,15 @@ namespace skein::launcher {
 
 class FaultInjector {
  public:
-  // Throws std::invalid_argument for a fault the launcher cannot carry out (restart: not yet).
+  // Throws std::invalid_argument for a fault the launcher cannot carry out (restart of an agent
+  // or of the radar: not yet).
   FaultInjector(const app::CommonOptions& common, const app::LoadedScenario& ls);
+
+  // How to start `process` again for a restart fault: the new child is named
+  // restarted_name(process). restart kills the process if it still runs, waits until it is
+  // reaped, then starts argv.
+  void restartable(const std::string& process, std::vector<std::string> argv);
+  static std::string restarted_name(const std::string& process) { return process + " (restarted)"; }
 
   bool empty() const { return faults_.empty(); }
   // Reads the swarm's progress and fires every fault that is due. Call often.
@@ -45,7 +53,8 @@ class FaultInjector {
     std::uint64_t fired_tick = 0;
     std::int64_t fired_ns = 0;
     pid_t pid = -1;
-    bool resumed = false;  // stop: SIGCONT sent
+    bool resumed = false;  // stop: SIGCONT sent; restart: started again
+    pid_t new_pid = -1;    // restart: the new process
     std::vector<Detection> detections;
   };
   void pump();
@@ -55,6 +64,7 @@ class FaultInjector {
   transport::Participant part_;
   transport::Reader<msg::AgentState> states_r_;
   transport::Reader<msg::Event> events_r_;
+  std::map<std::string, std::vector<std::string>> restart_argv_;
   std::uint64_t tick_ = 0;  // the newest tick any agent reached
   std::vector<transport::Sample<msg::AgentState>> states_;
   std::vector<transport::Sample<msg::Event>> events_;

@@ -4,7 +4,10 @@
 // one row per case: detection latency (SIGKILL → each survivor's agent_lost event, wall clock),
 // reconfiguration (simulated time from the kill to the group's member_lost / leader_changed),
 // the minimum separations, and the outcome (survivors at the goal, no violation, a new leader when
-// the leader died). Ends with detection latency p50/p99 over the matrix. Writes faults.csv.
+// the leader died), and the false losses: agent_lost reports of another agent than the one killed,
+// radar_silent reports (the radar was never killed). Ends with detection latency p50/p99 and the
+// false losses over the matrix. Writes faults.csv. --cpu-load N keeps N busy-looping processes
+// running meanwhile, to test that a loaded machine gives no false loss.
 #pragma once
 
 #include <string>
@@ -20,6 +23,7 @@ struct FaultsMatrixOptions {
   bool keep = false;          // keep every case's run folder
   std::vector<std::string> agents;   // restrict to these agent ids (default all)
   std::vector<std::string> moments;  // restrict to before|during|after (default all three)
+  int cpu_load = 0;                  // busy-looping processes kept running through the matrix
   std::string self_exe;
 };
 

@@ -59,6 +59,20 @@ class ProcessGroup {
   sigset_t old_mask_{};
 };
 
+// N processes that only burn CPU (load for tests), forked now; they die with the caller's thread
+// (PR_SET_PDEATHSIG) if it ends without stopping them. Stopped, by PID, and reaped when this goes.
+class CpuLoad {
+ public:
+  explicit CpuLoad(int n);
+  ~CpuLoad();
+  CpuLoad(const CpuLoad&) = delete;
+  CpuLoad& operator=(const CpuLoad&) = delete;
+  std::size_t size() const { return pids_.size(); }
+
+ private:
+  std::vector<pid_t> pids_;
+};
+
 // Names of the Fast DDS files in /dev/shm now.
 std::set<std::string> shm_files();
 // Removes the Fast DDS files of /dev/shm that appeared since `before` and that no process holds

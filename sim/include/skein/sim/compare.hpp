@@ -27,14 +27,18 @@ struct CompareResult {
   std::vector<ColumnDiff> columns;
   std::uint64_t rows_a = 0;
   std::uint64_t rows_b = 0;
+  std::uint64_t rows_skipped = 0;  // skip_missing: rows of both files left out
 
   // Same shape and no column differs.
   bool identical() const;
 };
 
-// Compares run_a/states.csv with run_b/states.csv. Throws std::runtime_error when a file cannot
-// be read.
-CompareResult compare_runs(const std::string& run_a, const std::string& run_b);
+// Compares run_a/states.csv with run_b/states.csv. With skip_missing, the rows of the ticks that
+// either run folder names missing (summary.json "missing": a supervisor that was down) are left
+// out of both, so that the rest can be checked complete. Throws std::runtime_error when a file
+// cannot be read.
+CompareResult compare_runs(const std::string& run_a, const std::string& run_b,
+                           bool skip_missing = false);
 
 // The result as a table for the command line.
 std::string format_compare(const CompareResult& r);

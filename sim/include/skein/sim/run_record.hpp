@@ -62,6 +62,14 @@ struct EventRecord {
   std::string detail;
 };
 
+// Ticks first..last (inclusive) that are not in a distributed run's record, and why (the
+// supervisor was down: nobody logged them).
+struct MissingTicks {
+  std::uint64_t first_tick = 0;
+  std::uint64_t last_tick = 0;
+  std::string why;
+};
+
 struct RunRecord {
   scenario::Scenario scenario;
   std::string scenario_hash;
@@ -75,6 +83,8 @@ struct RunRecord {
   // Distributed runs only (null otherwise): the timing report of the supervisor (time mode,
   // state ages, missed deadlines, ticks/s, launch to first tick), summary.json's "timing".
   nlohmann::json timing;
+  // Holes in the record (distributed runs only): summary.json's "missing".
+  std::vector<MissingTicks> missing;
 };
 
 }  // namespace skein::sim

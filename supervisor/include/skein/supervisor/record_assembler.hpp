@@ -38,6 +38,10 @@ class RecordAssembler {
                  bool keep_if_late = false);
   // The agent is no longer expected from tick `tick` on (lost, or its run ended).
   void mark_lost(guidance::AgentId id, std::uint64_t tick);
+  // Ticks next_tick() .. tick − 1 will never come (nobody logged them: the supervisor was down):
+  // records them as missing (RunRecord::missing and a supervisor_gap event, with why) and goes
+  // on at `tick`. Nothing happens when tick <= next_tick().
+  void skip_to(std::uint64_t tick, const std::string& why);
 
   // Appends every complete tick; returns how many were appended.
   std::size_t flush();
@@ -45,6 +49,8 @@ class RecordAssembler {
   sim::RunRecord finish();
 
   std::uint64_t next_tick() const { return next_tick_; }
+  // Whether rows of the agent are still expected (it is not lost).
+  bool expected(guidance::AgentId id) const { return lost_from_.count(id) == 0; }
   const std::vector<Gap>& gaps() const { return gaps_; }
   const sim::RunRecord& record() const { return record_; }
   // Minimum distance so far (for live status) [m].
@@ -61,6 +67,7 @@ class RecordAssembler {
   std::map<std::uint64_t, std::map<guidance::AgentId, agent::PeerState>> samples_;
   std::map<std::uint64_t, std::map<std::uint32_t, sim::EventRecord>> events_;
   std::map<guidance::AgentId, std::uint64_t> lost_from_;
+  std::set<std::string> late_events_;  // fault events logged after their tick (deduplicated)
   std::uint64_t next_tick_ = 0;
   sim::RunRecord record_;
   sim::ViolationMonitor monitor_;

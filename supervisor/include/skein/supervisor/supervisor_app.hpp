@@ -1,6 +1,7 @@
 // `skein supervisor --scenario FILE --out DIR …`: reads every agent's states and group events,
 // prints live status, flags violations as they happen, and writes the same run folder as
-// `skein sim` (RecordAssembler + sim::write_run_folder).
+// `skein sim` (RecordAssembler + sim::write_run_folder). It can be killed and restarted with
+// --resume: see SupervisorOptions::resume.
 #pragma once
 
 #include <string>
@@ -17,7 +18,15 @@ struct SupervisorOptions {
   bool quiet = false;  // no live status
   std::int64_t launched_at_ns =
       0;  // when the launcher started the run (CLOCK_REALTIME; 0: unknown)
+  // Carry on from the journal (journal_path(out)) of a supervisor that was killed: the ticks
+  // flown while none ran are named in the run folder (summary.json "missing", a supervisor_gap
+  // event), everything else is complete.
+  bool resume = false;
 };
+
+// Every sample the supervisor logs goes first to this journal beside the run folder ("DIR" →
+// "DIR.journal"); it is removed once the run folder is written.
+std::string journal_path(const std::string& out);
 
 // 0 ok, 3 a violation was logged, 2 bad input, 1 failure (gaps are reported in the folder).
 int run_supervisor(const SupervisorOptions& o);

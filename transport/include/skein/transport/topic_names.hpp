@@ -28,8 +28,11 @@ inline constexpr std::string_view kEventTopic = "skein/event";
 inline constexpr std::string_view kControlTopic = "skein/control";
 
 // Participant profiles of transport/qos/skein_profiles.xml.
-inline constexpr std::string_view kParticipantProfile = "skein_participant";  // SHM + UDPv4
-inline constexpr std::string_view kLoopbackProfile = "skein_loopback";  // SHM + UDPv4 on 127.0.0.1
+inline constexpr std::string_view kParticipantProfile = "skein_participant";  // UDPv4
+inline constexpr std::string_view kLoopbackProfile = "skein_loopback";        // UDPv4 on 127.0.0.1
+// The same with shared memory as well (faster on one host; see the XML for why not by default).
+inline constexpr std::string_view kParticipantShmProfile = "skein_participant_shm";
+inline constexpr std::string_view kLoopbackShmProfile = "skein_loopback_shm";
 
 namespace detail {
 struct TopicNames {
