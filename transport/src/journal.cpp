@@ -97,8 +97,8 @@ JournalContents read_journal(const std::string& path) {
     std::memcpy(head, all.data() + at, sizeof head);
     const std::string where = path + " at byte " + std::to_string(at);
     if (head[1] > kMaxRecord) {
-      throw std::runtime_error(where + ": not a journal record (length " +
-                               std::to_string(head[1]) + ")");
+      throw std::runtime_error(where + ": not a journal record (length " + std::to_string(head[1]) +
+                               ")");
     }
     if (all.size() - at - sizeof head < head[1]) {
       out.truncated_bytes = all.size() - at;

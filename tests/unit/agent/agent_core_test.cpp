@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "skein/sim/simulator.hpp"
+#include "skein/sim/summary.hpp"
 #include "skein/supervisor/record_assembler.hpp"
 
 namespace skein::agent {
@@ -151,6 +152,57 @@ TEST(RecordAssembler, RebuildsTheSimulatorRecordFromSamples) {
   }
   ASSERT_EQ(got.separations.size(), rec.separations.size());
   EXPECT_EQ(got.separations.back().obstacle_distance, rec.separations.back().obstacle_distance);
+}
+
+// A supervisor that was down: the samples of ticks 1000..1599 never reach it. skip_to names
+// that interval (RunRecord::missing, one supervisor_gap event) and every other tick is the
+// simulator's; a fault event heard twice (transient-local, after a restart) is kept once.
+TEST(RecordAssembler, NamesTheTicksNobodyLoggedAndKeepsTheRest) {
+  const scenario::Scenario s = load("paper_split", {"time.duration_s=20"});
+  const sim::RunRecord rec = sim::Simulator(s).run();
+  const std::vector<PeerState> pub = fly_replicated(s, 7, nullptr);
+  supervisor::RecordAssembler as(s);
+  constexpr std::uint32_t kFaultIndex = 1U << 20U;  // as app::kFaultEventIndexBase
+  for (const PeerState& p : pub) {
+    if (p.tick < 1000) {
+      as.add_state(p);
+    }
+  }
+  as.flush();
+  EXPECT_EQ(as.next_tick(), 999U);  // tick 999 needs the samples of tick 1000 too
+  sim::EventRecord lost;
+  lost.type = "agent_lost";
+  lost.detail = "by agent 2";
+  as.add_event(10, kFaultIndex, lost, true);
+  as.add_event(10, kFaultIndex, lost, true);  // heard again after a restart
+  as.skip_to(1600, "the supervisor was down");
+  as.skip_to(1500, "ignored: behind");
+  for (const PeerState& p : pub) {
+    if (p.tick >= 1600) {
+      as.add_state(p);
+    }
+  }
+  const sim::RunRecord got = as.finish();
+  EXPECT_TRUE(as.gaps().empty());
+  ASSERT_EQ(got.missing.size(), 1U);
+  EXPECT_EQ(got.missing[0].first_tick, 999U);
+  EXPECT_EQ(got.missing[0].last_tick, 1599U);
+  std::size_t gap_events = 0;
+  std::size_t lost_events = 0;
+  for (const sim::EventRecord& e : got.events) {
+    gap_events += e.type == "supervisor_gap" ? 1U : 0U;
+    lost_events += e.type == "agent_lost" ? 1U : 0U;
+  }
+  EXPECT_EQ(gap_events, 1U);
+  EXPECT_EQ(lost_events, 1U);
+  const std::size_t n = s.agents.size();
+  ASSERT_EQ(got.states.size(), rec.states.size() - 601 * n);
+  for (std::size_t i = 0; i < got.states.size(); ++i) {
+    const std::size_t j = got.states[i].tick < 999 ? i : i + 601 * n;
+    ASSERT_EQ(got.states[i].tick, rec.states[j].tick) << i;
+    ASSERT_EQ(got.states[i].state.p_W, rec.states[j].state.p_W) << i;
+  }
+  EXPECT_EQ(sim::summarize(got)["overall"]["complete"], false);
 }
 
 TEST(AgentCore, BarrierWaitsForEveryLiveAgentAndTheRadar) {

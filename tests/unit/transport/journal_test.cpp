@@ -1,10 +1,11 @@
 #include "skein/transport/journal.hpp"
 
-#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 namespace skein::transport {
 namespace {
