@@ -124,6 +124,12 @@ class AgentProcess {
       if (p.tick == 0) {
         latest_tick0_ns_ = std::max(latest_tick0_ns_, p.publish_ns);
       }
+      if (p.rejoin_request && p.id != o_.id && watch_.lost(p.id)) {
+        core_.request_rejoin(p.id);  // only the coordinator's core answers
+      }
+      if (p.rejoin_agent == o_.id && rejoining_ && p.rejoin_tick > core_.tick()) {
+        rejoin_offer_ = p;
+      }
       core_.offer_state(p);
     }
     for (const msg::RadarTrack& m : released_.radar_tracks) {
@@ -132,7 +138,9 @@ class AgentProcess {
     }
     for (const msg::GroupDecision& m : released_.group_decisions) {
       const transport::GroupDecisionValues v = transport::from_msg(m);
-      if (v.group.leader != o_.id) {
+      // An agent that rejoined knows only its own group: it cannot check the others'; one that
+      // is rejoining never computed the ticks those decisions are about.
+      if (v.group.leader != o_.id && !core_.partial_table() && !rejoining_) {
         pending_decisions_.push_back(v);
       }
     }
@@ -249,12 +257,13 @@ class AgentProcess {
       return false;
     }
     // Each group event is published once, by the leader of the group it names.
+    const std::uint32_t base = core_.partial_table() ? app::kRejoinedEventIndexBase : 0U;
     for (std::size_t i = 0; i < r.events.size(); ++i) {
       if (r.events[i].leader == o_.id) {
-        app::write_reliably(
-            event_w_,
-            app::to_msg(sim::to_record(r.events[i], k), ls_, who_, static_cast<std::uint32_t>(i)),
-            o_.common.stall_timeout_s);
+        app::write_reliably(event_w_,
+                            app::to_msg(sim::to_record(r.events[i], k), ls_, who_,
+                                        base + static_cast<std::uint32_t>(i)),
+                            o_.common.stall_timeout_s);
       }
     }
     for (const guidance::Group* g : check_.record(k, core_.groups(), o_.id)) {
@@ -295,19 +304,58 @@ class AgentProcess {
       const std::uint64_t gen = wake_->generation();
       pump();
       // In lockstep no peer can be more than one tick ahead of us, unless it stopped waiting for
-      // us: we were frozen (SIGSTOP) or cut off longer than the lease and declared lost.
-      if (newest_peer_tick_ > core_.tick() + 1) {
+      // us: we were frozen (SIGSTOP) or cut off longer than the lease and declared lost. Then we
+      // ask to rejoin, and wait for the coordinator's answer without stepping.
+      if (!rejoining_ && newest_peer_tick_ > core_.tick() + 1 && last_written_) {
         std::fprintf(stderr,
                      "%s: the swarm is at tick %llu and this agent at %llu: it was declared lost "
-                     "while frozen or cut off; leaving the run (rejoining is not implemented)\n",
+                     "while frozen or cut off; asking to rejoin\n",
                      who_.c_str(), static_cast<unsigned long long>(newest_peer_tick_),
                      static_cast<unsigned long long>(core_.tick()));
-        return kExitLeftBehind;
+        rejoining_ = true;
+        rejoin_asked_ = Clock::now();
+        pending_decisions_.clear();           // about ticks this agent will never compute
+        last_written_->rejoin_request(true);  // keep_alive() writes it again until answered
+        state_w_.write(*last_written_);
+        last_assert_ = Clock::now();
+      }
+      if (rejoining_) {
+        if (rejoin_offer_) {
+          const PeerState first =
+              core_.rejoin_self(rejoin_offer_->rejoin_tick, rejoin_offer_->rejoin_group);
+          std::fprintf(stderr,
+                       "%s: rejoining at tick %llu as group %u of its own (answered by agent %u); "
+                       "flew blind on its last command until then\n",
+                       who_.c_str(), static_cast<unsigned long long>(first.tick),
+                       rejoin_offer_->rejoin_group, rejoin_offer_->id);
+          rejoining_ = false;
+          rejoin_offer_.reset();
+          if (!write_state(first, {})) {
+            return 1;
+          }
+          tick_started = Clock::now();
+        } else {
+          if (seconds_since(rejoin_asked_) > o_.common.stall_timeout_s) {
+            std::fprintf(stderr, "%s: no answer to the rejoin request in %.0f s: leaving the run\n",
+                         who_.c_str(), o_.common.stall_timeout_s);
+            return kExitLeftBehind;
+          }
+          keep_alive();
+          wake_->wait_for_change(gen, std::chrono::milliseconds(20));
+          continue;
+        }
       }
       bool progressed = false;
       while (core_.ready(watch_.live(), radar_live_)) {
         const std::uint64_t k = core_.tick();
         const StepResult r = core_.step(watch_.live(), radar_live_);
+        for (guidance::AgentId id : core_.take_rejoined()) {
+          watch_.revive(id);
+          if (id != o_.id) {
+            std::fprintf(stderr, "%s: agent %u rejoined at tick %llu, as a group of its own\n",
+                         who_.c_str(), id, static_cast<unsigned long long>(k));
+          }
+        }
         if (!publish(k, r, app::timing_of(r, app::realtime_ns(), k))) {
           return 1;
         }
@@ -392,6 +440,9 @@ class AgentProcess {
   Clock::time_point last_assert_ = Clock::now();
   std::uint32_t fault_events_ = 0;
   std::uint64_t newest_peer_tick_ = 0;
+  bool rejoining_ = false;  // declared lost, asked to rejoin, not answered yet
+  Clock::time_point rejoin_asked_{};
+  std::optional<PeerState> rejoin_offer_;  // the coordinator's answer
   std::optional<msg::AgentState> last_written_;
   std::vector<transport::ReaderEvent> events_;
   DecisionCheck check_;

@@ -72,10 +72,68 @@ void AgentCore::offer_tracks(std::uint64_t tick, const guidance::TrackSet& track
   inbox_[tick].tracks[tracks.agent_id] = TimedTracks{tracks, publish_ns, tick};
 }
 
-std::vector<guidance::AgentId> AgentCore::missing(const std::set<guidance::AgentId>& live,
+std::set<guidance::AgentId> AgentCore::effective(const std::set<guidance::AgentId>& live) const {
+  std::set<guidance::AgentId> out = live;
+  for (const auto& [id, rj] : rejoins_) {
+    if (rj.tick == tick_) {
+      out.insert(id);  // the app revives it in its PeerWatch after this step (take_rejoined)
+    }
+  }
+  return out;
+}
+
+std::vector<guidance::AgentId> AgentCore::take_rejoined() {
+  std::vector<guidance::AgentId> out;
+  out.swap(rejoined_);
+  return out;
+}
+
+void AgentCore::request_rejoin(guidance::AgentId id) {
+  if (guidance_.index_of(id) >= 0 && id != self_ && rejoins_.count(id) == 0) {
+    rejoin_requests_.insert(id);
+  }
+}
+
+void AgentCore::read_announcements(const TickInbox& box) {
+  for (const auto& [id, st] : box.states) {
+    (void)id;
+    const guidance::AgentId who = st.rejoin_agent;
+    if (who == guidance::kNoAgent || st.rejoin_tick <= tick_ || rejoins_.count(who) > 0) {
+      continue;
+    }
+    rejoins_[who] = Rejoin{st.rejoin_tick, st.rejoin_group};
+    table_.next_id = std::max(table_.next_id, st.rejoin_group + 1);  // reserved now, by all
+    rejoin_requests_.erase(who);
+  }
+}
+
+PeerState AgentCore::rejoin_self(std::uint64_t tick, guidance::GroupId group) {
+  for (std::uint64_t k = tick_; k < tick && !own_arrived_; ++k) {
+    own_ = guidance_.model(self_index_).step(own_, last_command_);
+  }
+  table_ = guidance::GroupTable{};
+  table_.next_id = group;
+  partial_table_ = true;
+  rejoin_requests_.clear();
+  rejoins_.clear();
+  rejoins_[self_] = Rejoin{tick, group};
+  inbox_.erase(inbox_.begin(), inbox_.lower_bound(tick));
+  tick_ = tick;
+  PeerState p;
+  p.id = self_;
+  p.tick = tick;
+  p.t = static_cast<double>(tick) * scenario_.dt;
+  p.state = own_;
+  p.command = last_command_;
+  p.arrived = own_arrived_;
+  return p;
+}
+
+std::vector<guidance::AgentId> AgentCore::missing(const std::set<guidance::AgentId>& live_in,
                                                   bool radar_live) const {
   std::vector<guidance::AgentId> out;
   const auto it = inbox_.find(tick_);
+  const std::set<guidance::AgentId> live = effective(live_in);
   for (guidance::AgentId id : live) {
     const bool have_state = it != inbox_.end() && it->second.states.count(id) > 0;
     const bool have_tracks = !radar_live || (it != inbox_.end() && it->second.tracks.count(id) > 0);
@@ -95,9 +153,12 @@ bool AgentCore::ready(const std::set<guidance::AgentId>& live, bool radar_live) 
   return missing(live, radar_live).empty();
 }
 
-StepResult AgentCore::step(const std::set<guidance::AgentId>& live, bool radar_live) {
+StepResult AgentCore::step(const std::set<guidance::AgentId>& live_in, bool radar_live) {
   const std::size_t n = ids_.size();
   TickInbox& box = inbox_[tick_];
+  read_announcements(box);
+  const std::set<guidance::AgentId> live = effective(live_in);
+  live_at_step_ = live;
   std::vector<guidance::AgentSnapshot> agents(n);
   std::vector<guidance::TrackSet> tracks(n);
   std::vector<std::int64_t> state_ns(n, 0);
@@ -204,6 +265,19 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
   const std::uint64_t k = tick_;
   const double t = static_cast<double>(k) * scenario_.dt;
   const guidance::StepInput in{k, t, agents, tracks};
+  for (auto it = rejoins_.begin(); it != rejoins_.end();) {
+    if (it->second.tick != k) {
+      ++it;
+      continue;
+    }
+    const int idx = guidance_.index_of(it->first);
+    if (idx >= 0 && agents[static_cast<std::size_t>(idx)].alive) {  // not lost again meanwhile
+      table_ = guidance_.rejoin(table_, it->first, it->second.group, t, &r.events);
+      rejoined_.push_back(it->first);
+      partial_.insert(it->first);
+    }
+    it = rejoins_.erase(it);
+  }
   table_ = guidance_.update_groups(table_, in, &r.events);
   const guidance::Group* mine = nullptr;
   for (const guidance::Group& g : table_.groups) {
@@ -236,6 +310,28 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
   for (const guidance::ObstacleTrack& tr : tracks[self_index_].tracks) {
     p.zeta = p.zeta || tr.zeta;
   }
+  // The coordinator answers one pending rejoin request per tick (lockstep: live_at_step_ is this
+  // step's live set; empty in real time, where rejoining is not supported).
+  // Agents that rejoined hold partial tables: they never coordinate (every core knows who they
+  // are, since every core applied the same rejoins).
+  guidance::AgentId coordinator = guidance::kNoAgent;
+  for (guidance::AgentId id : live_at_step_) {
+    if (partial_.count(id) == 0) {
+      coordinator = id;
+      break;
+    }
+  }
+  if (coordinator == self_) {
+    for (guidance::AgentId who : rejoin_requests_) {
+      if (live_at_step_.count(who) == 0 && rejoins_.count(who) == 0) {
+        p.rejoin_agent = who;
+        p.rejoin_tick = k + 1 + kRejoinLeadTicks;
+        p.rejoin_group = table_.next_id;
+        break;
+      }
+    }
+    rejoin_requests_.erase(p.rejoin_agent);
+  }
   if (r.finished) {
     p.tick = k + 1;
     p.t = static_cast<double>(k + 1) * scenario_.dt;
@@ -246,6 +342,7 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
     if (!own_arrived_) {
       own_ = guidance_.model(self_index_).step(own_, r.output.command);
       own_arrived_ = r.output.at_goal;
+      last_command_ = r.output.command;
     }
     p.tick = k + 1;
     p.t = static_cast<double>(k + 1) * scenario_.dt;

@@ -23,6 +23,12 @@ void PeerWatch::on_sample(guidance::AgentId id, const std::string& guid, std::ui
   p.final = p.final || final;
 }
 
+void PeerWatch::revive(guidance::AgentId id) {
+  if (lost_.erase(id) > 0) {
+    live_.insert(id);
+  }
+}
+
 std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,
                                               const std::string& guid, std::int64_t now_ns) {
   for (auto& [id, p] : peers_) {

@@ -177,6 +177,10 @@ msg::AgentState to_msg(const agent::PeerState& p, const LoadedScenario& ls,
   m.tick_lateness_us(timing.lateness_us);
   m.deadline_missed(timing.deadline_missed);
   m.decision_mismatches(timing.decision_mismatches);
+  m.rejoin_request(p.rejoin_request);
+  m.rejoin_agent(p.rejoin_agent);
+  m.rejoin_tick(p.rejoin_tick);
+  m.rejoin_group(p.rejoin_group);
   return m;
 }
 
@@ -199,6 +203,10 @@ agent::PeerState peer_from_msg(const msg::AgentState& m) {
   p.dg = v.dg;
   p.zeta = v.zeta;
   p.publish_ns = m.publish_time_ns();
+  p.rejoin_request = m.rejoin_request();
+  p.rejoin_agent = m.rejoin_agent();
+  p.rejoin_tick = m.rejoin_tick();
+  p.rejoin_group = m.rejoin_group();
   return p;
 }
 

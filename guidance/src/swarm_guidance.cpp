@@ -213,6 +213,36 @@ GroupTable SwarmGuidance::initial_groups() const {
   return t;
 }
 
+GroupTable SwarmGuidance::rejoin(const GroupTable& prev, AgentId agent, GroupId id, double t,
+                                 std::vector<GuidanceEvent>* events) const {
+  if (index_of(agent) < 0) {
+    return prev;
+  }
+  for (const Group& g : prev.groups) {
+    if (g.id == id || std::find(g.members.begin(), g.members.end(), agent) != g.members.end()) {
+      return prev;
+    }
+  }
+  Group g;
+  g.id = id;
+  g.leader = agent;
+  g.members = {agent};
+  g.mode = GroupMode::kCruise;
+  g.mode_since = kNever;
+  g.goal_W = group_goal(agent);
+  g.epoch = 1;
+  refresh_limits(g);
+  GroupTable out = prev;
+  out.groups.insert(std::upper_bound(out.groups.begin(), out.groups.end(), id,
+                                     [](GroupId v, const Group& x) { return v < x.id; }),
+                    g);
+  out.next_id = std::max(out.next_id, id + 1);
+  GuidanceEvent e = make_event(EventType::kRejoined, g, t);
+  e.detail = "agent=" + std::to_string(agent);
+  emit(events, e);
+  return out;
+}
+
 SwarmGuidance::Knowledge SwarmGuidance::gather(const Group& g, const StepInput& in) const {
   Knowledge k;
   for (AgentId m : g.members) {

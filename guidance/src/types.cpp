@@ -45,6 +45,8 @@ const char* to_string(EventType e) {
       return "member_lost";
     case EventType::kLeaderChanged:
       return "leader_changed";
+    case EventType::kRejoined:
+      return "agent_rejoined";
   }
   return "unknown";
 }

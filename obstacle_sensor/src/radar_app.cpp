@@ -91,6 +91,12 @@ int run_radar(const RadarOptions& o) {
     gate.release(now, released);
     for (const msg::AgentState& m : released.agent_states) {
       const agent::PeerState p = app::peer_from_msg(m);
+      if (p.rejoin_agent != guidance::kNoAgent) {
+        watch.revive(p.rejoin_agent);  // a lost agent rejoins: the radar runs until it ends too
+      }
+      if (p.rejoin_request) {
+        continue;  // a repeat of a lost agent's last sample: no new tracks
+      }
       if (p.final) {
         done.insert(p.id);
         continue;

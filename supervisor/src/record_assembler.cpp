@@ -42,10 +42,48 @@ void RecordAssembler::add_event(std::uint64_t tick, std::uint32_t index, const s
 }
 
 void RecordAssembler::mark_lost(guidance::AgentId id, std::uint64_t tick) {
-  const auto it = lost_from_.find(id);
-  if (it == lost_from_.end() || tick < it->second) {
-    lost_from_[id] = tick;
+  auto& spans = absent_[id];
+  if (!spans.empty() && (spans.back().second == UINT64_MAX || tick < spans.back().second)) {
+    // Lost already, or a loss reported after the rejoin that ended it: the same absence.
+    spans.back().first = std::min(spans.back().first, tick);
+  } else {
+    spans.emplace_back(tick, UINT64_MAX);
   }
+}
+
+void RecordAssembler::rejoin(guidance::AgentId id, std::uint64_t tick) {
+  auto& spans = absent_[id];
+  if (!spans.empty() && spans.back().second == UINT64_MAX) {
+    spans.back().second = std::max(tick, spans.back().first);
+    return;
+  }
+  if (!spans.empty() && spans.back().second >= tick) {
+    return;  // heard already
+  }
+  // Its loss has not reached us (yet): it is absent from the first tick whose row lacks it.
+  for (std::uint64_t k = next_tick_; k < tick; ++k) {
+    const auto here = samples_.find(k);
+    const auto after = samples_.find(k + 1);
+    if (here == samples_.end() || here->second.count(id) == 0 || after == samples_.end() ||
+        after->second.count(id) == 0) {
+      spans.emplace_back(k, tick);
+      return;
+    }
+  }
+}
+
+bool RecordAssembler::expected(guidance::AgentId id) const {
+  const auto it = absent_.find(id);
+  return it == absent_.end() || it->second.empty() || it->second.back().second != UINT64_MAX;
+}
+
+bool RecordAssembler::absent(guidance::AgentId id, std::uint64_t k) const {
+  const auto it = absent_.find(id);
+  if (it == absent_.end()) {
+    return false;
+  }
+  return std::any_of(it->second.begin(), it->second.end(),
+                     [k](const auto& span) { return k >= span.first && k < span.second; });
 }
 
 void RecordAssembler::skip_to(std::uint64_t tick, const std::string& why) {
@@ -77,8 +115,7 @@ bool RecordAssembler::complete(std::uint64_t k) const {
   const auto here = samples_.find(k);
   const auto after = samples_.find(k + 1);
   for (guidance::AgentId id : ids_) {
-    const auto lost = lost_from_.find(id);
-    if (lost != lost_from_.end() && k >= lost->second) {
+    if (absent(id, k)) {
       continue;
     }
     if (here == samples_.end() || here->second.count(id) == 0 || after == samples_.end() ||

@@ -107,7 +107,11 @@ int run_supervisor(const SupervisorOptions& o) {
       TimingSetup{app::to_string(o.common.mode), ls.s.dt, o.common.speedup, o.launched_at_ns});
 
   auto log_state = [&](const msg::AgentState& m) {
-    as.add_state(app::peer_from_msg(m));
+    const agent::PeerState p = app::peer_from_msg(m);
+    if (p.rejoin_agent != guidance::kNoAgent) {  // a lost agent is back from that tick on
+      as.rejoin(p.rejoin_agent, p.rejoin_tick);
+    }
+    as.add_state(p);
     timing.add(timing_from_msg(m));
   };
   auto log_event = [&](const msg::Event& m) {
@@ -178,6 +182,9 @@ int run_supervisor(const SupervisorOptions& o) {
     for (const msg::AgentState& m : released.agent_states) {
       journal.add(m);
       log_state(m);
+      if (m.rejoin_agent() != guidance::kNoAgent) {
+        watch.revive(m.rejoin_agent());
+      }
       if (resume.pending) {
         if (resume.first_tick.empty()) {
           resume.first_heard = Clock::now();

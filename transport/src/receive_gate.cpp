@@ -360,6 +360,11 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
                   "agent_state from " + who + ": obstacle " + std::to_string(m.dg_obstacle_id()) +
                       " is not in the scenario");
   }
+  if (!known_agent_or_none(m.rejoin_agent())) {
+    return reject(kStream, RejectReason::kUnknownAgent,
+                  "agent_state from " + who + ": rejoin of agent " +
+                      std::to_string(m.rejoin_agent()) + ", not in the scenario");
+  }
   const auto key = std::make_pair(m.agent_id(), m.incarnation());
   const auto it = agent_ticks_.find(key);
   if (it != agent_ticks_.end()) {
@@ -368,7 +373,7 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
                     "agent_state from " + who + ": tick " + std::to_string(m.tick()) +
                         " after tick " + std::to_string(it->second));
     }
-    if (m.tick() == it->second) {
+    if (m.tick() == it->second && !m.rejoin_request()) {  // a request repeats its tick
       return reject(kStream, RejectReason::kTickRepeated,
                     "agent_state from " + who + ": tick " + std::to_string(m.tick()) + " again");
     }

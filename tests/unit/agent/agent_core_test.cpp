@@ -205,6 +205,108 @@ TEST(RecordAssembler, NamesTheTicksNobodyLoggedAndKeepsTheRest) {
   EXPECT_EQ(sim::summarize(got)["overall"]["complete"], false);
 }
 
+// Agent 4 freezes at tick 300 (the others declare it lost at tick 301 and fly on), comes back
+// at tick 400 and asks to rejoin. The coordinator (agent 1) answers; every core, agent 4's
+// included, then holds the same table at every tick: {4} is a group of its own from the
+// announced tick, with one agent_rejoined event, and the run goes on to the end.
+TEST(AgentCore, AFrozenAgentRejoinsAsAGroupOfItsOwnWithTheSameTableEverywhere) {
+  const scenario::Scenario s = load("paper_split", {"time.duration_s=12"});
+  std::vector<AgentCore> cores;
+  for (const guidance::AgentSpec& a : s.agents) {
+    cores.emplace_back(s, a.id);
+  }
+  AgentCore& frozen = cores[3];
+  const guidance::RadarModel radar = sim::radar_model(s);
+  std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
+  std::vector<PeerState> current;
+  for (const AgentCore& c : cores) {
+    current.push_back(c.initial_state());
+  }
+  std::uint64_t rejoin_tick = 0;
+  guidance::GroupId rejoin_group = 0;
+  std::size_t rejoined_events = 0;
+  bool finished = false;
+  for (int guard = 0; guard < 5000 && !finished; ++guard) {
+    for (AgentCore& c : cores) {
+      for (const PeerState& p : current) {
+        c.offer_state(p);
+        c.offer_tracks(p.tick,
+                       guidance::radar_tracks(radar, p.id, p.state, s.obstacles, p.tick, p.t));
+      }
+    }
+    const std::uint64_t k = cores[0].tick();
+    if (k == 301) {
+      live.erase(4);  // the others' PeerWatch declared it lost
+    }
+    std::vector<PeerState> next;
+    if (k == 400) {
+      // Back: its request reaches every core (only the coordinator answers).
+      for (AgentCore& c : cores) {
+        if (&c != &frozen) {
+          c.request_rejoin(4);
+        }
+      }
+    }
+    for (AgentCore& c : cores) {
+      if (&c == &frozen && (k >= 301 && (rejoin_tick == 0 || k < rejoin_tick))) {
+        continue;  // frozen, or waiting for the answer
+      }
+      ASSERT_TRUE(c.ready(live, true)) << "agent " << c.self() << " at tick " << k;
+      const StepResult r = c.step(live, true);
+      for (const guidance::GuidanceEvent& e : r.events) {
+        rejoined_events += e.type == guidance::EventType::kRejoined && c.self() == 1 ? 1U : 0U;
+      }
+      for (guidance::AgentId id : c.take_rejoined()) {
+        if (id == 4 && c.self() == 1) {
+          live.insert(4);  // the app revives it in its PeerWatch
+        }
+      }
+      if (r.next.rejoin_agent == 4) {
+        EXPECT_EQ(rejoin_tick, 0U) << "announced twice";
+        EXPECT_EQ(c.self(), 1U);  // the coordinator: the smallest live id
+        rejoin_tick = r.next.rejoin_tick;
+        rejoin_group = r.next.rejoin_group;
+        EXPECT_EQ(rejoin_tick, k + 1 + AgentCore::kRejoinLeadTicks);
+      }
+      next.push_back(r.next);
+      finished = finished || r.finished;
+    }
+    if (rejoin_tick != 0 && frozen.tick() < rejoin_tick) {
+      // The answer came in the coordinator's sample: the frozen agent jumps to the rejoin tick.
+      const PeerState first = frozen.rejoin_self(rejoin_tick, rejoin_group);
+      EXPECT_EQ(first.tick, rejoin_tick);
+      EXPECT_TRUE(frozen.partial_table());
+      next.push_back(first);
+    }
+    // Every core that stepped holds the same groups (agent 4's: only its own).
+    for (const AgentCore& c : cores) {
+      if (&c == &frozen || c.tick() != cores[0].tick()) {
+        continue;
+      }
+      ASSERT_EQ(c.groups().groups.size(), cores[0].groups().groups.size()) << "tick " << k;
+      for (std::size_t g = 0; g < c.groups().groups.size(); ++g) {
+        EXPECT_EQ(c.groups().groups[g].members, cores[0].groups().groups[g].members);
+        EXPECT_EQ(c.groups().groups[g].mode, cores[0].groups().groups[g].mode);
+      }
+    }
+    if (frozen.tick() == cores[0].tick() && rejoin_tick != 0 && k >= rejoin_tick) {
+      ASSERT_EQ(frozen.groups().groups.size(), 1U);
+      const auto& theirs = cores[0].groups().groups;
+      const auto own = std::find_if(theirs.begin(), theirs.end(),
+                                    [](const guidance::Group& g) { return g.leader == 4; });
+      ASSERT_NE(own, theirs.end());
+      EXPECT_EQ(own->members, std::vector<guidance::AgentId>{4});
+      EXPECT_EQ(own->id, frozen.groups().groups[0].id);
+      EXPECT_EQ(own->mode, frozen.groups().groups[0].mode);
+    }
+    current = next;
+  }
+  EXPECT_TRUE(finished);
+  EXPECT_GT(rejoin_tick, 400U);
+  EXPECT_EQ(rejoined_events, 1U);
+  EXPECT_EQ(frozen.tick(), cores[0].tick());
+}
+
 TEST(AgentCore, BarrierWaitsForEveryLiveAgentAndTheRadar) {
   const scenario::Scenario s = load("paper_split");
   AgentCore c(s, 3);

@@ -210,3 +210,38 @@ TEST(SwarmGuidance, BadSpecThrows) {
 
 }  // namespace
 }  // namespace skein::guidance
+
+namespace skein::guidance {
+namespace {
+
+// A lost agent comes back as a group of its own: a new group {4} led by 4, in CRUISE, with the
+// id given, inserted in id order; next_id moves past it; one agent_rejoined event. An agent still
+// in a group, an unknown agent or an id in use change nothing.
+TEST(SwarmGuidance, ARejoinedAgentIsAGroupOfItsOwn) {
+  const SwarmGuidance g(five_uav_spec());
+  GroupTable t = g.initial_groups();
+  t.groups.front().members = {1, 2, 3, 5};  // 4 was lost
+  std::vector<GuidanceEvent> events;
+  const GroupTable back = g.rejoin(t, 4, 7, 12.5, &events);
+  ASSERT_EQ(back.groups.size(), 2U);
+  EXPECT_EQ(back.groups[1].id, 7U);
+  EXPECT_EQ(back.groups[1].leader, 4U);
+  EXPECT_EQ(back.groups[1].members, std::vector<AgentId>{4});
+  EXPECT_EQ(back.groups[1].mode, GroupMode::kCruise);
+  EXPECT_TRUE(back.groups[1].goal_W.allFinite());
+  EXPECT_EQ(back.next_id, 8U);
+  ASSERT_EQ(events.size(), 1U);
+  EXPECT_EQ(events[0].type, EventType::kRejoined);
+  EXPECT_STREQ(to_string(events[0].type), "agent_rejoined");
+  EXPECT_EQ(events[0].leader, 4U);
+  EXPECT_DOUBLE_EQ(events[0].t, 12.5);
+
+  events.clear();
+  EXPECT_EQ(g.rejoin(back, 4, 9, 13.0, &events).groups.size(), 2U);  // already in a group
+  EXPECT_EQ(g.rejoin(t, 42, 9, 13.0, &events).groups.size(), 1U);    // unknown agent
+  EXPECT_EQ(g.rejoin(t, 4, 1, 13.0, &events).groups.size(), 1U);     // id 1 is taken
+  EXPECT_TRUE(events.empty());
+}
+
+}  // namespace
+}  // namespace skein::guidance

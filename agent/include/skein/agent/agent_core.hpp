@@ -38,6 +38,12 @@ struct PeerState {
   bool zeta = false;
   std::uint32_t event_count = 0;  // group events this agent publishes for tick − 1 (as leader)
   std::int64_t publish_ns = 0;    // CLOCK_REALTIME at publish (timing only, not guidance)
+  // Rejoining (lockstep, see AgentState.idl): a request from a lost agent, or the coordinator's
+  // announcement that agent rejoin_agent is live again from rejoin_tick as group rejoin_group.
+  bool rejoin_request = false;
+  guidance::AgentId rejoin_agent = guidance::kNoAgent;
+  std::uint64_t rejoin_tick = 0;
+  guidance::GroupId rejoin_group = 0;
 };
 
 struct StepResult {
@@ -93,6 +99,26 @@ class AgentCore {
   // state being exact. An agent never heard from keeps its initial state. Never blocks.
   StepResult step_newest(const std::set<guidance::AgentId>& live, bool radar_live = true);
 
+  // Rejoining (lockstep only). A lost agent that comes back (frozen longer than the lease, then
+  // resumed) asks to rejoin (PeerState::rejoin_request); the app hands the request over here.
+  // The coordinator — the live agent with the smallest id that never rejoined (an agent that
+  // rejoined knows only its own group) — answers in its next sample: the
+  // agent is live again from kRejoinLeadTicks after that sample, as a group of its own. Every
+  // agent reads that sample at the same tick, reserves the group id then, and applies the rejoin
+  // (guidance rejoin, an agent_rejoined event) at the announced tick, so all tables stay equal.
+  static constexpr std::uint64_t kRejoinLeadTicks = 2;
+  void request_rejoin(guidance::AgentId id);
+  // This agent was declared lost, and the swarm let it back at `tick` as group `group`: its
+  // vehicle flew blind on its last command while its process was frozen (integrated here up to
+  // `tick`), it keeps only its own group (partial_table(): it never saw the others' decisions
+  // meanwhile), and it is at `tick`. Returns the sample of that tick, to publish.
+  PeerState rejoin_self(std::uint64_t tick, guidance::GroupId group);
+  bool partial_table() const { return partial_table_; }
+  // The agents that became live again in the steps since the last call: the app revives them
+  // in its PeerWatch (until their rejoin tick they are not live; at that tick the core counts
+  // them in itself).
+  std::vector<guidance::AgentId> take_rejoined();
+
  private:
   struct TimedTracks {
     guidance::TrackSet tracks;
@@ -108,6 +134,15 @@ class AgentCore {
     std::optional<PeerState> state;
     std::optional<TimedTracks> tracks;
   };
+
+  struct Rejoin {
+    std::uint64_t tick = 0;  // live again from this tick
+    guidance::GroupId group = 0;
+  };
+  // live and the agents whose announced rejoin tick is now.
+  std::set<guidance::AgentId> effective(const std::set<guidance::AgentId>& live) const;
+  // Lockstep, tick tick_: the announcements in this tick's samples.
+  void read_announcements(const TickInbox& box);
 
   // A radar track of track_tick is still usable at tick_ while the radar is lost.
   bool track_held(std::uint64_t track_tick) const;
@@ -129,6 +164,13 @@ class AgentCore {
   std::vector<std::optional<TimedTracks>> last_tracks_;  // lockstep: each agent's last tracks
   guidance::VehicleState own_;
   bool own_arrived_ = false;
+  guidance::VehicleCommand last_command_;        // the command own_ flew last
+  std::set<guidance::AgentId> rejoin_requests_;  // lost agents asking to come back
+  std::map<guidance::AgentId, Rejoin> rejoins_;  // announced, not yet applied
+  std::set<guidance::AgentId> live_at_step_;     // effective live of the current step
+  std::vector<guidance::AgentId> rejoined_;      // applied since take_rejoined()
+  std::set<guidance::AgentId> partial_;          // agents that rejoined (partial tables)
+  bool partial_table_ = false;
 };
 
 }  // namespace skein::agent

@@ -39,6 +39,9 @@ class PeerWatch {
   std::optional<Loss> on_writer_lost(std::optional<std::uint32_t> key, const std::string& guid,
                                      std::int64_t now_ns);
 
+  // A lost agent that rejoined: live again, and lost again when its writer's lease next expires.
+  void revive(guidance::AgentId id);
+
   // Agents not lost (finished ones included: the barrier still needs their samples up to their
   // final one, after which the run ends anyway).
   const std::set<guidance::AgentId>& live() const { return live_; }

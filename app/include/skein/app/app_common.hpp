@@ -27,6 +27,9 @@ inline constexpr std::size_t kUnknownInstanceHeadroom = 8;
 // Event.index_in_tick of fault events (agent_lost, radar_silent): after every group event of the
 // tick (those count from 0), ordered by detector.
 inline constexpr std::uint32_t kFaultEventIndexBase = 1U << 20U;
+// The group events of an agent that rejoined (it knows only its own group, so its list of a
+// tick's events is not the swarm's): after the swarm's, before the fault events.
+inline constexpr std::uint32_t kRejoinedEventIndexBase = 1U << 16U;
 
 // Shortest text of a number ("0.5", "2").
 std::string number_text(double x);

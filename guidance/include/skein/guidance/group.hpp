@@ -63,6 +63,7 @@ enum class EventType : std::uint8_t {
   kArrived,        // every member of a group reached its goal
   kMemberLost,     // a member stopped being alive and was dropped
   kLeaderChanged,  // the leader was lost; a successor took over
+  kRejoined,       // a lost agent came back as a group of its own
 };
 
 const char* to_string(EventType e);

@@ -86,6 +86,13 @@ class SwarmGuidance {
   GroupTable update_groups(const GroupTable& prev, const StepInput& in,
                            std::vector<GuidanceEvent>* events) const;
 
+  // A lost agent that came back (frozen, then resumed) rejoins as a group of its own, `id`, in
+  // CRUISE, flying to its own goal: returns prev with that group added (next_id moves past id)
+  // and a kRejoined event. Every agent applies it at the same tick, before that tick's
+  // update_groups. Unchanged when the agent is unknown, already in a group, or id is taken.
+  GroupTable rejoin(const GroupTable& prev, AgentId agent, GroupId id, double t,
+                    std::vector<GuidanceEvent>* events) const;
+
   // The group command of one group of the (updated) table.
   GroupCommand group_command(const Group& g, const StepInput& in) const;
 

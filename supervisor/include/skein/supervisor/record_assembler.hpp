@@ -50,7 +50,9 @@ class RecordAssembler {
 
   std::uint64_t next_tick() const { return next_tick_; }
   // Whether rows of the agent are still expected (it is not lost).
-  bool expected(guidance::AgentId id) const { return lost_from_.count(id) == 0; }
+  bool expected(guidance::AgentId id) const;
+  // A lost agent rejoined: its rows are expected again from tick `tick` on.
+  void rejoin(guidance::AgentId id, std::uint64_t tick);
   const std::vector<Gap>& gaps() const { return gaps_; }
   const sim::RunRecord& record() const { return record_; }
   // Minimum distance so far (for live status) [m].
@@ -66,7 +68,9 @@ class RecordAssembler {
   std::vector<guidance::AgentId> ids_;
   std::map<std::uint64_t, std::map<guidance::AgentId, agent::PeerState>> samples_;
   std::map<std::uint64_t, std::map<std::uint32_t, sim::EventRecord>> events_;
-  std::map<guidance::AgentId, std::uint64_t> lost_from_;
+  // Per agent, the ticks [first, end) it is not expected in: lost (end: max until it rejoins).
+  std::map<guidance::AgentId, std::vector<std::pair<std::uint64_t, std::uint64_t>>> absent_;
+  bool absent(guidance::AgentId id, std::uint64_t k) const;
   std::set<std::string> late_events_;  // fault events logged after their tick (deduplicated)
   std::uint64_t next_tick_ = 0;
   sim::RunRecord record_;
