@@ -59,8 +59,25 @@ class AgentProcess {
         watch_(core_.agent_ids()) {}
 
   int run() {
+    if (o_.rejoin && o_.common.mode != app::TimeMode::kLockstep) {
+      std::fprintf(stderr, "%s: --rejoin works in lockstep only\n", who_.c_str());
+      return 2;
+    }
     if (!discover()) {
       return 1;
+    }
+    if (o_.rejoin) {
+      // A restarted agent: its state died with its predecessor. It asks to rejoin (its initial
+      // sample carries the request) and takes the state the coordinator announces.
+      PeerState hello = core_.initial_state();
+      hello.rejoin_request = true;
+      rejoining_ = true;
+      rejoin_asked_ = Clock::now();
+      std::fprintf(stderr, "%s: restarted: asking to rejoin the swarm\n", who_.c_str());
+      if (!write_state(hello, {})) {
+        return 1;
+      }
+      return run_lockstep();
     }
     if (!write_state(core_.initial_state(), {})) {
       return 1;
@@ -103,7 +120,9 @@ class AgentProcess {
     decisions_r_.drain(decisions_);
     const transport::GateTime now{core_.tick(), seconds_since(t_start_)};
     for (const auto& s : states_) {
-      if (gate_.accept(s.msg, now).accepted()) {
+      // A rejoin request does not make its writer the agent's current one: a restarted agent's
+      // dead predecessor must still be declared lost (its expiry is the loss) before it rejoins.
+      if (gate_.accept(s.msg, now).accepted() && !s.msg.rejoin_request()) {
         watch_.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
                          s.msg.last_sample());
         if (s.msg.agent_id() != o_.id) {
@@ -321,11 +340,10 @@ class AgentProcess {
       }
       if (rejoining_) {
         if (rejoin_offer_) {
-          const PeerState first =
-              core_.rejoin_self(rejoin_offer_->rejoin_tick, rejoin_offer_->rejoin_group);
+          const PeerState first = core_.rejoin_self(*rejoin_offer_);
           std::fprintf(stderr,
                        "%s: rejoining at tick %llu as group %u of its own (answered by agent %u); "
-                       "flew blind on its last command until then\n",
+                       "its vehicle flew blind on its last command until then\n",
                        who_.c_str(), static_cast<unsigned long long>(first.tick),
                        rejoin_offer_->rejoin_group, rejoin_offer_->id);
           rejoining_ = false;

@@ -23,6 +23,8 @@ AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self)
   own_ = last_known_[self_index_].state;
   table_ = guidance_.initial_groups();
   newest_.assign(ids_.size(), Newest{});
+  last_tick_of_.assign(ids_.size(), 0);
+  last_command_of_.assign(ids_.size(), guidance::VehicleCommand{});
   last_tracks_.assign(ids_.size(), std::nullopt);
   last_tick_ = static_cast<std::uint64_t>(std::floor(s.duration / s.dt + 1e-9));
 }
@@ -107,16 +109,16 @@ void AgentCore::read_announcements(const TickInbox& box) {
   }
 }
 
-PeerState AgentCore::rejoin_self(std::uint64_t tick, guidance::GroupId group) {
-  for (std::uint64_t k = tick_; k < tick && !own_arrived_; ++k) {
-    own_ = guidance_.model(self_index_).step(own_, last_command_);
-  }
+PeerState AgentCore::rejoin_self(const PeerState& answer) {
+  const std::uint64_t tick = answer.rejoin_tick;
+  own_ = answer.rejoin_state;
+  own_arrived_ = answer.rejoin_arrived;
   table_ = guidance::GroupTable{};
-  table_.next_id = group;
+  table_.next_id = answer.rejoin_group;
   partial_table_ = true;
   rejoin_requests_.clear();
   rejoins_.clear();
-  rejoins_[self_] = Rejoin{tick, group};
+  rejoins_[self_] = Rejoin{tick, answer.rejoin_group};
   inbox_.erase(inbox_.begin(), inbox_.lower_bound(tick));
   tick_ = tick;
   PeerState p;
@@ -124,7 +126,6 @@ PeerState AgentCore::rejoin_self(std::uint64_t tick, guidance::GroupId group) {
   p.tick = tick;
   p.t = static_cast<double>(tick) * scenario_.dt;
   p.state = own_;
-  p.command = last_command_;
   p.arrived = own_arrived_;
   return p;
 }
@@ -169,6 +170,8 @@ StepResult AgentCore::step(const std::set<guidance::AgentId>& live_in, bool rada
     const auto st = box.states.find(id);
     if (live.count(id) > 0 && st != box.states.end()) {
       last_known_[i].state = st->second.state;
+      last_tick_of_[i] = st->second.tick;
+      last_command_of_[i] = st->second.command;
       last_known_[i].arrived = st->second.arrived;
       last_known_[i].alive = true;
       state_ns[i] = i == self_index_ ? 0 : st->second.publish_ns;
@@ -327,6 +330,16 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
         p.rejoin_agent = who;
         p.rejoin_tick = k + 1 + kRejoinLeadTicks;
         p.rejoin_group = table_.next_id;
+        // Its last sample's state flown on blind with that sample's command to the rejoin tick.
+        const auto idx = static_cast<std::size_t>(guidance_.index_of(who));
+        guidance::VehicleState st = last_known_[idx].state;
+        bool arrived = last_known_[idx].arrived;
+        const guidance::VehicleCommand cmd = last_command_of_[idx];
+        for (std::uint64_t j = last_tick_of_[idx]; j < p.rejoin_tick && !arrived; ++j) {
+          st = guidance_.model(idx).step(st, cmd);
+        }
+        p.rejoin_state = st;
+        p.rejoin_arrived = arrived;
         break;
       }
     }

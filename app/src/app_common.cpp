@@ -181,6 +181,13 @@ msg::AgentState to_msg(const agent::PeerState& p, const LoadedScenario& ls,
   m.rejoin_agent(p.rejoin_agent);
   m.rejoin_tick(p.rejoin_tick);
   m.rejoin_group(p.rejoin_group);
+  m.rejoin_x_m(p.rejoin_state.p_W.x());
+  m.rejoin_y_m(p.rejoin_state.p_W.y());
+  m.rejoin_z_m(p.rejoin_state.p_W.z());
+  m.rejoin_v_mps(p.rejoin_state.V);
+  m.rejoin_gamma_rad(p.rejoin_state.gamma);
+  m.rejoin_psi_rad(p.rejoin_state.psi);
+  m.rejoin_arrived(p.rejoin_arrived);
   return m;
 }
 
@@ -207,6 +214,11 @@ agent::PeerState peer_from_msg(const msg::AgentState& m) {
   p.rejoin_agent = m.rejoin_agent();
   p.rejoin_tick = m.rejoin_tick();
   p.rejoin_group = m.rejoin_group();
+  p.rejoin_state.p_W = Eigen::Vector3d(m.rejoin_x_m(), m.rejoin_y_m(), m.rejoin_z_m());
+  p.rejoin_state.V = m.rejoin_v_mps();
+  p.rejoin_state.gamma = m.rejoin_gamma_rad();
+  p.rejoin_state.psi = m.rejoin_psi_rad();
+  p.rejoin_arrived = m.rejoin_arrived();
   return p;
 }
 

@@ -21,10 +21,14 @@ FaultInjector::FaultInjector(const app::CommonOptions& common, const app::Loaded
            .liveliness_lease_s = ls.s.faults.lease_s})),
       events_r_(part_.make_reader<msg::Event>({})) {
   for (const scenario::Fault& f : ls.s.faults.plan) {
-    if (f.action == scenario::FaultAction::kRestart && f.target != "supervisor") {
+    if (f.action == scenario::FaultAction::kRestart && f.target == "radar") {
       throw std::invalid_argument("fault " + f.text +
-                                  ": restarting an agent or the radar is not implemented yet "
-                                  "(kill, stop and restart:supervisor are)");
+                                  ": restarting the radar is not implemented yet (killing it is)");
+    }
+    if (f.action == scenario::FaultAction::kRestart && f.agent != 0 &&
+        common.mode != app::TimeMode::kLockstep) {
+      throw std::invalid_argument("fault " + f.text +
+                                  ": a restarted agent rejoins in lockstep only (--mode lockstep)");
     }
     Planned p;
     p.fault = f;
@@ -143,10 +147,18 @@ nlohmann::json FaultInjector::report() const {
 
 void FaultInjector::print_report() const {
   for (const Planned& p : faults_) {
-    if (p.fault.agent == 0 && p.fault.target == "supervisor") {
-      std::printf("fault %-22s fired at t=%.2f s%s\n", p.fault.text.c_str(),
+    if (p.fault.action == scenario::FaultAction::kRestart) {
+      std::printf("fault %-22s fired at t=%.2f s; %s\n", p.fault.text.c_str(),
                   static_cast<double>(p.fired_tick) * ls_.s.dt,
-                  p.new_pid >= 0 ? "; started again (see the run folder's missing ticks)" : "");
+                  p.new_pid < 0 ? "not started again"
+                  : p.fault.agent != 0
+                      ? "started again with --rejoin (see its agent_rejoined event)"
+                      : "started again with --resume (see the run folder's missing ticks)");
+      continue;
+    }
+    if (p.fault.agent == 0 && p.fault.target == "supervisor") {
+      std::printf("fault %-22s fired at t=%.2f s (the agents do not watch the supervisor)\n",
+                  p.fault.text.c_str(), static_cast<double>(p.fired_tick) * ls_.s.dt);
       continue;
     }
     double worst = 0.0;

@@ -292,6 +292,9 @@ int main(int argc, char** argv) {
   CLI::App* agent = app.add_subcommand("agent", "One UAV as its own process");
   add_common(agent, false);
   agent->add_option("--id", agent_opts.id, "Agent id (1..N)")->required();
+  agent->add_flag("--rejoin", agent_opts.rejoin,
+                  "A restarted agent: ask the swarm to let it back, as a group of its own "
+                  "(lockstep; what restart:ID starts)");
   bool no_supervisor = false;
   agent->add_flag("--no-supervisor", no_supervisor, "Do not wait for a supervisor before tick 0");
 

@@ -158,6 +158,13 @@ int run_swarm(const RunOptions& opts) {
       std::vector<std::string> again = sup.argv;
       again.emplace_back("--resume");
       faults->restartable("supervisor", std::move(again));
+      for (const Planned& p : plan) {
+        if (p.name.rfind("agent ", 0) == 0) {
+          std::vector<std::string> argv = p.argv;
+          argv.emplace_back("--rejoin");
+          faults->restartable(p.name, std::move(argv));
+        }
+      }
     }
     std::printf(
         "skein run: %s (hash %s), %zu agents, %s at %g Hz%s, domain %d\n", ls.s.name.c_str(),

@@ -70,7 +70,7 @@ int run_radar(const RadarOptions& o) {
     states_r.drain(states);
     const transport::GateTime now{0, seconds_since(t_start)};
     for (const auto& s : states) {
-      if (gate.accept(s.msg, now).accepted()) {
+      if (gate.accept(s.msg, now).accepted() && !s.msg.rejoin_request()) {
         watch.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
                         s.msg.last_sample());
       }

@@ -165,7 +165,7 @@ int run_supervisor(const SupervisorOptions& o) {
     decisions_r.drain(decisions);
     const transport::GateTime now{as.next_tick(), seconds_since(t_start)};
     for (const auto& s : states) {
-      if (gate.accept(s.msg, now).accepted()) {
+      if (gate.accept(s.msg, now).accepted() && !s.msg.rejoin_request()) {
         watch.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
                         s.msg.last_sample());
       }

@@ -70,9 +70,15 @@ add_test(NAME process.no_false_loss_under_load
                  ${_scen}/paper_split.yaml 36 4 10 --set time.duration_s=20)
 set_tests_properties(process.no_false_loss_under_load PROPERTIES LABELS "process" TIMEOUT 400
                      RUN_SERIAL TRUE)
-# An agent stopped longer than the lease: declared lost, then back as a group of its own.
+# An agent stopped longer than the lease, and one killed and restarted: declared lost, then back
+# as a group of its own.
 add_test(NAME process.fault_long_stop_rejoins
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_long_stop_rejoins.sh $<TARGET_FILE:skein>
-                 ${_scen}/paper_split.yaml 37 2 15 1.5 --set time.duration_s=45)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_rejoin.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 37 2 stop:2@15s+1.5s --set time.duration_s=45)
 set_tests_properties(process.fault_long_stop_rejoins PROPERTIES LABELS "process" TIMEOUT 300
+                     RUN_SERIAL TRUE)
+add_test(NAME process.fault_restart_rejoins
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_rejoin.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 38 3 kill:3@15s,restart:3@17s --set time.duration_s=45)
+set_tests_properties(process.fault_restart_rejoins PROPERTIES LABELS "process" TIMEOUT 300
                      RUN_SERIAL TRUE)

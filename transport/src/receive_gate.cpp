@@ -305,7 +305,7 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
                       " is not one of the scenario's " + std::to_string(config_.agents.size()) +
                       " agents");
   }
-  const std::array<Field, 13> fields{{{"t_s", m.t_s()},
+  const std::array<Field, 19> fields{{{"t_s", m.t_s()},
                                       {"x_m", m.x_m()},
                                       {"y_m", m.y_m()},
                                       {"z_m", m.z_m()},
@@ -317,7 +317,13 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
                                       {"psi_c_rad", m.psi_c_rad()},
                                       {"omega_cmd_radps", m.omega_cmd_radps()},
                                       {"dg_omega_left_radps", m.dg_omega_left_radps()},
-                                      {"dg_omega_right_radps", m.dg_omega_right_radps()}}};
+                                      {"dg_omega_right_radps", m.dg_omega_right_radps()},
+                                      {"rejoin_x_m", m.rejoin_x_m()},
+                                      {"rejoin_y_m", m.rejoin_y_m()},
+                                      {"rejoin_z_m", m.rejoin_z_m()},
+                                      {"rejoin_v_mps", m.rejoin_v_mps()},
+                                      {"rejoin_gamma_rad", m.rejoin_gamma_rad()},
+                                      {"rejoin_psi_rad", m.rejoin_psi_rad()}}};
   if (const char* f = first_non_finite(fields)) {
     return reject(kStream, RejectReason::kNonFinite,
                   "agent_state from " + who + " tick " + std::to_string(m.tick()) + ": " + f +

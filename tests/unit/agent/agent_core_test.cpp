@@ -223,7 +223,8 @@ TEST(AgentCore, AFrozenAgentRejoinsAsAGroupOfItsOwnWithTheSameTableEverywhere) {
     current.push_back(c.initial_state());
   }
   std::uint64_t rejoin_tick = 0;
-  guidance::GroupId rejoin_group = 0;
+  PeerState answer;
+  PeerState last_of_frozen;  // its last sample before it froze
   std::size_t rejoined_events = 0;
   bool finished = false;
   for (int guard = 0; guard < 5000 && !finished; ++guard) {
@@ -265,16 +266,26 @@ TEST(AgentCore, AFrozenAgentRejoinsAsAGroupOfItsOwnWithTheSameTableEverywhere) {
         EXPECT_EQ(rejoin_tick, 0U) << "announced twice";
         EXPECT_EQ(c.self(), 1U);  // the coordinator: the smallest live id
         rejoin_tick = r.next.rejoin_tick;
-        rejoin_group = r.next.rejoin_group;
+        answer = r.next;
         EXPECT_EQ(rejoin_tick, k + 1 + AgentCore::kRejoinLeadTicks);
       }
       next.push_back(r.next);
+      if (&c == &frozen) {
+        last_of_frozen = r.next;
+      }
       finished = finished || r.finished;
     }
     if (rejoin_tick != 0 && frozen.tick() < rejoin_tick) {
       // The answer came in the coordinator's sample: the frozen agent jumps to the rejoin tick.
-      const PeerState first = frozen.rejoin_self(rejoin_tick, rejoin_group);
+      const PeerState first = frozen.rejoin_self(answer);
       EXPECT_EQ(first.tick, rejoin_tick);
+      // The announced state: its last sample's state flown on with that sample's command.
+      guidance::VehicleState blind = last_of_frozen.state;
+      for (std::uint64_t j = last_of_frozen.tick; j < rejoin_tick; ++j) {
+        blind = frozen.guidance().model(3).step(blind, last_of_frozen.command);
+      }
+      EXPECT_EQ(first.state.p_W, blind.p_W);
+      EXPECT_EQ(first.state.psi, blind.psi);
       EXPECT_TRUE(frozen.partial_table());
       next.push_back(first);
     }

@@ -20,6 +20,7 @@ struct AgentOptions {
   app::CommonOptions common;
   guidance::AgentId id = guidance::kNoAgent;
   bool expect_supervisor = true;  // wait for the supervisor before tick 0, so it misses nothing
+  bool rejoin = false;            // a restarted agent: ask the swarm to let it back (lockstep)
 };
 
 // Margin between the last agent's tick-0 publish time and the agreed real-time epoch [ns].

@@ -44,6 +44,8 @@ struct PeerState {
   guidance::AgentId rejoin_agent = guidance::kNoAgent;
   std::uint64_t rejoin_tick = 0;
   guidance::GroupId rejoin_group = 0;
+  guidance::VehicleState rejoin_state;  // its state at rejoin_tick (announcement only)
+  bool rejoin_arrived = false;
 };
 
 struct StepResult {
@@ -108,11 +110,13 @@ class AgentCore {
   // (guidance rejoin, an agent_rejoined event) at the announced tick, so all tables stay equal.
   static constexpr std::uint64_t kRejoinLeadTicks = 2;
   void request_rejoin(guidance::AgentId id);
-  // This agent was declared lost, and the swarm let it back at `tick` as group `group`: its
-  // vehicle flew blind on its last command while its process was frozen (integrated here up to
-  // `tick`), it keeps only its own group (partial_table(): it never saw the others' decisions
-  // meanwhile), and it is at `tick`. Returns the sample of that tick, to publish.
-  PeerState rejoin_self(std::uint64_t tick, guidance::GroupId group);
+  // This agent was declared lost, and the swarm let it back: `answer` is the coordinator's
+  // sample. Its vehicle flew blind on its last command while its process was frozen or dead;
+  // the announced state at the rejoin tick is exactly that, computed by the coordinator from
+  // the agent's last sample (a frozen agent would compute the same; a restarted one has no
+  // other). It keeps only its own group (partial_table(): it never saw the others' decisions
+  // meanwhile) and is at the rejoin tick. Returns the sample of that tick, to publish.
+  PeerState rejoin_self(const PeerState& answer);
   bool partial_table() const { return partial_table_; }
   // The agents that became live again in the steps since the last call: the app revives them
   // in its PeerWatch (until their rejoin tick they are not live; at that tick the core counts
@@ -170,6 +174,8 @@ class AgentCore {
   std::set<guidance::AgentId> live_at_step_;     // effective live of the current step
   std::vector<guidance::AgentId> rejoined_;      // applied since take_rejoined()
   std::set<guidance::AgentId> partial_;          // agents that rejoined (partial tables)
+  std::vector<std::uint64_t> last_tick_of_;      // lockstep: tick of each agent\'s last state used
+  std::vector<guidance::VehicleCommand> last_command_of_;  // and the command in that sample
   bool partial_table_ = false;
 };
 

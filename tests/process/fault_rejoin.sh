@@ -1,21 +1,23 @@
 #!/usr/bin/env bash
-# Process test: agent AGENT SIGSTOPped at AT s for LONG s of wall clock, longer than the lease, in
-# lockstep. Every other agent declares it lost; when it resumes it asks to rejoin, the
-# coordinator answers, and it flies on as a group of its own (agent_rejoined): its rows stop at
-# the loss and start again at the rejoin tick, up to the end, and every process exits 0.
-# Usage: fault_long_stop_rejoins.sh SKEIN SCENARIO DOMAIN AGENT AT LONG [--set k=v ...]
+# Process test: agent AGENT is taken out by FAULTS, in lockstep — stopped longer than the lease
+# (stop:A@T+Ds), or killed and restarted (kill:A@T,restart:A@T2). Every other agent declares it
+# lost; when it is back it asks to rejoin, the coordinator answers, and it flies on as a group of
+# its own (agent_rejoined): its rows stop at the loss and start again at the rejoin tick, up to
+# the end, and it ends its run with exit code 0.
+# Usage: fault_rejoin.sh SKEIN SCENARIO DOMAIN AGENT FAULTS [--set k=v ...]
 set -u
-skein=$1 scenario=$2 domain=$3 agent=$4 at=$5 long=$6
-shift 6
+skein=$1 scenario=$2 domain=$3 agent=$4 faults=$5
+shift 5
 work=$(mktemp -d)
 cleanup() { rm -rf "$work"; }
 trap cleanup EXIT
 . "$(dirname "$0")/common.sh"
 
 run_skein_with_retry "$work/run.log" "$scenario" --out "$work/run" --force --no-plots \
-  --domain "$domain" --loopback --stall-timeout 20 --faults "stop:${agent}@${at}s+${long}s" "$@"
+  --domain "$domain" --loopback --stall-timeout 20 --faults "$faults" "$@"
 [ $rc -eq 0 ] || fail "skein run exited $rc (3: a violation)"
-grep -q "^FAULT stop:${agent}@.*SIGCONT" "$work/run.log" || fail "the agent was not resumed"
+grep -Eq "^FAULT (stop|restart):${agent}@.*(SIGCONT|started again)" "$work/run.log" ||
+  fail "the agent was not resumed or restarted"
 ev="$work/run/events.csv"
 agents=$(awk -F, 'NR > 1 { print $3 }' "$work/run/states.csv" | sort -un)
 for a in $agents; do
@@ -32,6 +34,7 @@ gap=$(awk -F, -v a="$agent" 'NR > 1 && $3 == a { if (p != "" && $1 != p + 1) pri
 echo "agent $agent: rows missing for ticks $gap; $rows rows from the rejoin tick $back to the last tick $last"
 [ -n "$gap" ] || fail "agent $agent has no hole in its rows: it was never out"
 [ "$rows" -eq $((last - back + 1)) ] || fail "agent $agent does not have a row for every tick from its rejoin on"
-grep -Eq "^agent $agent +0 " "$work/run.log" || fail "agent $agent did not end its run with exit code 0"
+grep -Eq "^agent $agent( \(restarted\))? +0 " "$work/run.log" ||
+  fail "agent $agent did not end its run with exit code 0"
 check_no_processes "$domain"
-echo "fault_long_stop_rejoins: agent $agent stopped ${long} s, lost, back as a group of its own"
+echo "fault_rejoin: agent $agent ($faults) lost, then back as a group of its own"
