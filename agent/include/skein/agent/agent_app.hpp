@@ -26,8 +26,8 @@ struct AgentOptions {
 // Margin between the last agent's tick-0 publish time and the agreed real-time epoch [ns].
 inline constexpr std::int64_t kEpochMarginNs = 200'000'000;
 
-// Exit code of an agent that finds the swarm has moved on without it (it was frozen or cut off
-// longer than the lease, and declared lost).
+// Exit code of an agent that was declared lost and asked to rejoin, but got no answer within
+// the stall timeout (nobody answered: the swarm has ended, or runs in real time).
 inline constexpr int kExitLeftBehind = 5;
 
 // Flies until the run ends. Returns the process exit code (0 ok, 2 bad input, 1 failure,
