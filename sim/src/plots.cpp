@@ -528,11 +528,17 @@ void render_plots(const std::string& dir, const RunRecord& rec) {
       if (std::isfinite(best[a])) rows.insert(best_row[a]);
     }
     dist = "# t_s then the distance of each agent to its nearest obstacle [m]:";
-    for (AgentId id : ids) dist += " UAV" + std::to_string(id);
+    for (AgentId id : ids) {
+      dist += " UAV";  // += piece by piece: GCC 12 -Wrestrict misfires on "literal" + string
+      dist += std::to_string(id);
+    }
     dist += "\n";
     for (std::size_t row : rows) {
       dist += g(rec.separations[row].t);
-      for (std::size_t a = 0; a < n_a; ++a) dist += " " + g(nearest(row, a));
+      for (std::size_t a = 0; a < n_a; ++a) {
+        dist += ' ';
+        dist += g(nearest(row, a));
+      }
       dist += "\n";
     }
     for (std::size_t a = 0; a < n_a; ++a) {
