@@ -531,6 +531,9 @@ GroupTable SwarmGuidance::update_groups(const GroupTable& prev, const StepInput&
         g.commanding = outermost(g, g.side);
       }
       refresh_limits(g);
+      GuidanceEvent reformed = make_event(EventType::kGroupReformed, g, in.t);
+      reformed.detail = "epoch=" + std::to_string(g.epoch);
+      emit(events, reformed);
     }
     if (g.mode == GroupMode::kArrived) {
       out.groups.push_back(g);

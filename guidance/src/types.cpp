@@ -47,6 +47,8 @@ const char* to_string(EventType e) {
       return "leader_changed";
     case EventType::kRejoined:
       return "agent_rejoined";
+    case EventType::kGroupReformed:
+      return "group_reformed";
   }
   return "unknown";
 }

@@ -185,6 +185,19 @@ TEST(SwarmGuidance, NaNLeaderIsReplacedBySuccessor) {
   EXPECT_TRUE(std::any_of(ev.begin(), ev.end(), [](const GuidanceEvent& e) {
     return e.type == EventType::kLeaderChanged;
   }));
+  // Then the group goes on re-formed: one group_reformed with the new membership and epoch.
+  const auto reformed = std::find_if(ev.begin(), ev.end(), [](const GuidanceEvent& e) {
+    return e.type == EventType::kGroupReformed;
+  });
+  ASSERT_NE(reformed, ev.end());
+  EXPECT_STREQ(to_string(reformed->type), "group_reformed");
+  EXPECT_EQ(reformed->members, (std::vector<AgentId>{2, 3, 4, 5}));
+  EXPECT_EQ(reformed->leader, 2U);
+  EXPECT_EQ(reformed->detail, "epoch=" + std::to_string(t.groups[0].epoch));
+  EXPECT_EQ(
+      std::count_if(ev.begin(), ev.end(),
+                    [](const GuidanceEvent& e) { return e.type == EventType::kGroupReformed; }),
+      1);
 }
 
 TEST(SwarmGuidance, NaNObstacleTrackIsIgnored) {

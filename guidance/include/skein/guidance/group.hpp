@@ -64,6 +64,7 @@ enum class EventType : std::uint8_t {
   kMemberLost,     // a member stopped being alive and was dropped
   kLeaderChanged,  // the leader was lost; a successor took over
   kRejoined,       // a lost agent came back as a group of its own
+  kGroupReformed,  // a group went on without its lost members: the new membership and epoch
 };
 
 const char* to_string(EventType e);
