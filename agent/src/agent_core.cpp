@@ -145,9 +145,22 @@ std::vector<guidance::AgentId> AgentCore::missing(const std::set<guidance::Agent
   return out;
 }
 
-bool AgentCore::track_held(std::uint64_t track_tick) const {
-  return static_cast<double>(tick_ - std::min(track_tick, tick_)) * scenario_.dt <=
-         scenario_.faults.radar_hold_s + 1e-9;
+bool AgentCore::track_held() const {
+  // Every held track expires at the same tick, counted from the radar's loss, not from each
+  // track's own tick: tracks of one tick and of the tick before would otherwise expire a tick
+  // apart, and a group would for one tick see only the members whose ζ was 0 — and take that
+  // for "ζ cleared" (seen in CI: {2,4} left its avoidance 2 s after the radar died).
+  return radar_lost_tick_ &&
+         static_cast<double>(tick_ - std::min(*radar_lost_tick_, tick_)) * scenario_.dt <=
+             scenario_.faults.radar_hold_s + 1e-9;
+}
+
+void AgentCore::note_radar(bool radar_live) {
+  if (radar_live) {
+    radar_lost_tick_.reset();
+  } else if (!radar_lost_tick_) {
+    radar_lost_tick_ = tick_;
+  }
 }
 
 bool AgentCore::ready(const std::set<guidance::AgentId>& live, bool radar_live) const {
@@ -157,6 +170,7 @@ bool AgentCore::ready(const std::set<guidance::AgentId>& live, bool radar_live) 
 StepResult AgentCore::step(const std::set<guidance::AgentId>& live_in, bool radar_live) {
   const std::size_t n = ids_.size();
   TickInbox& box = inbox_[tick_];
+  note_radar(radar_live);
   read_announcements(box);
   const std::set<guidance::AgentId> live = effective(live_in);
   live_at_step_ = live;
@@ -184,7 +198,7 @@ StepResult AgentCore::step(const std::set<guidance::AgentId>& live_in, bool rada
     if (tr != box.tracks.end()) {
       last_tracks_[i] = tr->second;
       use = &tr->second;
-    } else if (!radar_live && last_tracks_[i] && track_held(last_tracks_[i]->tick)) {
+    } else if (!radar_live && last_tracks_[i] && track_held()) {
       use = &*last_tracks_[i];
     }
     if (agents[i].alive && use != nullptr) {
@@ -203,6 +217,7 @@ StepResult AgentCore::step(const std::set<guidance::AgentId>& live_in, bool rada
 
 StepResult AgentCore::step_newest(const std::set<guidance::AgentId>& live, bool radar_live) {
   const std::size_t n = ids_.size();
+  note_radar(radar_live);
   // Fold every sample of this tick or earlier into the newest per agent, in tick order.
   for (auto it = inbox_.begin(); it != inbox_.end() && it->first <= tick_;) {
     for (auto& [id, st] : it->second.states) {
@@ -246,7 +261,7 @@ StepResult AgentCore::step_newest(const std::set<guidance::AgentId>& live, bool 
       last_known_[i].alive = live.count(id) > 0;  // never heard from: its initial state
     }
     agents[i] = last_known_[i];
-    if (agents[i].alive && nw.tracks && (radar_live || track_held(nw.tracks->tick))) {
+    if (agents[i].alive && nw.tracks && (radar_live || track_held())) {
       tracks[i] = nw.tracks->tracks;
       if (i == self_index_) {
         pre.track_publish_ns = nw.tracks->publish_ns;

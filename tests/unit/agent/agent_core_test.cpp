@@ -386,14 +386,16 @@ TEST(AgentCore, RadarLostHoldsTheLastTracksThenNone) {
   c.offer_tracks(0, tr, 42);
   StepResult r = c.step(live, true);
   EXPECT_EQ(r.track_publish_ns, 42);
-  for (std::uint64_t k = 1; k <= 3; ++k) {
+  for (std::uint64_t k = 1; k <= 4; ++k) {
     PeerState next = r.next;
     c.offer_state(next);
     EXPECT_FALSE(c.ready(live, true));  // no tracks of tick k
     EXPECT_TRUE(c.ready(live, false));  // the radar is lost: states suffice
     r = c.step(live, false);
-    // Held at ticks 1 and 2 (0.01 and 0.02 s old), gone at tick 3.
-    EXPECT_EQ(r.track_publish_ns, k <= 2 ? 42 : 0) << "tick " << k;
+    // Lost at tick 1: held at ticks 1, 2 and 3 (0, 0.01 and 0.02 s after the loss), gone at 4.
+    // Counted from the loss, not from the track's tick, so that every agent's last tracks go at
+    // the same tick whatever tick each came from (see AgentCore::track_held).
+    EXPECT_EQ(r.track_publish_ns, k <= 3 ? 42 : 0) << "tick " << k;
   }
 }
 

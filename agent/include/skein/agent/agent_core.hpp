@@ -148,8 +148,10 @@ class AgentCore {
   // Lockstep, tick tick_: the announcements in this tick's samples.
   void read_announcements(const TickInbox& box);
 
-  // A radar track of track_tick is still usable at tick_ while the radar is lost.
-  bool track_held(std::uint64_t track_tick) const;
+  // The last tracks are still usable at tick_: the radar was lost at most radar_hold_s ago.
+  bool track_held() const;
+  // Remembers the tick at which the radar was first seen lost (cleared when it is live).
+  void note_radar(bool radar_live);
   // The guidance step of tick tick_ on the given inputs (both modes); advances tick_.
   StepResult compute(const std::vector<guidance::AgentSnapshot>& agents,
                      const std::vector<guidance::TrackSet>& tracks);
@@ -177,6 +179,7 @@ class AgentCore {
   std::vector<std::uint64_t> last_tick_of_;      // lockstep: tick of each agent\'s last state used
   std::vector<guidance::VehicleCommand> last_command_of_;  // and the command in that sample
   bool partial_table_ = false;
+  std::optional<std::uint64_t> radar_lost_tick_;  // first tick stepped with the radar lost
 };
 
 }  // namespace skein::agent
