@@ -125,7 +125,10 @@ class AgentProcess {
       if (gate_.accept(s.msg, now).accepted() && !s.msg.rejoin_request()) {
         watch_.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
                          s.msg.last_sample());
-        if (s.msg.agent_id() != o_.id) {
+        // Live peers only: a lost agent that was let back publishes its first sample at its
+        // rejoin tick, ahead of us, before we count it live again (CI caught a healthy agent
+        // taking that for "the swarm moved on without me").
+        if (s.msg.agent_id() != o_.id && !watch_.lost(s.msg.agent_id())) {
           newest_peer_tick_ = std::max<std::uint64_t>(newest_peer_tick_, s.msg.tick());
         }
       }
