@@ -174,24 +174,23 @@ class AgentProcess {
   // Losses of peers (their state writer's lease expired) and of the radar (its track writer's):
   // the barrier stops waiting for them, and every detection is logged and published as an event.
   void handle_liveliness() {
-    for (const Loss& loss : app::take_losses(states_r_, watch_)) {
-      const Loss* l = &loss;
-      if (l->id == o_.id) {
+    for (const Loss& l : app::take_losses(states_r_, watch_)) {
+      if (l.id == o_.id) {
         continue;
       }
       std::fprintf(stderr,
                    "%s: agent %u lost at tick %llu: silent for %.0f ms since its sample of "
                    "tick %llu (lease %.0f ms)\n",
-                   who_.c_str(), l->id, static_cast<unsigned long long>(core_.tick()),
-                   static_cast<double>(l->silence_ns) / 1e6,
-                   static_cast<unsigned long long>(l->last_tick), ls_.s.faults.lease_s * 1e3);
+                   who_.c_str(), l.id, static_cast<unsigned long long>(core_.tick()),
+                   static_cast<double>(l.silence_ns) / 1e6,
+                   static_cast<unsigned long long>(l.last_tick), ls_.s.faults.lease_s * 1e3);
       sim::EventRecord ev;
       ev.type = "agent_lost";
       ev.tick = core_.tick();
       ev.t = static_cast<double>(core_.tick()) * ls_.s.dt;
-      ev.agent = l->id;
-      ev.detail = "silent_ms=" + std::to_string(l->silence_ns / 1'000'000) +
-                  " last_tick=" + std::to_string(l->last_tick) + " by " + who_;
+      ev.agent = l.id;
+      ev.detail = "silent_ms=" + std::to_string(l.silence_ns / 1'000'000) +
+                  " last_tick=" + std::to_string(l.last_tick) + " by " + who_;
       publish_fault_event(ev);
     }
     events_.clear();

@@ -53,11 +53,12 @@ void FaultInjector::pump() {
   events_r_.drain(events_);
   const std::int64_t now = app::realtime_ns();
   for (const auto& e : events_) {
-    if (e.msg.type().to_string() != "agent_lost" && e.msg.type().to_string() != "radar_silent") {
+    const std::string type = e.msg.type().to_string();
+    if (type != "agent_lost" && type != "radar_silent") {
       continue;
     }
     for (Planned& p : faults_) {
-      const bool about_it = e.msg.type().to_string() == "agent_lost"
+      const bool about_it = type == "agent_lost"
                                 ? p.fault.agent != 0 && e.msg.agent_id() == p.fault.agent
                                 : p.fault.target == "radar";
       if (p.fired && about_it) {
