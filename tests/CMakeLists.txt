@@ -8,6 +8,7 @@ add_subdirectory(unit/run)
 add_subdirectory(unit/sim)
 add_subdirectory(unit/transport)
 add_subdirectory(unit/agent)
+add_subdirectory(unit/obstacle_sensor)
 
 # guidance/ is pure: only the standard library, Eigen and its own headers.
 add_test(NAME guidance.purity

@@ -49,10 +49,8 @@ class AgentProcess {
         event_w_(part_.make_writer<msg::Event>({})),
         decision_w_(part_.make_writer<msg::GroupDecision>({.max_instances = 64})),
         states_r_(app::make_state_reader(part_, ls_, wake_)),
-        tracks_r_(
-            part_.make_reader<msg::RadarTrack>({.max_instances = n_ + app::kUnknownInstanceHeadroom,
-                                                .liveliness_lease_s = ls_.s.faults.lease_s,
-                                                .wake = wake_})),
+        tracks_r_(part_.make_reader<msg::RadarTrack>(
+            {.liveliness_lease_s = ls_.s.faults.lease_s, .wake = wake_})),
         decisions_r_(part_.make_reader<msg::GroupDecision>({.max_instances = 64, .wake = wake_})),
         gate_(app::gate_config(ls_), app::reject_logger(who_)),
         incarnation_(app::random_incarnation()),
@@ -156,7 +154,9 @@ class AgentProcess {
     }
     for (const msg::RadarTrack& m : released_.radar_tracks) {
       const transport::RadarTrackValues v = transport::from_msg(m);
-      core_.offer_tracks(v.tick, v.tracks, v.publish_time_ns);
+      for (const guidance::TrackSet& set : v.agents) {
+        core_.offer_tracks(v.tick, set, v.publish_time_ns);
+      }
     }
     for (const msg::GroupDecision& m : released_.group_decisions) {
       const transport::GroupDecisionValues v = transport::from_msg(m);
@@ -310,6 +310,17 @@ class AgentProcess {
     return 0;
   }
 
+  // How many more samples the lockstep barrier needs at least: one per missing state, and one
+  // radar frame if any agent's tracks are missing. Samples the gate still holds (link emulation)
+  // are due without a new arrival: then any sample, or the timeout, wakes the loop.
+  std::uint64_t samples_needed() const {
+    if (gate_.pending() > 0) {
+      return 1;
+    }
+    const AgentCore::MissingInputs m = core_.missing_inputs(watch_.live(), radar_live_);
+    return std::max<std::uint64_t>(1, m.states + (m.tracks > 0 ? 1 : 0));
+  }
+
   std::string missing_text() const {
     std::string miss;
     for (guidance::AgentId id : core_.missing(watch_.live(), radar_live_)) {
@@ -393,7 +404,7 @@ class AgentProcess {
       }
       if (!progressed) {
         keep_alive();
-        wake_->wait_for_change(gen, std::chrono::milliseconds(20));
+        wake_->wait_for_change(gen, std::chrono::milliseconds(20), samples_needed());
       }
     }
   }

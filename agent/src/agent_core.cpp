@@ -130,19 +130,36 @@ PeerState AgentCore::rejoin_self(const PeerState& answer) {
   return p;
 }
 
-std::vector<guidance::AgentId> AgentCore::missing(const std::set<guidance::AgentId>& live_in,
-                                                  bool radar_live) const {
-  std::vector<guidance::AgentId> out;
+template <class F>
+void AgentCore::for_each_live_input(const std::set<guidance::AgentId>& live_in, bool radar_live,
+                                    F&& f) const {
   const auto it = inbox_.find(tick_);
-  const std::set<guidance::AgentId> live = effective(live_in);
-  for (guidance::AgentId id : live) {
+  for (guidance::AgentId id : effective(live_in)) {
     const bool have_state = it != inbox_.end() && it->second.states.count(id) > 0;
     const bool have_tracks = !radar_live || (it != inbox_.end() && it->second.tracks.count(id) > 0);
-    if (!have_state || !have_tracks) {
+    f(id, have_state, have_tracks);
+  }
+}
+
+std::vector<guidance::AgentId> AgentCore::missing(const std::set<guidance::AgentId>& live,
+                                                  bool radar_live) const {
+  std::vector<guidance::AgentId> out;
+  for_each_live_input(live, radar_live, [&](guidance::AgentId id, bool state, bool tracks) {
+    if (!state || !tracks) {
       out.push_back(id);
     }
-  }
+  });
   return out;
+}
+
+AgentCore::MissingInputs AgentCore::missing_inputs(const std::set<guidance::AgentId>& live,
+                                                   bool radar_live) const {
+  MissingInputs m;
+  for_each_live_input(live, radar_live, [&](guidance::AgentId /*id*/, bool state, bool tracks) {
+    m.states += state ? 0U : 1U;
+    m.tracks += tracks ? 0U : 1U;
+  });
+  return m;
 }
 
 bool AgentCore::track_held() const {

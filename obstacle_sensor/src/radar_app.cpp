@@ -1,5 +1,6 @@
 #include "skein/obstacle_sensor/radar_app.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -8,6 +9,7 @@
 
 #include "skein/agent/peer_watch.hpp"
 #include "skein/guidance/sensing.hpp"
+#include "skein/obstacle_sensor/frame_assembler.hpp"
 #include "skein/sim/simulator.hpp"
 
 namespace skein::obstacle_sensor {
@@ -27,8 +29,8 @@ int run_radar(const RadarOptions& o) {
   const guidance::RadarModel model = sim::radar_model(ls.s);
   transport::Participant part = app::make_participant(o.common, "radar", 0);
   auto wake = std::make_shared<transport::WakeSignal>();
-  transport::Writer<msg::RadarTrack> tracks_w = part.make_writer<msg::RadarTrack>(
-      {.max_instances = n, .liveliness_lease_s = ls.s.faults.lease_s});
+  transport::Writer<msg::RadarTrack> tracks_w =
+      part.make_writer<msg::RadarTrack>({.liveliness_lease_s = ls.s.faults.lease_s});
   transport::Reader<msg::AgentState> states_r = app::make_state_reader(part, ls, wake);
   const std::vector<guidance::AgentId> ids = app::agent_ids(ls.s);
   agent::PeerWatch watch(ids);
@@ -54,15 +56,47 @@ int run_radar(const RadarOptions& o) {
 
   std::set<guidance::AgentId> done;
   std::vector<transport::Sample<msg::AgentState>> states;
-  guidance::TrackSet set;
   Clock::time_point last_sample = Clock::now();
+  // Lockstep: one frame per tick, once every live agent's state of the tick is in. Real time:
+  // a frame of whatever came since the radar last woke.
+  FrameAssembler frames(ids, o.common.mode == app::TimeMode::kLockstep);
+  const FrameAssembler::WaitedFor waited_for = [&](guidance::AgentId id) {
+    return done.count(id) == 0 && !watch.lost(id);
+  };
   // Runs until every agent has ended its run or is lost.
   auto remaining = [&] {
     std::size_t r = 0;
     for (guidance::AgentId id : ids) {
-      r += done.count(id) == 0 && !watch.lost(id) ? 1U : 0U;
+      r += waited_for(id) ? 1U : 0U;
     }
     return r;
+  };
+  auto publish = [&](std::vector<Frame> ready) {
+    for (Frame& f : ready) {
+      transport::RadarTrackValues v;
+      v.tick = f.tick;
+      v.t = f.t;
+      v.scenario_hash = ls.hash;
+      v.incarnation = incarnation;
+      v.agents = std::move(f.agents);
+      v.publish_time_ns = app::realtime_ns();
+      msg::RadarTrack out;
+      if (!transport::to_msg(v, out)) {
+        std::fprintf(stderr,
+                     "radar: %zu agents (at most %u) or more than %u obstacles do not fit one "
+                     "frame\n",
+                     v.agents.size(), msg::RADAR_TRACK_MAX_AGENTS, msg::RADAR_TRACK_MAX_TRACKS);
+        return false;
+      }
+      last_written = out;
+      last_assert = Clock::now();
+      if (!app::write_reliably(tracks_w, out, o.common.stall_timeout_s)) {
+        std::fprintf(stderr, "radar: could not publish the frame of tick %llu\n",
+                     static_cast<unsigned long long>(f.tick));
+        return false;
+      }
+    }
+    return true;
   };
   while (remaining() > 0) {
     const std::uint64_t gen = wake->generation();
@@ -79,7 +113,7 @@ int run_radar(const RadarOptions& o) {
       std::fprintf(stderr, "radar: agent %u lost (silent %.0f ms): no more tracks for it\n", l.id,
                    static_cast<double>(l.silence_ns) / 1e6);
     }
-    // The radar writes only when agents step: while the swarm waits, it writes its last track
+    // The radar writes only when agents step: while the swarm waits, it writes its last frame
     // again (a duplicate readers ignore) to renew its liveliness (assert_liveliness() alone did
     // not, across processes; see the agent).
     if (last_written &&
@@ -93,6 +127,7 @@ int run_radar(const RadarOptions& o) {
       const agent::PeerState p = app::peer_from_msg(m);
       if (p.rejoin_agent != guidance::kNoAgent) {
         watch.revive(p.rejoin_agent);  // a lost agent rejoins: the radar runs until it ends too
+        frames.rejoins_at(p.rejoin_agent, p.rejoin_tick);
       }
       if (p.rejoin_request) {
         continue;  // a repeat of a lost agent's last sample: no new tracks
@@ -101,27 +136,12 @@ int run_radar(const RadarOptions& o) {
         done.insert(p.id);
         continue;
       }
+      guidance::TrackSet set;
       guidance::radar_tracks_into(model, p.id, p.state, ls.s.obstacles, p.tick, p.t, set);
-      transport::RadarTrackValues v;
-      v.tick = p.tick;
-      v.t = p.t;
-      v.scenario_hash = ls.hash;
-      v.incarnation = incarnation;
-      v.tracks = set;
-      v.publish_time_ns = app::realtime_ns();
-      msg::RadarTrack out;
-      if (!transport::to_msg(v, out)) {
-        std::fprintf(stderr, "radar: %zu obstacles do not fit one RadarTrack\n",
-                     v.tracks.tracks.size());
-        return 2;
-      }
-      last_written = out;
-      last_assert = Clock::now();
-      if (!app::write_reliably(tracks_w, out, o.common.stall_timeout_s)) {
-        std::fprintf(stderr, "radar: could not publish tick %llu\n",
-                     static_cast<unsigned long long>(p.tick));
-        return 1;
-      }
+      frames.add(p.tick, p.t, std::move(set));
+    }
+    if (!publish(frames.take_ready(waited_for))) {
+      return 1;
     }
     if (!states.empty()) {
       last_sample = Clock::now();
@@ -132,8 +152,13 @@ int run_radar(const RadarOptions& o) {
       return 1;
     }
     if (states.empty()) {
-      wake->wait_for_change(gen, std::chrono::milliseconds(20));
+      // Sleep until the oldest frame can be complete (one state per agent it waits for).
+      wake->wait_for_change(gen, std::chrono::milliseconds(20),
+                            std::max<std::size_t>(1, frames.missing_in_oldest(waited_for)));
     }
+  }
+  if (!publish(frames.take_all())) {
+    return 1;
   }
   tracks_w.wait_for_acknowledgments(std::chrono::seconds(5));
   return 0;

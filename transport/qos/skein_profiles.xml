@@ -29,6 +29,12 @@
   transport path (shared memory or UDP) for every topic is easier to reason about.
   A reliable writer's heartbeat period is 100 ms (default 3 s): a sample lost under load is
   repaired within about 100 ms, which is what a lockstep barrier waits for.
+  The per-tick writers (agent_state, radar_track, group_decision) disable the heartbeat
+  piggyback: Fast DDS 2.9 adds a heartbeat to every write once a keep-last history is full
+  (always, after the first 32 ticks), and every reader answers it with an ACKNACK. That was 43
+  of the 100 datagrams of a lockstep tick (5 agents), and lockstep ran 25 % faster without them.
+  A lost sample is still repaired by the periodic heartbeat: a lockstep barrier waiting for it
+  could not have had it sooner, since the next write of that writer needs the barrier passed.
   Every reader requests what its writer offers (RxO: offered lease ≤ requested lease, offered
   deadline ≤ requested deadline).
 -->
@@ -203,6 +209,7 @@
         <data_sharing>
           <kind>OFF</kind>
         </data_sharing>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -244,16 +251,23 @@
       </qos>
     </data_reader>
 
-    <!-- skein/radar_track: the radar's tracks for each agent, keyed by agent_id (one writer, N
-         instances). Liveliness MANUAL_BY_TOPIC like agent_state (the radar asserts it while it
-         waits): a killed or frozen radar is reported within the lease (the scenario's
-         faults.lease_s overrides it). The deadline reports a silent radar too. -->
+    <!-- skein/radar_track: the radar's frames, one per tick with every agent's tracks (one
+         writer, not keyed; RadarTrack.idl says why). Liveliness MANUAL_BY_TOPIC like agent_state
+         (the radar asserts it while it waits): a killed or frozen radar is reported within the
+         lease (the scenario's faults.lease_s overrides it). The deadline reports a silent radar
+         too. A frame's bound (64 agents × 16 obstacles) is far above what it carries, so its
+         history allocates each sample at its real size (DYNAMIC_REUSABLE) instead of
+         preallocating the bound: preallocated, an agent's RSS grew from 19 to 26 MB. -->
     <data_writer profile_name="skein_radar_track_writer">
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
           <depth>32</depth>
         </historyQos>
+        <resourceLimitsQos>
+          <max_samples>32</max_samples>
+          <allocated_samples>4</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -278,6 +292,7 @@
         <data_sharing>
           <kind>OFF</kind>
         </data_sharing>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <times>
         <heartbeatPeriod>
@@ -285,6 +300,7 @@
           <nanosec>100000000</nanosec>
         </heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="skein_radar_track_reader">
       <topic>
@@ -292,6 +308,10 @@
           <kind>KEEP_LAST</kind>
           <depth>32</depth>
         </historyQos>
+        <resourceLimitsQos>
+          <max_samples>32</max_samples>
+          <allocated_samples>4</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -317,6 +337,7 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <!-- skein/group_decision: the current decision of every group, keyed by group_id; a late
@@ -338,6 +359,7 @@
         <data_sharing>
           <kind>OFF</kind>
         </data_sharing>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <times>
         <heartbeatPeriod>

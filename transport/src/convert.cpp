@@ -131,18 +131,26 @@ guidance::ObstacleTrack from_msg(const msg::ObstacleTrackMsg& m) {
 bool to_msg(const RadarTrackValues& v, msg::RadarTrack& out) {
   out = msg::RadarTrack{};
   out.version(msg::RADAR_TRACK_VERSION);
-  out.agent_id(v.tracks.agent_id);
   out.tick(v.tick);
   out.t_s(v.t);
   out.scenario_hash(v.scenario_hash);
   out.incarnation(v.incarnation);
-  const std::size_t n = std::min<std::size_t>(v.tracks.tracks.size(), msg::RADAR_TRACK_MAX_TRACKS);
-  out.tracks().reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    out.tracks().push_back(to_msg(v.tracks.tracks[i]));
+  const std::size_t n = std::min<std::size_t>(v.agents.size(), msg::RADAR_TRACK_MAX_AGENTS);
+  bool fits = n == v.agents.size();
+  out.agents().resize(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    const guidance::TrackSet& set = v.agents[a];
+    msg::AgentTracksMsg& m = out.agents()[a];
+    m.agent_id(set.agent_id);
+    const std::size_t k = std::min<std::size_t>(set.tracks.size(), msg::RADAR_TRACK_MAX_TRACKS);
+    fits = fits && k == set.tracks.size();
+    m.tracks().reserve(k);
+    for (std::size_t i = 0; i < k; ++i) {
+      m.tracks().push_back(to_msg(set.tracks[i]));
+    }
   }
   out.publish_time_ns(v.publish_time_ns);
-  return n == v.tracks.tracks.size();
+  return fits;
 }
 
 RadarTrackValues from_msg(const msg::RadarTrack& m) {
@@ -151,10 +159,15 @@ RadarTrackValues from_msg(const msg::RadarTrack& m) {
   v.t = m.t_s();
   v.scenario_hash = m.scenario_hash();
   v.incarnation = m.incarnation();
-  v.tracks.agent_id = m.agent_id();
-  v.tracks.tracks.reserve(m.tracks().size());
-  for (const msg::ObstacleTrackMsg& t : m.tracks()) {
-    v.tracks.tracks.push_back(from_msg(t));
+  v.agents.resize(m.agents().size());
+  for (std::size_t a = 0; a < m.agents().size(); ++a) {
+    const msg::AgentTracksMsg& am = m.agents()[a];
+    guidance::TrackSet& set = v.agents[a];
+    set.agent_id = am.agent_id();
+    set.tracks.reserve(am.tracks().size());
+    for (const msg::ObstacleTrackMsg& t : am.tracks()) {
+      set.tracks.push_back(from_msg(t));
+    }
   }
   v.publish_time_ns = m.publish_time_ns();
   return v;

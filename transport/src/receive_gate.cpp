@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -392,7 +393,7 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
 
 Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
   constexpr Stream kStream = Stream::kRadarTrack;
-  const std::string who = "radar (tracks for agent " + std::to_string(m.agent_id()) + ")";
+  const std::string who = "radar (frame of tick " + std::to_string(m.tick()) + ")";
   Verdict v;
   if (m.version() != msg::RADAR_TRACK_VERSION) {
     return reject(kStream, RejectReason::kVersion,
@@ -402,64 +403,76 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
   if (!check_hash(kStream, m.scenario_hash(), who, v)) {
     return v;
   }
-  if (agent(m.agent_id()) == nullptr) {
-    return reject(
-        kStream, RejectReason::kUnknownAgent,
-        "radar_track: agent id " + std::to_string(m.agent_id()) + " is not in the scenario");
-  }
   if (!std::isfinite(m.t_s()) || m.t_s() < 0.0) {
     return reject(kStream,
                   std::isfinite(m.t_s()) ? RejectReason::kBadValue : RejectReason::kNonFinite,
                   "radar_track from " + who + ": t_s " + num(m.t_s()));
   }
-  if (m.tracks().size() > msg::RADAR_TRACK_MAX_TRACKS) {
+  if (m.agents().size() > msg::RADAR_TRACK_MAX_AGENTS) {
     return reject(kStream, RejectReason::kTooManyTracks,
-                  "radar_track from " + who + ": " + std::to_string(m.tracks().size()) +
-                      " tracks, at most " + std::to_string(msg::RADAR_TRACK_MAX_TRACKS));
+                  "radar_track from " + who + ": " + std::to_string(m.agents().size()) +
+                      " agents, at most " + std::to_string(msg::RADAR_TRACK_MAX_AGENTS));
   }
+  // The whole frame is refused if any part of it is bad: a radar that sends one bad track
+  // cannot be trusted with the others of the same frame.
+  std::set<std::uint32_t> seen;
   const double b = config_.position_bound_m;
-  for (const msg::ObstacleTrackMsg& t : m.tracks()) {
-    const std::string what =
-        "radar_track from " + who + ", obstacle " + std::to_string(t.obstacle_id()) + ": ";
-    if (!known_obstacle(t.obstacle_id())) {
-      return reject(kStream, RejectReason::kUnknownObstacle, what + "not in the scenario");
+  for (const msg::AgentTracksMsg& a : m.agents()) {
+    const std::string of = "radar_track from " + who + ", agent " + std::to_string(a.agent_id());
+    if (agent(a.agent_id()) == nullptr) {
+      return reject(kStream, RejectReason::kUnknownAgent, of + ": not in the scenario");
     }
-    const std::array<Field, 8> fields{{{"x_m", t.x_m()},
-                                       {"y_m", t.y_m()},
-                                       {"z_m", t.z_m()},
-                                       {"vx_mps", t.vx_mps()},
-                                       {"vy_mps", t.vy_mps()},
-                                       {"vz_mps", t.vz_mps()},
-                                       {"safety_radius_m", t.safety_radius_m()},
-                                       {"range_m", t.range_m()}}};
-    if (const char* f = first_non_finite(fields)) {
-      return reject(kStream, RejectReason::kNonFinite, what + f + " is not finite");
+    if (!seen.insert(a.agent_id()).second) {
+      return reject(kStream, RejectReason::kBadValue, of + ": twice in one frame");
     }
-    if (t.safety_radius_m() < 0.0 || t.range_m() < 0.0) {
-      return reject(kStream, RejectReason::kBadValue,
-                    what + "negative safety radius " + num(t.safety_radius_m()) + " or range " +
-                        num(t.range_m()));
+    if (a.tracks().size() > msg::RADAR_TRACK_MAX_TRACKS) {
+      return reject(kStream, RejectReason::kTooManyTracks,
+                    of + ": " + std::to_string(a.tracks().size()) + " tracks, at most " +
+                        std::to_string(msg::RADAR_TRACK_MAX_TRACKS));
     }
-    if (std::abs(t.x_m()) > b || std::abs(t.y_m()) > b || std::abs(t.z_m()) > b) {
-      return reject(kStream, RejectReason::kPositionRange,
-                    what + "position beyond " + num(b) + " m");
+    for (const msg::ObstacleTrackMsg& t : a.tracks()) {
+      const std::string what = of + ", obstacle " + std::to_string(t.obstacle_id()) + ": ";
+      if (!known_obstacle(t.obstacle_id())) {
+        return reject(kStream, RejectReason::kUnknownObstacle, what + "not in the scenario");
+      }
+      const std::array<Field, 8> fields{{{"x_m", t.x_m()},
+                                         {"y_m", t.y_m()},
+                                         {"z_m", t.z_m()},
+                                         {"vx_mps", t.vx_mps()},
+                                         {"vy_mps", t.vy_mps()},
+                                         {"vz_mps", t.vz_mps()},
+                                         {"safety_radius_m", t.safety_radius_m()},
+                                         {"range_m", t.range_m()}}};
+      if (const char* f = first_non_finite(fields)) {
+        return reject(kStream, RejectReason::kNonFinite, what + f + " is not finite");
+      }
+      if (t.safety_radius_m() < 0.0 || t.range_m() < 0.0) {
+        return reject(kStream, RejectReason::kBadValue,
+                      what + "negative safety radius " + num(t.safety_radius_m()) + " or range " +
+                          num(t.range_m()));
+      }
+      if (std::abs(t.x_m()) > b || std::abs(t.y_m()) > b || std::abs(t.z_m()) > b) {
+        return reject(kStream, RejectReason::kPositionRange,
+                      what + "position beyond " + num(b) + " m");
+      }
     }
-  }
-  const auto key = std::make_pair(m.agent_id(), m.incarnation());
-  const auto it = radar_ticks_.find(key);
-  if (it != radar_ticks_.end()) {
-    if (m.tick() < it->second) {
-      return reject(kStream, RejectReason::kTickBackwards,
-                    "radar_track from " + who + ": tick " + std::to_string(m.tick()) +
-                        " after tick " + std::to_string(it->second));
+    // Ticks go forward per agent (per radar incarnation): a frame repeating an agent's tick is
+    // the radar renewing its liveliness while the swarm waits, or a duplicate.
+    const auto it = radar_ticks_.find(std::make_pair(a.agent_id(), m.incarnation()));
+    if (it != radar_ticks_.end() && m.tick() < it->second) {
+      return reject(
+          kStream, RejectReason::kTickBackwards,
+          of + ": tick " + std::to_string(m.tick()) + " after tick " + std::to_string(it->second));
     }
-    if (m.tick() == it->second) {
+    if (it != radar_ticks_.end() && m.tick() == it->second) {
       return reject(kStream, RejectReason::kTickRepeated,
-                    "radar_track from " + who + ": tick " + std::to_string(m.tick()) + " again");
+                    of + ": tick " + std::to_string(m.tick()) + " again");
     }
   }
-  radar_ticks_[key] = m.tick();
-  return admit(kStream, m.agent_id(), m.tick(), m, now, radar_tracks_);
+  for (const msg::AgentTracksMsg& a : m.agents()) {
+    radar_ticks_[std::make_pair(a.agent_id(), m.incarnation())] = m.tick();
+  }
+  return admit(kStream, 0, m.tick(), m, now, radar_tracks_);
 }
 
 // ---- GroupDecision ------------------------------------------------------------------------------

@@ -127,22 +127,26 @@ TEST(AgentStateConvert, GivenInvalidDgCommandsWhenConvertedThenWireCarriesNoObst
   EXPECT_FALSE(from_msg(m).dg.valid);
 }
 
-TEST(RadarTrackConvert, GivenTracksWhenSentThroughCdrThenBitExact) {
+TEST(RadarTrackConvert, GivenAFrameOfTwoAgentsWhenSentThroughCdrThenBitExact) {
   RadarTrackValues in;
   in.tick = 42;
   in.t = kA;
   in.scenario_hash = 0xabcULL;
   in.incarnation = 99;
-  in.tracks.agent_id = 5;
-  for (int i = 0; i < 3; ++i) {
-    guidance::ObstacleTrack t;
-    t.obstacle_id = static_cast<guidance::ObstacleId>(i + 1);
-    t.p_W = Eigen::Vector3d(kA * i, -kB, kSub);
-    t.v_W = Eigen::Vector3d(kNegZero, kBig, -kA);
-    t.safety_radius = 40.000000000000007;
-    t.range = 299.99999999999994;
-    t.zeta = i % 2 == 0;
-    in.tracks.tracks.push_back(t);
+  for (guidance::AgentId id : {5U, 2U}) {
+    guidance::TrackSet set;
+    set.agent_id = id;
+    for (int i = 0; i < 3; ++i) {
+      guidance::ObstacleTrack t;
+      t.obstacle_id = static_cast<guidance::ObstacleId>(i + 1);
+      t.p_W = Eigen::Vector3d(kA * i * static_cast<double>(id), -kB, kSub);
+      t.v_W = Eigen::Vector3d(kNegZero, kBig, -kA);
+      t.safety_radius = 40.000000000000007;
+      t.range = 299.99999999999994 + static_cast<double>(id);
+      t.zeta = (static_cast<guidance::AgentId>(i) + id) % 2 == 0;
+      set.tracks.push_back(t);
+    }
+    in.agents.push_back(set);
   }
   in.publish_time_ns = -1;
   msg::RadarTrack m;
@@ -155,29 +159,43 @@ TEST(RadarTrackConvert, GivenTracksWhenSentThroughCdrThenBitExact) {
   EXPECT_EQ(out.scenario_hash, in.scenario_hash);
   EXPECT_EQ(out.incarnation, in.incarnation);
   EXPECT_EQ(out.publish_time_ns, in.publish_time_ns);
-  EXPECT_EQ(out.tracks.agent_id, 5U);
-  ASSERT_EQ(out.tracks.tracks.size(), 3U);
-  for (std::size_t i = 0; i < 3; ++i) {
-    const guidance::ObstacleTrack& a = in.tracks.tracks[i];
-    const guidance::ObstacleTrack& b = out.tracks.tracks[i];
-    EXPECT_EQ(a.obstacle_id, b.obstacle_id);
-    for (int k = 0; k < 3; ++k) {
-      EXPECT_BITS(a.p_W[k], b.p_W[k]);
-      EXPECT_BITS(a.v_W[k], b.v_W[k]);
+  ASSERT_EQ(out.agents.size(), 2U);
+  for (std::size_t a = 0; a < 2; ++a) {
+    EXPECT_EQ(out.agents[a].agent_id, in.agents[a].agent_id);  // order kept
+    ASSERT_EQ(out.agents[a].tracks.size(), 3U);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const guidance::ObstacleTrack& x = in.agents[a].tracks[i];
+      const guidance::ObstacleTrack& y = out.agents[a].tracks[i];
+      EXPECT_EQ(x.obstacle_id, y.obstacle_id);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_BITS(x.p_W[k], y.p_W[k]);
+        EXPECT_BITS(x.v_W[k], y.v_W[k]);
+      }
+      EXPECT_BITS(x.safety_radius, y.safety_radius);
+      EXPECT_BITS(x.range, y.range);
+      EXPECT_EQ(x.zeta, y.zeta);
     }
-    EXPECT_BITS(a.safety_radius, b.safety_radius);
-    EXPECT_BITS(a.range, b.range);
-    EXPECT_EQ(a.zeta, b.zeta);
   }
 }
 
 TEST(RadarTrackConvert, GivenMoreTracksThanTheBoundWhenConvertedThenFalseAndTruncated) {
   RadarTrackValues in;
-  in.tracks.agent_id = 1;
-  in.tracks.tracks.resize(msg::RADAR_TRACK_MAX_TRACKS + 1);
+  in.agents.resize(1);
+  in.agents[0].agent_id = 1;
+  in.agents[0].tracks.resize(msg::RADAR_TRACK_MAX_TRACKS + 1);
   msg::RadarTrack m;
   EXPECT_FALSE(to_msg(in, m));
-  EXPECT_EQ(m.tracks().size(), msg::RADAR_TRACK_MAX_TRACKS);
+  ASSERT_EQ(m.agents().size(), 1U);
+  EXPECT_EQ(m.agents()[0].tracks().size(), msg::RADAR_TRACK_MAX_TRACKS);
+  EXPECT_TRUE(cdr_roundtrip(m).has_value());
+}
+
+TEST(RadarTrackConvert, GivenMoreAgentsThanTheBoundWhenConvertedThenFalseAndTruncated) {
+  RadarTrackValues in;
+  in.agents.resize(msg::RADAR_TRACK_MAX_AGENTS + 1);
+  msg::RadarTrack m;
+  EXPECT_FALSE(to_msg(in, m));
+  EXPECT_EQ(m.agents().size(), msg::RADAR_TRACK_MAX_AGENTS);
   EXPECT_TRUE(cdr_roundtrip(m).has_value());
 }
 

@@ -241,6 +241,7 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_EQ(w.liveliness().lease_duration, half_s);
     EXPECT_EQ(w.deadline().period, one_s);
     EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, hb);
+    EXPECT_TRUE(w.reliable_writer_qos().disable_heartbeat_piggyback);
     EXPECT_EQ(w.data_sharing().kind(), dds::OFF);
     EXPECT_EQ(r.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
     EXPECT_EQ(r.liveliness().lease_duration, half_s);
@@ -257,13 +258,22 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_EQ(r2.deadline().period, eprosima::fastrtps::c_TimeInfinite);
   }
   {
-    const dds::DataWriterQos w = p.writer_qos<msg::RadarTrack>({.max_instances = 5});
-    const dds::DataReaderQos r = p.reader_qos<msg::RadarTrack>({.max_instances = 5});
+    // Frames: not keyed, so the profile's limits stand (no max_instances).
+    const dds::DataWriterQos w = p.writer_qos<msg::RadarTrack>();
+    const dds::DataReaderQos r = p.reader_qos<msg::RadarTrack>();
     EXPECT_EQ(w.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
     EXPECT_EQ(w.history().depth, 32);
+    EXPECT_EQ(r.history().depth, 32);
     EXPECT_EQ(w.deadline().period, one_s);
     EXPECT_EQ(r.deadline().period, one_s);
-    EXPECT_EQ(w.resource_limits().max_instances, 5);
+    EXPECT_EQ(w.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
+    EXPECT_TRUE(w.reliable_writer_qos().disable_heartbeat_piggyback);
+    // Samples at their real size, not the frame's bound (RSS).
+    EXPECT_EQ(w.endpoint().history_memory_policy,
+              eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE);
+    EXPECT_EQ(r.endpoint().history_memory_policy,
+              eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE);
+    EXPECT_EQ(w.resource_limits().max_samples, 32);
   }
   {
     const dds::DataWriterQos w = p.writer_qos<msg::GroupDecision>({.max_instances = 5});
@@ -274,6 +284,7 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_EQ(w.history().kind, dds::KEEP_LAST_HISTORY_QOS);
     EXPECT_EQ(w.history().depth, 1);
     EXPECT_EQ(r.history().depth, 1);
+    EXPECT_TRUE(w.reliable_writer_qos().disable_heartbeat_piggyback);
   }
   {
     const dds::DataWriterQos w = p.writer_qos<msg::Event>();
@@ -284,6 +295,7 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_EQ(r.history().kind, dds::KEEP_ALL_HISTORY_QOS);
     EXPECT_EQ(w.resource_limits().max_samples, 4096);
     EXPECT_EQ(r.resource_limits().max_samples, 4096);
+    EXPECT_FALSE(w.reliable_writer_qos().disable_heartbeat_piggyback);  // rare; keep-all
   }
   {
     const dds::DataWriterQos w = p.writer_qos<msg::Control>();
@@ -299,7 +311,8 @@ TEST_F(DdsTest, GivenKeyedEndpointsWithoutMaxInstancesWhenMadeThenTheyThrow) {
   Participant p(options("test", 1));
   record_shm();
   EXPECT_THROW(p.make_writer<msg::AgentState>(), std::invalid_argument);
-  EXPECT_THROW(p.make_reader<msg::RadarTrack>(), std::invalid_argument);
+  EXPECT_THROW(p.make_reader<msg::AgentState>(), std::invalid_argument);
+  EXPECT_NO_THROW(p.make_reader<msg::RadarTrack>());  // frames: not keyed
   EXPECT_THROW(p.make_reader<msg::GroupDecision>({.max_instances = kMaxInstancesLimit + 1}),
                std::invalid_argument);
   EXPECT_NO_THROW(p.make_reader<msg::Event>());  // unkeyed: bounded by the profile
@@ -517,14 +530,12 @@ TEST_F(DdsTest, GivenALiveWriterWhenItsParticipantIsDeletedThenTheReaderIsTold) 
 TEST_F(DdsTest, GivenADeadlineWhenAnInstanceFallsSilentThenDeadlineMissedNamesItsKey) {
   Participant pub(options("radar", 0));
   Participant sub(options("agent", 3));
-  auto writer = pub.make_writer<msg::RadarTrack>({.max_instances = 8, .deadline_s = 0.3});
-  auto reader = sub.make_reader<msg::RadarTrack>({.max_instances = 8, .deadline_s = 0.3});
+  auto writer = pub.make_writer<msg::AgentState>({.max_instances = 8, .deadline_s = 0.3});
+  auto reader = sub.make_reader<msg::AgentState>({.max_instances = 8, .deadline_s = 0.3});
   record_shm();
   ASSERT_TRUE(reader.wait_matched(1, kMatchTimeout));
-  RadarTrackValues v;
-  v.tracks.agent_id = 3;
-  msg::RadarTrack m;
-  ASSERT_TRUE(to_msg(v, m));
+  msg::AgentState m;
+  m.agent_id(3);
   ASSERT_TRUE(writer.write(m));
   ASSERT_TRUE(reader.take(kDataTimeout).has_value());
   EventLog seen;

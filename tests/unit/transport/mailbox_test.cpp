@@ -50,11 +50,46 @@ TEST(Mailbox, GivenAnotherThreadWhenItPushesThenWaitForAndWakeSignalSeeIt) {
       [](const MailboxView<int>& v) { return v.samples.size() == 3 && v.matched_writers == 1; },
       5s));
   producer.join();
-  EXPECT_NE(wake->wait_for_change(seen, 1s), seen);
+  EXPECT_TRUE(wake->wait_for_change(seen, 1s));
+  EXPECT_EQ(wake->generation(), seen + 4);
   std::vector<ReaderEvent> events;
   EXPECT_EQ(box.drain_events(events), 1U);
   EXPECT_EQ(events[0].kind, ReaderEventKind::kWriterMatched);
   EXPECT_FALSE(box.wait_for([](const MailboxView<int>& v) { return v.samples.size() > 3; }, 10ms));
+}
+
+TEST(WakeSignal, GivenAWaiterNeedingThreeSamplesThenTwoDoNotWakeItAndAnEventDoes) {
+  auto wake = std::make_shared<WakeSignal>();
+  Mailbox<int> box(16, wake);
+  const std::uint64_t seen = wake->generation();
+  box.push({1, "", 0, {}});
+  box.push({2, "", 0, {}});
+  EXPECT_FALSE(wake->wait_for_change(seen, 1ms, 3));  // two of three: times out
+  EXPECT_TRUE(wake->wait_for_change(seen, 1s, 2));
+  box.push({3, "", 0, {}});
+  EXPECT_TRUE(wake->wait_for_change(seen, 1s, 3));
+  // A status event (a lost writer) wakes a waiter however many samples it still needs.
+  const std::uint64_t later = wake->generation();
+  box.push_event({ReaderEventKind::kWriterLost, std::nullopt, "g", false, 0, "", {}});
+  EXPECT_TRUE(wake->wait_for_change(later, 1s, 100));
+  // And a sample after the event counts again towards the threshold.
+  const std::uint64_t last = wake->generation();
+  box.push({4, "", 0, {}});
+  EXPECT_FALSE(wake->wait_for_change(last, 1ms, 2));
+}
+
+TEST(WakeSignal, GivenAnotherThreadWhenItPushesTheNeededSamplesThenTheWaiterWakes) {
+  auto wake = std::make_shared<WakeSignal>();
+  Mailbox<int> box(16, wake);
+  const std::uint64_t seen = wake->generation();
+  std::thread producer([&] {
+    for (int i = 0; i < 5; ++i) {
+      box.push({i, "", 0, {}});
+    }
+  });
+  EXPECT_TRUE(wake->wait_for_change(seen, 10s, 5));
+  producer.join();
+  EXPECT_EQ(wake->generation(), seen + 5);
 }
 
 TEST(TopicNames, GivenEveryTopicThenNamesAndProfilesAreDistinctAndScoped) {

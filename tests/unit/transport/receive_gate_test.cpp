@@ -47,22 +47,29 @@ msg::AgentState state(std::uint32_t id, std::uint64_t tick, std::uint64_t incarn
   return to_msg(v);
 }
 
-msg::RadarTrack radar(std::uint32_t id, std::uint64_t tick) {
+// A radar frame of tick with the tracks of the agents ids (one obstacle each).
+msg::RadarTrack frame(std::vector<std::uint32_t> ids, std::uint64_t tick) {
   RadarTrackValues v;
   v.tick = tick;
   v.scenario_hash = kOurHash;
   v.incarnation = 9;
-  v.tracks.agent_id = id;
-  guidance::ObstacleTrack t;
-  t.obstacle_id = 1;
-  t.p_W = Eigen::Vector3d(800.0, 0.0, 0.0);
-  t.safety_radius = 40.0;
-  t.range = 700.0;
-  v.tracks.tracks.push_back(t);
+  for (std::uint32_t id : ids) {
+    guidance::TrackSet set;
+    set.agent_id = id;
+    guidance::ObstacleTrack t;
+    t.obstacle_id = 1;
+    t.p_W = Eigen::Vector3d(800.0, 0.0, 0.0);
+    t.safety_radius = 40.0;
+    t.range = 700.0;
+    set.tracks.push_back(t);
+    v.agents.push_back(set);
+  }
   msg::RadarTrack m;
   EXPECT_TRUE(to_msg(v, m));
   return m;
 }
+
+msg::RadarTrack radar(std::uint32_t id, std::uint64_t tick) { return frame({id}, tick); }
 
 msg::GroupDecision decision(std::uint32_t group, std::uint64_t tick) {
   GroupDecisionValues v;
@@ -118,7 +125,7 @@ TEST(ReceiveGate, GivenNaNWhenAcceptedThenRejectedAsNonFiniteAndNeverReleased) {
   EXPECT_NE(log.rejections[0].message.find("v_mps"), std::string::npos);
 
   msg::RadarTrack r = radar(1, 1);
-  r.tracks()[0].range_m(std::numeric_limits<double>::infinity());
+  r.agents()[0].tracks()[0].range_m(std::numeric_limits<double>::infinity());
   EXPECT_EQ(gate.accept(r, {}).reason, RejectReason::kNonFinite);
   msg::GroupDecision d = decision(1, 1);
   d.omega_lim_radps(std::numeric_limits<double>::quiet_NaN());  // +inf is fine, NaN is not
@@ -226,11 +233,44 @@ TEST(ReceiveGate, GivenMalformedDecisionsAndTracksWhenAcceptedThenRejected) {
   d.side(2);
   EXPECT_EQ(gate.accept(d, {}).reason, RejectReason::kEnumRange);
   msg::RadarTrack r = radar(2, 1);
-  r.tracks()[0].obstacle_id(3);  // scenario has obstacles 1, 2
+  r.agents()[0].tracks()[0].obstacle_id(3);  // scenario has obstacles 1, 2
   EXPECT_EQ(gate.accept(r, {}).reason, RejectReason::kUnknownObstacle);
   r = radar(2, 2);
-  r.tracks().resize(msg::RADAR_TRACK_MAX_TRACKS + 1, r.tracks()[0]);  // a peer ignoring the bound
+  r.agents()[0].tracks().resize(msg::RADAR_TRACK_MAX_TRACKS + 1,
+                                r.agents()[0].tracks()[0]);  // a peer ignoring the bound
   EXPECT_EQ(gate.accept(r, {}).reason, RejectReason::kTooManyTracks);
+  r = radar(2, 3);
+  r.agents().resize(msg::RADAR_TRACK_MAX_AGENTS + 1, r.agents()[0]);
+  EXPECT_EQ(gate.accept(r, {}).reason, RejectReason::kTooManyTracks);
+}
+
+TEST(ReceiveGate, GivenAFrameWithOneBadAgentThenTheWholeFrameIsRejected) {
+  Logged log;
+  ReceiveGate gate(config(5), log.sink());
+  EXPECT_EQ(gate.accept(frame({1, 9, 3}, 1), {}).reason, RejectReason::kUnknownAgent);
+  ASSERT_EQ(log.rejections.size(), 1U);
+  EXPECT_NE(log.rejections[0].message.find("agent 9"), std::string::npos);
+  msg::RadarTrack r = frame({1, 2, 3}, 1);
+  r.agents()[1].tracks()[0].x_m(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(gate.accept(r, {}).reason, RejectReason::kNonFinite);
+  EXPECT_EQ(gate.accept(frame({1, 2, 1}, 1), {}).reason, RejectReason::kBadValue);  // twice
+  EXPECT_TRUE(gate.release({}).empty());
+  // None of the refused frames moved an agent's tick on: the good frame of tick 1 still passes.
+  EXPECT_TRUE(gate.accept(frame({1, 2, 3}, 1), {}).accepted());
+  EXPECT_EQ(gate.release({}).radar_tracks.size(), 1U);
+}
+
+TEST(ReceiveGate, GivenFramesThenTicksGoForwardPerAgent) {
+  ReceiveGate gate(config(5));
+  // Real time: frames of one tick for different agents (a straggler's frame of its own).
+  EXPECT_TRUE(gate.accept(frame({1, 2}, 4), {}).accepted());
+  EXPECT_TRUE(gate.accept(frame({3}, 4), {}).accepted());
+  // The radar renewing its liveliness: the last frame again.
+  EXPECT_EQ(gate.accept(frame({3}, 4), {}).reason, RejectReason::kTickRepeated);
+  // A frame going back for one of its agents is refused whole.
+  EXPECT_TRUE(gate.accept(frame({1, 2, 3}, 6), {}).accepted());
+  EXPECT_EQ(gate.accept(frame({4, 1}, 5), {}).reason, RejectReason::kTickBackwards);
+  EXPECT_TRUE(gate.accept(frame({4}, 5), {}).accepted());
 }
 
 TEST(ReceiveGate, GivenManyRejectsWhenLoggedThenOnlyTheFirstFewPerReasonAreReported) {

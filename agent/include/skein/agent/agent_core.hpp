@@ -88,6 +88,13 @@ class AgentCore {
   // Which of live are still missing (for diagnostics).
   std::vector<guidance::AgentId> missing(const std::set<guidance::AgentId>& live,
                                          bool radar_live) const;
+  // How many inputs the barrier still waits for: live agents without their state of this tick,
+  // and (radar live) live agents without their tracks. A loop sleeps until that many samples came.
+  struct MissingInputs {
+    std::size_t states = 0;
+    std::size_t tracks = 0;
+  };
+  MissingInputs missing_inputs(const std::set<guidance::AgentId>& live, bool radar_live) const;
 
   // Lockstep: computes the current tick from exactly the states and tracks of this tick, and
   // advances to the next. Call only when ready(live, radar_live). Agents not in live are lost
@@ -145,6 +152,9 @@ class AgentCore {
   };
   // live and the agents whose announced rejoin tick is now.
   std::set<guidance::AgentId> effective(const std::set<guidance::AgentId>& live) const;
+  // Calls f(id, has its state, has its tracks) for every effective live agent of this tick.
+  template <class F>
+  void for_each_live_input(const std::set<guidance::AgentId>& live, bool radar_live, F&& f) const;
   // Lockstep, tick tick_: the announcements in this tick's samples.
   void read_announcements(const TickInbox& box);
 

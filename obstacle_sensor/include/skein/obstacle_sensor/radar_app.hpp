@@ -1,7 +1,8 @@
-// `skein radar --scenario FILE …`: the simulated radar as its own process. For every agent
-// state of tick k it publishes that agent's RadarTrack of tick k (ζ, obstacle position,
-// velocity and radius; seeded range noise and dropouts from the scenario), computed with the
-// same pure function the reference simulator uses.
+// `skein radar --scenario FILE …`: the simulated radar as its own process. From every agent
+// state of tick k it computes that agent's tracks of tick k (ζ, obstacle position, velocity and
+// radius; seeded range noise and dropouts from the scenario) with the same pure function the
+// reference simulator uses, and publishes them in a RadarTrack frame: in lockstep one frame per
+// tick with every live agent, in real time one per wake-up (FrameAssembler).
 #pragma once
 
 #include "skein/app/app_common.hpp"

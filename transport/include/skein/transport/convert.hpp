@@ -60,16 +60,18 @@ AgentStateValues from_msg(const msg::AgentState& m);
 
 // ---- RadarTrack ---------------------------------------------------------------------------------
 
+// One radar frame: every listed agent's tracks from its state of one tick.
 struct RadarTrackValues {
   std::uint64_t tick = 0;
   double t = 0.0;  // [s]
   std::uint64_t scenario_hash = 0;
   std::uint64_t incarnation = 0;
-  guidance::TrackSet tracks;  // agent_id and its tracks
+  std::vector<guidance::TrackSet> agents;  // per agent: agent_id and its tracks
   std::int64_t publish_time_ns = 0;
 };
 
-// false: more than RADAR_TRACK_MAX_TRACKS tracks; out holds the first ones.
+// false: more than RADAR_TRACK_MAX_AGENTS agents or, for an agent, more than
+// RADAR_TRACK_MAX_TRACKS tracks; out holds the first ones.
 [[nodiscard]] bool to_msg(const RadarTrackValues& v, msg::RadarTrack& out);
 RadarTrackValues from_msg(const msg::RadarTrack& m);
 

@@ -14,10 +14,10 @@ namespace skein::transport {
 inline constexpr std::size_t kMaxInstancesLimit = 4096;
 
 struct WriterOptions {
-  // Keyed topics (AgentState, RadarTrack, GroupDecision): how many keys this writer may write —
-  // required (> 0), or construction throws: Fast DDS keeps 10 instances by default and silently
-  // drops the 11th. An agent writes 1 AgentState key; the radar N RadarTrack keys; a leader at
-  // most N GroupDecision keys. Unkeyed topics: ignored.
+  // Keyed topics (AgentState, GroupDecision): how many keys this writer may write — required
+  // (> 0), or construction throws: Fast DDS keeps 10 instances by default and silently drops the
+  // 11th. An agent writes 1 AgentState key; a leader at most N GroupDecision keys. Unkeyed topics
+  // (RadarTrack frames, Event, Control): ignored.
   std::size_t max_instances = 0;
   // Liveliness lease [s]; unset: the profile's (agent_state: 0.5 s). Leases under ~0.25 s gave
   // false losses under CPU load here (DESIGN.md §4).
@@ -30,7 +30,7 @@ struct WriterOptions {
 
 struct ReaderOptions {
   // Keyed topics: how many keys the reader keeps — required (> 0): the number of agents for
-  // AgentState and RadarTrack, and of groups that can exist at once (≤ agents) for GroupDecision.
+  // AgentState, and of groups that can exist at once (≤ agents) for GroupDecision.
   // Unkeyed topics: ignored.
   std::size_t max_instances = 0;
   // Liveliness lease [s] requested (must be ≥ the writers'); unset: the profile's.

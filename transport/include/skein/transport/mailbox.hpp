@@ -89,7 +89,7 @@ class Mailbox {
       samples_.push_back(std::move(s));
       ++received_;
     }
-    signal();
+    signal(false);
   }
 
   void push_event(ReaderEvent e) {
@@ -105,7 +105,7 @@ class Mailbox {
       }
       events_.push_back(std::move(e));
     }
-    signal();
+    signal(true);
   }
 
   // --- consumer side (the application's thread) ---
@@ -182,9 +182,11 @@ class Mailbox {
   }
 
  private:
-  void signal() {
+  void signal(bool event) {
     cv_.notify_all();
-    if (wake_) {
+    if (wake_ && event) {
+      wake_->notify_now();
+    } else if (wake_) {
       wake_->notify();
     }
   }

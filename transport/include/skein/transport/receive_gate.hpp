@@ -58,7 +58,7 @@ enum class RejectReason : std::uint8_t {
   kPositionRange,    // a coordinate beyond the position bound
   kEnumRange,        // mode, plane, side, command byte out of range
   kBadMembers,       // member list empty, unsorted, duplicated, too long, or without its leader
-  kTooManyTracks,    // more tracks than RADAR_TRACK_MAX_TRACKS
+  kTooManyTracks,    // more tracks (agents) in a radar frame than RADAR_TRACK_MAX_TRACKS (_AGENTS)
   kBadValue,         // any other field out of its range (group 0, negative radius, rate ≤ 0, ...)
 };
 inline constexpr std::size_t kRejectReasonCount = 14;

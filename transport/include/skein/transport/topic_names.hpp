@@ -14,7 +14,7 @@ namespace skein::transport {
 
 enum class TopicId : std::size_t {
   kAgentState = 0,     // skein/agent_state    AgentState,    keyed by agent_id
-  kRadarTrack = 1,     // skein/radar_track    RadarTrack,    keyed by agent_id
+  kRadarTrack = 1,     // skein/radar_track    RadarTrack,    one frame per tick, not keyed
   kGroupDecision = 2,  // skein/group_decision GroupDecision, keyed by group_id
   kEvent = 3,          // skein/event          Event,         no key
   kControl = 4,        // skein/control        Control,       no key

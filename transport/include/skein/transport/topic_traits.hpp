@@ -33,8 +33,8 @@ template <>
 struct TopicTraits<msg::RadarTrack> {
   using PubSubType = msg::RadarTrackPubSubType;
   static constexpr TopicId kTopic = TopicId::kRadarTrack;
-  static constexpr bool kKeyed = true;  // one instance per agent
-  static std::optional<std::uint32_t> key(const msg::RadarTrack& m) { return m.agent_id(); }
+  static constexpr bool kKeyed = false;  // one frame per tick, for many agents
+  static std::optional<std::uint32_t> key(const msg::RadarTrack& /*m*/) { return std::nullopt; }
 };
 
 template <>
