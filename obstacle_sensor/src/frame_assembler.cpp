@@ -87,9 +87,9 @@ std::vector<Frame> FrameAssembler::take_all() {
 }
 
 std::size_t FrameAssembler::missing_in_oldest(const WaitedFor& waited_for) const {
-  return gathering_.empty() ? 0
-                            : missing(gathering_.begin()->first, gathering_.begin()->second,
-                                      waited_for);
+  return gathering_.empty()
+             ? 0
+             : missing(gathering_.begin()->first, gathering_.begin()->second, waited_for);
 }
 
 }  // namespace skein::obstacle_sensor

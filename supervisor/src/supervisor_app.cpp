@@ -1,5 +1,6 @@
 #include "skein/supervisor/supervisor_app.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -281,7 +282,14 @@ int run_supervisor(const SupervisorOptions& o) {
       break;
     }
     if (states.empty() && events.empty() && decisions.empty()) {
-      wake->wait_for_change(gen, std::chrono::milliseconds(200));
+      // A tick brings one state per agent still flying: wake once per tick, not per sample
+      // (the supervisor shares the cores with the swarm it watches). Events wake it at once.
+      std::uint64_t flying = 0;
+      for (const guidance::AgentSpec& a : ls.s.agents) {
+        flying += as.expected(a.id) ? 1U : 0U;
+      }
+      wake->wait_for_change(gen, std::chrono::milliseconds(200),
+                            std::max<std::uint64_t>(1, flying));
     }
   }
   sim::RunRecord rec = as.finish();

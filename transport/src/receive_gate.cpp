@@ -393,24 +393,26 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
 
 Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
   constexpr Stream kStream = Stream::kRadarTrack;
-  const std::string who = "radar (frame of tick " + std::to_string(m.tick()) + ")";
+  // Texts are made only for a rejection: this runs for every frame.
+  const auto who = [&m] { return "radar (frame of tick " + std::to_string(m.tick()) + ")"; };
   Verdict v;
   if (m.version() != msg::RADAR_TRACK_VERSION) {
     return reject(kStream, RejectReason::kVersion,
-                  "radar_track from " + who + ": version " + std::to_string(m.version()) +
+                  "radar_track from " + who() + ": version " + std::to_string(m.version()) +
                       ", ours is " + std::to_string(msg::RADAR_TRACK_VERSION));
   }
-  if (!check_hash(kStream, m.scenario_hash(), who, v)) {
+  if (m.scenario_hash() != config_.scenario_hash &&
+      !check_hash(kStream, m.scenario_hash(), who(), v)) {
     return v;
   }
   if (!std::isfinite(m.t_s()) || m.t_s() < 0.0) {
     return reject(kStream,
                   std::isfinite(m.t_s()) ? RejectReason::kBadValue : RejectReason::kNonFinite,
-                  "radar_track from " + who + ": t_s " + num(m.t_s()));
+                  "radar_track from " + who() + ": t_s " + num(m.t_s()));
   }
   if (m.agents().size() > msg::RADAR_TRACK_MAX_AGENTS) {
     return reject(kStream, RejectReason::kTooManyTracks,
-                  "radar_track from " + who + ": " + std::to_string(m.agents().size()) +
+                  "radar_track from " + who() + ": " + std::to_string(m.agents().size()) +
                       " agents, at most " + std::to_string(msg::RADAR_TRACK_MAX_AGENTS));
   }
   // The whole frame is refused if any part of it is bad: a radar that sends one bad track
@@ -418,22 +420,26 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
   std::set<std::uint32_t> seen;
   const double b = config_.position_bound_m;
   for (const msg::AgentTracksMsg& a : m.agents()) {
-    const std::string of = "radar_track from " + who + ", agent " + std::to_string(a.agent_id());
+    const auto of = [&] {
+      return "radar_track from " + who() + ", agent " + std::to_string(a.agent_id());
+    };
     if (agent(a.agent_id()) == nullptr) {
-      return reject(kStream, RejectReason::kUnknownAgent, of + ": not in the scenario");
+      return reject(kStream, RejectReason::kUnknownAgent, of() + ": not in the scenario");
     }
     if (!seen.insert(a.agent_id()).second) {
-      return reject(kStream, RejectReason::kBadValue, of + ": twice in one frame");
+      return reject(kStream, RejectReason::kBadValue, of() + ": twice in one frame");
     }
     if (a.tracks().size() > msg::RADAR_TRACK_MAX_TRACKS) {
       return reject(kStream, RejectReason::kTooManyTracks,
-                    of + ": " + std::to_string(a.tracks().size()) + " tracks, at most " +
+                    of() + ": " + std::to_string(a.tracks().size()) + " tracks, at most " +
                         std::to_string(msg::RADAR_TRACK_MAX_TRACKS));
     }
     for (const msg::ObstacleTrackMsg& t : a.tracks()) {
-      const std::string what = of + ", obstacle " + std::to_string(t.obstacle_id()) + ": ";
+      const auto what = [&] {
+        return of() + ", obstacle " + std::to_string(t.obstacle_id()) + ": ";
+      };
       if (!known_obstacle(t.obstacle_id())) {
-        return reject(kStream, RejectReason::kUnknownObstacle, what + "not in the scenario");
+        return reject(kStream, RejectReason::kUnknownObstacle, what() + "not in the scenario");
       }
       const std::array<Field, 8> fields{{{"x_m", t.x_m()},
                                          {"y_m", t.y_m()},
@@ -444,29 +450,29 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
                                          {"safety_radius_m", t.safety_radius_m()},
                                          {"range_m", t.range_m()}}};
       if (const char* f = first_non_finite(fields)) {
-        return reject(kStream, RejectReason::kNonFinite, what + f + " is not finite");
+        return reject(kStream, RejectReason::kNonFinite, what() + f + " is not finite");
       }
       if (t.safety_radius_m() < 0.0 || t.range_m() < 0.0) {
         return reject(kStream, RejectReason::kBadValue,
-                      what + "negative safety radius " + num(t.safety_radius_m()) + " or range " +
+                      what() + "negative safety radius " + num(t.safety_radius_m()) + " or range " +
                           num(t.range_m()));
       }
       if (std::abs(t.x_m()) > b || std::abs(t.y_m()) > b || std::abs(t.z_m()) > b) {
         return reject(kStream, RejectReason::kPositionRange,
-                      what + "position beyond " + num(b) + " m");
+                      what() + "position beyond " + num(b) + " m");
       }
     }
     // Ticks go forward per agent (per radar incarnation): a frame repeating an agent's tick is
     // the radar renewing its liveliness while the swarm waits, or a duplicate.
     const auto it = radar_ticks_.find(std::make_pair(a.agent_id(), m.incarnation()));
     if (it != radar_ticks_.end() && m.tick() < it->second) {
-      return reject(
-          kStream, RejectReason::kTickBackwards,
-          of + ": tick " + std::to_string(m.tick()) + " after tick " + std::to_string(it->second));
+      return reject(kStream, RejectReason::kTickBackwards,
+                    of() + ": tick " + std::to_string(m.tick()) + " after tick " +
+                        std::to_string(it->second));
     }
     if (it != radar_ticks_.end() && m.tick() == it->second) {
       return reject(kStream, RejectReason::kTickRepeated,
-                    of + ": tick " + std::to_string(m.tick()) + " again");
+                    of() + ": tick " + std::to_string(m.tick()) + " again");
     }
   }
   for (const msg::AgentTracksMsg& a : m.agents()) {

@@ -64,8 +64,8 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
         }
         const SteadyTime now = std::chrono::steady_clock::now();
         if (info.valid_data) {
-          std::string guid = to_string(info.sample_identity.writer_guid());
-          remember(info.instance_handle, guid, Traits::key(msg));
+          std::string guid =
+              remember(info.instance_handle, info.sample_identity.writer_guid(), Traits::key(msg));
           mailbox_->push(
               Sample<Msg>{msg, std::move(guid), to_nanoseconds(info.source_timestamp), now});
         } else {
@@ -195,14 +195,21 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
     }
   }
 
-  void remember(const eprosima::fastrtps::rtps::InstanceHandle_t& handle, const std::string& guid,
-                std::optional<std::uint32_t> key) {
-    if (!key) {
-      return;
-    }
+  // The writer's GUID as text (formatted once per writer: an ostringstream per sample cost 4 % of
+  // a lockstep agent's CPU), remembering the keys it wrote.
+  std::string remember(const eprosima::fastrtps::rtps::InstanceHandle_t& handle,
+                       const eprosima::fastrtps::rtps::GUID_t& writer,
+                       std::optional<std::uint32_t> key) {
     const std::lock_guard<std::mutex> lock(keys_mutex_);
-    instance_keys_[handle] = *key;
-    writer_keys_[guid] = *key;
+    auto it = guid_texts_.find(writer);
+    if (it == guid_texts_.end()) {
+      it = guid_texts_.emplace(writer, to_string(writer)).first;
+    }
+    if (key) {
+      instance_keys_[handle] = *key;
+      writer_keys_[it->second] = *key;
+    }
+    return it->second;
   }
 
   std::optional<std::uint32_t> instance_key(
@@ -224,6 +231,7 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
   // wrote (liveliness, match events): DataReader::get_key_value is unsupported in 2.9.
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::uint32_t> instance_keys_;
   std::map<std::string, std::uint32_t> writer_keys_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::string> guid_texts_;
 };
 
 }  // namespace detail
