@@ -1,9 +1,29 @@
 #include "skein/obstacle_sensor/frame_assembler.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <utility>
 
 namespace skein::obstacle_sensor {
+
+std::vector<Frame> split_frame(Frame f, std::size_t max_agents) {
+  const std::size_t per = std::max<std::size_t>(1, max_agents);
+  if (f.agents.size() <= per) {
+    return {std::move(f)};
+  }
+  std::vector<Frame> out;
+  for (std::size_t from = 0; from < f.agents.size(); from += per) {
+    const std::size_t to = std::min(f.agents.size(), from + per);
+    Frame part;
+    part.tick = f.tick;
+    part.t = f.t;
+    part.agents.assign(
+        std::make_move_iterator(f.agents.begin() + static_cast<std::ptrdiff_t>(from)),
+        std::make_move_iterator(f.agents.begin() + static_cast<std::ptrdiff_t>(to)));
+    out.push_back(std::move(part));
+  }
+  return out;
+}
 
 FrameAssembler::FrameAssembler(std::vector<guidance::AgentId> ids, bool barrier)
     : ids_(std::move(ids)), barrier_(barrier) {}

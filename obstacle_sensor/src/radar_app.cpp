@@ -71,32 +71,33 @@ int run_radar(const RadarOptions& o) {
     }
     return r;
   };
-  auto publish = [&](std::vector<Frame> ready) {
-    for (Frame& f : ready) {
-      transport::RadarTrackValues v;
-      v.tick = f.tick;
-      v.t = f.t;
-      v.scenario_hash = ls.hash;
-      v.incarnation = incarnation;
-      v.agents = std::move(f.agents);
-      v.publish_time_ns = app::realtime_ns();
-      msg::RadarTrack out;
-      if (!transport::to_msg(v, out)) {
-        std::fprintf(stderr,
-                     "radar: %zu agents (at most %u) or more than %u obstacles do not fit one "
-                     "frame\n",
-                     v.agents.size(), msg::RADAR_TRACK_MAX_AGENTS, msg::RADAR_TRACK_MAX_TRACKS);
-        return false;
-      }
-      last_written = out;
-      last_assert = Clock::now();
-      if (!app::write_reliably(tracks_w, out, o.common.stall_timeout_s)) {
-        std::fprintf(stderr, "radar: could not publish the frame of tick %llu\n",
-                     static_cast<unsigned long long>(f.tick));
-        return false;
+  // Writes the frames; a frame of more agents than one sample holds goes out in pieces.
+  auto publish = [&](std::vector<Frame> ready) -> int {
+    for (Frame& whole : ready) {
+      for (Frame& f : split_frame(std::move(whole), msg::RADAR_TRACK_MAX_AGENTS)) {
+        transport::RadarTrackValues v;
+        v.tick = f.tick;
+        v.t = f.t;
+        v.scenario_hash = ls.hash;
+        v.incarnation = incarnation;
+        v.agents = std::move(f.agents);
+        v.publish_time_ns = app::realtime_ns();
+        msg::RadarTrack out;
+        if (!transport::to_msg(v, out)) {
+          std::fprintf(stderr, "radar: more than %u obstacles do not fit one agent's tracks\n",
+                       msg::RADAR_TRACK_MAX_TRACKS);
+          return 2;
+        }
+        last_written = out;
+        last_assert = Clock::now();
+        if (!app::write_reliably(tracks_w, out, o.common.stall_timeout_s)) {
+          std::fprintf(stderr, "radar: could not publish the frame of tick %llu\n",
+                       static_cast<unsigned long long>(v.tick));
+          return 1;
+        }
       }
     }
-    return true;
+    return 0;
   };
   while (remaining() > 0) {
     const std::uint64_t gen = wake->generation();
@@ -140,8 +141,8 @@ int run_radar(const RadarOptions& o) {
       guidance::radar_tracks_into(model, p.id, p.state, ls.s.obstacles, p.tick, p.t, set);
       frames.add(p.tick, p.t, std::move(set));
     }
-    if (!publish(frames.take_ready(waited_for))) {
-      return 1;
+    if (const int rc = publish(frames.take_ready(waited_for)); rc != 0) {
+      return rc;
     }
     if (!states.empty()) {
       last_sample = Clock::now();
@@ -157,8 +158,8 @@ int run_radar(const RadarOptions& o) {
                             std::max<std::size_t>(1, frames.missing_in_oldest(waited_for)));
     }
   }
-  if (!publish(frames.take_all())) {
-    return 1;
+  if (const int rc = publish(frames.take_all()); rc != 0) {
+    return rc;
   }
   tracks_w.wait_for_acknowledgments(std::chrono::seconds(5));
   return 0;

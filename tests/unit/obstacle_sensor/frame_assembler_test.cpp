@@ -143,5 +143,25 @@ TEST(FrameAssembler, GivenTheRunIsOverThenTakeAllFlushesWhatIsGathering) {
   EXPECT_EQ(fa.gathering(), 0U);
 }
 
+TEST(FrameAssembler, GivenAFrameLargerThanASampleThenItIsSplitInOrderKeepingItsTick) {
+  Frame f;
+  f.tick = 4;
+  f.t = 0.04;
+  for (guidance::AgentId id = 1; id <= 5; ++id) {
+    f.agents.push_back(tracks(id));
+  }
+  const std::vector<Frame> parts = split_frame(f, 2);
+  ASSERT_EQ(parts.size(), 3U);
+  EXPECT_EQ(ids_of(parts[0]), (std::vector<guidance::AgentId>{1, 2}));
+  EXPECT_EQ(ids_of(parts[1]), (std::vector<guidance::AgentId>{3, 4}));
+  EXPECT_EQ(ids_of(parts[2]), (std::vector<guidance::AgentId>{5}));
+  for (const Frame& p : parts) {
+    EXPECT_EQ(p.tick, 4U);
+    EXPECT_DOUBLE_EQ(p.t, 0.04);
+  }
+  EXPECT_EQ(split_frame(f, 5).size(), 1U);
+  EXPECT_EQ(split_frame(f, 0).size(), 5U);
+}
+
 }  // namespace
 }  // namespace skein::obstacle_sensor

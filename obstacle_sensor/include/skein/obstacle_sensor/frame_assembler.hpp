@@ -24,6 +24,10 @@ struct Frame {
   std::vector<guidance::TrackSet> agents;  // in agent id order
 };
 
+// A frame of more than max_agents agents as several frames of the same tick, in order (a sample
+// holds at most msg::RADAR_TRACK_MAX_AGENTS). max_agents 0 is taken as 1.
+std::vector<Frame> split_frame(Frame f, std::size_t max_agents);
+
 class FrameAssembler {
  public:
   // waited_for(id): the radar still expects states from id (it is neither lost nor finished).
