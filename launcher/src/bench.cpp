@@ -36,9 +36,7 @@ app::CommonOptions rtt_common(const RttOptions& o) {
   return c;
 }
 
-std::string self_exe(const std::string& given) {
-  return given.empty() ? std::filesystem::read_symlink("/proc/self/exe").string() : given;
-}
+std::string self_exe(const std::string& given) { return given.empty() ? self_exe_path() : given; }
 
 // Takes the next sample of `from` from r (others are skipped); nullopt after timeout.
 std::optional<msg::AgentState> take_from(transport::Reader<msg::AgentState>& r,

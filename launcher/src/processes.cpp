@@ -31,7 +31,22 @@ ProcessGroup::~ProcessGroup() {
   pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
 }
 
+std::string self_exe_path() {
+  std::string p = std::filesystem::read_symlink("/proc/self/exe").string();
+  const std::string deleted = " (deleted)";
+  if (p.size() > deleted.size() &&
+      p.compare(p.size() - deleted.size(), deleted.size(), deleted) == 0) {
+    p.resize(p.size() - deleted.size());
+  }
+  return p;
+}
+
 pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string>& argv) {
+  if (argv.empty()) {
+    throw std::invalid_argument("cannot start " + name + ": no program given");
+  }
+  // The file at argv[0] may have been replaced since we started; our own image has not.
+  const std::string path = argv[0] == self_exe_path() ? "/proc/self/exe" : argv[0];
   std::vector<char*> args;
   args.reserve(argv.size() + 1);
   for (const std::string& a : argv) {
@@ -50,7 +65,7 @@ pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string
     // Child: default signal mask, then exec. On failure, tell the parent through the pipe.
     pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
     close(pipefd[0]);
-    execv(args[0], args.data());
+    execv(path.c_str(), args.data());
     const int err = errno;
     (void)!write(pipefd[1], &err, sizeof err);
     _exit(127);

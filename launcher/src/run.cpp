@@ -87,8 +87,7 @@ int run_swarm(const RunOptions& opts) {
                  o.out.c_str());
     return 2;
   }
-  const std::string exe =
-      o.self_exe.empty() ? std::filesystem::read_symlink("/proc/self/exe").string() : o.self_exe;
+  const std::string exe = o.self_exe.empty() ? self_exe_path() : o.self_exe;
   std::vector<std::string> common{"--scenario", o.common.scenario_path, "--domain",
                                   std::to_string(o.common.domain_id)};
   if (o.common.loopback) {

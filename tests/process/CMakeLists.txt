@@ -82,3 +82,10 @@ add_test(NAME process.fault_restart_rejoins
                  ${_scen}/paper_split.yaml 38 3 kill:3@15s,restart:3@17s --set time.duration_s=45)
 set_tests_properties(process.fault_restart_rejoins PROPERTIES LABELS "process" TIMEOUT 300
                      RUN_SERIAL TRUE)
+# The binary removed mid-run (a rebuild replaces it): a later restart still starts, from the
+# launcher's own image.
+add_test(NAME process.binary_replaced_mid_run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/binary_replaced.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 39 3 kill:3@30s,restart:3@32s --set time.duration_s=45)
+set_tests_properties(process.binary_replaced_mid_run PROPERTIES LABELS "process" TIMEOUT 300
+                     RUN_SERIAL TRUE)

@@ -11,6 +11,10 @@
 
 namespace skein::launcher {
 
+// The path of the running skein binary (/proc/self/exe, without the " (deleted)" the kernel adds
+// once the file was replaced, e.g. by a rebuild).
+std::string self_exe_path();
+
 struct Child {
   std::string name;  // "agent 3", "radar", "supervisor"
   pid_t pid = -1;
@@ -32,7 +36,10 @@ class ProcessGroup {
   ProcessGroup(const ProcessGroup&) = delete;
   ProcessGroup& operator=(const ProcessGroup&) = delete;
 
-  // Starts argv[0] (a path) with argv; throws std::runtime_error when fork or exec fails.
+  // Starts argv[0] (a path) with argv; throws std::runtime_error when fork or exec fails. When
+  // argv[0] is this very binary (self_exe_path()), the child execs /proc/self/exe instead: a
+  // rebuild during a long run or fault matrix replaces the file, and a child started after that
+  // (a restart, the next case) must still start, and from the same build as its launcher.
   pid_t spawn(const std::string& name, const std::vector<std::string>& argv);
 
   // Waits for a child to end or for SIGINT/SIGTERM, up to timeout. Returns the name of the child
