@@ -387,7 +387,6 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
     if (!own_arrived_) {
       own_ = guidance_.model(self_index_).step(own_, r.output.command);
       own_arrived_ = r.output.at_goal;
-      last_command_ = r.output.command;
     }
     p.tick = k + 1;
     p.t = static_cast<double>(k + 1) * scenario_.dt;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -189,16 +188,12 @@ Verdict ReceiveGate::reject(Stream s, RejectReason r, const std::string& message
   return Verdict{Verdict::Kind::kRejected, r};
 }
 
-bool ReceiveGate::check_hash(Stream s, std::uint64_t theirs, const std::string& who, Verdict& v) {
-  if (theirs == config_.scenario_hash) {
-    return true;
-  }
-  v = reject(s, RejectReason::kScenarioHash,
-             std::string(to_string(s)) + " from " + who + ": scenario hash " +
-                 format_scenario_hash(theirs) + " differs from ours " +
-                 format_scenario_hash(config_.scenario_hash) +
-                 " (another scenario file, or other overrides)");
-  return false;
+Verdict ReceiveGate::reject_hash(Stream s, std::uint64_t theirs, const std::string& who) {
+  return reject(s, RejectReason::kScenarioHash,
+                std::string(to_string(s)) + " from " + who + ": scenario hash " +
+                    format_scenario_hash(theirs) + " differs from ours " +
+                    format_scenario_hash(config_.scenario_hash) +
+                    " (another scenario file, or other overrides)");
 }
 
 bool ReceiveGate::due(std::uint64_t due_tick, double due_time, const GateTime& now) const {
@@ -290,14 +285,13 @@ std::size_t ReceiveGate::pending() const {
 Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
   constexpr Stream kStream = Stream::kAgentState;
   const std::string who = who_agent(m.agent_id());
-  Verdict v;
   if (m.version() != msg::AGENT_STATE_VERSION) {
     return reject(kStream, RejectReason::kVersion,
                   "agent_state from " + who + ": version " + std::to_string(m.version()) +
                       ", ours is " + std::to_string(msg::AGENT_STATE_VERSION));
   }
-  if (!check_hash(kStream, m.scenario_hash(), who, v)) {
-    return v;
+  if (m.scenario_hash() != config_.scenario_hash) {
+    return reject_hash(kStream, m.scenario_hash(), who);
   }
   const guidance::AgentSpec* spec = agent(m.agent_id());
   if (spec == nullptr) {
@@ -395,15 +389,13 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
   constexpr Stream kStream = Stream::kRadarTrack;
   // Texts are made only for a rejection: this runs for every frame.
   const auto who = [&m] { return "radar (frame of tick " + std::to_string(m.tick()) + ")"; };
-  Verdict v;
   if (m.version() != msg::RADAR_TRACK_VERSION) {
     return reject(kStream, RejectReason::kVersion,
                   "radar_track from " + who() + ": version " + std::to_string(m.version()) +
                       ", ours is " + std::to_string(msg::RADAR_TRACK_VERSION));
   }
-  if (m.scenario_hash() != config_.scenario_hash &&
-      !check_hash(kStream, m.scenario_hash(), who(), v)) {
-    return v;
+  if (m.scenario_hash() != config_.scenario_hash) {
+    return reject_hash(kStream, m.scenario_hash(), who());
   }
   if (!std::isfinite(m.t_s()) || m.t_s() < 0.0) {
     return reject(kStream,
@@ -417,16 +409,19 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
   }
   // The whole frame is refused if any part of it is bad: a radar that sends one bad track
   // cannot be trusted with the others of the same frame.
-  std::set<std::uint32_t> seen;
   const double b = config_.position_bound_m;
-  for (const msg::AgentTracksMsg& a : m.agents()) {
+  const auto& agents = m.agents();
+  for (auto a_it = agents.begin(); a_it != agents.end(); ++a_it) {
+    const msg::AgentTracksMsg& a = *a_it;
     const auto of = [&] {
       return "radar_track from " + who() + ", agent " + std::to_string(a.agent_id());
     };
     if (agent(a.agent_id()) == nullptr) {
       return reject(kStream, RejectReason::kUnknownAgent, of() + ": not in the scenario");
     }
-    if (!seen.insert(a.agent_id()).second) {
+    // At most 64 entries: a scan of the earlier ones, no allocation per frame.
+    if (std::any_of(agents.begin(), a_it,
+                    [&a](const msg::AgentTracksMsg& e) { return e.agent_id() == a.agent_id(); })) {
       return reject(kStream, RejectReason::kBadValue, of() + ": twice in one frame");
     }
     if (a.tracks().size() > msg::RADAR_TRACK_MAX_TRACKS) {
@@ -487,14 +482,13 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now) {
   constexpr Stream kStream = Stream::kGroupDecision;
   const std::string who =
       "leader " + std::to_string(m.leader_id()) + " (group " + std::to_string(m.group_id()) + ")";
-  Verdict v;
   if (m.version() != msg::GROUP_DECISION_VERSION) {
     return reject(kStream, RejectReason::kVersion,
                   "group_decision from " + who + ": version " + std::to_string(m.version()) +
                       ", ours is " + std::to_string(msg::GROUP_DECISION_VERSION));
   }
-  if (!check_hash(kStream, m.scenario_hash(), who, v)) {
-    return v;
+  if (m.scenario_hash() != config_.scenario_hash) {
+    return reject_hash(kStream, m.scenario_hash(), who);
   }
   if (m.group_id() == 0) {
     return reject(kStream, RejectReason::kBadValue, "group_decision from " + who + ": group id 0");
@@ -571,14 +565,13 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now) {
 Verdict ReceiveGate::accept(const msg::Event& m, const GateTime& now) {
   constexpr Stream kStream = Stream::kEvent;
   const std::string who = m.source().to_string();
-  Verdict v;
   if (m.version() != msg::EVENT_VERSION) {
     return reject(kStream, RejectReason::kVersion,
                   "event from " + who + ": version " + std::to_string(m.version()) + ", ours is " +
                       std::to_string(msg::EVENT_VERSION));
   }
-  if (!check_hash(kStream, m.scenario_hash(), who, v)) {
-    return v;
+  if (m.scenario_hash() != config_.scenario_hash) {
+    return reject_hash(kStream, m.scenario_hash(), who);
   }
   if (!std::isfinite(m.t_s()) || m.t_s() < 0.0) {
     return reject(kStream,
@@ -616,14 +609,13 @@ Verdict ReceiveGate::accept(const msg::Event& m, const GateTime& now) {
 Verdict ReceiveGate::accept(const msg::Control& m, const GateTime& now) {
   constexpr Stream kStream = Stream::kControl;
   const std::string who = "launcher";
-  Verdict v;
   if (m.version() != msg::CONTROL_VERSION) {
     return reject(kStream, RejectReason::kVersion,
                   "control from " + who + ": version " + std::to_string(m.version()) +
                       ", ours is " + std::to_string(msg::CONTROL_VERSION));
   }
-  if (!check_hash(kStream, m.scenario_hash(), who, v)) {
-    return v;
+  if (m.scenario_hash() != config_.scenario_hash) {
+    return reject_hash(kStream, m.scenario_hash(), who);
   }
   if ((m.command() != msg::CONTROL_COMMAND_START && m.command() != msg::CONTROL_COMMAND_STOP) ||
       (m.mode() != msg::CONTROL_MODE_LOCKSTEP && m.mode() != msg::CONTROL_MODE_REALTIME)) {

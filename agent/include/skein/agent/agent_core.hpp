@@ -180,7 +180,6 @@ class AgentCore {
   std::vector<std::optional<TimedTracks>> last_tracks_;  // lockstep: each agent's last tracks
   guidance::VehicleState own_;
   bool own_arrived_ = false;
-  guidance::VehicleCommand last_command_;        // the command own_ flew last
   std::set<guidance::AgentId> rejoin_requests_;  // lost agents asking to come back
   std::map<guidance::AgentId, Rejoin> rejoins_;  // announced, not yet applied
   std::set<guidance::AgentId> live_at_step_;     // effective live of the current step

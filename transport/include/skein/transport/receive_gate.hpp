@@ -180,7 +180,8 @@ class ReceiveGate {
   const guidance::AgentSpec* agent(std::uint32_t id) const;
   bool known_agent_or_none(std::uint32_t id) const;
   bool known_obstacle(std::uint32_t id) const;
-  bool check_hash(Stream s, std::uint64_t theirs, const std::string& who, Verdict& v);
+  // Another scenario's hash (callers compare; this only builds the rejection).
+  Verdict reject_hash(Stream s, std::uint64_t theirs, const std::string& who);
 
   GateConfig config_;
   RejectLog log_;
