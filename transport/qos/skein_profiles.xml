@@ -9,6 +9,7 @@
   Participant profiles
     skein_participant      UDPv4 on every interface: runs on one host or a network (default).
     skein_loopback         UDPv4 on 127.0.0.1 only (--loopback): tests; traffic stays on loopback.
+                           User data goes to a multicast group on loopback too (see there).
     skein_participant_shm  the same plus shared memory (--shm), and
     skein_loopback_shm     with --loopback --shm.
   UDP is the default because Skein kills processes on purpose. A process SIGKILLed while it
@@ -88,6 +89,21 @@
 
     <participant profile_name="skein_loopback">
       <rtps>
+        <!-- User data to a multicast group as well (port 0: Fast DDS fills in the domain's user
+             multicast port, 7401 + 250 × domain). A writer with two or more readers on this
+             locator sends one datagram instead of one per reader: a lockstep tick of 5 agents
+             needs 7 sends instead of 37, and ran 17-20 % faster. Discovery over loopback uses
+             multicast already. Only here: on a host with several interfaces a writer sends a
+             multicast datagram out of each (every reader receives it twice), and between hosts
+             multicast may not be routed at all while unicast is. -->
+        <defaultMulticastLocatorList>
+          <locator>
+            <udpv4>
+              <address>239.255.0.1</address>
+              <port>0</port>
+            </udpv4>
+          </locator>
+        </defaultMulticastLocatorList>
         <builtin>
           <discovery_config>
             <leaseDuration>

@@ -16,12 +16,15 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <gtest/gtest.h>
 
 #include "dds_test_util.hpp"
@@ -672,6 +675,88 @@ TEST_F(DdsTest, GivenFastrtpsDefaultProfilesFileWhenSetThenItIsUsedInsteadOfOurs
   EXPECT_TRUE(p->profiles().from_env);
   EXPECT_EQ(p->profiles().file, xml.string());
   EXPECT_NO_THROW(p->make_reader<msg::Event>());
+}
+
+// The UDP-only loopback profile (what `--loopback` runs use) sends user data to a multicast group:
+// a writer with several readers sends each sample once (XML). This checks that it is configured,
+// that a loopback participant really listens on the group at its domain's user multicast port, and
+// that two readers behind that one locator both get every sample in order. The network profile
+// and the shared-memory profiles stay unicast.
+TEST(DdsMulticastTest, GivenLoopbackParticipantsWhenAWriterHasTwoReadersThenBothGetEverySample) {
+  namespace dds = eprosima::fastdds::dds;
+  auto loopback_udp = [](std::uint32_t id) {
+    ParticipantOptions o = test::loopback("test", id, "multicast");
+    o.profile = std::string(kLoopbackProfile);
+    return o;
+  };
+  Participant pub(loopback_udp(1));
+  Participant sub_a(loopback_udp(2));
+  Participant sub_b(loopback_udp(3));
+
+  auto multicast_of = [](const std::string& profile) {
+    dds::DomainParticipantQos q;
+    EXPECT_EQ(
+        dds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(profile, q),
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+        << profile;
+    std::vector<std::string> out;
+    for (const eprosima::fastrtps::rtps::Locator_t& l :
+         q.wire_protocol().default_multicast_locator_list) {
+      out.push_back(eprosima::fastrtps::rtps::IPLocator::toIPv4string(l) + ":" +
+                    std::to_string(l.port));
+    }
+    return out;
+  };
+  EXPECT_EQ(multicast_of(std::string(kLoopbackProfile)),
+            std::vector<std::string>{"239.255.0.1:0"});  // port 0: the domain's, filled by Fast DDS
+  EXPECT_TRUE(multicast_of(std::string(kParticipantProfile)).empty());
+  EXPECT_TRUE(multicast_of(std::string(kLoopbackShmProfile)).empty());
+  EXPECT_TRUE(multicast_of(std::string(kParticipantShmProfile)).empty());
+
+  auto writer = pub.make_writer<msg::AgentState>({.max_instances = 1});
+  auto reader_a = sub_a.make_reader<msg::AgentState>({.max_instances = 1});
+  auto reader_b = sub_b.make_reader<msg::AgentState>({.max_instances = 1});
+  ASSERT_TRUE(writer.wait_matched(2, kMatchTimeout));
+
+  // This process's UDP sockets bound to 239.255.0.1 at 7401 + 250 × domain (RTPS user multicast).
+  const int port = 7401 + 250 * test::test_domain();
+  std::set<std::string> own_inodes;
+  std::error_code ec;
+  for (const auto& fd : std::filesystem::directory_iterator("/proc/self/fd", ec)) {
+    const std::string target = std::filesystem::read_symlink(fd.path(), ec).string();
+    if (target.rfind("socket:[", 0) == 0) {
+      own_inodes.insert(target.substr(8, target.size() - 9));
+    }
+  }
+  char local[32];
+  std::snprintf(local, sizeof local, "0100FFEF:%04X", port);  // little-endian address, hex port
+  int listening = 0;
+  std::ifstream udp("/proc/self/net/udp");
+  std::string line;
+  while (std::getline(udp, line)) {
+    std::istringstream in(line);
+    std::string sl, addr, rem, st, queues, tr, retr, uid, timeout, inode;
+    in >> sl >> addr >> rem >> st >> queues >> tr >> retr >> uid >> timeout >> inode;
+    listening += addr == local && own_inodes.count(inode) > 0 ? 1 : 0;
+  }
+  EXPECT_EQ(listening, 3) << "sockets of this process on 239.255.0.1:" << port;
+
+  constexpr std::uint64_t kTicks = 20;
+  for (std::uint64_t k = 1; k <= kTicks; ++k) {
+    ASSERT_TRUE(writer.write(agent_state(4, k)));
+  }
+  for (auto* r : {&reader_a, &reader_b}) {
+    ASSERT_TRUE(r->wait_for(
+        [&](const MailboxView<msg::AgentState>& v) { return v.samples.size() >= kTicks; },
+        kDataTimeout))
+        << "only " << r->pending() << " of " << kTicks << " samples arrived";
+    std::vector<Sample<msg::AgentState>> got;
+    r->drain(got);
+    ASSERT_EQ(got.size(), kTicks);
+    for (std::uint64_t k = 1; k <= kTicks; ++k) {
+      EXPECT_TRUE(got[k - 1].msg == agent_state(4, k)) << "sample " << k;
+    }
+  }
 }
 
 }  // namespace
