@@ -95,7 +95,9 @@
              needs 7 sends instead of 37, and ran 17-20 % faster. Discovery over loopback uses
              multicast already. Only here: on a host with several interfaces a writer sends a
              multicast datagram out of each (every reader receives it twice), and between hosts
-             multicast may not be routed at all while unicast is. -->
+             multicast may not be routed at all while unicast is. One group for every topic:
+             with a second group on the same port (one per hot topic) no radar frame arrived and
+             the run stalled. -->
         <defaultMulticastLocatorList>
           <locator>
             <udpv4>
