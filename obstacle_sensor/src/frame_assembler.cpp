@@ -80,12 +80,12 @@ Frame FrameAssembler::to_frame(std::uint64_t tick, Gathering&& g) {
   return f;
 }
 
-std::vector<Frame> FrameAssembler::take_ready(const WaitedFor& waited_for) {
+std::vector<Frame> FrameAssembler::take(const WaitedFor* waited_for) {
   std::vector<Frame> out = std::move(stragglers_);
   stragglers_.clear();
   while (!gathering_.empty()) {
     auto it = gathering_.begin();
-    if (barrier_ && missing(it->first, it->second, waited_for) > 0) {
+    if (barrier_ && waited_for != nullptr && missing(it->first, it->second, *waited_for) > 0) {
       break;  // in tick order: a later frame waits for the earlier one
     }
     sent_through_ = sent_through_ ? std::max(*sent_through_, it->first) : it->first;
@@ -95,16 +95,11 @@ std::vector<Frame> FrameAssembler::take_ready(const WaitedFor& waited_for) {
   return out;
 }
 
-std::vector<Frame> FrameAssembler::take_all() {
-  std::vector<Frame> out = std::move(stragglers_);
-  stragglers_.clear();
-  for (auto& [tick, g] : gathering_) {
-    sent_through_ = sent_through_ ? std::max(*sent_through_, tick) : tick;
-    out.push_back(to_frame(tick, std::move(g)));
-  }
-  gathering_.clear();
-  return out;
+std::vector<Frame> FrameAssembler::take_ready(const WaitedFor& waited_for) {
+  return take(&waited_for);
 }
+
+std::vector<Frame> FrameAssembler::take_all() { return take(nullptr); }
 
 std::size_t FrameAssembler::missing_in_oldest(const WaitedFor& waited_for) const {
   return gathering_.empty()

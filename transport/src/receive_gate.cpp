@@ -196,6 +196,26 @@ Verdict ReceiveGate::reject_hash(Stream s, std::uint64_t theirs, const std::stri
                     " (another scenario file, or other overrides)");
 }
 
+template <class Prefix>
+std::optional<Verdict> ReceiveGate::out_of_order(Stream s, const TickLog& log,
+                                                 const TickLog::key_type& key, std::uint64_t tick,
+                                                 bool repeat_ok, const Prefix& prefix) {
+  const auto it = log.find(key);
+  if (it == log.end() || tick > it->second) {
+    return std::nullopt;
+  }
+  if (tick < it->second) {
+    return reject(
+        s, RejectReason::kTickBackwards,
+        prefix() + ": tick " + std::to_string(tick) + " after tick " + std::to_string(it->second));
+  }
+  if (!repeat_ok) {
+    return reject(s, RejectReason::kTickRepeated,
+                  prefix() + ": tick " + std::to_string(tick) + " again");
+  }
+  return std::nullopt;
+}
+
 bool ReceiveGate::due(std::uint64_t due_tick, double due_time, const GateTime& now) const {
   if (config_.link.unit == LinkEmulation::Unit::kTicks) {
     return now.tick >= due_tick;
@@ -367,17 +387,10 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
                       std::to_string(m.rejoin_agent()) + ", not in the scenario");
   }
   const auto key = std::make_pair(m.agent_id(), m.incarnation());
-  const auto it = agent_ticks_.find(key);
-  if (it != agent_ticks_.end()) {
-    if (m.tick() < it->second) {
-      return reject(kStream, RejectReason::kTickBackwards,
-                    "agent_state from " + who + ": tick " + std::to_string(m.tick()) +
-                        " after tick " + std::to_string(it->second));
-    }
-    if (m.tick() == it->second && !m.rejoin_request()) {  // a request repeats its tick
-      return reject(kStream, RejectReason::kTickRepeated,
-                    "agent_state from " + who + ": tick " + std::to_string(m.tick()) + " again");
-    }
+  // A rejoin request repeats its tick.
+  if (auto v = out_of_order(kStream, agent_ticks_, key, m.tick(), m.rejoin_request(),
+                            [&] { return "agent_state from " + who; })) {
+    return *v;
   }
   agent_ticks_[key] = m.tick();
   return admit(kStream, m.agent_id(), m.tick(), m, now, agent_states_);
@@ -459,15 +472,9 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
     }
     // Ticks go forward per agent (per radar incarnation): a frame repeating an agent's tick is
     // the radar renewing its liveliness while the swarm waits, or a duplicate.
-    const auto it = radar_ticks_.find(std::make_pair(a.agent_id(), m.incarnation()));
-    if (it != radar_ticks_.end() && m.tick() < it->second) {
-      return reject(kStream, RejectReason::kTickBackwards,
-                    of() + ": tick " + std::to_string(m.tick()) + " after tick " +
-                        std::to_string(it->second));
-    }
-    if (it != radar_ticks_.end() && m.tick() == it->second) {
-      return reject(kStream, RejectReason::kTickRepeated,
-                    of() + ": tick " + std::to_string(m.tick()) + " again");
+    if (auto v = out_of_order(kStream, radar_ticks_, std::make_pair(a.agent_id(), m.incarnation()),
+                              m.tick(), false, of)) {
+      return *v;
     }
   }
   for (const msg::AgentTracksMsg& a : m.agents()) {

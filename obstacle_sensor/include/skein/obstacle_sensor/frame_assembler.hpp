@@ -55,6 +55,9 @@ class FrameAssembler {
     std::map<guidance::AgentId, guidance::TrackSet> agents;
   };
   std::size_t missing(std::uint64_t tick, const Gathering& g, const WaitedFor& waited_for) const;
+  // The stragglers' frames, then gathering frames in tick order: those complete for waited_for,
+  // or all of them (nullptr).
+  std::vector<Frame> take(const WaitedFor* waited_for);
   static Frame to_frame(std::uint64_t tick, Gathering&& g);
 
   const std::vector<guidance::AgentId> ids_;

@@ -27,6 +27,7 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -183,6 +184,15 @@ class ReceiveGate {
   // Another scenario's hash (callers compare; this only builds the rejection).
   Verdict reject_hash(Stream s, std::uint64_t theirs, const std::string& who);
 
+  // Last admitted tick per (agent, incarnation of the sample's writer).
+  using TickLog = std::map<std::pair<std::uint32_t, std::uint64_t>, std::uint64_t>;
+  // The rejection of a tick that goes back from, or (unless repeat_ok) repeats, the last one
+  // logged for key; nullopt when it is in order. prefix() names the sample: built only for a
+  // rejection.
+  template <class Prefix>
+  std::optional<Verdict> out_of_order(Stream s, const TickLog& log, const TickLog::key_type& key,
+                                      std::uint64_t tick, bool repeat_ok, const Prefix& prefix);
+
   GateConfig config_;
   RejectLog log_;
   std::array<std::uint64_t, kRejectReasonCount> rejects_{};
@@ -191,8 +201,8 @@ class ReceiveGate {
   std::uint64_t seq_ = 0;
 
   // Last tick per (agent, incarnation), per (radar incarnation, agent), per group.
-  std::map<std::pair<std::uint32_t, std::uint64_t>, std::uint64_t> agent_ticks_;
-  std::map<std::pair<std::uint32_t, std::uint64_t>, std::uint64_t> radar_ticks_;
+  TickLog agent_ticks_;
+  TickLog radar_ticks_;
   std::map<std::uint32_t, std::uint64_t> group_ticks_;
 
   std::deque<Pending<msg::AgentState>> agent_states_;
