@@ -5,7 +5,8 @@ add_library(skein_run
   src/separations.cpp
   src/summary.cpp
   src/plots.cpp
-  src/compare.cpp)
+  src/compare.cpp
+  src/output_paths.cpp)
 add_library(skein::run ALIAS skein_run)
 target_include_directories(skein_run PUBLIC include)
 target_link_libraries(skein_run PUBLIC skein_scenario skein_guidance nlohmann_json::nlohmann_json

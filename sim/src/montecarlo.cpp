@@ -16,6 +16,7 @@
 #include "skein/guidance/formation.hpp"
 #include "skein/guidance/sensing.hpp"
 #include "skein/guidance/swarm_guidance.hpp"
+#include "skein/sim/output_paths.hpp"
 #include "skein/sim/plots.hpp"
 #include "skein/sim/run_folder.hpp"
 #include "skein/sim/simulator.hpp"
@@ -130,15 +131,6 @@ MonteCarloSummary summarize(const std::vector<EncounterResult>& results) {
 
 namespace {
 
-void write_text(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream f(p, std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) {
-    throw std::runtime_error("cannot write " + p.string());
-  }
-}
-
 std::string outcome(const EncounterResult& r) {
   if (r.violation) {
     return "violation";
@@ -155,7 +147,7 @@ void write_montecarlo_folder(const std::string& dir, const std::vector<Encounter
                              const MonteCarloSummary& m, const MonteCarloConfig& cfg,
                              bool overwrite) {
   namespace fs = std::filesystem;
-  write_folder_atomically(dir, overwrite, [&](const std::string& tmp) {
+  write_folder_atomically(dir, FolderKind::kMonteCarlo, overwrite, [&](const std::string& tmp) {
     std::string csv =
         "run,offset_m,radius_m,speed_mps,heading_rad,recognition_range_m,d_req_m,in_envelope,"
         "outcome,avoided,split,violation,min_distance_m,margin,min_inter_agent_m\n";
@@ -168,7 +160,7 @@ void write_montecarlo_folder(const std::string& dir, const std::vector<Encounter
           r.violation ? 1 : 0, r.min_distance, r.min_distance / r.radius, r.min_inter_agent);
       csv += line;
     }
-    write_text(fs::path(tmp) / "montecarlo.csv", csv);
+    write_file_atomically((fs::path(tmp) / "montecarlo.csv").string(), csv);
     nlohmann::json j;
     j["schema_version"] = 1;
     j["runs"] = m.runs;
@@ -206,7 +198,7 @@ void write_montecarlo_folder(const std::string& dir, const std::vector<Encounter
                       {"violation", counts[3]}});
     }
     j["outcome_by_offset"] = bins;
-    write_text(fs::path(tmp) / "summary.json", j.dump(2) + "\n");
+    write_file_atomically((fs::path(tmp) / "summary.json").string(), j.dump(2) + "\n");
     const std::string script =
         "set terminal pngcairo size 1200,700 noenhanced\n"
         "set output 'outcome_vs_offset.png'\n"
@@ -227,7 +219,7 @@ void write_montecarlo_folder(const std::string& dir, const std::vector<Encounter
         "rgb '#2ca02c' title 'avoided with a split', \\\n"
         "  '' every ::1 using ((strcol(9) eq 'violation') ? $2 : 1/0):14 with points pt 9 ps 1.2 "
         "lc rgb 'red' title 'violation'\n";
-    write_text(fs::path(tmp) / "plot_outcome.gp", script);
+    write_file_atomically((fs::path(tmp) / "plot_outcome.gp").string(), script);
     if (gnuplot_available()) {
       run_gnuplot_script(tmp, "plot_outcome.gp");
     }

@@ -13,6 +13,7 @@
 #include <system_error>
 #include <vector>
 
+#include "skein/sim/output_paths.hpp"
 #include "skein/sim/plots.hpp"
 #include "skein/sim/summary.hpp"
 
@@ -41,14 +42,6 @@ std::string csv_field(const std::string& s, bool always_quote = false) {
   }
   q += '"';
   return q;
-}
-
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error("cannot create " + path.string());
-  f.write(text.data(), static_cast<std::streamsize>(text.size()));
-  f.close();
-  if (!f) throw std::runtime_error("cannot write " + path.string());
 }
 
 std::string states_csv(const RunRecord& rec) {
@@ -172,7 +165,7 @@ fs::path normalized(const std::string& dir) {
 
 }  // namespace
 
-void write_folder_atomically(const std::string& dir, bool overwrite,
+void write_folder_atomically(const std::string& dir, FolderKind kind, bool overwrite,
                              const std::function<void(const std::string&)>& fill) {
   const fs::path target = normalized(dir);
   if (target.empty() || !target.has_filename()) {
@@ -188,6 +181,14 @@ void write_folder_atomically(const std::string& dir, bool overwrite,
       throw std::runtime_error("folder '" + dir +
                                "' exists and is not empty (choose another folder or overwrite)");
     }
+    if (!fs::is_empty(target)) {
+      // Checked again here (prepare_output_folder() did before the work): replaced only if it
+      // still holds nothing but what Skein wrote.
+      const std::string why = why_not_ours(target.string());
+      if (!why.empty()) {
+        throw std::runtime_error("folder '" + dir + "' is not replaced: " + why);
+      }
+    }
   }
 
   const std::string pid = std::to_string(static_cast<long>(::getpid()));
@@ -198,6 +199,7 @@ void write_folder_atomically(const std::string& dir, bool overwrite,
     fs::create_directory(partial);
 
     fill(partial.string());
+    write_manifest(partial.string(), kind);
 
     if (!fs::exists(fs::symlink_status(target, ec))) {
       fs::rename(partial, target);
@@ -226,15 +228,16 @@ void write_folder_atomically(const std::string& dir, bool overwrite,
 
 void write_run_folder(const std::string& dir, const RunRecord& rec,
                       const std::string& scenario_yaml, const WriteOptions& opts) {
-  write_folder_atomically(dir, opts.overwrite, [&](const std::string& partial_dir) {
-    const fs::path partial(partial_dir);
-    write_file(partial / "scenario.yaml", scenario_yaml);
-    write_file(partial / "states.csv", states_csv(rec));
-    write_file(partial / "separations.csv", separations_csv(rec));
-    write_file(partial / "events.csv", events_csv(rec));
-    write_file(partial / "summary.json", summarize(rec).dump(2) + "\n");
-    if (opts.plots) render_plots(partial.string(), rec);
-  });
+  write_folder_atomically(
+      dir, FolderKind::kRun, opts.overwrite, [&](const std::string& partial_dir) {
+        const fs::path partial(partial_dir);
+        write_file_atomically((partial / "scenario.yaml").string(), scenario_yaml);
+        write_file_atomically((partial / "states.csv").string(), states_csv(rec));
+        write_file_atomically((partial / "separations.csv").string(), separations_csv(rec));
+        write_file_atomically((partial / "events.csv").string(), events_csv(rec));
+        write_file_atomically((partial / "summary.json").string(), summarize(rec).dump(2) + "\n");
+        if (opts.plots) render_plots(partial.string(), rec);
+      });
 }
 
 namespace {
@@ -370,6 +373,9 @@ std::string text_summary(const json& s) {
   }
   if (!lost.empty()) {
     out += "lost        " + lost + "; the goal line counts the others\n";
+  }
+  if (!ov.value("complete", true)) {
+    out += "INCOMPLETE  the record does not cover the whole run (see missing)\n";
   }
   for (const json& m : s.value("missing", json::array())) {
     out += "missing     ticks " + str(m.value("first_tick", json())) + ".." +

@@ -50,5 +50,30 @@ grep -q ",violation," "$work/run_v/events.csv" || { echo "FAIL no violation even
 "$skein" compare "$work/run_a" "$work/run_b" > "$work/cmp.txt"; check "compare identical" 0 $?
 "$skein" compare "$work/run_a" "$work/run_v" > /dev/null; check "compare different" 4 $?
 
+# Output folders (one rule for every command): missing parents are created; --force replaces a
+# folder Skein wrote, never one with someone else's files in it, nor one that holds the input.
+"$skein" sim "$scenarios/paper_split.yaml" --out "$work/new/deeper/run" --no-plots --quiet
+check "missing parents created" 0 $?
+"$skein" sim "$scenarios/paper_split.yaml" --out "$work/run_a" --no-plots --quiet --force
+check "--force replaces Skein's folder" 0 $?
+mkdir -p "$work/notes/sub"; echo mine > "$work/notes/notes.txt"
+"$skein" sim "$scenarios/paper_split.yaml" --out "$work/notes" --no-plots --quiet --force > "$work/f.txt" 2>&1
+check "--force refuses a foreign folder" 2 $?
+grep -q "notes" "$work/f.txt" || { echo "FAIL force message: $(cat "$work/f.txt")"; fail=1; }
+[ -f "$work/notes/notes.txt" ] && [ -d "$work/notes/sub" ] || { echo "FAIL --force destroyed a foreign folder"; fail=1; }
+mkdir -p "$work/proj/scenarios"; cp "$scenarios/paper_split.yaml" "$work/proj/scenarios/"
+"$skein" sim "$work/proj/scenarios/paper_split.yaml" --out "$work/proj/scenarios" --force --no-plots --quiet > "$work/i.txt" 2>&1
+check "--out holding the input refused" 2 $?
+[ -f "$work/proj/scenarios/paper_split.yaml" ] || { echo "FAIL the input scenario was removed"; fail=1; }
+"$skein" montecarlo --runs 2 --scenario "$scenarios/paper_preserved.yaml" --out "$work/notes" --force > "$work/m.txt" 2>&1
+check "montecarlo --force refuses a foreign folder" 2 $?
+grep -q "notes" "$work/m.txt" || { echo "FAIL montecarlo message: $(cat "$work/m.txt")"; fail=1; }
+"$skein" montecarlo --runs 2 --scenario "$scenarios/paper_preserved.yaml" --out "$work/mc/a" > /dev/null 2>&1
+check "montecarlo into new parents" 0 $?
+"$skein" montecarlo --runs 2 --scenario "$scenarios/paper_preserved.yaml" --out "$work/mc/a" --force > /dev/null 2>&1
+check "montecarlo --force on its own folder" 0 $?
+"$skein" swarm-bench --out "$work/notes/notes.txt" > "$work/b.txt" 2>&1
+check "swarm-bench refuses an existing report before measuring" 2 $?
+
 if [ $fail -ne 0 ]; then echo "cli_test: FAILED"; exit 1; fi
 echo "cli_test: all checks passed"

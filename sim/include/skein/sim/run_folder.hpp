@@ -7,6 +7,7 @@
 //   summary.json      summarize()
 //   trajectory.png, distance.png (and altitude.png for 3D runs) with their gnuplot scripts and
 //   data files, unless WriteOptions::plots is false.
+//   .skein-folder.json the manifest: what Skein wrote here (output_paths.hpp)
 #pragma once
 
 #include <functional>
@@ -14,13 +15,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "skein/sim/output_paths.hpp"
 #include "skein/sim/run_record.hpp"
 
 namespace skein::sim {
 
 struct WriteOptions {
   bool plots = true;       // render the PNGs (needs gnuplot, see gnuplot_available())
-  bool overwrite = false;  // replace an existing non-empty folder
+  bool overwrite = false;  // replace an existing folder Skein wrote
 };
 
 // Writes the run folder dir atomically: everything goes into the sibling dir + ".partial-<pid>",
@@ -32,9 +34,10 @@ void write_run_folder(const std::string& dir, const RunRecord& rec,
                       const std::string& scenario_yaml, const WriteOptions& opts = {});
 
 // The mechanism behind write_run_folder(), for any folder: refuses a non-empty dir unless
-// overwrite (before writing anything), lets fill() write into a sibling dir + ".partial-<pid>",
-// then renames it into place; on failure the partial folder is removed and dir left as it was.
-void write_folder_atomically(const std::string& dir, bool overwrite,
+// overwrite and it is a folder Skein wrote (before writing anything, see output_paths.hpp), lets
+// fill() write into a sibling dir + ".partial-<pid>", adds the manifest of `kind`, then renames
+// it into place; on failure the partial folder is removed and dir left as it was.
+void write_folder_atomically(const std::string& dir, FolderKind kind, bool overwrite,
                              const std::function<void(const std::string& partial_dir)>& fill);
 
 // A short human-readable account of a summary (as from summarize()) for stdout: scenario,
