@@ -22,6 +22,15 @@ LoadedScenario load(const CommonOptions& o) {
   if (!(o.speedup > 0.0) || !std::isfinite(o.speedup)) {
     throw std::invalid_argument("--speedup must be a positive number");
   }
+  // Checked before anything starts: a zero or negative wait would end every run at once.
+  for (const auto& [flag, v] : {std::pair{"--startup-timeout", o.startup_timeout_s},
+                                std::pair{"--stall-timeout", o.stall_timeout_s}}) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      char text[128];
+      std::snprintf(text, sizeof text, "%s %g: must be a positive number of seconds", flag, v);
+      throw std::invalid_argument(text);
+    }
+  }
   ls.s = scenario::load_scenario(o.scenario_path, sets);
   ls.hash_text = scenario::scenario_hash(ls.s);
   const std::optional<std::uint64_t> h = transport::parse_scenario_hash(ls.hash_text);

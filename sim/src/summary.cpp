@@ -294,6 +294,8 @@ json summarize(const RunRecord& rec) {
   overall["separation_violations"] = separation_violations;
   overall["min_inter_agent_distance_m"] = number_or_null(min_inter_agent);
   overall["max_slot_error_m"] = max_slot_error;
+  // Only a complete record can say that everyone arrived, and only if someone was not lost.
+  all_reached = all_reached && rec.missing.empty() && lost_agents.size() < n_a;
   overall["all_reached_goal"] = all_reached;
   overall["time_to_goal_s"] = all_reached ? number_or_null(last_arrival) : json(nullptr);
   overall["splits"] = splits.size();

@@ -14,16 +14,39 @@ RecordAssembler::RecordAssembler(const scenario::Scenario& s) : scenario_(s), mo
   record_.scenario = s;
   record_.scenario_hash = scenario::scenario_hash(s);
   record_.producer = "supervisor";
+  last_tick_ = static_cast<std::uint64_t>(std::floor(s.duration / s.dt + 1e-9));
+}
+
+void RecordAssembler::update_final_tick() {
+  std::uint64_t end = UINT64_MAX;
+  for (guidance::AgentId id : ids_) {
+    const auto f = final_of_.find(id);
+    if (f != final_of_.end()) {
+      end = std::min(end, f->second);
+    } else if (expected(id)) {
+      final_tick_ = UINT64_MAX;  // an agent still flying has not ended its run
+      return;
+    }
+  }
+  final_tick_ = end;
 }
 
 void RecordAssembler::add_state(const agent::PeerState& p) {
+  const auto f = final_of_.find(p.id);
+  if (p.final) {
+    if (f == final_of_.end() || p.tick < f->second) {
+      final_of_[p.id] = p.tick;
+      update_final_tick();
+    }
+  } else if (f != final_of_.end() && p.tick > f->second) {
+    // A sample after a "final" one: that one did not end the agent's run.
+    final_of_.erase(f);
+    update_final_tick();
+  }
   if (p.tick < next_tick_) {
     return;  // already logged (exactly once)
   }
   samples_[p.tick].emplace(p.id, p);
-  if (p.final) {
-    final_tick_ = std::min(final_tick_, p.tick);
-  }
 }
 
 void RecordAssembler::add_event(std::uint64_t tick, std::uint32_t index, const sim::EventRecord& e,
@@ -49,12 +72,14 @@ void RecordAssembler::mark_lost(guidance::AgentId id, std::uint64_t tick) {
   } else {
     spans.emplace_back(tick, UINT64_MAX);
   }
+  update_final_tick();
 }
 
 void RecordAssembler::rejoin(guidance::AgentId id, std::uint64_t tick) {
   auto& spans = absent_[id];
   if (!spans.empty() && spans.back().second == UINT64_MAX) {
     spans.back().second = std::max(tick, spans.back().first);
+    update_final_tick();
     return;
   }
   if (!spans.empty() && spans.back().second >= tick) {
@@ -86,16 +111,13 @@ bool RecordAssembler::absent(guidance::AgentId id, std::uint64_t k) const {
                      [k](const auto& span) { return k >= span.first && k < span.second; });
 }
 
-void RecordAssembler::skip_to(std::uint64_t tick, const std::string& why) {
-  if (tick <= next_tick_ || finished_) {
-    return;
-  }
-  const sim::MissingTicks m{next_tick_, tick - 1, why};
+void RecordAssembler::note_missing(std::uint64_t last, const char* type, const std::string& why) {
+  const sim::MissingTicks m{next_tick_, last, why};
   record_.missing.push_back(m);
   sim::EventRecord e;
   e.tick = next_tick_;
   e.t = static_cast<double>(next_tick_) * scenario_.dt;
-  e.type = "supervisor_gap";
+  e.type = type;
   char text[160];
   std::snprintf(text, sizeof text, "ticks %llu..%llu (t %.2f-%.2f s) not in the record: ",
                 static_cast<unsigned long long>(m.first_tick),
@@ -103,6 +125,13 @@ void RecordAssembler::skip_to(std::uint64_t tick, const std::string& why) {
                 static_cast<double>(m.last_tick) * scenario_.dt);
   e.detail = text + why;
   record_.events.push_back(e);
+}
+
+void RecordAssembler::skip_to(std::uint64_t tick, const std::string& why) {
+  if (tick <= next_tick_ || finished_) {
+    return;
+  }
+  note_missing(tick - 1, "supervisor_gap", why);
   samples_.erase(samples_.begin(), samples_.lower_bound(tick));
   events_.erase(events_.begin(), events_.lower_bound(tick));
   next_tick_ = tick;
@@ -204,6 +233,9 @@ void RecordAssembler::append(std::uint64_t k) {
 
 std::size_t RecordAssembler::flush() {
   std::size_t appended = 0;
+  if (next_tick_ > 0 && next_tick_ >= final_tick_) {
+    finished_ = true;  // the last agent's final sample came after its earlier ticks were logged
+  }
   while (!finished_ && complete(next_tick_)) {
     append(next_tick_);
     ++appended;
@@ -211,20 +243,18 @@ std::size_t RecordAssembler::flush() {
   return appended;
 }
 
-sim::RunRecord RecordAssembler::finish() {
+sim::RunRecord RecordAssembler::finish(const std::string& why_unfinished) {
   flush();
-  // The groups at the end, from every agent's last row.
+  // The groups at the end, from the rows of the last tick logged: an agent lost before it is in
+  // no group (its last row named the group it had then).
   record_.final_groups.groups.clear();
   std::map<guidance::GroupId, guidance::Group> groups;
-  std::map<guidance::AgentId, const sim::AgentTickRecord*> last_row;
-  for (const sim::AgentTickRecord& r : record_.states) {
-    last_row[r.id] = &r;
-  }
-  for (const auto& [id, r] : last_row) {
+  for (auto r = record_.states.rbegin(); r != record_.states.rend() && r->tick + 1 == record_.ticks;
+       ++r) {
     guidance::Group& g = groups[r->group];
     g.id = r->group;
     g.leader = r->leader;
-    g.members.push_back(id);
+    g.members.push_back(r->id);
     g.mode = r->mode;
   }
   for (auto& [gid, g] : groups) {
@@ -248,6 +278,9 @@ sim::RunRecord RecordAssembler::finish() {
         gaps_.push_back(Gap{id, first, last});
       }
     }
+    // The record stops short of the run's end: the rest is missing, and the record says so.
+    note_missing(std::max(next_tick_, last_tick_), "record_incomplete", why_unfinished);
+    finished_ = true;
   }
   return record_;
 }

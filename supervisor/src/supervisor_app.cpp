@@ -2,15 +2,18 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <variant>
 #include <vector>
 
 #include "skein/agent/decision_check.hpp"
 #include "skein/agent/peer_watch.hpp"
+#include "skein/sim/output_paths.hpp"
 #include "skein/sim/plots.hpp"
 #include "skein/sim/run_folder.hpp"
 #include "skein/sim/summary.hpp"
@@ -65,35 +68,66 @@ std::string journal_path(const std::string& out) {
   return p + ".journal";
 }
 
+void prepare_output(const std::string& out, bool force, bool resume,
+                    const std::string& scenario_path) {
+  const std::string journal_file = journal_path(out);
+  const bool journal_exists = std::filesystem::exists(journal_file);
+  if (resume && !journal_exists) {
+    throw sim::OutputError("--resume: no journal " + journal_file + " to carry on from");
+  }
+  if (!resume && journal_exists && !force) {
+    throw sim::OutputError(journal_file +
+                           " exists: the journal of an interrupted run (pass --resume to carry "
+                           "on from it, or --force to start afresh)");
+  }
+  sim::Companion journal{journal_file,
+                         [](const std::string& p) {
+                           try {
+                             (void)transport::read_journal(p);
+                             return true;
+                           } catch (const std::exception&) {
+                             return false;
+                           }
+                         },
+                         "journal"};
+  sim::prepare_output_folder(out, force, {scenario_path}, {journal});
+}
+
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+// The first signal counts (Ctrl-C, then the launcher's SIGTERM, is still an interrupt).
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop_signal == 0) {
+    g_stop_signal = sig;
+  }
+}
+
+}  // namespace
+
 int run_supervisor(const SupervisorOptions& o) {
   const app::LoadedScenario ls = app::load(o.common);
   if (o.plots && !sim::gnuplot_available()) {
     std::fprintf(stderr, "supervisor: gnuplot not found: install gnuplot-nox or pass --no-plots\n");
     return 2;
   }
-  if (!o.force && std::filesystem::exists(o.out) && !std::filesystem::is_empty(o.out)) {
-    std::fprintf(stderr, "supervisor: %s exists and is not empty (pass --force)\n", o.out.c_str());
-    return 2;
-  }
+  prepare_output(o.out, o.force, o.resume, o.common.scenario_path);
   const std::string journal_file = journal_path(o.out);
-  const bool journal_exists = std::filesystem::exists(journal_file);
-  if (o.resume && !journal_exists) {
-    std::fprintf(stderr, "supervisor: --resume: no journal %s to carry on from\n",
-                 journal_file.c_str());
-    return 2;
-  }
-  if (!o.resume && journal_exists && !o.force) {
-    std::fprintf(stderr,
-                 "supervisor: %s exists: the journal of an interrupted run (pass --resume to "
-                 "carry on from it, or --force to start afresh)\n",
-                 journal_file.c_str());
-    return 2;
-  }
+  // SIGINT (Ctrl-C) and SIGTERM (the launcher stopping the run) end the loop: the run folder is
+  // written with what was logged, marked incomplete.
+  g_stop_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
   transport::JournalContents replay;
   if (o.resume) {
     replay = transport::read_journal(journal_file);  // throws naming the file and offset
   }
-  transport::JournalWriter journal(journal_file, o.resume);
+  std::optional<transport::JournalWriter> journal;
+  journal.emplace(journal_file, o.resume);
   transport::Participant part = app::make_participant(o.common, "supervisor", 0);
   auto wake = std::make_shared<transport::WakeSignal>();
   transport::Reader<msg::AgentState> states_r = app::make_state_reader(part, ls, wake);
@@ -155,8 +189,26 @@ int run_supervisor(const SupervisorOptions& o) {
   Clock::time_point last_status = t_start;
   Clock::time_point last_sample = t_start;
   std::size_t events_seen = 0;
-  bool stalled = false;
+  std::string why_unfinished;  // why the loop ended before the record did
+  std::string journal_error;   // the first failure to write the journal
+  auto journaled = [&](const auto& record) {
+    if (journal_error.empty()) {
+      try {
+        journal->add(record);
+      } catch (const transport::JournalError& e) {
+        journal_error = e.what();
+      }
+    }
+  };
   while (!as.finished()) {
+    if (g_stop_signal != 0) {
+      why_unfinished = std::string("the supervisor was stopped by ") +
+                       (g_stop_signal == SIGINT ? "SIGINT (interrupted)" : "SIGTERM") +
+                       " at tick " + std::to_string(as.next_tick());
+      std::fprintf(stderr, "supervisor: %s: writing the run folder with what was logged\n",
+                   why_unfinished.c_str());
+      break;
+    }
     const std::uint64_t gen = wake->generation();
     states.clear();
     events.clear();
@@ -181,7 +233,7 @@ int run_supervisor(const SupervisorOptions& o) {
     transport::Released released;
     gate.release(now, released);
     for (const msg::AgentState& m : released.agent_states) {
-      journal.add(m);
+      journaled(m);
       log_state(m);
       if (m.rejoin_agent() != guidance::kNoAgent) {
         watch.revive(m.rejoin_agent());
@@ -201,7 +253,7 @@ int run_supervisor(const SupervisorOptions& o) {
       }
     }
     for (const msg::Event& m : released.events) {
-      journal.add(m);
+      journaled(m);
       log_event(m);
     }
     if (resume.pending && !resume.first_tick.empty()) {
@@ -224,7 +276,7 @@ int run_supervisor(const SupervisorOptions& o) {
           as.mark_lost(id, from);
         }
         if (from > as.next_tick()) {
-          journal.add(transport::JournalGap{as.next_tick(), from - 1});
+          journaled(transport::JournalGap{as.next_tick(), from - 1});
           std::printf(
               "supervisor: ticks %llu..%llu were flown while no supervisor ran: named "
               "missing in the run folder\n",
@@ -235,8 +287,21 @@ int run_supervisor(const SupervisorOptions& o) {
         resume.pending = false;
       }
     }
-    if (!released.agent_states.empty() || !released.events.empty()) {
-      journal.flush();
+    if (journal_error.empty() && (!released.agent_states.empty() || !released.events.empty())) {
+      try {
+        journal->flush();
+      } catch (const transport::JournalError& e) {
+        journal_error = e.what();
+      }
+    }
+    if (!journal_error.empty()) {
+      // The journal cannot be written (a full disk): said once; the partial journal goes, and
+      // the run ends: what it logged could no longer be kept safe.
+      std::fprintf(stderr, "supervisor: %s: ending the run\n", journal_error.c_str());
+      journal.reset();
+      std::error_code rm_ec;
+      std::filesystem::remove(journal_file, rm_ec);
+      break;
     }
     // A lost agent is no longer expected from its last sample on: its rows end there.
     for (const agent::Loss& l : losses) {
@@ -273,12 +338,13 @@ int run_supervisor(const SupervisorOptions& o) {
     if (seconds_since(last_sample) > o.common.stall_timeout_s) {
       // What the agent_state reader saw, to tell a discovery problem (a writer never matched)
       // from lost or rejected samples.
-      std::fprintf(stderr,
-                   "supervisor: nothing received for %.0f s at tick %llu: ending the run "
-                   "(agent_state reader: %s)\n",
-                   o.common.stall_timeout_s, static_cast<unsigned long long>(as.next_tick()),
-                   tally.describe().c_str());
-      stalled = true;
+      char text[512];
+      std::snprintf(text, sizeof text,
+                    "nothing received for %g s at tick %llu (agent_state reader: %s)",
+                    o.common.stall_timeout_s, static_cast<unsigned long long>(as.next_tick()),
+                    tally.describe().c_str());
+      std::fprintf(stderr, "supervisor: %s: ending the run\n", text);
+      why_unfinished = text;
       break;
     }
     if (states.empty() && events.empty() && decisions.empty()) {
@@ -292,13 +358,22 @@ int run_supervisor(const SupervisorOptions& o) {
                             std::max<std::uint64_t>(1, flying));
     }
   }
-  sim::RunRecord rec = as.finish();
+  const bool stopped_early = !as.finished();
+  if (stopped_early && why_unfinished.empty()) {
+    why_unfinished = "the record ended early";
+  }
+  sim::RunRecord rec = as.finish(why_unfinished);
   rec.timing = timing.report();
   for (const Gap& g : as.gaps()) {
     std::fprintf(stderr, "supervisor: gap: agent %u, ticks %llu..%llu missing\n", g.agent,
                  static_cast<unsigned long long>(g.from_tick),
                  static_cast<unsigned long long>(g.to_tick));
   }
+  if (!journal_error.empty()) {
+    std::fprintf(stderr, "supervisor: no run folder written to %s\n", o.out.c_str());
+    return 1;
+  }
+  journal.reset();
   sim::WriteOptions wo;
   wo.plots = o.plots;
   wo.overwrite = o.force;
@@ -310,7 +385,10 @@ int run_supervisor(const SupervisorOptions& o) {
     std::cout << sim::text_summary(summary);
     std::cout << "run folder: " << o.out << "\n";
   }
-  if (stalled || !as.gaps().empty()) {
+  if (stopped_early) {
+    return g_stop_signal != 0 ? 128 + static_cast<int>(g_stop_signal) : 1;
+  }
+  if (!as.gaps().empty()) {
     return 1;
   }
   return summary.at("overall").at("violations").get<long>() > 0 ? 3 : 0;

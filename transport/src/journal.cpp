@@ -41,7 +41,7 @@ bool decode(const std::string& bytes, Msg& out) {
 JournalWriter::JournalWriter(const std::string& path, bool append) : path_(path) {
   f_ = std::fopen(path.c_str(), append ? "ab" : "wb");
   if (f_ == nullptr) {
-    throw std::runtime_error("cannot open journal " + path + ": " + std::strerror(errno));
+    throw JournalError("cannot open journal " + path + ": " + std::strerror(errno));
   }
 }
 
@@ -55,7 +55,7 @@ void JournalWriter::put(std::uint32_t kind, const void* data, std::uint32_t leng
   const std::uint32_t head[2] = {kind, length};
   if (std::fwrite(head, sizeof head, 1, f_) != 1 ||
       (length > 0 && std::fwrite(data, length, 1, f_) != 1)) {
-    throw std::runtime_error("cannot write journal " + path_ + ": " + std::strerror(errno));
+    throw JournalError("cannot write journal " + path_ + ": " + std::strerror(errno));
   }
 }
 
@@ -76,7 +76,7 @@ void JournalWriter::add(const JournalGap& g) {
 
 void JournalWriter::flush() {
   if (std::fflush(f_) != 0) {
-    throw std::runtime_error("cannot write journal " + path_ + ": " + std::strerror(errno));
+    throw JournalError("cannot write journal " + path_ + ": " + std::strerror(errno));
   }
 }
 

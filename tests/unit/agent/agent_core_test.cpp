@@ -3,6 +3,7 @@
 #include "skein/agent/agent_core.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 
@@ -203,6 +204,88 @@ TEST(RecordAssembler, NamesTheTicksNobodyLoggedAndKeepsTheRest) {
     ASSERT_EQ(got.states[i].state.p_W, rec.states[j].state.p_W) << i;
   }
   EXPECT_EQ(sim::summarize(got)["overall"]["complete"], false);
+}
+
+// One agent's sample marked final does not end the record: the other agents fly on, and that
+// agent's next sample shows it was not final. The record is the simulator's, whole. (Before,
+// the first final sample ended the record there, still marked complete.)
+TEST(RecordAssembler, OneAgentsFinalSampleAloneEndsNothing) {
+  const scenario::Scenario s = load("paper_split", {"time.duration_s=10"});
+  const sim::RunRecord rec = sim::Simulator(s).run();
+  const std::vector<PeerState> pub = fly_replicated(s, 7, nullptr);
+  supervisor::RecordAssembler as(s);
+  for (const PeerState& p : pub) {
+    if (p.tick == 500 && p.id == 3) {
+      PeerState early = p;
+      early.final = true;  // came first: it is the sample logged for tick 500
+      as.add_state(early);
+    }
+    as.add_state(p);
+    as.flush();
+  }
+  const sim::RunRecord got = as.finish();
+  EXPECT_TRUE(got.missing.empty());
+  ASSERT_EQ(got.states.size(), rec.states.size());
+  EXPECT_EQ(got.ticks, rec.ticks);
+  EXPECT_EQ(sim::summarize(got)["overall"]["complete"], true);
+}
+
+// A record that stops short (the supervisor stalled, or was stopped) says so: the ticks from
+// where it stops to the scenario's last are missing with the reason, complete and
+// all_reached_goal are false. An empty record (nothing ever received: every agent "lost") does
+// not claim that every agent reached the goal either.
+TEST(RecordAssembler, ARecordCutShortIsIncompleteAndReachesNoGoal) {
+  // The goal moved close, so that the whole flight reaches it.
+  const scenario::Scenario s = load("paper_split", {"goal.position_m=[300,0,0]"});
+  const sim::RunRecord rec = sim::Simulator(s).run();
+  ASSERT_EQ(sim::summarize(rec)["overall"]["all_reached_goal"], true);
+  const std::vector<PeerState> pub = fly_replicated(s, 7, nullptr);
+  const std::uint64_t last = pub.back().tick;
+  supervisor::RecordAssembler as(s);
+  for (const PeerState& p : pub) {
+    if (p.tick + 5 < last) {  // the last samples never come
+      as.add_state(p);
+    }
+  }
+  const sim::RunRecord got = as.finish("nothing received for 5 s");
+  ASSERT_EQ(got.missing.size(), 1U);
+  EXPECT_EQ(got.missing[0].why, "nothing received for 5 s");
+  EXPECT_EQ(got.missing[0].first_tick, got.ticks);
+  EXPECT_EQ(got.missing[0].last_tick,
+            static_cast<std::uint64_t>(std::floor(s.duration / s.dt + 1e-9)));
+  const nlohmann::json sum = sim::summarize(got);
+  EXPECT_EQ(sum["overall"]["complete"], false);
+  EXPECT_EQ(sum["overall"]["all_reached_goal"], false);
+  EXPECT_EQ(got.events.back().type, "record_incomplete");
+
+  supervisor::RecordAssembler none(s);
+  const nlohmann::json empty = sim::summarize(none.finish("stopped by SIGTERM at tick 0"));
+  EXPECT_EQ(empty["overall"]["complete"], false);
+  EXPECT_EQ(empty["overall"]["all_reached_goal"], false);
+  EXPECT_TRUE(empty["groups"].empty());
+}
+
+// A lost agent is in no group at the end: the groups are read from the last tick's rows, not
+// from each agent's last row (where the lost agent still named its group and leader).
+TEST(RecordAssembler, ALostAgentIsInNoFinalGroup) {
+  const scenario::Scenario s = load("paper_split", {"time.duration_s=8"});
+  const std::vector<PeerState> pub = fly_replicated(s, 7, nullptr);
+  supervisor::RecordAssembler as(s);
+  as.mark_lost(1, 300);  // the leader
+  for (const PeerState& p : pub) {
+    if (p.id != 1 || p.tick <= 300) {
+      as.add_state(p);
+    }
+  }
+  const sim::RunRecord got = as.finish();
+  EXPECT_TRUE(got.missing.empty());
+  ASSERT_FALSE(got.final_groups.groups.empty());
+  for (const guidance::Group& g : got.final_groups.groups) {
+    EXPECT_EQ(std::count(g.members.begin(), g.members.end(), 1U), 0) << "group " << g.id;
+  }
+  const nlohmann::json sum = sim::summarize(got);
+  EXPECT_EQ(sum["overall"]["lost_agents"], nlohmann::json::array({1}));
+  EXPECT_EQ(sum["overall"]["complete"], true);
 }
 
 // Agent 4 freezes at tick 300 (the others declare it lost at tick 301 and fly on), comes back

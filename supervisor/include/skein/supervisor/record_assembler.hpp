@@ -45,8 +45,11 @@ class RecordAssembler {
 
   // Appends every complete tick; returns how many were appended.
   std::size_t flush();
-  // Ends the run: appends what is complete, reports the rest as gaps.
-  sim::RunRecord finish();
+  // Ends the run: appends what is complete, reports the rest as gaps. A record that did not reach
+  // the agents' final tick is incomplete: the ticks from where it stops to the last one the
+  // scenario allows (time.duration_s) are named missing in it, with `why_unfinished`, so that
+  // summary.json says complete: false.
+  sim::RunRecord finish(const std::string& why_unfinished = "the supervisor stopped early");
 
   std::uint64_t next_tick() const { return next_tick_; }
   // Whether rows of the agent are still expected (it is not lost).
@@ -63,6 +66,11 @@ class RecordAssembler {
  private:
   bool complete(std::uint64_t k) const;
   void append(std::uint64_t k);
+  // The record ends at the earliest final sample once every agent still expected has sent its
+  // own (one agent's final sample alone ends nothing: the others fly on).
+  void update_final_tick();
+  // Ticks next_tick() .. last are not in the record, and why: RunRecord::missing and an event.
+  void note_missing(std::uint64_t last, const char* type, const std::string& why);
 
   scenario::Scenario scenario_;
   std::vector<guidance::AgentId> ids_;
@@ -79,7 +87,9 @@ class RecordAssembler {
   double min_obstacle_ = 1e300;
   std::size_t violation_ticks_ = 0;
   bool finished_ = false;
-  std::uint64_t final_tick_ = UINT64_MAX;  // tick of the agents' final samples
+  std::uint64_t final_tick_ = UINT64_MAX;                // tick of the agents' final samples
+  std::map<guidance::AgentId, std::uint64_t> final_of_;  // per agent, the tick of its final sample
+  std::uint64_t last_tick_ = 0;                          // the last tick time.duration_s allows
 };
 
 }  // namespace skein::supervisor

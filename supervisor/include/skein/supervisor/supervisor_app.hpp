@@ -28,7 +28,16 @@ struct SupervisorOptions {
 // "DIR.journal"); it is removed once the run folder is written.
 std::string journal_path(const std::string& out);
 
-// 0 ok, 3 a violation was logged, 2 bad input, 1 failure (gaps are reported in the folder).
+// Checks before any work that a supervisor may write the run folder `out` and its journal
+// (sim::prepare_output_folder(), and the journal rules of --resume and --force); creates the
+// missing parent folders. Throws sim::OutputError naming the path. skein run calls it before it
+// starts a process.
+void prepare_output(const std::string& out, bool force, bool resume,
+                    const std::string& scenario_path);
+
+// 0 ok, 3 a violation was logged, 2 bad input, 1 failure (the record is incomplete, and its
+// folder says why), 128 + the signal when stopped by SIGINT or SIGTERM (the folder is written
+// with what was logged, marked incomplete).
 int run_supervisor(const SupervisorOptions& o);
 
 }  // namespace skein::supervisor

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
@@ -27,9 +28,16 @@ struct JournalGap {
 
 using JournalRecord = std::variant<msg::AgentState, msg::Event, JournalGap>;
 
+// The journal file cannot be opened or written (a full disk...): the message names the path and
+// the cause.
+class JournalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class JournalWriter {
  public:
-  // Opens path for appending (append) or replaces it; throws std::runtime_error naming the path.
+  // Opens path for appending (append) or replaces it; throws JournalError naming the path.
   JournalWriter(const std::string& path, bool append);
   ~JournalWriter();
   JournalWriter(const JournalWriter&) = delete;
@@ -39,7 +47,7 @@ class JournalWriter {
   void add(const msg::Event& m);
   void add(const JournalGap& g);
   // Hands the buffered records to the kernel (they then survive the process being killed).
-  // Throws std::runtime_error when the write fails (disk full...).
+  // Throws JournalError when the write fails (disk full...).
   void flush();
   const std::string& path() const { return path_; }
 
