@@ -19,6 +19,7 @@
 
 #include "skein/launcher/processes.hpp"
 #include "skein/launcher/run.hpp"
+#include "skein/sim/output_paths.hpp"
 #include "skein/supervisor/timing_report.hpp"
 
 namespace skein::launcher {
@@ -185,6 +186,9 @@ double num(const nlohmann::json& j, const char* key) {
 }  // namespace
 
 int run_swarm_bench(const SwarmBenchOptions& o) {
+  if (!o.out.empty()) {
+    sim::prepare_output_file(o.out, o.force);  // before a minute of measuring
+  }
   const std::filesystem::path work =
       std::filesystem::temp_directory_path() /
       ("skein-swarm-bench-" + std::to_string(static_cast<long>(getpid())));
@@ -266,12 +270,7 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
               num(rt.timing.at("state_age_ms"), "p50"), num(rt.timing.at("state_age_ms"), "p99"),
               rt.timing.value("missed_deadlines", -1));
   if (!o.out.empty()) {
-    std::ofstream f(o.out);
-    f << report.dump(2) << "\n";
-    if (!f) {
-      std::fprintf(stderr, "swarm-bench: cannot write %s\n", o.out.c_str());
-      return 1;
-    }
+    sim::write_file_atomically(o.out, report.dump(2) + "\n");
     std::printf("  written to %s\n", o.out.c_str());
   }
   return 0;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 
 #include "skein/launcher/processes.hpp"
 #include "skein/launcher/run.hpp"
+#include "skein/sim/output_paths.hpp"
 #include "skein/sim/simulator.hpp"
 #include "skein/supervisor/timing_report.hpp"
 
@@ -94,7 +96,10 @@ int run_faults_matrix(const FaultsMatrixOptions& o) {
   const std::filesystem::path out = o.out.empty()
                                         ? std::filesystem::path("runs") / (ls.s.name + "-faults")
                                         : std::filesystem::path(o.out);
+  // A faults folder holds faults.csv and a run folder per case; --force replaces one Skein wrote.
+  sim::prepare_output_folder(out.string(), o.force, {o.common.scenario_path});
   std::filesystem::create_directories(out);
+  sim::list_in_manifest(out.string(), sim::FolderKind::kFaults, "faults.csv");
   std::printf(
       "skein faults: %s, %zu cases (avoidance %.2f–%.2f s in the reference run), lease "
       "%.0f ms\n",
@@ -116,8 +121,10 @@ int run_faults_matrix(const FaultsMatrixOptions& o) {
     r.common.domain_id = o.common.domain_id + static_cast<int>(i % 10);
     r.common.loopback = true;
     r.faults = "kill:" + std::to_string(c.agent) + "@" + at + "s";
-    r.out = (out / ("kill" + std::to_string(c.agent) + "-" + c.moment)).string();
-    r.force = true;
+    const std::string case_name = "kill" + std::to_string(c.agent) + "-" + c.moment;
+    r.out = (out / case_name).string();
+    r.force = true;  // a case folder of an earlier matrix in this (Skein's) folder is replaced
+    sim::list_in_manifest(out.string(), sim::FolderKind::kFaults, case_name);
     r.plots = o.keep;
     r.quiet = true;
     r.self_exe = o.self_exe;
@@ -191,7 +198,7 @@ int run_faults_matrix(const FaultsMatrixOptions& o) {
     }
   }
 
-  std::ofstream csv(out / "faults.csv");
+  std::ostringstream csv;
   csv << "fault,moment,detectors,detect_p50_ms,detect_max_ms,reconfig_s,leader_changed,"
          "min_obstacle_m,min_inter_agent_m,false_losses,outcome\n";
   std::printf("\n%-18s %-7s %9s %12s %12s %11s %7s %9s %9s %6s  %s\n", "fault", "moment",
@@ -213,6 +220,7 @@ int run_faults_matrix(const FaultsMatrixOptions& o) {
     false_losses += r.false_losses;
     all_ok = all_ok && r.outcome == "ok";
   }
+  sim::write_file_atomically((out / "faults.csv").string(), csv.str());
   const supervisor::Percentiles p = supervisor::percentiles(all_latencies);
   std::printf(
       "\ndetection latency over the matrix (SIGKILL -> agent_lost at each survivor, lease "

@@ -4,6 +4,9 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
+
+#include "skein/sim/output_paths.hpp"
 
 namespace skein::launcher {
 
@@ -19,24 +22,17 @@ nlohmann::json read_json(const std::filesystem::path& p) {
   }
 }
 
-bool write_json_atomically(const std::filesystem::path& path, const nlohmann::json& j) {
-  if (!std::filesystem::is_directory(path.parent_path())) {
-    return true;
+void add_json_to_run_folder(const std::string& dir, const std::string& name,
+                            const nlohmann::json& j) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) {
+    return;
   }
-  std::string tmp_name = path.filename().string();
-  tmp_name.insert(0, 1, '.');
-  tmp_name += ".tmp";
-  const std::filesystem::path tmp = path.parent_path() / tmp_name;
-  {
-    std::ofstream f(tmp);
-    f << j.dump(2) << "\n";
-    if (!f) {
-      std::fprintf(stderr, "skein: cannot write %s\n", tmp.c_str());
-      return false;
-    }
+  try {
+    sim::add_file_to_folder(dir, name, j.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skein: %s\n", e.what());
   }
-  std::filesystem::rename(tmp, path);
-  return true;
 }
 
 }  // namespace skein::launcher

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -10,8 +11,10 @@ namespace skein::launcher {
 
 // Throws std::runtime_error naming the file when it cannot be read or is not JSON.
 nlohmann::json read_json(const std::filesystem::path& p);
-// Nothing when the folder does not exist (e.g. the supervisor wrote no run folder); false when
-// the file could not be written (said on stderr).
-bool write_json_atomically(const std::filesystem::path& path, const nlohmann::json& j);
+// Adds name to the run folder dir (atomically, and listed in its manifest: see
+// sim::add_file_to_folder). Nothing when the folder does not exist (the supervisor wrote no run
+// folder); a failure is said on stderr.
+void add_json_to_run_folder(const std::string& dir, const std::string& name,
+                            const nlohmann::json& j);
 
 }  // namespace skein::launcher

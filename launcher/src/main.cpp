@@ -8,12 +8,18 @@
 //   skein agent --id N --scenario FILE [--domain D] …               (one role alone)
 //   skein radar --scenario FILE …
 //   skein supervisor --scenario FILE --out DIR …
-//   skein rtt | skein swarm-bench                                   (figures of the swarm)
+//   skein rtt | skein swarm-bench [--out FILE]                      (figures of the swarm)
 //   skein faults SCENARIO.yaml [--agents 1,4] [--moments during]    (the fault matrix)
+//   skein inject --scenario FILE …                                  (bad samples, for tests)
+//
+// Every command that writes checks its output path before any work (sim/output_paths.hpp):
+// missing parent folders are created; --force replaces only a folder Skein wrote; an output path
+// that contains the input scenario is refused.
 //
 // Exit codes: 0 success (no violation); 1 internal error; 2 bad usage or bad input (nothing
 // written); 3 the flight had a violation (agent closer than R_p, or the Monte-Carlo envelope
-// was breached); 4 compare found differences.
+// was breached); 4 compare found differences; 5 (agent) declared lost and not let back; 128 + N
+// stopped by signal N (130: Ctrl-C; the run folder is written, marked incomplete).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -37,6 +43,7 @@
 #include "skein/scenario/scenario.hpp"
 #include "skein/sim/compare.hpp"
 #include "skein/sim/montecarlo.hpp"
+#include "skein/sim/output_paths.hpp"
 #include "skein/sim/plots.hpp"
 #include "skein/sim/run_folder.hpp"
 #include "skein/sim/simulator.hpp"
@@ -78,10 +85,7 @@ int cmd_sim(const std::string& path, std::string out, const std::vector<std::str
   if (out.empty()) {
     out = default_out(s.name);
   }
-  if (!force && std::filesystem::exists(out) && !std::filesystem::is_empty(out)) {
-    std::cerr << "error: " << out << " exists and is not empty (pass --force to replace it)\n";
-    return kExitBadInput;
-  }
+  skein::sim::prepare_output_folder(out, force, {path});
   const skein::sim::Simulator sim(s);
   const auto t0 = std::chrono::steady_clock::now();
   skein::sim::RunRecord rec = sim.run();
@@ -117,10 +121,7 @@ int cmd_montecarlo(int runs, std::uint64_t seed, const std::string& scenario_pat
   if (out.empty()) {
     out = default_out("montecarlo");
   }
-  if (!force && std::filesystem::exists(out) && !std::filesystem::is_empty(out)) {
-    std::cerr << "error: " << out << " exists and is not empty (pass --force to replace it)\n";
-    return kExitBadInput;
-  }
+  skein::sim::prepare_output_folder(out, force, {scenario_path});
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<skein::sim::EncounterResult> results;
   results.reserve(static_cast<std::size_t>(runs));
@@ -251,9 +252,9 @@ int main(int argc, char** argv) {
                 "Shared memory as well as UDP: faster on one host, but a SIGKILLed process "
                 "stalls its peers' writes (runs without faults only)");
     c->add_option("--startup-timeout", common.startup_timeout_s,
-                  "Discovery wait before tick 0 [s]");
+                  "Discovery wait before tick 0 [s] (> 0)");
     c->add_option("--stall-timeout", common.stall_timeout_s,
-                  "Longest wait for one lockstep tick [s]");
+                  "Longest wait for one lockstep tick [s] (> 0)");
     c->add_option("--mode", common.mode,
                   "Time mode: lockstep (deterministic, equals skein sim) or realtime (own clock, "
                   "newest data)")
@@ -335,6 +336,7 @@ int main(int argc, char** argv) {
                          "and 9 agents, launch to first tick, CPU/RSS per agent at 50 Hz");
   sb->add_option("--scenarios", sb_opts.scenarios_dir, "Folder of the scenario files");
   sb->add_option("--out", sb_opts.out, "Also write the figures to this JSON file");
+  sb->add_flag("--force", sb_opts.force, "Replace an existing --out file");
   sb->add_option("--domain", sb_opts.domain_id, "First of the four DDS domain ids it uses")
       ->check(CLI::Range(0, 98));
   sb->add_option("--realtime-s", sb_opts.realtime_s, "Length of the 50 Hz real-time run [s]")
@@ -347,6 +349,7 @@ int main(int argc, char** argv) {
   fm->add_option("--out", fm_opts.out,
                  "Folder for faults.csv and the cases (default runs/<name>-faults)");
   fm->add_flag("--keep", fm_opts.keep, "Keep every case's whole run folder (with plots)");
+  fm->add_flag("--force", fm_opts.force, "Replace a faults folder that Skein wrote");
   fm->add_option("--agents", fm_opts.agents, "Only these agent ids")->delimiter(',');
   fm->add_option("--moments", fm_opts.moments, "Only these moments: before, during, after")
       ->delimiter(',')

@@ -108,24 +108,25 @@ void ProcessGroup::sample_memory() {
   }
 }
 
+bool ProcessGroup::reap_one(Child& c, bool block) {
+  int status = 0;
+  rusage ru{};
+  if (!c.running || wait4(c.pid, &status, block ? 0 : WNOHANG, &ru) != c.pid) {
+    return false;
+  }
+  c.running = false;
+  c.status = status;
+  c.ended = std::chrono::steady_clock::now();
+  c.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+            static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e6;
+  c.max_rss_kb = ru.ru_maxrss;
+  return true;
+}
+
 bool ProcessGroup::reap(bool block) {
   bool any = false;
   for (Child& c : children_) {
-    if (!c.running) {
-      continue;
-    }
-    int status = 0;
-    rusage ru{};
-    const pid_t r = wait4(c.pid, &status, block ? 0 : WNOHANG, &ru);
-    if (r == c.pid) {
-      c.running = false;
-      c.status = status;
-      c.ended = std::chrono::steady_clock::now();
-      c.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-                static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e6;
-      c.max_rss_kb = ru.ru_maxrss;
-      any = true;
-    }
+    any = reap_one(c, block) || any;
   }
   return any;
 }
@@ -182,18 +183,48 @@ pid_t ProcessGroup::signal(const std::string& name, int sig) {
 }
 
 void ProcessGroup::stop_all(std::chrono::milliseconds grace) {
-  reap(false);
-  if (all_done()) {
-    return;
+  stop_all(grace, std::string(), grace);
+}
+
+void ProcessGroup::stop_all(std::chrono::milliseconds grace, const std::string& last_prefix,
+                            std::chrono::milliseconds last_grace) {
+  // Round 0: every child not named last_prefix...; round 1: those (all of them when the prefix
+  // is empty).
+  for (int round = 0; round < 2; ++round) {
+    auto in_round = [&](const Child& c) {
+      const bool last = !last_prefix.empty() && c.name.rfind(last_prefix, 0) == 0;
+      return last == (round == 1 || last_prefix.empty());
+    };
+    auto left = [&]() {
+      return std::any_of(children_.begin(), children_.end(),
+                         [&](const Child& c) { return c.running && in_round(c); });
+    };
+    reap(false);
+    if (!left()) {
+      continue;
+    }
+    for (const Child& c : children_) {
+      if (c.running && in_round(c)) {
+        kill(c.pid, SIGTERM);
+        kill(c.pid, SIGCONT);  // a stopped child (a stop: fault) must run to end
+      }
+    }
+    const auto deadline = std::chrono::steady_clock::now() + (round == 0 ? grace : last_grace);
+    while (left() && std::chrono::steady_clock::now() < deadline) {
+      bool ignored = false;
+      wait_any(std::chrono::milliseconds(50), &ignored);
+    }
+    for (const Child& c : children_) {
+      if (c.running && in_round(c)) {
+        kill(c.pid, SIGKILL);
+      }
+    }
+    for (Child& c : children_) {
+      if (in_round(c)) {
+        reap_one(c, true);
+      }
+    }
   }
-  signal_all(SIGTERM);
-  const auto deadline = std::chrono::steady_clock::now() + grace;
-  while (!all_done() && std::chrono::steady_clock::now() < deadline) {
-    bool ignored = false;
-    wait_any(std::chrono::milliseconds(50), &ignored);
-  }
-  signal_all(SIGKILL);
-  reap(true);
 }
 
 bool ProcessGroup::all_done() const {

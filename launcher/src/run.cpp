@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,7 @@
 
 #include "skein/launcher/fault_injector.hpp"
 #include "skein/launcher/processes.hpp"
+#include "skein/supervisor/supervisor_app.hpp"
 
 namespace skein::launcher {
 namespace {
@@ -60,7 +62,21 @@ void report_resources(const ProcessGroup& pg, const std::string& out) {
                      {"max_pss_mb", pss_mb}});
   }
   std::fflush(stdout);
-  write_json_atomically(std::filesystem::path(out) / "processes.json", procs);
+  add_json_to_run_folder(out, "processes.json", procs);
+}
+
+// Stops every process, the supervisor last and with time to write the run folder (plots
+// included) from what it logged. An interrupt is passed on to the supervisor as SIGINT, so that
+// its record says it was interrupted.
+void stop_swarm(ProcessGroup& pg, bool interrupted = false) {
+  if (interrupted) {
+    for (const Child& c : pg.children()) {
+      if (c.running && c.name.rfind("supervisor", 0) == 0) {
+        pg.signal(c.name, SIGINT);
+      }
+    }
+  }
+  pg.stop_all(std::chrono::seconds(3), "supervisor", std::chrono::seconds(60));
 }
 
 }  // namespace
@@ -82,11 +98,8 @@ int run_swarm(const RunOptions& opts) {
     o.common.sets.push_back(set);
   }
   const app::LoadedScenario ls = app::load(o.common);  // bad input: throws before anything starts
-  if (!o.force && std::filesystem::exists(o.out) && !std::filesystem::is_empty(o.out)) {
-    std::fprintf(stderr, "error: %s exists and is not empty (pass --force to replace it)\n",
-                 o.out.c_str());
-    return 2;
-  }
+  // The supervisor's own check, made here before any process starts (and its parents created).
+  supervisor::prepare_output(o.out, o.force, false, o.common.scenario_path);
   const std::string exe = o.self_exe.empty() ? self_exe_path() : o.self_exe;
   std::vector<std::string> common{"--scenario", o.common.scenario_path, "--domain",
                                   std::to_string(o.common.domain_id)};
@@ -191,8 +204,10 @@ int run_swarm(const RunOptions& opts) {
         last_memory_sample = Clock::now();
       }
       if (interrupted) {
-        std::fprintf(stderr, "skein run: interrupted: stopping every process\n");
-        pg.stop_all(std::chrono::seconds(3));
+        std::fprintf(stderr,
+                     "skein run: interrupted: stopping every process (the supervisor last: it "
+                     "writes the run folder with what it logged)\n");
+        stop_swarm(pg, true);
         rc = 130;
         break;
       }
@@ -211,19 +226,19 @@ int run_swarm(const RunOptions& opts) {
         if (code != 0 && code != 3) {
           std::fprintf(stderr, "skein run: the supervisor failed (exit %d): stopping the swarm\n",
                        code);
-          pg.stop_all(std::chrono::seconds(3));
+          stop_swarm(pg);
         }
       } else if (code != 0) {
         std::fprintf(stderr, "skein run: %s failed (exit %d): stopping the swarm\n", ended.c_str(),
                      code);
-        pg.stop_all(std::chrono::seconds(3));
+        stop_swarm(pg);
         rc = 1;
       }
     }
     report_resources(pg, o.out);
     if (faults) {
       faults->print_report();
-      write_json_atomically(std::filesystem::path(o.out) / "faults.json", faults->report());
+      add_json_to_run_folder(o.out, "faults.json", faults->report());
     }
   }
   const int removed = remove_stale_shm(shm_before);

@@ -89,3 +89,22 @@ add_test(NAME process.binary_replaced_mid_run
                  ${_scen}/paper_split.yaml 39 3 kill:3@30s,restart:3@32s --set time.duration_s=45)
 set_tests_properties(process.binary_replaced_mid_run PROPERTIES LABELS "process" TIMEOUT 300
                      RUN_SERIAL TRUE)
+# The README's first command as a newcomer runs it, into an output root that does not exist yet
+# (with this build's binary: ./skein demo --bin).
+add_test(NAME process.demo_fresh_root
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_fresh_root.sh $<TARGET_FILE:skein>
+                 ${PROJECT_SOURCE_DIR} 40)
+set_tests_properties(process.demo_fresh_root PROPERTIES LABELS "process" TIMEOUT 600 RUN_SERIAL TRUE)
+# Output folders: checks before any process starts, --force never destroys what Skein did not
+# write; Ctrl-C leaves an incomplete run folder that says why; a full disk; a supervisor that hears
+# nobody writes a record that claims nothing.
+function(skein_output_test name script domain)
+  add_test(NAME process.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:skein>
+                   ${_scen}/paper_split.yaml ${domain})
+  set_tests_properties(process.${name} PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
+endfunction()
+skein_output_test(output_rules output_rules.sh 41)
+skein_output_test(interrupted_run interrupted_run.sh 42)
+skein_output_test(output_full_disk full_disk.sh 43)
+skein_output_test(supervisor_stall supervisor_stall.sh 44)

@@ -35,6 +35,7 @@ struct SwarmBenchOptions {
   std::string scenarios_dir = "scenarios";
   std::string out;           // JSON report (default: bench/results/swarm-<time>.json is not
                              // written; the table is printed)
+  bool force = false;        // replace an existing report file
   int domain_id = 91;        // rtt on this domain, the runs on the next ones
   double realtime_s = 20.0;  // simulated (= wall) seconds of the 50 Hz real-time run
   std::string self_exe;

@@ -21,6 +21,7 @@ struct FaultsMatrixOptions {
   app::CommonOptions common;  // scenario, --set, domain (the first of ten it cycles through)
   std::string out;            // folder for faults.csv and the case run folders (kept with --keep)
   bool keep = false;          // keep every case's run folder
+  bool force = false;         // replace a faults folder Skein wrote
   std::vector<std::string> agents;   // restrict to these agent ids (default all)
   std::vector<std::string> moments;  // restrict to before|during|after (default all three)
   int cpu_load = 0;                  // busy-looping processes kept running through the matrix

@@ -53,6 +53,10 @@ class ProcessGroup {
   void sample_memory();
   // SIGTERM, wait up to grace, then SIGKILL what is left; reaps all.
   void stop_all(std::chrono::milliseconds grace);
+  // The same in two rounds: first every child whose name does not start with last_prefix, then
+  // those that do, with last_grace (the supervisor, which writes the run folder when stopped).
+  void stop_all(std::chrono::milliseconds grace, const std::string& last_prefix,
+                std::chrono::milliseconds last_grace);
 
   const std::vector<Child>& children() const { return children_; }
   bool all_done() const;
@@ -62,6 +66,7 @@ class ProcessGroup {
 
  private:
   bool reap(bool block);
+  static bool reap_one(Child& c, bool block);  // true when c ended now
   std::vector<Child> children_;
   sigset_t old_mask_{};
 };
