@@ -1,12 +1,48 @@
 #include "skein/guidance/collision_cone.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Geometry>
 
 #include "skein/guidance/angles.hpp"
 
 namespace skein::guidance {
+namespace {
+
+// The edge cases of §3.2, shared by the vector and the polar form so that the two agree:
+// d < ε (LOS undefined) counts as a conflict; with no relative motion (|v_r|² < ε²) the
+// vehicle is in conflict iff it is inside, d < R. Empty when the general formula applies.
+std::optional<bool> degenerate_conflict(double d, double v_r_squared, double radius) {
+  if (d < kTiny) {
+    return true;
+  }
+  if (v_r_squared < kTinySpeed * kTinySpeed) {
+    return d < radius;
+  }
+  return std::nullopt;
+}
+
+ConeVerdict verdict_of(const ConeResult& c) {
+  if (c.inside || c.d < kTiny) {
+    return ConeVerdict::kIntrusion;
+  }
+  return c.conflict ? ConeVerdict::kConflict : ConeVerdict::kClear;
+}
+
+}  // namespace
+
+const char* to_string(ConeVerdict v) {
+  switch (v) {
+    case ConeVerdict::kClear:
+      return "clear";
+    case ConeVerdict::kConflict:
+      return "conflict";
+    case ConeVerdict::kIntrusion:
+      return "intrusion";
+  }
+  return "?";
+}
 
 ConeResult analyze_cone(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius) {
   ConeResult c;
@@ -17,28 +53,25 @@ ConeResult analyze_cone(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, do
   c.inside = c.d <= radius;
   c.alpha = c.inside ? kPi / 2.0 : std::asin(radius / c.d);
   const double vr2 = v_r.squaredNorm();
-  if (c.d < kTiny) {  // LOS undefined: treat as intrusion
+  if (const std::optional<bool> edge = degenerate_conflict(c.d, vr2, radius)) {
     c.t_cpa = 0.0;
-    c.d_miss = 0.0;
-    c.conflict = true;
-    return c;
-  }
-  if (vr2 < kTinySpeed * kTinySpeed) {  // no relative motion
-    c.t_cpa = 0.0;
-    c.d_miss = c.d;
-    c.conflict = c.d < radius;
+    c.d_miss = c.d < kTiny ? 0.0 : c.d;
+    c.conflict = *edge;
+    c.verdict = verdict_of(c);
     return c;
   }
   c.t_cpa = c.closing / vr2;
   c.d_miss = c.t_cpa > 0.0 ? cross / std::sqrt(vr2) : c.d;
   c.conflict = c.t_cpa > 0.0 && c.d_miss < radius;
+  c.verdict = verdict_of(c);
   return c;
 }
 
 bool polar_conflict(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius) {
   const double d = std::hypot(r.x(), r.y());
-  if (d < kTiny) {
-    return true;
+  if (const std::optional<bool> edge =
+          degenerate_conflict(d, v_r.x() * v_r.x() + v_r.y() * v_r.y(), radius)) {
+    return *edge;
   }
   const double v_rad = -(r.x() * v_r.x() + r.y() * v_r.y()) / d;  // V_R = ḋ
   const double v_tan = -(r.x() * v_r.y() - r.y() * v_r.x()) / d;  // V_θ = d λ̇

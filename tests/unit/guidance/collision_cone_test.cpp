@@ -44,6 +44,58 @@ TEST(Cone, NoRelativeMotion) {
   EXPECT_TRUE(analyze_cone(planar(30, 0), planar(0, 0), 44).conflict);
 }
 
+// §3.2: inside the radius is an intrusion, never clear, whether the vehicle closes, recedes or
+// holds still; outside it the verdict follows the straight-path test.
+TEST(Cone, VerdictTellsIntrusionFromClear) {
+  // Given a vehicle 15 m from the centre of a 40 m circle, receding
+  const ConeResult receding = analyze_cone(planar(-15, 0), planar(20, 0), 40);
+  // Then the path ahead is not in conflict, but the vehicle is inside: an intrusion
+  EXPECT_FALSE(receding.conflict);
+  EXPECT_TRUE(receding.inside);
+  EXPECT_EQ(receding.verdict, ConeVerdict::kIntrusion);
+  // Closing or still inside: an intrusion too (and, as before, a conflict)
+  const ConeResult closing = analyze_cone(planar(15, 0), planar(20, 0), 40);
+  EXPECT_TRUE(closing.conflict);
+  EXPECT_EQ(closing.verdict, ConeVerdict::kIntrusion);
+  const ConeResult still = analyze_cone(planar(15, 0), planar(0, 0), 40);
+  EXPECT_TRUE(still.conflict);
+  EXPECT_EQ(still.verdict, ConeVerdict::kIntrusion);
+  EXPECT_EQ(analyze_cone(planar(40, 0), planar(20, 0), 40).verdict, ConeVerdict::kIntrusion);
+  EXPECT_EQ(analyze_cone(planar(0, 0), planar(20, 0), 40).verdict, ConeVerdict::kIntrusion);
+  // Outside: conflict ahead, a miss, receding, grazing, still
+  EXPECT_EQ(analyze_cone(planar(300, 0), planar(20, 0), 40).verdict, ConeVerdict::kConflict);
+  EXPECT_EQ(analyze_cone(planar(300, 50), planar(20, 0), 40).verdict, ConeVerdict::kClear);
+  EXPECT_EQ(analyze_cone(planar(-100, 5), planar(20, 0), 40).verdict, ConeVerdict::kClear);
+  EXPECT_EQ(analyze_cone(planar(300, 40), planar(20, 0), 40).verdict, ConeVerdict::kClear);
+  EXPECT_EQ(analyze_cone(planar(100, 0), planar(0, 0), 40).verdict, ConeVerdict::kClear);
+  EXPECT_STREQ(to_string(ConeVerdict::kClear), "clear");
+  EXPECT_STREQ(to_string(ConeVerdict::kConflict), "conflict");
+  EXPECT_STREQ(to_string(ConeVerdict::kIntrusion), "intrusion");
+}
+
+// The polar and the vector form agree inside the radius too, with and without relative motion
+// (the polar form used to call a still vehicle inside the radius "no conflict").
+TEST(Cone, PolarFormAgreesInsideTheRadiusAndWhenStill) {
+  EXPECT_TRUE(polar_conflict(planar(30, 0), planar(0, 0), 44));
+  EXPECT_FALSE(polar_conflict(planar(100, 0), planar(0, 0), 44));
+  EXPECT_TRUE(polar_conflict(planar(0, 0), planar(20, 0), 44));
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> pos(-60, 60);
+  std::uniform_real_distribution<double> vel(-30, 30);
+  std::uniform_int_distribution<int> kind(0, 2);
+  int inside = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vector3d r = planar(pos(rng), pos(rng));
+    const int k = kind(rng);  // 0: moving, 1: still, 2: below the speed threshold
+    const Vector3d v =
+        k == 0 ? planar(vel(rng), vel(rng)) : (k == 1 ? planar(0, 0) : planar(0.3e-6, -0.3e-6));
+    const ConeResult c = analyze_cone(r, v, 44);
+    EXPECT_EQ(c.conflict, polar_conflict(r, v, 44)) << i;
+    inside += c.inside ? 1 : 0;
+  }
+  EXPECT_GT(inside, 500);  // the sample exercises the inside of the circle
+}
+
 // t_cpa and d_miss agree with brute-force sampling of the relative line; the angle form and
 // the Chakravarthy–Ghose polar form agree with the distance form.
 TEST(Cone, AgreesWithBruteForceAndOtherForms) {
