@@ -459,6 +459,7 @@ bool SwarmGuidance::exit_reason(const Group& g, const Knowledge& k, const StepIn
   const double lambda_g = std::atan2(to_goal.y(), to_goal.x());
   bool goal_safe = true;
   bool path_clear = true;
+  bool intrusion = false;  // a member inside R_p of an obstacle the group knows (§3.2)
   for (AgentId m : g.members) {
     const AgentSnapshot* a = snapshot(in, m);
     if (a == nullptr || !a->alive || a->arrived) {
@@ -466,17 +467,28 @@ bool SwarmGuidance::exit_reason(const Group& g, const Knowledge& k, const StepIn
     }
     const Eigen::Vector3d v_goal(a->state.V * std::cos(lambda_g), a->state.V * std::sin(lambda_g),
                                  0.0);
+    const Eigen::Vector3d v = velocity_W(a->state);
     for (const Knowledge::Entry& e : k.entries) {
+      const Eigen::Vector3d r = e.track.p_W - a->state.p_W;
       const double r_exit = p.exit_margin * (1.0 + p.eps_g) * e.track.safety_radius;
-      if (analyze_cone(e.track.p_W - a->state.p_W, v_goal - e.track.v_W, r_exit).conflict) {
+      if (analyze_cone(r, v_goal - e.track.v_W, r_exit).conflict) {
         goal_safe = false;
       }
+      // The current velocity against R_p: inside R_p (closing or receding) is an intrusion,
+      // not clear; for the avoided obstacle, nor is a straight path that penetrates R_p.
+      const ConeVerdict now = analyze_cone(r, v - e.track.v_W, e.track.safety_radius).verdict;
+      if (now == ConeVerdict::kIntrusion) {
+        intrusion = true;
+      }
+      if (e.track.obstacle_id == g.obstacle && now != ConeVerdict::kClear) {
+        path_clear = false;
+      }
     }
-    const Eigen::Vector3d v = velocity_W(a->state);
-    if (analyze_cone(obs->track.p_W - a->state.p_W, v - obs->track.v_W, obs->track.safety_radius)
-            .conflict) {
-      path_clear = false;
-    }
+  }
+  // §3.2: d ≤ R_p is an intrusion, handled by the escape branch in AVOID; it blocks both the
+  // goal-safe and the passed exit until every member is outside R_p again.
+  if (intrusion) {
+    return false;
   }
   if (goal_safe) {
     *reason = "goal_safe";

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -29,10 +30,9 @@ struct World {
   std::vector<TrackSet> tracks;
 };
 
-// The V with its leader at (x, 0), heading +x at 20 m/s, and the radar's tracks of one obstacle.
-World world_at(const SwarmSpec& spec, double leader_x, const Eigen::Vector3d& obstacle) {
+// The V with its leader at (x, 0), heading +x at 20 m/s, and the radar's tracks of obstacles.
+World world_with(const SwarmSpec& spec, double leader_x, const std::vector<Obstacle>& obs) {
   World w;
-  std::vector<Obstacle> obs{Obstacle{1, obstacle, Eigen::Vector3d::Zero(), 40.0}};
   for (const AgentSpec& a : spec.agents) {
     AgentSnapshot s;
     s.id = a.id;
@@ -42,6 +42,11 @@ World world_at(const SwarmSpec& spec, double leader_x, const Eigen::Vector3d& ob
     w.tracks.push_back(radar_tracks(RadarModel{}, a.id, s.state, obs, 0, 0.0));
   }
   return w;
+}
+
+// The same with one static obstacle of R_p = 40 m, id 1.
+World world_at(const SwarmSpec& spec, double leader_x, const Eigen::Vector3d& obstacle) {
+  return world_with(spec, leader_x, {Obstacle{1, obstacle, Eigen::Vector3d::Zero(), 40.0}});
 }
 
 const Group* group_led_by(const GroupTable& t, AgentId leader) {
@@ -140,6 +145,66 @@ TEST(SwarmGuidance, SplitDisabledClipsInstead) {
   const GroupCommand gc = sg.group_command(t.groups[0], StepInput{0, 25.0, w.agents, w.tracks});
   EXPECT_LE(std::abs(gc.omega), 0.1079 + 1e-9);
   EXPECT_TRUE(gc.saturated);
+}
+
+bool has_event(const std::vector<GuidanceEvent>& ev, EventType type, GroupId group,
+               const std::string& detail_prefix) {
+  return std::any_of(ev.begin(), ev.end(), [&](const GuidanceEvent& e) {
+    return e.type == type && e.group == group && e.detail.rfind(detail_prefix, 0) == 0;
+  });
+}
+
+// The V of five in AVOID of obstacle 1 since 5 s (right turn, UAV 4 commanding).
+GroupTable avoiding(const SwarmGuidance& sg, double t) {
+  GroupTable table = sg.initial_groups();
+  Group& g = table.groups.front();
+  g.mode = GroupMode::kAvoid;
+  g.side = -1;
+  g.commanding = 4;
+  g.obstacle = 1;
+  g.omega_lim = 0.1079;
+  g.zeta_seen = true;
+  g.mode_since = t - 5.0;
+  return table;
+}
+
+// §3.2: d ≤ R_p is an intrusion. A member inside R_p blocks the goal-safe and the passed exits,
+// even while it recedes (B-strict without the split left with "passed", UAV 4 at 15.6 m).
+TEST(SwarmGuidance, MemberInsideSafetyRadiusBlocksGoalSafeAndPassedExits) {
+  const SwarmGuidance sg(five_uav_spec());
+  const double t = 40.0;
+  const double x_l = 1000.0;
+  const Eigen::Vector3d uav4 =
+      slot_position(Eigen::Vector3d(x_l, 0, 0), 0.0, sg.spec().agents[3].slot_B);
+  // Obstacle 1 behind every member: UAV 4 15.8 m from its centre (inside R_p = 40 m), or
+  // 47.2 m (outside); every member recedes from it. Obstacle 2 (optional) 250 m ahead of the
+  // leader makes the goal bearing unsafe, so that only "passed" can fire.
+  const Obstacle inside{1, uav4 + Eigen::Vector3d(-12.6, 9.6, 0), Eigen::Vector3d::Zero(), 40.0};
+  const Obstacle outside{1, uav4 + Eigen::Vector3d(-40.0, 25.0, 0), Eigen::Vector3d::Zero(), 40.0};
+  const Obstacle ahead{2, Eigen::Vector3d(x_l + 250.0, 0, 0), Eigen::Vector3d::Zero(), 40.0};
+  struct Case {
+    std::vector<Obstacle> obstacles;
+    bool exits;
+    std::string reason;
+  };
+  const std::vector<Case> cases{
+      {{inside}, false, ""},
+      {{outside}, true, "goal_safe"},
+      {{inside, ahead}, false, ""},
+      {{outside, ahead}, true, "passed"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    // Given the group in AVOID and the world of case i
+    const World w = world_with(sg.spec(), x_l, cases[i].obstacles);
+    std::vector<GuidanceEvent> ev;
+    // When the group table is updated
+    const GroupTable out =
+        sg.update_groups(avoiding(sg, t), StepInput{0, t, w.agents, w.tracks}, &ev);
+    // Then it leaves AVOID only when no member is inside R_p
+    ASSERT_EQ(out.groups.size(), 1U) << i;
+    EXPECT_EQ(out.groups[0].mode, cases[i].exits ? GroupMode::kCruise : GroupMode::kAvoid) << i;
+    EXPECT_EQ(has_event(ev, EventType::kAvoidEnd, 1, cases[i].reason), cases[i].exits) << i;
+  }
 }
 
 TEST(SwarmGuidance, NoConflictOutsideRecognitionRange) {
