@@ -570,8 +570,11 @@ GroupTable SwarmGuidance::update_groups(const GroupTable& prev, const StepInput&
         g.track = obs->track;
         g.track_time = in.t;
       }
+      // The dwell delays only a re-entry after an exit (below, §6.3), never the exit itself:
+      // a group with nothing left to avoid, such as the remaining group of a split that the
+      // obstacle passes by, leaves AVOID at once instead of steering to its tangent.
       const char* reason = "";
-      if (in.t - g.mode_since >= p.dwell - 1e-9 && exit_reason(g, k, in, &reason)) {
+      if (exit_reason(g, k, in, &reason)) {
         GuidanceEvent e = make_event(EventType::kAvoidEnd, g, in.t);
         e.detail = reason;
         emit(events, e);
@@ -587,6 +590,7 @@ GroupTable SwarmGuidance::update_groups(const GroupTable& prev, const StepInput&
       continue;
     }
     // CRUISE → AVOID: ζ_G and a member in conflict; the obstacle with the smallest t_cpa.
+    // Not within the dwell of the last exit (mode_since), against CRUISE/AVOID chattering.
     if (in.t - g.mode_since < p.dwell - 1e-9) {
       out.groups.push_back(g);
       continue;

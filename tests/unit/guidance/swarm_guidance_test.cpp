@@ -14,9 +14,9 @@
 namespace skein::guidance {
 namespace {
 
-SwarmSpec five_uav_spec() {
+SwarmSpec five_uav_spec(double spacing = 30.0) {
   SwarmSpec s;
-  const std::vector<Eigen::Vector3d> slots = v_formation_slots(5, 45.0 * kDegToRad, 30.0);
+  const std::vector<Eigen::Vector3d> slots = v_formation_slots(5, 45.0 * kDegToRad, spacing);
   for (int i = 0; i < 5; ++i) {
     s.agents.push_back(AgentSpec{static_cast<AgentId>(i + 1), slots[static_cast<std::size_t>(i)],
                                  VehicleLimits{}});
@@ -152,6 +152,54 @@ bool has_event(const std::vector<GuidanceEvent>& ev, EventType type, GroupId gro
   return std::any_of(ev.begin(), ev.end(), [&](const GuidanceEvent& e) {
     return e.type == type && e.group == group && e.detail.rfind(detail_prefix, 0) == 0;
   });
+}
+
+// The dwell delays a re-entry after an exit, not the exit (GUIDANCE.md §6.3). With 40 m spacing
+// and the obstacle at (800, 60) the V splits at the decision; the obstacle passes by {1,3,5},
+// which has no conflict and used to stay in AVOID for dwell_s, steering towards the obstacle.
+TEST(SwarmGuidance, GroupWithoutConflictLeavesAvoidAtOnceAndDwellDelaysReentry) {
+  // Given the split of the 40 m V at t = 25.31 s
+  const SwarmGuidance sg(five_uav_spec(40.0));
+  const double t0 = 25.31;
+  const double dt = 0.01;
+  const Eigen::Vector3d obstacle(800, 60, 0);
+  const World w0 = world_at(sg.spec(), 506.2, obstacle);
+  std::vector<GuidanceEvent> ev;
+  const GroupTable split =
+      sg.update_groups(sg.initial_groups(), StepInput{0, t0, w0.agents, w0.tracks}, &ev);
+  const Group* rest = group_led_by(split, 1);
+  ASSERT_NE(rest, nullptr);
+  ASSERT_EQ(rest->members, (std::vector<AgentId>{1, 3, 5}));
+  ASSERT_EQ(rest->mode, GroupMode::kAvoid);
+  const GroupId rest_id = rest->id;
+
+  // When the next tick comes, well within dwell_s (1 s) of the entry
+  const World w1 = world_at(sg.spec(), 506.2 + 20.0 * dt, obstacle);
+  ev.clear();
+  const GroupTable t1 = sg.update_groups(split, StepInput{1, t0 + dt, w1.agents, w1.tracks}, &ev);
+
+  // Then {1,3,5} leaves AVOID at once (goal-safe), and {2,4}, still in conflict, stays
+  const Group* rest1 = group_led_by(t1, 1);
+  ASSERT_NE(rest1, nullptr);
+  EXPECT_EQ(rest1->mode, GroupMode::kCruise);
+  EXPECT_TRUE(has_event(ev, EventType::kAvoidEnd, rest_id, "goal_safe"));
+  const Group* branch1 = group_led_by(t1, 2);
+  ASSERT_NE(branch1, nullptr);
+  EXPECT_EQ(branch1->mode, GroupMode::kAvoid);
+
+  // And the dwell then delays its next entry: an obstacle 250 m ahead of UAV 1 is not avoided
+  // 0.5 s after the exit, and is 1 s after it.
+  const World ahead = world_at(sg.spec(), 506.4, Eigen::Vector3d(756.4, 0, 0));
+  ev.clear();
+  const GroupTable t2 =
+      sg.update_groups(t1, StepInput{51, t0 + dt + 0.5, ahead.agents, ahead.tracks}, &ev);
+  ASSERT_NE(group_led_by(t2, 1), nullptr);
+  EXPECT_EQ(group_led_by(t2, 1)->mode, GroupMode::kCruise);
+  EXPECT_FALSE(has_event(ev, EventType::kAvoidStart, rest_id, ""));
+  ev.clear();
+  const GroupTable t3 =
+      sg.update_groups(t2, StepInput{101, t0 + dt + 1.0, ahead.agents, ahead.tracks}, &ev);
+  EXPECT_TRUE(has_event(ev, EventType::kAvoidStart, rest_id, ""));
 }
 
 // The V of five in AVOID of obstacle 1 since 5 s (right turn, UAV 4 commanding).
