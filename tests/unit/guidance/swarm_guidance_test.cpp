@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -13,9 +14,9 @@
 namespace skein::guidance {
 namespace {
 
-SwarmSpec five_uav_spec() {
+SwarmSpec five_uav_spec(double spacing = 30.0) {
   SwarmSpec s;
-  const std::vector<Eigen::Vector3d> slots = v_formation_slots(5, 45.0 * kDegToRad, 30.0);
+  const std::vector<Eigen::Vector3d> slots = v_formation_slots(5, 45.0 * kDegToRad, spacing);
   for (int i = 0; i < 5; ++i) {
     s.agents.push_back(AgentSpec{static_cast<AgentId>(i + 1), slots[static_cast<std::size_t>(i)],
                                  VehicleLimits{}});
@@ -29,10 +30,9 @@ struct World {
   std::vector<TrackSet> tracks;
 };
 
-// The V with its leader at (x, 0), heading +x at 20 m/s, and the radar's tracks of one obstacle.
-World world_at(const SwarmSpec& spec, double leader_x, const Eigen::Vector3d& obstacle) {
+// The V with its leader at (x, 0), heading +x at 20 m/s, and the radar's tracks of obstacles.
+World world_with(const SwarmSpec& spec, double leader_x, const std::vector<Obstacle>& obs) {
   World w;
-  std::vector<Obstacle> obs{Obstacle{1, obstacle, Eigen::Vector3d::Zero(), 40.0}};
   for (const AgentSpec& a : spec.agents) {
     AgentSnapshot s;
     s.id = a.id;
@@ -42,6 +42,11 @@ World world_at(const SwarmSpec& spec, double leader_x, const Eigen::Vector3d& ob
     w.tracks.push_back(radar_tracks(RadarModel{}, a.id, s.state, obs, 0, 0.0));
   }
   return w;
+}
+
+// The same with one static obstacle of R_p = 40 m, id 1.
+World world_at(const SwarmSpec& spec, double leader_x, const Eigen::Vector3d& obstacle) {
+  return world_with(spec, leader_x, {Obstacle{1, obstacle, Eigen::Vector3d::Zero(), 40.0}});
 }
 
 const Group* group_led_by(const GroupTable& t, AgentId leader) {
@@ -140,6 +145,114 @@ TEST(SwarmGuidance, SplitDisabledClipsInstead) {
   const GroupCommand gc = sg.group_command(t.groups[0], StepInput{0, 25.0, w.agents, w.tracks});
   EXPECT_LE(std::abs(gc.omega), 0.1079 + 1e-9);
   EXPECT_TRUE(gc.saturated);
+}
+
+bool has_event(const std::vector<GuidanceEvent>& ev, EventType type, GroupId group,
+               const std::string& detail_prefix) {
+  return std::any_of(ev.begin(), ev.end(), [&](const GuidanceEvent& e) {
+    return e.type == type && e.group == group && e.detail.rfind(detail_prefix, 0) == 0;
+  });
+}
+
+// The dwell delays a re-entry after an exit, not the exit (GUIDANCE.md §6.3). With 40 m spacing
+// and the obstacle at (800, 60) the V splits at the decision; the obstacle passes by {1,3,5},
+// which has no conflict and used to stay in AVOID for dwell_s, steering towards the obstacle.
+TEST(SwarmGuidance, GroupWithoutConflictLeavesAvoidAtOnceAndDwellDelaysReentry) {
+  // Given the split of the 40 m V at t = 25.31 s
+  const SwarmGuidance sg(five_uav_spec(40.0));
+  const double t0 = 25.31;
+  const double dt = 0.01;
+  const Eigen::Vector3d obstacle(800, 60, 0);
+  const World w0 = world_at(sg.spec(), 506.2, obstacle);
+  std::vector<GuidanceEvent> ev;
+  const GroupTable split =
+      sg.update_groups(sg.initial_groups(), StepInput{0, t0, w0.agents, w0.tracks}, &ev);
+  const Group* rest = group_led_by(split, 1);
+  ASSERT_NE(rest, nullptr);
+  ASSERT_EQ(rest->members, (std::vector<AgentId>{1, 3, 5}));
+  ASSERT_EQ(rest->mode, GroupMode::kAvoid);
+  const GroupId rest_id = rest->id;
+
+  // When the next tick comes, well within dwell_s (1 s) of the entry
+  const World w1 = world_at(sg.spec(), 506.2 + 20.0 * dt, obstacle);
+  ev.clear();
+  const GroupTable t1 = sg.update_groups(split, StepInput{1, t0 + dt, w1.agents, w1.tracks}, &ev);
+
+  // Then {1,3,5} leaves AVOID at once (goal-safe), and {2,4}, still in conflict, stays
+  const Group* rest1 = group_led_by(t1, 1);
+  ASSERT_NE(rest1, nullptr);
+  EXPECT_EQ(rest1->mode, GroupMode::kCruise);
+  EXPECT_TRUE(has_event(ev, EventType::kAvoidEnd, rest_id, "goal_safe"));
+  const Group* branch1 = group_led_by(t1, 2);
+  ASSERT_NE(branch1, nullptr);
+  EXPECT_EQ(branch1->mode, GroupMode::kAvoid);
+
+  // And the dwell then delays its next entry: an obstacle 250 m ahead of UAV 1 is not avoided
+  // 0.5 s after the exit, and is 1 s after it.
+  const World ahead = world_at(sg.spec(), 506.4, Eigen::Vector3d(756.4, 0, 0));
+  ev.clear();
+  const GroupTable t2 =
+      sg.update_groups(t1, StepInput{51, t0 + dt + 0.5, ahead.agents, ahead.tracks}, &ev);
+  ASSERT_NE(group_led_by(t2, 1), nullptr);
+  EXPECT_EQ(group_led_by(t2, 1)->mode, GroupMode::kCruise);
+  EXPECT_FALSE(has_event(ev, EventType::kAvoidStart, rest_id, ""));
+  ev.clear();
+  const GroupTable t3 =
+      sg.update_groups(t2, StepInput{101, t0 + dt + 1.0, ahead.agents, ahead.tracks}, &ev);
+  EXPECT_TRUE(has_event(ev, EventType::kAvoidStart, rest_id, ""));
+}
+
+// The V of five in AVOID of obstacle 1 since 5 s (right turn, UAV 4 commanding).
+GroupTable avoiding(const SwarmGuidance& sg, double t) {
+  GroupTable table = sg.initial_groups();
+  Group& g = table.groups.front();
+  g.mode = GroupMode::kAvoid;
+  g.side = -1;
+  g.commanding = 4;
+  g.obstacle = 1;
+  g.omega_lim = 0.1079;
+  g.zeta_seen = true;
+  g.mode_since = t - 5.0;
+  return table;
+}
+
+// §3.2: d ≤ R_p is an intrusion. A member inside R_p blocks the goal-safe and the passed exits,
+// even while it recedes (B-strict without the split left with "passed", UAV 4 at 15.6 m).
+TEST(SwarmGuidance, MemberInsideSafetyRadiusBlocksGoalSafeAndPassedExits) {
+  const SwarmGuidance sg(five_uav_spec());
+  const double t = 40.0;
+  const double x_l = 1000.0;
+  const Eigen::Vector3d uav4 =
+      slot_position(Eigen::Vector3d(x_l, 0, 0), 0.0, sg.spec().agents[3].slot_B);
+  // Obstacle 1 behind every member: UAV 4 15.8 m from its centre (inside R_p = 40 m), or
+  // 47.2 m (outside); every member recedes from it. Obstacle 2 (optional) 250 m ahead of the
+  // leader makes the goal bearing unsafe, so that only "passed" can fire.
+  const Obstacle inside{1, uav4 + Eigen::Vector3d(-12.6, 9.6, 0), Eigen::Vector3d::Zero(), 40.0};
+  const Obstacle outside{1, uav4 + Eigen::Vector3d(-40.0, 25.0, 0), Eigen::Vector3d::Zero(), 40.0};
+  const Obstacle ahead{2, Eigen::Vector3d(x_l + 250.0, 0, 0), Eigen::Vector3d::Zero(), 40.0};
+  struct Case {
+    std::vector<Obstacle> obstacles;
+    bool exits;
+    std::string reason;
+  };
+  const std::vector<Case> cases{
+      {{inside}, false, ""},
+      {{outside}, true, "goal_safe"},
+      {{inside, ahead}, false, ""},
+      {{outside, ahead}, true, "passed"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    // Given the group in AVOID and the world of case i
+    const World w = world_with(sg.spec(), x_l, cases[i].obstacles);
+    std::vector<GuidanceEvent> ev;
+    // When the group table is updated
+    const GroupTable out =
+        sg.update_groups(avoiding(sg, t), StepInput{0, t, w.agents, w.tracks}, &ev);
+    // Then it leaves AVOID only when no member is inside R_p
+    ASSERT_EQ(out.groups.size(), 1U) << i;
+    EXPECT_EQ(out.groups[0].mode, cases[i].exits ? GroupMode::kCruise : GroupMode::kAvoid) << i;
+    EXPECT_EQ(has_event(ev, EventType::kAvoidEnd, 1, cases[i].reason), cases[i].exits) << i;
+  }
 }
 
 TEST(SwarmGuidance, NoConflictOutsideRecognitionRange) {
