@@ -213,16 +213,20 @@ TEST(RunFolder, RefusesAFile) {
   EXPECT_EQ(read_all(path), "x");
 }
 
-TEST(RunFolder, AcceptsEmptyFolderAndOverwrite) {
+// Overwrite replaces a run folder Skein wrote; one with a file Skein did not write in it is
+// refused and left as it was (docs/output-folders.md).
+TEST(RunFolder, AcceptsEmptyFolderAndOverwritesOnlyItsOwn) {
   const std::string dir = fresh_path("overwrite");
   fs::create_directories(dir);
   write_run_folder(dir + "/", make_record(), kYaml, no_plots());  // empty: fine, trailing slash
   EXPECT_TRUE(fs::exists(fs::path(dir) / "states.csv"));
-  { std::ofstream(fs::path(dir) / "stale.txt") << "old"; }
   WriteOptions o = no_plots();
   o.overwrite = true;
   write_run_folder(dir, make_record(), "name: second\n", o);
-  EXPECT_FALSE(fs::exists(fs::path(dir) / "stale.txt"));
+  EXPECT_EQ(read_all(fs::path(dir) / "scenario.yaml"), "name: second\n");
+  { std::ofstream(fs::path(dir) / "notes.txt") << "mine"; }
+  EXPECT_THROW(write_run_folder(dir, make_record(), "name: third\n", o), std::runtime_error);
+  EXPECT_EQ(read_all(fs::path(dir) / "notes.txt"), "mine");
   EXPECT_EQ(read_all(fs::path(dir) / "scenario.yaml"), "name: second\n");
   EXPECT_TRUE(siblings_with(dir, ".partial-").empty());
   EXPECT_TRUE(siblings_with(dir, ".old-").empty());
