@@ -105,19 +105,19 @@ json read_manifest(const fs::path& dir, std::string* why) {
   std::ifstream f(m);
   if (!f) {
     *why = "it has no Skein manifest " + std::string(kManifestName) + " (not written by Skein)";
-    return json();
+    return {};
   }
   try {
     json j = json::parse(f);
     if (!j.is_object() || !j.contains("entries") || !j["entries"].is_array() ||
         !j.contains("kind") || !j["kind"].is_string()) {
       *why = "its manifest " + m.string() + " is not one Skein writes";
-      return json();
+      return {};
     }
     return j;
   } catch (const json::exception&) {
     *why = "its manifest " + m.string() + " is not valid JSON";
-    return json();
+    return {};
   }
 }
 
@@ -131,7 +131,7 @@ std::string why_not_legacy_run_folder(const fs::path& dir) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
-    const bool known = kNames.count(n) > 0 || kExtensions.count(e.path().extension().string()) > 0;
+    const bool known = kNames.contains(n) || kExtensions.contains(e.path().extension().string());
     if (!known || !fs::is_regular_file(fs::symlink_status(e.path(), ec))) {
       return "it has no Skein manifest " + std::string(kManifestName) + " and holds " +
              named(e.path()) + ", which Skein did not write";
@@ -197,7 +197,7 @@ std::string why_not_ours(const std::string& dir) {
   for (const auto& e : fs::directory_iterator(d, ec)) {
     const std::string n = e.path().filename().string();
     if (n == kManifestName) continue;
-    if (listed.count(n) == 0) {
+    if (!listed.contains(n)) {
       return "it holds " + named(e.path()) + ", which Skein did not write";
     }
     if (fs::is_directory(fs::symlink_status(e.path(), ec))) {

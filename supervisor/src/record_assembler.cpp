@@ -7,14 +7,16 @@
 
 namespace skein::supervisor {
 
-RecordAssembler::RecordAssembler(const scenario::Scenario& s) : scenario_(s), monitor_(s) {
+RecordAssembler::RecordAssembler(const scenario::Scenario& s)
+    : scenario_(s),
+      monitor_(s),
+      last_tick_(static_cast<std::uint64_t>(std::floor(s.duration / s.dt + 1e-9))) {
   for (const guidance::AgentSpec& a : s.agents) {
     ids_.push_back(a.id);
   }
   record_.scenario = s;
   record_.scenario_hash = scenario::scenario_hash(s);
   record_.producer = "supervisor";
-  last_tick_ = static_cast<std::uint64_t>(std::floor(s.duration / s.dt + 1e-9));
 }
 
 void RecordAssembler::update_final_tick() {
