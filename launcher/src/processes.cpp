@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 
 namespace skein::launcher {
@@ -165,14 +166,6 @@ std::string ProcessGroup::wait_any(std::chrono::milliseconds timeout, bool* inte
   }
 }
 
-void ProcessGroup::signal_all(int sig) {
-  for (const Child& c : children_) {
-    if (c.running) {
-      kill(c.pid, sig);
-    }
-  }
-}
-
 pid_t ProcessGroup::signal(const std::string& name, int sig) {
   for (const Child& c : children_) {
     if (c.name == name && c.running) {
@@ -182,49 +175,44 @@ pid_t ProcessGroup::signal(const std::string& name, int sig) {
   return -1;
 }
 
+void ProcessGroup::stop_matching(const std::function<bool(const Child&)>& pick,
+                                 std::chrono::milliseconds grace) {
+  reap(false);
+  auto left = [&]() {
+    return std::any_of(children_.begin(), children_.end(),
+                       [&](const Child& c) { return c.running && pick(c); });
+  };
+  if (!left()) {
+    return;
+  }
+  for (const Child& c : children_) {
+    if (c.running && pick(c)) {
+      kill(c.pid, SIGTERM);
+      kill(c.pid, SIGCONT);  // a stopped child (a stop: fault) must run to end
+    }
+  }
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  while (left() && std::chrono::steady_clock::now() < deadline) {
+    bool ignored = false;
+    wait_any(std::chrono::milliseconds(50), &ignored);
+  }
+  for (Child& c : children_) {
+    if (c.running && pick(c)) {
+      kill(c.pid, SIGKILL);
+      reap_one(c, true);
+    }
+  }
+}
+
 void ProcessGroup::stop_all(std::chrono::milliseconds grace) {
-  stop_all(grace, std::string(), grace);
+  stop_matching([](const Child&) { return true; }, grace);
 }
 
 void ProcessGroup::stop_all(std::chrono::milliseconds grace, const std::string& last_prefix,
                             std::chrono::milliseconds last_grace) {
-  // Round 0: every child not named last_prefix...; round 1: those (all of them when the prefix
-  // is empty).
-  for (int round = 0; round < 2; ++round) {
-    auto in_round = [&](const Child& c) {
-      const bool last = !last_prefix.empty() && c.name.rfind(last_prefix, 0) == 0;
-      return last == (round == 1 || last_prefix.empty());
-    };
-    auto left = [&]() {
-      return std::any_of(children_.begin(), children_.end(),
-                         [&](const Child& c) { return c.running && in_round(c); });
-    };
-    reap(false);
-    if (!left()) {
-      continue;
-    }
-    for (const Child& c : children_) {
-      if (c.running && in_round(c)) {
-        kill(c.pid, SIGTERM);
-        kill(c.pid, SIGCONT);  // a stopped child (a stop: fault) must run to end
-      }
-    }
-    const auto deadline = std::chrono::steady_clock::now() + (round == 0 ? grace : last_grace);
-    while (left() && std::chrono::steady_clock::now() < deadline) {
-      bool ignored = false;
-      wait_any(std::chrono::milliseconds(50), &ignored);
-    }
-    for (const Child& c : children_) {
-      if (c.running && in_round(c)) {
-        kill(c.pid, SIGKILL);
-      }
-    }
-    for (Child& c : children_) {
-      if (in_round(c)) {
-        reap_one(c, true);
-      }
-    }
-  }
+  auto is_last = [&](const Child& c) { return c.name.rfind(last_prefix, 0) == 0; };
+  stop_matching([&](const Child& c) { return !is_last(c); }, grace);
+  stop_matching(is_last, last_grace);
 }
 
 bool ProcessGroup::all_done() const {

@@ -160,7 +160,7 @@ void write_montecarlo_folder(const std::string& dir, const std::vector<Encounter
           r.violation ? 1 : 0, r.min_distance, r.min_distance / r.radius, r.min_inter_agent);
       csv += line;
     }
-    write_file_atomically((fs::path(tmp) / "montecarlo.csv").string(), csv);
+    write_file((fs::path(tmp) / "montecarlo.csv").string(), csv);
     nlohmann::json j;
     j["schema_version"] = 1;
     j["runs"] = m.runs;
@@ -198,7 +198,7 @@ void write_montecarlo_folder(const std::string& dir, const std::vector<Encounter
                       {"violation", counts[3]}});
     }
     j["outcome_by_offset"] = bins;
-    write_file_atomically((fs::path(tmp) / "summary.json").string(), j.dump(2) + "\n");
+    write_file((fs::path(tmp) / "summary.json").string(), j.dump(2) + "\n");
     const std::string script =
         "set terminal pngcairo size 1200,700 noenhanced\n"
         "set output 'outcome_vs_offset.png'\n"
@@ -219,7 +219,7 @@ void write_montecarlo_folder(const std::string& dir, const std::vector<Encounter
         "rgb '#2ca02c' title 'avoided with a split', \\\n"
         "  '' every ::1 using ((strcol(9) eq 'violation') ? $2 : 1/0):14 with points pt 9 ps 1.2 "
         "lc rgb 'red' title 'violation'\n";
-    write_file_atomically((fs::path(tmp) / "plot_outcome.gp").string(), script);
+    write_file((fs::path(tmp) / "plot_outcome.gp").string(), script);
     if (gnuplot_available()) {
       run_gnuplot_script(tmp, "plot_outcome.gp");
     }

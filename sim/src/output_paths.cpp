@@ -22,15 +22,6 @@ using nlohmann::json;
 
 constexpr int kManifestVersion = 1;
 
-// path without trailing separators ("runs/a/" → "runs/a").
-fs::path normalized(const std::string& path) {
-  fs::path p(path);
-  while (!p.empty() && !p.has_filename() && p.has_parent_path() && p != p.root_path()) {
-    p = p.parent_path();
-  }
-  return p;
-}
-
 fs::path absolute_of(const fs::path& p) {
   std::error_code ec;
   fs::path a = fs::weakly_canonical(fs::absolute(p, ec), ec);
@@ -150,18 +141,31 @@ std::string why_not_legacy_run_folder(const fs::path& dir) {
          " (not written by Skein) and no summary.json of a Skein run";
 }
 
+json new_manifest(FolderKind kind, json entries) {
+  return json{{"schema_version", kManifestVersion},
+              {"written_by", "skein"},
+              {"kind", to_string(kind)},
+              {"entries", std::move(entries)}};
+}
+
 json manifest_of(const fs::path& dir, FolderKind kind) {
-  json entries = json::array();
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string n = e.path().filename().string();
     if (n != kManifestName) names.insert(n);
   }
+  json entries = json::array();
   for (const std::string& n : names) entries.push_back(n);
-  return json{{"schema_version", kManifestVersion},
-              {"written_by", "skein"},
-              {"kind", to_string(kind)},
-              {"entries", std::move(entries)}};
+  return new_manifest(kind, std::move(entries));
+}
+
+// Lists name in the manifest m of dir (once) and writes it.
+void add_entry(const fs::path& dir, json m, const std::string& name) {
+  json& entries = m["entries"];
+  if (std::find(entries.begin(), entries.end(), json(name)) == entries.end()) {
+    entries.push_back(name);
+  }
+  write_file_atomically((dir / kManifestName).string(), m.dump(2) + "\n");
 }
 
 }  // namespace
@@ -179,7 +183,7 @@ const char* to_string(FolderKind kind) {
 }
 
 std::string why_not_ours(const std::string& dir) {
-  const fs::path d = normalized(dir);
+  const fs::path d = normalized_path(dir);
   std::error_code ec;
   if (!fs::is_directory(fs::symlink_status(d, ec))) {
     return "it is not a directory";
@@ -214,7 +218,7 @@ std::string why_not_ours(const std::string& dir) {
 void prepare_output_folder(const std::string& dir, bool force,
                            const std::vector<std::string>& inputs,
                            const std::vector<Companion>& companions) {
-  const fs::path target = normalized(dir);
+  const fs::path target = normalized_path(dir);
   const std::string what = "output folder";
   if (target.empty() || !target.has_filename() || target.filename() == "." ||
       target.filename() == "..") {
@@ -253,7 +257,7 @@ void prepare_output_folder(const std::string& dir, bool force,
 
 void prepare_output_file(const std::string& path, bool force,
                          const std::vector<std::string>& inputs) {
-  const fs::path target = normalized(path);
+  const fs::path target = normalized_path(path);
   const std::string what = "output file";
   if (target.empty() || !target.has_filename()) {
     throw OutputError(what + " '" + path + "': not a usable file name");
@@ -274,57 +278,62 @@ void prepare_output_file(const std::string& path, bool force,
 }
 
 void write_manifest(const std::string& dir, FolderKind kind) {
-  const fs::path d = normalized(dir);
+  const fs::path d = normalized_path(dir);
   std::string text = manifest_of(d, kind).dump(2);
   text += '\n';
   write_file_atomically((d / kManifestName).string(), text);
 }
 
 void list_in_manifest(const std::string& dir, FolderKind kind, const std::string& name) {
-  const fs::path d = normalized(dir);
+  const fs::path d = normalized_path(dir);
   std::string why;
   json m = read_manifest(d, &why);
-  if (m.is_null()) {
-    m = json{{"schema_version", kManifestVersion},
-             {"written_by", "skein"},
-             {"kind", to_string(kind)},
-             {"entries", json::array()}};
-  }
-  json& entries = m["entries"];
-  if (std::find(entries.begin(), entries.end(), json(name)) == entries.end()) {
-    entries.push_back(name);
-  }
-  write_file_atomically((d / kManifestName).string(), m.dump(2) + "\n");
+  add_entry(d, m.is_null() ? new_manifest(kind, json::array()) : std::move(m), name);
 }
 
 void add_file_to_folder(const std::string& dir, const std::string& name, const std::string& text) {
-  const fs::path d = normalized(dir);
+  const fs::path d = normalized_path(dir);
   std::string why;
-  const json m = read_manifest(d, &why);
+  json m = read_manifest(d, &why);
   if (m.is_null()) {
     throw std::runtime_error("cannot add " + name + " to " + d.string() + ": " + why);
   }
   write_file_atomically((d / name).string(), text);
-  list_in_manifest(d.string(), FolderKind::kRun, name);
+  add_entry(d, std::move(m), name);
+}
+
+fs::path normalized_path(const std::string& path) {
+  fs::path p(path);
+  while (!p.empty() && !p.has_filename() && p.has_parent_path() && p != p.root_path()) {
+    p = p.parent_path();
+  }
+  return p;
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) {
+    throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno));
+  }
+  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  int err = wrote ? 0 : errno;
+  if (std::fclose(f) != 0 && err == 0) err = errno;
+  if (!wrote || err != 0) {
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err != 0 ? err : EIO));
+  }
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
   const fs::path p(path);
   const fs::path tmp = p.parent_path() / ("." + p.filename().string() + ".tmp-" +
                                           std::to_string(static_cast<long>(::getpid())));
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) {
-    throw std::runtime_error("cannot create " + tmp.string() + ": " + std::strerror(errno));
-  }
-  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  int err = wrote ? 0 : errno;
-  if (std::fclose(f) != 0 && err == 0) err = errno;
-  if (!wrote || err != 0) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err != 0 ? err : EIO));
-  }
   std::error_code ec;
+  try {
+    write_file(tmp.string(), text);
+  } catch (const std::runtime_error&) {
+    fs::remove(tmp, ec);
+    throw;
+  }
   fs::rename(tmp, p, ec);
   if (ec) {
     fs::remove(tmp, ec);

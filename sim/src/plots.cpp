@@ -323,7 +323,7 @@ void render_plots(const std::string& dir, const RunRecord& rec) {
       full_x_hi = std::max(full_x_hi, r->state.p_W.x());
     }
   }
-  write_file_atomically((out / "trajectory.dat").string(), traj);
+  write_file((out / "trajectory.dat").string(), traj);
 
   // --- obstacles: at the time of closest approach to any agent.
   std::string obstacles = "# x_m y_m R_p_m R_g_m id (at the time of closest approach)\n";
@@ -376,11 +376,11 @@ void render_plots(const std::string& dir, const RunRecord& rec) {
       tracks += g(p0.x()) + " " + g(p0.y()) + "\n" + g(p1.x()) + " " + g(p1.y()) + "\n";
     }
   }
-  write_file_atomically((out / "obstacles.dat").string(), obstacles);
-  write_file_atomically((out / "guard_circles.dat").string(), guard);
-  if (any_moving) write_file_atomically((out / "obstacle_tracks.dat").string(), tracks);
-  write_file_atomically((out / "goal.dat").string(),
-                        "# goal x_m y_m\n" + g(sc.goal_W.x()) + " " + g(sc.goal_W.y()) + "\n");
+  write_file((out / "obstacles.dat").string(), obstacles);
+  write_file((out / "guard_circles.dat").string(), guard);
+  if (any_moving) write_file((out / "obstacle_tracks.dat").string(), tracks);
+  write_file((out / "goal.dat").string(),
+             "# goal x_m y_m\n" + g(sc.goal_W.x()) + " " + g(sc.goal_W.y()) + "\n");
 
   // --- guidance transition points and splits.
   std::string starts = "# x_m y_m t_s group: leader at avoid_start\n";
@@ -410,9 +410,9 @@ void render_plots(const std::string& dir, const RunRecord& rec) {
     *target += g(r->state.p_W.x()) + " " + g(r->state.p_W.y()) + " " + g(e.t) + " " +
                std::to_string(e.group) + "\n";
   }
-  if (n_starts > 0) write_file_atomically((out / "avoid_start.dat").string(), starts);
-  if (n_ends > 0) write_file_atomically((out / "avoid_end.dat").string(), ends);
-  if (n_splits > 0) write_file_atomically((out / "splits.dat").string(), splits);
+  if (n_starts > 0) write_file((out / "avoid_start.dat").string(), starts);
+  if (n_ends > 0) write_file((out / "avoid_end.dat").string(), ends);
+  if (n_splits > 0) write_file((out / "splits.dat").string(), splits);
 
   // --- trajectory.png
   std::vector<std::string> series;
@@ -485,7 +485,7 @@ void render_plots(const std::string& dir, const RunRecord& rec) {
     script += "set title " + full_title + "\n" + common +
               "set size ratio -1\nset key below box opaque maxrows 4\n" + plot_command(series);
   }
-  write_file_atomically((out / "plot_trajectory.gp").string(), script);
+  write_file((out / "plot_trajectory.gp").string(), script);
 
   // --- distance.png: each agent's distance to its nearest obstacle against time.
   std::string dist;
@@ -552,7 +552,7 @@ void render_plots(const std::string& dir, const RunRecord& rec) {
         "title 'closest pair of UAVs'");
   }
   if (rows.empty()) dist += "0 ?\n";
-  write_file_atomically((out / "distance.dat").string(), dist);
+  write_file((out / "distance.dat").string(), dist);
 
   // One R_p line (and R_g line) per distinct safety radius, naming its obstacles when they
   // differ.
@@ -595,7 +595,7 @@ void render_plots(const std::string& dir, const RunRecord& rec) {
            "]\nset grid\nset key outside right top box opaque\n"
            "set datafile missing '?'\n" +
            plot_command(series);
-  write_file_atomically((out / "plot_distance.gp").string(), script);
+  write_file((out / "plot_distance.gp").string(), script);
 
   // --- altitude.png for runs that change altitude.
   const bool three_d = z_hi - z_lo > 1e-6;
@@ -611,7 +611,7 @@ void render_plots(const std::string& dir, const RunRecord& rec) {
              "\nset xlabel 't [s]'\nset ylabel 'z [m]'\nset grid\n"
              "set key outside right top box opaque\nset datafile missing '?'\n" +
              plot_command(series);
-    write_file_atomically((out / "plot_altitude.gp").string(), script);
+    write_file((out / "plot_altitude.gp").string(), script);
   }
 
   run_gnuplot(gnuplot, dir, "plot_trajectory.gp");

@@ -154,20 +154,11 @@ std::string events_csv(const RunRecord& rec) {
   return out;
 }
 
-// dir without trailing separators ("runs/a/" → "runs/a").
-fs::path normalized(const std::string& dir) {
-  fs::path p(dir);
-  while (!p.empty() && !p.has_filename() && p.has_parent_path() && p != p.root_path()) {
-    p = p.parent_path();
-  }
-  return p;
-}
-
 }  // namespace
 
 void write_folder_atomically(const std::string& dir, FolderKind kind, bool overwrite,
                              const std::function<void(const std::string&)>& fill) {
-  const fs::path target = normalized(dir);
+  const fs::path target = normalized_path(dir);
   if (target.empty() || !target.has_filename()) {
     throw std::runtime_error("folder '" + dir + "': not a usable folder name");
   }
@@ -231,11 +222,11 @@ void write_run_folder(const std::string& dir, const RunRecord& rec,
   write_folder_atomically(
       dir, FolderKind::kRun, opts.overwrite, [&](const std::string& partial_dir) {
         const fs::path partial(partial_dir);
-        write_file_atomically((partial / "scenario.yaml").string(), scenario_yaml);
-        write_file_atomically((partial / "states.csv").string(), states_csv(rec));
-        write_file_atomically((partial / "separations.csv").string(), separations_csv(rec));
-        write_file_atomically((partial / "events.csv").string(), events_csv(rec));
-        write_file_atomically((partial / "summary.json").string(), summarize(rec).dump(2) + "\n");
+        write_file((partial / "scenario.yaml").string(), scenario_yaml);
+        write_file((partial / "states.csv").string(), states_csv(rec));
+        write_file((partial / "separations.csv").string(), separations_csv(rec));
+        write_file((partial / "events.csv").string(), events_csv(rec));
+        write_file((partial / "summary.json").string(), summarize(rec).dump(2) + "\n");
         if (opts.plots) render_plots(partial.string(), rec);
       });
 }

@@ -5,6 +5,7 @@
 #include <sys/types.h>
 
 #include <chrono>
+#include <functional>
 #include <set>
 #include <string>
 #include <vector>
@@ -46,7 +47,6 @@ class ProcessGroup {
   // that ended ("" on timeout); *interrupted is set when a signal asked us to stop.
   std::string wait_any(std::chrono::milliseconds timeout, bool* interrupted);
 
-  void signal_all(int sig);  // only our own children, by PID
   // Sends sig to the running child of that name (by its PID); its PID, or -1 if none runs.
   pid_t signal(const std::string& name, int sig);
   // Reads every running child's /proc/PID/smaps_rollup and keeps its largest PSS.
@@ -67,6 +67,10 @@ class ProcessGroup {
  private:
   bool reap(bool block);
   static bool reap_one(Child& c, bool block);  // true when c ended now
+  // SIGTERM (and SIGCONT) to the running children pick() chooses, wait up to grace, then
+  // SIGKILL and reap what is left of them.
+  void stop_matching(const std::function<bool(const Child&)>& pick,
+                     std::chrono::milliseconds grace);
   std::vector<Child> children_;
   sigset_t old_mask_{};
 };

@@ -13,6 +13,7 @@
 // Every refusal is an OutputError (a std::invalid_argument, so exit code 2, nothing written).
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -68,6 +69,13 @@ void add_file_to_folder(const std::string& dir, const std::string& name, const s
 // Lists an entry that the caller created in dir (a case folder of the fault matrix) in dir's
 // manifest, creating the manifest of that kind if there is none.
 void list_in_manifest(const std::string& dir, FolderKind kind, const std::string& name);
+
+// path without trailing separators ("runs/a/" → "runs/a").
+std::filesystem::path normalized_path(const std::string& path);
+
+// Writes path (a file in a folder that is itself written atomically); throws std::runtime_error
+// naming the path and the cause (e.g. "No space left on device").
+void write_file(const std::string& path, const std::string& text);
 
 // Writes path atomically: a temporary beside it, renamed into place; on failure the temporary is
 // removed and std::runtime_error names the path and the cause (e.g. "No space left on device").
