@@ -1,5 +1,5 @@
-# What every Skein process shares (options, scenario, participant, the receive gate wiring).
-add_library(skein_app_common src/app_common.cpp)
-target_include_directories(skein_app_common PUBLIC include)
-target_link_libraries(skein_app_common PUBLIC skein_transport skein_agent_core skein_run
-                      PRIVATE skein_warnings)
+# The role skeleton every process uses: its options, scenario, participant and receive path.
+add_library(skein_role src/options.cpp src/role.cpp)
+target_include_directories(skein_role PUBLIC include)
+target_link_libraries(skein_role PUBLIC skein_transport skein_membership skein_scenario
+                      PRIVATE CLI11::CLI11 skein_warnings)

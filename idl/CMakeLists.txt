@@ -4,12 +4,12 @@
 #   <Name>.h  <Name>.cxx  <Name>PubSubTypes.h  <Name>PubSubTypes.cxx
 # (no TypeObject files without -typeobject), and needs the output directory to exist.
 # They go to ${CMAKE_CURRENT_BINARY_DIR}/gen/skein/msg, so that users write
-# #include "skein/msg/Event.h" and names as generic as Event.h or Control.h cannot collide.
+# #include "skein/msg/Event.h" and names as generic as Event.h cannot collide.
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_program(SKEIN_FASTDDSGEN fastddsgen REQUIRED DOC "eProsima fastddsgen (Debian package fastddsgen)")
 
-set(SKEIN_IDL_TYPES AgentState RadarTrack GroupDecision Event Control)
+set(SKEIN_IDL_TYPES AgentState RadarTrack GroupDecision Event)
 set(SKEIN_IDL_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(SKEIN_IDL_GEN_DIR ${SKEIN_IDL_INCLUDE_DIR}/skein/msg)
 

@@ -2,7 +2,7 @@
 add_library(skein_launcher src/processes.cpp src/run.cpp src/inject.cpp src/bench.cpp
             src/fault_injector.cpp src/faults_matrix.cpp src/json_files.cpp)
 target_include_directories(skein_launcher PUBLIC include)
-target_link_libraries(skein_launcher PUBLIC skein_app_common skein_supervisor_core skein_supervisor_app skein_simulator
+target_link_libraries(skein_launcher PUBLIC skein_role skein_supervisor_core skein_supervisor_app skein_simulator
                       PRIVATE skein_warnings)
 
 add_executable(skein src/main.cpp)

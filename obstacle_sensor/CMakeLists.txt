@@ -6,5 +6,5 @@ target_link_libraries(skein_radar_core PUBLIC skein_guidance PRIVATE skein_warni
 # The radar process.
 add_library(skein_radar_app src/radar_app.cpp)
 target_include_directories(skein_radar_app PUBLIC include)
-target_link_libraries(skein_radar_app PUBLIC skein_app_common skein_simulator skein_radar_core
+target_link_libraries(skein_radar_app PUBLIC skein_role skein_simulator skein_radar_core
                       PRIVATE skein_warnings)

@@ -6,8 +6,11 @@ add_subdirectory(unit/guidance)
 add_subdirectory(unit/scenario)
 add_subdirectory(unit/run)
 add_subdirectory(unit/sim)
+add_subdirectory(unit/membership)
 add_subdirectory(unit/transport)
+add_subdirectory(unit/app)
 add_subdirectory(unit/agent)
+add_subdirectory(unit/supervisor)
 add_subdirectory(unit/obstacle_sensor)
 
 # guidance/ is pure: only the standard library, Eigen and its own headers.

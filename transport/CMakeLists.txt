@@ -4,17 +4,18 @@ find_package(fastrtps REQUIRED)
 include(GNUInstallDirs)
 
 add_library(skein_transport
-  src/convert.cpp
+  src/link_emulation.cpp
   src/dds_util.cpp
   src/journal.cpp
   src/participant.cpp
   src/qos_profiles.cpp
   src/reader.cpp
-  src/receive_gate.cpp)
+  src/receive_gate.cpp
+  src/wire.cpp)
 add_library(skein::transport ALIAS skein_transport)
 target_include_directories(skein_transport PUBLIC include)
 target_compile_features(skein_transport PUBLIC cxx_std_20)
-target_link_libraries(skein_transport PUBLIC skein_idl skein_guidance fastrtps
+target_link_libraries(skein_transport PUBLIC skein_idl skein_guidance skein_membership skein_run fastrtps
                       PRIVATE skein_warnings)
 
 # Where profiles_path() looks for the XML (after $SKEIN_QOS_FILE): the installed copy, then the

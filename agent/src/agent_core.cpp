@@ -398,4 +398,47 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
   return r;
 }
 
+membership::TickTiming timing_of(const StepResult& r, std::int64_t now_ns, std::uint64_t tick) {
+  auto micros = [now_ns](std::int64_t published) {
+    const double us = std::max(0.0, static_cast<double>(now_ns - published) / 1e3);
+    return static_cast<std::uint32_t>(std::min(us, 4.0e9));
+  };
+  membership::TickTiming t;
+  for (std::size_t i = 0; i < r.state_publish_ns.size(); ++i) {
+    if (r.state_publish_ns[i] > 0) {
+      t.state_age_us.push_back(micros(r.state_publish_ns[i]));
+      t.stale_states += i < r.state_tick.size() && r.state_tick[i] < tick ? 1U : 0U;
+    }
+  }
+  if (r.track_publish_ns > 0) {
+    t.track_age_us = micros(r.track_publish_ns);
+  }
+  return t;
+}
+
+void RejoinTracker::on_sample(guidance::AgentId id, std::uint64_t tick, bool lost) {
+  if (id != self_ && !lost) {
+    newest_peer_tick_ = std::max(newest_peer_tick_, tick);
+  }
+}
+
+bool RejoinTracker::left_behind(std::uint64_t own_tick) const {
+  return !rejoining_ && newest_peer_tick_ > own_tick + 1;
+}
+
+void RejoinTracker::on_released(const PeerState& p, std::uint64_t own_tick) {
+  if (rejoining_ && p.rejoin_agent == self_ && p.rejoin_tick > own_tick) {
+    answer_ = p;
+  }
+}
+
+std::optional<PeerState> RejoinTracker::take_answer() {
+  std::optional<PeerState> a;
+  a.swap(answer_);
+  if (a) {
+    rejoining_ = false;
+  }
+  return a;
+}
+
 }  // namespace skein::agent

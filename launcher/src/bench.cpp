@@ -17,6 +17,7 @@
 
 #include "json_files.hpp"
 
+#include "skein/app/exit_codes.hpp"
 #include "skein/launcher/processes.hpp"
 #include "skein/launcher/run.hpp"
 #include "skein/sim/output_paths.hpp"
@@ -61,7 +62,7 @@ int rtt_echo(const RttOptions& o) {
   for (;;) {
     const std::optional<msg::AgentState> m = take_from(r, kPing, std::chrono::seconds(10));
     if (!m) {
-      return 1;  // the measuring side is gone
+      return app::kExitInternal;  // the measuring side is gone
     }
     msg::AgentState back = *m;
     back.agent_id(kEcho);
@@ -69,7 +70,7 @@ int rtt_echo(const RttOptions& o) {
     }
     if (m->last_sample()) {
       w.wait_for_acknowledgments(std::chrono::seconds(2));
-      return 0;
+      return app::kExitOk;
     }
   }
 }
@@ -96,7 +97,7 @@ int run_rtt(const RttOptions& o, RttResult* result) {
     if (!w.wait_matched(2, std::chrono::seconds(20)) ||
         !r.wait_matched(2, std::chrono::seconds(20))) {
       std::fprintf(stderr, "rtt: the echo process was not discovered on domain %d\n", o.domain_id);
-      return 1;
+      return app::kExitInternal;
     }
     const int warmup = 200;
     std::vector<double> us;
@@ -206,7 +207,7 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
   ro.self_exe = o.self_exe;
   RttResult rtt;
   if (run_rtt(ro, &rtt) != 0) {
-    return 1;
+    return app::kExitInternal;
   }
   const RunFigures l5 = fly(o, "paper_split", {"time.duration_s=50"}, app::TimeMode::kLockstep, 0.0,
                             o.domain_id + 1, work / "l5");
@@ -273,7 +274,7 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
     sim::write_file_atomically(o.out, report.dump(2) + "\n");
     std::printf("  written to %s\n", o.out.c_str());
   }
-  return 0;
+  return app::kExitOk;
 }
 
 }  // namespace skein::launcher

@@ -15,10 +15,9 @@ std::string process_of(const scenario::Fault& f) {
 
 FaultInjector::FaultInjector(const app::CommonOptions& common, const app::LoadedScenario& ls)
     : ls_(ls),
-      part_(app::make_participant(common, "launcher", 0)),
+      part_(app::make_participant(common, ls, "launcher", 0)),
       states_r_(part_.make_reader<msg::AgentState>(
-          {.max_instances = ls.s.agents.size() + app::kUnknownInstanceHeadroom,
-           .liveliness_lease_s = ls.s.faults.lease_s})),
+          {.max_instances = ls.s.agents.size() + app::kUnknownInstanceHeadroom})),
       events_r_(part_.make_reader<msg::Event>({})) {
   for (const scenario::Fault& f : ls.s.faults.plan) {
     if (f.action == scenario::FaultAction::kRestart && f.target == "radar") {
@@ -53,12 +52,13 @@ void FaultInjector::pump() {
   events_r_.drain(events_);
   const std::int64_t now = app::realtime_ns();
   for (const auto& e : events_) {
-    const std::string type = e.msg.type().to_string();
-    if (type != "agent_lost" && type != "radar_silent") {
+    const std::optional<membership::FaultEvent> type =
+        membership::parse_fault_event(e.msg.type().to_string());
+    if (!type) {
       continue;
     }
     for (Planned& p : faults_) {
-      const bool about_it = type == "agent_lost"
+      const bool about_it = *type == membership::FaultEvent::kAgentLost
                                 ? p.fault.agent != 0 && e.msg.agent_id() == p.fault.agent
                                 : p.fault.target == "radar";
       if (p.fired && about_it) {

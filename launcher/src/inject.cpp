@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <vector>
 
+#include "skein/app/exit_codes.hpp"
+
 namespace skein::launcher {
 
 int run_injector(const InjectOptions& o) {
   const app::LoadedScenario ls = app::load(o.common);
   const std::size_t n = ls.s.agents.size();
-  transport::Participant part = app::make_participant(o.common, "inject", 0);
+  transport::Participant part = app::make_participant(o.common, ls, "inject", 0);
   auto wake = std::make_shared<transport::WakeSignal>();
   transport::Writer<msg::AgentState> w =
       part.make_writer<msg::AgentState>({.max_instances = n + 8});
@@ -34,7 +36,7 @@ int run_injector(const InjectOptions& o) {
     }
     if (std::chrono::steady_clock::now() > deadline) {
       std::fprintf(stderr, "inject: no agent sample seen on domain %d\n", o.common.domain_id);
-      return 1;
+      return app::kExitInternal;
     }
     wake->wait_for_change(gen, std::chrono::milliseconds(50));
   }
@@ -58,7 +60,7 @@ int run_injector(const InjectOptions& o) {
   w.wait_for_acknowledgments(std::chrono::seconds(5));
   std::printf("inject: %d bad samples sent (copied from agent %u at tick %llu) to %d readers\n",
               sent, model->agent_id(), static_cast<unsigned long long>(model->tick()), readers);
-  return 0;
+  return app::kExitOk;
 }
 
 }  // namespace skein::launcher

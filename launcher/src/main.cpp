@@ -16,10 +16,7 @@
 // missing parent folders are created; --force replaces only a folder Skein wrote; an output path
 // that contains the input scenario is refused.
 //
-// Exit codes: 0 success (no violation); 1 internal error; 2 bad usage or bad input (nothing
-// written); 3 the flight had a violation (agent closer than R_p, or the Monte-Carlo envelope
-// was breached); 4 compare found differences; 5 (agent) declared lost and not let back; 128 + N
-// stopped by signal N (130: Ctrl-C; the run folder is written, marked incomplete).
+// Exit codes: app/exit_codes.hpp.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -35,6 +32,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/agent/agent_app.hpp"
+#include "skein/app/exit_codes.hpp"
 #include "skein/launcher/bench.hpp"
 #include "skein/launcher/faults_matrix.hpp"
 #include "skein/launcher/inject.hpp"
@@ -52,11 +50,11 @@
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitInternal = 1;
-constexpr int kExitBadInput = 2;
-constexpr int kExitViolation = 3;
-constexpr int kExitDifferent = 4;
+using skein::app::kExitBadInput;
+using skein::app::kExitDifferent;
+using skein::app::kExitInternal;
+using skein::app::kExitOk;
+using skein::app::kExitViolation;
 
 std::string default_out(const std::string& name) {
   const std::time_t now = std::time(nullptr);
@@ -236,43 +234,10 @@ int main(int argc, char** argv) {
                 "Leave out the ticks either run names missing (summary.json \"missing\": a "
                 "supervisor that was down): the rest must still be identical");
 
-  // The distributed roles share these options.
+  // The distributed roles share these options (app/options.hpp).
   skein::app::CommonOptions common;
   auto add_common = [&common](CLI::App* c, bool scenario_positional) {
-    if (scenario_positional) {
-      c->add_option("scenario", common.scenario_path, "Scenario YAML file")->required();
-    } else {
-      c->add_option("--scenario", common.scenario_path, "Scenario YAML file")->required();
-    }
-    c->add_option("--set", common.sets,
-                  "Override a scenario key (every process must get the same)");
-    c->add_option("--domain", common.domain_id, "DDS domain id")->check(CLI::Range(0, 101));
-    c->add_flag("--loopback", common.loopback, "Loopback-only transport profile (tests)");
-    c->add_flag("--shm", common.shm,
-                "Shared memory as well as UDP: faster on one host, but a SIGKILLed process "
-                "stalls its peers' writes (runs without faults only)");
-    c->add_option("--startup-timeout", common.startup_timeout_s,
-                  "Discovery wait before tick 0 [s] (> 0)");
-    c->add_option("--stall-timeout", common.stall_timeout_s,
-                  "Longest wait for one lockstep tick [s] (> 0)");
-    c->add_option("--mode", common.mode,
-                  "Time mode: lockstep (deterministic, equals skein sim) or realtime (own clock, "
-                  "newest data)")
-        ->transform(CLI::CheckedTransformer(
-            std::map<std::string, skein::app::TimeMode>{
-                {"lockstep", skein::app::TimeMode::kLockstep},
-                {"realtime", skein::app::TimeMode::kRealtime}},
-            CLI::ignore_case));
-    c->add_option("--rate", common.rate_hz,
-                  "Step rate [Hz]: sets time.dt_s = 1/rate for every process (default: the "
-                  "scenario's dt)")
-        ->check(CLI::Range(10.0, 1000.0));
-    c->add_option("--speedup", common.speedup,
-                  "Real time: wall clock this many times faster than simulated time")
-        ->check(CLI::Range(0.01, 1000.0));
-    c->add_option("--start-at-ns", common.start_at_ns,
-                  "Real time: tick 0 at this CLOCK_REALTIME instant [ns since the Unix epoch] "
-                  "(default: agreed by the agents at start)");
+    skein::app::add_common_options(*c, common, scenario_positional);
   };
   skein::launcher::RunOptions run_opts;
   CLI::App* run = app.add_subcommand("run", "Fly a scenario as separate processes over DDS");

@@ -16,6 +16,8 @@
 #include <functional>
 #include <stdexcept>
 
+#include "skein/app/exit_codes.hpp"
+
 namespace skein::launcher {
 
 ProcessGroup::ProcessGroup() {
@@ -238,9 +240,9 @@ int ProcessGroup::exit_code(const Child& c) {
     return WEXITSTATUS(c.status);
   }
   if (WIFSIGNALED(c.status)) {
-    return 128 + WTERMSIG(c.status);
+    return app::kExitSignalBase + WTERMSIG(c.status);
   }
-  return 1;
+  return app::kExitInternal;
 }
 
 CpuLoad::CpuLoad(int n) {

@@ -15,6 +15,7 @@
 
 #include "json_files.hpp"
 
+#include "skein/app/exit_codes.hpp"
 #include "skein/launcher/fault_injector.hpp"
 #include "skein/launcher/processes.hpp"
 #include "skein/supervisor/supervisor_app.hpp"
@@ -101,30 +102,7 @@ int run_swarm(const RunOptions& opts) {
   // The supervisor's own check, made here before any process starts (and its parents created).
   supervisor::prepare_output(o.out, o.force, false, o.common.scenario_path);
   const std::string exe = o.self_exe.empty() ? self_exe_path() : o.self_exe;
-  std::vector<std::string> common{"--scenario", o.common.scenario_path, "--domain",
-                                  std::to_string(o.common.domain_id)};
-  if (o.common.loopback) {
-    common.emplace_back("--loopback");
-  }
-  if (o.common.shm) {
-    common.emplace_back("--shm");
-  }
-  common.insert(common.end(), {"--startup-timeout", std::to_string(o.common.startup_timeout_s),
-                               "--stall-timeout", std::to_string(o.common.stall_timeout_s),
-                               "--mode", app::to_string(o.common.mode)});
-  if (o.common.rate_hz > 0.0) {
-    common.insert(common.end(), {"--rate", fmt("%.17g", o.common.rate_hz)});
-  }
-  if (o.common.mode == app::TimeMode::kRealtime) {
-    common.insert(common.end(), {"--speedup", fmt("%.17g", o.common.speedup)});
-    if (o.common.start_at_ns > 0) {
-      common.insert(common.end(), {"--start-at-ns", std::to_string(o.common.start_at_ns)});
-    }
-  }
-  for (const std::string& s : o.common.sets) {
-    common.emplace_back("--set");
-    common.push_back(s);
-  }
+  const std::vector<std::string> common = app::to_args(o.common);
   auto with = [&](std::vector<std::string> head) {
     head.insert(head.begin(), exe);
     head.insert(head.end(), common.begin(), common.end());
@@ -157,7 +135,7 @@ int run_swarm(const RunOptions& opts) {
   } else if (o.start_order != "default") {
     std::fprintf(stderr, "error: --start-order %s: one of default, agents-first, reverse, random\n",
                  o.start_order.c_str());
-    return 2;
+    return app::kExitBadInput;
   }
 
   const std::set<std::string> shm_before = shm_files();

@@ -1,13 +1,12 @@
 #include "skein/obstacle_sensor/radar_app.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <optional>
 #include <set>
 #include <vector>
 
-#include "skein/agent/peer_watch.hpp"
+#include "skein/app/exit_codes.hpp"
+#include "skein/app/role.hpp"
 #include "skein/guidance/sensing.hpp"
 #include "skein/obstacle_sensor/frame_assembler.hpp"
 #include "skein/sim/simulator.hpp"
@@ -15,154 +14,142 @@
 namespace skein::obstacle_sensor {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// The radar process: the agents' states in, their tracks out.
+class RadarProcess {
+ public:
+  explicit RadarProcess(const RadarOptions& o)
+      : o_(o),
+        ls_(app::load(o.common)),
+        model_(sim::radar_model(ls_.s)),
+        ids_(app::agent_ids(ls_.s)),
+        part_(app::make_participant(o.common, ls_, "radar", 0)),
+        tracks_w_(part_.make_writer<msg::RadarTrack>({}), ls_.s.faults.lease_s),
+        inbox_(part_, ls_, "radar", {}),
+        incarnation_(app::random_incarnation()),
+        // Lockstep: one frame per tick, once every live agent's state of the tick is in. Real
+        // time: a frame of whatever came since the radar last woke.
+        frames_(ids_, o.common.mode == app::TimeMode::kLockstep) {}
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-}  // namespace
-
-int run_radar(const RadarOptions& o) {
-  const app::LoadedScenario ls = app::load(o.common);
-  const std::size_t n = ls.s.agents.size();
-  const guidance::RadarModel model = sim::radar_model(ls.s);
-  transport::Participant part = app::make_participant(o.common, "radar", 0);
-  auto wake = std::make_shared<transport::WakeSignal>();
-  transport::Writer<msg::RadarTrack> tracks_w =
-      part.make_writer<msg::RadarTrack>({.liveliness_lease_s = ls.s.faults.lease_s});
-  transport::Reader<msg::AgentState> states_r = app::make_state_reader(part, ls, wake);
-  const std::vector<guidance::AgentId> ids = app::agent_ids(ls.s);
-  agent::PeerWatch watch(ids);
-  Clock::time_point last_assert = Clock::now();
-  std::optional<msg::RadarTrack> last_written;
-  transport::ReceiveGate gate(app::gate_config(ls), app::reject_logger("radar"));
-  const std::uint64_t incarnation = app::random_incarnation();
-
-  const Clock::time_point t_start = Clock::now();
-  const int readers_needed = static_cast<int>(n);  // every agent reads the tracks
-  for (;;) {
-    const std::uint64_t gen = wake->generation();
-    if (states_r.matched() >= static_cast<int>(n) && tracks_w.matched() >= readers_needed) {
-      break;
+  int run() {
+    const int n = static_cast<int>(ids_.size());  // every agent writes states and reads tracks
+    if (!inbox_.wait_until(o_.common.startup_timeout_s, [&] {
+          return inbox_.states_matched() >= n && tracks_w_.writer().matched() >= n;
+        })) {
+      std::fprintf(stderr, "radar: discovery timed out: %d of %d agents, %d of %d track readers\n",
+                   inbox_.states_matched(), n, tracks_w_.writer().matched(), n);
+      return app::kExitInternal;
     }
-    if (seconds_since(t_start) > o.common.startup_timeout_s) {
-      std::fprintf(stderr, "radar: discovery timed out: %d of %zu agents, %d of %d track readers\n",
-                   states_r.matched(), n, tracks_w.matched(), readers_needed);
-      return 1;
+    app::Clock::time_point last_sample = app::Clock::now();
+    while (remaining() > 0) {
+      const std::uint64_t gen = inbox_.generation();
+      const app::Inbox::Pumped& in = inbox_.pump(0);
+      for (const membership::Loss& l : in.losses) {
+        std::fprintf(stderr, "radar: agent %u lost (silent %.0f ms): no more tracks for it\n", l.id,
+                     static_cast<double>(l.silence_ns) / 1e6);
+      }
+      // The radar writes only when agents step: while the swarm waits, it renews its liveliness.
+      tracks_w_.keep_alive();
+      for (const msg::AgentState& m : in.released.agent_states) {
+        track(transport::from_msg(m));
+      }
+      if (const int rc = publish(frames_.take_ready(waited_for())); rc != 0) {
+        return rc;
+      }
+      if (in.received > 0) {
+        last_sample = app::Clock::now();
+        continue;
+      }
+      if (app::seconds_since(last_sample) > o_.common.stall_timeout_s) {
+        std::fprintf(
+            stderr, "radar: no agent state for %.0f s; %zu of %zu agents finished, %zu lost\n",
+            o_.common.stall_timeout_s, done_.size(), ids_.size(), inbox_.watch().losses().size());
+        return app::kExitInternal;
+      }
+      // Sleep until the oldest frame can be complete (one state per agent it waits for).
+      inbox_.wait(gen, std::chrono::milliseconds(20),
+                  std::max<std::size_t>(1, frames_.missing_in_oldest(waited_for())));
     }
-    wake->wait_for_change(gen, std::chrono::milliseconds(20));
+    if (const int rc = publish(frames_.take_all()); rc != 0) {
+      return rc;
+    }
+    tracks_w_.writer().wait_for_acknowledgments(std::chrono::seconds(5));
+    return app::kExitOk;
   }
 
-  std::set<guidance::AgentId> done;
-  std::vector<transport::Sample<msg::AgentState>> states;
-  Clock::time_point last_sample = Clock::now();
-  // Lockstep: one frame per tick, once every live agent's state of the tick is in. Real time:
-  // a frame of whatever came since the radar last woke.
-  FrameAssembler frames(ids, o.common.mode == app::TimeMode::kLockstep);
-  const FrameAssembler::WaitedFor waited_for = [&](guidance::AgentId id) {
-    return done.count(id) == 0 && !watch.lost(id);
-  };
+ private:
+  // The agents whose states a frame still waits for: not finished and not lost.
+  FrameAssembler::WaitedFor waited_for() const {
+    return
+        [this](guidance::AgentId id) { return done_.count(id) == 0 && !inbox_.watch().lost(id); };
+  }
   // Runs until every agent has ended its run or is lost.
-  auto remaining = [&] {
-    std::size_t r = 0;
-    for (guidance::AgentId id : ids) {
-      r += waited_for(id) ? 1U : 0U;
+  std::size_t remaining() const {
+    const FrameAssembler::WaitedFor w = waited_for();
+    return static_cast<std::size_t>(std::count_if(ids_.begin(), ids_.end(), w));
+  }
+
+  void track(const membership::PeerState& p) {
+    if (p.rejoin_agent != guidance::kNoAgent) {
+      inbox_.watch().revive(p.rejoin_agent);  // a lost agent rejoins: run until it ends too
+      frames_.rejoins_at(p.rejoin_agent, p.rejoin_tick);
     }
-    return r;
-  };
+    if (p.rejoin_request) {
+      return;  // a repeat of a lost agent's last sample: no new tracks
+    }
+    if (p.final) {
+      done_.insert(p.id);
+      return;
+    }
+    guidance::TrackSet set;
+    guidance::radar_tracks_into(model_, p.id, p.state, ls_.s.obstacles, p.tick, p.t, set);
+    frames_.add(p.tick, p.t, std::move(set));
+  }
+
   // Writes the frames; a frame of more agents than one sample holds goes out in pieces.
-  auto publish = [&](std::vector<Frame> ready) -> int {
+  int publish(std::vector<Frame> ready) {
     for (Frame& whole : ready) {
       for (Frame& f : split_frame(std::move(whole), msg::RADAR_TRACK_MAX_AGENTS)) {
         transport::RadarTrackValues v;
         v.tick = f.tick;
         v.t = f.t;
-        v.scenario_hash = ls.hash;
-        v.incarnation = incarnation;
+        v.scenario_hash = ls_.hash;
+        v.incarnation = incarnation_;
         v.agents = std::move(f.agents);
         v.publish_time_ns = app::realtime_ns();
+        v.gate_rejects = inbox_.gate().rejects();
         msg::RadarTrack out;
         if (!transport::to_msg(v, out)) {
           std::fprintf(stderr, "radar: more than %u obstacles do not fit one agent's tracks\n",
                        msg::RADAR_TRACK_MAX_TRACKS);
-          return 2;
+          return app::kExitBadInput;
         }
-        last_written = out;
-        last_assert = Clock::now();
-        if (!app::write_reliably(tracks_w, out, o.common.stall_timeout_s)) {
+        if (!tracks_w_.write(out, o_.common.stall_timeout_s)) {
           std::fprintf(stderr, "radar: could not publish the frame of tick %llu\n",
                        static_cast<unsigned long long>(v.tick));
-          return 1;
+          return app::kExitInternal;
         }
       }
     }
     return 0;
-  };
-  while (remaining() > 0) {
-    const std::uint64_t gen = wake->generation();
-    states.clear();
-    states_r.drain(states);
-    const transport::GateTime now{0, seconds_since(t_start)};
-    for (const auto& s : states) {
-      if (gate.accept(s.msg, now).accepted() && !s.msg.rejoin_request()) {
-        watch.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
-                        s.msg.last_sample());
-      }
-    }
-    for (const agent::Loss& l : app::take_losses(states_r, watch)) {
-      std::fprintf(stderr, "radar: agent %u lost (silent %.0f ms): no more tracks for it\n", l.id,
-                   static_cast<double>(l.silence_ns) / 1e6);
-    }
-    // The radar writes only when agents step: while the swarm waits, it writes its last frame
-    // again (a duplicate readers ignore) to renew its liveliness (assert_liveliness() alone did
-    // not, across processes; see the agent).
-    if (last_written &&
-        Clock::now() - last_assert > std::chrono::duration<double>(ls.s.faults.lease_s / 4.0)) {
-      tracks_w.write(*last_written);
-      last_assert = Clock::now();
-    }
-    transport::Released released;
-    gate.release(now, released);
-    for (const msg::AgentState& m : released.agent_states) {
-      const agent::PeerState p = app::peer_from_msg(m);
-      if (p.rejoin_agent != guidance::kNoAgent) {
-        watch.revive(p.rejoin_agent);  // a lost agent rejoins: the radar runs until it ends too
-        frames.rejoins_at(p.rejoin_agent, p.rejoin_tick);
-      }
-      if (p.rejoin_request) {
-        continue;  // a repeat of a lost agent's last sample: no new tracks
-      }
-      if (p.final) {
-        done.insert(p.id);
-        continue;
-      }
-      guidance::TrackSet set;
-      guidance::radar_tracks_into(model, p.id, p.state, ls.s.obstacles, p.tick, p.t, set);
-      frames.add(p.tick, p.t, std::move(set));
-    }
-    if (const int rc = publish(frames.take_ready(waited_for)); rc != 0) {
-      return rc;
-    }
-    if (!states.empty()) {
-      last_sample = Clock::now();
-    } else if (seconds_since(last_sample) > o.common.stall_timeout_s) {
-      std::fprintf(stderr,
-                   "radar: no agent state for %.0f s; %zu of %zu agents finished, %zu lost\n",
-                   o.common.stall_timeout_s, done.size(), n, watch.losses().size());
-      return 1;
-    }
-    if (states.empty()) {
-      // Sleep until the oldest frame can be complete (one state per agent it waits for).
-      wake->wait_for_change(gen, std::chrono::milliseconds(20),
-                            std::max<std::size_t>(1, frames.missing_in_oldest(waited_for)));
-    }
   }
-  if (const int rc = publish(frames.take_all()); rc != 0) {
-    return rc;
-  }
-  tracks_w.wait_for_acknowledgments(std::chrono::seconds(5));
-  return 0;
+
+  const RadarOptions o_;
+  const app::LoadedScenario ls_;
+  const guidance::RadarModel model_;
+  const std::vector<guidance::AgentId> ids_;
+  transport::Participant part_;
+  app::LiveWriter<msg::RadarTrack> tracks_w_;
+  app::Inbox inbox_;
+  const std::uint64_t incarnation_;
+  FrameAssembler frames_;
+  std::set<guidance::AgentId> done_;
+};
+
+}  // namespace
+
+int run_radar(const RadarOptions& o) {
+  RadarProcess p(o);
+  return p.run();
 }
 
 }  // namespace skein::obstacle_sensor

@@ -311,6 +311,9 @@ json summarize(const RunRecord& rec) {
   if (!rec.timing.is_null()) {
     out["timing"] = rec.timing;
   }
+  if (!rec.rejects.is_null()) {
+    out["rejects"] = rec.rejects;
+  }
   json missing = json::array();
   for (const MissingTicks& m : rec.missing) {
     missing.push_back({{"first_tick", m.first_tick},

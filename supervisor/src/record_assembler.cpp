@@ -33,7 +33,7 @@ void RecordAssembler::update_final_tick() {
   final_tick_ = end;
 }
 
-void RecordAssembler::add_state(const agent::PeerState& p) {
+void RecordAssembler::add_state(const membership::PeerState& p) {
   const auto f = final_of_.find(p.id);
   if (p.final) {
     if (f == final_of_.end() || p.tick < f->second) {

@@ -1,7 +1,6 @@
 #include "skein/supervisor/supervisor_app.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -11,54 +10,19 @@
 #include <variant>
 #include <vector>
 
-#include "skein/agent/decision_check.hpp"
-#include "skein/agent/peer_watch.hpp"
+#include "skein/app/exit_codes.hpp"
+#include "skein/app/role.hpp"
+#include "skein/membership/decision_check.hpp"
 #include "skein/sim/output_paths.hpp"
 #include "skein/sim/plots.hpp"
 #include "skein/sim/run_folder.hpp"
 #include "skein/sim/summary.hpp"
 #include "skein/supervisor/record_assembler.hpp"
+#include "skein/supervisor/resume.hpp"
 #include "skein/supervisor/timing_report.hpp"
 #include "skein/transport/journal.hpp"
 
 namespace skein::supervisor {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-SampleTiming timing_from_msg(const msg::AgentState& m) {
-  SampleTiming t;
-  t.agent = m.agent_id();
-  t.tick = m.tick();
-  t.publish_ns = m.publish_time_ns();
-  t.final = m.last_sample();
-  t.state_age_us.assign(m.state_age_us().begin(), m.state_age_us().end());
-  t.track_age_us = m.track_age_us();
-  t.stale_states = m.stale_states();
-  t.lateness_us = m.tick_lateness_us();
-  t.deadline_missed = m.deadline_missed();
-  t.decision_mismatches = m.decision_mismatches();
-  return t;
-}
-
-// A resumed supervisor: where the record goes on. The first sample heard from each agent (its
-// writer's transient-local history comes first) bounds what can still be logged; the largest of
-// them is the first tick every agent can still complete.
-struct Resume {
-  bool pending = false;
-  std::map<guidance::AgentId, std::uint64_t> first_tick;
-  Clock::time_point first_heard{};
-};
-
-// How long a resumed supervisor waits to hear every agent before deciding where to go on: an
-// agent that is not heard from within it died while no supervisor ran.
-constexpr double kResumeListenS = 2.0;
-
-}  // namespace
 
 std::string journal_path(const std::string& out) {
   std::string p = out;
@@ -104,60 +68,145 @@ extern "C" void on_stop_signal(int sig) {
   }
 }
 
-}  // namespace
-
-int run_supervisor(const SupervisorOptions& o) {
-  const app::LoadedScenario ls = app::load(o.common);
-  if (o.plots && !sim::gnuplot_available()) {
-    std::fprintf(stderr, "supervisor: gnuplot not found: install gnuplot-nox or pass --no-plots\n");
-    return 2;
-  }
-  prepare_output(o.out, o.force, o.resume, o.common.scenario_path);
-  const std::string journal_file = journal_path(o.out);
-  // SIGINT (Ctrl-C) and SIGTERM (the launcher stopping the run) end the loop: the run folder is
-  // written with what was logged, marked incomplete.
+// SIGINT (Ctrl-C) and SIGTERM (the launcher stopping the run) end the loop: the run folder is
+// written with what was logged, marked incomplete.
+void catch_stop_signals() {
   g_stop_signal = 0;
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  transport::JournalContents replay;
-  if (o.resume) {
-    replay = transport::read_journal(journal_file);  // throws naming the file and offset
-  }
-  std::optional<transport::JournalWriter> journal;
-  journal.emplace(journal_file, o.resume);
-  transport::Participant part = app::make_participant(o.common, "supervisor", 0);
-  auto wake = std::make_shared<transport::WakeSignal>();
-  transport::Reader<msg::AgentState> states_r = app::make_state_reader(part, ls, wake);
-  agent::PeerWatch watch(app::agent_ids(ls.s));
-  app::ReaderTally tally;
-  transport::Reader<msg::Event> events_r = part.make_reader<msg::Event>({.wake = wake});
-  transport::Reader<msg::GroupDecision> decisions_r =
-      part.make_reader<msg::GroupDecision>({.max_instances = 64, .wake = wake});
-  transport::ReceiveGate gate(app::gate_config(ls), app::reject_logger("supervisor"));
-  RecordAssembler as(ls.s);
-  TimingReport timing(
-      TimingSetup{app::to_string(o.common.mode), ls.s.dt, o.common.speedup, o.launched_at_ns});
+}
 
-  auto log_state = [&](const msg::AgentState& m) {
-    const agent::PeerState p = app::peer_from_msg(m);
-    if (p.rejoin_agent != guidance::kNoAgent) {  // a lost agent is back from that tick on
-      as.rejoin(p.rejoin_agent, p.rejoin_tick);
+// The journal of what was logged, which never fails silently: its first failure (a full disk)
+// is kept, and ends the run.
+class SafeJournal {
+ public:
+  SafeJournal(std::string path, bool append)
+      : path_(std::move(path)), w_(std::in_place, path_, append) {}
+  template <class Record>
+  void add(const Record& r) {
+    guard([&] { w_->add(r); });
+  }
+  void flush() {
+    guard([&] { w_->flush(); });
+  }
+  const std::string& error() const { return error_; }
+  // Closes the journal and removes its file (the run folder has everything, or nothing can be
+  // kept safe any more).
+  void remove() {
+    w_.reset();
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+  }
+
+ private:
+  template <class F>
+  void guard(F f) {
+    if (error_.empty() && w_) {
+      try {
+        f();
+      } catch (const transport::JournalError& e) {
+        error_ = e.what();
+      }
     }
-    as.add_state(p);
-    timing.add(timing_from_msg(m));
-  };
-  auto log_event = [&](const msg::Event& m) {
+  }
+  std::string path_;
+  std::optional<transport::JournalWriter> w_;
+  std::string error_;
+};
+
+const std::string kGapWhy = "the supervisor was down";
+
+// The receive gates' rejections per process (summary.json "rejects"): every sample carries its
+// writer's counts so far, so the newest ones of each process are its totals.
+class RejectReport {
+ public:
+  void note(const std::string& process, const std::vector<std::uint64_t>& counts) {
+    std::vector<std::uint64_t>& c = counts_[process];
+    c.resize(std::max(c.size(), counts.size()));
+    for (std::size_t i = 0; i < counts.size(); ++i) {
+      c[i] = std::max(c[i], counts[i]);
+    }
+  }
+  // {"total": n, "by_process": {"agent 1": {"scenario_hash": 3}, ...}}: non-zero counts only.
+  nlohmann::json report() const {
+    nlohmann::json by = nlohmann::json::object();
+    std::uint64_t total = 0;
+    for (const auto& [process, c] : counts_) {
+      nlohmann::json reasons = nlohmann::json::object();
+      for (std::size_t i = 0; i < c.size() && i < transport::kRejectReasonCount; ++i) {
+        if (c[i] > 0) {
+          reasons[transport::to_string(static_cast<transport::RejectReason>(i))] = c[i];
+          total += c[i];
+        }
+      }
+      by[process] = std::move(reasons);
+    }
+    return {{"total", total}, {"by_process", std::move(by)}};
+  }
+
+ private:
+  std::map<std::string, std::vector<std::uint64_t>> counts_;
+};
+
+class SupervisorProcess {
+ public:
+  explicit SupervisorProcess(const SupervisorOptions& o)
+      : o_(o),
+        ls_(app::load(o.common)),
+        journal_file_(journal_path(o.out)),
+        as_(ls_.s),
+        timing_(TimingSetup{app::to_string(o.common.mode), ls_.s.dt, o.common.speedup,
+                            o.launched_at_ns}),
+        resume_(o.resume) {}
+
+  int run() {
+    if (o_.plots && !sim::gnuplot_available()) {
+      std::fprintf(stderr,
+                   "supervisor: gnuplot not found: install gnuplot-nox or pass --no-plots\n");
+      return app::kExitBadInput;
+    }
+    prepare_output(o_.out, o_.force, o_.resume, o_.common.scenario_path);
+    catch_stop_signals();
+    transport::JournalContents replay;
+    if (o_.resume) {
+      replay = transport::read_journal(journal_file_);  // throws naming the file and offset
+    }
+    journal_.emplace(journal_file_, o_.resume);
+    part_.emplace(app::make_participant(o_.common, ls_, "supervisor", 0));
+    inbox_.emplace(*part_, ls_, "supervisor",
+                   app::Inbox::Topics{.tracks = true, .decisions = true, .events = true});
+    if (o_.resume) {
+      replay_journal(replay);
+    }
+    const app::Clock::time_point t_start = app::Clock::now();
+    last_status_ = t_start;
+    last_sample_ = t_start;
+    while (!as_.finished() && listen()) {
+    }
+    return finish();
+  }
+
+ private:
+  void log_state(const msg::AgentState& m) {
+    const membership::PeerState p = transport::from_msg(m);
+    if (p.rejoin_agent != guidance::kNoAgent) {  // a lost agent is back from that tick on
+      as_.rejoin(p.rejoin_agent, p.rejoin_tick);
+    }
+    as_.add_state(p);
+    timing_.add(p);
+    rejects_.note("agent " + std::to_string(p.id), p.gate_rejects);
+  }
+  void log_event(const msg::Event& m) {
     std::uint32_t index = 0;
-    const sim::EventRecord e = app::event_from_msg(m, &index);
-    as.add_event(e.tick, index, e, index >= app::kFaultEventIndexBase);
-  };
-  const std::string gap_why = "the supervisor was down";
-  Resume resume;
-  if (o.resume) {
-    // The journal was validated when it was written: straight to the record, in its order.
+    const sim::EventRecord e = transport::from_msg(m, &index);
+    as_.add_event(e.tick, index, e, index >= membership::kFaultEventIndexBase);
+  }
+
+  // The journal was validated when it was written: straight to the record, in its order.
+  void replay_journal(const transport::JournalContents& replay) {
     std::size_t n_states = 0;
     for (const transport::JournalRecord& r : replay.records) {
       if (const auto* m = std::get_if<msg::AgentState>(&r)) {
@@ -167,231 +216,215 @@ int run_supervisor(const SupervisorOptions& o) {
         log_event(*e);
       } else {
         const auto& g = std::get<transport::JournalGap>(r);
-        as.flush();
-        as.skip_to(g.last_tick + 1, gap_why);
+        as_.flush();
+        as_.skip_to(g.last_tick + 1, kGapWhy);
       }
     }
-    as.flush();
-    resume.pending = true;
+    as_.flush();
     std::printf(
         "supervisor: resumed from %s: %zu records (%zu states), record complete up to tick "
         "%llu%s\n",
-        journal_file.c_str(), replay.records.size(), n_states,
-        static_cast<unsigned long long>(as.next_tick()),
+        journal_file_.c_str(), replay.records.size(), n_states,
+        static_cast<unsigned long long>(as_.next_tick()),
         replay.truncated_bytes > 0 ? "; a last record cut short was dropped" : "");
     std::fflush(stdout);
   }
 
-  std::vector<transport::Sample<msg::AgentState>> states;
-  std::vector<transport::Sample<msg::Event>> events;
-  std::vector<transport::Sample<msg::GroupDecision>> decisions;
-  const Clock::time_point t_start = Clock::now();
-  Clock::time_point last_status = t_start;
-  Clock::time_point last_sample = t_start;
-  std::size_t events_seen = 0;
-  std::string why_unfinished;  // why the loop ended before the record did
-  std::string journal_error;   // the first failure to write the journal
-  auto journaled = [&](const auto& record) {
-    if (journal_error.empty()) {
-      try {
-        journal->add(record);
-      } catch (const transport::JournalError& e) {
-        journal_error = e.what();
-      }
+  // Once the resumed supervisor heard every agent (or stopped waiting): where the record goes on.
+  void resume_if_ready() {
+    const std::optional<ResumePlan::Decision> d =
+        resume_.decide(as_, app::agent_ids(ls_.s), app::seconds_since(t0_));
+    if (!d) {
+      return;
     }
-  };
-  while (!as.finished()) {
+    for (guidance::AgentId id : d->unheard) {
+      std::printf("supervisor: agent %u not heard since the restart: its rows end at tick %llu\n",
+                  id, static_cast<unsigned long long>(d->from));
+      as_.mark_lost(id, d->from);
+    }
+    if (d->from > as_.next_tick()) {
+      journal_->add(transport::JournalGap{as_.next_tick(), d->from - 1});
+      std::printf(
+          "supervisor: ticks %llu..%llu were flown while no supervisor ran: named missing in the "
+          "run folder\n",
+          static_cast<unsigned long long>(as_.next_tick()),
+          static_cast<unsigned long long>(d->from - 1));
+    }
+    as_.skip_to(d->from, kGapWhy);
+  }
+
+  // One pass of the loop: what arrived goes to the journal and the record. false: the loop ends
+  // (why_unfinished_ says why).
+  bool listen() {
     if (g_stop_signal != 0) {
-      why_unfinished = std::string("the supervisor was stopped by ") +
-                       (g_stop_signal == SIGINT ? "SIGINT (interrupted)" : "SIGTERM") +
-                       " at tick " + std::to_string(as.next_tick());
+      why_unfinished_ = std::string("the supervisor was stopped by ") +
+                        (g_stop_signal == SIGINT ? "SIGINT (interrupted)" : "SIGTERM") +
+                        " at tick " + std::to_string(as_.next_tick());
       std::fprintf(stderr, "supervisor: %s: writing the run folder with what was logged\n",
-                   why_unfinished.c_str());
-      break;
+                   why_unfinished_.c_str());
+      return false;
     }
-    const std::uint64_t gen = wake->generation();
-    states.clear();
-    events.clear();
-    decisions.clear();
-    states_r.drain(states);
-    events_r.drain(events);
-    decisions_r.drain(decisions);
-    const transport::GateTime now{as.next_tick(), seconds_since(t_start)};
-    for (const auto& s : states) {
-      if (gate.accept(s.msg, now).accepted() && !s.msg.rejoin_request()) {
-        watch.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
-                        s.msg.last_sample());
-      }
-    }
-    const std::vector<agent::Loss> losses = app::take_losses(states_r, watch, &tally);
-    for (const auto& e : events) {
-      gate.accept(e.msg, now);
-    }
-    for (const auto& d : decisions) {
-      gate.accept(d.msg, now);
-    }
-    transport::Released released;
-    gate.release(now, released);
-    for (const msg::AgentState& m : released.agent_states) {
-      journaled(m);
+    const std::uint64_t gen = inbox_->generation();
+    const app::Inbox::Pumped& in = inbox_->pump(as_.next_tick());
+    for (const msg::AgentState& m : in.released.agent_states) {
+      journal_->add(m);
       log_state(m);
       if (m.rejoin_agent() != guidance::kNoAgent) {
-        watch.revive(m.rejoin_agent());
+        inbox_->watch().revive(m.rejoin_agent());
       }
-      if (resume.pending) {
-        if (resume.first_tick.empty()) {
-          resume.first_heard = Clock::now();
-        }
-        resume.first_tick.try_emplace(m.agent_id(), m.tick());
-      }
+      resume_.on_sample(m.agent_id(), m.tick(), app::seconds_since(t0_));
     }
-    for (const msg::GroupDecision& m : released.group_decisions) {
-      timing.count_group_decision();
-      if (!o.quiet) {
+    for (const msg::RadarTrack& m : in.released.radar_tracks) {
+      rejects_.note("radar", transport::from_msg(m).gate_rejects);
+    }
+    for (const msg::GroupDecision& m : in.released.group_decisions) {
+      timing_.count_group_decision();
+      if (!o_.quiet) {
         const transport::GroupDecisionValues v = transport::from_msg(m);
-        std::printf("DECISION t=%.2f %s\n", v.t, agent::describe(agent::key_of(v.group)).c_str());
+        std::printf("DECISION t=%.2f %s\n", v.t,
+                    membership::describe(membership::key_of(v.group)).c_str());
       }
     }
-    for (const msg::Event& m : released.events) {
-      journaled(m);
+    for (const msg::Event& m : in.released.events) {
+      journal_->add(m);
       log_event(m);
     }
-    if (resume.pending && !resume.first_tick.empty()) {
-      std::vector<guidance::AgentId> unheard;
-      for (const guidance::AgentSpec& a : ls.s.agents) {
-        if (as.expected(a.id) && resume.first_tick.count(a.id) == 0) {
-          unheard.push_back(a.id);
-        }
-      }
-      if (unheard.empty() || seconds_since(resume.first_heard) > kResumeListenS) {
-        std::uint64_t from = as.next_tick();
-        for (const auto& [id, k] : resume.first_tick) {
-          (void)id;
-          from = std::max(from, k);
-        }
-        for (guidance::AgentId id : unheard) {
-          std::printf(
-              "supervisor: agent %u not heard since the restart: its rows end at tick %llu\n", id,
-              static_cast<unsigned long long>(from));
-          as.mark_lost(id, from);
-        }
-        if (from > as.next_tick()) {
-          journaled(transport::JournalGap{as.next_tick(), from - 1});
-          std::printf(
-              "supervisor: ticks %llu..%llu were flown while no supervisor ran: named "
-              "missing in the run folder\n",
-              static_cast<unsigned long long>(as.next_tick()),
-              static_cast<unsigned long long>(from - 1));
-        }
-        as.skip_to(from, gap_why);
-        resume.pending = false;
-      }
+    resume_if_ready();
+    if (!in.released.agent_states.empty() || !in.released.events.empty()) {
+      journal_->flush();
     }
-    if (journal_error.empty() && (!released.agent_states.empty() || !released.events.empty())) {
-      try {
-        journal->flush();
-      } catch (const transport::JournalError& e) {
-        journal_error = e.what();
-      }
-    }
-    if (!journal_error.empty()) {
+    if (!journal_->error().empty()) {
       // The journal cannot be written (a full disk): said once; the partial journal goes, and
       // the run ends: what it logged could no longer be kept safe.
-      std::fprintf(stderr, "supervisor: %s: ending the run\n", journal_error.c_str());
-      journal.reset();
-      std::error_code rm_ec;
-      std::filesystem::remove(journal_file, rm_ec);
-      break;
+      std::fprintf(stderr, "supervisor: %s: ending the run\n", journal_->error().c_str());
+      journal_->remove();
+      return false;
     }
     // A lost agent is no longer expected from its last sample on: its rows end there.
-    for (const agent::Loss& l : losses) {
-      as.mark_lost(l.id, l.last_tick);
+    for (const membership::Loss& l : in.losses) {
+      as_.mark_lost(l.id, l.last_tick);
       std::printf("LOST agent %u after its sample of tick %llu (silent %.0f ms)\n", l.id,
                   static_cast<unsigned long long>(l.last_tick),
                   static_cast<double>(l.silence_ns) / 1e6);
     }
-    as.flush();
-    const std::vector<sim::EventRecord>& log = as.record().events;
-    for (; events_seen < log.size(); ++events_seen) {
-      const sim::EventRecord& e = log[events_seen];
-      if (!o.quiet || e.type.find("violation") != std::string::npos) {
-        std::printf("EVENT %s t=%.2f group=%u leader=%u %s\n", e.type.c_str(), e.t, e.group,
-                    e.leader, e.detail.c_str());
-      }
+    as_.flush();
+    print_new_events();
+    print_status();
+    if (in.received > 0) {
+      last_sample_ = app::Clock::now();
+      return true;
     }
-    if (!states.empty() || !events.empty() || !decisions.empty()) {
-      last_sample = Clock::now();
-    }
-    if (!o.quiet && seconds_since(last_status) >= 1.0) {
-      last_status = Clock::now();
-      char min_text[32] = "none yet";
-      if (as.min_obstacle_distance() < 1e299) {
-        std::snprintf(min_text, sizeof min_text, "%.1f m", as.min_obstacle_distance());
-      }
-      std::printf(
-          "supervisor: tick %llu (t=%.1f s), min obstacle distance so far %s, %zu "
-          "violation ticks\n",
-          static_cast<unsigned long long>(as.next_tick()),
-          static_cast<double>(as.next_tick()) * ls.s.dt, min_text, as.violation_ticks());
-      std::fflush(stdout);
-    }
-    if (seconds_since(last_sample) > o.common.stall_timeout_s) {
+    if (app::seconds_since(last_sample_) > o_.common.stall_timeout_s) {
       // What the agent_state reader saw, to tell a discovery problem (a writer never matched)
       // from lost or rejected samples.
       char text[512];
       std::snprintf(text, sizeof text,
                     "nothing received for %g s at tick %llu (agent_state reader: %s)",
-                    o.common.stall_timeout_s, static_cast<unsigned long long>(as.next_tick()),
-                    tally.describe().c_str());
+                    o_.common.stall_timeout_s, static_cast<unsigned long long>(as_.next_tick()),
+                    inbox_->tally().describe().c_str());
       std::fprintf(stderr, "supervisor: %s: ending the run\n", text);
-      why_unfinished = text;
-      break;
+      why_unfinished_ = text;
+      return false;
     }
-    if (states.empty() && events.empty() && decisions.empty()) {
-      // A tick brings one state per agent still flying: wake once per tick, not per sample
-      // (the supervisor shares the cores with the swarm it watches). Events wake it at once.
-      std::uint64_t flying = 0;
-      for (const guidance::AgentSpec& a : ls.s.agents) {
-        flying += as.expected(a.id) ? 1U : 0U;
+    // A tick brings one state per agent still flying: wake once per tick, not per sample (the
+    // supervisor shares the cores with the swarm it watches). Events wake it at once.
+    std::uint64_t flying = 0;
+    for (const guidance::AgentSpec& a : ls_.s.agents) {
+      flying += as_.expected(a.id) ? 1U : 0U;
+    }
+    inbox_->wait(gen, std::chrono::milliseconds(200), std::max<std::uint64_t>(1, flying));
+    return true;
+  }
+
+  void print_new_events() {
+    const std::vector<sim::EventRecord>& log = as_.record().events;
+    for (; events_seen_ < log.size(); ++events_seen_) {
+      const sim::EventRecord& e = log[events_seen_];
+      if (!o_.quiet || e.type.find("violation") != std::string::npos) {
+        std::printf("EVENT %s t=%.2f group=%u leader=%u %s\n", e.type.c_str(), e.t, e.group,
+                    e.leader, e.detail.c_str());
       }
-      wake->wait_for_change(gen, std::chrono::milliseconds(200),
-                            std::max<std::uint64_t>(1, flying));
     }
   }
-  const bool stopped_early = !as.finished();
-  if (stopped_early && why_unfinished.empty()) {
-    why_unfinished = "the record ended early";
+
+  void print_status() {
+    if (o_.quiet || app::seconds_since(last_status_) < 1.0) {
+      return;
+    }
+    last_status_ = app::Clock::now();
+    char min_text[32] = "none yet";
+    if (as_.min_obstacle_distance() < 1e299) {
+      std::snprintf(min_text, sizeof min_text, "%.1f m", as_.min_obstacle_distance());
+    }
+    std::printf(
+        "supervisor: tick %llu (t=%.1f s), min obstacle distance so far %s, %zu violation "
+        "ticks\n",
+        static_cast<unsigned long long>(as_.next_tick()),
+        static_cast<double>(as_.next_tick()) * ls_.s.dt, min_text, as_.violation_ticks());
+    std::fflush(stdout);
   }
-  sim::RunRecord rec = as.finish(why_unfinished);
-  rec.timing = timing.report();
-  for (const Gap& g : as.gaps()) {
-    std::fprintf(stderr, "supervisor: gap: agent %u, ticks %llu..%llu missing\n", g.agent,
-                 static_cast<unsigned long long>(g.from_tick),
-                 static_cast<unsigned long long>(g.to_tick));
+
+  int finish() {
+    const bool stopped_early = !as_.finished();
+    if (stopped_early && why_unfinished_.empty()) {
+      why_unfinished_ = "the record ended early";
+    }
+    sim::RunRecord rec = as_.finish(why_unfinished_);
+    rec.timing = timing_.report();
+    rejects_.note("supervisor", inbox_->gate().rejects());
+    rec.rejects = rejects_.report();
+    for (const Gap& g : as_.gaps()) {
+      std::fprintf(stderr, "supervisor: gap: agent %u, ticks %llu..%llu missing\n", g.agent,
+                   static_cast<unsigned long long>(g.from_tick),
+                   static_cast<unsigned long long>(g.to_tick));
+    }
+    if (!journal_->error().empty()) {
+      std::fprintf(stderr, "supervisor: no run folder written to %s\n", o_.out.c_str());
+      return app::kExitInternal;
+    }
+    sim::WriteOptions wo;
+    wo.plots = o_.plots;
+    wo.overwrite = o_.force;
+    sim::write_run_folder(o_.out, rec, scenario::to_yaml(ls_.s), wo);
+    journal_->remove();  // the run folder has everything now
+    const nlohmann::json summary = sim::summarize(rec);
+    if (!o_.quiet) {
+      std::cout << sim::text_summary(summary);
+      std::cout << "run folder: " << o_.out << "\n";
+    }
+    if (stopped_early) {
+      return g_stop_signal != 0 ? app::kExitSignalBase + static_cast<int>(g_stop_signal)
+                                : app::kExitInternal;
+    }
+    if (!as_.gaps().empty()) {
+      return app::kExitInternal;
+    }
+    return summary.at("overall").at("violations").get<long>() > 0 ? app::kExitViolation
+                                                                  : app::kExitOk;
   }
-  if (!journal_error.empty()) {
-    std::fprintf(stderr, "supervisor: no run folder written to %s\n", o.out.c_str());
-    return 1;
-  }
-  journal.reset();
-  sim::WriteOptions wo;
-  wo.plots = o.plots;
-  wo.overwrite = o.force;
-  sim::write_run_folder(o.out, rec, scenario::to_yaml(ls.s), wo);
-  std::error_code ec;
-  std::filesystem::remove(journal_file, ec);  // the run folder has everything now
-  const nlohmann::json summary = sim::summarize(rec);
-  if (!o.quiet) {
-    std::cout << sim::text_summary(summary);
-    std::cout << "run folder: " << o.out << "\n";
-  }
-  if (stopped_early) {
-    return g_stop_signal != 0 ? 128 + static_cast<int>(g_stop_signal) : 1;
-  }
-  if (!as.gaps().empty()) {
-    return 1;
-  }
-  return summary.at("overall").at("violations").get<long>() > 0 ? 3 : 0;
+
+  const SupervisorOptions o_;
+  const app::LoadedScenario ls_;
+  const std::string journal_file_;
+  RecordAssembler as_;
+  TimingReport timing_;
+  RejectReport rejects_;
+  ResumePlan resume_;
+  std::optional<SafeJournal> journal_;
+  std::optional<transport::Participant> part_;
+  std::optional<app::Inbox> inbox_;
+  const app::Clock::time_point t0_ = app::Clock::now();
+  app::Clock::time_point last_status_{};
+  app::Clock::time_point last_sample_{};
+  std::size_t events_seen_ = 0;
+  std::string why_unfinished_;  // why the loop ended before the record did
+};
+
+}  // namespace
+
+int run_supervisor(const SupervisorOptions& o) {
+  SupervisorProcess p(o);
+  return p.run();
 }
 
 }  // namespace skein::supervisor

@@ -23,18 +23,19 @@ Percentiles percentiles(std::vector<double> values) {
   return p;
 }
 
-void TimingReport::add(const SampleTiming& s) {
-  if (s.tick == 0) {
+void TimingReport::add(const membership::PeerState& p) {
+  const membership::TickTiming& s = p.timing;
+  if (p.tick == 0) {
     return;  // the initial state: no step behind it
   }
-  PerAgent& a = agents_[s.agent];
-  if (!a.seen.insert(s.tick).second) {
+  PerAgent& a = agents_[p.id];
+  if (!a.seen.insert(p.tick).second) {
     return;
   }
   for (std::uint32_t us : s.state_age_us) {
     a.state_age_ms.push_back(us / 1e3);
   }
-  if (s.track_age_us != 0xFFFFFFFFU) {
+  if (s.track_age_us != membership::kNoAge) {
     a.track_age_ms.push_back(s.track_age_us / 1e3);
   }
   a.lateness_ms.push_back(static_cast<double>(s.lateness_us) / 1e3);
@@ -42,11 +43,11 @@ void TimingReport::add(const SampleTiming& s) {
   a.stale += s.stale_states;
   a.missed += s.deadline_missed ? 1 : 0;
   a.mismatches = std::max(a.mismatches, s.decision_mismatches);
-  if (s.tick == 1) {
-    first_step_ns_[s.agent] = s.publish_ns;
+  if (p.tick == 1) {
+    first_step_ns_[p.id] = p.publish_ns;
   }
-  last_publish_ns_ = std::max(last_publish_ns_, s.publish_ns);
-  last_tick_ = std::max(last_tick_, s.tick);
+  last_publish_ns_ = std::max(last_publish_ns_, p.publish_ns);
+  last_tick_ = std::max(last_tick_, p.tick);
 }
 
 namespace {

@@ -462,52 +462,5 @@
         </data_sharing>
       </qos>
     </data_reader>
-
-    <!-- skein/control: the launcher's last start or stop command (transient local, keep last 1:
-         a process that starts after the command still gets it). -->
-    <data_writer profile_name="skein_control_writer">
-      <topic>
-        <historyQos>
-          <kind>KEEP_LAST</kind>
-          <depth>1</depth>
-        </historyQos>
-      </topic>
-      <qos>
-        <reliability>
-          <kind>RELIABLE</kind>
-        </reliability>
-        <durability>
-          <kind>TRANSIENT_LOCAL</kind>
-        </durability>
-        <data_sharing>
-          <kind>OFF</kind>
-        </data_sharing>
-      </qos>
-      <times>
-        <heartbeatPeriod>
-          <sec>0</sec>
-          <nanosec>100000000</nanosec>
-        </heartbeatPeriod>
-      </times>
-    </data_writer>
-    <data_reader profile_name="skein_control_reader">
-      <topic>
-        <historyQos>
-          <kind>KEEP_LAST</kind>
-          <depth>1</depth>
-        </historyQos>
-      </topic>
-      <qos>
-        <reliability>
-          <kind>RELIABLE</kind>
-        </reliability>
-        <durability>
-          <kind>TRANSIENT_LOCAL</kind>
-        </durability>
-        <data_sharing>
-          <kind>OFF</kind>
-        </data_sharing>
-      </qos>
-    </data_reader>
   </profiles>
 </dds>

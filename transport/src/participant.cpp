@@ -118,7 +118,6 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
     register_type<msg::RadarTrack>(participant_, type_names[index(TopicId::kRadarTrack)]);
     register_type<msg::GroupDecision>(participant_, type_names[index(TopicId::kGroupDecision)]);
     register_type<msg::Event>(participant_, type_names[index(TopicId::kEvent)]);
-    register_type<msg::Control>(participant_, type_names[index(TopicId::kControl)]);
     for (std::size_t i = 0; i < kTopicCount; ++i) {
       topics_[i] = participant_->create_topic(
           topic_names_[i], type_names[i], dds::TOPIC_QOS_DEFAULT, nullptr, dds::StatusMask::none());
@@ -189,7 +188,7 @@ dds::DataWriterQos ParticipantCore::writer_qos(TopicId topic, bool keyed,
     throw std::runtime_error("no data writer profile '" + profile + "' in " + profiles_.file +
                              " (" + to_string(rc) + ")");
   }
-  apply_timing(qos, options.liveliness_lease_s, options.deadline_s);
+  apply_timing(qos, lease_for(qos.liveliness()), options.deadline_s);
   if (keyed) {
     size_resource_limits(qos.history(), qos.resource_limits(), options.max_instances);
   }
@@ -229,7 +228,7 @@ dds::DataReaderQos ParticipantCore::reader_qos(TopicId topic, bool keyed,
     throw std::runtime_error("no data reader profile '" + profile + "' in " + profiles_.file +
                              " (" + to_string(rc) + ")");
   }
-  apply_timing(qos, options.liveliness_lease_s, options.deadline_s);
+  apply_timing(qos, lease_for(qos.liveliness()), options.deadline_s);
   if (keyed) {
     size_resource_limits(qos.history(), qos.resource_limits(), options.max_instances);
   }

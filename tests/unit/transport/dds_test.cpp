@@ -29,9 +29,9 @@
 
 #include "dds_test_util.hpp"
 
-#include "skein/transport/convert.hpp"
 #include "skein/transport/participant.hpp"
 #include "skein/transport/qos_profiles.hpp"
+#include "skein/transport/wire.hpp"
 
 namespace skein::transport {
 namespace {
@@ -100,19 +100,18 @@ class DdsTest : public ::testing::Test {
 };
 
 msg::AgentState agent_state(std::uint32_t id, std::uint64_t tick) {
-  AgentStateValues v;
+  membership::PeerState v;
   v.tick = tick;
   v.t = 0.1 + 0.2 * static_cast<double>(id);  // not representable exactly: bit-exactness check
-  v.scenario_hash = 0x0123456789abcdefULL;
   v.incarnation = 1000U + id;
-  v.snapshot.id = id;
-  v.snapshot.state.p_W = Eigen::Vector3d(1.0 / 3.0 * id, -2.0 / 7.0, std::nextafter(10.0, 11.0));
-  v.snapshot.state.V = 20.0 + 1e-13 * id;
-  v.snapshot.state.psi = -3.141592653589793;
+  v.id = id;
+  v.state.p_W = Eigen::Vector3d(1.0 / 3.0 * id, -2.0 / 7.0, std::nextafter(10.0, 11.0));
+  v.state.V = 20.0 + 1e-13 * id;
+  v.state.psi = -3.141592653589793;
   v.command.V_c = 21.0;
   v.group = 1;
   v.leader = 1;
-  return to_msg(v);
+  return to_msg(v, 0x0123456789abcdefULL);
 }
 
 TEST_F(DdsTest, GivenTwelveAgentsWhenEachPublishesThenAllArriveBitExactWithWriterGuid) {
@@ -254,10 +253,9 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_EQ(r.resource_limits().max_instances, 30);
     EXPECT_EQ(r.resource_limits().max_samples_per_instance, 32);
     EXPECT_EQ(r.resource_limits().max_samples, 30 * 32);
-    // Options override the profile's timing.
-    const dds::DataReaderQos r2 = p.reader_qos<msg::AgentState>(
-        {.max_instances = 2, .liveliness_lease_s = 0.75, .deadline_s = 0.0});
-    EXPECT_EQ(r2.liveliness().lease_duration, Duration_t(0, 750000000));
+    // Options override the profile's deadline.
+    const dds::DataReaderQos r2 =
+        p.reader_qos<msg::AgentState>({.max_instances = 2, .deadline_s = 0.0});
     EXPECT_EQ(r2.deadline().period, eprosima::fastrtps::c_TimeInfinite);
   }
   {
@@ -300,14 +298,20 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_EQ(r.resource_limits().max_samples, 4096);
     EXPECT_FALSE(w.reliable_writer_qos().disable_heartbeat_piggyback);  // rare; keep-all
   }
-  {
-    const dds::DataWriterQos w = p.writer_qos<msg::Control>();
-    const dds::DataReaderQos r = p.reader_qos<msg::Control>();
-    EXPECT_EQ(w.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
-    EXPECT_EQ(r.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
-    EXPECT_EQ(w.history().depth, 1);
-    EXPECT_EQ(w.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
-  }
+}
+
+TEST_F(DdsTest, GivenAParticipantLeaseThenEveryEndpointWithLivelinessHasIt) {
+  ParticipantOptions o = options("test", 1);
+  o.liveliness_lease_s = 0.75;
+  Participant p(o);
+  record_shm();
+  const Duration_t lease(0, 750000000);
+  EXPECT_EQ(p.writer_qos<msg::AgentState>({.max_instances = 1}).liveliness().lease_duration, lease);
+  EXPECT_EQ(p.reader_qos<msg::AgentState>({.max_instances = 1}).liveliness().lease_duration, lease);
+  EXPECT_EQ(p.writer_qos<msg::RadarTrack>().liveliness().lease_duration, lease);
+  EXPECT_EQ(p.reader_qos<msg::RadarTrack>().liveliness().lease_duration, lease);
+  // Topics without MANUAL_BY_TOPIC liveliness keep their profile's.
+  EXPECT_NE(p.writer_qos<msg::Event>().liveliness().lease_duration, lease);
 }
 
 TEST_F(DdsTest, GivenKeyedEndpointsWithoutMaxInstancesWhenMadeThenTheyThrow) {
@@ -319,7 +323,7 @@ TEST_F(DdsTest, GivenKeyedEndpointsWithoutMaxInstancesWhenMadeThenTheyThrow) {
   EXPECT_THROW(p.make_reader<msg::GroupDecision>({.max_instances = kMaxInstancesLimit + 1}),
                std::invalid_argument);
   EXPECT_NO_THROW(p.make_reader<msg::Event>());  // unkeyed: bounded by the profile
-  EXPECT_THROW(p.make_writer<msg::Control>({.profile = "no_such_profile"}), std::runtime_error);
+  EXPECT_THROW(p.make_writer<msg::Event>({.profile = "no_such_profile"}), std::runtime_error);
 }
 
 TEST_F(DdsTest, GivenBadParticipantOptionsWhenConstructedThenThrowsNamingTheValue) {
@@ -566,28 +570,21 @@ TEST_F(DdsTest, GivenDecisionsPublishedBeforeAReaderExistsWhenItJoinsThenItGetsT
   ASSERT_TRUE(writer.write(decision(1, 2)));  // keep-last 1: replaces epoch 1
   ASSERT_TRUE(writer.write(decision(2, 1)));
 
-  // Events and the launcher's control: transient local too.
+  // Events: transient local too.
   auto events = leader.make_writer<msg::Event>();
   for (int i = 0; i < 20; ++i) {
-    EventValues ev;
+    sim::EventRecord ev;
     ev.tick = static_cast<std::uint64_t>(i);
     ev.type = "avoid_start";
-    ev.source = "agent 1";
     msg::Event e;
-    ASSERT_TRUE(to_msg(ev, e));
+    ASSERT_TRUE(to_msg(ev, 0, "agent 1", 0, e));
     ASSERT_TRUE(events.write(e));
   }
-  auto control = leader.make_writer<msg::Control>();
-  ControlValues c;
-  ASSERT_TRUE(control.write(to_msg(c)));
-  c.command = ControlCommand::kStop;
-  ASSERT_TRUE(control.write(to_msg(c)));
 
   // The late joiner.
   Participant late(options("supervisor", 0));
   auto reader = late.make_reader<msg::GroupDecision>({.max_instances = 8});
   auto event_reader = late.make_reader<msg::Event>();
-  auto control_reader = late.make_reader<msg::Control>();
   record_shm();
   ASSERT_TRUE(reader.wait_for(
       [](const MailboxView<msg::GroupDecision>& v) { return v.samples.size() >= 2; },
@@ -617,10 +614,6 @@ TEST_F(DdsTest, GivenDecisionsPublishedBeforeAReaderExistsWhenItJoinsThenItGetsT
   for (std::size_t i = 0; i < evs.size(); ++i) {
     EXPECT_EQ(evs[i].tick(), i);  // in order
   }
-  const std::optional<Sample<msg::Control>> last = control_reader.take(kDataTimeout);
-  ASSERT_TRUE(last.has_value());
-  EXPECT_EQ(last->msg.command(), msg::CONTROL_COMMAND_STOP);
-  EXPECT_FALSE(control_reader.take(200ms).has_value());  // keep-last 1: only the stop
 }
 
 TEST_F(DdsTest, GivenWritersThatOutliveTheirParticipantWhenUsedThenInertNotCrashing) {

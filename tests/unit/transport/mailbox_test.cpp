@@ -102,7 +102,8 @@ TEST(TopicNames, GivenEveryTopicThenNamesAndProfilesAreDistinctAndScoped) {
     }
   }
   EXPECT_EQ(topic_name(TopicId::kAgentState), "skein/agent_state");
-  EXPECT_EQ(topic_name(TopicId::kControl), "skein/control");
+  EXPECT_EQ(topic_name(TopicId::kEvent), "skein/event");
+  EXPECT_EQ(short_name(TopicId::kGroupDecision), "group_decision");
   EXPECT_EQ(std::string(to_string(ReaderEventKind::kWriterLost)), "writer_lost");
 }
 

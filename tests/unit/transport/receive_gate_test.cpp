@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "skein/transport/convert.hpp"
+#include "skein/transport/wire.hpp"
 
 namespace skein::transport {
 namespace {
@@ -31,20 +31,25 @@ GateConfig config(int n_agents = 5) {
 }
 
 msg::AgentState state(std::uint32_t id, std::uint64_t tick, std::uint64_t incarnation = 1) {
-  AgentStateValues v;
+  membership::PeerState v;
   v.tick = tick;
   v.t = 0.01 * static_cast<double>(tick);
-  v.scenario_hash = kOurHash;
   v.incarnation = incarnation;
-  v.snapshot.id = id;
-  v.snapshot.state.p_W = Eigen::Vector3d(100.0, -50.0, 10.0);
-  v.snapshot.state.V = 20.0;
-  v.snapshot.state.gamma = 0.1;
-  v.snapshot.state.psi = 3.0;
+  v.id = id;
+  v.state.p_W = Eigen::Vector3d(100.0, -50.0, 10.0);
+  v.state.V = 20.0;
+  v.state.gamma = 0.1;
+  v.state.psi = 3.0;
   v.command.V_c = 21.0;
   v.group = 1;
   v.leader = 1;
-  return to_msg(v);
+  return to_msg(v, kOurHash);
+}
+
+msg::Event event(std::uint64_t hash = kOurHash) {
+  msg::Event e;
+  EXPECT_TRUE(to_msg(sim::EventRecord{}, hash, "test", 0, e));
+  return e;
 }
 
 // A radar frame of tick with the tracks of the agents ids (one obstacle each).
@@ -108,7 +113,7 @@ TEST(ReceiveGate, GivenInRangeSamplesWhenAcceptedThenReleasedAtOnceInOrder) {
   EXPECT_EQ(r.group_decisions.size(), 1U);
   EXPECT_EQ(gate.pending(), 0U);
   EXPECT_EQ(gate.rejected_total(), 0U);
-  EXPECT_EQ(gate.accepted(Stream::kAgentState), 2U);
+  EXPECT_EQ(gate.accepted(TopicId::kAgentState), 2U);
 }
 
 TEST(ReceiveGate, GivenNaNWhenAcceptedThenRejectedAsNonFiniteAndNeverReleased) {
@@ -176,15 +181,9 @@ TEST(ReceiveGate, GivenAnotherScenarioHashWhenAcceptedThenRejectedNamingBothHash
   EXPECT_NE(text.find("0123456789abcdef"), std::string::npos) << text;
   EXPECT_NE(text.find("agent 3"), std::string::npos) << text;
 
-  msg::Control c = to_msg(ControlValues{});
-  c.scenario_hash(kOtherHash);
-  EXPECT_EQ(gate.accept(c, {}).reason, RejectReason::kScenarioHash);
-  msg::Event e;
-  EventValues ev;
-  ev.scenario_hash = kOtherHash;
-  ASSERT_TRUE(to_msg(ev, e));
-  EXPECT_EQ(gate.accept(e, {}).reason, RejectReason::kScenarioHash);
-  EXPECT_EQ(gate.reject_counts().at("scenario_hash"), 3U);
+  EXPECT_EQ(gate.accept(event(kOtherHash), {}).reason, RejectReason::kScenarioHash);
+  EXPECT_EQ(gate.reject_counts().at("scenario_hash"), 2U);
+  EXPECT_EQ(gate.rejects()[static_cast<std::size_t>(RejectReason::kScenarioHash)], 2U);
 }
 
 TEST(ReceiveGate, GivenOutOfRangePhysicsWhenAcceptedThenRejectedPerReason) {
@@ -314,12 +313,8 @@ TEST(ReceiveGateLink, GivenDelayInTicksWhenReleasedThenDueAtSampleTickPlusDelay)
   const Released r = gate.release({12, 0.0});
   ASSERT_EQ(r.agent_states.size(), 2U);
   EXPECT_EQ(r.agent_states[0].agent_id(), 1U);  // acceptance order kept
-  // Events and control pass through unless included.
-  msg::Event e;
-  EventValues ev;
-  ev.scenario_hash = kOurHash;
-  ASSERT_TRUE(to_msg(ev, e));
-  ASSERT_TRUE(gate.accept(e, {0, 0.0}).accepted());
+  // Events pass through unless included.
+  ASSERT_TRUE(gate.accept(event(), {0, 0.0}).accepted());
   EXPECT_EQ(gate.release({0, 0.0}).events.size(), 1U);
 }
 
@@ -344,7 +339,7 @@ TEST(ReceiveGateLink, GivenLossWhenSeededThenRepeatableAndAboutTheConfiguredRate
         kept.push_back(k);
       }
     }
-    return gate.dropped(Stream::kAgentState);
+    return gate.dropped(TopicId::kAgentState);
   };
   std::vector<std::uint64_t> a;
   std::vector<std::uint64_t> b;
@@ -375,6 +370,40 @@ TEST(ReceiveGateLink, GivenJitterWhenReleasedThenEachSampleWithinDelayPlusJitter
     }
   }
   EXPECT_EQ(released, 50U);
+}
+
+// Every real-number field the wire list names is checked: a NaN in any of them is rejected as
+// non-finite (kAny fields excepted: they may carry NaN for "none"). RealFields.* in wire_test
+// shows that the lists name every double of the IDL.
+template <class Msg>
+void expect_nan_rejected_in_every_field(const Msg& valid, const GateConfig& c) {
+  for (const RealField<Msg>& f : real_fields<Msg>()) {
+    ReceiveGate gate(c);
+    Msg m = valid;
+    f.set(m, std::numeric_limits<double>::quiet_NaN());
+    const Verdict v = gate.accept(m, {});
+    if (f.check == RealCheck::kAny) {
+      EXPECT_TRUE(v.accepted()) << f.name;
+    } else {
+      EXPECT_EQ(v.reason, RejectReason::kNonFinite) << f.name;
+    }
+  }
+}
+
+TEST(ReceiveGate, GivenNaNInAnyListedFieldWhenAcceptedThenRejectedAsNonFinite) {
+  const GateConfig c = config();
+  ASSERT_TRUE(ReceiveGate(c).accept(state(1, 1), {}).accepted());
+  expect_nan_rejected_in_every_field(state(1, 1), c);
+  expect_nan_rejected_in_every_field(event(), c);
+  GroupDecisionValues d;
+  d.scenario_hash = kOurHash;
+  d.group.id = 1;
+  d.group.leader = 1;
+  d.group.members = {1, 2};
+  msg::GroupDecision gd;
+  ASSERT_TRUE(to_msg(d, gd));
+  ASSERT_TRUE(ReceiveGate(c).accept(gd, {}).accepted());
+  expect_nan_rejected_in_every_field(gd, c);
 }
 
 }  // namespace

@@ -12,7 +12,10 @@
 // own replicated table and counts mismatches.
 #pragma once
 
-#include "skein/app/app_common.hpp"
+#include <cstdint>
+
+#include "skein/app/options.hpp"
+#include "skein/guidance/types.hpp"
 
 namespace skein::agent {
 
@@ -26,12 +29,8 @@ struct AgentOptions {
 // Margin between the last agent's tick-0 publish time and the agreed real-time epoch [ns].
 inline constexpr std::int64_t kEpochMarginNs = 200'000'000;
 
-// Exit code of an agent that was declared lost and asked to rejoin, but got no answer within
-// the stall timeout (nobody answered: the swarm has ended, or runs in real time).
-inline constexpr int kExitLeftBehind = 5;
-
 // Flies until the run ends. Returns the process exit code (0 ok, 2 bad input, 1 failure,
-// kExitLeftBehind).
+// app::kExitLeftBehind: declared lost, asked to rejoin, and no answer within the stall timeout).
 int run_agent(const AgentOptions& o);
 
 }  // namespace skein::agent

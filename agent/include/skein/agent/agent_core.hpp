@@ -15,38 +15,12 @@
 
 #include "skein/guidance/sensing.hpp"
 #include "skein/guidance/swarm_guidance.hpp"
+#include "skein/membership/peer_state.hpp"
 #include "skein/scenario/scenario.hpp"
 
 namespace skein::agent {
 
-// What one AgentState sample carries, as plain values. Sample k holds the state at tick k and
-// the decisions of tick k − 1 (the command that was applied to reach it, mode and group).
-struct PeerState {
-  guidance::AgentId id = guidance::kNoAgent;
-  std::uint64_t tick = 0;
-  double t = 0.0;
-  guidance::VehicleState state;
-  guidance::VehicleCommand command;  // computed at tick − 1 (zero at tick 0)
-  double omega_cmd = 0.0;
-  guidance::GroupMode mode = guidance::GroupMode::kCruise;
-  guidance::GroupId group = 0;
-  guidance::AgentId leader = guidance::kNoAgent;
-  std::uint32_t group_epoch = 0;
-  bool arrived = false;
-  bool final = false;  // the last sample of the run: state unchanged, command of the last tick
-  guidance::OwnDgCommands dg;
-  bool zeta = false;
-  std::uint32_t event_count = 0;  // group events this agent publishes for tick − 1 (as leader)
-  std::int64_t publish_ns = 0;    // CLOCK_REALTIME at publish (timing only, not guidance)
-  // Rejoining (lockstep, see AgentState.idl): a request from a lost agent, or the coordinator's
-  // announcement that agent rejoin_agent is live again from rejoin_tick as group rejoin_group.
-  bool rejoin_request = false;
-  guidance::AgentId rejoin_agent = guidance::kNoAgent;
-  std::uint64_t rejoin_tick = 0;
-  guidance::GroupId rejoin_group = 0;
-  guidance::VehicleState rejoin_state;  // its state at rejoin_tick (announcement only)
-  bool rejoin_arrived = false;
-};
+using membership::PeerState;
 
 struct StepResult {
   PeerState next;                               // to publish: tick + 1 (or final)
@@ -189,6 +163,39 @@ class AgentCore {
   std::vector<guidance::VehicleCommand> last_command_of_;  // and the command in that sample
   bool partial_table_ = false;
   std::optional<std::uint64_t> radar_lost_tick_;  // first tick stepped with the radar lost
+};
+
+// The ages and staleness of what a step used, measured at now_ns (CLOCK_REALTIME).
+membership::TickTiming timing_of(const StepResult& r, std::int64_t now_ns, std::uint64_t tick);
+
+// "The swarm moved on without me" (lockstep): an agent that was frozen or cut off longer than
+// the lease was declared lost, and the others went on without it. In lockstep no live peer can
+// be more than one tick ahead of an agent unless it stopped waiting for it; then the agent asks
+// to rejoin and waits for the coordinator's answer without stepping. No DDS, no clocks.
+class RejoinTracker {
+ public:
+  explicit RejoinTracker(guidance::AgentId self) : self_(self) {}
+  // An accepted sample (not a rejoin request) of agent id, which this process counts lost or
+  // not. Only live peers count: a lost agent that was let back publishes its first sample at
+  // its rejoin tick, ahead of everyone (CI caught a healthy agent taking that for being left
+  // behind).
+  void on_sample(guidance::AgentId id, std::uint64_t tick, bool lost);
+  // Whether this agent, at own_tick and not rejoining yet, was left behind.
+  bool left_behind(std::uint64_t own_tick) const;
+  // Asking to rejoin (left behind, or a restarted process).
+  void ask() { rejoining_ = true; }
+  bool rejoining() const { return rejoining_; }
+  // A released sample: kept when it is the coordinator's answer to this agent's request.
+  void on_released(const PeerState& p, std::uint64_t own_tick);
+  // The answer, once: the rejoin is then done.
+  std::optional<PeerState> take_answer();
+  std::uint64_t newest_peer_tick() const { return newest_peer_tick_; }
+
+ private:
+  guidance::AgentId self_;
+  std::uint64_t newest_peer_tick_ = 0;
+  bool rejoining_ = false;  // declared lost, asked to rejoin, not answered yet
+  std::optional<PeerState> answer_;
 };
 
 }  // namespace skein::agent

@@ -11,7 +11,7 @@
 
 #include <string>
 
-#include "skein/app/app_common.hpp"
+#include "skein/app/role.hpp"
 
 namespace skein::launcher {
 

@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "skein/app/app_common.hpp"
+#include "skein/app/role.hpp"
 #include "skein/launcher/processes.hpp"
 #include "skein/scenario/faults.hpp"
 

@@ -4,7 +4,7 @@
 // reject and count them; the flight must not change.
 #pragma once
 
-#include "skein/app/app_common.hpp"
+#include "skein/app/role.hpp"
 
 namespace skein::launcher {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "skein/app/app_common.hpp"
+#include "skein/app/role.hpp"
 
 namespace skein::launcher {
 

@@ -5,7 +5,7 @@
 // tick with every live agent, in real time one per wake-up (FrameAssembler).
 #pragma once
 
-#include "skein/app/app_common.hpp"
+#include "skein/app/options.hpp"
 
 namespace skein::obstacle_sensor {
 

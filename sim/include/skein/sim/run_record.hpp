@@ -83,6 +83,9 @@ struct RunRecord {
   // Distributed runs only (null otherwise): the timing report of the supervisor (time mode,
   // state ages, missed deadlines, ticks/s, launch to first tick), summary.json's "timing".
   nlohmann::json timing;
+  // Distributed runs only (null otherwise): the receive gates' rejections per process and
+  // reason, summary.json's "rejects".
+  nlohmann::json rejects;
   // Holes in the record (distributed runs only): summary.json's "missing".
   std::vector<MissingTicks> missing;
 };

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "skein/agent/agent_core.hpp"
+#include "skein/membership/peer_state.hpp"
 #include "skein/sim/run_record.hpp"
 #include "skein/sim/separations.hpp"
 
@@ -31,7 +31,7 @@ class RecordAssembler {
   explicit RecordAssembler(const scenario::Scenario& s);
 
   // A validated agent sample (any order, duplicates ignored).
-  void add_state(const agent::PeerState& p);
+  void add_state(const membership::PeerState& p);
   // A group event of tick `tick`, `index` its position in that tick's list. A fault event
   // (keep_if_late) that comes after its tick was logged is appended where it is, not dropped.
   void add_event(std::uint64_t tick, std::uint32_t index, const sim::EventRecord& e,
@@ -74,7 +74,7 @@ class RecordAssembler {
 
   scenario::Scenario scenario_;
   std::vector<guidance::AgentId> ids_;
-  std::map<std::uint64_t, std::map<guidance::AgentId, agent::PeerState>> samples_;
+  std::map<std::uint64_t, std::map<guidance::AgentId, membership::PeerState>> samples_;
   std::map<std::uint64_t, std::map<std::uint32_t, sim::EventRecord>> events_;
   // Per agent, the ticks [first, end) it is not expected in: lost (end: max until it rejoins).
   std::map<guidance::AgentId, std::vector<std::pair<std::uint64_t, std::uint64_t>>> absent_;

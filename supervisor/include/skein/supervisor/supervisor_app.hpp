@@ -4,9 +4,10 @@
 // --resume: see SupervisorOptions::resume.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
-#include "skein/app/app_common.hpp"
+#include "skein/app/options.hpp"
 
 namespace skein::supervisor {
 

@@ -16,22 +16,9 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/guidance/types.hpp"
+#include "skein/membership/peer_state.hpp"
 
 namespace skein::supervisor {
-
-// The timing fields of one AgentState sample (tick ≥ 1 describes tick − 1).
-struct SampleTiming {
-  guidance::AgentId agent = guidance::kNoAgent;
-  std::uint64_t tick = 0;
-  std::int64_t publish_ns = 0;  // CLOCK_REALTIME
-  bool final = false;
-  std::vector<std::uint32_t> state_age_us;
-  std::uint32_t track_age_us = 0xFFFFFFFFU;  // 0xFFFFFFFF: none
-  std::uint32_t stale_states = 0;
-  std::int64_t lateness_us = 0;
-  bool deadline_missed = false;
-  std::uint32_t decision_mismatches = 0;  // cumulative
-};
 
 struct TimingSetup {
   std::string mode = "lockstep";  // "lockstep" | "realtime"
@@ -53,8 +40,9 @@ class TimingReport {
  public:
   explicit TimingReport(TimingSetup setup) : setup_(std::move(setup)) {}
 
-  // Each (agent, tick) counts once; repeats are ignored.
-  void add(const SampleTiming& s);
+  // The timing a sample carries (tick ≥ 1 describes tick − 1). Each (agent, tick) counts once;
+  // repeats are ignored.
+  void add(const membership::PeerState& p);
   void count_group_decision() { ++group_decisions_; }
 
   nlohmann::json report() const;

@@ -17,11 +17,8 @@ struct WriterOptions {
   // Keyed topics (AgentState, GroupDecision): how many keys this writer may write — required
   // (> 0), or construction throws: Fast DDS keeps 10 instances by default and silently drops the
   // 11th. An agent writes 1 AgentState key; a leader at most N GroupDecision keys. Unkeyed topics
-  // (RadarTrack frames, Event, Control): ignored.
+  // (RadarTrack frames, Event): ignored.
   std::size_t max_instances = 0;
-  // Liveliness lease [s]; unset: the profile's (agent_state: 0.5 s). Leases under ~0.25 s gave
-  // false losses under CPU load here (DESIGN.md §4).
-  std::optional<double> liveliness_lease_s{};
   // Deadline period [s] (≤ 0: none); unset: the profile's.
   std::optional<double> deadline_s{};
   // Data writer profile; empty: writer_profile(topic).
@@ -33,8 +30,6 @@ struct ReaderOptions {
   // AgentState, and of groups that can exist at once (≤ agents) for GroupDecision.
   // Unkeyed topics: ignored.
   std::size_t max_instances = 0;
-  // Liveliness lease [s] requested (must be ≥ the writers'); unset: the profile's.
-  std::optional<double> liveliness_lease_s{};
   // Deadline period [s] requested (must be ≥ the writers'; ≤ 0: none); unset: the profile's.
   std::optional<double> deadline_s{};
   // Data reader profile; empty: reader_profile(topic).

@@ -1,4 +1,4 @@
-// One DDS domain participant of a Skein process, with the five topics registered, and the
+// One DDS domain participant of a Skein process, with the four topics registered, and the
 // Writers and Readers made from it.
 //
 //   Participant p({.domain_id = 7, .profile = std::string(kLoopbackProfile), .role = "agent",

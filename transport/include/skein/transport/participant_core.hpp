@@ -4,6 +4,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <shared_mutex>
 #include <string>
 
@@ -40,13 +41,17 @@ struct ParticipantOptions {
   std::string profiles_file;     // empty: profiles_path(); ignored when
                                  // FASTRTPS_DEFAULT_PROFILES_FILE is set
   ErrorSink on_error;            // errors that cannot be thrown; empty: error_to_stderr
+  // The liveliness lease [s] of every writer and reader whose profile has MANUAL_BY_TOPIC
+  // liveliness (agent_state, radar_track): set once here, so no endpoint can miss it; unset:
+  // the profiles' (0.5 s). Leases under ~0.25 s gave false losses under CPU load (DESIGN.md §4).
+  std::optional<double> liveliness_lease_s{};
 };
 
 namespace detail {
 
 class ParticipantCore {
  public:
-  // Loads the profiles, creates the participant, a publisher, a subscriber and the five topics.
+  // Loads the profiles, creates the participant, a publisher, a subscriber and the four topics.
   // Throws std::invalid_argument (bad options) or std::runtime_error (DDS refused).
   explicit ParticipantCore(ParticipantOptions options);
   ~ParticipantCore();
@@ -95,6 +100,12 @@ class ParticipantCore {
   static std::size_t index(TopicId t) { return static_cast<std::size_t>(t); }
   void destroy() noexcept;  // with mutex_ held exclusively (or during construction)
 
+  // The participant's lease for an endpoint with this liveliness (MANUAL_BY_TOPIC only).
+  std::optional<double> lease_for(const eprosima::fastdds::dds::LivelinessQosPolicy& l) const {
+    return l.kind == eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS
+               ? options_.liveliness_lease_s
+               : std::nullopt;
+  }
   ParticipantOptions options_;
   LoadedProfiles profiles_;
   std::string name_;

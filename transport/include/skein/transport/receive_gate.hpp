@@ -6,16 +6,12 @@
 //   release(now)     -> Released  the queued samples that are due at now, in arrival order
 //
 // Checks: the type's version constant, the scenario hash equal to ours (a mismatch names both
-// hashes), known agent ids (the scenario's agent list), finite numbers, the tick not going
-// backwards per (agent, incarnation) (per group for GroupDecision), physical ranges (speed in
-// [0, 2·v_max] of that agent, |γ| ≤ π/2, |ψ| ≤ π, position within a bound), enum bytes and
-// sequence bounds.
+// hashes), known agent ids (the scenario's agent list), every real-number field as its wire
+// list says (wire.hpp: finite, speed in [0, 2·v_max] of that agent, |γ| ≤ π/2, |ψ| ≤ π,
+// position within a bound, ...), the tick not going backwards per (agent, incarnation) (per
+// group for GroupDecision), enum bytes and sequence bounds.
 //
-// Link emulation sits between accept and release: a delay (in ticks for lockstep, in seconds for
-// real time), a uniform jitter and a loss probability, all seeded. The loss and jitter draws are
-// a hash of (seed, stream, key, tick), not of arrival order, so a lockstep run with emulation is
-// as repeatable as one without; and in ticks a sample of tick k is due at the receiver's tick
-// k + delay (+ jitter), whenever it happened to arrive. Off by default: pass-through.
+// Link emulation (link_emulation.hpp) sits between accept and release; off by default.
 //
 // Pure: no DDS, no clocks (the caller passes now), no logging (the callback does). Not
 // thread-safe: call it from the application's loop thread only.
@@ -35,16 +31,13 @@
 #include "skein/guidance/params.hpp"
 #include "skein/guidance/types.hpp"
 #include "skein/msg/AgentState.h"
-#include "skein/msg/Control.h"
 #include "skein/msg/Event.h"
 #include "skein/msg/GroupDecision.h"
 #include "skein/msg/RadarTrack.h"
+#include "skein/transport/link_emulation.hpp"
+#include "skein/transport/topic_names.hpp"
 
 namespace skein::transport {
-
-enum class Stream : std::uint8_t { kAgentState, kRadarTrack, kGroupDecision, kEvent, kControl };
-inline constexpr std::size_t kStreamCount = 5;
-const char* to_string(Stream s);  // "agent_state", ...
 
 enum class RejectReason : std::uint8_t {
   kVersion,          // the type's version constant differs from ours
@@ -82,21 +75,6 @@ struct GateTime {
   double time_s = 0.0;     // the receiver's clock [s] (e.g. steady clock since start)
 };
 
-struct LinkEmulation {
-  enum class Unit : std::uint8_t {
-    kTicks,    // delay and jitter in ticks (lockstep): due at receiver tick ≥ sample tick + delay
-    kSeconds,  // delay and jitter in seconds (real time): due at arrival time + delay
-  };
-  Unit unit = Unit::kTicks;
-  double delay = 0.0;             // fixed delay [ticks or s], ≥ 0
-  double jitter = 0.0;            // extra delay drawn uniformly in [0, jitter] [ticks or s], ≥ 0
-  double loss_probability = 0.0;  // probability that a sample is lost [-], in [0, 1]
-  std::uint64_t seed = 1;         // seed of the loss and jitter draws
-  bool include_event_and_control = false;  // also delay/lose Event and Control samples
-
-  bool enabled() const { return delay > 0.0 || jitter > 0.0 || loss_probability > 0.0; }
-};
-
 struct GateConfig {
   std::uint64_t scenario_hash = 0;              // ours: parse_scenario_hash(scenario_hash(s))
   std::vector<guidance::AgentSpec> agents;      // the scenario's agents (ids, v_max)
@@ -112,7 +90,7 @@ std::vector<std::string> validate(const GateConfig& c);
 // One reported rejection.
 struct Rejection {
   RejectReason reason = RejectReason::kBadValue;
-  Stream stream = Stream::kAgentState;
+  TopicId topic = TopicId::kAgentState;
   std::string message;  // e.g. "agent_state from agent 3: scenario hash 1f… differs from ours 0c…"
   std::uint64_t count = 0;  // rejections for this reason so far, this one included
 };
@@ -124,10 +102,9 @@ struct Released {
   std::vector<msg::RadarTrack> radar_tracks;
   std::vector<msg::GroupDecision> group_decisions;
   std::vector<msg::Event> events;
-  std::vector<msg::Control> controls;
   bool empty() const {
     return agent_states.empty() && radar_tracks.empty() && group_decisions.empty() &&
-           events.empty() && controls.empty();
+           events.empty();
   }
 };
 
@@ -140,7 +117,6 @@ class ReceiveGate {
   Verdict accept(const msg::RadarTrack& m, const GateTime& now);
   Verdict accept(const msg::GroupDecision& m, const GateTime& now);
   Verdict accept(const msg::Event& m, const GateTime& now);
-  Verdict accept(const msg::Control& m, const GateTime& now);
 
   // Moves the samples due at now into out (appending); returns how many.
   std::size_t release(const GateTime& now, Released& out);
@@ -154,8 +130,10 @@ class ReceiveGate {
   std::uint64_t rejected_total() const;
   // Non-zero reject counts by reason name ("scenario_hash" → 3), for summaries.
   std::map<std::string, std::uint64_t> reject_counts() const;
-  std::uint64_t accepted(Stream s) const { return accepted_[static_cast<std::size_t>(s)]; }
-  std::uint64_t dropped(Stream s) const { return dropped_[static_cast<std::size_t>(s)]; }
+  // The count of every reason, in RejectReason order (what a process's samples carry).
+  std::vector<std::uint64_t> rejects() const { return {rejects_.begin(), rejects_.end()}; }
+  std::uint64_t accepted(TopicId s) const { return accepted_[static_cast<std::size_t>(s)]; }
+  std::uint64_t dropped(TopicId s) const { return dropped_[static_cast<std::size_t>(s)]; }
   std::size_t pending() const;  // accepted, not released yet
   const GateConfig& config() const { return config_; }
 
@@ -163,26 +141,27 @@ class ReceiveGate {
   template <class Msg>
   struct Pending {
     Msg msg;
-    std::uint64_t due_tick = 0;  // Unit::kTicks
-    double due_time = 0.0;       // Unit::kSeconds
-    std::uint64_t seq = 0;       // acceptance order
+    LinkEmulation::Fate fate;
   };
 
-  Verdict reject(Stream s, RejectReason r, const std::string& message);
+  Verdict reject(TopicId s, RejectReason r, const std::string& message);
+  // The first real-number field of m that fails its check (wire.hpp), as a rejection; v_top is
+  // the top speed allowed (kSpeed fields). who() names the sample: built only for a rejection.
+  template <class Msg, class Who>
+  std::optional<Verdict> check_reals(TopicId s, const Msg& m, double v_top, const Who& who);
   // Applies the link emulation; queues the sample or drops it.
   template <class Msg>
-  Verdict admit(Stream s, std::uint32_t key, std::uint64_t tick, const Msg& m, const GateTime& now,
-                std::deque<Pending<Msg>>& queue);
+  Verdict admit(TopicId s, std::uint32_t sender, std::uint64_t tick, const Msg& m,
+                const GateTime& now, std::deque<Pending<Msg>>& queue);
   template <class Msg>
   void release_queue(const GateTime& now, std::deque<Pending<Msg>>& queue, std::vector<Msg>& out,
                      std::size_t& n) const;
-  bool due(std::uint64_t due_tick, double due_time, const GateTime& now) const;
 
   const guidance::AgentSpec* agent(std::uint32_t id) const;
   bool known_agent_or_none(std::uint32_t id) const;
   bool known_obstacle(std::uint32_t id) const;
   // Another scenario's hash (callers compare; this only builds the rejection).
-  Verdict reject_hash(Stream s, std::uint64_t theirs, const std::string& who);
+  Verdict reject_hash(TopicId s, std::uint64_t theirs, const std::string& who);
 
   // Last admitted tick per (agent, incarnation of the sample's writer).
   using TickLog = std::map<std::pair<std::uint32_t, std::uint64_t>, std::uint64_t>;
@@ -190,15 +169,14 @@ class ReceiveGate {
   // logged for key; nullopt when it is in order. prefix() names the sample: built only for a
   // rejection.
   template <class Prefix>
-  std::optional<Verdict> out_of_order(Stream s, const TickLog& log, const TickLog::key_type& key,
+  std::optional<Verdict> out_of_order(TopicId s, const TickLog& log, const TickLog::key_type& key,
                                       std::uint64_t tick, bool repeat_ok, const Prefix& prefix);
 
   GateConfig config_;
   RejectLog log_;
   std::array<std::uint64_t, kRejectReasonCount> rejects_{};
-  std::array<std::uint64_t, kStreamCount> accepted_{};
-  std::array<std::uint64_t, kStreamCount> dropped_{};
-  std::uint64_t seq_ = 0;
+  std::array<std::uint64_t, kTopicCount> accepted_{};
+  std::array<std::uint64_t, kTopicCount> dropped_{};
 
   // Last tick per (agent, incarnation), per (radar incarnation, agent), per group.
   TickLog agent_ticks_;
@@ -209,7 +187,6 @@ class ReceiveGate {
   std::deque<Pending<msg::RadarTrack>> radar_tracks_;
   std::deque<Pending<msg::GroupDecision>> group_decisions_;
   std::deque<Pending<msg::Event>> events_;
-  std::deque<Pending<msg::Control>> controls_;
 };
 
 }  // namespace skein::transport

@@ -17,15 +17,13 @@ enum class TopicId : std::size_t {
   kRadarTrack = 1,     // skein/radar_track    RadarTrack,    one frame per tick, not keyed
   kGroupDecision = 2,  // skein/group_decision GroupDecision, keyed by group_id
   kEvent = 3,          // skein/event          Event,         no key
-  kControl = 4,        // skein/control        Control,       no key
 };
-inline constexpr std::size_t kTopicCount = 5;
+inline constexpr std::size_t kTopicCount = 4;
 
 inline constexpr std::string_view kAgentStateTopic = "skein/agent_state";
 inline constexpr std::string_view kRadarTrackTopic = "skein/radar_track";
 inline constexpr std::string_view kGroupDecisionTopic = "skein/group_decision";
 inline constexpr std::string_view kEventTopic = "skein/event";
-inline constexpr std::string_view kControlTopic = "skein/control";
 
 // Participant profiles of transport/qos/skein_profiles.xml.
 inline constexpr std::string_view kParticipantProfile = "skein_participant";  // UDPv4
@@ -45,7 +43,6 @@ inline constexpr std::array<TopicNames, kTopicCount> kTopicNames{{
     {kRadarTrackTopic, "skein_radar_track_writer", "skein_radar_track_reader"},
     {kGroupDecisionTopic, "skein_group_decision_writer", "skein_group_decision_reader"},
     {kEventTopic, "skein_event_writer", "skein_event_reader"},
-    {kControlTopic, "skein_control_writer", "skein_control_reader"},
 }};
 }  // namespace detail
 
@@ -53,6 +50,9 @@ inline constexpr std::array<TopicNames, kTopicCount> kTopicNames{{
 constexpr std::string_view topic_name(TopicId id) {
   return detail::kTopicNames[static_cast<std::size_t>(id)].topic;
 }
+// "agent_state", ...: the name without "skein/" (the receive gate's counts and logs).
+constexpr std::string_view short_name(TopicId id) { return topic_name(id).substr(6); }
+
 // Data writer profile of a topic in skein_profiles.xml: "skein_agent_state_writer", ...
 constexpr std::string_view writer_profile(TopicId id) {
   return detail::kTopicNames[static_cast<std::size_t>(id)].writer_profile;

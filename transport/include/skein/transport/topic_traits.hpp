@@ -6,8 +6,6 @@
 
 #include "skein/msg/AgentState.h"
 #include "skein/msg/AgentStatePubSubTypes.h"
-#include "skein/msg/Control.h"
-#include "skein/msg/ControlPubSubTypes.h"
 #include "skein/msg/Event.h"
 #include "skein/msg/EventPubSubTypes.h"
 #include "skein/msg/GroupDecision.h"
@@ -19,7 +17,7 @@
 namespace skein::transport {
 
 template <class Msg>
-struct TopicTraits;  // specialised for the five wire types below only
+struct TopicTraits;  // specialised for the four wire types below only
 
 template <>
 struct TopicTraits<msg::AgentState> {
@@ -51,14 +49,6 @@ struct TopicTraits<msg::Event> {
   static constexpr TopicId kTopic = TopicId::kEvent;
   static constexpr bool kKeyed = false;
   static std::optional<std::uint32_t> key(const msg::Event& /*m*/) { return std::nullopt; }
-};
-
-template <>
-struct TopicTraits<msg::Control> {
-  using PubSubType = msg::ControlPubSubType;
-  static constexpr TopicId kTopic = TopicId::kControl;
-  static constexpr bool kKeyed = false;
-  static std::optional<std::uint32_t> key(const msg::Control& /*m*/) { return std::nullopt; }
 };
 
 }  // namespace skein::transport

@@ -1,9 +1,9 @@
 // The cross-check of the replicated group table against the leaders' GroupDecisions.
-#include "skein/agent/decision_check.hpp"
+#include "skein/membership/decision_check.hpp"
 
 #include <gtest/gtest.h>
 
-namespace skein::agent {
+namespace skein::membership {
 namespace {
 
 guidance::Group group(guidance::GroupId id, guidance::AgentId leader,
@@ -78,4 +78,4 @@ TEST(DecisionCheck, ComparesWithTheTableAtTheDecisionsTick) {
 }
 
 }  // namespace
-}  // namespace skein::agent
+}  // namespace skein::membership

@@ -1,6 +1,6 @@
-#include "skein/agent/peer_watch.hpp"
+#include "skein/membership/peer_watch.hpp"
 
-namespace skein::agent {
+namespace skein::membership {
 
 PeerWatch::PeerWatch(const std::vector<guidance::AgentId>& ids) : live_(ids.begin(), ids.end()) {
   for (guidance::AgentId id : ids) {
@@ -47,4 +47,4 @@ std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,
   return std::nullopt;  // a writer we never accepted a sample from, or a dead predecessor
 }
 
-}  // namespace skein::agent
+}  // namespace skein::membership

@@ -18,7 +18,7 @@
 
 #include "skein/guidance/types.hpp"
 
-namespace skein::agent {
+namespace skein::membership {
 
 struct Loss {
   guidance::AgentId id = guidance::kNoAgent;
@@ -61,4 +61,4 @@ class PeerWatch {
   std::vector<Loss> losses_;
 };
 
-}  // namespace skein::agent
+}  // namespace skein::membership

@@ -20,13 +20,13 @@ TEST(Percentiles, NearestRank) {
   EXPECT_EQ(percentiles({7.0}).p99, 7.0);
 }
 
-SampleTiming sample(guidance::AgentId id, std::uint64_t tick, std::int64_t publish_ns,
-                    std::vector<std::uint32_t> ages) {
-  SampleTiming s;
-  s.agent = id;
+membership::PeerState sample(guidance::AgentId id, std::uint64_t tick, std::int64_t publish_ns,
+                             std::vector<std::uint32_t> ages) {
+  membership::PeerState s;
+  s.id = id;
   s.tick = tick;
   s.publish_ns = publish_ns;
-  s.state_age_us = std::move(ages);
+  s.timing.state_age_us = std::move(ages);
   return s;
 }
 
@@ -35,12 +35,13 @@ TEST(TimingReport, AgesMissedDeadlinesAndPace) {
   // Two agents, ticks 1..101, one sample every 4 ms after the first tick at t = 1.5 s.
   for (std::uint64_t k = 1; k <= 101; ++k) {
     for (guidance::AgentId id : {1U, 2U}) {
-      SampleTiming s = sample(id, k, 1'500'000'000 + static_cast<std::int64_t>(k - 1) * 4'000'000,
-                              {static_cast<std::uint32_t>(1000 * id)});
-      s.track_age_us = 500;
-      s.deadline_missed = id == 2 && k == 50;
-      s.stale_states = k == 7 ? 1 : 0;
-      s.decision_mismatches = id == 1 && k > 60 ? 2 : 0;
+      membership::PeerState s =
+          sample(id, k, 1'500'000'000 + static_cast<std::int64_t>(k - 1) * 4'000'000,
+                 {static_cast<std::uint32_t>(1000 * id)});
+      s.timing.track_age_us = 500;
+      s.timing.deadline_missed = id == 2 && k == 50;
+      s.timing.stale_states = k == 7 ? 1 : 0;
+      s.timing.decision_mismatches = id == 1 && k > 60 ? 2 : 0;
       r.add(s);
     }
   }

@@ -1,10 +1,10 @@
 // Who is alive: losses from liveliness events, told apart from a restarted agent's dead
 // predecessor and from an agent that finished its run.
-#include "skein/agent/peer_watch.hpp"
+#include "skein/membership/peer_watch.hpp"
 
 #include <gtest/gtest.h>
 
-namespace skein::agent {
+namespace skein::membership {
 namespace {
 
 TEST(PeerWatch, TheCurrentWritersExpiryIsALoss) {
@@ -42,4 +42,4 @@ TEST(PeerWatch, AFinishedAgentIsNeverLost) {
 }
 
 }  // namespace
-}  // namespace skein::agent
+}  // namespace skein::membership

@@ -1,9 +1,9 @@
-#include "skein/agent/decision_check.hpp"
+#include "skein/membership/decision_check.hpp"
 
 #include <iterator>
 #include <set>
 
-namespace skein::agent {
+namespace skein::membership {
 
 bool DecisionKey::operator==(const DecisionKey& o) const {
   return id == o.id && epoch == o.epoch && leader == o.leader && members == o.members &&
@@ -98,4 +98,4 @@ DecisionCheck::Verdict DecisionCheck::check(std::uint64_t k, const DecisionKey& 
   return Verdict::kAgree;
 }
 
-}  // namespace skein::agent
+}  // namespace skein::membership

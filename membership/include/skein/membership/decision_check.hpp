@@ -15,7 +15,7 @@
 
 #include "skein/guidance/group.hpp"
 
-namespace skein::agent {
+namespace skein::membership {
 
 // The fields of a group decision that every agent must agree on.
 struct DecisionKey {
@@ -57,4 +57,4 @@ class DecisionCheck {
   std::uint32_t mismatches_ = 0;
 };
 
-}  // namespace skein::agent
+}  // namespace skein::membership

@@ -1,10 +1,15 @@
-// IDL ⇄ core conversions, through CDR and back, with no network: every double bit-exact.
-#include "skein/transport/convert.hpp"
+// The wire mapping, through CDR and back, with no network: every double bit-exact; and the
+// real-number field lists checked against the .idl files.
+#include "skein/transport/wire.hpp"
 
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <limits>
+#include <regex>
+#include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -29,18 +34,18 @@ bool same_bits(double a, double b) {
 
 #define EXPECT_BITS(a, b) EXPECT_TRUE(same_bits((a), (b))) << #a << " = " << (a) << " vs " << (b)
 
-AgentStateValues sample_agent_state() {
-  AgentStateValues v;
+membership::PeerState sample_peer_state() {
+  membership::PeerState v;
+  v.id = 7;
   v.tick = 123456789012ULL;
   v.t = kA * 1000.0;
-  v.scenario_hash = 0xfedcba9876543210ULL;
   v.incarnation = 0x0123456789abcdefULL;
-  v.snapshot.id = 7;
-  v.snapshot.state.p_W = Eigen::Vector3d(kA, -kB, kSub);
-  v.snapshot.state.V = 19.999999999999996;
-  v.snapshot.state.gamma = kNegZero;
-  v.snapshot.state.psi = -kPi;
-  v.snapshot.arrived = true;
+  v.state.p_W = Eigen::Vector3d(kA, -kB, kSub);
+  v.state.V = 19.999999999999996;
+  v.state.gamma = kNegZero;
+  v.state.psi = -kPi;
+  v.arrived = true;
+  v.final = true;
   v.command.V_c = kB * 20.0;
   v.command.gamma_c = 1e-17;
   v.command.psi_c = std::nextafter(kPi, 0.0);
@@ -50,27 +55,45 @@ AgentStateValues sample_agent_state() {
   v.leader = 2;
   v.group_epoch = 4;
   v.zeta = true;
+  v.event_count = 6;
   v.dg.obstacle = 2;
   v.dg.omega_left = 0.123456789012345678;
   v.dg.omega_right = -kBig * 1e-300;
   v.dg.valid = true;
-  v.publish_time_ns = 1734080000123456789LL;
+  v.publish_ns = 1734080000123456789LL;
+  v.timing.state_age_us = {1, 2, 4000000000U};
+  v.timing.track_age_us = 17;
+  v.timing.stale_states = 2;
+  v.timing.lateness_us = -5;
+  v.timing.deadline_missed = true;
+  v.timing.decision_mismatches = 9;
+  v.gate_rejects = {0, 3, 0, 0, 1};
+  v.rejoin_request = true;
+  v.rejoin_agent = 4;
+  v.rejoin_tick = 77;
+  v.rejoin_group = 8;
+  v.rejoin_state.p_W = Eigen::Vector3d(-kA, kB, 100.0);
+  v.rejoin_state.V = 18.000000000000004;
+  v.rejoin_state.gamma = 1e-300;
+  v.rejoin_state.psi = kPi;
+  v.rejoin_arrived = true;
   return v;
 }
 
-void expect_equal(const AgentStateValues& a, const AgentStateValues& b) {
+void expect_equal(const membership::PeerState& a, const membership::PeerState& b) {
+  EXPECT_EQ(a.id, b.id);
   EXPECT_EQ(a.tick, b.tick);
   EXPECT_BITS(a.t, b.t);
-  EXPECT_EQ(a.scenario_hash, b.scenario_hash);
   EXPECT_EQ(a.incarnation, b.incarnation);
-  EXPECT_EQ(a.snapshot.id, b.snapshot.id);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_BITS(a.snapshot.state.p_W[i], b.snapshot.state.p_W[i]);
+    EXPECT_BITS(a.state.p_W[i], b.state.p_W[i]);
+    EXPECT_BITS(a.rejoin_state.p_W[i], b.rejoin_state.p_W[i]);
   }
-  EXPECT_BITS(a.snapshot.state.V, b.snapshot.state.V);
-  EXPECT_BITS(a.snapshot.state.gamma, b.snapshot.state.gamma);
-  EXPECT_BITS(a.snapshot.state.psi, b.snapshot.state.psi);
-  EXPECT_EQ(a.snapshot.arrived, b.snapshot.arrived);
+  EXPECT_BITS(a.state.V, b.state.V);
+  EXPECT_BITS(a.state.gamma, b.state.gamma);
+  EXPECT_BITS(a.state.psi, b.state.psi);
+  EXPECT_EQ(a.arrived, b.arrived);
+  EXPECT_EQ(a.final, b.final);
   EXPECT_BITS(a.command.V_c, b.command.V_c);
   EXPECT_BITS(a.command.gamma_c, b.command.gamma_c);
   EXPECT_BITS(a.command.psi_c, b.command.psi_c);
@@ -80,11 +103,27 @@ void expect_equal(const AgentStateValues& a, const AgentStateValues& b) {
   EXPECT_EQ(a.leader, b.leader);
   EXPECT_EQ(a.group_epoch, b.group_epoch);
   EXPECT_EQ(a.zeta, b.zeta);
+  EXPECT_EQ(a.event_count, b.event_count);
   EXPECT_EQ(a.dg.obstacle, b.dg.obstacle);
   EXPECT_EQ(a.dg.valid, b.dg.valid);
   EXPECT_BITS(a.dg.omega_left, b.dg.omega_left);
   EXPECT_BITS(a.dg.omega_right, b.dg.omega_right);
-  EXPECT_EQ(a.publish_time_ns, b.publish_time_ns);
+  EXPECT_EQ(a.publish_ns, b.publish_ns);
+  EXPECT_EQ(a.timing.state_age_us, b.timing.state_age_us);
+  EXPECT_EQ(a.timing.track_age_us, b.timing.track_age_us);
+  EXPECT_EQ(a.timing.stale_states, b.timing.stale_states);
+  EXPECT_EQ(a.timing.lateness_us, b.timing.lateness_us);
+  EXPECT_EQ(a.timing.deadline_missed, b.timing.deadline_missed);
+  EXPECT_EQ(a.timing.decision_mismatches, b.timing.decision_mismatches);
+  EXPECT_EQ(a.gate_rejects, b.gate_rejects);
+  EXPECT_EQ(a.rejoin_request, b.rejoin_request);
+  EXPECT_EQ(a.rejoin_agent, b.rejoin_agent);
+  EXPECT_EQ(a.rejoin_tick, b.rejoin_tick);
+  EXPECT_EQ(a.rejoin_group, b.rejoin_group);
+  EXPECT_BITS(a.rejoin_state.V, b.rejoin_state.V);
+  EXPECT_BITS(a.rejoin_state.gamma, b.rejoin_state.gamma);
+  EXPECT_BITS(a.rejoin_state.psi, b.rejoin_state.psi);
+  EXPECT_EQ(a.rejoin_arrived, b.rejoin_arrived);
 }
 
 TEST(ScenarioHash, GivenSixteenHexDigitsWhenParsedAndFormattedThenRoundTrips) {
@@ -103,28 +142,37 @@ TEST(ScenarioHash, GivenMalformedTextWhenParsedThenNullopt) {
   EXPECT_FALSE(parse_scenario_hash("0x23456789abcdef"));
 }
 
-TEST(AgentStateConvert, GivenValuesWhenSentThroughCdrThenEveryFieldIsBitExact) {
-  const AgentStateValues in = sample_agent_state();
-  const msg::AgentState m = to_msg(in);
+TEST(AgentStateWire, GivenEveryFieldSetWhenSentThroughCdrThenEveryFieldIsBitExact) {
+  const membership::PeerState in = sample_peer_state();
+  const msg::AgentState m = to_msg(in, 0xfedcba9876543210ULL);
   EXPECT_EQ(m.version(), msg::AGENT_STATE_VERSION);
   EXPECT_EQ(m.agent_id(), 7U);
+  EXPECT_EQ(m.scenario_hash(), 0xfedcba9876543210ULL);
   const std::optional<msg::AgentState> wire = cdr_roundtrip(m);
   ASSERT_TRUE(wire.has_value());
   EXPECT_TRUE(*wire == m);
-  const AgentStateValues out = from_msg(*wire);
-  EXPECT_TRUE(out.snapshot.alive);
-  expect_equal(in, out);
+  expect_equal(in, from_msg(*wire));
+  // And the other way: a message mapped in and out again is the same message (a wire field that
+  // the mapping forgot would come back at its default).
+  EXPECT_TRUE(to_msg(from_msg(*wire), 0xfedcba9876543210ULL) == m);
 }
 
-TEST(AgentStateConvert, GivenInvalidDgCommandsWhenConvertedThenWireCarriesNoObstacleAndNoNaN) {
-  AgentStateValues in = sample_agent_state();
+TEST(AgentStateWire, GivenInvalidDgCommandsWhenConvertedThenWireCarriesNoObstacleAndNoNaN) {
+  membership::PeerState in = sample_peer_state();
   in.dg.valid = false;
   in.dg.omega_left = std::numeric_limits<double>::quiet_NaN();
-  const msg::AgentState m = to_msg(in);
+  const msg::AgentState m = to_msg(in, 1);
   EXPECT_EQ(m.dg_obstacle_id(), guidance::kNoObstacle);
   EXPECT_EQ(m.dg_omega_left_radps(), 0.0);
   EXPECT_EQ(m.dg_omega_right_radps(), 0.0);
   EXPECT_FALSE(from_msg(m).dg.valid);
+}
+
+TEST(AgentStateWire, GivenMoreAgesThanTheBoundWhenConvertedThenCut) {
+  membership::PeerState in = sample_peer_state();
+  in.timing.state_age_us.assign(msg::AGENT_STATE_MAX_PEERS + 3, 5);
+  EXPECT_EQ(to_msg(in, 1).state_age_us().size(), msg::AGENT_STATE_MAX_PEERS);
+  EXPECT_TRUE(cdr_roundtrip(to_msg(in, 1)).has_value());
 }
 
 TEST(RadarTrackConvert, GivenAFrameOfTwoAgentsWhenSentThroughCdrThenBitExact) {
@@ -248,12 +296,10 @@ TEST(GroupDecisionConvert, GivenTooManyMembersWhenConvertedThenFalse) {
   EXPECT_EQ(m.members().size(), msg::GROUP_DECISION_MAX_MEMBERS);
 }
 
-TEST(EventConvert, GivenEventWhenSentThroughCdrThenRoundTrips) {
-  EventValues in;
+TEST(EventWire, GivenEventWhenSentThroughCdrThenRoundTrips) {
+  sim::EventRecord in;
   in.tick = 9;
   in.t = kA;
-  in.scenario_hash = 5;
-  in.source = "supervisor";
   in.type = "member_lost";
   in.group = 2;
   in.agent = 4;
@@ -267,63 +313,118 @@ TEST(EventConvert, GivenEventWhenSentThroughCdrThenRoundTrips) {
   in.parent = 1;
   in.detail = "lease expired";
   msg::Event m;
-  ASSERT_TRUE(to_msg(in, m));
+  ASSERT_TRUE(to_msg(in, 5, "supervisor", 17, m));
   const std::optional<msg::Event> wire = cdr_roundtrip(m);
   ASSERT_TRUE(wire.has_value());
-  const EventValues out = from_msg(*wire);
+  EXPECT_EQ(wire->source().to_string(), "supervisor");
+  EXPECT_EQ(wire->scenario_hash(), 5U);
+  std::uint32_t index = 0;
+  const sim::EventRecord out = from_msg(*wire, &index);
+  EXPECT_EQ(index, 17U);
   EXPECT_EQ(out.tick, 9U);
   EXPECT_BITS(out.t, in.t);
-  EXPECT_EQ(out.source, in.source);
   EXPECT_EQ(out.type, in.type);
   EXPECT_EQ(out.group, 2U);
   EXPECT_EQ(out.agent, 4U);
+  EXPECT_EQ(out.leader, 2U);
   EXPECT_EQ(out.members, in.members);
   EXPECT_EQ(out.side, -1);
   EXPECT_EQ(out.plane, "vertical");
+  EXPECT_EQ(out.commanding, 6U);
   EXPECT_BITS(out.omega_c, in.omega_c);  // NaN payload kept
   EXPECT_BITS(out.omega_lim, in.omega_lim);
   EXPECT_EQ(out.parent, 1U);
   EXPECT_EQ(out.detail, in.detail);
+  // And back: the same message (compared with a finite omega_c: NaN equals nothing).
+  msg::Event again;
+  ASSERT_TRUE(to_msg(out, 5, "supervisor", index, again));
+  again.omega_c_radps(1.5);
+  msg::Event expected = *wire;
+  expected.omega_c_radps(1.5);
+  EXPECT_TRUE(again == expected);
 }
 
-TEST(EventConvert, GivenTooLongStringsWhenConvertedThenFalseAndCutWithoutAStaleTail) {
-  EventValues in;
-  in.source = std::string(40, 's');
+TEST(EventWire, GivenTooLongStringsWhenConvertedThenFalseAndCutWithoutAStaleTail) {
+  sim::EventRecord in;
   in.detail = std::string(300, 'd');
   msg::Event m;
-  EXPECT_FALSE(to_msg(in, m));
+  EXPECT_FALSE(to_msg(in, 0, std::string(40, 's'), 0, m));
   EXPECT_EQ(m.source().to_string(), std::string(32, 's'));
   EXPECT_EQ(m.detail().to_string(), std::string(256, 'd'));
   // A shorter string into the same message must not keep the longer one's tail.
-  in.source = "radar";
   in.detail = "ok";
-  EXPECT_TRUE(to_msg(in, m));
+  EXPECT_TRUE(to_msg(in, 0, "radar", 0, m));
   EXPECT_EQ(m.source().to_string(), "radar");
   EXPECT_EQ(cdr_roundtrip(m)->detail().to_string(), "ok");
 }
 
-TEST(ControlConvert, GivenControlWhenSentThroughCdrThenRoundTrips) {
-  ControlValues in;
-  in.command = ControlCommand::kStop;
-  in.start_epoch_ns = 1734080000000000000LL;
-  in.scenario_hash = 0xdeadbeefULL;
-  in.mode = RunMode::kRealtime;
-  in.rate_hz = 100.00000000000001;
-  in.speedup = kA;
-  const std::optional<msg::Control> wire = cdr_roundtrip(to_msg(in));
-  ASSERT_TRUE(wire.has_value());
-  const std::optional<ControlValues> out = from_msg(*wire);
-  ASSERT_TRUE(out.has_value());
-  EXPECT_EQ(out->command, ControlCommand::kStop);
-  EXPECT_EQ(out->start_epoch_ns, in.start_epoch_ns);
-  EXPECT_EQ(out->scenario_hash, in.scenario_hash);
-  EXPECT_EQ(out->mode, RunMode::kRealtime);
-  EXPECT_BITS(out->rate_hz, in.rate_hz);
-  EXPECT_BITS(out->speedup, in.speedup);
+// ---- the real-number field lists against the .idl files ---------------------------------------
 
-  msg::Control bad = to_msg(in);
-  bad.command(7);
-  EXPECT_FALSE(from_msg(bad).has_value());
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The double fields of `struct name { ... };` in IDL text, in order.
+std::vector<std::string> idl_doubles(const std::string& idl, const std::string& name) {
+  const std::size_t at = idl.find("struct " + name + " {");
+  if (at == std::string::npos) {
+    return {};
+  }
+  const std::string body = idl.substr(at, idl.find("};", at) - at);
+  std::vector<std::string> out;
+  const std::regex field(R"(\bdouble\s+(\w+)\s*;)");
+  for (auto it = std::sregex_iterator(body.begin(), body.end(), field);
+       it != std::sregex_iterator(); ++it) {
+    out.push_back((*it)[1]);
+  }
+  return out;
+}
+
+template <class Msg>
+std::vector<std::string> listed() {
+  std::vector<std::string> out;
+  for (const RealField<Msg>& f : real_fields<Msg>()) {
+    out.emplace_back(f.name);
+  }
+  return out;
+}
+
+std::string idl(const std::string& file) {
+  return read_text(std::string(SKEIN_IDL_DIR) + "/" + file);
+}
+
+TEST(RealFields, ListEveryDoubleFieldOfEveryWireTypeInIdlOrder) {
+  EXPECT_EQ(listed<msg::AgentState>(), idl_doubles(idl("AgentState.idl"), "AgentState"));
+  EXPECT_EQ(listed<msg::ObstacleTrackMsg>(),
+            idl_doubles(idl("RadarTrack.idl"), "ObstacleTrackMsg"));
+  EXPECT_EQ(listed<msg::RadarTrack>(), idl_doubles(idl("RadarTrack.idl"), "RadarTrack"));
+  EXPECT_EQ(listed<msg::GroupDecision>(), idl_doubles(idl("GroupDecision.idl"), "GroupDecision"));
+  EXPECT_EQ(listed<msg::Event>(), idl_doubles(idl("Event.idl"), "Event"));
+  EXPECT_EQ(idl_doubles(idl("AgentState.idl"), "AgentState").size(), 19U);  // the parse works
+}
+
+TEST(RealFields, ANewDoubleFieldInTheIdlIsCaught) {
+  // The fixture: AgentState.idl with one more real number. The list no longer matches it.
+  std::string text = idl("AgentState.idl");
+  const std::size_t at = text.find("  boolean rejoin_arrived;");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "  double wind_mps;  // a new field\n");
+  const std::vector<std::string> doubles = idl_doubles(text, "AgentState");
+  EXPECT_NE(listed<msg::AgentState>(), doubles);
+  EXPECT_EQ(doubles[doubles.size() - 1], "wind_mps");
+}
+
+TEST(RealFields, GettersAndSettersReachTheNamedField) {
+  msg::AgentState m;
+  for (const RealField<msg::AgentState>& f : real_fields<msg::AgentState>()) {
+    f.set(m, 0.25);
+    EXPECT_EQ(f.get(m), 0.25) << f.name;
+  }
+  EXPECT_EQ(m.rejoin_psi_rad(), 0.25);
+  EXPECT_EQ(m.x_m(), 0.25);
 }
 
 }  // namespace

@@ -1,0 +1,41 @@
+// The options every distributed role shares (agent, radar, supervisor, run, faults, inject):
+// how they are parsed, and how the launcher passes them on to the processes it starts. Both
+// directions live here, so that a new option cannot be parsed and then forgotten on the way to
+// a child. Each option also reads an environment variable (SKEIN_DOMAIN, ...) when it is not
+// given on the command line: that is how a container is configured (docker/entrypoint.sh).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace skein::app {
+
+enum class TimeMode { kLockstep, kRealtime };
+const char* to_string(TimeMode m);
+
+struct CommonOptions {
+  std::string scenario_path;
+  std::vector<std::string> sets;  // --set overrides
+  TimeMode mode = TimeMode::kLockstep;
+  double rate_hz = 0.0;          // > 0: step at this rate (sets time.dt_s = 1/rate for everyone)
+  double speedup = 1.0;          // real time: wall clock runs this many times faster than sim time
+  std::int64_t start_at_ns = 0;  // real time: tick 0 at this CLOCK_REALTIME instant; 0: agreed
+  int domain_id = 0;
+  bool loopback = false;            // the loopback-only participant profile (tests)
+  bool shm = false;                 // shared memory as well as UDP (the *_shm profiles)
+  double startup_timeout_s = 30.0;  // discovery wait before tick 0
+  double stall_timeout_s = 20.0;    // a lockstep tick that waits longer is an error
+};
+
+// Adds the shared options to a subcommand; the scenario is positional for run and faults,
+// --scenario for the roles.
+void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional);
+// The arguments that make add_common_options parse o again (--scenario form), for a child.
+std::vector<std::string> to_args(const CommonOptions& o);
+
+}  // namespace skein::app

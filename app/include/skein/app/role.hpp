@@ -1,0 +1,199 @@
+// The skeleton every Skein process is built on (agent, radar, supervisor): the scenario it flies,
+// its DDS participant, and its one receive path. Thin wiring only: the decisions live in the
+// DDS-free *_core libraries of the roles.
+//
+//   Inbox      the readers of a role, one wake signal, the receive gate (every sample passes it
+//              before anything else sees it) and who of the swarm is alive (PeerWatch; the radar's
+//              liveliness). pump() is the drain → gate → liveness step of every loop.
+//   LiveWriter a writer that renews its liveliness while its role waits (keep_alive()).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "skein/app/options.hpp"
+#include "skein/membership/peer_state.hpp"
+#include "skein/membership/peer_watch.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/transport/participant.hpp"
+#include "skein/transport/receive_gate.hpp"
+#include "skein/transport/wire.hpp"
+
+namespace skein::app {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0);
+std::int64_t realtime_ns();  // CLOCK_REALTIME [ns]: the common clock of the swarm
+std::uint64_t random_incarnation();
+std::string number_text(double x);  // shortest text of a number ("0.5", "2")
+
+// The resolved scenario, its hash as text and as the number on the wire.
+struct LoadedScenario {
+  scenario::Scenario s;
+  std::string hash_text;
+  std::uint64_t hash = 0;
+};
+// Throws std::invalid_argument for bad options, scenario::ScenarioError for a bad scenario.
+LoadedScenario load(const CommonOptions& o);
+
+// The participant of a role: the profile the options ask for, with the scenario's lease on
+// every endpoint with liveliness (without a scenario: the profiles' lease).
+transport::Participant make_participant(const CommonOptions& o, const LoadedScenario& ls,
+                                        const std::string& role, std::uint32_t id);
+transport::Participant make_participant(const CommonOptions& o, const std::string& role,
+                                        std::uint32_t id);
+transport::GateConfig gate_config(const LoadedScenario& ls);
+std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s);
+
+// Keyed readers keep this many instances beyond the swarm, so that samples with unknown agent
+// ids reach the receive gate (and are rejected and counted there) instead of being dropped
+// silently by DDS resource limits.
+inline constexpr std::size_t kUnknownInstanceHeadroom = 8;
+
+// GroupDecision instances a writer or reader keeps (group ids over a run, splits included).
+inline constexpr std::size_t kGroupInstances = 64;
+
+// Logs a rejected sample on stderr: "<role>: rejected <topic> (<reason>, n so far): message".
+transport::RejectLog reject_logger(const std::string& who);
+
+// What the agent_state reader reported beside its samples, counted (for diagnosing a stall).
+struct ReaderTally {
+  int writers_matched = 0;  // current count, from the last match event
+  int samples_lost = 0;     // total, from the last kSampleLost
+  int samples_rejected = 0;
+  int incompatible_qos = 0;
+  void count(const transport::ReaderEvent& e);
+  std::string describe() const;  // "5 writers matched, 0 samples lost, 0 rejected, 0 bad QoS"
+};
+
+// Writes m, retrying while the writer's history is full of samples a slow reliable reader
+// (typically the supervisor) has not acknowledged yet: lockstep samples must never be lost, so a
+// slow reader slows the writer down instead. false after timeout_s.
+template <class Msg>
+bool write_reliably(transport::Writer<Msg>& w, const Msg& m, double timeout_s) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(timeout_s));
+  while (!w.write(m)) {
+    if (Clock::now() > deadline) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// A writer whose role renews its liveliness while it waits: MANUAL_BY_TOPIC liveliness is
+// renewed by every write, and a lockstep swarm waiting for a lost peer writes nothing for up to
+// a lease. DataWriter::assert_liveliness() alone did not renew it across processes here (peers
+// waiting for a killed agent were declared lost with it in 3 of 15 runs), so keep_alive() writes
+// the last sample again: a duplicate every reader ignores (same sender, same tick).
+template <class Msg>
+class LiveWriter {
+ public:
+  LiveWriter(transport::Writer<Msg> w, double lease_s) : w_(std::move(w)), lease_s_(lease_s) {}
+  // write_reliably, remembered for keep_alive().
+  bool write(const Msg& m, double timeout_s) {
+    last_ = m;
+    last_write_ = Clock::now();
+    return write_reliably(w_, m, timeout_s);
+  }
+  // Writes the last sample again when a quarter of the lease passed since the last write.
+  void keep_alive() {
+    if (last_ && Clock::now() - last_write_ > std::chrono::duration<double>(lease_s_ / 4.0)) {
+      rewrite();
+    }
+  }
+  void rewrite() {
+    if (last_) {
+      w_.write(*last_);
+      last_write_ = Clock::now();
+    }
+  }
+  std::optional<Msg>& last() { return last_; }
+  transport::Writer<Msg>& writer() { return w_; }
+
+ private:
+  transport::Writer<Msg> w_;
+  double lease_s_;
+  std::optional<Msg> last_;
+  Clock::time_point last_write_ = Clock::now();
+};
+
+class Inbox {
+ public:
+  struct Topics {
+    bool tracks = false;     // skein/radar_track (and the radar's liveliness)
+    bool decisions = false;  // skein/group_decision
+    bool events = false;     // skein/event
+  };
+  Inbox(const transport::Participant& part, const LoadedScenario& ls, const std::string& who,
+        Topics topics);
+
+  // What one pump() brought.
+  struct Pumped {
+    transport::Released released;  // validated samples that are due, per topic
+    // Accepted agent states that are not rejoin requests, in arrival order (id, tick).
+    std::vector<std::pair<guidance::AgentId, std::uint64_t>> heard;
+    std::vector<membership::Loss> losses;  // agents whose state writer went silent for a lease
+    bool radar_changed = false;            // radar_live() changed
+    // Samples drained, valid or not, of every topic but radar_track (the radar writes its last
+    // frame again while it waits: that is no sign of the swarm's progress).
+    std::size_t received = 0;
+  };
+  // Drains every reader through the gate at the receiver's tick; feeds the PeerWatch with the
+  // accepted states and the readers' liveliness events. The result is valid until the next call.
+  const Pumped& pump(std::uint64_t tick);
+
+  // Sleeps until `samples` samples or any status event came since generation seen (remember
+  // generation() before pump()), or timeout.
+  std::uint64_t generation() const { return wake_->generation(); }
+  void wait(std::uint64_t seen, std::chrono::milliseconds timeout, std::uint64_t samples = 1) {
+    wake_->wait_for_change(seen, timeout, samples);
+  }
+  // Waits (for the participant's discovery) until ready() or timeout_s; false on timeout.
+  template <class Ready>
+  bool wait_until(double timeout_s, Ready ready) {
+    const Clock::time_point t0 = Clock::now();
+    for (;;) {
+      const std::uint64_t gen = generation();
+      if (ready()) {
+        return true;
+      }
+      if (seconds_since(t0) > timeout_s) {
+        return false;
+      }
+      wait(gen, std::chrono::milliseconds(20));
+    }
+  }
+
+  membership::PeerWatch& watch() { return watch_; }
+  const membership::PeerWatch& watch() const { return watch_; }
+  bool radar_live() const { return radar_live_; }
+  const transport::ReceiveGate& gate() const { return gate_; }
+  const ReaderTally& tally() const { return tally_; }
+  int states_matched() const { return states_.matched(); }
+  int tracks_matched() const { return tracks_ ? tracks_->matched() : 0; }
+
+ private:
+  Clock::time_point t_start_ = Clock::now();
+  std::shared_ptr<transport::WakeSignal> wake_;
+  transport::Reader<msg::AgentState> states_;
+  std::optional<transport::Reader<msg::RadarTrack>> tracks_;
+  std::optional<transport::Reader<msg::GroupDecision>> decisions_;
+  std::optional<transport::Reader<msg::Event>> events_;
+  transport::ReceiveGate gate_;
+  membership::PeerWatch watch_;
+  ReaderTally tally_;
+  bool radar_live_ = true;
+  Pumped pumped_;
+  std::vector<transport::Sample<msg::AgentState>> state_samples_;
+  std::vector<transport::Sample<msg::RadarTrack>> track_samples_;
+  std::vector<transport::Sample<msg::GroupDecision>> decision_samples_;
+  std::vector<transport::Sample<msg::Event>> event_samples_;
+  std::vector<transport::ReaderEvent> reader_events_;
+};
+
+}  // namespace skein::app

@@ -1,0 +1,91 @@
+#include "skein/app/options.hpp"
+
+#include <cstdio>
+#include <map>
+
+#include <CLI/CLI.hpp>
+
+namespace skein::app {
+
+namespace {
+
+std::string exact(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+}  // namespace
+
+const char* to_string(TimeMode m) { return m == TimeMode::kRealtime ? "realtime" : "lockstep"; }
+
+void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional) {
+  (scenario_positional ? c.add_option("scenario", o.scenario_path, "Scenario YAML file")
+                       : c.add_option("--scenario", o.scenario_path, "Scenario YAML file"))
+      ->required()
+      ->envname("SKEIN_SCENARIO");
+  c.add_option("--set", o.sets,
+               "Override a scenario key (every process must get the same); SKEIN_SET: several, "
+               "separated by ';'")
+      ->delimiter(';')
+      ->envname("SKEIN_SET");
+  c.add_option("--domain", o.domain_id, "DDS domain id")
+      ->check(CLI::Range(0, 101))
+      ->envname("SKEIN_DOMAIN");
+  c.add_flag("--loopback", o.loopback, "Loopback-only transport profile (tests)")
+      ->envname("SKEIN_LOOPBACK");
+  c.add_flag("--shm", o.shm,
+             "Shared memory as well as UDP: faster on one host, but a SIGKILLed process stalls "
+             "its peers' writes (runs without faults only)");
+  c.add_option("--startup-timeout", o.startup_timeout_s, "Discovery wait before tick 0 [s] (> 0)");
+  c.add_option("--stall-timeout", o.stall_timeout_s,
+               "Longest wait for one lockstep tick [s] (> 0)");
+  c.add_option("--mode", o.mode,
+               "Time mode: lockstep (deterministic, equals skein sim) or realtime (own clock, "
+               "newest data)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, TimeMode>{{"lockstep", TimeMode::kLockstep},
+                                          {"realtime", TimeMode::kRealtime}},
+          CLI::ignore_case))
+      ->envname("SKEIN_MODE");
+  c.add_option("--rate", o.rate_hz,
+               "Step rate [Hz]: sets time.dt_s = 1/rate for every process (default: the "
+               "scenario's dt)")
+      ->check(CLI::Range(10.0, 1000.0))
+      ->envname("SKEIN_RATE");
+  c.add_option("--speedup", o.speedup,
+               "Real time: wall clock this many times faster than simulated time")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->envname("SKEIN_SPEEDUP");
+  c.add_option("--start-at-ns", o.start_at_ns,
+               "Real time: tick 0 at this CLOCK_REALTIME instant [ns since the Unix epoch] "
+               "(default: agreed by the agents at start)");
+}
+
+std::vector<std::string> to_args(const CommonOptions& o) {
+  std::vector<std::string> a{"--scenario", o.scenario_path, "--domain",
+                             std::to_string(o.domain_id)};
+  if (o.loopback) {
+    a.emplace_back("--loopback");
+  }
+  if (o.shm) {
+    a.emplace_back("--shm");
+  }
+  a.insert(a.end(), {"--startup-timeout", exact(o.startup_timeout_s), "--stall-timeout",
+                     exact(o.stall_timeout_s), "--mode", to_string(o.mode)});
+  if (o.rate_hz > 0.0) {
+    a.insert(a.end(), {"--rate", exact(o.rate_hz)});
+  }
+  if (o.mode == TimeMode::kRealtime) {
+    a.insert(a.end(), {"--speedup", exact(o.speedup)});
+    if (o.start_at_ns > 0) {
+      a.insert(a.end(), {"--start-at-ns", std::to_string(o.start_at_ns)});
+    }
+  }
+  for (const std::string& s : o.sets) {
+    a.insert(a.end(), {"--set", s});
+  }
+  return a;
+}
+
+}  // namespace skein::app

@@ -1,0 +1,242 @@
+#include "skein/app/role.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <stdexcept>
+
+namespace skein::app {
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::int64_t realtime_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::uint64_t random_incarnation() {
+  std::random_device rd;
+  return (static_cast<std::uint64_t>(rd()) << 32U) ^ rd() ^
+         static_cast<std::uint64_t>(Clock::now().time_since_epoch().count());
+}
+
+std::string number_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+LoadedScenario load(const CommonOptions& o) {
+  LoadedScenario ls;
+  std::vector<std::string> sets = o.sets;
+  if (o.rate_hz > 0.0) {
+    char dt[64];
+    std::snprintf(dt, sizeof dt, "time.dt_s=%.17g", 1.0 / o.rate_hz);
+    sets.emplace_back(dt);
+  }
+  if (!(o.speedup > 0.0) || !std::isfinite(o.speedup)) {
+    throw std::invalid_argument("--speedup must be a positive number");
+  }
+  // Checked before anything starts: a zero or negative wait would end every run at once.
+  for (const auto& [flag, v] : {std::pair{"--startup-timeout", o.startup_timeout_s},
+                                std::pair{"--stall-timeout", o.stall_timeout_s}}) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      char text[128];
+      std::snprintf(text, sizeof text, "%s %g: must be a positive number of seconds", flag, v);
+      throw std::invalid_argument(text);
+    }
+  }
+  ls.s = scenario::load_scenario(o.scenario_path, sets);
+  ls.hash_text = scenario::scenario_hash(ls.s);
+  const std::optional<std::uint64_t> h = transport::parse_scenario_hash(ls.hash_text);
+  if (!h) {
+    throw std::runtime_error("cannot parse scenario hash " + ls.hash_text);
+  }
+  ls.hash = *h;
+  return ls;
+}
+
+namespace {
+
+transport::ParticipantOptions participant_options(const CommonOptions& o, const std::string& role,
+                                                  std::uint32_t id) {
+  transport::ParticipantOptions po;
+  po.domain_id = o.domain_id;
+  if (o.shm) {
+    po.profile = o.loopback ? std::string(transport::kLoopbackShmProfile)
+                            : std::string(transport::kParticipantShmProfile);
+  } else {
+    po.profile = o.loopback ? std::string(transport::kLoopbackProfile)
+                            : std::string(transport::kParticipantProfile);
+  }
+  po.role = role;
+  po.id = id;
+  return po;
+}
+
+}  // namespace
+
+transport::Participant make_participant(const CommonOptions& o, const LoadedScenario& ls,
+                                        const std::string& role, std::uint32_t id) {
+  transport::ParticipantOptions po = participant_options(o, role, id);
+  po.liveliness_lease_s = ls.s.faults.lease_s;
+  return transport::Participant(po);
+}
+
+transport::Participant make_participant(const CommonOptions& o, const std::string& role,
+                                        std::uint32_t id) {
+  return transport::Participant(participant_options(o, role, id));
+}
+
+transport::GateConfig gate_config(const LoadedScenario& ls) {
+  transport::GateConfig c;
+  c.scenario_hash = ls.hash;
+  c.agents = ls.s.agents;
+  for (const guidance::Obstacle& ob : ls.s.obstacles) {
+    c.obstacles.push_back(ob.id);
+  }
+  return c;
+}
+
+std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s) {
+  std::vector<guidance::AgentId> ids;
+  for (const guidance::AgentSpec& a : s.agents) {
+    ids.push_back(a.id);
+  }
+  return ids;
+}
+
+transport::RejectLog reject_logger(const std::string& who) {
+  return [who](const transport::Rejection& r) {
+    if (r.reason == transport::RejectReason::kTickRepeated) {
+      return;  // a waiting process writes its last sample again to stay alive: expected, counted
+    }
+    std::fprintf(stderr, "%s: rejected %s (%s, %llu so far): %s\n", who.c_str(),
+                 std::string(transport::short_name(r.topic)).c_str(),
+                 transport::to_string(r.reason), static_cast<unsigned long long>(r.count),
+                 r.message.c_str());
+  };
+}
+
+void ReaderTally::count(const transport::ReaderEvent& e) {
+  switch (e.kind) {
+    case transport::ReaderEventKind::kWriterMatched:
+    case transport::ReaderEventKind::kWriterUnmatched:
+      writers_matched = e.count;
+      break;
+    case transport::ReaderEventKind::kSampleLost:
+      samples_lost = e.count;
+      break;
+    case transport::ReaderEventKind::kSampleRejected:
+      samples_rejected = e.count;
+      break;
+    case transport::ReaderEventKind::kIncompatibleQos:
+      incompatible_qos = e.count;
+      break;
+    default:
+      break;
+  }
+}
+
+std::string ReaderTally::describe() const {
+  return std::to_string(writers_matched) + " writers matched, " + std::to_string(samples_lost) +
+         " samples lost, " + std::to_string(samples_rejected) + " rejected, " +
+         std::to_string(incompatible_qos) + " with incompatible QoS";
+}
+
+namespace {
+
+// Drains r and hands every sample to the gate; returns how many there were.
+template <class Msg, class OnAccepted>
+std::size_t drain_into(std::optional<transport::Reader<Msg>>& r,
+                       std::vector<transport::Sample<Msg>>& buf, transport::ReceiveGate& gate,
+                       const transport::GateTime& now, OnAccepted on_accepted) {
+  if (!r) {
+    return 0;
+  }
+  buf.clear();
+  r->drain(buf);
+  for (const transport::Sample<Msg>& s : buf) {
+    if (gate.accept(s.msg, now).accepted()) {
+      on_accepted(s);
+    }
+  }
+  return buf.size();
+}
+
+}  // namespace
+
+Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const std::string& who,
+             Topics topics)
+    : wake_(std::make_shared<transport::WakeSignal>()),
+      states_(part.make_reader<msg::AgentState>(
+          {.max_instances = ls.s.agents.size() + kUnknownInstanceHeadroom, .wake = wake_})),
+      gate_(gate_config(ls), reject_logger(who)),
+      watch_(agent_ids(ls.s)) {
+  if (topics.tracks) {
+    tracks_.emplace(part.make_reader<msg::RadarTrack>({.wake = wake_}));
+  }
+  if (topics.decisions) {
+    decisions_.emplace(
+        part.make_reader<msg::GroupDecision>({.max_instances = kGroupInstances, .wake = wake_}));
+  }
+  if (topics.events) {
+    events_.emplace(part.make_reader<msg::Event>({.wake = wake_}));
+  }
+}
+
+const Inbox::Pumped& Inbox::pump(std::uint64_t tick) {
+  Pumped& p = pumped_;
+  p.heard.clear();
+  p.losses.clear();
+  p.radar_changed = false;
+  p.released = transport::Released{};
+  const transport::GateTime now{tick, seconds_since(t_start_)};
+  state_samples_.clear();
+  states_.drain(state_samples_);
+  for (const transport::Sample<msg::AgentState>& s : state_samples_) {
+    // A rejoin request does not make its writer the agent's current one: a restarted agent's
+    // dead predecessor must still be declared lost (its expiry is the loss) before it rejoins.
+    if (gate_.accept(s.msg, now).accepted() && !s.msg.rejoin_request()) {
+      watch_.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
+                       s.msg.last_sample());
+      p.heard.emplace_back(s.msg.agent_id(), s.msg.tick());
+    }
+  }
+  const auto nothing = [](const auto&) {};
+  drain_into(tracks_, track_samples_, gate_, now, nothing);
+  p.received = state_samples_.size() +
+               drain_into(decisions_, decision_samples_, gate_, now, nothing) +
+               drain_into(events_, event_samples_, gate_, now, nothing);
+  reader_events_.clear();
+  states_.drain_events(reader_events_);
+  const std::int64_t now_ns = realtime_ns();
+  for (const transport::ReaderEvent& e : reader_events_) {
+    tally_.count(e);
+    if (e.kind == transport::ReaderEventKind::kWriterLost) {
+      if (const std::optional<membership::Loss> l =
+              watch_.on_writer_lost(e.key, e.writer_guid, now_ns)) {
+        p.losses.push_back(*l);
+      }
+    }
+  }
+  if (tracks_) {
+    reader_events_.clear();
+    tracks_->drain_events(reader_events_);
+    for (const transport::ReaderEvent& e : reader_events_) {
+      const bool lost = e.kind == transport::ReaderEventKind::kWriterLost;
+      if ((lost && radar_live_) ||
+          (e.kind == transport::ReaderEventKind::kWriterAlive && !radar_live_)) {
+        radar_live_ = !lost;
+        p.radar_changed = true;
+      }
+    }
+  }
+  gate_.release(now, p.released);
+  return p;
+}
+
+}  // namespace skein::app
