@@ -1,5 +1,5 @@
-// Monte-Carlo encounters: no violation inside the envelope (a small sample here; the README's
-// figures come from `skein montecarlo --runs 10000`).
+// Monte-Carlo encounters: no violation inside the envelope (a small sample here; the figures in
+// docs/benchmarks.md come from `skein montecarlo --runs 10000`).
 #include "skein/sim/montecarlo.hpp"
 
 #include <gtest/gtest.h>
