@@ -1,7 +1,7 @@
 // Internal to skein_scenario: the keys of every section of the file, in file order, with their
 // units and ranges. Each visit_*() runs with a Reader (loading) or a Writer (to_yaml()), so the
 // loader and the canonical form can never disagree on a key. docs/scenario-reference.md documents
-// the same list; keep the two in step.
+// the same list; tests/unit/scenario/reference_doc_test.cpp fails when the two disagree.
 #pragma once
 
 #include <limits>

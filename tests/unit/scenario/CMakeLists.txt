@@ -6,6 +6,10 @@ add_executable(scenario_test
   overrides_test.cpp
   canonical_test.cpp
   feasibility_test.cpp
-  faults_test.cpp)
-target_link_libraries(scenario_test PRIVATE skein_scenario GTest::gtest_main skein_warnings)
+  faults_test.cpp
+  reference_doc_test.cpp)
+target_link_libraries(scenario_test PRIVATE skein_scenario yaml-cpp GTest::gtest_main skein_warnings)
+# reference_doc_test checks the key table of the reference against the loader.
+target_compile_definitions(scenario_test PRIVATE
+  SKEIN_SCENARIO_REFERENCE_MD="${PROJECT_SOURCE_DIR}/docs/scenario-reference.md")
 gtest_discover_tests(scenario_test PROPERTIES LABELS "unit")
