@@ -4,14 +4,12 @@
 # another scenario hash). Every kind must be rejected and counted by the receive gates (their
 # log lines), and the flight must be unchanged: states.csv equal to `skein sim`'s.
 # Usage: bad_samples_rejected.sh SKEIN SCENARIO DOMAIN [--set k=v ...]
-set -u
 skein=$1 scenario=$2 domain=$3
 shift 3
-work=$(mktemp -d)
+. "$(dirname "$0")/common.sh"
+fail_log="$work/run.log"
 run_pid=""
-cleanup() { [ -n "$run_pid" ] && kill "$run_pid" 2> /dev/null; wait 2> /dev/null; rm -rf "$work"; }
-trap cleanup EXIT
-fail() { echo "FAIL: $*"; tail -n 20 "$work/run.log" 2> /dev/null; exit 1; }
+on_exit() { [ -n "$run_pid" ] && kill "$run_pid" 2> /dev/null; wait 2> /dev/null; }
 
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || fail "skein sim failed"
 # A stalled start (the known discovery race, see lockstep_equals_sim.sh) is shown and retried once.
@@ -27,7 +25,7 @@ for attempt in 1 2; do
   run_pid=""
   if { [ $rc -eq 0 ] && [ $inject_rc -eq 0 ]; } || [ $attempt -eq 2 ]; then break; fi
   echo "RETRY: attempt $attempt: skein run exited $rc, skein inject $inject_rc; the run's log:"
-  grep -v "supervisor: tick" "$work/run.log" | tail -n 25
+  show_log "$work/run.log" 25
 done
 [ $inject_rc -eq 0 ] || fail "skein inject failed"
 [ $rc -eq 0 ] || fail "skein run exited $rc"

@@ -3,17 +3,11 @@
 # the run's later start of a process — agent AGENT restarted by FAULTS — still works, from the
 # launcher's own image: the agent rejoins and the run ends with exit code 0.
 # Usage: binary_replaced.sh SKEIN SCENARIO DOMAIN AGENT FAULTS [--set k=v ...]
-set -u
 skein=$1 scenario=$2 domain=$3 agent=$4 faults=$5
 shift 5
-work=$(mktemp -d)
-pid=""
-cleanup() {
-  if [ -n "$pid" ] && kill -0 "$pid" 2> /dev/null; then kill -TERM "$pid"; wait "$pid"; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
 . "$(dirname "$0")/common.sh"
+pid=""
+on_exit() { if [ -n "$pid" ] && kill -0 "$pid" 2> /dev/null; then kill -TERM "$pid"; wait "$pid"; fi; }
 
 cp "$skein" "$work/skein"
 "$work/skein" run "$scenario" --out "$work/run" --force --no-plots --domain "$domain" --loopback \
@@ -31,7 +25,7 @@ rm "$work/skein"
 wait "$pid"
 rc=$?
 pid=""
-grep -v "supervisor: tick" "$work/run.log" | tail -n 22
+show_log "$work/run.log" 22
 [ $rc -eq 0 ] || fail "skein run exited $rc after its binary was removed"
 grep -q "^FAULT restart:$agent@.*started again" "$work/run.log" || fail "agent $agent was not started again"
 grep -q "agent $agent: rejoining at tick" "$work/run.log" || fail "agent $agent did not rejoin"

@@ -1,11 +1,31 @@
-# Shared by the process tests (sourced): `fail`, a `skein run` with one retry of a stalled start,
-# and the check that no process of the test's domain is left.
+# Shared by the process tests (sourced right after a script has read its arguments): the
+# preamble (`set -u`, a work folder $work removed on exit), `fail`, a `skein run` with one retry of
+# a stalled start, CSV columns read by their header name, and the check that no process of the
+# test's domain is left.
 #
 # Known problem (open): about one start in a few dozen stalls (one agent's samples never reach
 # a reader, the run ends on its stall timeout). That attempt is shown in full and retried once,
 # so the log keeps every occurrence; a second failure fails the test.
+set -u
+work=$(mktemp -d)
+# A script with more to undo (children, mounts) defines on_exit; it runs before $work goes.
+cleanup() {
+  if declare -F on_exit > /dev/null; then on_exit; fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+# A column missing from a CSV (read in a subshell) ends the whole test through this signal.
+trap 'exit 1' USR1
 
-fail() { echo "FAIL: $*"; exit 1; }
+# fail MESSAGE: the test fails; with $fail_log set, the end of that log is shown too.
+fail() {
+  echo "FAIL: $*"
+  if [ -n "${fail_log:-}" ]; then tail -n 20 "$fail_log" 2> /dev/null; fi
+  exit 1
+}
+
+# show_log LOG LINES: the last LINES lines of a run's log, without the supervisor's status lines.
+show_log() { grep -v "supervisor: tick" "$1" | tail -n "$2"; }
 
 # run_skein_with_retry LOG ARGS...: `$skein run ARGS... > LOG 2>&1`, once more if it failed with
 # anything but 0 or 3 (a violation is a verdict, not a stall). Leaves the exit code in $rc.
@@ -18,9 +38,75 @@ run_skein_with_retry() {
     rc=$?
     if [ $rc -eq 0 ] || [ $rc -eq 3 ] || [ $attempt -eq 2 ]; then break; fi
     echo "RETRY: attempt $attempt of skein run exited $rc (stalled start); its log:"
-    grep -v "supervisor: tick" "$log" | tail -n 25
+    show_log "$log" 25
   done
-  grep -v "supervisor: tick" "$log" | tail -n 22
+  show_log "$log" 22
+}
+
+# fly_with_faults STALL_TIMEOUT FAULTS [ARGS...]: `skein run $scenario` in lockstep over loopback
+# into $work/run (log $work/run.log), retried as above, with the fault plan FAULTS; the test fails
+# unless it exits 0.
+fly_with_faults() {
+  local stall=$1 faults=$2
+  shift 2
+  run_skein_with_retry "$work/run.log" "$scenario" --out "$work/run" --force --no-plots \
+    --domain "$domain" --loopback --stall-timeout "$stall" --faults "$faults" "$@"
+  [ $rc -eq 0 ] || fail "skein run exited $rc (3: a violation)"
+}
+
+# csv_awk [AWK OPTIONS...] PROGRAM FILE: awk over a CSV file of a run folder, its columns named by
+# the header: col("tick") is the field of column tick on the current row. The header row is not
+# given to PROGRAM. A quoted field may hold commas; col() gives it unquoted. A name the header
+# does not have fails the whole test (even from a subshell), so that a renamed column cannot pass
+# silently.
+_csv_prelude='
+function col(name) {
+  if (!(name in _idx)) {
+    printf "FAIL: %s has no column \"%s\" (header: %s)\n", FILENAME, name, _header > "/dev/stderr"
+    system("kill -USR1 " _test_pid)
+    exit 3
+  }
+  return _f[_idx[name]]
+}
+function _split_row(   line, parts, n, i) {
+  line = $0
+  if (index(line, "\"")) {  # the commas inside quotes hidden, the quotes dropped ("" is one)
+    n = split(line, parts, "\"")
+    line = parts[1]
+    for (i = 2; i <= n; ++i) {
+      if (i % 2 == 0) gsub(",", "\034", parts[i])
+      else if (parts[i] == "" && i < n) line = line "\""
+      line = line parts[i]
+    }
+  }
+  n = split(line, _f, ",")
+  for (i = 1; i <= n; ++i) if (index(_f[i], "\034")) gsub("\034", ",", _f[i])
+}
+NR == 1 { _header = $0; for (i = split($0, _h, ","); i > 0; --i) _idx[_h[i]] = i; next }
+{ _split_row() }
+'
+csv_awk() {
+  local args=()
+  while [ $# -gt 2 ]; do
+    args+=("$1")
+    shift
+  done
+  awk -v _test_pid=$$ "${args[@]}" "$_csv_prelude$1" "$2"
+}
+
+# agent_ids STATES_CSV: the agent ids of a run, one a line, in numeric order.
+agent_ids() { csv_awk '{ print col("id") }' "$1" | sort -un; }
+
+# last_of STATES_CSV AGENT COLUMN: that agent's value of COLUMN on its last row.
+last_of() { csv_awk -v a="$2" -v c="$3" 'col("id") == a { x = col(c) } END { print x }' "$1"; }
+
+# has_event EVENTS_CSV EVENT AGENT DETAIL_END: some EVENT row names AGENT (column agent; "" for
+# any) and its detail ends with DETAIL_END ("" for any).
+has_event() {
+  csv_awk -v e="$2" -v a="$3" -v d="$4" '
+    col("event") == e && (a == "" || col("agent") == a) &&
+    (d == "" || substr(col("detail"), length(col("detail")) - length(d) + 1) == d) { found = 1 }
+    END { exit !found }' "$1"
 }
 
 # No skein role process of this domain is left (the launcher reaps its children).

@@ -4,18 +4,14 @@
 # root that does not exist yet: exit 0, both paper scenarios flown as separate processes and
 # identical to `skein sim`, the plots there, nothing left running, no shared-memory file left.
 # Usage: demo_fresh_root.sh SKEIN REPO_ROOT DOMAIN
-set -u
 skein=$1 repo=$2 domain=$3
-work=$(mktemp -d)
-cleanup() { rm -rf "$work"; }
-trap cleanup EXIT
 . "$(dirname "$0")/common.sh"
 
 out="$work/not/yet/there"  # three levels that nothing has created
 shm_before=$(ls /dev/shm 2> /dev/null | sort)
 SKEIN_DEMO_DOMAIN=$domain bash "$repo/skein" demo --bin "$skein" --out "$out" > "$work/demo.log" 2>&1
 rc=$?
-grep -v "supervisor: tick" "$work/demo.log" | tail -n 40
+show_log "$work/demo.log" 40
 [ $rc -eq 0 ] || fail "./skein demo exited $rc"
 for name in paper_preserved paper_split; do
   d="$out/$name"

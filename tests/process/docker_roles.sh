@@ -5,17 +5,13 @@
 # skein sim's, each PID is the skein process itself (exec, no wrapper), and bad settings are
 # refused with exit code 2 and a message naming the variable.
 # Usage: docker_roles.sh SKEIN ENTRYPOINT SCENARIO DOMAIN
-set -u
 skein=$1 entry=$2 scenario=$3 domain=$4
-work=$(mktemp -d)
+. "$(dirname "$0")/common.sh"
 pids=()
-cleanup() {
+on_exit() {
   for p in "${pids[@]}"; do kill "$p" 2> /dev/null; done
   wait 2> /dev/null
-  rm -rf "$work"
 }
-trap cleanup EXIT
-. "$(dirname "$0")/common.sh"
 
 export SKEIN_BIN="$skein" SKEIN_SCENARIO="$scenario" SKEIN_DOMAIN="$domain" SKEIN_LOOPBACK=1
 export SKEIN_SET="time.duration_s=20;time.dt_s=0.02"
@@ -65,7 +61,7 @@ for p in "${pids[@]}"; do
 done
 pids=()
 for f in "$work"/*.log; do
-  grep -v "supervisor: tick" "$f" | tail -n 3 | sed "s|^|$(basename "$f"): |"
+  show_log "$f" 3 | sed "s|^|$(basename "$f"): |"
 done
 [ "${codes[*]}" = "0 0 0 0 0 0 0" ] || fail "exit codes (supervisor radar agents 1-5): ${codes[*]}"
 "$skein" compare "$work/sim" "$work/run" > "$work/cmp.txt" || { cat "$work/cmp.txt"; fail "the containers' run differs from skein sim"; }

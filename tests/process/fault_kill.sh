@@ -6,35 +6,30 @@
 # killed leader must get a successor (leader_changed). Wall-clock figures (detection latency) are
 # printed, never asserted: `skein faults` measures them.
 # Usage: fault_kill.sh SKEIN SCENARIO DOMAIN AGENT TIME [--set k=v ...]
-set -u
 skein=$1 scenario=$2 domain=$3 victim=$4 at=$5
 shift 5
-work=$(mktemp -d)
-cleanup() { rm -rf "$work"; }
-trap cleanup EXIT
 . "$(dirname "$0")/common.sh"
 
-run_skein_with_retry "$work/run.log" "$scenario" --out "$work/run" --force --no-plots \
-  --domain "$domain" --loopback --stall-timeout 10 --faults "kill:$victim@${at}s" "$@"
-[ $rc -eq 0 ] || fail "skein run exited $rc (3: a violation)"
+fly_with_faults 10 "kill:$victim@${at}s" "$@"
 grep -q "^FAULT kill:$victim@" "$work/run.log" || fail "the fault was not fired"
 [ -f "$work/run/faults.json" ] || fail "no faults.json in the run folder"
-agents=$(awk -F, 'NR > 1 { print $3 }' "$work/run/states.csv" | sort -un)
+states="$work/run/states.csv"
+agents=$(agent_ids "$states")
 for a in $agents; do
   [ "$a" = "$victim" ] && continue
-  grep -q "agent_lost,[^,]*,$victim,.*by agent $a" "$work/run/events.csv" ||
+  has_event "$work/run/events.csv" agent_lost "$victim" "by agent $a" ||
     fail "agent $a did not report agent $victim lost (events.csv)"
 done
 echo "ok   every survivor reported agent $victim lost"
-last_all=$(awk -F, 'NR > 1 { if ($1 > m) m = $1 } END { print m }' "$work/run/states.csv")
-last_victim=$(awk -F, -v v="$victim" 'NR > 1 && $3 == v { if ($1 > m) m = $1 } END { print m }' \
-  "$work/run/states.csv")
+last_all=$(csv_awk '{ if (col("tick") > m) m = col("tick") } END { print m }' "$states")
+last_victim=$(csv_awk -v v="$victim" 'col("id") == v { if (col("tick") > m) m = col("tick") } END { print m }' \
+  "$states")
 [ "$last_victim" -lt "$last_all" ] || fail "agent $victim's rows do not end (last $last_victim of $last_all)"
 echo "ok   agent $victim's rows end at tick $last_victim (the run at $last_all)"
-# Survivors at the goal: their last row says arrived (column 18).
+# Survivors at the goal: their last row says arrived.
 for a in $agents; do
   [ "$a" = "$victim" ] && continue
-  arrived=$(awk -F, -v v="$a" 'NR > 1 && $3 == v { x = $18 } END { print x }' "$work/run/states.csv")
+  arrived=$(last_of "$states" "$a" arrived)
   [ "$arrived" = "1" ] || fail "agent $a did not reach the goal (arrived=$arrived)"
 done
 echo "ok   every survivor reached the goal, no violation"

@@ -5,32 +5,27 @@
 # its own (agent_rejoined): its rows stop at the loss and start again at the rejoin tick, up to
 # the end, and it ends its run with exit code 0.
 # Usage: fault_rejoin.sh SKEIN SCENARIO DOMAIN AGENT FAULTS [--set k=v ...]
-set -u
 skein=$1 scenario=$2 domain=$3 agent=$4 faults=$5
 shift 5
-work=$(mktemp -d)
-cleanup() { rm -rf "$work"; }
-trap cleanup EXIT
 . "$(dirname "$0")/common.sh"
 
-run_skein_with_retry "$work/run.log" "$scenario" --out "$work/run" --force --no-plots \
-  --domain "$domain" --loopback --stall-timeout 20 --faults "$faults" "$@"
-[ $rc -eq 0 ] || fail "skein run exited $rc (3: a violation)"
+fly_with_faults 20 "$faults" "$@"
 grep -Eq "^FAULT (stop|restart):${agent}@.*(SIGCONT|started again)" "$work/run.log" ||
   fail "the agent was not resumed or restarted"
 ev="$work/run/events.csv"
-agents=$(awk -F, 'NR > 1 { print $3 }' "$work/run/states.csv" | sort -un)
+states="$work/run/states.csv"
+agents=$(agent_ids "$states")
 for a in $agents; do
   [ "$a" = "$agent" ] && continue
-  grep -q ",agent_lost,.*,$agent,.*by agent $a\"" "$ev" || fail "agent $a did not report agent $agent lost"
+  has_event "$ev" agent_lost "$agent" "by agent $a" || fail "agent $a did not report agent $agent lost"
 done
 grep -q "agent $agent: rejoining at tick" "$work/run.log" || fail "agent $agent did not rejoin"
 line=$(grep ",agent_rejoined," "$ev") || fail "events.csv has no agent_rejoined event"
 echo "rejoined: $line"
-back=$(echo "$line" | cut -d, -f2)
-last=$(awk -F, 'NR > 1 { t = $1 } END { print t }' "$work/run/states.csv")
-rows=$(awk -F, -v a="$agent" -v b="$back" 'NR > 1 && $3 == a && $1 >= b' "$work/run/states.csv" | wc -l)
-gap=$(awk -F, -v a="$agent" 'NR > 1 && $3 == a { if (p != "" && $1 != p + 1) print p + 1 ".." $1 - 1; p = $1 }' "$work/run/states.csv")
+back=$(csv_awk 'col("event") == "agent_rejoined" { print col("tick") }' "$ev")
+last=$(csv_awk '{ t = col("tick") } END { print t }' "$states")
+rows=$(csv_awk -v a="$agent" -v b="$back" 'col("id") == a && col("tick") >= b' "$states" | wc -l)
+gap=$(csv_awk -v a="$agent" 'col("id") == a { k = col("tick"); if (p != "" && k != p + 1) print p + 1 ".." k - 1; p = k }' "$states")
 echo "agent $agent: rows missing for ticks $gap; $rows rows from the rejoin tick $back to the last tick $last"
 [ -n "$gap" ] || fail "agent $agent has no hole in its rows: it was never out"
 [ "$rows" -eq $((last - back + 1)) ] || fail "agent $agent does not have a row for every tick from its rejoin on"

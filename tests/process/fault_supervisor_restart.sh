@@ -4,19 +4,12 @@
 # "missing", a supervisor_gap event) and everything outside it equals `skein sim` row for row;
 # the journal is gone once the folder is written.
 # Usage: fault_supervisor_restart.sh SKEIN SCENARIO DOMAIN KILL RESTART [--set k=v ...]
-set -u
 skein=$1 scenario=$2 domain=$3 kill_at=$4 restart_at=$5
 shift 5
-work=$(mktemp -d)
-cleanup() { rm -rf "$work"; }
-trap cleanup EXIT
 . "$(dirname "$0")/common.sh"
 
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || fail "skein sim failed (exit $?)"
-run_skein_with_retry "$work/run.log" "$scenario" --out "$work/run" --force --no-plots \
-  --domain "$domain" --loopback --stall-timeout 10 \
-  --faults "kill:supervisor@${kill_at}s,restart:supervisor@${restart_at}s" "$@"
-[ $rc -eq 0 ] || fail "skein run exited $rc (3: a violation)"
+fly_with_faults 10 "kill:supervisor@${kill_at}s,restart:supervisor@${restart_at}s" "$@"
 grep -q "^FAULT restart:supervisor@.*started again" "$work/run.log" || fail "the supervisor was not restarted"
 grep -q "^supervisor: resumed from" "$work/run.log" || fail "the new supervisor did not resume from the journal"
 [ ! -e "$work/run.journal" ] || fail "the journal was left behind"

@@ -3,11 +3,7 @@
 # so that nothing outlives the test). The supervisor's journal cannot be written: said once, with
 # the path; the run stops with a non-zero exit; no journal, partial folder or run folder is left.
 # Usage: full_disk.sh SKEIN SCENARIO DOMAIN
-set -u
 skein=$1 scenario=$2 domain=$3
-work=$(mktemp -d)
-cleanup() { rm -rf "$work"; }
-trap cleanup EXIT
 . "$(dirname "$0")/common.sh"
 
 command -v unshare > /dev/null || fail "unshare (util-linux) not found"
@@ -19,7 +15,7 @@ unshare --mount --propagation private bash -c '
   ls -A "$1" > "$1/../left.txt"
   exit $code' _ "$work/disk" "$skein" "$scenario" "$domain" > "$work/run.log" 2>&1
 code=$?
-grep -v "supervisor: tick" "$work/run.log" | tail -n 15
+show_log "$work/run.log" 15
 [ $code -ne 99 ] || fail "cannot mount a tmpfs here"
 [ $code -ne 0 ] || fail "skein run exited 0 on a full disk"
 n=$(grep -c "No space left on device" "$work/run.log")

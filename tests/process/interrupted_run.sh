@@ -4,16 +4,10 @@
 # marked incomplete with the reason (complete false, all_reached_goal false, the missing ticks
 # named); no journal is left; the same command again with --force flies the whole run.
 # Usage: interrupted_run.sh SKEIN SCENARIO DOMAIN
-set -u
 skein=$1 scenario=$2 domain=$3
-work=$(mktemp -d)
-pid=""
-cleanup() {
-  if [ -n "$pid" ] && kill -0 "$pid" 2> /dev/null; then kill -KILL "$pid"; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
 . "$(dirname "$0")/common.sh"
+pid=""
+on_exit() { if [ -n "$pid" ] && kill -0 "$pid" 2> /dev/null; then kill -KILL "$pid"; fi; }
 
 out="$work/run"
 "$skein" run "$scenario" --out "$out" --domain "$domain" --loopback --no-plots \
@@ -31,7 +25,7 @@ kill -INT "$pid"
 wait "$pid"
 code=$?
 pid=""
-grep -v "supervisor: tick" "$work/run.log" | tail -n 15
+show_log "$work/run.log" 15
 [ $code -eq 130 ] || fail "skein run exited $code after SIGINT, expected 130"
 check_no_processes "$domain"
 s="$out/summary.json"

@@ -3,13 +3,9 @@
 # loopback only, on its own domain) in lockstep writes the same states.csv as `skein sim`,
 # whatever the start order. Then: no process of ours is left, and no new Fast DDS file is left
 # in /dev/shm. Usage: lockstep_equals_sim.sh SKEIN SCENARIO DOMAIN START_ORDER [--set k=v ...]
-set -u
 skein=$1 scenario=$2 domain=$3 order=$4
 shift 4
-work=$(mktemp -d)
 shm_before=$(ls /dev/shm 2>/dev/null | grep -E '^(fastrtps|fastdds|sem\.fastrtps)_' | sort)
-cleanup() { rm -rf "$work"; }
-trap cleanup EXIT
 . "$(dirname "$0")/common.sh"
 
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || [ $? -eq 3 ] || fail "skein sim failed"

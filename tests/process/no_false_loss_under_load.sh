@@ -5,18 +5,14 @@
 #  2. real time at 50 Hz x2, no fault: no agent_lost or radar_silent at all.
 # The --set overrides apply to both runs.
 # Usage: no_false_loss_under_load.sh SKEIN SCENARIO DOMAIN HOGS KILL [--set k=v ...]
-set -u
 skein=$1 scenario=$2 domain=$3 hogs=$4 kill_at=$5
 shift 5
-work=$(mktemp -d)
+. "$(dirname "$0")/common.sh"
 hog_pids=()
-cleanup() {
+on_exit() {
   for p in "${hog_pids[@]}"; do kill "$p" 2>/dev/null; done
   for p in "${hog_pids[@]}"; do wait "$p" 2>/dev/null; done
-  rm -rf "$work"
 }
-trap cleanup EXIT
-. "$(dirname "$0")/common.sh"
 
 for _ in $(seq "$hogs"); do
   sh -c 'while :; do :; done' &
@@ -26,13 +22,13 @@ echo "load: ${#hog_pids[@]} busy-looping processes (PIDs ${hog_pids[*]}) on $(np
 
 # false_reports EVENTS_CSV KILLED: agent_lost of anyone but KILLED, and radar_silent reports.
 false_reports() {
-  awk -F, -v k="$2" 'NR > 1 && (($3 == "agent_lost" && $5 != k) || $3 == "radar_silent")' "$1"
+  csv_awk -v k="$2" '(col("event") == "agent_lost" && col("agent") != k) || col("event") == "radar_silent"' "$1"
 }
 
 run_skein_with_retry "$work/lock.log" "$scenario" --out "$work/lock" --force --no-plots \
   --domain "$domain" --loopback --stall-timeout 20 --faults "kill:4@${kill_at}s" "$@"
 [ $rc -eq 0 ] || fail "lockstep under load: skein run exited $rc"
-grep -q ",agent_lost,.*,4,.*by agent" "$work/lock/events.csv" || fail "the killed agent 4 was not reported lost"
+has_event "$work/lock/events.csv" agent_lost 4 "" || fail "the killed agent 4 was not reported lost"
 bad=$(false_reports "$work/lock/events.csv" 4)
 [ -z "$bad" ] || { echo "$bad"; fail "lockstep under load: false losses"; }
 echo "ok   lockstep under load: only the killed agent 4 was reported lost"

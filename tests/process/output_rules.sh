@@ -8,15 +8,9 @@
 #   * each refusal comes before any process starts (no "skein run:" banner, no role process);
 #   * a run folder Skein wrote is replaced by --force.
 # Usage: output_rules.sh SKEIN SCENARIO DOMAIN
-set -u
 skein=$1 scenario=$2 domain=$3
-work=$(mktemp -d)
-cleanup() {
-  if [ -n "${ro:-}" ] && mountpoint -q "$ro"; then umount "$ro"; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
 . "$(dirname "$0")/common.sh"
+on_exit() { if [ -n "${ro:-}" ] && mountpoint -q "$ro"; then umount "$ro"; fi; }
 
 # refused NAME PATTERN ARGS...: skein run ARGS exits 2, says PATTERN, starts nothing.
 refused() {

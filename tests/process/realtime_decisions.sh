@@ -5,12 +5,8 @@
 # within 0.1 s of skein sim's decision time), with no violation, and summary.json carries the
 # timing report (state age p50/p99, missed deadlines).
 # Usage: realtime_decisions.sh SKEIN SCENARIO DOMAIN RATE SPEEDUP [--set k=v ...]
-set -u
 skein=$1 scenario=$2 domain=$3 rate=$4 speedup=$5
 shift 5
-work=$(mktemp -d)
-cleanup() { rm -rf "$work"; }
-trap cleanup EXIT
 . "$(dirname "$0")/common.sh"
 
 dt=$(awk "BEGIN { printf \"%.17g\", 1 / $rate }")

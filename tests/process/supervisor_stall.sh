@@ -3,11 +3,7 @@
 # timeout and writes a run folder that tells the truth: complete false, all_reached_goal false,
 # the ticks it expected named missing with the reason, exit 1.
 # Usage: supervisor_stall.sh SKEIN SCENARIO DOMAIN
-set -u
 skein=$1 scenario=$2 domain=$3
-work=$(mktemp -d)
-cleanup() { rm -rf "$work"; }
-trap cleanup EXIT
 . "$(dirname "$0")/common.sh"
 
 "$skein" supervisor --scenario "$scenario" --out "$work/run" --domain "$domain" --loopback \
