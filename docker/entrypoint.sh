@@ -5,7 +5,8 @@
 #
 #   entrypoint.sh agent | radar | supervisor | run | sim | <any skein subcommand> [extra args]
 #
-# Environment (all optional except where said):
+# Environment (all optional except where said); skein itself reads the SKEIN_* options
+# (docs/distributed.md):
 #   SKEIN_SCENARIO   scenario file inside the container (default /opt/skein/scenarios/paper_split.yaml)
 #   SKEIN_DOMAIN     DDS domain id, 0..101 (default 0)
 #   SKEIN_AGENT_ID   agent: its id, 1..N; if unset, taken from a hostname ending in -N or _N
@@ -31,28 +32,12 @@ role="$1"
 shift
 [[ -x "${bin}" ]] || die "no skein binary at ${bin} (set SKEIN_BIN)"
 
-common=()
 case "${role}" in
   agent | radar | supervisor | run)
+    # skein reads the shared options from the environment itself (SKEIN_DOMAIN, SKEIN_MODE, ...:
+    # app/options.cpp), so nothing is translated here; only what is the container's own.
+    export SKEIN_SCENARIO="${scenario}"
     [[ -f "${scenario}" ]] || die "SKEIN_SCENARIO=${scenario}: no such file"
-    if [[ "${role}" == run ]]; then
-      common+=("${scenario}")
-    else
-      common+=(--scenario "${scenario}")
-    fi
-    domain="${SKEIN_DOMAIN:-0}"
-    [[ "${domain}" =~ ^[0-9]+$ ]] && ((domain <= 101)) ||
-      die "SKEIN_DOMAIN=${domain}: must be an integer in 0..101"
-    common+=(--domain "${domain}" --mode "${SKEIN_MODE:-lockstep}")
-    if [[ -n "${SKEIN_RATE:-}" ]]; then common+=(--rate "${SKEIN_RATE}"); fi
-    if [[ -n "${SKEIN_SPEEDUP:-}" ]]; then common+=(--speedup "${SKEIN_SPEEDUP}"); fi
-    if [[ "${SKEIN_LOOPBACK:-0}" == 1 ]]; then common+=(--loopback); fi
-    if [[ -n "${SKEIN_SET:-}" ]]; then
-      IFS=';' read -r -a sets <<<"${SKEIN_SET}"
-      for s in "${sets[@]}"; do
-        if [[ -n "${s}" ]]; then common+=(--set "${s}"); fi
-      done
-    fi
     ;;
 esac
 
@@ -66,14 +51,10 @@ case "${role}" in
       id="${BASH_REMATCH[1]}"
     fi
     [[ "${id}" =~ ^[0-9]+$ ]] || die "SKEIN_AGENT_ID=${id}: must be a positive integer"
-    exec "${bin}" agent "${common[@]}" --id "${id}" "$@"
-    ;;
-  radar)
-    exec "${bin}" radar "${common[@]}" "$@"
+    SKEIN_AGENT_ID="${id}" exec "${bin}" agent "$@"
     ;;
   supervisor | run)
-    out="${SKEIN_OUT:-/runs/${HOSTNAME:-$(hostname)}}"
-    exec "${bin}" "${role}" "${common[@]}" --out "${out}" --force "$@"
+    SKEIN_OUT="${SKEIN_OUT:-/runs/${HOSTNAME:-$(hostname)}}" exec "${bin}" "${role}" --force "$@"
     ;;
   *)
     exec "${bin}" "${role}" "$@"

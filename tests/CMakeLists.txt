@@ -11,6 +11,7 @@ add_subdirectory(unit/transport)
 add_subdirectory(unit/app)
 add_subdirectory(unit/agent)
 add_subdirectory(unit/supervisor)
+add_subdirectory(unit/launcher)
 add_subdirectory(unit/obstacle_sensor)
 
 # guidance/ is pure: only the standard library, Eigen and its own headers.
@@ -25,6 +26,14 @@ add_test(NAME guidance.purity_check_rejects_impure
 set_tests_properties(guidance.purity_check_rejects_impure PROPERTIES WILL_FAIL TRUE LABELS "unit")
 
 # The command line end to end: exit codes, error messages, nothing written on bad input.
+add_test(NAME layering
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+set_tests_properties(layering PROPERTIES LABELS "unit")
+add_test(NAME layering_check_rejects_upward_includes
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/layering
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+set_tests_properties(layering_check_rejects_upward_includes PROPERTIES WILL_FAIL TRUE LABELS "unit")
 add_test(NAME cli.end_to_end
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:skein>
                  ${PROJECT_SOURCE_DIR}/scenarios)

@@ -29,8 +29,16 @@ void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional)
                "separated by ';'")
       ->delimiter(';')
       ->envname("SKEIN_SET");
-  c.add_option("--domain", o.domain_id, "DDS domain id")
-      ->check(CLI::Range(0, 101))
+  c.add_option("--domain", o.domain_id, "DDS domain id, 0..101")
+      ->check(CLI::Validator(
+          [](const std::string& v) -> std::string {
+            const bool ok = !v.empty() && v.size() <= 3 &&
+                            v.find_first_not_of("0123456789") == std::string::npos &&
+                            std::stoi(v) <= 101;
+            return ok ? ""
+                      : "DDS domain " + v + " is not an integer in 0..101 (--domain, SKEIN_DOMAIN)";
+          },
+          "0..101"))
       ->envname("SKEIN_DOMAIN");
   c.add_flag("--loopback", o.loopback, "Loopback-only transport profile (tests)")
       ->envname("SKEIN_LOOPBACK");

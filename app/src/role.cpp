@@ -149,20 +149,17 @@ std::string ReaderTally::describe() const {
 
 namespace {
 
-// Drains r and hands every sample to the gate; returns how many there were.
-template <class Msg, class OnAccepted>
+// Drains r (if the role reads it) and hands every sample to the gate; returns how many.
+template <class Msg>
 std::size_t drain_into(std::optional<transport::Reader<Msg>>& r,
                        std::vector<transport::Sample<Msg>>& buf, transport::ReceiveGate& gate,
-                       const transport::GateTime& now, OnAccepted on_accepted) {
-  if (!r) {
-    return 0;
-  }
+                       const transport::GateTime& now) {
   buf.clear();
-  r->drain(buf);
+  if (r) {
+    r->drain(buf);
+  }
   for (const transport::Sample<Msg>& s : buf) {
-    if (gate.accept(s.msg, now).accepted()) {
-      on_accepted(s);
-    }
+    gate.accept(s.msg, now);
   }
   return buf.size();
 }
@@ -206,11 +203,9 @@ const Inbox::Pumped& Inbox::pump(std::uint64_t tick) {
       p.heard.emplace_back(s.msg.agent_id(), s.msg.tick());
     }
   }
-  const auto nothing = [](const auto&) {};
-  drain_into(tracks_, track_samples_, gate_, now, nothing);
-  p.received = state_samples_.size() +
-               drain_into(decisions_, decision_samples_, gate_, now, nothing) +
-               drain_into(events_, event_samples_, gate_, now, nothing);
+  drain_into(tracks_, track_samples_, gate_, now);
+  p.received = state_samples_.size() + drain_into(decisions_, decision_samples_, gate_, now) +
+               drain_into(events_, event_samples_, gate_, now);
   reader_events_.clear();
   states_.drain_events(reader_events_);
   const std::int64_t now_ns = realtime_ns();

@@ -242,7 +242,8 @@ int main(int argc, char** argv) {
   skein::launcher::RunOptions run_opts;
   CLI::App* run = app.add_subcommand("run", "Fly a scenario as separate processes over DDS");
   add_common(run, true);
-  run->add_option("--out", run_opts.out, "Run folder (default runs/<name>-<time>)");
+  run->add_option("--out", run_opts.out, "Run folder (default runs/<name>-<time>)")
+      ->envname("SKEIN_OUT");
   run->add_flag("--force", run_opts.force, "Replace an existing run folder");
   run->add_option("--start-order", run_opts.start_order,
                   "default | agents-first | reverse | random");
@@ -257,7 +258,9 @@ int main(int argc, char** argv) {
   skein::agent::AgentOptions agent_opts;
   CLI::App* agent = app.add_subcommand("agent", "One UAV as its own process");
   add_common(agent, false);
-  agent->add_option("--id", agent_opts.id, "Agent id (1..N)")->required();
+  agent->add_option("--id", agent_opts.id, "Agent id (1..N)")
+      ->required()
+      ->envname("SKEIN_AGENT_ID");
   agent->add_flag("--rejoin", agent_opts.rejoin,
                   "A restarted agent: ask the swarm to let it back, as a group of its own "
                   "(lockstep; what restart:ID starts)");
@@ -272,7 +275,7 @@ int main(int argc, char** argv) {
   skein::supervisor::SupervisorOptions sup_opts;
   CLI::App* sup = app.add_subcommand("supervisor", "Log the run and write the run folder");
   add_common(sup, false);
-  sup->add_option("--out", sup_opts.out, "Run folder")->required();
+  sup->add_option("--out", sup_opts.out, "Run folder")->required()->envname("SKEIN_OUT");
   sup->add_flag("--force", sup_opts.force, "Replace an existing run folder");
   bool sup_no_plots = false;
   sup->add_flag("--no-plots", sup_no_plots, "Do not render PNG plots");

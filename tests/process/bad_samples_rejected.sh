@@ -33,5 +33,27 @@ for reason in non_finite unknown_agent tick_backwards scenario_hash; do
   grep -q "rejected agent_state ($reason" "$work/run.log" || fail "no '$reason' rejection logged"
   echo "ok   rejected: $reason ($(grep -c "rejected agent_state ($reason" "$work/run.log") log lines)"
 done
+# The counts reach summary.json, per process: every reader of agent states (the agents, the radar,
+# the supervisor) rejected every kind.
+awk -v reasons="non_finite unknown_agent tick_backwards scenario_hash" '
+  /"rejects": \{/ { in_rejects = 1 }
+  in_rejects && match($0, /"(agent [0-9]+|radar|supervisor)": \{/) {
+    proc = substr($0, RSTART + 1, RLENGTH - 5)
+  }
+  in_rejects && proc != "" && match($0, /"[a-z_]+": [0-9]+/) {
+    split(substr($0, RSTART, RLENGTH), kv, "\": ")
+    n[proc, substr(kv[1], 2)] = kv[2] + 0
+  }
+  END {
+    split(reasons, rs, " ")
+    for (i = 1; i <= 5; i++) procs[i] = "agent " i
+    procs[6] = "radar"
+    procs[7] = "supervisor"
+    for (p = 1; p <= 7; p++)
+      for (r in rs)
+        if (n[procs[p], rs[r]] <= 0) { print "no " rs[r] " rejects of " procs[p]; bad = 1 }
+    exit bad
+  }' "$work/run/summary.json" || fail "summary.json rejects: not every process counted every kind"
+echo "ok   summary.json rejects: every process counted every kind"
 "$skein" compare "$work/sim" "$work/run" > "$work/cmp.txt" || { cat "$work/cmp.txt"; fail "the flight changed"; }
 echo "bad_samples_rejected: every bad kind rejected, the flight is unchanged"

@@ -45,12 +45,13 @@ for id in 1 2 3 4 5; do
 done
 # exec: the PID we started is skein itself, with its role on the command line.
 # (Polled for up to 5 s: bash needs a moment before its exec.)
+bin=$(readlink -f "$skein")
 for p in "${pids[@]}"; do
   for _ in $(seq 50); do
-    tr '\0' ' ' < "/proc/$p/cmdline" 2> /dev/null | grep -q -- "--domain $domain" && break
+    [ "$(readlink "/proc/$p/exe" 2> /dev/null)" = "$bin" ] && break
     sleep 0.1
   done
-  tr '\0' ' ' < "/proc/$p/cmdline" 2> /dev/null | grep -q -- "--domain $domain" ||
+  [ "$(readlink "/proc/$p/exe" 2> /dev/null)" = "$bin" ] ||
     fail "PID $p is not the skein role process: $(tr '\0' ' ' < /proc/$p/cmdline 2> /dev/null)"
 done
 echo "ok   every PID is the skein process itself"
@@ -65,5 +66,10 @@ for f in "$work"/*.log; do
 done
 [ "${codes[*]}" = "0 0 0 0 0 0 0" ] || fail "exit codes (supervisor radar agents 1-5): ${codes[*]}"
 "$skein" compare "$work/sim" "$work/run" > "$work/cmp.txt" || { cat "$work/cmp.txt"; fail "the containers' run differs from skein sim"; }
-check_no_processes "$domain"
+# The roles took their domain from the environment, not the command line.
+for e in /proc/[0-9]*/environ; do
+  [ "$(readlink "${e%/environ}/exe" 2> /dev/null)" = "$bin" ] &&
+    tr '\0' '\n' < "$e" 2> /dev/null | grep -qx "SKEIN_DOMAIN=$domain" &&
+    fail "a skein process of domain $domain is still running: ${e%/environ}"
+done
 echo "docker_roles: every role through docker/entrypoint.sh, the run equals skein sim"

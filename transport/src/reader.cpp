@@ -1,5 +1,6 @@
 #include "skein/transport/reader.hpp"
 
+#include <array>
 #include <string>
 
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
@@ -7,31 +8,13 @@
 namespace skein::transport {
 
 const char* to_string(ReaderEventKind k) {
-  switch (k) {
-    case ReaderEventKind::kWriterAlive:
-      return "writer_alive";
-    case ReaderEventKind::kWriterLost:
-      return "writer_lost";
-    case ReaderEventKind::kDeadlineMissed:
-      return "deadline_missed";
-    case ReaderEventKind::kInstanceDisposed:
-      return "instance_disposed";
-    case ReaderEventKind::kInstanceNoWriters:
-      return "instance_no_writers";
-    case ReaderEventKind::kWriterMatched:
-      return "writer_matched";
-    case ReaderEventKind::kWriterUnmatched:
-      return "writer_unmatched";
-    case ReaderEventKind::kSampleLost:
-      return "sample_lost";
-    case ReaderEventKind::kSampleRejected:
-      return "sample_rejected";
-    case ReaderEventKind::kIncompatibleQos:
-      return "incompatible_qos";
-    case ReaderEventKind::kListenerError:
-      return "listener_error";
-  }
-  return "unknown";
+  static constexpr std::array<const char*, 11> kNames{
+      "writer_alive",        "writer_lost",      "deadline_missed",  "instance_disposed",
+      "instance_no_writers", "writer_matched",   "writer_unmatched", "sample_lost",
+      "sample_rejected",     "incompatible_qos", "listener_error"};
+  static_assert(static_cast<std::size_t>(ReaderEventKind::kListenerError) + 1 == kNames.size());
+  const auto i = static_cast<std::size_t>(k);
+  return i < kNames.size() ? kNames[i] : "unknown";
 }
 
 namespace detail {

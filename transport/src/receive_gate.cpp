@@ -27,37 +27,14 @@ std::string num(double v) {
 }  // namespace
 
 const char* to_string(RejectReason r) {
-  switch (r) {
-    case RejectReason::kVersion:
-      return "version";
-    case RejectReason::kScenarioHash:
-      return "scenario_hash";
-    case RejectReason::kUnknownAgent:
-      return "unknown_agent";
-    case RejectReason::kUnknownObstacle:
-      return "unknown_obstacle";
-    case RejectReason::kNonFinite:
-      return "non_finite";
-    case RejectReason::kTickBackwards:
-      return "tick_backwards";
-    case RejectReason::kTickRepeated:
-      return "tick_repeated";
-    case RejectReason::kSpeedRange:
-      return "speed_range";
-    case RejectReason::kAngleRange:
-      return "angle_range";
-    case RejectReason::kPositionRange:
-      return "position_range";
-    case RejectReason::kEnumRange:
-      return "enum_range";
-    case RejectReason::kBadMembers:
-      return "bad_members";
-    case RejectReason::kTooManyTracks:
-      return "too_many_tracks";
-    case RejectReason::kBadValue:
-      return "bad_value";
-  }
-  return "unknown";
+  // In RejectReason order; kRejectReasonCount names, so none can be missing.
+  static constexpr std::array<const char*, kRejectReasonCount> kNames{
+      "version",        "scenario_hash", "unknown_agent",   "unknown_obstacle", "non_finite",
+      "tick_backwards", "tick_repeated", "speed_range",     "angle_range",      "position_range",
+      "enum_range",     "bad_members",   "too_many_tracks", "bad_value"};
+  static_assert(static_cast<std::size_t>(RejectReason::kBadValue) + 1 == kRejectReasonCount);
+  const auto i = static_cast<std::size_t>(r);
+  return i < kNames.size() ? kNames[i] : "unknown";
 }
 
 std::vector<std::string> validate(const GateConfig& c) {
@@ -131,12 +108,22 @@ Verdict ReceiveGate::reject(TopicId s, RejectReason r, const std::string& messag
   return Verdict{Verdict::Kind::kRejected, r};
 }
 
-Verdict ReceiveGate::reject_hash(TopicId s, std::uint64_t theirs, const std::string& who) {
-  return reject(s, RejectReason::kScenarioHash,
-                std::string(short_name(s)) + " from " + who + ": scenario hash " +
-                    format_scenario_hash(theirs) + " differs from ours " +
-                    format_scenario_hash(config_.scenario_hash) +
-                    " (another scenario file, or other overrides)");
+template <class Msg>
+std::optional<Verdict> ReceiveGate::check_origin(TopicId s, const Msg& m, std::uint32_t version,
+                                                 const std::string& who) {
+  const std::string from = std::string(short_name(s)) + " from " + who;
+  if (m.version() != version) {
+    return reject(
+        s, RejectReason::kVersion,
+        from + ": version " + std::to_string(m.version()) + ", ours is " + std::to_string(version));
+  }
+  if (m.scenario_hash() != config_.scenario_hash) {
+    return reject(s, RejectReason::kScenarioHash,
+                  from + ": scenario hash " + format_scenario_hash(m.scenario_hash()) +
+                      " differs from ours " + format_scenario_hash(config_.scenario_hash) +
+                      " (another scenario file, or other overrides)");
+  }
+  return std::nullopt;
 }
 
 template <class Prefix>
@@ -280,13 +267,9 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
   constexpr TopicId kTopic = TopicId::kAgentState;
   // Texts are made only for a rejection: this runs for every sample.
   const auto who = [&m] { return "agent_state from agent " + std::to_string(m.agent_id()); };
-  if (m.version() != msg::AGENT_STATE_VERSION) {
-    return reject(kTopic, RejectReason::kVersion,
-                  who() + ": version " + std::to_string(m.version()) + ", ours is " +
-                      std::to_string(msg::AGENT_STATE_VERSION));
-  }
-  if (m.scenario_hash() != config_.scenario_hash) {
-    return reject_hash(kTopic, m.scenario_hash(), "agent " + std::to_string(m.agent_id()));
+  if (auto v = check_origin(kTopic, m, msg::AGENT_STATE_VERSION,
+                            "agent " + std::to_string(m.agent_id()))) {
+    return *v;
   }
   const guidance::AgentSpec* spec = agent(m.agent_id());
   if (spec == nullptr) {
@@ -332,13 +315,8 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
   constexpr TopicId kTopic = TopicId::kRadarTrack;
   const auto who = [&m] { return "radar (frame of tick " + std::to_string(m.tick()) + ")"; };
   const auto from = [&] { return "radar_track from " + who(); };
-  if (m.version() != msg::RADAR_TRACK_VERSION) {
-    return reject(kTopic, RejectReason::kVersion,
-                  from() + ": version " + std::to_string(m.version()) + ", ours is " +
-                      std::to_string(msg::RADAR_TRACK_VERSION));
-  }
-  if (m.scenario_hash() != config_.scenario_hash) {
-    return reject_hash(kTopic, m.scenario_hash(), who());
+  if (auto v = check_origin(kTopic, m, msg::RADAR_TRACK_VERSION, who())) {
+    return *v;
   }
   if (auto v = check_reals(kTopic, m, 0.0, from)) {
     return *v;
@@ -396,13 +374,8 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now) {
   const std::string who =
       "leader " + std::to_string(m.leader_id()) + " (group " + std::to_string(m.group_id()) + ")";
   const auto from = [&] { return "group_decision from " + who; };
-  if (m.version() != msg::GROUP_DECISION_VERSION) {
-    return reject(kTopic, RejectReason::kVersion,
-                  from() + ": version " + std::to_string(m.version()) + ", ours is " +
-                      std::to_string(msg::GROUP_DECISION_VERSION));
-  }
-  if (m.scenario_hash() != config_.scenario_hash) {
-    return reject_hash(kTopic, m.scenario_hash(), who);
+  if (auto v = check_origin(kTopic, m, msg::GROUP_DECISION_VERSION, who)) {
+    return *v;
   }
   if (m.group_id() == 0) {
     return reject(kTopic, RejectReason::kBadValue, from() + ": group id 0");
@@ -464,13 +437,8 @@ Verdict ReceiveGate::accept(const msg::Event& m, const GateTime& now) {
   constexpr TopicId kTopic = TopicId::kEvent;
   const std::string who = m.source().to_string();
   const auto from = [&] { return "event from " + who; };
-  if (m.version() != msg::EVENT_VERSION) {
-    return reject(kTopic, RejectReason::kVersion,
-                  from() + ": version " + std::to_string(m.version()) + ", ours is " +
-                      std::to_string(msg::EVENT_VERSION));
-  }
-  if (m.scenario_hash() != config_.scenario_hash) {
-    return reject_hash(kTopic, m.scenario_hash(), who);
+  if (auto v = check_origin(kTopic, m, msg::EVENT_VERSION, who)) {
+    return *v;
   }
   if (auto v = check_reals(kTopic, m, 0.0, from)) {
     return *v;

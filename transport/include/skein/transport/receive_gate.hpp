@@ -160,8 +160,10 @@ class ReceiveGate {
   const guidance::AgentSpec* agent(std::uint32_t id) const;
   bool known_agent_or_none(std::uint32_t id) const;
   bool known_obstacle(std::uint32_t id) const;
-  // Another scenario's hash (callers compare; this only builds the rejection).
-  Verdict reject_hash(TopicId s, std::uint64_t theirs, const std::string& who);
+  // The rejection of another version or another scenario's hash; nullopt when both are ours.
+  template <class Msg>
+  std::optional<Verdict> check_origin(TopicId s, const Msg& m, std::uint32_t version,
+                                      const std::string& who);
 
   // Last admitted tick per (agent, incarnation of the sample's writer).
   using TickLog = std::map<std::pair<std::uint32_t, std::uint64_t>, std::uint64_t>;

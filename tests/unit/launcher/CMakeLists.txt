@@ -1,0 +1,3 @@
+add_executable(launcher_test process_group_test.cpp)
+target_link_libraries(launcher_test PRIVATE skein_launcher GTest::gtest_main skein_warnings)
+gtest_discover_tests(launcher_test PROPERTIES LABELS "unit" TIMEOUT 60 DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,44 @@
+// ProcessGroup: the launcher's children, their exit codes, and the stop order of a run (the
+// supervisor last, so that it still logs the others' final samples). Real child processes
+// (/bin/sh), each ended by this test; nothing is left behind.
+#include <csignal>
+
+#include <gtest/gtest.h>
+
+#include "skein/app/exit_codes.hpp"
+#include "skein/launcher/processes.hpp"
+
+namespace skein::launcher {
+namespace {
+
+using std::chrono::milliseconds;
+
+TEST(ProcessGroup, ReportsEachChildsExitCodeByName) {
+  ProcessGroup pg;
+  pg.spawn("ok", {"/bin/sh", "-c", "exit 0"});
+  pg.spawn("violation", {"/bin/sh", "-c", "exit 3"});
+  while (!pg.all_done()) {
+    bool interrupted = false;
+    pg.wait_any(milliseconds(5000), &interrupted);
+    ASSERT_FALSE(interrupted);
+  }
+  EXPECT_EQ(ProcessGroup::exit_code(*pg.find("ok")), app::kExitOk);
+  EXPECT_EQ(ProcessGroup::exit_code(*pg.find("violation")), app::kExitViolation);
+}
+
+TEST(ProcessGroup, StopsTheOthersFirstAndTheLastOneAfterThem) {
+  ProcessGroup pg;
+  // The agent ends on SIGTERM with 0; the "supervisor" dies of it. The others go first.
+  pg.spawn("agent 1", {"/bin/sh", "-c", "trap 'exit 0' TERM; while :; do sleep 0.05; done"});
+  pg.spawn("supervisor", {"/bin/sh", "-c", "while :; do sleep 0.05; done"});
+  pg.stop_all(milliseconds(3000), "supervisor", milliseconds(3000));
+  ASSERT_TRUE(pg.all_done());
+  const Child* agent = pg.find("agent 1");
+  const Child* sup = pg.find("supervisor");
+  EXPECT_EQ(ProcessGroup::exit_code(*agent), app::kExitOk);  // its TERM trap
+  EXPECT_EQ(ProcessGroup::exit_code(*sup), app::kExitSignalBase + SIGTERM);
+  EXPECT_LE(agent->ended, sup->ended) << "the supervisor is stopped after the others";
+}
+
+}  // namespace
+}  // namespace skein::launcher
