@@ -57,7 +57,7 @@ DgOutput dg_horizontal(const DgInput& in, const AvoidanceParams& p) {
   const Eigen::Vector2d v_r = v_ref - in.v_obs_W.head<2>();
   const double v_u = v_ref.norm();
   const double beta = v_u > kTinySpeed ? in.v_obs_W.head<2>().norm() / v_u : 0.0;
-  const double r_g = (1.0 + p.eps_g) * in.safety_radius;
+  const double r_g = guidance_radius(p, in.safety_radius);
   const double fallback = v_u > kTinySpeed ? std::atan2(v_ref.y(), v_ref.x()) : 0.0;
   return planar_law(r, v_r, fallback, r_g, in.safety_radius, beta, in.side, p);
 }
@@ -75,7 +75,7 @@ DgOutput dg_vertical(const DgInput& in, const AvoidanceParams& p) {
   const Eigen::Vector2d r_h = r.head<2>();
   const double r_xi = r_h.dot(xi);
   const double h = (r_h - r_xi * xi).norm();  // cross-track offset of the obstacle
-  const double r_g = (1.0 + p.eps_g) * in.safety_radius;
+  const double r_g = guidance_radius(p, in.safety_radius);
   if (h >= r_g) {
     DgOutput o;
     o.status = DgStatus::kNoVerticalConflict;

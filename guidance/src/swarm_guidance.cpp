@@ -354,7 +354,7 @@ void SwarmGuidance::decide(Group g, const StepInput& in, int forced_side, GroupT
       }
       const int ci = index_of(c_v);
       const double g_max = spec_.agents[static_cast<std::size_t>(std::max(ci, 0))].limits.gamma_max;
-      const double floor_needed = obs->track.p_W.z() - (1.0 + p.eps_g) * obs->track.safety_radius;
+      const double floor_needed = obs->track.p_W.z() - guidance_radius(p, obs->track.safety_radius);
       const bool feasible =
           std::abs(worst.theta_r_hat) <= g_max && (sv > 0 || floor_needed >= p.altitude_floor);
       if (feasible && (best_c == kNoAgent || std::abs(worst.theta_e) < std::abs(best.theta_e))) {
@@ -470,7 +470,7 @@ bool SwarmGuidance::exit_reason(const Group& g, const Knowledge& k, const StepIn
     const Eigen::Vector3d v = velocity_W(a->state);
     for (const Knowledge::Entry& e : k.entries) {
       const Eigen::Vector3d r = e.track.p_W - a->state.p_W;
-      const double r_exit = p.exit_margin * (1.0 + p.eps_g) * e.track.safety_radius;
+      const double r_exit = p.exit_margin * guidance_radius(p, e.track.safety_radius);
       if (analyze_cone(r, v_goal - e.track.v_W, r_exit).conflict) {
         goal_safe = false;
       }
@@ -601,7 +601,7 @@ GroupTable SwarmGuidance::update_groups(const GroupTable& prev, const StepInput&
       if (!e.zeta) {
         continue;
       }
-      const double r_g = (1.0 + p.eps_g) * e.track.safety_radius;
+      const double r_g = guidance_radius(p, e.track.safety_radius);
       for (AgentId m : g.members) {
         const AgentSnapshot* a = snapshot(in, m);
         if (a == nullptr || a->arrived) {

@@ -28,10 +28,8 @@ double available_turn_rate(const std::vector<guidance::AgentSpec>& agents) {
   return std::min({omega_eff, rigid_turn_limit(agents, +1), rigid_turn_limit(agents, -1)});
 }
 
-double feasibility_range(double safety_radius, double eps_g, double obstacle_speed, double v_cruise,
-                         double omega_avail) {
+double feasibility_range(double r_g, double obstacle_speed, double v_cruise, double omega_avail) {
   if (omega_avail <= 0.0) return std::numeric_limits<double>::infinity();
-  const double r_g = (1.0 + eps_g) * safety_radius;
   const double beta = obstacle_speed / v_cruise;
   const double v_r = v_cruise + obstacle_speed;
   const double reach = (1.0 + beta) * v_r / omega_avail;

@@ -204,7 +204,8 @@ void add_warnings(const Scenario& s, std::vector<std::string>& warnings) {
                          format_number(v) +
                          " m/s (beta >= 1): the DG law has no guarantee (GUIDANCE.md §10)");
     }
-    const double d_req = feasibility_range(o.safety_radius, avoidance.eps_g, speed, v, omega);
+    const double d_req =
+        feasibility_range(guidance::guidance_radius(avoidance, o.safety_radius), speed, v, omega);
     if (!std::isfinite(d_req)) {
       warnings.push_back("no feasible recognition range for " + name +
                          ": a member cannot hold its slot at the leader's cruise speed "

@@ -16,17 +16,13 @@
 #include "skein/guidance/formation.hpp"
 #include "skein/guidance/sensing.hpp"
 #include "skein/guidance/swarm_guidance.hpp"
+#include "skein/scenario/feasibility.hpp"
 #include "skein/sim/output_paths.hpp"
 #include "skein/sim/plots.hpp"
 #include "skein/sim/run_folder.hpp"
 #include "skein/sim/simulator.hpp"
 
 namespace skein::sim {
-
-double feasibility_range(double r_g, double beta, double v_r, double omega_avail) {
-  const double k = (1.0 + beta) * v_r / omega_avail;
-  return std::sqrt(r_g * r_g + k * k);
-}
 
 EncounterResult fly_encounter(const scenario::Scenario& base, const MonteCarloConfig& config,
                               int run) {
@@ -55,8 +51,8 @@ EncounterResult fly_encounter(const scenario::Scenario& base, const MonteCarloCo
       std::min({guidance::formation_turn_limit(members, v_cruise, 1),
                 guidance::formation_turn_limit(members, v_cruise, -1), base.vehicle.omega_max});
   const double beta = r.speed / v_cruise;
-  const double r_g = (1.0 + s.guidance.avoidance.eps_g) * r.radius;
-  r.d_req = feasibility_range(r_g, beta, v_cruise + r.speed, w_lim);
+  const double r_g = guidance::guidance_radius(s.guidance.avoidance, r.radius);
+  r.d_req = scenario::feasibility_range(r_g, r.speed, v_cruise, w_lim);
   const double range_lo = config.range_factor_min * r.d_req;
   r.recognition_range = range_lo + (r.d_req + config.range_margin_max - range_lo) *
                                        uniform01(config.seed, 11U, stream, 4U);

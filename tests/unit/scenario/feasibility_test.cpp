@@ -73,7 +73,7 @@ TEST(RigidTurnLimit, MemberThatCannotFlyStraightAtTheLeadersSpeed) {
   v[2].limits.v_max = 19.0;  // below the leader's cruise speed of 20
   EXPECT_EQ(rigid_turn_limit(v, +1), 0.0);
   EXPECT_EQ(available_turn_rate(v), 0.0);
-  EXPECT_EQ(feasibility_range(40, 0.1, 0, 20, 0.0), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(feasibility_range(44, 0, 20, 0.0), std::numeric_limits<double>::infinity());
 }
 
 TEST(AvailableTurnRate, SingleAgentAndFormation) {
@@ -87,12 +87,12 @@ TEST(AvailableTurnRate, SingleAgentAndFormation) {
 
 TEST(FeasibilityRange, GuidanceSection4Point4Numbers) {
   // R_g = 44 m, V = 20 m/s, static obstacle.
-  EXPECT_NEAR(feasibility_range(40, 0.1, 0, 20, 0.35), 72.1, 0.05);
-  EXPECT_NEAR(feasibility_range(40, 0.1, 0, 20, 0.107890), 190.5, 0.05);
+  EXPECT_NEAR(feasibility_range(44, 0, 20, 0.35), 72.1, 0.05);
+  EXPECT_NEAR(feasibility_range(44, 0, 20, 0.107890), 190.5, 0.05);
   // Moving obstacle: β = 0.5, v_r = 30 m/s.
-  EXPECT_NEAR(feasibility_range(40, 0.1, 10, 20, 0.35), std::hypot(44.0, 1.5 * 30.0 / 0.35), 1e-9);
+  EXPECT_NEAR(feasibility_range(44, 10, 20, 0.35), std::hypot(44.0, 1.5 * 30.0 / 0.35), 1e-9);
   // Never below R_g.
-  EXPECT_GT(feasibility_range(40, 0.1, 0, 20, 1e6), 44.0);
+  EXPECT_GT(feasibility_range(44, 0, 20, 1e6), 44.0);
 }
 
 }  // namespace

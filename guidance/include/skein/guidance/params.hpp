@@ -59,6 +59,11 @@ struct AvoidanceParams {
   double altitude_floor = -std::numeric_limits<double>::infinity();  // lowest z allowed [m]
 };
 
+// R_g = (1 + ε_g) R_p: the guidance circle of an obstacle of safety radius R_p [m].
+inline double guidance_radius(const AvoidanceParams& p, double safety_radius) {
+  return (1.0 + p.eps_g) * safety_radius;
+}
+
 // Goal tracking u_G2 (GUIDANCE.md §7).
 struct GoalParams {
   double gain_k_g = 0.5;         // pursuit gain K_g [1/s]

@@ -21,9 +21,8 @@ double rigid_turn_limit(const std::vector<guidance::AgentSpec>& agents, int side
 double available_turn_rate(const std::vector<guidance::AgentSpec>& agents);
 
 // d_req of GUIDANCE.md §4.4 [m]: the detection range from which the DG law's command stays within
-// omega_avail, d_req = √(R_g² + ((1 + β) v_r / ω_avail)²), with R_g = (1 + eps_g) R_p,
+// omega_avail, d_req = √(R_g² + ((1 + β) v_r / ω_avail)²), with R_g = guidance::guidance_radius,
 // β = |v_o| / V and v_r ≈ V + |v_o|. +infinity when omega_avail is 0.
-double feasibility_range(double safety_radius, double eps_g, double obstacle_speed, double v_cruise,
-                         double omega_avail);
+double feasibility_range(double r_g, double obstacle_speed, double v_cruise, double omega_avail);
 
 }  // namespace skein::scenario

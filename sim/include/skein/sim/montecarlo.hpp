@@ -51,9 +51,6 @@ struct MonteCarloSummary {
   std::uint64_t agent_steps = 0;
 };
 
-// d_req = √(R_g² + ((1 + β) v_r / ω_avail)²) (GUIDANCE.md §4.4).
-double feasibility_range(double r_g, double beta, double v_r, double omega_avail);
-
 // Flies one encounter (deterministic in (config.seed, run)).
 EncounterResult fly_encounter(const scenario::Scenario& base, const MonteCarloConfig& config,
                               int run);
