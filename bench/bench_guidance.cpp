@@ -31,7 +31,7 @@ void BM_AgentStep(benchmark::State& state) {
   const Scenario s = paper("paper_split");
   const skein::sim::Simulator sim(s);
   const skein::guidance::SwarmGuidance& g = sim.guidance();
-  const skein::guidance::RadarModel radar = skein::sim::radar_model(s);
+  const skein::guidance::RadarModel radar = skein::scenario::radar_model(s);
   // Fly to t = 30 s (both subgroups avoiding) and keep that snapshot.
   std::vector<skein::guidance::AgentSnapshot> agents;
   skein::guidance::GroupTable table;

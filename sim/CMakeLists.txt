@@ -2,6 +2,7 @@
 # reference simulator and (later) the supervisor.
 add_library(skein_run
   src/run_folder.cpp
+  src/run_record.cpp
   src/separations.cpp
   src/summary.cpp
   src/plots.cpp

@@ -13,7 +13,7 @@
 #include "skein/agent/agent_core.hpp"
 #include "skein/agent/decision_check.hpp"
 #include "skein/agent/peer_watch.hpp"
-#include "skein/sim/simulator.hpp"
+#include "skein/sim/run_record.hpp"
 
 namespace skein::agent {
 namespace {

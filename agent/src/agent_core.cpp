@@ -26,7 +26,7 @@ AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self)
   last_tick_of_.assign(ids_.size(), 0);
   last_command_of_.assign(ids_.size(), guidance::VehicleCommand{});
   last_tracks_.assign(ids_.size(), std::nullopt);
-  last_tick_ = static_cast<std::uint64_t>(std::floor(s.duration / s.dt + 1e-9));
+  last_tick_ = scenario::last_tick(s);
 }
 
 PeerState AgentCore::initial_state() const {

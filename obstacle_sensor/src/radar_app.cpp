@@ -10,7 +10,7 @@
 #include "skein/agent/peer_watch.hpp"
 #include "skein/guidance/sensing.hpp"
 #include "skein/obstacle_sensor/frame_assembler.hpp"
-#include "skein/sim/simulator.hpp"
+#include "skein/scenario/scenario.hpp"
 
 namespace skein::obstacle_sensor {
 namespace {
@@ -26,7 +26,7 @@ double seconds_since(Clock::time_point t0) {
 int run_radar(const RadarOptions& o) {
   const app::LoadedScenario ls = app::load(o.common);
   const std::size_t n = ls.s.agents.size();
-  const guidance::RadarModel model = sim::radar_model(ls.s);
+  const guidance::RadarModel model = scenario::radar_model(ls.s);
   transport::Participant part = app::make_participant(o.common, "radar", 0);
   auto wake = std::make_shared<transport::WakeSignal>();
   transport::Writer<msg::RadarTrack> tracks_w =

@@ -1,4 +1,4 @@
-// What the guidance core and the simulator take from a scenario.
+// What the guidance core, the radar and the simulator take from a scenario.
 #include <cmath>
 
 #include "skein/guidance/params.hpp"
@@ -24,6 +24,19 @@ guidance::SwarmSpec to_swarm_spec(const Scenario& s) {
   spec.params = s.guidance;
   spec.dt = s.dt;
   return spec;
+}
+
+guidance::RadarModel radar_model(const Scenario& s) {
+  guidance::RadarModel m;
+  m.recognition_range = s.guidance.avoidance.recognition_range;
+  m.range_noise_sigma = s.radar.range_noise_sigma;
+  m.dropout_probability = s.radar.dropout_probability;
+  m.seed = s.radar.seed;
+  return m;
+}
+
+std::uint64_t last_tick(const Scenario& s) {
+  return static_cast<std::uint64_t>(std::floor(s.duration / s.dt + 1e-9));
 }
 
 std::vector<guidance::AgentSnapshot> initial_snapshot(const Scenario& s) {

@@ -1,52 +1,14 @@
 #include "skein/sim/simulator.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <string>
 
 #include "skein/guidance/sensing.hpp"
 #include "skein/sim/separations.hpp"
 
 namespace skein::sim {
 
-guidance::RadarModel radar_model(const scenario::Scenario& s) {
-  guidance::RadarModel m;
-  m.recognition_range = s.guidance.avoidance.recognition_range;
-  m.range_noise_sigma = s.radar.range_noise_sigma;
-  m.dropout_probability = s.radar.dropout_probability;
-  m.seed = s.radar.seed;
-  return m;
-}
-
-EventRecord to_record(const guidance::GuidanceEvent& e, std::uint64_t tick) {
-  EventRecord r;
-  r.t = e.t;
-  r.tick = tick;
-  r.type = guidance::to_string(e.type);
-  r.group = e.group;
-  r.leader = e.leader;
-  r.members = e.members;
-  r.side = e.side;
-  if (e.type == guidance::EventType::kAvoidStart || e.type == guidance::EventType::kAvoidEnd ||
-      e.type == guidance::EventType::kLimitClip) {
-    r.plane = guidance::to_string(e.plane);
-  }
-  r.commanding = e.commanding;
-  r.omega_c = e.omega_c;
-  r.omega_lim = std::isfinite(e.omega_lim) ? e.omega_lim : std::nan("");  // none (vertical)
-  r.parent = e.parent;
-  r.detail = e.detail;
-  if (e.obstacle != guidance::kNoObstacle) {
-    if (!r.detail.empty()) {
-      r.detail.push_back(' ');
-    }
-    r.detail.append("obstacle=").append(std::to_string(e.obstacle));
-  }
-  return r;
-}
-
 Simulator::Simulator(const scenario::Scenario& s)
-    : scenario_(s), guidance_(scenario::to_swarm_spec(s)), radar_(radar_model(s)) {}
+    : scenario_(s), guidance_(scenario::to_swarm_spec(s)), radar_(scenario::radar_model(s)) {}
 
 RunRecord Simulator::run(const SimOptions& options, const TickObserver& observer) const {
   using guidance::AgentSnapshot;
@@ -64,7 +26,7 @@ RunRecord Simulator::run(const SimOptions& options, const TickObserver& observer
   ViolationMonitor monitor(scenario_);
 
   const double dt = scenario_.dt;
-  const auto last_tick = static_cast<std::uint64_t>(std::floor(scenario_.duration / dt + 1e-9));
+  const std::uint64_t last_tick = scenario::last_tick(scenario_);
   if (options.record) {
     rec.states.reserve(n * (last_tick + 1));
     rec.separations.reserve(last_tick + 1);

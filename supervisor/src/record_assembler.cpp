@@ -8,9 +8,7 @@
 namespace skein::supervisor {
 
 RecordAssembler::RecordAssembler(const scenario::Scenario& s)
-    : scenario_(s),
-      monitor_(s),
-      last_tick_(static_cast<std::uint64_t>(std::floor(s.duration / s.dt + 1e-9))) {
+    : scenario_(s), monitor_(s), last_tick_(scenario::last_tick(s)) {
   for (const guidance::AgentSpec& a : s.agents) {
     ids_.push_back(a.id);
   }

@@ -31,7 +31,7 @@ std::vector<PeerState> fly_replicated(
   for (const guidance::AgentSpec& a : s.agents) {
     cores.emplace_back(s, a.id);
   }
-  const guidance::RadarModel radar = sim::radar_model(s);
+  const guidance::RadarModel radar = scenario::radar_model(s);
   std::set<guidance::AgentId> live;
   for (const guidance::AgentSpec& a : s.agents) {
     live.insert(a.id);
@@ -299,7 +299,7 @@ TEST(AgentCore, AFrozenAgentRejoinsAsAGroupOfItsOwnWithTheSameTableEverywhere) {
     cores.emplace_back(s, a.id);
   }
   AgentCore& frozen = cores[3];
-  const guidance::RadarModel radar = sim::radar_model(s);
+  const guidance::RadarModel radar = scenario::radar_model(s);
   std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
   std::vector<PeerState> current;
   for (const AgentCore& c : cores) {
@@ -461,7 +461,7 @@ TEST(AgentCore, RadarLostHoldsTheLastTracksThenNone) {
   const scenario::Scenario s = load("paper_split", {"faults.radar_hold_s=0.02"});  // 2 ticks
   const std::set<guidance::AgentId> live{1};
   AgentCore c(s, 1);
-  const guidance::RadarModel radar = sim::radar_model(s);
+  const guidance::RadarModel radar = scenario::radar_model(s);
   PeerState p = c.initial_state();
   guidance::TrackSet tr = guidance::radar_tracks(radar, 1, p.state, s.obstacles, 0, 0.0);
   ASSERT_FALSE(tr.tracks.empty());

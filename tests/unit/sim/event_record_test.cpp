@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "skein/sim/simulator.hpp"
+#include "skein/sim/run_record.hpp"
 
 namespace skein::sim {
 namespace {

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "skein/guidance/params.hpp"
+#include "skein/guidance/sensing.hpp"
 #include "skein/guidance/types.hpp"
 #include "skein/scenario/faults.hpp"
 
@@ -105,6 +106,13 @@ std::string scenario_hash(const Scenario& s);
 
 // What the guidance core needs.
 guidance::SwarmSpec to_swarm_spec(const Scenario& s);
+
+// The radar model the scenario describes.
+guidance::RadarModel radar_model(const Scenario& s);
+
+// The last tick a run flies, ⌊duration / dt⌋ (a duration that is a whole number of steps ends on
+// its own tick). The simulator and every agent process stop there: bit-identity depends on it.
+std::uint64_t last_tick(const Scenario& s);
 
 // The initial state of every agent: formation slots around leader_start, heading, V = v_cruise.
 std::vector<guidance::AgentSnapshot> initial_snapshot(const Scenario& s);

@@ -62,6 +62,9 @@ struct EventRecord {
   std::string detail;
 };
 
+// The one conversion of a guidance event into its events.csv row (the simulator and the agents).
+EventRecord to_record(const guidance::GuidanceEvent& e, std::uint64_t tick);
+
 // Ticks first..last (inclusive) that are not in a distributed run's record, and why (the
 // supervisor was down: nobody logged them).
 struct MissingTicks {

@@ -46,10 +46,4 @@ class Simulator {
   guidance::RadarModel radar_;
 };
 
-// The radar model a scenario describes.
-guidance::RadarModel radar_model(const scenario::Scenario& s);
-
-// Converts a guidance event to a run-folder event record.
-EventRecord to_record(const guidance::GuidanceEvent& e, std::uint64_t tick);
-
 }  // namespace skein::sim
