@@ -19,7 +19,7 @@ DecisionKey key_of(const guidance::Group& g) {
   k.members = g.members;
   k.mode = g.mode;
   const bool avoiding = g.mode == guidance::GroupMode::kAvoid;
-  k.side = avoiding ? g.side : 0;
+  k.side = avoiding ? static_cast<int>(g.side) : 0;
   k.plane = avoiding ? g.plane : guidance::AvoidPlane::kHorizontal;
   k.commanding = avoiding ? g.commanding : guidance::kNoAgent;
   k.obstacle = avoiding ? g.obstacle : guidance::kNoObstacle;

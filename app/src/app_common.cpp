@@ -243,7 +243,7 @@ msg::Event to_msg(const sim::EventRecord& e, const LoadedScenario& ls, const std
   v.agent = e.agent;
   v.leader = e.leader;
   v.members = e.members;
-  v.side = e.side;
+  v.side = static_cast<int>(e.side);
   v.plane = e.plane;
   v.commanding = e.commanding;
   v.omega_c = e.omega_c;
@@ -268,7 +268,7 @@ sim::EventRecord event_from_msg(const msg::Event& m, std::uint32_t* index) {
   e.agent = v.agent;
   e.leader = v.leader;
   e.members = v.members;
-  e.side = v.side;
+  e.side = static_cast<guidance::Side>(v.side);
   e.plane = v.plane;
   e.commanding = v.commanding;
   e.omega_c = v.omega_c;

@@ -78,16 +78,16 @@ bool polar_conflict(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double
   return v_rad < 0.0 && d * d * v_tan * v_tan < radius * radius * (v_rad * v_rad + v_tan * v_tan);
 }
 
-double tangent_angle(const Eigen::Vector3d& r, double radius, int side) {
+double tangent_angle(const Eigen::Vector3d& r, double radius, Side side) {
   const double d = std::hypot(r.x(), r.y());
   const double lambda = std::atan2(r.y(), r.x());
   const double alpha = d > radius ? std::asin(radius / d) : kPi / 2.0;
-  return wrap(lambda + side * alpha);
+  return wrap(lambda + sign(side) * alpha);
 }
 
-int closest_side(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r) {
+Side closest_side(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r) {
   const double sigma = wrap(std::atan2(v_r.y(), v_r.x()) - std::atan2(r.y(), r.x()));
-  return sigma >= 0.0 ? 1 : -1;
+  return sigma >= 0.0 ? Side::kLeft : Side::kRight;
 }
 
 HeadingSolution heading_for_relative_direction(double theta_r_hat, double V_u,
@@ -131,12 +131,13 @@ double tangent_rate_bound(double v_r, double d, double radius) {
   return v_r / std::sqrt(d * d - radius * radius);
 }
 
-double tangent_rate(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius, int side) {
+double tangent_rate(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius,
+                    Side side) {
   const double d = std::hypot(r.x(), r.y());
   const double v = std::hypot(v_r.x(), v_r.y());
   const double sigma = std::atan2(v_r.y(), v_r.x()) - std::atan2(r.y(), r.x());
   return (v / d) * (-std::sin(sigma) +
-                    side * (radius / std::sqrt(d * d - radius * radius)) * std::cos(sigma));
+                    sign(side) * (radius / std::sqrt(d * d - radius * radius)) * std::cos(sigma));
 }
 
 }  // namespace skein::guidance

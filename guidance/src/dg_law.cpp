@@ -12,7 +12,7 @@ namespace {
 // Eq. 29 in one plane, with 2D vectors r = p_o − p (LOS) and v_r (relative velocity).
 // radius is the guidance radius R_g in that plane, r_p the safety radius in that plane.
 DgOutput planar_law(const Eigen::Vector2d& r, const Eigen::Vector2d& v_r, double fallback_angle,
-                    double radius, double r_p, double beta, int side, const AvoidanceParams& p) {
+                    double radius, double r_p, double beta, Side side, const AvoidanceParams& p) {
   DgOutput o;
   o.beta = beta;
   o.d = r.norm();
@@ -27,13 +27,13 @@ DgOutput planar_law(const Eigen::Vector2d& r, const Eigen::Vector2d& v_r, double
   } else {
     alpha = std::asin(radius / o.d);
   }
-  o.theta_r_hat = wrap(lambda + side * alpha);
+  o.theta_r_hat = wrap(lambda + sign(side) * alpha);
   o.theta_e = wrap(o.theta_r_hat - o.theta_r);
   const double d_eff = std::max(o.d, (1.0 + p.eps_d) * radius);
   o.m_eff = v_rel / std::sqrt(d_eff * d_eff - radius * radius);
   // Near ±π the sign of θ_e is ambiguous: keep turning towards the latched side (§10).
-  const double switching = std::abs(o.theta_e) > kPi - 0.05 ? static_cast<double>(side)
-                                                            : sat(o.theta_e / p.boundary_layer);
+  const double switching =
+      std::abs(o.theta_e) > kPi - 0.05 ? sign(side) : sat(o.theta_e / p.boundary_layer);
   o.rate = (1.0 + beta) * o.m_eff * switching + p.gain_k * o.theta_e;
   return o;
 }
@@ -41,7 +41,7 @@ DgOutput planar_law(const Eigen::Vector2d& r, const Eigen::Vector2d& v_r, double
 bool finite(const DgInput& in) {
   return in.p_W.allFinite() && in.v_ref_W.allFinite() && in.p_obs_W.allFinite() &&
          in.v_obs_W.allFinite() && std::isfinite(in.safety_radius) && in.safety_radius > 0.0 &&
-         (in.side == 1 || in.side == -1);
+         (in.side == Side::kLeft || in.side == Side::kRight);
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 
 namespace skein::guidance {
 
-double formation_turn_limit(const std::vector<TurnMember>& members, double v_leader, int side) {
-  const double s = side >= 0 ? 1.0 : -1.0;
+double formation_turn_limit(const std::vector<TurnMember>& members, double v_leader, Side side) {
+  const double s = side == Side::kRight ? -1.0 : 1.0;
   double limit = kNoLimit;
   for (const TurnMember& m : members) {
     const double rho2 = m.a * m.a + m.b * m.b;

@@ -142,7 +142,7 @@ Eigen::Vector3d SwarmGuidance::agent_goal(AgentId id, const Group& g) const {
   return slot_position(g.goal_W, spec_.formation_heading, slot_rel(id, g.leader));
 }
 
-double SwarmGuidance::turn_limit(const Group& g, double v_leader, int side) const {
+double SwarmGuidance::turn_limit(const Group& g, double v_leader, Side side) const {
   std::vector<TurnMember> members;
   members.reserve(g.members.size());
   for (AgentId m : g.members) {
@@ -160,7 +160,7 @@ double SwarmGuidance::turn_limit(const Group& g, double v_leader, int side) cons
 void SwarmGuidance::refresh_limits(Group& g) const {
   const int l = index_of(g.leader);
   const double v = l >= 0 ? spec_.agents[static_cast<std::size_t>(l)].limits.v_cruise : 0.0;
-  g.cruise_limit = std::min(turn_limit(g, v, 1), turn_limit(g, v, -1));
+  g.cruise_limit = std::min(turn_limit(g, v, Side::kLeft), turn_limit(g, v, Side::kRight));
 }
 
 AgentId SwarmGuidance::nearest_member(const std::vector<AgentId>& members, AgentId ref) const {
@@ -177,7 +177,7 @@ AgentId SwarmGuidance::nearest_member(const std::vector<AgentId>& members, Agent
   return best;
 }
 
-AgentId SwarmGuidance::outermost(const Group& g, int side) const {
+AgentId SwarmGuidance::outermost(const Group& g, Side side) const {
   // The member on the largest turn radius: the most negative s·b (ties: furthest back, then
   // the lowest id). For the V: right turn → leftmost (UAV 4), left turn → rightmost (UAV 5).
   AgentId best = g.leader;
@@ -185,7 +185,7 @@ AgentId SwarmGuidance::outermost(const Group& g, int side) const {
   double best_a = 0.0;
   for (AgentId m : g.members) {
     const Eigen::Vector3d rel = slot_rel(m, g.leader);
-    const double sb = side * rel.y();
+    const double sb = sign(side) * rel.y();
     if (sb < best_sb - 1e-9 || (std::abs(sb - best_sb) <= 1e-9 && rel.x() < best_a - 1e-9)) {
       best = m;
       best_sb = sb;
@@ -278,7 +278,7 @@ SwarmGuidance::Knowledge SwarmGuidance::gather(const Group& g, const StepInput& 
 }
 
 DgInput SwarmGuidance::dg_input(const Group& g, AgentId vehicle, const Knowledge& k,
-                                const StepInput& in, int side) const {
+                                const StepInput& in, Side side) const {
   DgInput d;
   d.side = side;
   const AgentSnapshot* c = snapshot(in, vehicle);
@@ -300,7 +300,7 @@ DgInput SwarmGuidance::dg_input(const Group& g, AgentId vehicle, const Knowledge
   return d;
 }
 
-void SwarmGuidance::decide(Group g, const StepInput& in, int forced_side, GroupTable& out,
+void SwarmGuidance::decide(Group g, const StepInput& in, Side forced_side, GroupTable& out,
                            std::vector<GuidanceEvent>* events, GroupId parent) const {
   const AvoidanceParams& p = spec_.params.avoidance;
   // This group's own view: a subgroup born out of range has ζ_G = 0 and must not take the
@@ -313,15 +313,15 @@ void SwarmGuidance::decide(Group g, const StepInput& in, int forced_side, GroupT
     return;
   }
   const Eigen::Vector3d v_l = velocity_W(lead->state);
-  int side = forced_side;
-  if (side == 0) {
+  Side side = forced_side;
+  if (side == Side::kNone) {
     // §3.3: the leader picks the closest tangent of its own relative velocity (tie → left).
     side = closest_side(obs->track.p_W - lead->state.p_W, v_l - obs->track.v_W);
   }
   g.mode = GroupMode::kAvoid;
   g.mode_since = in.t;
   g.zeta_seen = obs->zeta;
-  g.latched_side = forced_side != 0;
+  g.latched_side = forced_side != Side::kNone;
   g.track = obs->track;
   g.track_time = in.t;
   g.plane = AvoidPlane::kHorizontal;
@@ -329,12 +329,12 @@ void SwarmGuidance::decide(Group g, const StepInput& in, int forced_side, GroupT
   g.commanding = outermost(g, side);
   DgOutput dg = dg_horizontal(dg_input(g, g.commanding, k, in, side), p);
 
-  if (p.vertical_enabled && forced_side == 0) {
+  if (p.vertical_enabled && forced_side == Side::kNone) {
     // §8.1: the vertical plane, if it needs a smaller deflection and respects γ_max and the floor.
-    int best_side = 0;
+    Side best_side = Side::kNone;
     AgentId best_c = kNoAgent;
     DgOutput best;
-    for (int sv : {1, -1}) {
+    for (const Side sv : {Side::kUp, Side::kDown}) {
       AgentId c_v = kNoAgent;
       DgOutput worst;
       for (AgentId m : g.members) {
@@ -344,19 +344,19 @@ void SwarmGuidance::decide(Group g, const StepInput& in, int forced_side, GroupT
         }
         // The most demanding member in the direction s_v (a member already clear of the
         // tangent has s_v·θ_e < 0 and does not constrain the climb or descent).
-        if (c_v == kNoAgent || sv * o.theta_e > sv * worst.theta_e) {
+        if (c_v == kNoAgent || sign(sv) * o.theta_e > sign(sv) * worst.theta_e) {
           c_v = m;
           worst = o;
         }
       }
-      if (c_v == kNoAgent || sv * worst.theta_e <= 0.0) {
+      if (c_v == kNoAgent || sign(sv) * worst.theta_e <= 0.0) {
         continue;
       }
       const int ci = index_of(c_v);
       const double g_max = spec_.agents[static_cast<std::size_t>(std::max(ci, 0))].limits.gamma_max;
       const double floor_needed = obs->track.p_W.z() - guidance_radius(p, obs->track.safety_radius);
-      const bool feasible =
-          std::abs(worst.theta_r_hat) <= g_max && (sv > 0 || floor_needed >= p.altitude_floor);
+      const bool feasible = std::abs(worst.theta_r_hat) <= g_max &&
+                            (sv == Side::kUp || floor_needed >= p.altitude_floor);
       if (feasible && (best_c == kNoAgent || std::abs(worst.theta_e) < std::abs(best.theta_e))) {
         best_side = sv;
         best_c = c_v;
@@ -392,7 +392,7 @@ void SwarmGuidance::decide(Group g, const StepInput& in, int forced_side, GroupT
   std::vector<AgentId> b_out;
   std::vector<AgentId> rest;
   for (AgentId m : g.members) {
-    (side * slot_rel(m, g.leader).y() < -1e-9 ? b_out : rest).push_back(m);
+    (sign(side) * slot_rel(m, g.leader).y() < -1e-9 ? b_out : rest).push_back(m);
   }
   if (!p.split_enabled || b_out.empty()) {
     start.detail = p.split_enabled ? "clip" : "clip (split disabled)";
@@ -427,12 +427,12 @@ void SwarmGuidance::decide(Group g, const StepInput& in, int forced_side, GroupT
   for (const Group* child : {&r, &b}) {
     GuidanceEvent s = make_event(EventType::kSplit, *child, in.t);
     s.parent = g.id;
-    s.side = child == &r ? side : -side;
+    s.side = child == &r ? side : opposite(side);
     s.commanding = kNoAgent;
     emit(events, s);
   }
   decide(r, in, side, out, events, g.id);
-  decide(b, in, -side, out, events, g.id);
+  decide(b, in, opposite(side), out, events, g.id);
 }
 
 bool SwarmGuidance::exit_reason(const Group& g, const Knowledge& k, const StepInput& in,
@@ -580,7 +580,7 @@ GroupTable SwarmGuidance::update_groups(const GroupTable& prev, const StepInput&
         emit(events, e);
         g.mode = GroupMode::kCruise;
         g.mode_since = in.t;
-        g.side = 0;
+        g.side = Side::kNone;
         g.commanding = kNoAgent;
         g.obstacle = kNoObstacle;
         g.latched_side = false;
@@ -620,7 +620,7 @@ GroupTable SwarmGuidance::update_groups(const GroupTable& prev, const StepInput&
       continue;
     }
     g.obstacle = chosen;
-    decide(g, in, 0, out, events, 0);
+    decide(g, in, Side::kNone, out, events, 0);
   }
   std::sort(out.groups.begin(), out.groups.end(),
             [](const Group& a, const Group& b) { return a.id < b.id; });
@@ -798,8 +798,10 @@ OwnDgCommands SwarmGuidance::own_dg_commands(AgentId id, const GroupTable& table
     if (probe.obstacle == kNoObstacle) {
       return out;
     }
-    const DgOutput left = dg_horizontal(dg_input(probe, id, k, in, 1), spec_.params.avoidance);
-    const DgOutput right = dg_horizontal(dg_input(probe, id, k, in, -1), spec_.params.avoidance);
+    const DgOutput left =
+        dg_horizontal(dg_input(probe, id, k, in, Side::kLeft), spec_.params.avoidance);
+    const DgOutput right =
+        dg_horizontal(dg_input(probe, id, k, in, Side::kRight), spec_.params.avoidance);
     out.obstacle = probe.obstacle;
     out.valid =
         left.status != DgStatus::kNonFiniteInput && right.status != DgStatus::kNonFiniteInput;

@@ -8,7 +8,7 @@
 
 namespace skein::scenario {
 
-double rigid_turn_limit(const std::vector<guidance::AgentSpec>& agents, int side) {
+double rigid_turn_limit(const std::vector<guidance::AgentSpec>& agents, guidance::Side side) {
   if (agents.size() < 2) return std::numeric_limits<double>::infinity();
   const guidance::AgentSpec& leader = agents.front();
   std::vector<guidance::TurnMember> members;
@@ -25,7 +25,8 @@ double available_turn_rate(const std::vector<guidance::AgentSpec>& agents) {
   if (agents.empty()) return 0.0;
   const guidance::VehicleLimits& leader = agents.front().limits;
   const double omega_eff = std::min(leader.omega_max, leader.a_lat_max / leader.v_cruise);
-  return std::min({omega_eff, rigid_turn_limit(agents, +1), rigid_turn_limit(agents, -1)});
+  return std::min({omega_eff, rigid_turn_limit(agents, guidance::Side::kLeft),
+                   rigid_turn_limit(agents, guidance::Side::kRight)});
 }
 
 double feasibility_range(double r_g, double obstacle_speed, double v_cruise, double omega_avail) {

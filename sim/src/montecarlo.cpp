@@ -48,8 +48,9 @@ EncounterResult fly_encounter(const scenario::Scenario& base, const MonteCarloCo
         guidance::TurnMember{a.slot_B.x(), a.slot_B.y(), a.limits.v_min, a.limits.v_max});
   }
   const double w_lim =
-      std::min({guidance::formation_turn_limit(members, v_cruise, 1),
-                guidance::formation_turn_limit(members, v_cruise, -1), base.vehicle.omega_max});
+      std::min({guidance::formation_turn_limit(members, v_cruise, guidance::Side::kLeft),
+                guidance::formation_turn_limit(members, v_cruise, guidance::Side::kRight),
+                base.vehicle.omega_max});
   const double beta = r.speed / v_cruise;
   const double r_g = guidance::guidance_radius(s.guidance.avoidance, r.radius);
   r.d_req = scenario::feasibility_range(r_g, r.speed, v_cruise, w_lim);

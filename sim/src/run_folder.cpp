@@ -141,7 +141,7 @@ std::string events_csv(const RunRecord& rec) {
       if (i > 0) out += ' ';
       put_uint(out, e.members[i]);
     }
-    out += ',' + std::to_string(e.side) + ',' + csv_field(e.plane) + ',';
+    out += ',' + std::to_string(static_cast<int>(e.side)) + ',' + csv_field(e.plane) + ',';
     put_uint(out, e.commanding);
     out += ',';
     put_double(out, e.omega_c);

@@ -246,7 +246,7 @@ json summarize(const RunRecord& rec) {
     splits[it->second]["groups"].push_back({{"id", e.group},
                                             {"leader", e.leader},
                                             {"members", members_json(e.members)},
-                                            {"side", e.side}});
+                                            {"side", static_cast<int>(e.side)}});
   }
 
   // Avoidance episodes: avoid_start paired with the next avoid_end of the same group.
@@ -258,7 +258,7 @@ json summarize(const RunRecord& rec) {
     json row = {{"group", s.group},
                 {"start_s", s.t},
                 {"end_s", nullptr},
-                {"side", s.side},
+                {"side", static_cast<int>(s.side)},
                 {"plane", s.plane},
                 {"commanding", s.commanding},
                 {"omega_c_radps", number_or_null(s.omega_c)},

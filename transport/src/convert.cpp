@@ -188,7 +188,7 @@ bool to_msg(const GroupDecisionValues& v, msg::GroupDecision& out) {
   const std::size_t n = std::min<std::size_t>(g.members.size(), msg::GROUP_DECISION_MAX_MEMBERS);
   out.members().assign(g.members.begin(), g.members.begin() + static_cast<std::ptrdiff_t>(n));
   out.mode(static_cast<std::uint8_t>(g.mode));
-  out.side(g.side);
+  out.side(static_cast<std::int32_t>(g.side));
   out.plane(static_cast<std::uint8_t>(g.plane));
   out.commanding_id(g.commanding);
   out.obstacle_id(g.obstacle);
@@ -210,7 +210,7 @@ GroupDecisionValues from_msg(const msg::GroupDecision& m) {
   g.leader = m.leader_id();
   g.members.assign(m.members().begin(), m.members().end());
   g.mode = static_cast<guidance::GroupMode>(m.mode());
-  g.side = m.side();
+  g.side = static_cast<guidance::Side>(m.side());
   g.plane = static_cast<guidance::AvoidPlane>(m.plane());
   g.commanding = m.commanding_id();
   g.obstacle = m.obstacle_id();

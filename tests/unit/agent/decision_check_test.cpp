@@ -29,7 +29,7 @@ TEST(DecisionCheck, RecordReturnsOnlyChangedGroupsThisAgentLeads) {
   EXPECT_TRUE(c.record(1, table({g1}), 1).empty());   // unchanged
   guidance::Group avoid = g1;
   avoid.mode = guidance::GroupMode::kAvoid;
-  avoid.side = -1;
+  avoid.side = guidance::Side::kRight;
   avoid.commanding = 3;
   avoid.obstacle = 1;
   EXPECT_EQ(c.record(2, table({avoid}), 1).size(), 1U);

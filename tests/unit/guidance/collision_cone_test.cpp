@@ -146,7 +146,7 @@ TEST(Cone, ThreeDimensionalSphere) {
 // Check 2: flying the relative velocity along θ̂_r(±1) gives d_miss = R_g.
 TEST(Tangent, RelativeVelocityAlongTangentGrazes) {
   for (double lam : {0.0, 0.7, -2.0, 3.0}) {
-    for (int s : {1, -1}) {
+    for (const Side s : {Side::kLeft, Side::kRight}) {
       const Vector3d r = polar(300, lam);
       const double th = tangent_angle(r, 44, s);
       const ConeResult c = analyze_cone(r, polar(20, th), 44);
@@ -157,14 +157,14 @@ TEST(Tangent, RelativeVelocityAlongTangentGrazes) {
 
 TEST(Tangent, SideChoicePicksSmallerRotationAndTieIsLeft) {
   const Vector3d r = planar(300, 0);
-  EXPECT_EQ(closest_side(r, polar(20, 0.05)), 1);
-  EXPECT_EQ(closest_side(r, polar(20, -0.05)), -1);
-  EXPECT_EQ(closest_side(r, planar(20, 0)), 1);  // exact head-on: left
+  EXPECT_EQ(closest_side(r, polar(20, 0.05)), Side::kLeft);
+  EXPECT_EQ(closest_side(r, polar(20, -0.05)), Side::kRight);
+  EXPECT_EQ(closest_side(r, planar(20, 0)), Side::kLeft);  // exact head-on: left
   // The chosen side needs the smaller |θ_e|.
   const double th = -0.05;
-  const int s = closest_side(r, polar(20, th));
+  const Side s = closest_side(r, polar(20, th));
   EXPECT_LT(std::abs(wrap(tangent_angle(r, 44, s) - th)),
-            std::abs(wrap(tangent_angle(r, 44, -s) - th)));
+            std::abs(wrap(tangent_angle(r, 44, opposite(s)) - th)));
 }
 
 // Check 3: for β < 1, ψ̂ gives |v_u| = V_u and v_u − v_o along θ̂_r; β > 1 can be infeasible.
@@ -227,7 +227,7 @@ TEST(RateBound, BoundsTangentRateAndIsTight) {
   for (int i = 0; i < 20000; ++i) {
     const Vector3d r = polar(dist(rng), ang(rng));
     const Vector3d v = polar(20, ang(rng));
-    for (int s : {1, -1}) {
+    for (const Side s : {Side::kLeft, Side::kRight}) {
       const double rate = tangent_rate(r, v, 44, s);
       const double bound = tangent_rate_bound(20, r.norm(), 44);
       max_ratio = std::max(max_ratio, std::abs(rate) / bound);
@@ -240,9 +240,11 @@ TEST(RateBound, BoundsTangentRateAndIsTight) {
   const double a = std::atan(44 / std::sqrt(d * d - 44 * 44));
   const Vector3d r = planar(d, 0);
   const Vector3d v = polar(20, -(kPi / 2 - a));  // sin σ = −cos a, cos σ = sin a (s = +1)
-  EXPECT_NEAR(std::abs(tangent_rate(r, v, 44, 1)) / tangent_rate_bound(20, d, 44), 1.0, 1e-6);
+  EXPECT_NEAR(std::abs(tangent_rate(r, v, 44, Side::kLeft)) / tangent_rate_bound(20, d, 44), 1.0,
+              1e-6);
   // Along the exact tangent the desired direction does not move.
-  EXPECT_NEAR(tangent_rate(r, polar(20, tangent_angle(r, 44, 1)), 44, 1), 0.0, 1e-12);
+  EXPECT_NEAR(tangent_rate(r, polar(20, tangent_angle(r, 44, Side::kLeft)), 44, Side::kLeft), 0.0,
+              1e-12);
 }
 
 }  // namespace

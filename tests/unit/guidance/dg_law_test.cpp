@@ -66,7 +66,7 @@ TEST(DgLaw, ScenarioADecisionNumbers) {
   in.p_W = Vector3d(506.1 - 42.43, 42.43, 0);
   in.v_ref_W = Vector3d(20, 0, 0);
   in.p_obs_W = Vector3d(800, 60, 0);
-  in.side = -1;
+  in.side = Side::kRight;
   const DgOutput o = dg_horizontal(in, AvoidanceParams{});
   EXPECT_NEAR(o.d, 337.0, 0.5);
   EXPECT_NEAR(o.theta_e, -0.079, 0.001);
@@ -113,7 +113,7 @@ TEST(DgLaw, VerticalChannel) {
   DgInput in;
   in.v_ref_W = Vector3d(20, 0, 0);
   in.p_obs_W = Vector3d(300, 0, -30);  // sphere 30 m below the path
-  in.side = 1;                         // climb over
+  in.side = Side::kUp;                 // climb over
   const DgOutput up = dg_vertical(in, p);
   EXPECT_EQ(up.status, DgStatus::kOk);
   EXPECT_GT(up.theta_e, 0.0);

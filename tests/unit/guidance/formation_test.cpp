@@ -35,17 +35,17 @@ TEST(FormationLimit, OuterAndInnerSpeedsAtTheLimits) {
 }
 
 TEST(FormationLimit, GroupLimitsOfThePaper) {
-  EXPECT_NEAR(formation_turn_limit(five_v(), 20, -1), 0.107890, 1e-6);
-  EXPECT_NEAR(formation_turn_limit(five_v(), 20, 1), 0.107890, 1e-6);
+  EXPECT_NEAR(formation_turn_limit(five_v(), 20, Side::kRight), 0.107890, 1e-6);
+  EXPECT_NEAR(formation_turn_limit(five_v(), 20, Side::kLeft), 0.107890, 1e-6);
   // {1,3,5} turning right: 3 and 5 are inner, V_min binds.
   std::vector<TurnMember> m135{five_v()[0], five_v()[2], five_v()[4]};
-  EXPECT_NEAR(formation_turn_limit(m135, 20, -1), 0.152369, 1e-6);
+  EXPECT_NEAR(formation_turn_limit(m135, 20, Side::kRight), 0.152369, 1e-6);
   // {2,4} led by 2: right turn (4 outer) 0.2158; left turn (4 inner) 0.3047.
   const Eigen::Vector3d rel = v_formation_slots(5, kMu, 30)[3] - v_formation_slots(5, kMu, 30)[1];
   std::vector<TurnMember> m24{TurnMember{0, 0, 15, 25}, TurnMember{rel.x(), rel.y(), 15, 25}};
-  EXPECT_NEAR(formation_turn_limit(m24, 20, -1), 0.2158, 1e-4);
-  EXPECT_NEAR(formation_turn_limit(m24, 20, 1), 0.3047, 1e-4);
-  EXPECT_EQ(formation_turn_limit({TurnMember{0, 0, 15, 25}}, 20, 1), kNoLimit);
+  EXPECT_NEAR(formation_turn_limit(m24, 20, Side::kRight), 0.2158, 1e-4);
+  EXPECT_NEAR(formation_turn_limit(m24, 20, Side::kLeft), 0.3047, 1e-4);
+  EXPECT_EQ(formation_turn_limit({TurnMember{0, 0, 15, 25}}, 20, Side::kLeft), kNoLimit);
 }
 
 TEST(FormationLimit, RelationHoldsOnRandomGroups) {
@@ -55,15 +55,15 @@ TEST(FormationLimit, RelationHoldsOnRandomGroups) {
     for (const Eigen::Vector3d& s : v_formation_slots(n, kMu, 30.0)) {
       m.push_back(TurnMember{s.x(), s.y(), 15.0, 25.0});
     }
-    for (int side : {1, -1}) {
+    for (const Side side : {Side::kLeft, Side::kRight}) {
       const double w = formation_turn_limit(m, 20, side);
       double vmin = 1e9;
       double vmax = 0;
       for (const TurnMember& t : m) {
-        vmin = std::min(vmin, rigid_turn_speed(t, 20, side * w));
-        vmax = std::max(vmax, rigid_turn_speed(t, 20, side * w));
-        EXPECT_LE(rigid_turn_speed(t, 20, side * 0.99 * w), 25.0 + 1e-9);
-        EXPECT_GE(rigid_turn_speed(t, 20, side * 0.99 * w), 15.0 - 1e-9);
+        vmin = std::min(vmin, rigid_turn_speed(t, 20, sign(side) * w));
+        vmax = std::max(vmax, rigid_turn_speed(t, 20, sign(side) * w));
+        EXPECT_LE(rigid_turn_speed(t, 20, sign(side) * 0.99 * w), 25.0 + 1e-9);
+        EXPECT_GE(rigid_turn_speed(t, 20, sign(side) * 0.99 * w), 15.0 - 1e-9);
       }
       EXPECT_TRUE(std::abs(vmin - 15.0) < 1e-9 || std::abs(vmax - 25.0) < 1e-9) << n;
     }

@@ -67,7 +67,7 @@ TEST(SwarmGuidance, ScenarioAPreservesWithUav4Commanding) {
   ASSERT_EQ(t.groups.size(), 1U);
   const Group& g = t.groups[0];
   EXPECT_EQ(g.mode, GroupMode::kAvoid);
-  EXPECT_EQ(g.side, -1);
+  EXPECT_EQ(g.side, Side::kRight);
   EXPECT_EQ(g.commanding, 4U);
   EXPECT_EQ(g.members.size(), 5U);
   ASSERT_FALSE(ev.empty());
@@ -90,11 +90,11 @@ TEST(SwarmGuidance, ScenarioBSplitsIntoPaperGroups) {
   ASSERT_NE(g1, nullptr);
   ASSERT_NE(g2, nullptr);
   EXPECT_EQ(g1->members, (std::vector<AgentId>{1, 3, 5}));
-  EXPECT_EQ(g1->side, -1);
+  EXPECT_EQ(g1->side, Side::kRight);
   EXPECT_EQ(g1->commanding, 1U);
   EXPECT_NEAR(g1->omega_lim, 0.152369, 1e-5);
   EXPECT_EQ(g2->members, (std::vector<AgentId>{2, 4}));
-  EXPECT_EQ(g2->side, 1);
+  EXPECT_EQ(g2->side, Side::kLeft);
   EXPECT_EQ(g2->commanding, 2U);
   EXPECT_NEAR(g2->omega_lim, 0.3047, 1e-4);
   EXPECT_EQ(g1->mode, GroupMode::kAvoid);
@@ -120,12 +120,12 @@ TEST(SwarmGuidance, MirrorSplitsRightBranchUnderUav3) {
   const GroupTable t =
       sg.update_groups(sg.initial_groups(), StepInput{0, 25.0, w.agents, w.tracks}, &ev);
   ASSERT_FALSE(ev.empty());
-  EXPECT_EQ(ev[0].side, 1);
+  EXPECT_EQ(ev[0].side, Side::kLeft);
   EXPECT_EQ(ev[0].commanding, 5U);
   const Group* g3 = group_led_by(t, 3);
   ASSERT_NE(g3, nullptr);
   EXPECT_EQ(g3->members, (std::vector<AgentId>{3, 5}));
-  EXPECT_EQ(g3->side, -1);
+  EXPECT_EQ(g3->side, Side::kRight);
   const Group* g1 = group_led_by(t, 1);
   ASSERT_NE(g1, nullptr);
   EXPECT_EQ(g1->members, (std::vector<AgentId>{1, 2, 4}));
@@ -207,7 +207,7 @@ GroupTable avoiding(const SwarmGuidance& sg, double t) {
   GroupTable table = sg.initial_groups();
   Group& g = table.groups.front();
   g.mode = GroupMode::kAvoid;
-  g.side = -1;
+  g.side = Side::kRight;
   g.commanding = 4;
   g.obstacle = 1;
   g.omega_lim = 0.1079;

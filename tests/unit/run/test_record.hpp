@@ -134,7 +134,7 @@ inline RunRecord make_record(bool three_d = false) {
   }
 
   EventRecord e = make_event(9.9, "avoid_start", 1, 1, "split");
-  e.side = -1;
+  e.side = guidance::Side::kRight;
   e.plane = "horizontal";
   e.commanding = 3;
   e.omega_c = -0.1255;
@@ -144,22 +144,22 @@ inline RunRecord make_record(bool three_d = false) {
   e = make_event(10.0, "split", 2, 1);
   e.parent = 1;
   e.members = {1, 3};
-  e.side = -1;
+  e.side = guidance::Side::kRight;
   rec.events.push_back(e);
   e = make_event(10.0, "split", 3, 2);
   e.parent = 1;
   e.members = {2};
-  e.side = 1;
+  e.side = guidance::Side::kLeft;
   rec.events.push_back(e);
   e = make_event(10.0, "avoid_start", 2, 1, "preserve");
-  e.side = -1;
+  e.side = guidance::Side::kRight;
   e.plane = "horizontal";
   e.commanding = 1;
   e.omega_c = -0.09;
   e.omega_lim = 0.1524;
   rec.events.push_back(e);
   e = make_event(10.0, "avoid_start", 3, 2, "preserve, \"latched\" side");
-  e.side = 1;
+  e.side = guidance::Side::kLeft;
   e.plane = "horizontal";
   e.commanding = 2;
   e.omega_c = 0.2;

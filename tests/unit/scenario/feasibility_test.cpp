@@ -44,10 +44,10 @@ double rigid_speed(const guidance::AgentSpec& leader, const guidance::AgentSpec&
 TEST(RigidTurnLimit, FiveAgentVOuterLimitBinds) {
   const std::vector<guidance::AgentSpec> v = v_group({1, 2, 3, 4, 5});
   // GUIDANCE.md §12.1: ω_lim,out(20, 25, 45°, 60 m) = 0.107890 rad/s, on both sides.
-  EXPECT_NEAR(rigid_turn_limit(v, +1), 0.107890, 1e-6);
-  EXPECT_NEAR(rigid_turn_limit(v, -1), 0.107890, 1e-6);
+  EXPECT_NEAR(rigid_turn_limit(v, guidance::Side::kLeft), 0.107890, 1e-6);
+  EXPECT_NEAR(rigid_turn_limit(v, guidance::Side::kRight), 0.107890, 1e-6);
   // At the limit of a right turn the outer vehicle (UAV 4) flies at exactly V_max.
-  const double omega = -rigid_turn_limit(v, -1);
+  const double omega = -rigid_turn_limit(v, guidance::Side::kRight);
   EXPECT_NEAR(rigid_speed(v[0], v[3], omega), 25.0, 1e-9);
   EXPECT_GT(rigid_speed(v[0], v[3], omega * 1.001), 25.0);
 }
@@ -55,23 +55,25 @@ TEST(RigidTurnLimit, FiveAgentVOuterLimitBinds) {
 TEST(RigidTurnLimit, SubgroupsOfTheSplit) {
   // {1, 3, 5} turning right: 3 and 5 are inner, ω_lim,in = 0.152369 (§5.3, §12.1).
   const std::vector<guidance::AgentSpec> right = v_group({1, 3, 5});
-  EXPECT_NEAR(rigid_turn_limit(right, -1), 0.152369, 1e-6);
-  EXPECT_NEAR(rigid_speed(right[0], right[2], -rigid_turn_limit(right, -1)), 15.0, 1e-9);
-  EXPECT_NEAR(rigid_turn_limit(right, +1), 0.107890, 1e-6);
+  EXPECT_NEAR(rigid_turn_limit(right, guidance::Side::kRight), 0.152369, 1e-6);
+  EXPECT_NEAR(rigid_speed(right[0], right[2], -rigid_turn_limit(right, guidance::Side::kRight)),
+              15.0, 1e-9);
+  EXPECT_NEAR(rigid_turn_limit(right, guidance::Side::kLeft), 0.107890, 1e-6);
   // {2, 4} led by 2: right (4 outer) 0.2158, left (4 inner) 0.3047.
   const std::vector<guidance::AgentSpec> left = v_group({2, 4});
-  EXPECT_NEAR(rigid_turn_limit(left, -1), 0.2158, 1e-4);
-  EXPECT_NEAR(rigid_turn_limit(left, +1), 0.3047, 1e-4);
+  EXPECT_NEAR(rigid_turn_limit(left, guidance::Side::kRight), 0.2158, 1e-4);
+  EXPECT_NEAR(rigid_turn_limit(left, guidance::Side::kLeft), 0.3047, 1e-4);
 }
 
 TEST(RigidTurnLimit, SingleAgentHasNoFormationLimit) {
-  EXPECT_EQ(rigid_turn_limit(v_group({1}), +1), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(rigid_turn_limit(v_group({1}), guidance::Side::kLeft),
+            std::numeric_limits<double>::infinity());
 }
 
 TEST(RigidTurnLimit, MemberThatCannotFlyStraightAtTheLeadersSpeed) {
   std::vector<guidance::AgentSpec> v = v_group({1, 2, 3});
   v[2].limits.v_max = 19.0;  // below the leader's cruise speed of 20
-  EXPECT_EQ(rigid_turn_limit(v, +1), 0.0);
+  EXPECT_EQ(rigid_turn_limit(v, guidance::Side::kLeft), 0.0);
   EXPECT_EQ(available_turn_rate(v), 0.0);
   EXPECT_EQ(feasibility_range(44, 0, 20, 0.0), std::numeric_limits<double>::infinity());
 }

@@ -17,7 +17,7 @@ TEST(EventRecord, GuidanceEventBecomesTheEventsCsvRow) {
   e.group = 1;
   e.leader = 1;
   e.members = {1, 2, 3};
-  e.side = 1;
+  e.side = guidance::Side::kLeft;
   e.plane = guidance::AvoidPlane::kHorizontal;
   e.commanding = 3;
   e.obstacle = 2;

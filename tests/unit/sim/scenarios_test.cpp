@@ -37,7 +37,7 @@ void expect_scenario_a(const Flight& f, double dt) {
   // Decision: right turn commanded by UAV 4, |ω_c| < ω_lim.
   const std::vector<const EventRecord*> starts = events_of(f.record, "avoid_start");
   ASSERT_EQ(starts.size(), 1U) << "dt=" << dt;
-  EXPECT_EQ(starts[0]->side, -1);
+  EXPECT_EQ(starts[0]->side, guidance::Side::kRight);
   EXPECT_EQ(starts[0]->commanding, 4U);
   EXPECT_LT(std::abs(starts[0]->omega_c), starts[0]->omega_lim);
   EXPECT_NEAR(starts[0]->t, 25.3, 0.2);
@@ -136,7 +136,7 @@ TEST(PaperScenarioB, MirrorSplitsRightBranch) {
   const Flight f = fly(load("paper_split_mirror"));
   const std::vector<const EventRecord*> starts = events_of(f.record, "avoid_start");
   ASSERT_FALSE(starts.empty());
-  EXPECT_EQ(starts[0]->side, 1);
+  EXPECT_EQ(starts[0]->side, guidance::Side::kLeft);
   EXPECT_EQ(starts[0]->commanding, 5U);
   ASSERT_EQ(f.summary.at("splits").size(), 1U);
   bool saw35 = false;
@@ -175,7 +175,7 @@ TEST(OtherScenarios, SphereIsAvoidedInTheVerticalPlane) {
   const std::vector<const EventRecord*> starts = events_of(f.record, "avoid_start");
   ASSERT_EQ(starts.size(), 1U);
   EXPECT_EQ(starts[0]->plane, "vertical");
-  EXPECT_EQ(starts[0]->side, 1);  // up
+  EXPECT_EQ(starts[0]->side, guidance::Side::kUp);
   EXPECT_TRUE(f.summary.at("splits").empty());
   double z_max = 0.0;
   for (const AgentTickRecord& r : f.record.states) {

@@ -210,7 +210,7 @@ TEST(GroupDecisionConvert, GivenGroupWhenSentThroughCdrThenWireFieldsBitExact) {
   g.leader = 2;
   g.members = {2, 4, 6};
   g.mode = guidance::GroupMode::kAvoid;
-  g.side = -1;
+  g.side = guidance::Side::kRight;
   g.plane = guidance::AvoidPlane::kVertical;
   g.commanding = 6;
   g.obstacle = 1;
@@ -229,7 +229,7 @@ TEST(GroupDecisionConvert, GivenGroupWhenSentThroughCdrThenWireFieldsBitExact) {
   EXPECT_EQ(out.group.leader, 2U);
   EXPECT_EQ(out.group.members, g.members);
   EXPECT_EQ(out.group.mode, g.mode);
-  EXPECT_EQ(out.group.side, -1);
+  EXPECT_EQ(out.group.side, guidance::Side::kRight);
   EXPECT_EQ(out.group.plane, g.plane);
   EXPECT_EQ(out.group.commanding, 6U);
   EXPECT_EQ(out.group.obstacle, 1U);

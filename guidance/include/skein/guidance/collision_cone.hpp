@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "skein/guidance/types.hpp"
+
 namespace skein::guidance {
 
 inline constexpr double kTiny = 1e-9;
@@ -48,10 +50,10 @@ ConeResult analyze_cone(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, do
 bool polar_conflict(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius);
 
 // Planar tangent direction θ̂_r(s) = λ + s·asin(R/d) (d > R) [rad].
-double tangent_angle(const Eigen::Vector3d& r, double radius, int side);
+double tangent_angle(const Eigen::Vector3d& r, double radius, Side side);
 
 // Closest-tangent side of a planar relative velocity: +1 if σ = wrap(θ_r − λ) ≥ 0 else −1.
-int closest_side(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r);
+Side closest_side(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r);
 
 // Velocity-triangle conversion (GUIDANCE.md §3.3): the UAV heading ψ̂ that makes the planar
 // relative velocity point along θ̂_r, for a UAV of speed V_u and an obstacle velocity v_o.
@@ -70,6 +72,6 @@ double kappa(double beta, double theta_ro);
 double tangent_rate_bound(double v_r, double d, double radius);
 
 // Exact dθ̂_r/dt for a planar geometry and side s (used by tests and the exact law of §4.5).
-double tangent_rate(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius, int side);
+double tangent_rate(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius, Side side);
 
 }  // namespace skein::guidance

@@ -25,7 +25,7 @@ struct DgInput {
   Eigen::Vector3d p_obs_W = Eigen::Vector3d::Zero();  // obstacle centre [m]
   Eigen::Vector3d v_obs_W = Eigen::Vector3d::Zero();  // obstacle velocity [m/s]
   double safety_radius = 40.0;                        // R_p [m]
-  int side = 1;                                       // s: +1 left / up, −1 right / down
+  Side side = Side::kLeft;                            // s: +1 left / up, −1 right / down
 };
 
 struct DgOutput {

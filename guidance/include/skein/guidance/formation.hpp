@@ -26,7 +26,7 @@ struct TurnMember {
 // ω_lim,G(s): the largest |ω| at which every member's rigid-turn speed
 // V_j² = V_L² − 2 s b_j V_L |ω| + ρ_j² ω² stays in [V_min, V_max] (closed form, §5.3).
 // kNoLimit for a group with no follower.
-double formation_turn_limit(const std::vector<TurnMember>& members, double v_leader, int side);
+double formation_turn_limit(const std::vector<TurnMember>& members, double v_leader, Side side);
 
 // Closed forms of §5.3 for a symmetric V branch at distance ρ_T (tests and documentation).
 double omega_lim_outer(double v_leader, double v_max, double half_angle, double rho_t);

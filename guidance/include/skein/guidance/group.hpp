@@ -34,7 +34,7 @@ struct Group {
   std::vector<AgentId> members;  // sorted by id; includes the leader
   GroupMode mode = GroupMode::kCruise;
   // Avoidance episode (valid while mode == kAvoid):
-  int side = 0;  // s_G: +1 left, −1 right (vertical: +1 up, −1 down)
+  Side side = Side::kNone;  // s_G: +1 left, −1 right (vertical: +1 up, −1 down)
   AvoidPlane plane = AvoidPlane::kHorizontal;
   AgentId commanding = kNoAgent;                     // c_G, whose DG command steers the group
   ObstacleId obstacle = kNoObstacle;                 // the obstacle being avoided
@@ -75,7 +75,7 @@ struct GuidanceEvent {
   GroupId group = 0;
   AgentId leader = kNoAgent;
   std::vector<AgentId> members;
-  int side = 0;
+  Side side = Side::kNone;
   AvoidPlane plane = AvoidPlane::kHorizontal;
   AgentId commanding = kNoAgent;
   ObstacleId obstacle = kNoObstacle;

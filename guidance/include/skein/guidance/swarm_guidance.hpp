@@ -112,15 +112,15 @@ class SwarmGuidance {
   struct Knowledge;  // per-group view of the obstacles, built from the members' tracks
 
   Knowledge gather(const Group& g, const StepInput& in) const;
-  void decide(Group g, const StepInput& in, int forced_side, GroupTable& out,
+  void decide(Group g, const StepInput& in, Side forced_side, GroupTable& out,
               std::vector<GuidanceEvent>* events, GroupId parent) const;
   bool exit_reason(const Group& g, const Knowledge& k, const StepInput& in,
                    const char** reason) const;
   DgInput dg_input(const Group& g, AgentId vehicle, const Knowledge& k, const StepInput& in,
-                   int side) const;
-  double turn_limit(const Group& g, double v_leader, int side) const;
+                   Side side) const;
+  double turn_limit(const Group& g, double v_leader, Side side) const;
   void refresh_limits(Group& g) const;
-  AgentId outermost(const Group& g, int side) const;
+  AgentId outermost(const Group& g, Side side) const;
   AgentId nearest_member(const std::vector<AgentId>& members, AgentId ref) const;
   Eigen::Vector3d slot_rel(AgentId id, AgentId leader) const;
   const AgentSnapshot* snapshot(const StepInput& in, AgentId id) const;

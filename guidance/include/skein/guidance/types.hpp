@@ -4,7 +4,7 @@
 //   W  inertial world frame, x and y horizontal, z up.
 //   ψ  heading, measured from +x towards +y (counter-clockwise positive seen from above).
 //   γ  flight-path angle, positive nose-up.
-//   side s = +1 means a left (counter-clockwise) turn or tangent, s = −1 a right one.
+//   side s = +1 means a left (counter-clockwise) turn or tangent, s = −1 a right one (Side).
 #pragma once
 
 #include <cstdint>
@@ -20,6 +20,12 @@ using GroupId = std::uint32_t;
 
 inline constexpr AgentId kNoAgent = 0;        // ids start at 1 (paper numbering)
 inline constexpr ObstacleId kNoObstacle = 0;  // obstacle ids start at 1
+
+// A pass side s: +1 left (counter-clockwise), −1 right; in the vertical plane +1 up, −1 down.
+enum class Side : std::int8_t { kRight = -1, kNone = 0, kLeft = 1, kDown = -1, kUp = 1 };
+
+constexpr double sign(Side s) { return static_cast<double>(s); }  // s in the formulas: ±1 (or 0)
+constexpr Side opposite(Side s) { return static_cast<Side>(-static_cast<int>(s)); }
 
 // State X = [x, y, z, V, γ, ψ] of one point-mass UAV (paper Eq. 1, GUIDANCE.md §2).
 struct VehicleState {

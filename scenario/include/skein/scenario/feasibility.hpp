@@ -14,7 +14,7 @@ namespace skein::scenario {
 // rigid-turn rate to side s (+1 left, −1 right) at which every member keeps
 // V_min,j ≤ V_j ≤ V_max,j, for the formation led by agents[0] flying at V_L = its v_cruise.
 // Slots are taken relative to agents[0]. +infinity for one agent.
-double rigid_turn_limit(const std::vector<guidance::AgentSpec>& agents, int side);
+double rigid_turn_limit(const std::vector<guidance::AgentSpec>& agents, guidance::Side side);
 
 // ω_avail of GUIDANCE.md §2.2 and §7 [rad/s]: the leader's ω_eff = min(ω_max, a_lat,max / V_L)
 // and, for a formation, the rigid-turn limits to both sides.

@@ -53,7 +53,7 @@ struct EventRecord {
   guidance::AgentId agent = guidance::kNoAgent;  // the agent concerned (violation: who)
   guidance::AgentId leader = guidance::kNoAgent;
   std::vector<guidance::AgentId> members;
-  int side = 0;
+  guidance::Side side = guidance::Side::kNone;
   std::string plane;  // horizontal / vertical, or empty
   guidance::AgentId commanding = guidance::kNoAgent;
   double omega_c = 0.0;
