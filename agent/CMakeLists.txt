@@ -8,5 +8,5 @@ target_link_libraries(skein_agent_core PUBLIC skein_guidance skein_scenario skei
 # The agent process (DDS wiring around AgentCore).
 add_library(skein_agent_app src/agent_app.cpp)
 target_include_directories(skein_agent_app PUBLIC include)
-target_link_libraries(skein_agent_app PUBLIC skein_role skein_agent_core skein_simulator
+target_link_libraries(skein_agent_app PUBLIC skein_role skein_agent_core
                       PRIVATE skein_warnings)

@@ -4,7 +4,7 @@ include(GoogleTest)
 # Each unit-test folder owns its CMakeLists.txt.
 add_subdirectory(unit/guidance)
 add_subdirectory(unit/scenario)
-add_subdirectory(unit/run)
+add_subdirectory(unit/record)
 add_subdirectory(unit/sim)
 add_subdirectory(unit/membership)
 add_subdirectory(unit/transport)

@@ -15,7 +15,7 @@ add_library(skein_transport
 add_library(skein::transport ALIAS skein_transport)
 target_include_directories(skein_transport PUBLIC include)
 target_compile_features(skein_transport PUBLIC cxx_std_20)
-target_link_libraries(skein_transport PUBLIC skein_idl skein_guidance skein_membership skein_run fastrtps
+target_link_libraries(skein_transport PUBLIC skein_idl skein_guidance skein_membership skein_record fastrtps
                       PRIVATE skein_warnings)
 
 # Where profiles_path() looks for the XML (after $SKEIN_QOS_FILE): the installed copy, then the

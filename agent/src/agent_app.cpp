@@ -14,7 +14,7 @@
 #include "skein/app/exit_codes.hpp"
 #include "skein/app/role.hpp"
 #include "skein/membership/decision_check.hpp"
-#include "skein/sim/simulator.hpp"
+#include "skein/sim/run_record.hpp"
 
 namespace skein::agent {
 namespace {

@@ -19,7 +19,7 @@ DecisionKey key_of(const guidance::Group& g) {
   k.members = g.members;
   k.mode = g.mode;
   const bool avoiding = g.mode == guidance::GroupMode::kAvoid;
-  k.side = avoiding ? g.side : 0;
+  k.side = avoiding ? g.side : guidance::Side::kNone;
   k.plane = avoiding ? g.plane : guidance::AvoidPlane::kHorizontal;
   k.commanding = avoiding ? g.commanding : guidance::kNoAgent;
   k.obstacle = avoiding ? g.obstacle : guidance::kNoObstacle;
@@ -39,8 +39,8 @@ std::string describe(const DecisionKey& k) {
                                                                : "cruise";
   return "group " + std::to_string(k.id) + " epoch " + std::to_string(k.epoch) + " leader " +
          std::to_string(k.leader) + " {" + members + "} " + mode + " side " +
-         std::to_string(k.side) + " commanding " + std::to_string(k.commanding) + " obstacle " +
-         std::to_string(k.obstacle);
+         std::to_string(static_cast<int>(k.side)) + " commanding " + std::to_string(k.commanding) +
+         " obstacle " + std::to_string(k.obstacle);
 }
 
 std::vector<const guidance::Group*> DecisionCheck::record(std::uint64_t k,

@@ -9,7 +9,7 @@
 #include "skein/app/role.hpp"
 #include "skein/guidance/sensing.hpp"
 #include "skein/obstacle_sensor/frame_assembler.hpp"
-#include "skein/sim/simulator.hpp"
+#include "skein/scenario/scenario.hpp"
 
 namespace skein::obstacle_sensor {
 namespace {
@@ -20,7 +20,7 @@ class RadarProcess {
   explicit RadarProcess(const RadarOptions& o)
       : o_(o),
         ls_(app::load(o.common)),
-        model_(sim::radar_model(ls_.s)),
+        model_(scenario::radar_model(ls_.s)),
         ids_(app::agent_ids(ls_.s)),
         part_(app::make_participant(o.common, ls_, "radar", 0)),
         tracks_w_(part_.make_writer<msg::RadarTrack>({}), ls_.s.faults.lease_s),

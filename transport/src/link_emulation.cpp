@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 namespace skein::transport {
 
@@ -27,25 +26,19 @@ double draw(std::uint64_t seed, TopicId topic, std::uint32_t sender, std::uint32
   return static_cast<double>(h >> 11U) * 0x1.0p-53;
 }
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
 }  // namespace
 
 std::vector<std::string> LinkEmulation::problems() const {
   std::vector<std::string> out;
   if (!(std::isfinite(delay) && delay >= 0.0)) {
-    out.push_back("link.delay must be finite and >= 0, got " + num(delay));
+    out.push_back("link.delay must be finite and >= 0, got " + std::to_string(delay));
   }
   if (!(std::isfinite(jitter) && jitter >= 0.0)) {
-    out.push_back("link.jitter must be finite and >= 0, got " + num(jitter));
+    out.push_back("link.jitter must be finite and >= 0, got " + std::to_string(jitter));
   }
   if (!(loss_probability >= 0.0 && loss_probability <= 1.0)) {
-    out.push_back("link.loss_probability must be in [0, 1], got " + num(loss_probability));
+    out.push_back("link.loss_probability must be in [0, 1], got " +
+                  std::to_string(loss_probability));
   }
   return out;
 }

@@ -239,24 +239,6 @@ std::size_t ReceiveGate::release(const GateTime& now, Released& out) {
   return n;
 }
 
-std::uint64_t ReceiveGate::rejected_total() const {
-  std::uint64_t n = 0;
-  for (const std::uint64_t c : rejects_) {
-    n += c;
-  }
-  return n;
-}
-
-std::map<std::string, std::uint64_t> ReceiveGate::reject_counts() const {
-  std::map<std::string, std::uint64_t> m;
-  for (std::size_t i = 0; i < kRejectReasonCount; ++i) {
-    if (rejects_[i] != 0) {
-      m[to_string(static_cast<RejectReason>(i))] = rejects_[i];
-    }
-  }
-  return m;
-}
-
 std::size_t ReceiveGate::pending() const {
   return agent_states_.size() + radar_tracks_.size() + group_decisions_.size() + events_.size();
 }

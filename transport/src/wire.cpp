@@ -314,7 +314,7 @@ bool to_msg(const GroupDecisionValues& v, msg::GroupDecision& out) {
   const std::size_t n = std::min<std::size_t>(g.members.size(), msg::GROUP_DECISION_MAX_MEMBERS);
   out.members().assign(g.members.begin(), g.members.begin() + static_cast<std::ptrdiff_t>(n));
   out.mode(static_cast<std::uint8_t>(g.mode));
-  out.side(g.side);
+  out.side(static_cast<std::int32_t>(g.side));
   out.plane(static_cast<std::uint8_t>(g.plane));
   out.commanding_id(g.commanding);
   out.obstacle_id(g.obstacle);
@@ -336,7 +336,7 @@ GroupDecisionValues from_msg(const msg::GroupDecision& m) {
   g.leader = m.leader_id();
   g.members.assign(m.members().begin(), m.members().end());
   g.mode = static_cast<guidance::GroupMode>(m.mode());
-  g.side = m.side();
+  g.side = static_cast<guidance::Side>(m.side());
   g.plane = static_cast<guidance::AvoidPlane>(m.plane());
   g.commanding = m.commanding_id();
   g.obstacle = m.obstacle_id();
@@ -376,7 +376,7 @@ bool to_msg(const sim::EventRecord& e, std::uint64_t scenario_hash, std::string_
   const std::size_t n = std::min<std::size_t>(e.members.size(), msg::EVENT_MAX_MEMBERS);
   out.members().assign(e.members.begin(), e.members.begin() + static_cast<std::ptrdiff_t>(n));
   complete = complete && n == e.members.size();
-  out.side(e.side);
+  out.side(static_cast<std::int32_t>(e.side));
   complete = assign_bounded(out.plane(), e.plane) && complete;
   out.commanding_id(e.commanding);
   out.omega_c_radps(e.omega_c);
@@ -396,7 +396,7 @@ sim::EventRecord from_msg(const msg::Event& m, std::uint32_t* index) {
   e.agent = m.agent_id();
   e.leader = m.leader_id();
   e.members.assign(m.members().begin(), m.members().end());
-  e.side = m.side();
+  e.side = static_cast<guidance::Side>(m.side());
   e.plane = m.plane().to_string();
   e.commanding = m.commanding_id();
   e.omega_c = m.omega_c_radps();

@@ -12,7 +12,6 @@
 
 #include "skein/agent/agent_core.hpp"
 #include "skein/scenario/scenario.hpp"
-#include "skein/sim/simulator.hpp"
 
 namespace skein::agent {
 
@@ -31,7 +30,7 @@ inline std::vector<PeerState> fly_replicated(
   for (const guidance::AgentSpec& a : s.agents) {
     cores.emplace_back(s, a.id);
   }
-  const guidance::RadarModel radar = sim::radar_model(s);
+  const guidance::RadarModel radar = scenario::radar_model(s);
   std::set<guidance::AgentId> live;
   for (const guidance::AgentSpec& a : s.agents) {
     live.insert(a.id);

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "skein/sim/simulator.hpp"
+#include "skein/sim/run_record.hpp"
 
 namespace skein::sim {
 namespace {
@@ -17,7 +17,7 @@ TEST(EventRecord, GuidanceEventBecomesTheEventsCsvRow) {
   e.group = 1;
   e.leader = 1;
   e.members = {1, 2, 3};
-  e.side = 1;
+  e.side = guidance::Side::kLeft;
   e.plane = guidance::AvoidPlane::kHorizontal;
   e.commanding = 3;
   e.obstacle = 2;

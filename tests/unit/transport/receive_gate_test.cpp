@@ -182,7 +182,7 @@ TEST(ReceiveGate, GivenAnotherScenarioHashWhenAcceptedThenRejectedNamingBothHash
   EXPECT_NE(text.find("agent 3"), std::string::npos) << text;
 
   EXPECT_EQ(gate.accept(event(kOtherHash), {}).reason, RejectReason::kScenarioHash);
-  EXPECT_EQ(gate.reject_counts().at("scenario_hash"), 2U);
+  EXPECT_EQ(gate.rejected(RejectReason::kScenarioHash), 2U);
   EXPECT_EQ(gate.rejects()[static_cast<std::size_t>(RejectReason::kScenarioHash)], 2U);
 }
 

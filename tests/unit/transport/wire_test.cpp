@@ -258,7 +258,7 @@ TEST(GroupDecisionConvert, GivenGroupWhenSentThroughCdrThenWireFieldsBitExact) {
   g.leader = 2;
   g.members = {2, 4, 6};
   g.mode = guidance::GroupMode::kAvoid;
-  g.side = -1;
+  g.side = guidance::Side::kRight;
   g.plane = guidance::AvoidPlane::kVertical;
   g.commanding = 6;
   g.obstacle = 1;
@@ -277,7 +277,7 @@ TEST(GroupDecisionConvert, GivenGroupWhenSentThroughCdrThenWireFieldsBitExact) {
   EXPECT_EQ(out.group.leader, 2U);
   EXPECT_EQ(out.group.members, g.members);
   EXPECT_EQ(out.group.mode, g.mode);
-  EXPECT_EQ(out.group.side, -1);
+  EXPECT_EQ(out.group.side, guidance::Side::kRight);
   EXPECT_EQ(out.group.plane, g.plane);
   EXPECT_EQ(out.group.commanding, 6U);
   EXPECT_EQ(out.group.obstacle, 1U);
@@ -305,7 +305,7 @@ TEST(EventWire, GivenEventWhenSentThroughCdrThenRoundTrips) {
   in.agent = 4;
   in.leader = 2;
   in.members = {2, 6};
-  in.side = -1;
+  in.side = guidance::Side::kRight;
   in.plane = "vertical";
   in.commanding = 6;
   in.omega_c = std::numeric_limits<double>::quiet_NaN();
@@ -328,7 +328,7 @@ TEST(EventWire, GivenEventWhenSentThroughCdrThenRoundTrips) {
   EXPECT_EQ(out.agent, 4U);
   EXPECT_EQ(out.leader, 2U);
   EXPECT_EQ(out.members, in.members);
-  EXPECT_EQ(out.side, -1);
+  EXPECT_EQ(out.side, guidance::Side::kRight);
   EXPECT_EQ(out.plane, "vertical");
   EXPECT_EQ(out.commanding, 6U);
   EXPECT_BITS(out.omega_c, in.omega_c);  // NaN payload kept

@@ -24,7 +24,7 @@ struct DecisionKey {
   guidance::AgentId leader = guidance::kNoAgent;
   std::vector<guidance::AgentId> members;
   guidance::GroupMode mode = guidance::GroupMode::kCruise;
-  int side = 0;
+  guidance::Side side = guidance::Side::kNone;
   guidance::AvoidPlane plane = guidance::AvoidPlane::kHorizontal;
   guidance::AgentId commanding = guidance::kNoAgent;
   guidance::ObstacleId obstacle = guidance::kNoObstacle;

@@ -53,7 +53,7 @@ struct EventRecord {
   guidance::AgentId agent = guidance::kNoAgent;  // the agent concerned (violation: who)
   guidance::AgentId leader = guidance::kNoAgent;
   std::vector<guidance::AgentId> members;
-  int side = 0;
+  guidance::Side side = guidance::Side::kNone;
   std::string plane;  // horizontal / vertical, or empty
   guidance::AgentId commanding = guidance::kNoAgent;
   double omega_c = 0.0;
@@ -61,6 +61,9 @@ struct EventRecord {
   guidance::GroupId parent = 0;
   std::string detail;
 };
+
+// The one conversion of a guidance event into its events.csv row (the simulator and the agents).
+EventRecord to_record(const guidance::GuidanceEvent& e, std::uint64_t tick);
 
 // Ticks first..last (inclusive) that are not in a distributed run's record, and why (the
 // supervisor was down: nobody logged them).

@@ -23,6 +23,7 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <utility>
@@ -127,9 +128,9 @@ class ReceiveGate {
   }
 
   std::uint64_t rejected(RejectReason r) const { return rejects_[static_cast<std::size_t>(r)]; }
-  std::uint64_t rejected_total() const;
-  // Non-zero reject counts by reason name ("scenario_hash" → 3), for summaries.
-  std::map<std::string, std::uint64_t> reject_counts() const;
+  std::uint64_t rejected_total() const {
+    return std::accumulate(rejects_.begin(), rejects_.end(), std::uint64_t{0});
+  }
   // The count of every reason, in RejectReason order (what a process's samples carry).
   std::vector<std::uint64_t> rejects() const { return {rejects_.begin(), rejects_.end()}; }
   std::uint64_t accepted(TopicId s) const { return accepted_[static_cast<std::size_t>(s)]; }
