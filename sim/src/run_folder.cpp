@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -32,6 +33,21 @@ void put_double(std::string& out, double v) {
 
 void put_uint(std::string& out, std::uint64_t v) { out += std::to_string(v); }
 
+// A comma and each value, for the columns after the first.
+void add_doubles(std::string& out, std::initializer_list<double> values) {
+  for (double v : values) {
+    out += ',';
+    put_double(out, v);
+  }
+}
+
+void add_uints(std::string& out, std::initializer_list<std::uint64_t> values) {
+  for (std::uint64_t v : values) {
+    out += ',';
+    put_uint(out, v);
+  }
+}
+
 // A CSV field, quoted (with doubled quotes) when it holds a comma, quote or line break.
 std::string csv_field(const std::string& s, bool always_quote = false) {
   if (!always_quote && s.find_first_of(",\"\r\n") == std::string::npos) return s;
@@ -51,46 +67,22 @@ std::string states_csv(const RunRecord& rec) {
   out += '\n';
   for (const AgentTickRecord& r : rec.states) {
     put_uint(out, r.tick);
-    out += ',';
-    put_double(out, r.t);
-    out += ',';
-    put_uint(out, r.id);
-    for (double v : {r.state.p_W.x(), r.state.p_W.y(), r.state.p_W.z(), r.state.V, r.state.gamma,
-                     r.state.psi}) {
-      out += ',';
-      put_double(out, v);
-    }
+    add_doubles(out, {r.t});
+    add_uints(out, {r.id});
+    add_doubles(out, {r.state.p_W.x(), r.state.p_W.y(), r.state.p_W.z(), r.state.V, r.state.gamma,
+                      r.state.psi});
     out += ',';
     out += guidance::to_string(r.mode);
-    out += ',';
-    put_uint(out, r.group);
-    out += ',';
-    put_uint(out, r.leader);
-    for (double v : {r.command.V_c, r.command.gamma_c, r.command.psi_c, r.omega_cmd}) {
-      out += ',';
-      put_double(out, v);
-    }
+    add_uints(out, {r.group, r.leader});
+    add_doubles(out, {r.command.V_c, r.command.gamma_c, r.command.psi_c, r.omega_cmd});
     out += r.alive ? ",1" : ",0";
     out += r.arrived ? ",1\n" : ",0\n";
   }
   return out;
 }
 
-std::vector<guidance::AgentId> scenario_agent_ids(const RunRecord& rec) {
-  std::vector<guidance::AgentId> ids;
-  for (const guidance::AgentSpec& a : rec.scenario.agents) ids.push_back(a.id);
-  if (ids.empty()) {
-    for (const AgentTickRecord& r : rec.states) {
-      bool known = false;
-      for (guidance::AgentId id : ids) known = known || id == r.id;
-      if (!known) ids.push_back(r.id);
-    }
-  }
-  return ids;
-}
-
 std::string separations_csv(const RunRecord& rec) {
-  const std::vector<guidance::AgentId> ids = scenario_agent_ids(rec);
+  const std::vector<guidance::AgentId> ids = agent_ids(rec);
   const std::size_t n_o = rec.scenario.obstacles.size();
   std::string out = "tick,t_s";
   for (guidance::AgentId a : ids) {
@@ -106,18 +98,13 @@ std::string separations_csv(const RunRecord& rec) {
                                " distances, expected " + std::to_string(ids.size() * n_o));
     }
     put_uint(out, s.tick);
-    out += ',';
-    put_double(out, s.t);
+    add_doubles(out, {s.t});
     for (double d : s.obstacle_distance) {
       out += ',';
       put_double(out, d);
     }
-    out += ',';
-    put_double(out, s.min_inter_agent);
-    out += ',';
-    put_uint(out, s.closest_a);
-    out += ',';
-    put_uint(out, s.closest_b);
+    add_doubles(out, {s.min_inter_agent});
+    add_uints(out, {s.closest_a, s.closest_b});
     out += '\n';
   }
   return out;
@@ -128,27 +115,18 @@ std::string events_csv(const RunRecord& rec) {
   out += '\n';
   for (const EventRecord& e : rec.events) {
     put_double(out, e.t);
-    out += ',';
-    put_uint(out, e.tick);
-    out += ',' + csv_field(e.type) + ',';
-    put_uint(out, e.group);
-    out += ',';
-    put_uint(out, e.agent);
-    out += ',';
-    put_uint(out, e.leader);
+    add_uints(out, {e.tick});
+    out += ',' + csv_field(e.type);
+    add_uints(out, {e.group, e.agent, e.leader});
     out += ',';
     for (std::size_t i = 0; i < e.members.size(); ++i) {
       if (i > 0) out += ' ';
       put_uint(out, e.members[i]);
     }
-    out += ',' + std::to_string(static_cast<int>(e.side)) + ',' + csv_field(e.plane) + ',';
-    put_uint(out, e.commanding);
-    out += ',';
-    put_double(out, e.omega_c);
-    out += ',';
-    put_double(out, e.omega_lim);
-    out += ',';
-    put_uint(out, e.parent);
+    out += ',' + std::to_string(static_cast<int>(e.side)) + ',' + csv_field(e.plane);
+    add_uints(out, {e.commanding});
+    add_doubles(out, {e.omega_c, e.omega_lim});
+    add_uints(out, {e.parent});
     out += ',' + csv_field(e.detail, true) + '\n';
   }
   return out;

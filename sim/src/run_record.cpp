@@ -1,5 +1,6 @@
 #include "skein/sim/run_record.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -30,6 +31,17 @@ EventRecord to_record(const guidance::GuidanceEvent& e, std::uint64_t tick) {
     r.detail.append("obstacle=").append(std::to_string(e.obstacle));
   }
   return r;
+}
+
+std::vector<guidance::AgentId> agent_ids(const RunRecord& rec) {
+  std::vector<guidance::AgentId> ids;
+  for (const guidance::AgentSpec& a : rec.scenario.agents) ids.push_back(a.id);
+  if (ids.empty()) {
+    for (const AgentTickRecord& r : rec.states) {
+      if (std::find(ids.begin(), ids.end(), r.id) == ids.end()) ids.push_back(r.id);
+    }
+  }
+  return ids;
 }
 
 }  // namespace skein::sim

@@ -30,20 +30,6 @@ json number_or_null(const std::optional<double>& v) {
   return v ? number_or_null(*v) : json(nullptr);
 }
 
-// The agents of the run in scenario order: scenario.agents, or (when the scenario lists none)
-// the ids of the state records in order of first appearance.
-std::vector<AgentId> agent_ids(const RunRecord& rec) {
-  std::vector<AgentId> ids;
-  if (!rec.scenario.agents.empty()) {
-    for (const guidance::AgentSpec& a : rec.scenario.agents) ids.push_back(a.id);
-    return ids;
-  }
-  for (const AgentTickRecord& r : rec.states) {
-    if (std::find(ids.begin(), ids.end(), r.id) == ids.end()) ids.push_back(r.id);
-  }
-  return ids;
-}
-
 double wrap_deg(double deg) {
   double w = std::remainder(deg, 360.0);  // [-180, 180]
   if (w <= -180.0) w += 360.0;
@@ -127,22 +113,18 @@ json members_json(const std::vector<AgentId>& members) {
   return m;
 }
 
-}  // namespace
-
-json summarize(const RunRecord& rec) {
-  const scenario::Scenario& sc = rec.scenario;
-  const std::vector<AgentId> ids = agent_ids(rec);
-  const std::size_t n_a = ids.size();
-  const std::size_t n_o = sc.obstacles.size();
-  std::unordered_map<AgentId, std::size_t> index;
-  for (std::size_t a = 0; a < n_a; ++a) index[ids[a]] = a;
-
-  std::vector<AgentStats> stats(n_a);
-
-  // Separations.
-  std::uint64_t violations = 0;
-  std::uint64_t separation_violations = 0;
+struct SeparationTotals {
+  std::uint64_t violations = 0;             // agent-ticks inside some R_p
+  std::uint64_t separation_violations = 0;  // ticks with two agents too close
   double min_inter_agent = kInf;
+};
+
+// Each agent's closest obstacle and violation ticks, and the totals, from the separations.
+SeparationTotals scan_separations(const RunRecord& rec, std::vector<AgentStats>& stats) {
+  const scenario::Scenario& sc = rec.scenario;
+  const std::size_t n_a = stats.size();
+  const std::size_t n_o = sc.obstacles.size();
+  SeparationTotals tot;
   for (const SeparationRecord& sep : rec.separations) {
     if (sep.obstacle_distance.size() != n_a * n_o) {
       throw std::invalid_argument("separation record of tick " + std::to_string(sep.tick) +
@@ -163,56 +145,52 @@ json summarize(const RunRecord& rec) {
       }
       if (inside) {
         ++stats[a].violations;
-        ++violations;
+        ++tot.violations;
       }
     }
     if (!std::isnan(sep.min_inter_agent)) {
-      min_inter_agent = std::min(min_inter_agent, sep.min_inter_agent);
-      if (sep.min_inter_agent < sc.min_inter_agent) ++separation_violations;
+      tot.min_inter_agent = std::min(tot.min_inter_agent, sep.min_inter_agent);
+      if (sep.min_inter_agent < sc.min_inter_agent) ++tot.separation_violations;
     }
   }
+  return tot;
+}
 
-  scan_states(rec, index, stats);
-
-  json out;
-  out["schema_version"] = kSummarySchemaVersion;
-  out["producer"] = rec.producer.empty() ? std::string("sim") : rec.producer;
-  out["scenario"] = {{"name", sc.name}, {"hash", rec.scenario_hash}, {"source", sc.source_path}};
-  out["ticks"] = rec.ticks;
-  out["end_time_s"] = rec.end_time;
-  out["dt_s"] = sc.dt;
-
-  // Agents.
+struct AgentTotals {
   json agents = json::array();
-  double overall_min_obstacle = kInf;
-  double safety_radius = kInf;
-  for (const guidance::Obstacle& o : sc.obstacles) {
-    safety_radius = std::min(safety_radius, o.safety_radius);
-  }
+  json lost_agents = json::array();
+  double min_obstacle = kInf;
   double max_slot_error = 0.0;
-  bool all_reached = n_a > 0;
+  bool all_reached = false;  // every agent that was not lost reached its goal
   double last_arrival = -kInf;
-  // An agent whose rows end before the run's last tick was lost (a fault: the supervisor stops
-  // logging it at its last sample); the goal is judged on the agents that were not.
+};
+
+// summary.json's agents. An agent whose rows end before the run's last tick was lost (a fault:
+// the supervisor stops logging it at its last sample); the goal is judged on the agents that were
+// not.
+AgentTotals agents_json(const RunRecord& rec, const std::vector<AgentId>& ids,
+                        const std::vector<AgentStats>& stats) {
+  const scenario::Scenario& sc = rec.scenario;
   std::map<guidance::AgentId, std::uint64_t> last_row;
   for (const AgentTickRecord& r : rec.states) {
     last_row[r.id] = std::max(last_row[r.id], r.tick);
   }
   const std::uint64_t last_tick = rec.ticks > 0 ? rec.ticks - 1 : 0;
-  json lost_agents = json::array();
-  for (std::size_t a = 0; a < n_a; ++a) {
+  AgentTotals tot;
+  tot.all_reached = !ids.empty();
+  for (std::size_t a = 0; a < ids.size(); ++a) {
     const AgentStats& st = stats[a];
     const auto lr = last_row.find(ids[a]);
     const bool lost = lr == last_row.end() || lr->second < last_tick;
-    overall_min_obstacle = std::min(overall_min_obstacle, st.min_obstacle);
-    max_slot_error = std::max(max_slot_error, st.max_slot_error);
+    tot.min_obstacle = std::min(tot.min_obstacle, st.min_obstacle);
+    tot.max_slot_error = std::max(tot.max_slot_error, st.max_slot_error);
     if (st.time_to_goal) {
-      last_arrival = std::max(last_arrival, *st.time_to_goal);
+      tot.last_arrival = std::max(tot.last_arrival, *st.time_to_goal);
     } else if (!lost) {
-      all_reached = false;
+      tot.all_reached = false;
     }
     if (lost) {
-      lost_agents.push_back(ids[a]);
+      tot.lost_agents.push_back(ids[a]);
     }
     json j;
     j["id"] = ids[a];
@@ -229,13 +207,16 @@ json summarize(const RunRecord& rec) {
     j["lost"] = lost;
     j["last_row_s"] =
         lr == last_row.end() ? json(nullptr) : json(static_cast<double>(lr->second) * sc.dt);
-    agents.push_back(std::move(j));
+    tot.agents.push_back(std::move(j));
   }
+  return tot;
+}
 
-  // Splits: one "split" event per new group; the events of one split share (tick, parent).
+// Splits: one "split" event per new group; the events of one split share (tick, parent).
+json splits_json(const std::vector<EventRecord>& events) {
   json splits = json::array();
   std::map<std::pair<std::uint64_t, guidance::GroupId>, std::size_t> split_index;
-  for (const EventRecord& e : rec.events) {
+  for (const EventRecord& e : events) {
     if (e.type != "split") continue;
     const auto key = std::make_pair(e.tick, e.parent);
     auto it = split_index.find(key);
@@ -248,12 +229,15 @@ json summarize(const RunRecord& rec) {
                                             {"members", members_json(e.members)},
                                             {"side", static_cast<int>(e.side)}});
   }
+  return splits;
+}
 
-  // Avoidance episodes: avoid_start paired with the next avoid_end of the same group.
+// Avoidance episodes: avoid_start paired with the next avoid_end of the same group.
+json avoidance_json(const std::vector<EventRecord>& events) {
   json avoidance = json::array();
-  std::vector<bool> used(rec.events.size(), false);
-  for (std::size_t i = 0; i < rec.events.size(); ++i) {
-    const EventRecord& s = rec.events[i];
+  std::vector<bool> used(events.size(), false);
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const EventRecord& s = events[i];
     if (s.type != "avoid_start") continue;
     json row = {{"group", s.group},
                 {"start_s", s.t},
@@ -265,8 +249,8 @@ json summarize(const RunRecord& rec) {
                 {"omega_lim_radps", number_or_null(s.omega_lim)},
                 {"decision", s.detail},
                 {"end_reason", nullptr}};
-    for (std::size_t k = i + 1; k < rec.events.size(); ++k) {
-      const EventRecord& e = rec.events[k];
+    for (std::size_t k = i + 1; k < events.size(); ++k) {
+      const EventRecord& e = events[k];
       if (e.group != s.group) continue;
       if (e.type == "avoid_start") break;  // a new episode began without an end
       if (e.type == "avoid_end" && !used[k]) {
@@ -278,39 +262,23 @@ json summarize(const RunRecord& rec) {
     }
     avoidance.push_back(std::move(row));
   }
+  return avoidance;
+}
 
+// The groups at the end.
+json groups_json(const guidance::GroupTable& table) {
   json groups = json::array();
-  for (const guidance::Group& g : rec.final_groups.groups) {
+  for (const guidance::Group& g : table.groups) {
     groups.push_back({{"id", g.id},
                       {"leader", g.leader},
                       {"members", members_json(g.members)},
                       {"mode", guidance::to_string(g.mode)}});
   }
+  return groups;
+}
 
-  json overall;
-  overall["min_obstacle_distance_m"] = number_or_null(overall_min_obstacle);
-  overall["safety_radius_m"] = number_or_null(safety_radius);
-  overall["violations"] = violations;
-  overall["separation_violations"] = separation_violations;
-  overall["min_inter_agent_distance_m"] = number_or_null(min_inter_agent);
-  overall["max_slot_error_m"] = max_slot_error;
-  // Only a complete record can say that everyone arrived, and only if someone was not lost.
-  all_reached = all_reached && rec.missing.empty() && lost_agents.size() < n_a;
-  overall["all_reached_goal"] = all_reached;
-  overall["time_to_goal_s"] = all_reached ? number_or_null(last_arrival) : json(nullptr);
-  overall["splits"] = splits.size();
-  overall["lost_agents"] = std::move(lost_agents);
-  overall["complete"] = rec.missing.empty();
-
-  out["overall"] = std::move(overall);
-  out["agents"] = std::move(agents);
-  out["groups"] = std::move(groups);
-  out["splits"] = std::move(splits);
-  out["avoidance"] = std::move(avoidance);
-  out["events"] = rec.events.size();
-  if (!rec.timing.is_null()) {
-    out["timing"] = rec.timing;
-  }
+// The holes in a distributed run's record.
+json missing_json(const RunRecord& rec) {
   json missing = json::array();
   for (const MissingTicks& m : rec.missing) {
     missing.push_back({{"first_tick", m.first_tick},
@@ -319,7 +287,59 @@ json summarize(const RunRecord& rec) {
                        {"to_s", static_cast<double>(m.last_tick) * rec.scenario.dt},
                        {"why", m.why}});
   }
-  out["missing"] = std::move(missing);
+  return missing;
+}
+
+}  // namespace
+
+json summarize(const RunRecord& rec) {
+  const scenario::Scenario& sc = rec.scenario;
+  const std::vector<AgentId> ids = agent_ids(rec);
+  std::unordered_map<AgentId, std::size_t> index;
+  for (std::size_t a = 0; a < ids.size(); ++a) index[ids[a]] = a;
+  std::vector<AgentStats> stats(ids.size());
+  const SeparationTotals sep = scan_separations(rec, stats);
+  scan_states(rec, index, stats);
+  AgentTotals agents = agents_json(rec, ids, stats);
+
+  json out;
+  out["schema_version"] = kSummarySchemaVersion;
+  out["producer"] = rec.producer.empty() ? std::string("sim") : rec.producer;
+  out["scenario"] = {{"name", sc.name}, {"hash", rec.scenario_hash}, {"source", sc.source_path}};
+  out["ticks"] = rec.ticks;
+  out["end_time_s"] = rec.end_time;
+  out["dt_s"] = sc.dt;
+  double safety_radius = kInf;
+  for (const guidance::Obstacle& o : sc.obstacles) {
+    safety_radius = std::min(safety_radius, o.safety_radius);
+  }
+  json splits = splits_json(rec.events);
+  json overall;
+  overall["min_obstacle_distance_m"] = number_or_null(agents.min_obstacle);
+  overall["safety_radius_m"] = number_or_null(safety_radius);
+  overall["violations"] = sep.violations;
+  overall["separation_violations"] = sep.separation_violations;
+  overall["min_inter_agent_distance_m"] = number_or_null(sep.min_inter_agent);
+  overall["max_slot_error_m"] = agents.max_slot_error;
+  // Only a complete record can say that everyone arrived, and only if someone was not lost.
+  const bool all_reached =
+      agents.all_reached && rec.missing.empty() && agents.lost_agents.size() < ids.size();
+  overall["all_reached_goal"] = all_reached;
+  overall["time_to_goal_s"] = all_reached ? number_or_null(agents.last_arrival) : json(nullptr);
+  overall["splits"] = splits.size();
+  overall["lost_agents"] = std::move(agents.lost_agents);
+  overall["complete"] = rec.missing.empty();
+
+  out["overall"] = std::move(overall);
+  out["agents"] = std::move(agents.agents);
+  out["groups"] = groups_json(rec.final_groups);
+  out["splits"] = std::move(splits);
+  out["avoidance"] = avoidance_json(rec.events);
+  out["events"] = rec.events.size();
+  if (!rec.timing.is_null()) {
+    out["timing"] = rec.timing;
+  }
+  out["missing"] = missing_json(rec);
   return out;
 }
 

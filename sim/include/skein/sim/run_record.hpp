@@ -62,9 +62,6 @@ struct EventRecord {
   std::string detail;
 };
 
-// The one conversion of a guidance event into its events.csv row (the simulator and the agents).
-EventRecord to_record(const guidance::GuidanceEvent& e, std::uint64_t tick);
-
 // Ticks first..last (inclusive) that are not in a distributed run's record, and why (the
 // supervisor was down: nobody logged them).
 struct MissingTicks {
@@ -89,5 +86,12 @@ struct RunRecord {
   // Holes in the record (distributed runs only): summary.json's "missing".
   std::vector<MissingTicks> missing;
 };
+
+// The one conversion of a guidance event into its events.csv row (the simulator and the agents).
+EventRecord to_record(const guidance::GuidanceEvent& e, std::uint64_t tick);
+
+// The agents of the run in scenario order: scenario.agents, or (when the scenario lists none)
+// the ids of the state records in order of first appearance.
+std::vector<guidance::AgentId> agent_ids(const RunRecord& rec);
 
 }  // namespace skein::sim
