@@ -300,6 +300,50 @@ DgInput SwarmGuidance::dg_input(const Group& g, AgentId vehicle, const Knowledge
   return d;
 }
 
+// The best vertical-plane avoidance (GUIDANCE.md §8.1): commanding is kNoAgent when no side
+// respects γ_max and the altitude floor.
+struct SwarmGuidance::VerticalChoice {
+  Side side = Side::kNone;
+  AgentId commanding = kNoAgent;
+  DgOutput dg;
+};
+
+SwarmGuidance::VerticalChoice SwarmGuidance::vertical_choice(const Group& g, const Knowledge& k,
+                                                             const ObstacleTrack& obstacle,
+                                                             const StepInput& in) const {
+  const AvoidanceParams& p = spec_.params.avoidance;
+  VerticalChoice best;
+  for (const Side sv : {Side::kUp, Side::kDown}) {
+    AgentId c_v = kNoAgent;
+    DgOutput worst;
+    for (AgentId m : g.members) {
+      const DgOutput o = dg_vertical(dg_input(g, m, k, in, sv), p);
+      if (o.status == DgStatus::kNoVerticalConflict || o.status == DgStatus::kNonFiniteInput) {
+        continue;
+      }
+      // The most demanding member in the direction s_v (a member already clear of the
+      // tangent has s_v·θ_e < 0 and does not constrain the climb or descent).
+      if (c_v == kNoAgent || sign(sv) * o.theta_e > sign(sv) * worst.theta_e) {
+        c_v = m;
+        worst = o;
+      }
+    }
+    if (c_v == kNoAgent || sign(sv) * worst.theta_e <= 0.0) {
+      continue;
+    }
+    const int ci = index_of(c_v);
+    const double g_max = spec_.agents[static_cast<std::size_t>(std::max(ci, 0))].limits.gamma_max;
+    const double floor_needed = obstacle.p_W.z() - guidance_radius(p, obstacle.safety_radius);
+    const bool feasible = std::abs(worst.theta_r_hat) <= g_max &&
+                          (sv == Side::kUp || floor_needed >= p.altitude_floor);
+    if (feasible &&
+        (best.commanding == kNoAgent || std::abs(worst.theta_e) < std::abs(best.dg.theta_e))) {
+      best = VerticalChoice{sv, c_v, worst};
+    }
+  }
+  return best;
+}
+
 void SwarmGuidance::decide(Group g, const StepInput& in, Side forced_side, GroupTable& out,
                            std::vector<GuidanceEvent>* events, GroupId parent) const {
   const AvoidanceParams& p = spec_.params.avoidance;
@@ -327,78 +371,52 @@ void SwarmGuidance::decide(Group g, const StepInput& in, Side forced_side, Group
   g.plane = AvoidPlane::kHorizontal;
   g.side = side;
   g.commanding = outermost(g, side);
-  DgOutput dg = dg_horizontal(dg_input(g, g.commanding, k, in, side), p);
-
+  const DgOutput dg = dg_horizontal(dg_input(g, g.commanding, k, in, side), p);
   if (p.vertical_enabled && forced_side == Side::kNone) {
     // §8.1: the vertical plane, if it needs a smaller deflection and respects γ_max and the floor.
-    Side best_side = Side::kNone;
-    AgentId best_c = kNoAgent;
-    DgOutput best;
-    for (const Side sv : {Side::kUp, Side::kDown}) {
-      AgentId c_v = kNoAgent;
-      DgOutput worst;
-      for (AgentId m : g.members) {
-        const DgOutput o = dg_vertical(dg_input(g, m, k, in, sv), p);
-        if (o.status == DgStatus::kNoVerticalConflict || o.status == DgStatus::kNonFiniteInput) {
-          continue;
-        }
-        // The most demanding member in the direction s_v (a member already clear of the
-        // tangent has s_v·θ_e < 0 and does not constrain the climb or descent).
-        if (c_v == kNoAgent || sign(sv) * o.theta_e > sign(sv) * worst.theta_e) {
-          c_v = m;
-          worst = o;
-        }
-      }
-      if (c_v == kNoAgent || sign(sv) * worst.theta_e <= 0.0) {
-        continue;
-      }
-      const int ci = index_of(c_v);
-      const double g_max = spec_.agents[static_cast<std::size_t>(std::max(ci, 0))].limits.gamma_max;
-      const double floor_needed = obs->track.p_W.z() - guidance_radius(p, obs->track.safety_radius);
-      const bool feasible = std::abs(worst.theta_r_hat) <= g_max &&
-                            (sv == Side::kUp || floor_needed >= p.altitude_floor);
-      if (feasible && (best_c == kNoAgent || std::abs(worst.theta_e) < std::abs(best.theta_e))) {
-        best_side = sv;
-        best_c = c_v;
-        best = worst;
-      }
-    }
-    if (best_c != kNoAgent && std::abs(best.theta_e) < std::abs(dg.theta_e)) {
+    const VerticalChoice v = vertical_choice(g, k, obs->track, in);
+    if (v.commanding != kNoAgent && std::abs(v.dg.theta_e) < std::abs(dg.theta_e)) {
       g.plane = AvoidPlane::kVertical;
-      g.side = best_side;
-      g.commanding = best_c;
+      g.side = v.side;
+      g.commanding = v.commanding;
       g.omega_lim = kNoLimit;  // a common climb or descent needs no speed change
       GuidanceEvent e = make_event(EventType::kAvoidStart, g, in.t);
-      e.omega_c = best.rate;
+      e.omega_c = v.dg.rate;
       e.detail = "vertical";
       emit(events, e);
       out.groups.push_back(g);
       return;
     }
   }
-
   g.omega_lim = turn_limit(g, lead->state.V, side);
-  const double omega_c = dg.rate;
   GuidanceEvent start = make_event(EventType::kAvoidStart, g, in.t);
-  start.omega_c = omega_c;
+  start.omega_c = dg.rate;
   start.parent = parent;
-  if (std::abs(omega_c) <= g.omega_lim) {
+  if (std::abs(dg.rate) <= g.omega_lim) {
     start.detail = "preserve";
     emit(events, start);
     out.groups.push_back(g);
     return;
   }
-  // §6.3 step 5: the branch opposite to the turn splits off.
+  split_or_clip(g, in, std::move(start), out, events);
+}
+
+// §6.3 step 5: the group in AVOID needs more than ω_lim,G, so the branch opposite to the turn
+// splits off and avoids to the other side; with no such branch (or splits disabled) it clips.
+void SwarmGuidance::split_or_clip(const Group& g, const StepInput& in, GuidanceEvent start,
+                                  GroupTable& out, std::vector<GuidanceEvent>* events) const {
+  const bool split_enabled = spec_.params.avoidance.split_enabled;
+  const Side side = g.side;
   std::vector<AgentId> b_out;
   std::vector<AgentId> rest;
   for (AgentId m : g.members) {
     (sign(side) * slot_rel(m, g.leader).y() < -1e-9 ? b_out : rest).push_back(m);
   }
-  if (!p.split_enabled || b_out.empty()) {
-    start.detail = p.split_enabled ? "clip" : "clip (split disabled)";
+  if (!split_enabled || b_out.empty()) {
+    start.detail = split_enabled ? "clip" : "clip (split disabled)";
     emit(events, start);
     GuidanceEvent clip = make_event(EventType::kLimitClip, g, in.t);
-    clip.omega_c = omega_c;
+    clip.omega_c = start.omega_c;
     clip.detail = start.detail;
     emit(events, clip);
     out.groups.push_back(g);
@@ -508,123 +526,144 @@ bool SwarmGuidance::exit_reason(const Group& g, const Knowledge& k, const StepIn
 
 GroupTable SwarmGuidance::update_groups(const GroupTable& prev, const StepInput& in,
                                         std::vector<GuidanceEvent>* events) const {
-  const AvoidanceParams& p = spec_.params.avoidance;
   GroupTable out;
   out.next_id = prev.next_id;
   out.groups.reserve(prev.groups.size() + 2);
-  for (Group g : prev.groups) {
-    // Drop members that are gone (lost, or not finite).
-    std::vector<AgentId> kept;
-    for (AgentId m : g.members) {
-      const AgentSnapshot* a = snapshot(in, m);
-      if (a != nullptr && a->alive && finite_state(a->state)) {
-        kept.push_back(m);
-      } else {
-        GuidanceEvent e = make_event(EventType::kMemberLost, g, in.t);
-        e.detail = "agent=" + std::to_string(m);
-        emit(events, e);
-      }
-    }
-    if (kept.empty()) {
-      continue;
-    }
-    if (kept.size() != g.members.size()) {
-      const AgentId old_leader = g.leader;
-      g.members = kept;
-      ++g.epoch;
-      if (std::find(kept.begin(), kept.end(), old_leader) == kept.end()) {
-        // Succession: the member whose slot is nearest the lost leader's.
-        g.leader = nearest_member(kept, old_leader);
-        g.goal_W = group_goal(g.leader);
-        emit(events, make_event(EventType::kLeaderChanged, g, in.t));
-      }
-      if (g.mode == GroupMode::kAvoid && g.plane == AvoidPlane::kHorizontal &&
-          std::find(kept.begin(), kept.end(), g.commanding) == kept.end()) {
-        g.commanding = outermost(g, g.side);
-      }
-      refresh_limits(g);
-      GuidanceEvent reformed = make_event(EventType::kGroupReformed, g, in.t);
-      reformed.detail = "epoch=" + std::to_string(g.epoch);
-      emit(events, reformed);
-    }
-    if (g.mode == GroupMode::kArrived) {
-      out.groups.push_back(g);
-      continue;
-    }
-    const bool all_arrived = std::all_of(g.members.begin(), g.members.end(), [&](AgentId m) {
-      const AgentSnapshot* a = snapshot(in, m);
-      return a != nullptr && a->arrived;
-    });
-    if (all_arrived) {
-      g.mode = GroupMode::kArrived;
-      g.mode_since = in.t;
-      emit(events, make_event(EventType::kArrived, g, in.t));
-      out.groups.push_back(g);
-      continue;
-    }
-    const Knowledge k = gather(g, in);
-    if (g.mode == GroupMode::kAvoid) {
-      const Knowledge::Entry* obs = k.find(g.obstacle);
-      if (obs != nullptr && obs->fresh) {
-        g.zeta_seen = g.zeta_seen || obs->zeta;
-        g.track = obs->track;
-        g.track_time = in.t;
-      }
-      // The dwell delays only a re-entry after an exit (below, §6.3), never the exit itself:
-      // a group with nothing left to avoid, such as the remaining group of a split that the
-      // obstacle passes by, leaves AVOID at once instead of steering to its tangent.
-      const char* reason = "";
-      if (exit_reason(g, k, in, &reason)) {
-        GuidanceEvent e = make_event(EventType::kAvoidEnd, g, in.t);
-        e.detail = reason;
-        emit(events, e);
-        g.mode = GroupMode::kCruise;
-        g.mode_since = in.t;
-        g.side = Side::kNone;
-        g.commanding = kNoAgent;
-        g.obstacle = kNoObstacle;
-        g.latched_side = false;
-        g.zeta_seen = false;
-      }
-      out.groups.push_back(g);
-      continue;
-    }
-    // CRUISE → AVOID: ζ_G and a member in conflict; the obstacle with the smallest t_cpa.
-    // Not within the dwell of the last exit (mode_since), against CRUISE/AVOID chattering.
-    if (in.t - g.mode_since < p.dwell - 1e-9) {
-      out.groups.push_back(g);
-      continue;
-    }
-    ObstacleId chosen = kNoObstacle;
-    double chosen_t = 0.0;
-    for (const Knowledge::Entry& e : k.entries) {
-      if (!e.zeta) {
-        continue;
-      }
-      const double r_g = guidance_radius(p, e.track.safety_radius);
-      for (AgentId m : g.members) {
-        const AgentSnapshot* a = snapshot(in, m);
-        if (a == nullptr || a->arrived) {
-          continue;
-        }
-        const ConeResult c =
-            analyze_cone(e.track.p_W - a->state.p_W, velocity_W(a->state) - e.track.v_W, r_g);
-        if (c.conflict && (chosen == kNoObstacle || c.t_cpa < chosen_t)) {
-          chosen = e.track.obstacle_id;
-          chosen_t = c.t_cpa;
-        }
-      }
-    }
-    if (chosen == kNoObstacle) {
-      out.groups.push_back(g);
-      continue;
-    }
-    g.obstacle = chosen;
-    decide(g, in, Side::kNone, out, events, 0);
+  for (const Group& g : prev.groups) {
+    update_group(g, in, out, events);
   }
   std::sort(out.groups.begin(), out.groups.end(),
             [](const Group& a, const Group& b) { return a.id < b.id; });
   return out;
+}
+
+// One group's step of the state machine (§6): appends it, or the groups it split into, to out.
+void SwarmGuidance::update_group(Group g, const StepInput& in, GroupTable& out,
+                                 std::vector<GuidanceEvent>* events) const {
+  if (!drop_lost_members(g, in, events)) {
+    return;
+  }
+  if (g.mode != GroupMode::kArrived &&
+      std::all_of(g.members.begin(), g.members.end(), [&](AgentId m) {
+        const AgentSnapshot* a = snapshot(in, m);
+        return a != nullptr && a->arrived;
+      })) {
+    g.mode = GroupMode::kArrived;
+    g.mode_since = in.t;
+    emit(events, make_event(EventType::kArrived, g, in.t));
+  }
+  if (g.mode == GroupMode::kArrived) {
+    out.groups.push_back(g);
+    return;
+  }
+  const Knowledge k = gather(g, in);
+  ObstacleId chosen = kNoObstacle;
+  if (g.mode == GroupMode::kAvoid) {
+    continue_avoidance(g, k, in, events);
+  } else if (!(in.t - g.mode_since < spec_.params.avoidance.dwell - 1e-9)) {
+    // CRUISE → AVOID, but not within the dwell of the last exit (against CRUISE/AVOID chattering).
+    chosen = conflict_obstacle(g, k, in);
+  }
+  if (chosen == kNoObstacle) {
+    out.groups.push_back(g);
+    return;
+  }
+  g.obstacle = chosen;
+  decide(g, in, Side::kNone, out, events, 0);
+}
+
+// Drops the members that are gone (lost, or not finite); a successor takes over from a lost
+// leader. False when no member is left.
+bool SwarmGuidance::drop_lost_members(Group& g, const StepInput& in,
+                                      std::vector<GuidanceEvent>* events) const {
+  std::vector<AgentId> kept;
+  for (AgentId m : g.members) {
+    const AgentSnapshot* a = snapshot(in, m);
+    if (a != nullptr && a->alive && finite_state(a->state)) {
+      kept.push_back(m);
+    } else {
+      GuidanceEvent e = make_event(EventType::kMemberLost, g, in.t);
+      e.detail = "agent=" + std::to_string(m);
+      emit(events, e);
+    }
+  }
+  if (kept.empty()) {
+    return false;
+  }
+  if (kept.size() != g.members.size()) {
+    const AgentId old_leader = g.leader;
+    g.members = kept;
+    ++g.epoch;
+    if (std::find(kept.begin(), kept.end(), old_leader) == kept.end()) {
+      // Succession: the member whose slot is nearest the lost leader's.
+      g.leader = nearest_member(kept, old_leader);
+      g.goal_W = group_goal(g.leader);
+      emit(events, make_event(EventType::kLeaderChanged, g, in.t));
+    }
+    if (g.mode == GroupMode::kAvoid && g.plane == AvoidPlane::kHorizontal &&
+        std::find(kept.begin(), kept.end(), g.commanding) == kept.end()) {
+      g.commanding = outermost(g, g.side);
+    }
+    refresh_limits(g);
+    GuidanceEvent reformed = make_event(EventType::kGroupReformed, g, in.t);
+    reformed.detail = "epoch=" + std::to_string(g.epoch);
+    emit(events, reformed);
+  }
+  return true;
+}
+
+// A group in AVOID: keeps the avoided obstacle's track fresh, and returns to CRUISE on an exit.
+void SwarmGuidance::continue_avoidance(Group& g, const Knowledge& k, const StepInput& in,
+                                       std::vector<GuidanceEvent>* events) const {
+  const Knowledge::Entry* obs = k.find(g.obstacle);
+  if (obs != nullptr && obs->fresh) {
+    g.zeta_seen = g.zeta_seen || obs->zeta;
+    g.track = obs->track;
+    g.track_time = in.t;
+  }
+  // The dwell delays only a re-entry after an exit (§6.3), never the exit itself: a group with
+  // nothing left to avoid, such as the remaining group of a split that the obstacle passes by,
+  // leaves AVOID at once instead of steering to its tangent.
+  const char* reason = "";
+  if (exit_reason(g, k, in, &reason)) {
+    GuidanceEvent e = make_event(EventType::kAvoidEnd, g, in.t);
+    e.detail = reason;
+    emit(events, e);
+    g.mode = GroupMode::kCruise;
+    g.mode_since = in.t;
+    g.side = Side::kNone;
+    g.commanding = kNoAgent;
+    g.obstacle = kNoObstacle;
+    g.latched_side = false;
+    g.zeta_seen = false;
+  }
+}
+
+// The obstacle a group in CRUISE must avoid: ζ_G and a member in conflict with its R_g, the
+// smallest t_cpa first; kNoObstacle when none.
+ObstacleId SwarmGuidance::conflict_obstacle(const Group& g, const Knowledge& k,
+                                            const StepInput& in) const {
+  ObstacleId chosen = kNoObstacle;
+  double chosen_t = 0.0;
+  for (const Knowledge::Entry& e : k.entries) {
+    if (!e.zeta) {
+      continue;
+    }
+    const double r_g = guidance_radius(spec_.params.avoidance, e.track.safety_radius);
+    for (AgentId m : g.members) {
+      const AgentSnapshot* a = snapshot(in, m);
+      if (a == nullptr || a->arrived) {
+        continue;
+      }
+      const ConeResult c =
+          analyze_cone(e.track.p_W - a->state.p_W, velocity_W(a->state) - e.track.v_W, r_g);
+      if (c.conflict && (chosen == kNoObstacle || c.t_cpa < chosen_t)) {
+        chosen = e.track.obstacle_id;
+        chosen_t = c.t_cpa;
+      }
+    }
+  }
+  return chosen;
 }
 
 GroupCommand SwarmGuidance::group_command(const Group& g, const StepInput& in) const {

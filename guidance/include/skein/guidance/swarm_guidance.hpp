@@ -109,11 +109,22 @@ class SwarmGuidance {
   Eigen::Vector3d agent_goal(AgentId id, const Group& g) const;
 
  private:
-  struct Knowledge;  // per-group view of the obstacles, built from the members' tracks
+  struct Knowledge;       // per-group view of the obstacles, built from the members' tracks
+  struct VerticalChoice;  // the best vertical-plane avoidance of a group
 
   Knowledge gather(const Group& g, const StepInput& in) const;
+  void update_group(Group g, const StepInput& in, GroupTable& out,
+                    std::vector<GuidanceEvent>* events) const;
+  bool drop_lost_members(Group& g, const StepInput& in, std::vector<GuidanceEvent>* events) const;
+  void continue_avoidance(Group& g, const Knowledge& k, const StepInput& in,
+                          std::vector<GuidanceEvent>* events) const;
+  ObstacleId conflict_obstacle(const Group& g, const Knowledge& k, const StepInput& in) const;
   void decide(Group g, const StepInput& in, Side forced_side, GroupTable& out,
               std::vector<GuidanceEvent>* events, GroupId parent) const;
+  VerticalChoice vertical_choice(const Group& g, const Knowledge& k, const ObstacleTrack& obstacle,
+                                 const StepInput& in) const;
+  void split_or_clip(const Group& g, const StepInput& in, GuidanceEvent start, GroupTable& out,
+                     std::vector<GuidanceEvent>* events) const;
   bool exit_reason(const Group& g, const Knowledge& k, const StepInput& in,
                    const char** reason) const;
   DgInput dg_input(const Group& g, AgentId vehicle, const Knowledge& k, const StepInput& in,
