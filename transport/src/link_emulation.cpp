@@ -3,27 +3,17 @@
 #include <cmath>
 #include <limits>
 
+#include "skein/guidance/sensing.hpp"
+
 namespace skein::transport {
 
 namespace {
 
-// splitmix64: a well-mixed 64-bit hash step.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30U)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27U)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31U);
-}
-
-// A uniform draw in [0, 1) determined by its arguments alone.
+// A uniform draw in [0, 1) determined by its arguments alone (guidance's counter-based draw).
 double draw(std::uint64_t seed, TopicId topic, std::uint32_t sender, std::uint32_t receiver,
-            std::uint64_t tick, std::uint64_t salt) {
-  std::uint64_t h = mix(seed);
-  for (const std::uint64_t x : {static_cast<std::uint64_t>(topic), std::uint64_t{sender},
-                                std::uint64_t{receiver}, tick, salt}) {
-    h = mix(h ^ x);
-  }
-  return static_cast<double>(h >> 11U) * 0x1.0p-53;
+            std::uint64_t tick, std::uint32_t salt) {
+  return guidance::uniform01(seed, (static_cast<std::uint64_t>(topic) << 32U) | sender,
+                             (static_cast<std::uint64_t>(receiver) << 32U) | salt, tick);
 }
 
 }  // namespace

@@ -63,8 +63,18 @@ enum class FaultEvent : std::uint8_t {
   kAgentLost,    // an agent's state writer went silent for a lease
   kRadarSilent,  // the radar's track writer did
 };
-std::string_view to_string(FaultEvent e);  // "agent_lost", "radar_silent": events.csv's type
-std::optional<FaultEvent> parse_fault_event(std::string_view type);
+// "agent_lost", "radar_silent": events.csv's type.
+constexpr std::string_view to_string(FaultEvent e) {
+  return e == FaultEvent::kAgentLost ? "agent_lost" : "radar_silent";
+}
+constexpr std::optional<FaultEvent> parse_fault_event(std::string_view type) {
+  for (const FaultEvent e : {FaultEvent::kAgentLost, FaultEvent::kRadarSilent}) {
+    if (type == to_string(e)) {
+      return e;
+    }
+  }
+  return std::nullopt;
+}
 
 // Event.index_in_tick: the group events of a tick count from 0 (every agent computes the same
 // list); those of an agent that rejoined (it knows only its own group) come after the swarm's;
