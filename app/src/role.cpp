@@ -190,7 +190,7 @@ const Inbox::Pumped& Inbox::pump(std::uint64_t tick) {
   p.heard.clear();
   p.losses.clear();
   p.radar_changed = false;
-  p.released = transport::Released{};
+  p.released.clear();
   const transport::GateTime now{tick, seconds_since(t_start_)};
   state_samples_.clear();
   states_.drain(state_samples_);

@@ -274,8 +274,8 @@ class SupervisorProcess {
       }
       resume_.on_sample(m.agent_id(), m.tick(), app::seconds_since(t0_));
     }
-    for (const msg::RadarTrack& m : in.released.radar_tracks) {
-      rejects_.note("radar", transport::from_msg(m).gate_rejects);
+    if (!in.released.radar_tracks.empty()) {  // the counts are totals: the newest frame has them
+      rejects_.note("radar", transport::from_msg(in.released.radar_tracks.back()).gate_rejects);
     }
     for (const msg::GroupDecision& m : in.released.group_decisions) {
       timing_.count_group_decision();

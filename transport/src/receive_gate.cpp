@@ -108,18 +108,19 @@ Verdict ReceiveGate::reject(TopicId s, RejectReason r, const std::string& messag
   return Verdict{Verdict::Kind::kRejected, r};
 }
 
-template <class Msg>
+template <class Msg, class Who>
 std::optional<Verdict> ReceiveGate::check_origin(TopicId s, const Msg& m, std::uint32_t version,
-                                                 const std::string& who) {
-  const std::string from = std::string(short_name(s)) + " from " + who;
+                                                 const Who& who) {
+  // Texts are made only for a rejection: this runs for every sample.
+  const auto from = [&] { return std::string(short_name(s)) + " from " + who(); };
   if (m.version() != version) {
-    return reject(
-        s, RejectReason::kVersion,
-        from + ": version " + std::to_string(m.version()) + ", ours is " + std::to_string(version));
+    return reject(s, RejectReason::kVersion,
+                  from() + ": version " + std::to_string(m.version()) + ", ours is " +
+                      std::to_string(version));
   }
   if (m.scenario_hash() != config_.scenario_hash) {
     return reject(s, RejectReason::kScenarioHash,
-                  from + ": scenario hash " + format_scenario_hash(m.scenario_hash()) +
+                  from() + ": scenario hash " + format_scenario_hash(m.scenario_hash()) +
                       " differs from ours " + format_scenario_hash(config_.scenario_hash) +
                       " (another scenario file, or other overrides)");
   }
@@ -250,7 +251,7 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
   // Texts are made only for a rejection: this runs for every sample.
   const auto who = [&m] { return "agent_state from agent " + std::to_string(m.agent_id()); };
   if (auto v = check_origin(kTopic, m, msg::AGENT_STATE_VERSION,
-                            "agent " + std::to_string(m.agent_id()))) {
+                            [&m] { return "agent " + std::to_string(m.agent_id()); })) {
     return *v;
   }
   const guidance::AgentSpec* spec = agent(m.agent_id());
@@ -297,7 +298,7 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
   constexpr TopicId kTopic = TopicId::kRadarTrack;
   const auto who = [&m] { return "radar (frame of tick " + std::to_string(m.tick()) + ")"; };
   const auto from = [&] { return "radar_track from " + who(); };
-  if (auto v = check_origin(kTopic, m, msg::RADAR_TRACK_VERSION, who())) {
+  if (auto v = check_origin(kTopic, m, msg::RADAR_TRACK_VERSION, who)) {
     return *v;
   }
   if (auto v = check_reals(kTopic, m, 0.0, from)) {
@@ -356,7 +357,7 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now) {
   const std::string who =
       "leader " + std::to_string(m.leader_id()) + " (group " + std::to_string(m.group_id()) + ")";
   const auto from = [&] { return "group_decision from " + who; };
-  if (auto v = check_origin(kTopic, m, msg::GROUP_DECISION_VERSION, who)) {
+  if (auto v = check_origin(kTopic, m, msg::GROUP_DECISION_VERSION, [&] { return who; })) {
     return *v;
   }
   if (m.group_id() == 0) {
@@ -419,7 +420,7 @@ Verdict ReceiveGate::accept(const msg::Event& m, const GateTime& now) {
   constexpr TopicId kTopic = TopicId::kEvent;
   const std::string who = m.source().to_string();
   const auto from = [&] { return "event from " + who; };
-  if (auto v = check_origin(kTopic, m, msg::EVENT_VERSION, who)) {
+  if (auto v = check_origin(kTopic, m, msg::EVENT_VERSION, [&] { return who; })) {
     return *v;
   }
   if (auto v = check_reals(kTopic, m, 0.0, from)) {

@@ -107,6 +107,13 @@ struct Released {
     return agent_states.empty() && radar_tracks.empty() && group_decisions.empty() &&
            events.empty();
   }
+  // Empties every list, keeping its storage (a loop reuses one Released).
+  void clear() {
+    agent_states.clear();
+    radar_tracks.clear();
+    group_decisions.clear();
+    events.clear();
+  }
 };
 
 class ReceiveGate {
@@ -162,9 +169,10 @@ class ReceiveGate {
   bool known_agent_or_none(std::uint32_t id) const;
   bool known_obstacle(std::uint32_t id) const;
   // The rejection of another version or another scenario's hash; nullopt when both are ours.
-  template <class Msg>
+  // who() names the sender: built only for a rejection.
+  template <class Msg, class Who>
   std::optional<Verdict> check_origin(TopicId s, const Msg& m, std::uint32_t version,
-                                      const std::string& who);
+                                      const Who& who);
 
   // Last admitted tick per (agent, incarnation of the sample's writer).
   using TickLog = std::map<std::pair<std::uint32_t, std::uint64_t>, std::uint64_t>;
