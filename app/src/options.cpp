@@ -2,8 +2,12 @@
 
 #include <cstdio>
 #include <map>
+#include <stdexcept>
+#include <utility>
 
 #include <CLI/CLI.hpp>
+
+#include "skein/scenario/network.hpp"
 
 namespace skein::app {
 
@@ -17,6 +21,16 @@ std::string exact(double x) {
 
 }  // namespace
 
+void add_link(std::vector<std::string>& sets, const std::string& value) {
+  try {
+    for (std::string& o : scenario::link_overrides(value)) {
+      sets.push_back(std::move(o));
+    }
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("--link", e.what());
+  }
+}
+
 const char* to_string(TimeMode m) { return m == TimeMode::kRealtime ? "realtime" : "lockstep"; }
 
 void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional) {
@@ -29,6 +43,10 @@ void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional)
                "separated by ';'")
       ->delimiter(';')
       ->envname("SKEIN_SET");
+  c.add_option_function<std::string>(
+      "--link", [&o](const std::string& v) { add_link(o.sets, v); },
+      "Link model, as network.* overrides: --link delay_s=0.05,jitter_s=0.02,loss=0.1,seed=3 "
+      "(docs/network.md)");
   c.add_option("--domain", o.domain_id, "DDS domain id, 0..101")
       ->check(CLI::Validator(
           [](const std::string& v) -> std::string {

@@ -75,6 +75,29 @@ std::string to_yaml(const Scenario& s) {
     Writer w = top.section("faults");
     internal::visit_faults(w, s.faults, s.formation.count);
   }
+  if (s.network.enabled) {  // absent: the file (and its hash) as before the link model existed
+    Writer w = top.section("network");
+    w.unsigned64("seed", s.network.seed);
+    internal::visit_link(w, s.network.defaults);
+    for (std::size_t i = 0; i < kStreamCount; ++i) {
+      Writer sw = w.section(kStreamNames[i]);
+      internal::visit_link(sw, s.network.streams[i]);
+    }
+    if (s.network.pairs.empty()) {
+      w.empty_list("pairs");
+    } else {
+      Writer pw = w.list("pairs");
+      for (const PairLink& p : s.network.pairs) {
+        pw.begin_item();
+        pw.text("from", p.from == kRadarSender ? std::string("radar") : std::to_string(p.from),
+                false);
+        pw.integer("to", static_cast<int>(p.to), 1, internal::kMaxAgents);
+        pw.choice("stream", p.all_streams ? -1 : static_cast<int>(p.stream),
+                  internal::pair_stream_options());
+        internal::visit_link(pw, p.link);
+      }
+    }
+  }
   return out;
 }
 

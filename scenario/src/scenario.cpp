@@ -8,6 +8,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -237,6 +238,59 @@ void add_warnings(const Scenario& s, std::vector<std::string>& warnings) {
   }
 }
 
+// The network: section (docs/network.md), once the agents are known (pairs name them).
+void read_network(Context& ctx, Reader& net, NetworkConfig& n, int agent_count) {
+  net.unsigned64("seed", n.seed);
+  Link& base = n.defaults;
+  internal::visit_link(net, base);
+  auto check = [&](const std::string& path, const Link& l) {
+    if (l.range_loss() && !(l.range_d0_m < l.range_dmax_m)) {
+      ctx.fail_at(path, "range_d0_m (" + format_number(l.range_d0_m) +
+                            ") must be below range_dmax_m (" + format_number(l.range_dmax_m) + ")");
+    }
+  };
+  check(net.path(), base);
+  for (std::size_t i = 0; i < kStreamCount; ++i) {
+    n.streams[i] = base;
+    Reader r = net.section(kStreamNames[i]);
+    internal::visit_link(r, n.streams[i]);
+    r.finish();
+    check(r.path(), n.streams[i]);
+  }
+  for (Reader& item : net.list("pairs")) {
+    PairLink p;
+    std::string from = "radar";
+    if (!item.has("from") || !item.has("to")) {
+      ctx.fail_at(item.path(),
+                  "a pairs: item needs from: (an agent id or radar) and to: (an "
+                  "agent id)");
+    }
+    item.text("from", from, false);
+    if (from != "radar") {
+      char* end = nullptr;
+      const unsigned long id = std::strtoul(from.c_str(), &end, 10);
+      if (from.empty() || *end != '\0' || id < 1 || id > static_cast<unsigned long>(agent_count)) {
+        ctx.fail(item.key_path("from"), item.key_mark("from"),
+                 "'" + from + "' is not a sender: use an agent id 1.." +
+                     std::to_string(agent_count) + " or radar");
+      }
+      p.from = static_cast<guidance::AgentId>(id);
+    }
+    int to = 1;
+    item.integer("to", to, 1, agent_count);
+    p.to = static_cast<guidance::AgentId>(to);
+    int stream = -1;
+    item.choice("stream", stream, internal::pair_stream_options());
+    p.all_streams = stream < 0;
+    p.stream = static_cast<Stream>(std::max(stream, 0));
+    p.link = p.all_streams ? base : n.streams[static_cast<std::size_t>(std::max(stream, 0))];
+    internal::visit_link(item, p.link);
+    item.finish();
+    check(item.path(), p.link);
+    n.pairs.push_back(p);
+  }
+}
+
 Scenario read_tree(Context& ctx, const YAML::Node& root) {
   Scenario s;
   Reader top(ctx, "", root, root.Mark());
@@ -318,6 +372,8 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
   std::vector<AgentEntry> entries;
   for (Reader& item : top.list("agents")) entries.push_back(read_agent(ctx, item, s.vehicle));
   Reader faults = top.section("faults");  // read once the agents are known
+  s.network.enabled = top.has("network");
+  Reader network = top.section("network");
   top.finish();
 
   check_speeds(ctx, "vehicle", s.vehicle);
@@ -328,6 +384,8 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
   internal::visit_faults(faults, s.faults, s.formation.count);
   faults.finish();
   resolve_fault_plan(ctx, s.faults);
+  read_network(ctx, network, s.network, s.formation.count);
+  network.finish();
 
   report_first(ctx, "vehicle", guidance::validate(s.vehicle));
   for (const AgentEntry& e : entries) {

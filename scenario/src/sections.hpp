@@ -15,6 +15,7 @@
 #include "skein/guidance/params.hpp"
 #include "skein/guidance/types.hpp"
 #include "skein/scenario/faults.hpp"
+#include "skein/scenario/network.hpp"
 #include "skein/scenario/scenario.hpp"
 
 namespace skein::scenario::internal {
@@ -144,6 +145,38 @@ void visit_faults(V& v, F& f, int agent_count) {
   v.number("lease_s", f.lease_s, Range::open_closed(0.05, 60.0));
   v.number("radar_hold_s", f.radar_hold_s, Range::closed(0.0, 600.0));
   v.text_list("plan", f.plan, FaultCodec{agent_count});
+}
+
+inline const std::vector<std::pair<std::string_view, JitterShape>>& jitter_options() {
+  static const std::vector<std::pair<std::string_view, JitterShape>> kOptions = {
+      {"uniform", JitterShape::kUniform}, {"normal", JitterShape::kNormal}};
+  return kOptions;
+}
+
+// One link (docs/network.md): the network: section itself (the default of every stream), each
+// stream's section, and each pairs: item read these keys; absent keys keep what they inherit.
+template <typename V, typename L>
+void visit_link(V& v, L& l) {
+  v.number("delay_s", l.delay_s, Range::closed(0.0, 60.0));
+  v.number("jitter_s", l.jitter_s, Range::closed(0.0, 60.0));
+  v.choice("jitter", l.jitter_shape, jitter_options());
+  v.number("loss", l.loss, Range::closed(0.0, 1.0));
+  v.number("ge_p", l.ge_p, Range::closed(0.0, 1.0));
+  v.number("ge_r", l.ge_r, Range::closed(0.0, 1.0));
+  v.number("ge_loss_bad", l.ge_loss_bad, Range::closed(0.0, 1.0));
+  v.number("ge_loss_good", l.ge_loss_good, Range::closed(0.0, 1.0));
+  v.number("range_d0_m", l.range_d0_m, Range::non_negative());
+  v.number_or_null("range_dmax_m", l.range_dmax_m, std::numeric_limits<double>::infinity(),
+                   Range::positive());
+  v.number("duplicate", l.duplicate, Range::closed(0.0, 1.0));
+  v.number("reorder", l.reorder, Range::closed(0.0, 1.0));
+}
+
+// pairs: items name their stream, or all of them (index −1).
+inline const std::vector<std::pair<std::string_view, int>>& pair_stream_options() {
+  static const std::vector<std::pair<std::string_view, int>> kOptions = {
+      {"all", -1}, {"agent_state", 0}, {"radar_track", 1}, {"group_decision", 2}, {"event", 3}};
+  return kOptions;
 }
 
 }  // namespace skein::scenario::internal

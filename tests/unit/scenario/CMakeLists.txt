@@ -7,6 +7,7 @@ add_executable(scenario_test
   canonical_test.cpp
   feasibility_test.cpp
   faults_test.cpp
+  network_test.cpp
   reference_doc_test.cpp)
 target_link_libraries(scenario_test PRIVATE skein_scenario yaml-cpp GTest::gtest_main skein_warnings)
 # reference_doc_test checks the key table of the reference against the loader.

@@ -382,9 +382,9 @@ faults:
     - "kill:4@30.25s"
     - "restart:4@40s"
 )"));
-  const std::string last = "    - \"restart:4@40s\"\n";  // faults: is the last section
-  ASSERT_GT(text.size(), last.size());
-  EXPECT_EQ(text.substr(text.size() - last.size()), last);
+  // faults: is the last section but for network:, which only a file that has one shows.
+  const std::string last = "    - \"restart:4@40s\"\nnetwork:\n";
+  EXPECT_CONTAINS(text, last);
   const Scenario back = load_scenario_text(text, "canonical.yaml");
   expect_same(s, back);
   EXPECT_EQ(to_yaml(back), text);

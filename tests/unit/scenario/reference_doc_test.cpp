@@ -5,6 +5,7 @@
 // visitor (scenario/src/sections.hpp) read there. The sections to probe are those of the
 // canonical form (to_yaml) of a file that sets every key. The documented keys are the first
 // cells of the table under "### Keys" in the reference.
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -102,7 +103,15 @@ std::string first_code(const std::string& s) {
 // of section S below it (agents[].vehicle takes every vehicle.* key).
 KeySet documented_keys(const std::string& doc) {
   KeySet keys;
-  std::vector<std::pair<std::string, std::string>> mirrors;  // (row key, section it mirrors)
+  struct Mirror {
+    std::string key;     // the row's key
+    std::string prefix;  // "vehicle.": the section it mirrors
+    bool links_only;     // only the keys of one link ("any `network.*` link key")
+  };
+  auto link_keys_only = [](const std::string& range) {
+    return range.find(".*` link key") != std::string::npos;
+  };
+  std::vector<Mirror> mirrors;
   std::istringstream in(doc);
   bool in_table = false;
   for (std::string line; std::getline(in, line);) {
@@ -113,15 +122,25 @@ KeySet documented_keys(const std::string& doc) {
     if (key.empty()) continue;
     keys.insert(key);
     const std::string range = row.size() > 3 ? row[3] : "";
-    const std::string mirrored = first_code(range);
-    if (range.find("any `") != std::string::npos && mirrored.size() > 2 &&
-        mirrored.compare(mirrored.size() - 2, 2, ".*") == 0) {
-      mirrors.emplace_back(key, mirrored.substr(0, mirrored.size() - 1));
+    const std::size_t any = range.find("any `");
+    const std::string mirrored = any == std::string::npos ? "" : first_code(range.substr(any));
+    if (mirrored.size() > 2 && mirrored.compare(mirrored.size() - 2, 2, ".*") == 0) {
+      mirrors.push_back({key, mirrored.substr(0, mirrored.size() - 1), link_keys_only(range)});
     }
   }
-  for (const auto& [key, prefix] : mirrors) {
+  for (const Mirror& m : mirrors) {
     for (const std::string& k : KeySet(keys)) {
-      if (k.rfind(prefix, 0) == 0) keys.insert(key + "." + k.substr(prefix.size()));
+      if (k.rfind(m.prefix, 0) != 0) continue;
+      const std::string rest = k.substr(m.prefix.size());
+      // "any `network.*` link key": the keys of one link, not the section's own (seed, the
+      // streams, pairs) nor what lies below those.
+      const bool mirror_row =
+          std::any_of(mirrors.begin(), mirrors.end(), [&](const Mirror& o) { return o.key == k; });
+      if (m.links_only && (rest.find_first_of(".[") != std::string::npos || rest == "seed" ||
+                           rest == "pairs" || mirror_row)) {
+        continue;
+      }
+      keys.insert(m.key + "." + rest);
     }
   }
   return keys;

@@ -91,6 +91,33 @@ faults:
   lease_s: 1.5
   radar_hold_s: 0
   plan: [restart:4@40s, kill:4@30.25s, "stop:1@25s+5s", kill:radar@20, kill:supervisor@10s]
+network:
+  seed: 7
+  delay_s: 0.05
+  jitter_s: 0.01
+  jitter: normal
+  loss: 0.05
+  ge_p: 0.01
+  ge_r: 0.25
+  ge_loss_bad: 0.8
+  ge_loss_good: 0.01
+  range_d0_m: 200
+  range_dmax_m: 900
+  duplicate: 0.01
+  reorder: 0.02
+  agent_state:
+    delay_s: 0.1
+  radar_track:
+    loss: 0
+  group_decision:
+    jitter: uniform
+  event:
+    duplicate: 0
+  pairs:
+    - from: 2
+      to: 3
+      stream: agent_state
+      loss: 0.5
 )");
 }
 

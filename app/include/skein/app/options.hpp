@@ -35,6 +35,8 @@ struct CommonOptions {
 // Adds the shared options to a subcommand; the scenario is positional for run and faults,
 // --scenario for the roles.
 void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional);
+// Appends the overrides of a --link value to sets; throws CLI::ValidationError naming --link.
+void add_link(std::vector<std::string>& sets, const std::string& value);
 // The arguments that make add_common_options parse o again (--scenario form), for a child.
 std::vector<std::string> to_args(const CommonOptions& o);
 

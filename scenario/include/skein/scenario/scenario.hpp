@@ -17,6 +17,7 @@
 #include "skein/guidance/sensing.hpp"
 #include "skein/guidance/types.hpp"
 #include "skein/scenario/faults.hpp"
+#include "skein/scenario/network.hpp"
 
 namespace skein::scenario {
 
@@ -58,7 +59,8 @@ struct Scenario {
   // per-agent overrides of the file's agents: list.
   std::vector<guidance::AgentSpec> agents;
 
-  FaultConfig faults;  // fault injection (skein/scenario/faults.hpp): the plan and the leases
+  FaultConfig faults;     // fault injection (skein/scenario/faults.hpp): the plan and the leases
+  NetworkConfig network;  // the link model (skein/scenario/network.hpp); off when not given
 
   std::vector<std::string> warnings;  // e.g. R_rcg below the feasibility bound (GUIDANCE.md §4.4)
   std::string source_path;            // the file it came from
