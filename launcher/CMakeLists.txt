@@ -1,8 +1,8 @@
 # The launcher (skein run) and the command line of every role.
 add_library(skein_launcher src/processes.cpp src/run.cpp src/inject.cpp src/bench.cpp
-            src/fault_injector.cpp src/faults_matrix.cpp src/json_files.cpp)
+            src/fault_injector.cpp src/faults_matrix.cpp src/json_files.cpp src/linked_sim.cpp src/sweep.cpp)
 target_include_directories(skein_launcher PUBLIC include)
-target_link_libraries(skein_launcher PUBLIC skein_role skein_supervisor_core skein_supervisor_app skein_simulator
+target_link_libraries(skein_launcher PUBLIC skein_role skein_agent_core skein_supervisor_core skein_supervisor_app skein_simulator
                       PRIVATE skein_warnings)
 
 add_executable(skein src/main.cpp)

@@ -221,10 +221,10 @@ class AgentProcess {
       return false;
     }
     // Each group event is published once, by the leader of the group it names.
-    const std::uint32_t base = core_.partial_table() ? membership::kRejoinedEventIndexBase : 0U;
     for (std::size_t i = 0; i < r.events.size(); ++i) {
       if (r.events[i].leader == o_.id) {
-        publish_event(sim::to_record(r.events[i], k), base + static_cast<std::uint32_t>(i));
+        publish_event(sim::to_record(r.events[i], k),
+                      membership::group_event_index(i, o_.id, core_.partial_table()));
       }
     }
     for (const guidance::Group* g : check_.record(k, core_.groups(), o_.id)) {
@@ -305,7 +305,9 @@ class AgentProcess {
     for (;;) {
       const std::uint64_t gen = inbox_.generation();
       pump();
-      if (rejoin_.left_behind(core_.tick()) && state_w_.last()) {
+      // With a link model live peers may lead by the link's delay, or more while this agent's
+      // samples to them are lost: there "left behind" is not a tick gap (docs/network.md).
+      if (!ls_.s.network.enabled && rejoin_.left_behind(core_.tick()) && state_w_.last()) {
         std::fprintf(stderr,
                      "%s: the swarm is at tick %llu and this agent at %llu: it was declared lost "
                      "while frozen or cut off; asking to rejoin\n",

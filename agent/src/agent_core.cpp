@@ -7,6 +7,15 @@
 
 namespace skein::agent {
 
+namespace {
+
+// How many ticks back a usable sample can be: the longest delay of the link model, plus one.
+std::uint64_t history_ticks(const scenario::Scenario& s, const scenario::NetworkConfig& n) {
+  return scenario::LinkModel::delay_ticks(n.max_delay_s(), s.dt) + 1;
+}
+
+}  // namespace
+
 AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self)
     : scenario_(s), guidance_(scenario::to_swarm_spec(s)), self_(self) {
   const int idx = guidance_.index_of(self);
@@ -27,6 +36,91 @@ AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self)
   last_command_of_.assign(ids_.size(), guidance::VehicleCommand{});
   last_tracks_.assign(ids_.size(), std::nullopt);
   last_tick_ = scenario::last_tick(s);
+  if (s.network.enabled) {
+    network_.emplace(s.network);
+    state_ch_.assign(ids_.size(), Channel{});
+    held_.assign(ids_.size(), {});
+    final_tick_.assign(ids_.size(), UINT64_MAX);
+    draw_fates();
+  }
+}
+
+void AgentCore::draw_fates() {
+  own_p_[tick_] = own_.p_W;
+  const std::uint64_t keep = history_ticks(scenario_, network_->config());
+  own_p_.erase(own_p_.begin(), own_p_.lower_bound(tick_ - std::min(tick_, keep)));
+  for (; drawn_ <= tick_; ++drawn_) {
+    const std::uint64_t m = drawn_;
+    auto draw = [&](scenario::Stream st, guidance::AgentId from, Channel& c) {
+      const scenario::Fate f = network_->fate_before_content(st, from, self_, m);
+      if (st == scenario::Stream::kAgentState &&
+          final_tick_[static_cast<std::size_t>(guidance_.index_of(from))] > m) {
+        ++link_sent_;
+        link_lost_ += f.lost ? 1U : 0U;
+      }
+      if (!f.lost) {
+        c.in_flight[m] = m + scenario::LinkModel::delay_ticks(f.delay_s, scenario_.dt);
+      }
+    };
+    for (std::size_t i = 0; i < ids_.size(); ++i) {
+      if (i != self_index_) {
+        draw(scenario::Stream::kAgentState, ids_[i], state_ch_[i]);
+      }
+    }
+    draw(scenario::Stream::kRadarTrack, scenario::kRadarSender, radar_ch_);
+  }
+}
+
+std::optional<std::uint64_t> AgentCore::newest_due(const Channel& c) const {
+  // in_flight is ordered by sample tick: the newest usable one is the last with due <= tick_.
+  for (auto it = c.in_flight.rbegin(); it != c.in_flight.rend(); ++it) {
+    if (c.used && it->first <= *c.used) {
+      break;
+    }
+    if (it->second <= tick_) {
+      return it->first;
+    }
+  }
+  return std::nullopt;
+}
+
+AgentCore::Pick AgentCore::pick_state(std::size_t i) const {
+  if (i == self_index_) {
+    return {tick_, held_[i].count(tick_) == 0};
+  }
+  const Channel& c = state_ch_[i];
+  for (auto it = c.in_flight.rbegin(); it != c.in_flight.rend(); ++it) {
+    if (c.used && it->first <= *c.used) {
+      break;
+    }
+    if (it->second > tick_ || it->first >= final_tick_[i]) {
+      continue;
+    }
+    const auto h = held_[i].find(it->first);
+    if (h == held_[i].end()) {
+      return {it->first, true};  // delivered by now: the barrier waits for it
+    }
+    const auto own = own_p_.find(it->first);
+    const double d =
+        own != own_p_.end() ? (h->second.state.p_W - own->second).norm() : std::nan("");
+    if (!network_->lost_by_range(scenario::Stream::kAgentState, ids_[i], self_, it->first, d)) {
+      return {it->first, false};
+    }
+  }
+  return {};
+}
+
+std::pair<bool, bool> AgentCore::linked_inputs(std::size_t i, bool radar_live) const {
+  // Besides what the model delivers by now, the barrier waits for the transport's samples of
+  // this tick, as without a link model: they always come (the model's losses are emulated), the
+  // swarm stays within a tick and at the pace the supervisor follows (docs/network.md).
+  const bool state =
+      !pick_state(i).waiting && (held_[i].count(tick_) > 0 || final_tick_[i] <= tick_);
+  // A frame comes whole (one sample per tick): it has arrived when any of its track sets has.
+  const std::optional<std::uint64_t> m = radar_live ? newest_due(radar_ch_) : std::nullopt;
+  const bool tracks =
+      !radar_live || ((!m || held_frames_.count(*m) > 0) && held_frames_.count(tick_) > 0);
+  return {state, tracks};
 }
 
 PeerState AgentCore::initial_state() const {
@@ -42,7 +136,17 @@ PeerState AgentCore::initial_state() const {
 }
 
 void AgentCore::offer_state(const PeerState& s) {
-  if (s.final) {
+  if (network_) {
+    const int idx = guidance_.index_of(s.id);
+    if (idx >= 0 && s.final) {
+      final_tick_[static_cast<std::size_t>(idx)] = s.tick;  // no sample from there on
+      return;
+    }
+    const Channel* c = idx >= 0 ? &state_ch_[static_cast<std::size_t>(idx)] : nullptr;
+    if (c != nullptr &&
+        (static_cast<std::size_t>(idx) == self_index_ || !c->used || s.tick > *c->used)) {
+      held_[static_cast<std::size_t>(idx)][s.tick] = s;
+    }
     return;
   }
   if (s.tick < tick_) {
@@ -61,6 +165,12 @@ void AgentCore::offer_state(const PeerState& s) {
 
 void AgentCore::offer_tracks(std::uint64_t tick, const guidance::TrackSet& tracks,
                              std::int64_t publish_ns) {
+  if (network_) {
+    if (!radar_ch_.used || tick > *radar_ch_.used) {
+      held_frames_[tick][tracks.agent_id] = TimedTracks{tracks, publish_ns, tick};
+    }
+    return;
+  }
   if (tick < tick_) {
     const int idx = guidance_.index_of(tracks.agent_id);
     if (idx >= 0) {
@@ -133,6 +243,14 @@ PeerState AgentCore::rejoin_self(const PeerState& answer) {
 template <class F>
 void AgentCore::for_each_live_input(const std::set<guidance::AgentId>& live_in, bool radar_live,
                                     F&& f) const {
+  if (network_) {
+    for (guidance::AgentId id : effective(live_in)) {
+      const auto [state, tracks] =
+          linked_inputs(static_cast<std::size_t>(guidance_.index_of(id)), radar_live);
+      f(id, state, tracks);
+    }
+    return;
+  }
   const auto it = inbox_.find(tick_);
   for (guidance::AgentId id : effective(live_in)) {
     const bool have_state = it != inbox_.end() && it->second.states.count(id) > 0;
@@ -185,6 +303,9 @@ bool AgentCore::ready(const std::set<guidance::AgentId>& live, bool radar_live) 
 }
 
 StepResult AgentCore::step(const std::set<guidance::AgentId>& live_in, bool radar_live) {
+  if (network_) {
+    return step_linked(live_in, radar_live);
+  }
   const std::size_t n = ids_.size();
   TickInbox& box = inbox_[tick_];
   note_radar(radar_live);
@@ -229,6 +350,72 @@ StepResult AgentCore::step(const std::set<guidance::AgentId>& live_in, bool rada
   r.state_publish_ns = std::move(state_ns);
   r.state_tick = std::move(state_tick);
   r.track_publish_ns = track_ns;
+  return r;
+}
+
+StepResult AgentCore::step_linked(const std::set<guidance::AgentId>& live_in, bool radar_live) {
+  const std::size_t n = ids_.size();
+  note_radar(radar_live);
+  const std::set<guidance::AgentId> live = effective(live_in);
+  live_at_step_ = live;
+  std::vector<guidance::AgentSnapshot> agents(n);
+  std::vector<guidance::TrackSet> tracks(n);
+  StepResult pre;
+  pre.state_publish_ns.assign(n, 0);
+  pre.state_tick.assign(n, tick_);
+  // The radar frame: the newest one the model has delivered (or, with the radar lost, the last
+  // one used while it is held).
+  if (const std::optional<std::uint64_t> m = newest_due(radar_ch_); m && radar_live) {
+    radar_ch_.used = *m;
+    for (auto it = radar_ch_.in_flight.begin();
+         it != radar_ch_.in_flight.end() && it->first <= *m;) {
+      it = radar_ch_.in_flight.erase(it);
+    }
+    held_frames_.erase(held_frames_.begin(), held_frames_.find(*m));
+  }
+  const auto frame = radar_ch_.used ? held_frames_.find(*radar_ch_.used) : held_frames_.end();
+  const bool frame_usable = frame != held_frames_.end() && (radar_live || track_held());
+  for (std::size_t i = 0; i < n; ++i) {
+    const guidance::AgentId id = ids_[i];
+    Channel& c = state_ch_[i];
+    const std::optional<std::uint64_t> m = pick_state(i).m;
+    if (m && live.count(id) > 0) {
+      const PeerState& st = held_[i].at(*m);
+      last_known_[i].state = st.state;
+      last_known_[i].arrived = st.arrived;
+      last_tick_of_[i] = st.tick;
+      last_command_of_[i] = st.command;
+      pre.state_publish_ns[i] = i == self_index_ ? 0 : st.publish_ns;
+      c.used = *m;
+      c.in_flight.erase(c.in_flight.begin(), c.in_flight.upper_bound(*m));
+      held_[i].erase(held_[i].begin(), held_[i].find(*m));
+    }
+    pre.state_tick[i] = c.used ? *c.used : 0;
+    last_known_[i].alive = live.count(id) > 0;
+    agents[i] = last_known_[i];
+    tracks[i] = guidance::TrackSet{id, {}};
+    if (agents[i].alive && frame_usable) {
+      if (const auto tr = frame->second.find(id); tr != frame->second.end()) {
+        tracks[i] = tr->second.tracks;
+        pre.track_publish_ns = i == self_index_ ? tr->second.publish_ns : pre.track_publish_ns;
+      }
+    }
+  }
+  // Samples the model lost can never be used: only those still on their way are kept.
+  for (std::size_t i = 0; i < n; ++i) {
+    for (auto it = held_[i].begin(); it != held_[i].end() && it->first <= tick_;) {
+      it = state_ch_[i].in_flight.count(it->first) > 0 ? std::next(it) : held_[i].erase(it);
+    }
+  }
+  for (auto it = held_frames_.begin(); it != held_frames_.end() && it->first <= tick_;) {
+    const bool keep = radar_ch_.in_flight.count(it->first) > 0 ||
+                      (radar_ch_.used && it->first == *radar_ch_.used);
+    it = keep ? std::next(it) : held_frames_.erase(it);
+  }
+  StepResult r = compute(agents, tracks);
+  r.state_publish_ns = std::move(pre.state_publish_ns);
+  r.state_tick = std::move(pre.state_tick);
+  r.track_publish_ns = pre.track_publish_ns;
   return r;
 }
 
@@ -395,6 +582,9 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
   }
   inbox_.erase(inbox_.begin(), inbox_.upper_bound(k));
   tick_ = k + 1;
+  if (network_) {
+    draw_fates();
+  }
   return r;
 }
 

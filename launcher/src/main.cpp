@@ -17,6 +17,7 @@
 // that contains the input scenario is refused.
 //
 // Exit codes: app/exit_codes.hpp.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +27,7 @@
 #include <iostream>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -33,10 +35,13 @@
 
 #include "skein/agent/agent_app.hpp"
 #include "skein/app/exit_codes.hpp"
+#include "skein/app/options.hpp"
 #include "skein/launcher/bench.hpp"
 #include "skein/launcher/faults_matrix.hpp"
 #include "skein/launcher/inject.hpp"
+#include "skein/launcher/linked_sim.hpp"
 #include "skein/launcher/run.hpp"
+#include "skein/launcher/sweep.hpp"
 #include "skein/obstacle_sensor/radar_app.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/sim/compare.hpp"
@@ -84,9 +89,9 @@ int cmd_sim(const std::string& path, std::string out, const std::vector<std::str
     out = default_out(s.name);
   }
   skein::sim::prepare_output_folder(out, force, {path});
-  const skein::sim::Simulator sim(s);
   const auto t0 = std::chrono::steady_clock::now();
-  skein::sim::RunRecord rec = sim.run();
+  skein::sim::RunRecord rec =
+      s.network.enabled ? skein::launcher::fly_linked(s) : skein::sim::Simulator(s).run();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rec.scenario_hash = skein::scenario::scenario_hash(s);
   skein::sim::WriteOptions wo;
@@ -196,9 +201,42 @@ int main(int argc, char** argv) {
   sim->add_option("--out", out, "Run folder to write (default runs/<name>-<time>)");
   sim->add_option("--set", sets,
                   "Override a scenario key: --set avoidance.recognition_range_m=150");
+  sim->add_option_function<std::string>(
+      "--link", [&sets](const std::string& v) { skein::app::add_link(sets, v); },
+      "Link model, as network.* overrides: --link delay_s=0.05,loss=0.1,seed=3; each agent then "
+      "flies on its own view (docs/network.md)");
   sim->add_flag("--force", force, "Replace an existing run folder");
   sim->add_flag("--no-plots", no_plots, "Do not render PNG plots (no gnuplot needed)");
   sim->add_flag("--quiet", quiet, "Print nothing on success");
+
+  skein::launcher::SweepOptions sweep_o;
+  std::vector<std::string> vary_texts;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Fly a grid of impairments x seeds: sweep.csv, points.csv, plots, breaking point");
+  sweep->add_option("scenarios", sweep_o.scenarios, "Scenario YAML files")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sweep->add_option("--vary", vary_texts,
+                    "An axis of the grid, KEY=V1,V2,... (e.g. network.delay_s=0,0.05,0.1); the "
+                    "first is the plots' x axis, the second their lines");
+  sweep->add_option("--seeds", sweep_o.seeds, "Seeds per grid point (network.seed = 1..N)")
+      ->check(CLI::Range(1, 100000));
+  sweep->add_option("--engine", sweep_o.engine, "sim (default), lockstep or realtime")
+      ->check(CLI::IsMember({"sim", "lockstep", "realtime"}));
+  sweep->add_option("--jobs", sweep_o.jobs, "Runs at once (default: the number of cores)")
+      ->check(CLI::Range(1, 256));
+  sweep->add_option("--out", sweep_o.out, "Sweep folder (a second call skips the runs done)")
+      ->required();
+  sweep->add_option("--set", sweep_o.sets, "Override a scenario key in every run");
+  sweep->add_option_function<std::string>(
+      "--link", [&sweep_o](const std::string& v) { skein::app::add_link(sweep_o.sets, v); },
+      "Link model for every run, as network.* overrides");
+  bool sweep_no_plots = false;
+  sweep->add_flag("--no-plots", sweep_no_plots, "Do not render PNG plots");
+  sweep
+      ->add_option("--domain", sweep_o.domain_base,
+                   "Process engines: first DDS domain (job j uses DOMAIN + j)")
+      ->check(CLI::Range(0, 101));
 
   int runs = 1000;
   std::uint64_t seed = 1;
@@ -339,6 +377,23 @@ int main(int argc, char** argv) {
     return rc == 0 ? kExitOk : kExitBadInput;
   }
   try {
+    if (sweep->parsed()) {
+      for (const std::string& v : vary_texts) {
+        sweep_o.vary.push_back(skein::launcher::parse_vary(v));
+      }
+      if (sweep->count("--jobs") == 0) {
+        sweep_o.jobs = sweep_o.engine == "sim"
+                           ? static_cast<int>(std::max(1U, std::thread::hardware_concurrency()))
+                           : 1;
+      }
+      sweep_o.plots = !sweep_no_plots;
+      if (sweep_o.plots && !skein::sim::gnuplot_available()) {
+        std::cerr << "error: gnuplot not found: install gnuplot-nox, or pass --no-plots\n";
+        return kExitBadInput;
+      }
+      sweep_o.skein_exe = std::filesystem::read_symlink("/proc/self/exe").string();
+      return skein::launcher::run_sweep(sweep_o);
+    }
     if (sim->parsed()) {
       return cmd_sim(scenario, out, sets, force, no_plots, quiet);
     }

@@ -13,6 +13,11 @@ skein_process_test(lockstep_preserved paper_preserved 21 default --set time.dura
 skein_process_test(lockstep_split_agents_first paper_split 22 agents-first --set time.duration_s=50)
 skein_process_test(lockstep_v9_reverse v9 23 reverse --set time.duration_s=40)
 skein_process_test(lockstep_split_random paper_split 24 random --set time.duration_s=30)
+# With a link model (docs/network.md) each agent flies on its own view; lockstep still equals
+# skein sim bit for bit: the example lossy link, and a Gilbert–Elliott burst link.
+skein_process_test(lockstep_lossy_link paper_split_lossy 50 random --set time.duration_s=45)
+skein_process_test(lockstep_burst_link paper_split 51 agents-first --set time.duration_s=45
+                   --link delay_s=0.03,ge_p=0.05,ge_r=0.25,ge_loss_bad=0.9,ge_loss_good=0.01,seed=11)
 # A test publisher injects bad samples (NaN, unknown id, tick going backwards, another hash):
 # rejected and counted by the receive gates, the flight unchanged.
 add_test(NAME process.bad_samples_rejected

@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "skein/guidance/sensing.hpp"
@@ -71,10 +72,13 @@ class AgentCore {
   MissingInputs missing_inputs(const std::set<guidance::AgentId>& live, bool radar_live) const;
 
   // Lockstep: computes the current tick from exactly the states and tracks of this tick, and
-  // advances to the next. Call only when ready(live, radar_live). Agents not in live are lost
-  // (guidance drops them from their groups). With the radar lost (radar_live false) an agent
-  // without tracks of this tick keeps its last tracks for faults.radar_hold_s of simulated time,
-  // then has none (guidance then propagates the avoided obstacle's last track, GUIDANCE.md §10).
+  // advances to the next. With a link model (the scenario's network: section) it uses instead,
+  // per peer, the newest state the model says has arrived by this tick, and the newest radar
+  // frame likewise; its own state is never delayed (docs/network.md). Call only when ready(live,
+  // radar_live). Agents not in live are lost (guidance drops them from their groups). With the
+  // radar lost (radar_live false) an agent without tracks of this tick keeps its last tracks for
+  // faults.radar_hold_s of simulated time, then has none (guidance then propagates the avoided
+  // obstacle's last track, GUIDANCE.md §10).
   StepResult step(const std::set<guidance::AgentId>& live, bool radar_live = true);
 
   // Real time: computes the current tick from the newest state of every agent and the newest
@@ -99,6 +103,9 @@ class AgentCore {
   // meanwhile) and is at the rejoin tick. Returns the sample of that tick, to publish.
   PeerState rejoin_self(const PeerState& answer);
   bool partial_table() const { return partial_table_; }
+  // With a link model: the peer states drawn so far and how many of them the model lost
+  // (before their content; range-dependent losses are not counted).
+  std::pair<std::uint64_t, std::uint64_t> link_counts() const { return {link_sent_, link_lost_}; }
   // The agents that became live again in the steps since the last call: the app revives them
   // in its PeerWatch (until their rejoin tick they are not live; at that tick the core counts
   // them in itself).
@@ -119,6 +126,26 @@ class AgentCore {
     std::optional<PeerState> state;
     std::optional<TimedTracks> tracks;
   };
+
+  // Lockstep with a link model: one sender's samples on their way to this agent.
+  struct Channel {
+    std::map<std::uint64_t, std::uint64_t> in_flight;  // sample tick → tick it is usable from
+    std::optional<std::uint64_t> used;                 // the newest sample tick used
+  };
+  // Draws the fates of every sender's samples up to tick_ (called whenever tick_ moves on).
+  void draw_fates();
+  // The newest sample of a channel usable at tick_, newer than the one used; nullopt: none.
+  std::optional<std::uint64_t> newest_due(const Channel& c) const;
+  // The state of agent i to use at tick_: the newest delivered one that range-dependent loss
+  // does not drop; waiting: it is delivered by now but not received yet.
+  struct Pick {
+    std::optional<std::uint64_t> m;
+    bool waiting = false;
+  };
+  Pick pick_state(std::size_t i) const;
+  // The network mode's barrier inputs of one agent: (has its state, has its tracks).
+  std::pair<bool, bool> linked_inputs(std::size_t i, bool radar_live) const;
+  StepResult step_linked(const std::set<guidance::AgentId>& live, bool radar_live);
 
   struct Rejoin {
     std::uint64_t tick = 0;  // live again from this tick
@@ -163,6 +190,19 @@ class AgentCore {
   std::vector<guidance::VehicleCommand> last_command_of_;  // and the command in that sample
   bool partial_table_ = false;
   std::optional<std::uint64_t> radar_lost_tick_;  // first tick stepped with the radar lost
+  // Lockstep with a link model (network_ set): the senders' channels (scenario order; self's
+  // unused), the radar's, every sample held until it is used or superseded, and this agent's
+  // positions by tick (range-dependent loss).
+  std::optional<scenario::LinkModel> network_;
+  std::uint64_t drawn_ = 0;  // fates are drawn for sample ticks < drawn_
+  std::vector<Channel> state_ch_;
+  Channel radar_ch_;
+  std::vector<std::map<std::uint64_t, PeerState>> held_;
+  std::map<std::uint64_t, std::map<guidance::AgentId, TimedTracks>> held_frames_;
+  std::map<std::uint64_t, Eigen::Vector3d> own_p_;
+  std::vector<std::uint64_t> final_tick_;  // per sender, the tick of its final sample
+  std::uint64_t link_sent_ = 0;
+  std::uint64_t link_lost_ = 0;
 };
 
 // The ages and staleness of what a step used, measured at now_ns (CLOCK_REALTIME).

@@ -76,10 +76,16 @@ constexpr std::optional<FaultEvent> parse_fault_event(std::string_view type) {
   return std::nullopt;
 }
 
-// Event.index_in_tick: the group events of a tick count from 0 (every agent computes the same
-// list); those of an agent that rejoined (it knows only its own group) come after the swarm's;
-// fault events come last, ordered by detector.
-inline constexpr std::uint32_t kRejoinedEventIndexBase = 1U << 16U;
-inline constexpr std::uint32_t kFaultEventIndexBase = 1U << 20U;
+// Event.index_in_tick: the group events of a tick in the order every agent computed them, then
+// by publisher (with a link model two agents whose views differ may both publish an event at
+// one position: both are kept, in a fixed order); those of an agent that rejoined (it knows only
+// its own group) come after the swarm's; fault events come last, ordered by detector.
+inline constexpr std::uint32_t kRejoinedEventIndexBase = 1U << 24U;
+inline constexpr std::uint32_t kFaultEventIndexBase = 1U << 28U;
+constexpr std::uint32_t group_event_index(std::size_t position, guidance::AgentId publisher,
+                                          bool rejoined) {
+  return (rejoined ? kRejoinedEventIndexBase : 0U) + (static_cast<std::uint32_t>(position) << 12U) +
+         (publisher & 0xFFFU);
+}
 
 }  // namespace skein::membership

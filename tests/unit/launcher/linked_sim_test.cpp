@@ -1,0 +1,59 @@
+// skein sim with a link model: one AgentCore per agent, each on its own view.
+#include "skein/launcher/linked_sim.hpp"
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "skein/scenario/scenario.hpp"
+#include "skein/sim/simulator.hpp"
+
+namespace skein::launcher {
+namespace {
+
+scenario::Scenario paper_split(const std::vector<std::string>& sets) {
+  return scenario::load_scenario(std::string(SKEIN_SCENARIO_DIR) + "/paper_split.yaml", sets);
+}
+
+void expect_same_states(const sim::RunRecord& a, const sim::RunRecord& b) {
+  ASSERT_EQ(a.states.size(), b.states.size());
+  for (std::size_t i = 0; i < a.states.size(); ++i) {
+    const sim::AgentTickRecord& x = a.states[i];
+    const sim::AgentTickRecord& y = b.states[i];
+    ASSERT_EQ(x.tick, y.tick) << "row " << i;
+    ASSERT_EQ(x.id, y.id) << "row " << i;
+    ASSERT_EQ(x.state.p_W, y.state.p_W) << "row " << i << " tick " << x.tick << " agent " << x.id;
+    ASSERT_EQ(x.command.psi_c, y.command.psi_c) << "row " << i;
+    ASSERT_EQ(x.group, y.group) << "row " << i;
+  }
+}
+
+TEST(LinkedSim, APerfectLinkFliesExactlyLikeTheReferenceSimulator) {
+  const sim::RunRecord ref = sim::Simulator(paper_split({})).run();
+  const sim::RunRecord linked = fly_linked(paper_split({"network.seed=1"}));
+  expect_same_states(ref, linked);
+  EXPECT_EQ(ref.events.size(), linked.events.size());
+}
+
+TEST(LinkedSim, ALossyLinkChangesTheFlightAndRepeatsExactly) {
+  const std::vector<std::string> link = {"network.delay_s=0.2", "network.loss=0.3",
+                                         "network.seed=4"};
+  const sim::RunRecord a = fly_linked(paper_split(link));
+  const sim::RunRecord b = fly_linked(paper_split(link));
+  expect_same_states(a, b);
+  const sim::RunRecord ref = sim::Simulator(paper_split({})).run();
+  ASSERT_EQ(a.states.size() > 0, true);
+  bool differs = a.states.size() != ref.states.size();
+  for (std::size_t i = 0; !differs && i < a.states.size(); ++i) {
+    differs = a.states[i].state.p_W != ref.states[i].state.p_W;
+  }
+  EXPECT_TRUE(differs) << "a 0.2 s, 30 % loss link left the flight unchanged";
+}
+
+TEST(LinkedSim, RefusesAScenarioWithoutALinkModel) {
+  EXPECT_THROW(fly_linked(paper_split({})), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace skein::launcher
