@@ -41,6 +41,7 @@ AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self)
     state_ch_.assign(ids_.size(), Channel{});
     held_.assign(ids_.size(), {});
     final_tick_.assign(ids_.size(), UINT64_MAX);
+    final_arrived_.assign(ids_.size(), false);
     draw_fates();
   }
 }
@@ -69,6 +70,20 @@ void AgentCore::draw_fates() {
     }
     draw(scenario::Stream::kRadarTrack, scenario::kRadarSender, radar_ch_);
   }
+}
+
+guidance::VehicleState AgentCore::predicted(const PeerState& p, std::uint64_t k) const {
+  // Dead reckoning: a late state is carried to tick k along its velocity (an arrived vehicle
+  // stays where it is). Without it a follower keeps its slot on where its leader was, and a
+  // 2 s old leader state put members inside R_p (docs/network.md).
+  guidance::VehicleState x = p.state;
+  if (k > p.tick && !p.arrived) {
+    const double age = static_cast<double>(k - p.tick) * scenario_.dt;
+    const double c = std::cos(x.gamma);
+    x.p_W +=
+        age * x.V * Eigen::Vector3d(c * std::cos(x.psi), c * std::sin(x.psi), std::sin(x.gamma));
+  }
+  return x;
 }
 
 std::optional<std::uint64_t> AgentCore::newest_due(const Channel& c) const {
@@ -140,6 +155,7 @@ void AgentCore::offer_state(const PeerState& s) {
     const int idx = guidance_.index_of(s.id);
     if (idx >= 0 && s.final) {
       final_tick_[static_cast<std::size_t>(idx)] = s.tick;  // no sample from there on
+      final_arrived_[static_cast<std::size_t>(idx)] = s.arrived;
       return;
     }
     const Channel* c = idx >= 0 ? &state_ch_[static_cast<std::size_t>(idx)] : nullptr;
@@ -381,7 +397,7 @@ StepResult AgentCore::step_linked(const std::set<guidance::AgentId>& live_in, bo
     const std::optional<std::uint64_t> m = pick_state(i).m;
     if (m && live.count(id) > 0) {
       const PeerState& st = held_[i].at(*m);
-      last_known_[i].state = st.state;
+      last_known_[i].state = predicted(st, tick_);
       last_known_[i].arrived = st.arrived;
       last_tick_of_[i] = st.tick;
       last_command_of_[i] = st.command;
@@ -391,6 +407,11 @@ StepResult AgentCore::step_linked(const std::set<guidance::AgentId>& live_in, bo
       held_[i].erase(held_[i].begin(), held_[i].find(*m));
     }
     pre.state_tick[i] = c.used ? *c.used : 0;
+    // A peer whose run ended says so reliably (the end of the run is not a sample the model
+    // may lose): an agent that never heard of a peer's arrival would fly on to the last tick.
+    if (final_tick_[i] <= tick_ && final_arrived_[i]) {
+      last_known_[i].arrived = true;
+    }
     last_known_[i].alive = live.count(id) > 0;
     agents[i] = last_known_[i];
     tracks[i] = guidance::TrackSet{id, {}};

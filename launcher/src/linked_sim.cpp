@@ -129,7 +129,7 @@ sim::RunRecord fly_linked(const scenario::Scenario& s, LinkedStats* stats) {
       flying[i] = !r.finished;
       if (stats != nullptr) {
         for (std::size_t j = 0; j < r.state_tick.size(); ++j) {
-          if (s.agents[j].id == c.self() || r.state_tick[j] > k) {
+          if (s.agents[j].id == c.self() || !flying[j] || r.state_tick[j] > k) {
             continue;
           }
           const std::uint64_t age = k - r.state_tick[j];

@@ -136,6 +136,8 @@ class AgentCore {
   void draw_fates();
   // The newest sample of a channel usable at tick_, newer than the one used; nullopt: none.
   std::optional<std::uint64_t> newest_due(const Channel& c) const;
+  // A peer's state of an earlier tick carried to tick k (constant velocity).
+  guidance::VehicleState predicted(const PeerState& p, std::uint64_t k) const;
   // The state of agent i to use at tick_: the newest delivered one that range-dependent loss
   // does not drop; waiting: it is delivered by now but not received yet.
   struct Pick {
@@ -201,6 +203,7 @@ class AgentCore {
   std::map<std::uint64_t, std::map<guidance::AgentId, TimedTracks>> held_frames_;
   std::map<std::uint64_t, Eigen::Vector3d> own_p_;
   std::vector<std::uint64_t> final_tick_;  // per sender, the tick of its final sample
+  std::vector<bool> final_arrived_;        // and whether it had arrived then
   std::uint64_t link_sent_ = 0;
   std::uint64_t link_lost_ = 0;
 };
