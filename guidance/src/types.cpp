@@ -1,6 +1,8 @@
 #include "skein/guidance/types.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 #include "skein/guidance/group.hpp"
 #include "skein/guidance/swarm_guidance.hpp"
@@ -13,16 +15,23 @@ Eigen::Vector3d velocity_W(const VehicleState& x) {
                          x.V * std::sin(x.gamma));
 }
 
+namespace {
+
+// The name of an enumerator from its enum's table of names (the enumerators are 0, 1, 2, ... in
+// table order, which each table's static_assert holds to its last enumerator); "unknown" for a
+// value beyond it (a byte off the wire).
+template <class Enum, std::size_t N>
+const char* name_of(Enum e, const std::array<const char*, N>& names) {
+  const auto i = static_cast<std::size_t>(e);
+  return i < N ? names[i] : "unknown";
+}
+
+}  // namespace
+
 const char* to_string(GroupMode m) {
-  switch (m) {
-    case GroupMode::kCruise:
-      return "cruise";
-    case GroupMode::kAvoid:
-      return "avoid";
-    case GroupMode::kArrived:
-      return "arrived";
-  }
-  return "unknown";
+  static constexpr std::array kNames{"cruise", "avoid", "arrived"};
+  static_assert(static_cast<std::size_t>(GroupMode::kArrived) + 1 == kNames.size());
+  return name_of(m, kNames);
 }
 
 const char* to_string(AvoidPlane p) {
@@ -30,45 +39,19 @@ const char* to_string(AvoidPlane p) {
 }
 
 const char* to_string(EventType e) {
-  switch (e) {
-    case EventType::kAvoidStart:
-      return "avoid_start";
-    case EventType::kAvoidEnd:
-      return "avoid_end";
-    case EventType::kSplit:
-      return "split";
-    case EventType::kLimitClip:
-      return "limit_clip";
-    case EventType::kArrived:
-      return "arrived";
-    case EventType::kMemberLost:
-      return "member_lost";
-    case EventType::kLeaderChanged:
-      return "leader_changed";
-    case EventType::kRejoined:
-      return "agent_rejoined";
-    case EventType::kGroupReformed:
-      return "group_reformed";
-  }
-  return "unknown";
+  static constexpr std::array kNames{"avoid_start",    "avoid_end",      "split",
+                                     "limit_clip",     "arrived",        "member_lost",
+                                     "leader_changed", "agent_rejoined", "group_reformed"};
+  static_assert(static_cast<std::size_t>(EventType::kGroupReformed) + 1 == kNames.size());
+  return name_of(e, kNames);
 }
 
 const char* to_string(Status s) {
-  switch (s) {
-    case Status::kOk:
-      return "ok";
-    case Status::kNonFiniteInput:
-      return "non_finite_input";
-    case Status::kUnknownAgent:
-      return "unknown_agent";
-    case Status::kClampedToLimit:
-      return "clamped_to_limit";
-    case Status::kNoFeasibleVelocity:
-      return "no_feasible_velocity";
-    case Status::kIntrusion:
-      return "intrusion";
-  }
-  return "unknown";
+  static constexpr std::array kNames{
+      "ok",       "non_finite_input", "unknown_agent", "clamped_to_limit", "no_feasible_velocity",
+      "intrusion"};
+  static_assert(static_cast<std::size_t>(Status::kIntrusion) + 1 == kNames.size());
+  return name_of(s, kNames);
 }
 
 }  // namespace skein::guidance

@@ -54,11 +54,11 @@ const char* to_string(ReaderEventKind k);
 
 struct ReaderEvent {
   ReaderEventKind kind = ReaderEventKind::kWriterAlive;
-  std::optional<std::uint32_t> key;  // the instance's key (agent id, group id) when known
-  std::string writer_guid;           // the writer concerned, when known
-  bool alive = false;                // kWriter*: the writer counts as alive after this change
+  std::optional<std::uint32_t> key{};  // the instance's key (agent id, group id) when known
+  std::string writer_guid{};           // the writer concerned, when known
+  bool alive = false;                  // kWriter*: the writer counts as alive after this change
   std::int32_t count = 0;  // alive writers / matched writers / missed deadlines / lost samples
-  std::string detail;      // what happened: the error, the policy, the rejection reason,
+  std::string detail{};    // what happened: the error, the policy, the rejection reason,
                            // the liveliness counts ("alive 0 (-1), not alive 1 (1)")
   SteadyTime when{};       // this process's steady clock when the listener got it
 };

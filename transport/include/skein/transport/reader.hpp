@@ -69,14 +69,13 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
           mailbox_->push(
               Sample<Msg>{msg, std::move(guid), to_nanoseconds(info.source_timestamp), now});
         } else {
-          ReaderEvent e;
-          e.kind = info.instance_state == eprosima::fastdds::dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE
-                       ? ReaderEventKind::kInstanceDisposed
-                       : ReaderEventKind::kInstanceNoWriters;
-          e.key = instance_key(info.instance_handle);
-          e.writer_guid = guid_string(info.publication_handle);
-          e.when = now;
-          mailbox_->push_event(std::move(e));
+          push({.kind =
+                    info.instance_state == eprosima::fastdds::dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE
+                        ? ReaderEventKind::kInstanceDisposed
+                        : ReaderEventKind::kInstanceNoWriters,
+                .key = instance_key(info.instance_handle),
+                .writer_guid = guid_string(info.publication_handle)},
+               now);
         }
       }
     });
@@ -88,19 +87,17 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
       if (s.alive_count_change == 0) {
         return;  // only a not-alive writer went away: nothing changed for the application
       }
-      ReaderEvent e;
-      e.kind =
-          s.alive_count_change > 0 ? ReaderEventKind::kWriterAlive : ReaderEventKind::kWriterLost;
-      e.alive = s.alive_count_change > 0;
-      e.writer_guid = guid_string(s.last_publication_handle);
-      e.key = writer_key(e.writer_guid);
-      e.count = s.alive_count;
-      e.detail = "alive " + std::to_string(s.alive_count) + " (" +
-                 std::to_string(s.alive_count_change) + "), not alive " +
-                 std::to_string(s.not_alive_count) + " (" +
-                 std::to_string(s.not_alive_count_change) + ")";
-      e.when = std::chrono::steady_clock::now();
-      mailbox_->push_event(std::move(e));
+      std::string guid = guid_string(s.last_publication_handle);
+      push({.kind = s.alive_count_change > 0 ? ReaderEventKind::kWriterAlive
+                                             : ReaderEventKind::kWriterLost,
+            .key = writer_key(guid),
+            .writer_guid = std::move(guid),
+            .alive = s.alive_count_change > 0,
+            .count = s.alive_count,
+            .detail = "alive " + std::to_string(s.alive_count) + " (" +
+                      std::to_string(s.alive_count_change) + "), not alive " +
+                      std::to_string(s.not_alive_count) + " (" +
+                      std::to_string(s.not_alive_count_change) + ")"});
     });
   }
 
@@ -108,12 +105,9 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
       eprosima::fastdds::dds::DataReader* /*reader*/,
       const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s) override {
     guarded([&] {
-      ReaderEvent e;
-      e.kind = ReaderEventKind::kDeadlineMissed;
-      e.key = instance_key(s.last_instance_handle);
-      e.count = static_cast<std::int32_t>(s.total_count);
-      e.when = std::chrono::steady_clock::now();
-      mailbox_->push_event(std::move(e));
+      push({.kind = ReaderEventKind::kDeadlineMissed,
+            .key = instance_key(s.last_instance_handle),
+            .count = static_cast<std::int32_t>(s.total_count)});
     });
   }
 
@@ -121,39 +115,28 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
       eprosima::fastdds::dds::DataReader* /*reader*/,
       const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
     guarded([&] {
-      ReaderEvent e;
-      e.kind = s.current_count_change >= 0 ? ReaderEventKind::kWriterMatched
-                                           : ReaderEventKind::kWriterUnmatched;
-      e.alive = s.current_count_change >= 0;
-      e.writer_guid = guid_string(s.last_publication_handle);
-      e.key = writer_key(e.writer_guid);
-      e.count = s.current_count;
-      e.when = std::chrono::steady_clock::now();
-      mailbox_->push_event(std::move(e));
+      std::string guid = guid_string(s.last_publication_handle);
+      push({.kind = s.current_count_change >= 0 ? ReaderEventKind::kWriterMatched
+                                                : ReaderEventKind::kWriterUnmatched,
+            .key = writer_key(guid),
+            .writer_guid = std::move(guid),
+            .alive = s.current_count_change >= 0,
+            .count = s.current_count});
     });
   }
 
   void on_sample_lost(eprosima::fastdds::dds::DataReader* /*reader*/,
                       const eprosima::fastdds::dds::SampleLostStatus& s) override {
-    guarded([&] {
-      ReaderEvent e;
-      e.kind = ReaderEventKind::kSampleLost;
-      e.count = s.total_count;
-      e.when = std::chrono::steady_clock::now();
-      mailbox_->push_event(std::move(e));
-    });
+    guarded([&] { push({.kind = ReaderEventKind::kSampleLost, .count = s.total_count}); });
   }
 
   void on_sample_rejected(eprosima::fastdds::dds::DataReader* /*reader*/,
                           const eprosima::fastdds::dds::SampleRejectedStatus& s) override {
     guarded([&] {
-      ReaderEvent e;
-      e.kind = ReaderEventKind::kSampleRejected;
-      e.count = static_cast<std::int32_t>(s.total_count);
-      e.key = instance_key(s.last_instance_handle);
-      e.detail = describe_rejection(s);
-      e.when = std::chrono::steady_clock::now();
-      mailbox_->push_event(std::move(e));
+      push({.kind = ReaderEventKind::kSampleRejected,
+            .key = instance_key(s.last_instance_handle),
+            .count = static_cast<std::int32_t>(s.total_count),
+            .detail = describe_rejection(s)});
     });
   }
 
@@ -161,12 +144,9 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
       eprosima::fastdds::dds::DataReader* /*reader*/,
       const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& s) override {
     guarded([&] {
-      ReaderEvent e;
-      e.kind = ReaderEventKind::kIncompatibleQos;
-      e.count = static_cast<std::int32_t>(s.total_count);
-      e.detail = describe_incompatible_qos(s);
-      e.when = std::chrono::steady_clock::now();
-      mailbox_->push_event(std::move(e));
+      push({.kind = ReaderEventKind::kIncompatibleQos,
+            .count = static_cast<std::int32_t>(s.total_count),
+            .detail = describe_incompatible_qos(s)});
     });
   }
 
@@ -186,13 +166,15 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
 
   void error_event(const std::string& what) noexcept {
     try {
-      ReaderEvent e;
-      e.kind = ReaderEventKind::kListenerError;
-      e.detail = what;
-      e.when = std::chrono::steady_clock::now();
-      mailbox_->push_event(std::move(e));
+      push({.kind = ReaderEventKind::kListenerError, .detail = what});
     } catch (...) {  // NOLINT(bugprone-empty-catch): out of memory in a listener; drop it
     }
+  }
+
+  // Stamps e with when (the listener's now) and hands it to the mailbox.
+  void push(ReaderEvent e, SteadyTime when = std::chrono::steady_clock::now()) {
+    e.when = when;
+    mailbox_->push_event(std::move(e));
   }
 
   // The writer's GUID as text (formatted once per writer: an ostringstream per sample cost 4 % of

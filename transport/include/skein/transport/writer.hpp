@@ -92,92 +92,43 @@ class Writer {
   // Publishes msg. false: not written (the participant was closed, the history was full past
   // max_blocking_time, or a key beyond max_instances); the reason goes to the error sink.
   bool write(const Msg& msg) {
-    if (!core_) {
-      return false;
-    }
-    const std::shared_lock<std::shared_mutex> lock(core_->mutex());
-    if (writer_ == nullptr || core_->closed()) {
-      return false;
-    }
     // DataWriter::write takes void*; it does not modify the sample. Careful: in Fast DDS 2.9
     // write(void*) returns bool, and ReturnCode_t converts implicitly from an integer, so
     // `ReturnCode_t rc = w->write(p)` compiles and turns success into RETCODE_ERROR (1). The
     // two-argument write returns a real ReturnCode_t (HANDLE_NIL: instance from the key).
-    const auto rc =
-        writer_->write(const_cast<Msg*>(&msg),  // NOLINT(cppcoreguidelines-pro-type-const-cast)
-                       eprosima::fastrtps::rtps::InstanceHandle_t{});
-    static_assert(
-        std::is_same_v<std::remove_const_t<decltype(rc)>, eprosima::fastrtps::types::ReturnCode_t>);
-    if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      detail::report(core_->error_sink(),
-                     "write on " + topic_name() + " failed: " + detail::to_string(rc));
-      return false;
-    }
-    return true;
+    return call("write", [&](eprosima::fastdds::dds::DataWriter* w) {
+      return w->write(const_cast<Msg*>(&msg),  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+                      eprosima::fastrtps::rtps::InstanceHandle_t{});
+    });
   }
 
   // Disposes the instance with msg's key (keyed topics): readers see kInstanceDisposed.
   bool dispose(const Msg& key_holder) {
-    if (!core_ || !Traits::kKeyed) {
-      return false;
-    }
-    const std::shared_lock<std::shared_mutex> lock(core_->mutex());
-    if (writer_ == nullptr || core_->closed()) {
-      return false;
-    }
-    const auto rc = writer_->dispose(
-        const_cast<Msg*>(&key_holder),  // NOLINT(cppcoreguidelines-pro-type-const-cast)
-        eprosima::fastrtps::rtps::InstanceHandle_t{});
-    static_assert(
-        std::is_same_v<std::remove_const_t<decltype(rc)>, eprosima::fastrtps::types::ReturnCode_t>);
-    if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      detail::report(core_->error_sink(),
-                     "dispose on " + topic_name() + " failed: " + detail::to_string(rc));
-      return false;
-    }
-    return true;
+    return Traits::kKeyed && call("dispose", [&](eprosima::fastdds::dds::DataWriter* w) {
+             return w->dispose(
+                 const_cast<Msg*>(&key_holder),  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+                 eprosima::fastrtps::rtps::InstanceHandle_t{});
+           });
   }
 
   // Asserts liveliness without writing (MANUAL_BY_TOPIC: e.g. while a lockstep barrier waits
   // longer than the lease). A write asserts it too.
   bool assert_liveliness() {
-    if (!core_) {
-      return false;
-    }
-    const std::shared_lock<std::shared_mutex> lock(core_->mutex());
-    if (writer_ == nullptr || core_->closed()) {
-      return false;
-    }
-    const auto rc = writer_->assert_liveliness();
-    static_assert(
-        std::is_same_v<std::remove_const_t<decltype(rc)>, eprosima::fastrtps::types::ReturnCode_t>);
-    if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      detail::report(core_->error_sink(),
-                     "assert_liveliness on " + topic_name() + " failed: " + detail::to_string(rc));
-      return false;
-    }
-    return true;
+    return call("assert_liveliness",
+                [](eprosima::fastdds::dds::DataWriter* w) { return w->assert_liveliness(); });
   }
 
   // Blocks until every matched reliable reader has acknowledged every sample written, or
   // timeout; true if they have (e.g. before a process exits after its last sample).
   bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) {
-    if (!core_) {
-      return false;
-    }
-    const std::shared_lock<std::shared_mutex> lock(core_->mutex());
-    if (writer_ == nullptr || core_->closed()) {
-      return false;
-    }
     const std::chrono::nanoseconds t = std::max(timeout, std::chrono::nanoseconds::zero());
     const auto secs = std::chrono::duration_cast<std::chrono::seconds>(t);
     const auto nsec = std::chrono::duration_cast<std::chrono::nanoseconds>(t - secs);
     const eprosima::fastrtps::Duration_t d(static_cast<std::int32_t>(secs.count()),
                                            static_cast<std::uint32_t>(nsec.count()));
-    const auto rc = writer_->wait_for_acknowledgments(d);
-    static_assert(
-        std::is_same_v<std::remove_const_t<decltype(rc)>, eprosima::fastrtps::types::ReturnCode_t>);
-    return rc == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    return call(nullptr, [&](eprosima::fastdds::dds::DataWriter* w) {
+      return w->wait_for_acknowledgments(d);
+    });
   }
 
   // Readers currently matched.
@@ -191,6 +142,31 @@ class Writer {
   const std::string& topic_name() const { return core_->topic_name(Traits::kTopic); }
 
  private:
+  // Runs f on the DataWriter under the participant's shared lock: false when the writer or the
+  // participant is gone, or when f does not return OK (then, with a name, reported to the error
+  // sink as "<what> on <topic> failed: <code>").
+  template <class F>
+  bool call(const char* what, F f) {
+    if (!core_) {
+      return false;
+    }
+    const std::shared_lock<std::shared_mutex> lock(core_->mutex());
+    if (writer_ == nullptr || core_->closed()) {
+      return false;
+    }
+    const auto rc = f(writer_);
+    static_assert(
+        std::is_same_v<std::remove_const_t<decltype(rc)>, eprosima::fastrtps::types::ReturnCode_t>);
+    if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (what != nullptr) {
+        detail::report(core_->error_sink(), std::string(what) + " on " + topic_name() +
+                                                " failed: " + detail::to_string(rc));
+      }
+      return false;
+    }
+    return true;
+  }
+
   void reset() noexcept {
     if (core_ && writer_ != nullptr) {
       core_->delete_writer(writer_);
