@@ -1,5 +1,6 @@
 #include "skein/transport/dds_util.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -15,38 +16,25 @@ namespace detail {
 
 std::string to_string(const eprosima::fastrtps::types::ReturnCode_t& rc) {
   using RC = eprosima::fastrtps::types::ReturnCode_t;
-  switch (rc()) {
-    case RC::RETCODE_OK:
-      return "RETCODE_OK";
-    case RC::RETCODE_ERROR:
-      return "RETCODE_ERROR";
-    case RC::RETCODE_UNSUPPORTED:
-      return "RETCODE_UNSUPPORTED";
-    case RC::RETCODE_BAD_PARAMETER:
-      return "RETCODE_BAD_PARAMETER";
-    case RC::RETCODE_PRECONDITION_NOT_MET:
-      return "RETCODE_PRECONDITION_NOT_MET";
-    case RC::RETCODE_OUT_OF_RESOURCES:
-      return "RETCODE_OUT_OF_RESOURCES";
-    case RC::RETCODE_NOT_ENABLED:
-      return "RETCODE_NOT_ENABLED";
-    case RC::RETCODE_IMMUTABLE_POLICY:
-      return "RETCODE_IMMUTABLE_POLICY";
-    case RC::RETCODE_INCONSISTENT_POLICY:
-      return "RETCODE_INCONSISTENT_POLICY";
-    case RC::RETCODE_ALREADY_DELETED:
-      return "RETCODE_ALREADY_DELETED";
-    case RC::RETCODE_TIMEOUT:
-      return "RETCODE_TIMEOUT";
-    case RC::RETCODE_NO_DATA:
-      return "RETCODE_NO_DATA";
-    case RC::RETCODE_ILLEGAL_OPERATION:
-      return "RETCODE_ILLEGAL_OPERATION";
-    case RC::RETCODE_NOT_ALLOWED_BY_SECURITY:
-      return "RETCODE_NOT_ALLOWED_BY_SECURITY";
-    default:
-      return "RETCODE_" + std::to_string(rc());
-  }
+  // In ReturnCodeValue order: the DDS specification numbers the codes 0 (OK) to 13.
+  static constexpr std::array<const char*, 14> kNames{"OK",
+                                                      "ERROR",
+                                                      "UNSUPPORTED",
+                                                      "BAD_PARAMETER",
+                                                      "PRECONDITION_NOT_MET",
+                                                      "OUT_OF_RESOURCES",
+                                                      "NOT_ENABLED",
+                                                      "IMMUTABLE_POLICY",
+                                                      "INCONSISTENT_POLICY",
+                                                      "ALREADY_DELETED",
+                                                      "TIMEOUT",
+                                                      "NO_DATA",
+                                                      "ILLEGAL_OPERATION",
+                                                      "NOT_ALLOWED_BY_SECURITY"};
+  static_assert(static_cast<int>(RC::RETCODE_OK) == 0 &&
+                static_cast<std::size_t>(RC::RETCODE_NOT_ALLOWED_BY_SECURITY) + 1 == kNames.size());
+  const std::uint32_t v = rc();
+  return "RETCODE_" + (v < kNames.size() ? std::string(kNames[v]) : std::to_string(v));
 }
 
 std::string to_string(const eprosima::fastrtps::rtps::GUID_t& guid) {

@@ -27,13 +27,18 @@ eprosima::fastrtps::rtps::SerializedPayload_t encode(const Msg& m) {
   return payload;
 }
 
+// The sample a record holds; throws naming where it is when it does not decode.
 template <class Msg>
-bool decode(const std::string& bytes, Msg& out) {
+Msg decode(const std::string& bytes, const std::string& where) {
   typename TopicTraits<Msg>::PubSubType type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
   std::memcpy(payload.data, bytes.data(), bytes.size());
   payload.length = static_cast<std::uint32_t>(bytes.size());
-  return type.deserialize(&payload, &out);
+  Msg out;
+  if (!type.deserialize(&payload, &out)) {
+    throw std::runtime_error(where + ": a sample that does not decode");
+  }
+  return out;
 }
 
 }  // namespace
@@ -105,27 +110,18 @@ JournalContents read_journal(const std::string& path) {
       break;
     }
     const std::string body = all.substr(at + sizeof head, head[1]);
-    bool ok = false;
     if (head[0] == kAgentState) {
-      msg::AgentState m;
-      ok = decode(body, m);
-      out.records.emplace_back(std::move(m));
+      out.records.emplace_back(decode<msg::AgentState>(body, where));
     } else if (head[0] == kEvent) {
-      msg::Event m;
-      ok = decode(body, m);
-      out.records.emplace_back(std::move(m));
+      out.records.emplace_back(decode<msg::Event>(body, where));
     } else if (head[0] == kGap && body.size() == 2 * sizeof(std::uint64_t)) {
       JournalGap g;
       std::memcpy(&g.first_tick, body.data(), sizeof g.first_tick);
       std::memcpy(&g.last_tick, body.data() + sizeof g.first_tick, sizeof g.last_tick);
-      ok = true;
       out.records.emplace_back(g);
     } else {
       throw std::runtime_error(where + ": not a journal record (kind " + std::to_string(head[0]) +
                                ")");
-    }
-    if (!ok) {
-      throw std::runtime_error(where + ": a sample that does not decode");
     }
     at += sizeof head + head[1];
   }

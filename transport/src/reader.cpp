@@ -1,6 +1,7 @@
 #include "skein/transport/reader.hpp"
 
 #include <array>
+#include <map>
 #include <string>
 
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
@@ -37,30 +38,17 @@ std::string describe_rejection(const eprosima::fastdds::dds::SampleRejectedStatu
 std::string describe_incompatible_qos(
     const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& s) {
   namespace dds = eprosima::fastdds::dds;
-  std::string name;
-  switch (s.last_policy_id) {
-    case dds::DURABILITY_QOS_POLICY_ID:
-      name = "durability";
-      break;
-    case dds::DEADLINE_QOS_POLICY_ID:
-      name = "deadline";
-      break;
-    case dds::LIVELINESS_QOS_POLICY_ID:
-      name = "liveliness";
-      break;
-    case dds::RELIABILITY_QOS_POLICY_ID:
-      name = "reliability";
-      break;
-    case dds::OWNERSHIP_QOS_POLICY_ID:
-      name = "ownership";
-      break;
-    case dds::DATAREPRESENTATION_QOS_POLICY_ID:
-      name = "data representation";
-      break;
-    default:
-      name = "policy " + std::to_string(static_cast<int>(s.last_policy_id));
-      break;
-  }
+  static const std::map<dds::QosPolicyId_t, std::string> kNames{
+      {dds::DURABILITY_QOS_POLICY_ID, "durability"},
+      {dds::DEADLINE_QOS_POLICY_ID, "deadline"},
+      {dds::LIVELINESS_QOS_POLICY_ID, "liveliness"},
+      {dds::RELIABILITY_QOS_POLICY_ID, "reliability"},
+      {dds::OWNERSHIP_QOS_POLICY_ID, "ownership"},
+      {dds::DATAREPRESENTATION_QOS_POLICY_ID, "data representation"}};
+  const auto it = kNames.find(s.last_policy_id);
+  const std::string name = it != kNames.end()
+                               ? it->second
+                               : "policy " + std::to_string(static_cast<int>(s.last_policy_id));
   return "a writer offers an incompatible " + name + " QoS";
 }
 

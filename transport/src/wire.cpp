@@ -2,31 +2,20 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 
 namespace skein::transport {
 
 // ---- scenario hash ----------------------------------------------------------------------------
 
 std::optional<std::uint64_t> parse_scenario_hash(std::string_view hex) {
-  if (hex.size() != 16) {
-    return std::nullopt;
-  }
   std::uint64_t v = 0;
-  for (const char c : hex) {
-    std::uint64_t d = 0;
-    if (c >= '0' && c <= '9') {
-      d = static_cast<std::uint64_t>(c) - static_cast<std::uint64_t>('0');
-    } else if (c >= 'a' && c <= 'f') {
-      d = static_cast<std::uint64_t>(c) - static_cast<std::uint64_t>('a') + 10U;
-    } else if (c >= 'A' && c <= 'F') {
-      d = static_cast<std::uint64_t>(c) - static_cast<std::uint64_t>('A') + 10U;
-    } else {
-      return std::nullopt;
-    }
-    v = (v << 4U) | d;
+  const char* end = hex.data() + hex.size();
+  const auto [ptr, ec] = std::from_chars(hex.data(), end, v, 16);  // no sign, no "0x", no space
+  if (hex.size() != 16 || ec != std::errc() || ptr != end) {
+    return std::nullopt;
   }
   return v;
 }
@@ -311,8 +300,7 @@ bool to_msg(const GroupDecisionValues& v, msg::GroupDecision& out) {
   out.t_s(v.t);
   out.scenario_hash(v.scenario_hash);
   out.leader_id(g.leader);
-  const std::size_t n = std::min<std::size_t>(g.members.size(), msg::GROUP_DECISION_MAX_MEMBERS);
-  out.members().assign(g.members.begin(), g.members.begin() + static_cast<std::ptrdiff_t>(n));
+  assign_cut(out.members(), g.members, msg::GROUP_DECISION_MAX_MEMBERS);
   out.mode(static_cast<std::uint8_t>(g.mode));
   out.side(static_cast<std::int32_t>(g.side));
   out.plane(static_cast<std::uint8_t>(g.plane));
@@ -322,7 +310,7 @@ bool to_msg(const GroupDecisionValues& v, msg::GroupDecision& out) {
   out.goal_x_m(g.goal_W.x());
   out.goal_y_m(g.goal_W.y());
   out.goal_z_m(g.goal_W.z());
-  return n == g.members.size();
+  return out.members().size() == g.members.size();
 }
 
 GroupDecisionValues from_msg(const msg::GroupDecision& m) {
@@ -373,9 +361,8 @@ bool to_msg(const sim::EventRecord& e, std::uint64_t scenario_hash, std::string_
   out.group_id(e.group);
   out.agent_id(e.agent);
   out.leader_id(e.leader);
-  const std::size_t n = std::min<std::size_t>(e.members.size(), msg::EVENT_MAX_MEMBERS);
-  out.members().assign(e.members.begin(), e.members.begin() + static_cast<std::ptrdiff_t>(n));
-  complete = complete && n == e.members.size();
+  assign_cut(out.members(), e.members, msg::EVENT_MAX_MEMBERS);
+  complete = complete && out.members().size() == e.members.size();
   out.side(static_cast<std::int32_t>(e.side));
   complete = assign_bounded(out.plane(), e.plane) && complete;
   out.commanding_id(e.commanding);

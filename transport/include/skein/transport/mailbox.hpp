@@ -123,35 +123,17 @@ class Mailbox {
 
   // Appends every sample held to out (oldest first) without waiting; returns how many.
   std::size_t drain(std::vector<Sample<Msg>>& out) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    const std::size_t n = samples_.size();
-    for (Sample<Msg>& s : samples_) {
-      out.push_back(std::move(s));
-    }
-    samples_.clear();
-    return n;
+    return take_all(samples_, out, [](Sample<Msg>& s) -> Sample<Msg>&& { return std::move(s); });
   }
 
   // Same, the messages only.
   std::size_t drain(std::vector<Msg>& out) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    const std::size_t n = samples_.size();
-    for (Sample<Msg>& s : samples_) {
-      out.push_back(std::move(s.msg));
-    }
-    samples_.clear();
-    return n;
+    return take_all(samples_, out, [](Sample<Msg>& s) -> Msg&& { return std::move(s.msg); });
   }
 
   // Appends every status event held to out (oldest first); returns how many.
   std::size_t drain_events(std::vector<ReaderEvent>& out) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    const std::size_t n = events_.size();
-    for (ReaderEvent& e : events_) {
-      out.push_back(std::move(e));
-    }
-    events_.clear();
-    return n;
+    return take_all(events_, out, [](ReaderEvent& e) -> ReaderEvent&& { return std::move(e); });
   }
 
   // Waits until pred(view) holds (checked now and after every new sample or event), or timeout.
@@ -182,6 +164,18 @@ class Mailbox {
   }
 
  private:
+  // Moves what `from` holds into out, each element through pick, and empties it.
+  template <class T, class Out, class Pick>
+  std::size_t take_all(std::deque<T>& from, std::vector<Out>& out, Pick pick) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const std::size_t n = from.size();
+    for (T& x : from) {
+      out.push_back(pick(x));
+    }
+    from.clear();
+    return n;
+  }
+
   void signal(bool event) {
     cv_.notify_all();
     if (wake_ && event) {
