@@ -21,6 +21,7 @@
 #include "skein/launcher/processes.hpp"
 #include "skein/launcher/run.hpp"
 #include "skein/sim/output_paths.hpp"
+#include "skein/sim/summary.hpp"
 #include "skein/supervisor/timing_report.hpp"
 
 namespace skein::launcher {
@@ -175,8 +176,8 @@ RunFigures fly(const SwarmBenchOptions& o, const std::string& scenario,
     throw std::runtime_error("skein run " + scenario + " failed (exit " + std::to_string(f.rc) +
                              ")");
   }
-  f.timing = read_json(out / "summary.json").at("timing");
-  f.processes = read_json(out / "processes.json");
+  f.timing = sim::read_json(out / "summary.json").at("timing");
+  f.processes = sim::read_json(out / "processes.json");
   return f;
 }
 

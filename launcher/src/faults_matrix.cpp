@@ -16,6 +16,7 @@
 #include "skein/launcher/run.hpp"
 #include "skein/sim/output_paths.hpp"
 #include "skein/sim/simulator.hpp"
+#include "skein/sim/summary.hpp"
 #include "skein/supervisor/timing_report.hpp"
 
 namespace skein::launcher {
@@ -135,8 +136,8 @@ int run_faults_matrix(const FaultsMatrixOptions& o) {
     row.c = c;
     row.rc = run_swarm(r);
     try {
-      const nlohmann::json summary = read_json(std::filesystem::path(r.out) / "summary.json");
-      const nlohmann::json faults = read_json(std::filesystem::path(r.out) / "faults.json");
+      const nlohmann::json summary = sim::read_json(std::filesystem::path(r.out) / "summary.json");
+      const nlohmann::json faults = sim::read_json(std::filesystem::path(r.out) / "faults.json");
       std::vector<double> lat;
       for (const nlohmann::json& d : faults.at(0).at("detections")) {
         lat.push_back(d.at("latency_ms").get<double>());

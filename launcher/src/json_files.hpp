@@ -1,16 +1,13 @@
-// The launcher's small JSON files: read one, or write one atomically (a temporary renamed into
-// place, so a reader never sees half a file).
+// The launcher's small JSON files: write one atomically (a temporary renamed into place, so a
+// reader never sees half a file); sim::read_json reads one.
 #pragma once
 
-#include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 namespace skein::launcher {
 
-// Throws std::runtime_error naming the file when it cannot be read or is not JSON.
-nlohmann::json read_json(const std::filesystem::path& p);
 // Adds name to the run folder dir (atomically, and listed in its manifest: see
 // sim::add_file_to_folder). Nothing when the folder does not exist (the supervisor wrote no run
 // folder); a failure is said on stderr.

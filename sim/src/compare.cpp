@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "skein/sim/summary.hpp"
+
 namespace skein::sim {
 namespace {
 
@@ -87,14 +89,12 @@ std::string join(const Row& r) {
   return s;
 }
 
-nlohmann::json read_summary(const std::string& run);  // below
-
 // The intervals a run folder names missing (summary.json "missing"; none without a summary).
 nlohmann::json missing_of(const std::string& run) {
   if (!std::filesystem::exists(run + "/summary.json")) {
     return nlohmann::json::array();
   }
-  const nlohmann::json s = read_summary(run);
+  const nlohmann::json s = read_json(run + "/summary.json");
   return s.value("missing", nlohmann::json::array());
 }
 
@@ -266,19 +266,6 @@ std::string format_compare(const CompareResult& r) {
 
 namespace {
 
-nlohmann::json read_summary(const std::string& run) {
-  const std::string path = run + "/summary.json";
-  std::ifstream f(path);
-  if (!f) {
-    throw std::runtime_error("cannot read " + path);
-  }
-  try {
-    return nlohmann::json::parse(f);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path + ": not valid JSON: " + e.what());
-  }
-}
-
 // One decision as text (its decision-relevant fields) and the time it was taken.
 struct Decision {
   std::string line;
@@ -409,8 +396,8 @@ void compare_decisions_of(const std::string& what, const std::vector<Decision>& 
 }  // namespace
 
 DecisionCompare compare_decisions(const std::string& run_a, const std::string& run_b) {
-  const nlohmann::json a = read_summary(run_a);
-  const nlohmann::json b = read_summary(run_b);
+  const nlohmann::json a = read_json(run_a + "/summary.json");
+  const nlohmann::json b = read_json(run_b + "/summary.json");
   DecisionCompare d;
   const nlohmann::json empty = nlohmann::json::array();
   const std::vector<std::string> avoid_keys{"group", "decision",   "side",

@@ -322,12 +322,9 @@ std::string text_summary(const json& s) {
     if (a.value("reached_goal", false)) ++reached;
   }
   const std::size_t n_lost = ov.value("lost_agents", json::array()).size();
-  if (ov.value("all_reached_goal", false) && n_lost > 0) {
+  if (ov.value("all_reached_goal", false)) {
     out += "goal        all " + std::to_string(total - static_cast<int>(n_lost)) +
-           " not lost reached, the last at t=" + num(ov.value("time_to_goal_s", json()), "%.2f") +
-           " s\n";
-  } else if (ov.value("all_reached_goal", false)) {
-    out += "goal        all " + std::to_string(total) +
+           (n_lost > 0 ? " not lost" : "") +
            " reached, the last at t=" + num(ov.value("time_to_goal_s", json()), "%.2f") + " s\n";
   } else {
     out += "goal        " + std::to_string(reached) + " of " + std::to_string(total) + " reached\n";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -344,6 +345,18 @@ json summarize(const RunRecord& rec) {
   }
   out["missing"] = missing_json(rec);
   return out;
+}
+
+json read_json(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  if (!f) {
+    throw std::runtime_error("cannot read " + p.string());
+  }
+  try {
+    return json::parse(f);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(p.string() + ": not valid JSON: " + e.what());
+  }
 }
 
 }  // namespace skein::sim

@@ -1,6 +1,8 @@
 // summary.json of a run folder: what the run achieved, as numbers a test or a person can read.
 #pragma once
 
+#include <filesystem>
+
 #include <nlohmann/json.hpp>
 
 #include "skein/sim/run_record.hpp"
@@ -29,5 +31,9 @@ inline constexpr double kSlotErrorSettling = 5.0;
 // Throws std::invalid_argument when a separation record does not hold agents × obstacles
 // distances.
 nlohmann::json summarize(const RunRecord& rec);
+
+// Reads a JSON file of a run folder (summary.json, processes.json, faults.json). Throws
+// std::runtime_error naming the file when it cannot be read or is not JSON.
+nlohmann::json read_json(const std::filesystem::path& p);
 
 }  // namespace skein::sim
