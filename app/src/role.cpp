@@ -65,13 +65,9 @@ transport::ParticipantOptions participant_options(const CommonOptions& o, const 
                                                   std::uint32_t id) {
   transport::ParticipantOptions po;
   po.domain_id = o.domain_id;
-  if (o.shm) {
-    po.profile = o.loopback ? std::string(transport::kLoopbackShmProfile)
-                            : std::string(transport::kParticipantShmProfile);
-  } else {
-    po.profile = o.loopback ? std::string(transport::kLoopbackProfile)
-                            : std::string(transport::kParticipantProfile);
-  }
+  po.profile = o.loopback
+                   ? (o.shm ? transport::kLoopbackShmProfile : transport::kLoopbackProfile)
+                   : (o.shm ? transport::kParticipantShmProfile : transport::kParticipantProfile);
   po.role = role;
   po.id = id;
   return po;

@@ -21,12 +21,11 @@
 namespace skein::launcher {
 
 ProcessGroup::ProcessGroup() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGCHLD);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &set, &old_mask_);
+  sigemptyset(&signals_);
+  sigaddset(&signals_, SIGCHLD);
+  sigaddset(&signals_, SIGINT);
+  sigaddset(&signals_, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals_, &old_mask_);
 }
 
 ProcessGroup::~ProcessGroup() {
@@ -81,12 +80,8 @@ pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string
     waitpid(pid, nullptr, 0);
     throw std::runtime_error("cannot start " + name + " (" + argv[0] + "): " + std::strerror(err));
   }
-  Child c;
-  c.name = name;
-  c.pid = pid;
-  c.running = true;
-  c.started = std::chrono::steady_clock::now();
-  children_.push_back(c);
+  children_.push_back(Child{
+      .name = name, .pid = pid, .running = true, .started = std::chrono::steady_clock::now()});
   return pid;
 }
 
@@ -140,11 +135,6 @@ std::string ProcessGroup::wait_any(std::chrono::milliseconds timeout, bool* inte
     was.push_back(c.running);
   }
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGCHLD);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
   for (;;) {
     reap(false);
     for (std::size_t i = 0; i < children_.size(); ++i) {
@@ -158,7 +148,7 @@ std::string ProcessGroup::wait_any(std::chrono::milliseconds timeout, bool* inte
     }
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
     timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
-    const int sig = sigtimedwait(&set, nullptr, &ts);
+    const int sig = sigtimedwait(&signals_, nullptr, &ts);
     if (sig == SIGINT || sig == SIGTERM) {
       if (interrupted != nullptr) {
         *interrupted = true;
@@ -218,21 +208,13 @@ void ProcessGroup::stop_all(std::chrono::milliseconds grace, const std::string& 
 }
 
 bool ProcessGroup::all_done() const {
-  for (const Child& c : children_) {
-    if (c.running) {
-      return false;
-    }
-  }
-  return true;
+  return std::none_of(children_.begin(), children_.end(), [](const Child& c) { return c.running; });
 }
 
 const Child* ProcessGroup::find(const std::string& name) const {
-  for (const Child& c : children_) {
-    if (c.name == name) {
-      return &c;
-    }
-  }
-  return nullptr;
+  const auto it = std::find_if(children_.begin(), children_.end(),
+                               [&](const Child& c) { return c.name == name; });
+  return it == children_.end() ? nullptr : &*it;
 }
 
 int ProcessGroup::exit_code(const Child& c) {

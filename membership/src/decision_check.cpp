@@ -5,12 +5,6 @@
 
 namespace skein::membership {
 
-bool DecisionKey::operator==(const DecisionKey& o) const {
-  return id == o.id && epoch == o.epoch && leader == o.leader && members == o.members &&
-         mode == o.mode && side == o.side && plane == o.plane && commanding == o.commanding &&
-         obstacle == o.obstacle;
-}
-
 DecisionKey key_of(const guidance::Group& g) {
   DecisionKey k;
   k.id = g.id;
@@ -34,11 +28,8 @@ std::string describe(const DecisionKey& k) {
     }
     members += std::to_string(id);
   }
-  const char* mode = k.mode == guidance::GroupMode::kAvoid     ? "avoid"
-                     : k.mode == guidance::GroupMode::kArrived ? "arrived"
-                                                               : "cruise";
   return "group " + std::to_string(k.id) + " epoch " + std::to_string(k.epoch) + " leader " +
-         std::to_string(k.leader) + " {" + members + "} " + mode + " side " +
+         std::to_string(k.leader) + " {" + members + "} " + guidance::to_string(k.mode) + " side " +
          std::to_string(static_cast<int>(k.side)) + " commanding " + std::to_string(k.commanding) +
          " obstacle " + std::to_string(k.obstacle);
 }
@@ -81,17 +72,11 @@ DecisionCheck::Verdict DecisionCheck::check(std::uint64_t k, const DecisionKey& 
       mine = &std::prev(at)->second;
     }
   }
-  if (mine == nullptr || !*mine) {
+  const bool none = mine == nullptr || !*mine;
+  if (none || **mine != theirs) {
     if (why != nullptr) {
       *why = "tick " + std::to_string(k) + ": leader has " + describe(theirs) +
-             "; this agent has no such group";
-    }
-    return Verdict::kMismatch;
-  }
-  if (**mine != theirs) {
-    if (why != nullptr) {
-      *why = "tick " + std::to_string(k) + ": leader has " + describe(theirs) +
-             "; this agent has " + describe(**mine);
+             "; this agent has " + (none ? "no such group" : describe(**mine));
     }
     return Verdict::kMismatch;
   }

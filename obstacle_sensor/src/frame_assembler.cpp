@@ -14,9 +14,7 @@ std::vector<Frame> split_frame(Frame f, std::size_t max_agents) {
   std::vector<Frame> out;
   for (std::size_t from = 0; from < f.agents.size(); from += per) {
     const std::size_t to = std::min(f.agents.size(), from + per);
-    Frame part;
-    part.tick = f.tick;
-    part.t = f.t;
+    Frame part{f.tick, f.t, {}};
     part.agents.assign(
         std::make_move_iterator(f.agents.begin() + static_cast<std::ptrdiff_t>(from)),
         std::make_move_iterator(f.agents.begin() + static_cast<std::ptrdiff_t>(to)));
@@ -35,11 +33,8 @@ void FrameAssembler::add(std::uint64_t tick, double t, guidance::TrackSet tracks
     it->second = std::max(it->second, tick);
   }
   if (sent_through_ && tick <= *sent_through_ && gathering_.count(tick) == 0) {
-    Frame f;
-    f.tick = tick;
-    f.t = t;
-    f.agents.push_back(std::move(tracks));
-    stragglers_.push_back(std::move(f));
+    stragglers_.push_back(Frame{tick, t, {}});
+    stragglers_.back().agents.push_back(std::move(tracks));
     return;
   }
   Gathering& g = gathering_[tick];
@@ -70,9 +65,7 @@ std::size_t FrameAssembler::missing(std::uint64_t tick, const Gathering& g,
 }
 
 Frame FrameAssembler::to_frame(std::uint64_t tick, Gathering&& g) {
-  Frame f;
-  f.tick = tick;
-  f.t = g.t;
+  Frame f{tick, g.t, {}};
   f.agents.reserve(g.agents.size());
   for (auto& [id, set] : g.agents) {
     f.agents.push_back(std::move(set));

@@ -157,9 +157,8 @@ bool RecordAssembler::complete(std::uint64_t k) const {
       std::uint32_t have = 0;
       const auto ev = events_.find(k);
       if (ev != events_.end()) {
-        for (const auto& [index, e] : ev->second) {
-          (void)index;
-          have += e.leader == id ? 1U : 0U;
+        for (const auto& index_event : ev->second) {
+          have += index_event.second.leader == id ? 1U : 0U;
         }
       }
       if (have < expected) {
@@ -176,9 +175,8 @@ void RecordAssembler::append(std::uint64_t k) {
   const auto& here = samples_[k];
   const auto& after = samples_[k + 1];
   const double t = static_cast<double>(k) * scenario_.dt;
-  for (const auto& [tick_index, ev] : events_[k]) {
-    (void)tick_index;
-    record_.events.push_back(ev);
+  for (const auto& index_event : events_[k]) {
+    record_.events.push_back(index_event.second);
   }
   for (std::size_t i = 0; i < n; ++i) {
     const guidance::AgentId id = ids_[i];
@@ -192,19 +190,17 @@ void RecordAssembler::append(std::uint64_t k) {
     }
     snap[i].state = h->second.state;
     snap[i].arrived = h->second.arrived;
-    sim::AgentTickRecord r;
-    r.tick = k;
-    r.t = t;
-    r.id = id;
-    r.state = h->second.state;
-    r.command = a->second.command;
-    r.mode = a->second.mode;
-    r.group = a->second.group;
-    r.leader = a->second.leader;
-    r.omega_cmd = a->second.omega_cmd;
-    r.alive = true;
-    r.arrived = h->second.arrived;
-    record_.states.push_back(r);
+    record_.states.push_back({.tick = k,
+                              .t = t,
+                              .id = id,
+                              .state = h->second.state,
+                              .command = a->second.command,
+                              .mode = a->second.mode,
+                              .group = a->second.group,
+                              .leader = a->second.leader,
+                              .omega_cmd = a->second.omega_cmd,
+                              .alive = true,
+                              .arrived = h->second.arrived});
   }
   record_.separations.push_back(sim::measure_separations(k, t, snap, scenario_.obstacles));
   const sim::SeparationRecord& sep = record_.separations.back();
@@ -257,8 +253,8 @@ sim::RunRecord RecordAssembler::finish(const std::string& why_unfinished) {
     g.members.push_back(r->id);
     g.mode = r->mode;
   }
-  for (auto& [gid, g] : groups) {
-    (void)gid;
+  for (auto& id_group : groups) {
+    guidance::Group& g = id_group.second;
     std::sort(g.members.begin(), g.members.end());
     record_.final_groups.groups.push_back(g);
   }
@@ -268,8 +264,7 @@ sim::RunRecord RecordAssembler::finish(const std::string& why_unfinished) {
       std::uint64_t first = UINT64_MAX;
       std::uint64_t last = 0;
       for (const auto& [k, m] : samples_) {
-        (void)m;
-        if (k >= next_tick_ && samples_.at(k).count(id) == 0) {
+        if (k >= next_tick_ && m.count(id) == 0) {
           first = std::min(first, k);
           last = std::max(last, k);
         }

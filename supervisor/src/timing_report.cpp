@@ -99,24 +99,16 @@ nlohmann::json TimingReport::report() const {
   out["group_decisions"] = group_decisions_;
   // The swarm's first tick is done when every agent has stepped tick 0.
   std::int64_t first_tick_ns = 0;
-  for (const auto& [id, t] : first_step_ns_) {
-    (void)id;
-    first_tick_ns = std::max(first_tick_ns, t);
+  for (const auto& id_ns : first_step_ns_) {
+    first_tick_ns = std::max(first_tick_ns, id_ns.second);
   }
-  if (first_tick_ns > 0 && setup_.launched_at_ns > 0) {
-    out["launch_to_first_tick_s"] =
-        static_cast<double>(first_tick_ns - setup_.launched_at_ns) / 1e9;
-  } else {
-    out["launch_to_first_tick_s"] = nullptr;
-  }
+  const bool launched = first_tick_ns > 0 && setup_.launched_at_ns > 0;
+  out["launch_to_first_tick_s"] =
+      launched ? json(static_cast<double>(first_tick_ns - setup_.launched_at_ns) / 1e9) : json();
   const double wall = static_cast<double>(last_publish_ns_ - first_tick_ns) / 1e9;
-  if (first_tick_ns > 0 && wall > 0.0 && last_tick_ > 1) {
-    out["wall_s"] = wall;
-    out["ticks_per_s"] = static_cast<double>(last_tick_ - 1) / wall;
-  } else {
-    out["wall_s"] = nullptr;
-    out["ticks_per_s"] = nullptr;
-  }
+  const bool paced = first_tick_ns > 0 && wall > 0.0 && last_tick_ > 1;
+  out["wall_s"] = paced ? json(wall) : json();
+  out["ticks_per_s"] = paced ? json(static_cast<double>(last_tick_ - 1) / wall) : json();
   out["agents"] = std::move(per_agent);
   return out;
 }

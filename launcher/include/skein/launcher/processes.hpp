@@ -22,9 +22,9 @@ struct Child {
   bool running = false;
   int status = 0;  // waitpid status once reaped
   std::chrono::steady_clock::time_point started;
-  std::chrono::steady_clock::time_point ended;  // once reaped
-  double cpu_s = 0.0;                           // user + system CPU time, once reaped (wait4) [s]
-  long max_rss_kb = 0;                          // peak resident set size, once reaped [KiB]
+  std::chrono::steady_clock::time_point ended{};  // once reaped
+  double cpu_s = 0.0;                             // user + system CPU time, once reaped (wait4) [s]
+  long max_rss_kb = 0;                            // peak resident set size, once reaped [KiB]
   // Largest proportional set size seen by sample_memory(): the resident pages with the shared
   // ones (library code, shared memory) divided among the processes sharing them [KiB].
   long max_pss_kb = 0;
@@ -72,6 +72,7 @@ class ProcessGroup {
   void stop_matching(const std::function<bool(const Child&)>& pick,
                      std::chrono::milliseconds grace);
   std::vector<Child> children_;
+  sigset_t signals_{};  // SIGCHLD, SIGINT, SIGTERM: blocked, and what wait_any waits for
   sigset_t old_mask_{};
 };
 

@@ -29,8 +29,7 @@ struct DecisionKey {
   guidance::AgentId commanding = guidance::kNoAgent;
   guidance::ObstacleId obstacle = guidance::kNoObstacle;
 
-  bool operator==(const DecisionKey& o) const;
-  bool operator!=(const DecisionKey& o) const { return !(*this == o); }
+  bool operator==(const DecisionKey& o) const = default;  // != too (C++20)
 };
 DecisionKey key_of(const guidance::Group& g);
 std::string describe(const DecisionKey& k);
