@@ -1,5 +1,6 @@
 #include "skein/launcher/fault_injector.hpp"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <stdexcept>
@@ -29,10 +30,7 @@ FaultInjector::FaultInjector(const app::CommonOptions& common, const app::Loaded
       throw std::invalid_argument("fault " + f.text +
                                   ": a restarted agent rejoins in lockstep only (--mode lockstep)");
     }
-    Planned p;
-    p.fault = f;
-    p.process = process_of(f);
-    faults_.push_back(p);
+    faults_.push_back(Planned{.fault = f, .process = process_of(f)});
   }
 }
 
@@ -118,12 +116,8 @@ void FaultInjector::poll(ProcessGroup& pg) {
 }
 
 bool FaultInjector::affected(const std::string& child) const {
-  for (const Planned& p : faults_) {
-    if (p.fired && p.process == child) {
-      return true;
-    }
-  }
-  return false;
+  return std::any_of(faults_.begin(), faults_.end(),
+                     [&](const Planned& p) { return p.fired && p.process == child; });
 }
 
 nlohmann::json FaultInjector::report() const {

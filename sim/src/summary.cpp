@@ -108,12 +108,6 @@ void scan_states(const RunRecord& rec, const std::unordered_map<AgentId, std::si
   }
 }
 
-json members_json(const std::vector<AgentId>& members) {
-  json m = json::array();
-  for (AgentId id : members) m.push_back(id);
-  return m;
-}
-
 struct SeparationTotals {
   std::uint64_t violations = 0;             // agent-ticks inside some R_p
   std::uint64_t separation_violations = 0;  // ticks with two agents too close
@@ -193,22 +187,21 @@ AgentTotals agents_json(const RunRecord& rec, const std::vector<AgentId>& ids,
     if (lost) {
       tot.lost_agents.push_back(ids[a]);
     }
-    json j;
-    j["id"] = ids[a];
-    j["min_obstacle_distance_m"] = number_or_null(st.min_obstacle);
-    j["closest_obstacle"] =
-        st.closest_obstacle ? json(sc.obstacles[*st.closest_obstacle].id) : json(nullptr);
-    j["violations"] = st.violations;
-    j["max_slot_error_m"] = st.max_slot_error;
-    j["reached_goal"] = st.time_to_goal.has_value();
-    j["time_to_goal_s"] = number_or_null(st.time_to_goal);
-    j["v_min_mps"] = number_or_null(st.v_min);
-    j["v_max_mps"] = number_or_null(st.v_max);
-    j["final_heading_deg"] = number_or_null(st.final_heading_deg);
-    j["lost"] = lost;
-    j["last_row_s"] =
-        lr == last_row.end() ? json(nullptr) : json(static_cast<double>(lr->second) * sc.dt);
-    tot.agents.push_back(std::move(j));
+    tot.agents.push_back(
+        {{"id", ids[a]},
+         {"min_obstacle_distance_m", number_or_null(st.min_obstacle)},
+         {"closest_obstacle",
+          st.closest_obstacle ? json(sc.obstacles[*st.closest_obstacle].id) : json(nullptr)},
+         {"violations", st.violations},
+         {"max_slot_error_m", st.max_slot_error},
+         {"reached_goal", st.time_to_goal.has_value()},
+         {"time_to_goal_s", number_or_null(st.time_to_goal)},
+         {"v_min_mps", number_or_null(st.v_min)},
+         {"v_max_mps", number_or_null(st.v_max)},
+         {"final_heading_deg", number_or_null(st.final_heading_deg)},
+         {"lost", lost},
+         {"last_row_s",
+          lr == last_row.end() ? json(nullptr) : json(static_cast<double>(lr->second) * sc.dt)}});
   }
   return tot;
 }
@@ -227,7 +220,7 @@ json splits_json(const std::vector<EventRecord>& events) {
     }
     splits[it->second]["groups"].push_back({{"id", e.group},
                                             {"leader", e.leader},
-                                            {"members", members_json(e.members)},
+                                            {"members", e.members},
                                             {"side", static_cast<int>(e.side)}});
   }
   return splits;
@@ -272,7 +265,7 @@ json groups_json(const guidance::GroupTable& table) {
   for (const guidance::Group& g : table.groups) {
     groups.push_back({{"id", g.id},
                       {"leader", g.leader},
-                      {"members", members_json(g.members)},
+                      {"members", g.members},
                       {"mode", guidance::to_string(g.mode)}});
   }
   return groups;

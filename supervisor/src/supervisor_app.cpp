@@ -382,10 +382,8 @@ class SupervisorProcess {
       std::fprintf(stderr, "supervisor: no run folder written to %s\n", o_.out.c_str());
       return app::kExitInternal;
     }
-    sim::WriteOptions wo;
-    wo.plots = o_.plots;
-    wo.overwrite = o_.force;
-    sim::write_run_folder(o_.out, rec, scenario::to_yaml(ls_.s), wo);
+    sim::write_run_folder(o_.out, rec, scenario::to_yaml(ls_.s),
+                          {.plots = o_.plots, .overwrite = o_.force});
     journal_->remove();  // the run folder has everything now
     const nlohmann::json summary = sim::summarize(rec);
     if (!o_.quiet) {

@@ -404,13 +404,11 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now) {
   if (auto v = check_reals(kTopic, m, 0.0, from)) {
     return *v;
   }
-  const auto it = group_ticks_.find(m.group_id());
-  if (it != group_ticks_.end() && m.tick() < it->second) {
-    return reject(kTopic, RejectReason::kTickBackwards,
-                  from() + ": tick " + std::to_string(m.tick()) + " after tick " +
-                      std::to_string(it->second));
+  const auto key = std::make_pair(m.group_id(), std::uint64_t{0});
+  if (auto v = out_of_order(kTopic, group_ticks_, key, m.tick(), /*repeat_ok=*/true, from)) {
+    return *v;
   }
-  group_ticks_[m.group_id()] = m.tick();
+  group_ticks_[key] = m.tick();
   return admit(kTopic, m.group_id(), m.tick(), m, now, group_decisions_);
 }
 

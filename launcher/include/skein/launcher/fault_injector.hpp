@@ -55,7 +55,7 @@ class FaultInjector {
     pid_t pid = -1;
     bool resumed = false;  // stop: SIGCONT sent; restart: started again
     pid_t new_pid = -1;    // restart: the new process
-    std::vector<Detection> detections;
+    std::vector<Detection> detections{};
   };
   void pump();
 

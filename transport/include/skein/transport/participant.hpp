@@ -34,13 +34,7 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
   Participant(Participant&&) noexcept = default;
-  Participant& operator=(Participant&& o) noexcept {
-    if (this != &o) {
-      close();
-      core_ = std::move(o.core_);
-    }
-    return *this;
-  }
+  Participant& operator=(Participant&&) = delete;  // moved into place, never reassigned
 
   template <class Msg>
   Writer<Msg> make_writer(const WriterOptions& options = {}) const {

@@ -242,17 +242,7 @@ class Reader {
         listener_(std::move(o.listener_)),
         reader_(std::exchange(o.reader_, nullptr)),
         guid_(std::move(o.guid_)) {}
-  Reader& operator=(Reader&& o) noexcept {
-    if (this != &o) {
-      reset();
-      core_ = std::move(o.core_);
-      mailbox_ = std::move(o.mailbox_);
-      listener_ = std::move(o.listener_);
-      reader_ = std::exchange(o.reader_, nullptr);
-      guid_ = std::move(o.guid_);
-    }
-    return *this;
-  }
+  Reader& operator=(Reader&&) = delete;  // moved into place, never reassigned
 
   // The oldest sample not taken yet, waiting up to timeout for one; nullopt on timeout.
   std::optional<Sample<Msg>> take(std::chrono::nanoseconds timeout) {

@@ -189,10 +189,10 @@ class ReceiveGate {
   std::array<std::uint64_t, kTopicCount> accepted_{};
   std::array<std::uint64_t, kTopicCount> dropped_{};
 
-  // Last tick per (agent, incarnation), per (radar incarnation, agent), per group.
+  // Last tick per (agent, incarnation), per (agent, radar incarnation), per (group, 0).
   TickLog agent_ticks_;
   TickLog radar_ticks_;
-  std::map<std::uint32_t, std::uint64_t> group_ticks_;
+  TickLog group_ticks_;
 
   std::deque<Pending<msg::AgentState>> agent_states_;
   std::deque<Pending<msg::RadarTrack>> radar_tracks_;

@@ -78,16 +78,7 @@ class Writer {
         listener_(std::move(o.listener_)),
         writer_(std::exchange(o.writer_, nullptr)),
         guid_(std::move(o.guid_)) {}
-  Writer& operator=(Writer&& o) noexcept {
-    if (this != &o) {
-      reset();
-      core_ = std::move(o.core_);
-      listener_ = std::move(o.listener_);
-      writer_ = std::exchange(o.writer_, nullptr);
-      guid_ = std::move(o.guid_);
-    }
-    return *this;
-  }
+  Writer& operator=(Writer&&) = delete;  // moved into place, never reassigned
 
   // Publishes msg. false: not written (the participant was closed, the history was full past
   // max_blocking_time, or a key beyond max_instances); the reason goes to the error sink.
