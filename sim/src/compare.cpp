@@ -126,11 +126,8 @@ std::uint64_t drop_ticks(Table& t,
 }  // namespace
 
 bool CompareResult::identical() const {
-  if (!same_shape) return false;
-  for (const ColumnDiff& c : columns) {
-    if (c.max_abs_diff != 0.0) return false;
-  }
-  return true;
+  return same_shape && std::all_of(columns.begin(), columns.end(),
+                                   [](const ColumnDiff& c) { return c.max_abs_diff == 0.0; });
 }
 
 CompareResult compare_runs(const std::string& run_a, const std::string& run_b, bool skip_missing) {

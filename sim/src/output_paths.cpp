@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -171,15 +172,10 @@ void add_entry(const fs::path& dir, json m, const std::string& name) {
 }  // namespace
 
 const char* to_string(FolderKind kind) {
-  switch (kind) {
-    case FolderKind::kRun:
-      return "run";
-    case FolderKind::kMonteCarlo:
-      return "montecarlo";
-    case FolderKind::kFaults:
-      return "faults";
-  }
-  return "run";
+  static constexpr std::array kNames{"run", "montecarlo", "faults"};  // in FolderKind order
+  static_assert(static_cast<std::size_t>(FolderKind::kFaults) + 1 == kNames.size());
+  const auto i = static_cast<std::size_t>(kind);
+  return i < kNames.size() ? kNames[i] : "run";
 }
 
 std::string why_not_ours(const std::string& dir) {
@@ -279,9 +275,7 @@ void prepare_output_file(const std::string& path, bool force,
 
 void write_manifest(const std::string& dir, FolderKind kind) {
   const fs::path d = normalized_path(dir);
-  std::string text = manifest_of(d, kind).dump(2);
-  text += '\n';
-  write_file_atomically((d / kManifestName).string(), text);
+  write_file_atomically((d / kManifestName).string(), manifest_of(d, kind).dump(2) + "\n");
 }
 
 void list_in_manifest(const std::string& dir, FolderKind kind, const std::string& name) {

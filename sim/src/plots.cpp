@@ -13,7 +13,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -90,16 +89,14 @@ void run_gnuplot(const std::string& gnuplot, const std::string& dir, const std::
     }
     if (::chdir(dir.c_str()) != 0) {
       static const char kMsg[] = "gnuplot: cannot enter the run folder\n";
-      ssize_t ignored = ::write(STDERR_FILENO, kMsg, sizeof kMsg - 1);
-      (void)ignored;
+      (void)!::write(STDERR_FILENO, kMsg, sizeof kMsg - 1);
       ::_exit(126);
     }
     char* const argv[] = {const_cast<char*>(gnuplot.c_str()), const_cast<char*>(script.c_str()),
                           nullptr};
     ::execv(gnuplot.c_str(), argv);
     static const char kMsg[] = "gnuplot: exec failed\n";
-    ssize_t ignored = ::write(STDERR_FILENO, kMsg, sizeof kMsg - 1);
-    (void)ignored;
+    (void)!::write(STDERR_FILENO, kMsg, sizeof kMsg - 1);
     ::_exit(127);
   }
   ::close(fds[1]);
