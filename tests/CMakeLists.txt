@@ -1,5 +1,5 @@
 find_package(GTest REQUIRED)
-include(GoogleTest)
+include(SkeinTests)  # skein_add_test_executable, the target skein_unit_tests
 
 # Each unit-test folder owns its CMakeLists.txt.
 add_subdirectory(unit/guidance)
@@ -40,3 +40,5 @@ add_test(NAME cli.end_to_end
 set_tests_properties(cli.end_to_end PROPERTIES LABELS "cli" TIMEOUT 120)
 add_subdirectory(lint)
 add_subdirectory(process)
+
+skein_check_test_executables(${CMAKE_CURRENT_SOURCE_DIR})

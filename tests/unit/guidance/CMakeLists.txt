@@ -1,8 +1,9 @@
-add_executable(guidance_test
-  point_mass_test.cpp
-  collision_cone_test.cpp
-  dg_law_test.cpp
-  formation_test.cpp
-  swarm_guidance_test.cpp)
-target_link_libraries(guidance_test PRIVATE skein_guidance GTest::gtest_main skein_warnings)
-gtest_discover_tests(guidance_test PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+skein_add_test_executable(guidance_test
+  SOURCES
+    point_mass_test.cpp
+    collision_cone_test.cpp
+    formation_test.cpp
+    swarm_guidance_test.cpp
+  OWN_UNIT dg_law_test.cpp  # its polar() is collision_cone_test's
+  LINK skein_guidance
+  DISCOVERY_TIMEOUT 60)

@@ -1,3 +1,5 @@
-add_executable(launcher_test process_group_test.cpp)
-target_link_libraries(launcher_test PRIVATE skein_launcher GTest::gtest_main skein_warnings)
-gtest_discover_tests(launcher_test PROPERTIES LABELS "unit" TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+# ProcessGroup only (launcher/src/processes.cpp): not the whole launcher.
+skein_add_test_executable(launcher_test
+  SOURCES process_group_test.cpp
+  LINK skein_processes
+  TIMEOUT 60 DISCOVERY_TIMEOUT 60)

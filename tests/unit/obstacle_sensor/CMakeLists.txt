@@ -1,3 +1,4 @@
-add_executable(frame_assembler_test frame_assembler_test.cpp)
-target_link_libraries(frame_assembler_test PRIVATE skein_radar_core GTest::gtest_main skein_warnings)
-gtest_discover_tests(frame_assembler_test PROPERTIES LABELS "unit" TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+skein_add_test_executable(frame_assembler_test
+  SOURCES frame_assembler_test.cpp
+  LINK skein_radar_core
+  TIMEOUT 60 DISCOVERY_TIMEOUT 60)

@@ -1,15 +1,14 @@
 # Unit tests of skein_scenario (label "unit").
-add_executable(scenario_test
-  test_support.cpp
-  load_test.cpp
-  errors_test.cpp
-  overrides_test.cpp
-  canonical_test.cpp
-  feasibility_test.cpp
-  faults_test.cpp
-  reference_doc_test.cpp)
-target_link_libraries(scenario_test PRIVATE skein_scenario yaml-cpp GTest::gtest_main skein_warnings)
+skein_add_test_executable(scenario_test
+  SOURCES
+    test_support.cpp
+    errors_test.cpp
+    canonical_test.cpp
+    feasibility_test.cpp
+    reference_doc_test.cpp
+  # Each defines its own contains() (faults_test and overrides_test their own load() too).
+  OWN_UNIT load_test.cpp faults_test.cpp overrides_test.cpp
+  LINK skein_scenario yaml-cpp)
 # reference_doc_test checks the key table of the reference against the loader.
 target_compile_definitions(scenario_test PRIVATE
   SKEIN_SCENARIO_REFERENCE_MD="${PROJECT_SOURCE_DIR}/docs/scenario-reference.md")
-gtest_discover_tests(scenario_test PROPERTIES LABELS "unit")
