@@ -4,6 +4,10 @@ project(skein VERSION 0.1.0 LANGUAGES CXX)
 option(SKEIN_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(SKEIN_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(SKEIN_WERROR "Treat warnings as errors" OFF)
+# Unity builds (several sources per translation unit): much less compile time for a full build
+# (the ci, asan and tsan presets), more for an edit-compile cycle (the dev preset keeps it off).
+option(SKEIN_UNITY_BUILD "Compile each target's sources in unity batches" OFF)
+set(CMAKE_UNITY_BUILD ${SKEIN_UNITY_BUILD})
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
 set(CMAKE_CXX_STANDARD 20)

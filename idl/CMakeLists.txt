@@ -36,4 +36,5 @@ add_library(skein::idl ALIAS skein_idl)
 # The generated code is not warnings-clean: SYSTEM include directory, no skein_warnings.
 target_include_directories(skein_idl SYSTEM PUBLIC ${SKEIN_IDL_INCLUDE_DIR})
 target_link_libraries(skein_idl PUBLIC fastrtps fastcdr)
-set_target_properties(skein_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Never in a unity build: generated code, its file-local names are not ours to keep unique.
+set_target_properties(skein_idl PROPERTIES POSITION_INDEPENDENT_CODE ON UNITY_BUILD OFF)

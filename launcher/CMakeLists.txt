@@ -7,6 +7,8 @@ target_link_libraries(skein_processes PUBLIC skein_role PRIVATE skein_warnings)
 # The launcher (skein run) and the command line of every role.
 add_library(skein_launcher src/run.cpp src/inject.cpp src/bench.cpp
             src/fault_injector.cpp src/faults_matrix.cpp src/json_files.cpp)
+# Outside the unity batch (SKEIN_UNITY_BUILD): its num() is bench.cpp's.
+set_source_files_properties(src/faults_matrix.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(skein_launcher PUBLIC include)
 target_link_libraries(skein_launcher PUBLIC skein_processes skein_role skein_supervisor_core skein_supervisor_app skein_simulator
                       PRIVATE skein_warnings)

@@ -8,6 +8,8 @@ add_library(skein_record
   src/plots.cpp
   src/compare.cpp
   src/output_paths.cpp)
+# Outside the unity batch (SKEIN_UNITY_BUILD): its kInf is summary.cpp's.
+set_source_files_properties(src/plots.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_library(skein::record ALIAS skein_record)
 target_include_directories(skein_record PUBLIC include)
 target_link_libraries(skein_record PUBLIC skein_scenario skein_guidance nlohmann_json::nlohmann_json
