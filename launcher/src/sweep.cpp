@@ -22,7 +22,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "json_files.hpp"
 
 #include "skein/app/exit_codes.hpp"
 #include "skein/launcher/linked_sim.hpp"
@@ -182,7 +181,7 @@ json fly_process(const SweepOptions& o, const Run& r, const std::string& dir, in
   if (!fs::exists(summary)) {
     throw std::runtime_error("sweep: " + dir + " has no summary.json (see " + dir + ".log)");
   }
-  const json sj = read_json(summary);
+  const json sj = sim::read_json(summary);
   json m = common_metrics(sj, ref_decision_s);
   const json agents = sj.value("timing", json::object()).value("agents", json::array());
   m["state_age_p50_s"] = age_ms_to_s(agents, "state_age_ms_p50");
@@ -475,7 +474,7 @@ int run_sweep(const SweepOptions& o) {
     std::error_code ec;
     if (fs::exists(f, ec)) {
       try {
-        const json j = read_json(f);
+        const json j = sim::read_json(f);
         if (j.value("scenario_hash", std::string()) == hashes[i] &&
             j.value("engine", std::string()) == o.engine) {
           results[i] = j;
@@ -494,14 +493,18 @@ int run_sweep(const SweepOptions& o) {
   std::mutex mu;
   std::string failure;
   const auto t0 = std::chrono::steady_clock::now();
+  const bool tty = ::isatty(2) != 0;
   auto progress = [&] {
     const std::size_t d = finished.load();
+    // Not a terminal (a log): a line every 5 % instead of a bar redrawn after every run.
+    const std::size_t step = std::max<std::size_t>(1, todo.size() / 20);
+    if (!tty && d % step != 0 && d != todo.size()) return;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double eta =
         d == 0 ? 0.0 : el / static_cast<double>(d) * static_cast<double>(todo.size() - d);
     const std::size_t width = 30;
     const std::size_t fill = todo.empty() ? width : width * d / todo.size();
-    std::fprintf(stderr, "\r[%s%s] %zu/%zu runs, %.0f s, ETA %.0f s ",
+    std::fprintf(stderr, tty ? "\r[%s%s] %zu/%zu runs, %.0f s, ETA %.0f s " : "[%s%s] %zu/%zu runs, %.0f s, ETA %.0f s\n",
                  std::string(fill, '#').c_str(), std::string(width - fill, ' ').c_str(), d,
                  todo.size(), el, eta);
   };

@@ -1,4 +1,11 @@
-add_executable(launcher_test process_group_test.cpp linked_sim_test.cpp)
-target_link_libraries(launcher_test PRIVATE skein_launcher GTest::gtest_main skein_warnings)
-target_compile_definitions(launcher_test PRIVATE SKEIN_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
-gtest_discover_tests(launcher_test PROPERTIES LABELS "unit" TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+# ProcessGroup only (launcher/src/processes.cpp): not the whole launcher.
+skein_add_test_executable(launcher_test
+  SOURCES process_group_test.cpp
+  LINK skein_processes
+  TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+# skein sim with a link model (launcher/src/linked_sim.cpp).
+skein_add_test_executable(linked_sim_test
+  SOURCES linked_sim_test.cpp
+  LINK skein_linked_sim skein_simulator
+  TIMEOUT 120)
+target_compile_definitions(linked_sim_test PRIVATE SKEIN_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
