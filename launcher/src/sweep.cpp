@@ -22,7 +22,6 @@
 
 #include <nlohmann/json.hpp>
 
-
 #include "skein/app/exit_codes.hpp"
 #include "skein/launcher/linked_sim.hpp"
 #include "skein/scenario/scenario.hpp"
@@ -504,7 +503,9 @@ int run_sweep(const SweepOptions& o) {
         d == 0 ? 0.0 : el / static_cast<double>(d) * static_cast<double>(todo.size() - d);
     const std::size_t width = 30;
     const std::size_t fill = todo.empty() ? width : width * d / todo.size();
-    std::fprintf(stderr, tty ? "\r[%s%s] %zu/%zu runs, %.0f s, ETA %.0f s " : "[%s%s] %zu/%zu runs, %.0f s, ETA %.0f s\n",
+    std::fprintf(stderr,
+                 tty ? "\r[%s%s] %zu/%zu runs, %.0f s, ETA %.0f s "
+                     : "[%s%s] %zu/%zu runs, %.0f s, ETA %.0f s\n",
                  std::string(fill, '#').c_str(), std::string(width - fill, ' ').c_str(), d,
                  todo.size(), el, eta);
   };
