@@ -12,7 +12,10 @@
 namespace skein::launcher {
 namespace {
 
-scenario::Scenario paper_split(const std::vector<std::string>& sets) {
+// 40 s of flight cover detection, decision, split and the first exit; the whole flight takes
+// over a minute per test under ASan at -O0.
+scenario::Scenario paper_split(std::vector<std::string> sets) {
+  sets.insert(sets.begin(), "time.duration_s=40");
   return scenario::load_scenario(std::string(SKEIN_SCENARIO_DIR) + "/paper_split.yaml", sets);
 }
 
