@@ -209,6 +209,12 @@ struct Point {
   std::vector<const json*> runs;
 };
 
+double violation_rate(const Point& p) {
+  int v = 0;
+  for (const json* j : p.runs) v += j->value("violations", 0) > 0 ? 1 : 0;
+  return static_cast<double>(v) / static_cast<double>(p.runs.size());
+}
+
 void write_tables(const SweepOptions& o, const std::vector<std::string>& names,
                   const std::vector<Run>& runs, const std::vector<json>& results,
                   std::vector<Point>& points) {
@@ -242,10 +248,7 @@ void write_tables(const SweepOptions& o, const std::vector<std::string>& names,
   for (const Point& p : points) {
     pts << names[p.scenario];
     for (const std::string& v : p.values) pts << "," << v;
-    int violating = 0;
-    for (const json* j : p.runs) violating += j->value("violations", 0) > 0 ? 1 : 0;
-    pts << "," << p.runs.size() << ","
-        << cell(static_cast<double>(violating) / static_cast<double>(p.runs.size()));
+    pts << "," << p.runs.size() << "," << cell(violation_rate(p));
     for (const std::string& m : metric_names()) {
       double sum = 0.0;
       double lo = INFINITY;
@@ -270,12 +273,6 @@ void write_tables(const SweepOptions& o, const std::vector<std::string>& names,
   }
   sim::write_file_atomically((fs::path(o.out) / "sweep.csv").string(), sweep.str());
   sim::write_file_atomically((fs::path(o.out) / "points.csv").string(), pts.str());
-}
-
-double violation_rate(const Point& p) {
-  int v = 0;
-  for (const json* j : p.runs) v += j->value("violations", 0) > 0 ? 1 : 0;
-  return static_cast<double>(v) / static_cast<double>(p.runs.size());
 }
 
 double mean_of(const Point& p, const char* m) {
@@ -451,10 +448,12 @@ int run_sweep(const SweepOptions& o) {
   // Every grid point must load before anything runs or is written.
   std::vector<std::string> names;
   std::vector<double> ref_decision(o.scenarios.size(), -1.0);
-  std::vector<std::string> hashes(runs.size());
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    hashes[i] = scenario::scenario_hash(
-        scenario::load_scenario(o.scenarios[runs[i].scenario], runs[i].overrides));
+  std::vector<scenario::Scenario> loaded;  // each run's scenario, loaded once
+  std::vector<std::string> hashes;
+  loaded.reserve(runs.size());
+  for (const Run& r : runs) {
+    loaded.push_back(scenario::load_scenario(o.scenarios[r.scenario], r.overrides));
+    hashes.push_back(scenario::scenario_hash(loaded.back()));
   }
   for (std::size_t sc = 0; sc < o.scenarios.size(); ++sc) {
     scenario::Scenario base = scenario::load_scenario(o.scenarios[sc], o.sets);
@@ -515,7 +514,7 @@ int run_sweep(const SweepOptions& o) {
       if (t >= todo.size()) return;
       const Run& r = runs[todo[t]];
       try {
-        const scenario::Scenario s = scenario::load_scenario(o.scenarios[r.scenario], r.overrides);
+        const scenario::Scenario& s = loaded[todo[t]];
         const fs::path dir = fs::path(o.out) / "runs" / names[r.scenario];
         fs::create_directories(dir);
         json j = o.engine == "sim" ? fly_sim(s, ref_decision[r.scenario])
