@@ -4,7 +4,6 @@ find_package(fastrtps REQUIRED)
 include(GNUInstallDirs)
 
 add_library(skein_transport
-  src/link_emulation.cpp
   src/dds_util.cpp
   src/journal.cpp
   src/participant.cpp

@@ -37,14 +37,16 @@ class AgentProcess {
   explicit AgentProcess(const AgentOptions& o)
       : o_(o),
         ls_(app::load(o.common)),
-        core_(ls_.s, o.id),
+        core_(ls_.s, o.id, realtime() ? Pace::kRealtime : Pace::kLockstep),
         n_(ls_.s.agents.size()),
         who_("agent " + std::to_string(o.id)),
         part_(app::make_participant(o.common, ls_, "agent", o.id)),
         state_w_(part_.make_writer<msg::AgentState>({.max_instances = 1}), ls_.s.faults.lease_s),
         event_w_(part_.make_writer<msg::Event>({})),
         decision_w_(part_.make_writer<msg::GroupDecision>({.max_instances = app::kGroupInstances})),
-        inbox_(part_, ls_, who_, {.tracks = true, .decisions = true, .events = false}),
+        inbox_(part_, ls_, who_, {.tracks = true, .decisions = true, .events = false},
+               realtime() ? app::realtime_link(ls_.s, o.id, o.common.speedup)
+                          : transport::LinkEmulation{}),
         incarnation_(app::random_incarnation()),
         rejoin_(o.id) {}
 
@@ -67,10 +69,12 @@ class AgentProcess {
     if (!write_state(first)) {
       return app::kExitInternal;
     }
-    return o_.common.mode == app::TimeMode::kRealtime ? run_realtime() : run_lockstep();
+    return realtime() ? run_realtime() : run_lockstep();
   }
 
  private:
+  bool realtime() const { return o_.common.mode == app::TimeMode::kRealtime; }
+
   // Every agent's state writer (ours included), the radar, and the readers of all peers, the
   // radar and (if expected) the supervisor.
   bool discover() {
@@ -94,7 +98,7 @@ class AgentProcess {
   // Hands everything received so far through the receive path to the core; tracks the latest
   // tick-0 publish time (the real-time epoch).
   void pump() {
-    const app::Inbox::Pumped& in = inbox_.pump(core_.tick());
+    const app::Inbox::Pumped& in = inbox_.pump();
     for (const auto& [id, tick] : in.heard) {
       rejoin_.on_sample(id, tick, inbox_.watch().lost(id));
     }

@@ -16,8 +16,8 @@ std::uint64_t history_ticks(const scenario::Scenario& s, const scenario::Network
 
 }  // namespace
 
-AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self)
-    : scenario_(s), guidance_(scenario::to_swarm_spec(s)), self_(self) {
+AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self, Pace pace)
+    : scenario_(s), pace_(pace), guidance_(scenario::to_swarm_spec(s)), self_(self) {
   const int idx = guidance_.index_of(self);
   if (idx < 0) {
     throw std::invalid_argument("agent id " + std::to_string(self) + " is not in scenario " +
@@ -38,6 +38,9 @@ AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self)
   last_tick_ = scenario::last_tick(s);
   if (s.network.enabled) {
     network_.emplace(s.network);
+    note_own_position();
+  }
+  if (linked()) {
     state_ch_.assign(ids_.size(), Channel{});
     held_.assign(ids_.size(), {});
     final_tick_.assign(ids_.size(), UINT64_MAX);
@@ -46,10 +49,13 @@ AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self)
   }
 }
 
-void AgentCore::draw_fates() {
+void AgentCore::note_own_position() {
   own_p_[tick_] = own_.p_W;
   const std::uint64_t keep = history_ticks(scenario_, network_->config());
   own_p_.erase(own_p_.begin(), own_p_.lower_bound(tick_ - std::min(tick_, keep)));
+}
+
+void AgentCore::draw_fates() {
   for (; drawn_ <= tick_; ++drawn_) {
     const std::uint64_t m = drawn_;
     auto draw = [&](scenario::Stream st, guidance::AgentId from, Channel& c) {
@@ -151,7 +157,19 @@ PeerState AgentCore::initial_state() const {
 }
 
 void AgentCore::offer_state(const PeerState& s) {
-  if (network_) {
+  if (network_ && !linked() && s.id != self_ && s.tick > 0 && !s.final) {
+    // Real time: the gate applied the delay and the loss; the distance needs this agent's
+    // position at the sample's tick (the nearest one remembered).
+    auto own = own_p_.lower_bound(s.tick);
+    if (own == own_p_.end() && !own_p_.empty()) {
+      own = std::prev(own);
+    }
+    const double d = own != own_p_.end() ? (s.state.p_W - own->second).norm() : std::nan("");
+    if (network_->lost_by_range(scenario::Stream::kAgentState, s.id, self_, s.tick, d)) {
+      return;
+    }
+  }
+  if (linked()) {
     const int idx = guidance_.index_of(s.id);
     if (idx >= 0 && s.final) {
       final_tick_[static_cast<std::size_t>(idx)] = s.tick;  // no sample from there on
@@ -181,7 +199,7 @@ void AgentCore::offer_state(const PeerState& s) {
 
 void AgentCore::offer_tracks(std::uint64_t tick, const guidance::TrackSet& tracks,
                              std::int64_t publish_ns) {
-  if (network_) {
+  if (linked()) {
     if (!radar_ch_.used || tick > *radar_ch_.used) {
       held_frames_[tick][tracks.agent_id] = TimedTracks{tracks, publish_ns, tick};
     }
@@ -259,7 +277,7 @@ PeerState AgentCore::rejoin_self(const PeerState& answer) {
 template <class F>
 void AgentCore::for_each_live_input(const std::set<guidance::AgentId>& live_in, bool radar_live,
                                     F&& f) const {
-  if (network_) {
+  if (linked()) {
     for (guidance::AgentId id : effective(live_in)) {
       const auto [state, tracks] =
           linked_inputs(static_cast<std::size_t>(guidance_.index_of(id)), radar_live);
@@ -319,7 +337,7 @@ bool AgentCore::ready(const std::set<guidance::AgentId>& live, bool radar_live) 
 }
 
 StepResult AgentCore::step(const std::set<guidance::AgentId>& live_in, bool radar_live) {
-  if (network_) {
+  if (linked()) {
     return step_linked(live_in, radar_live);
   }
   const std::size_t n = ids_.size();
@@ -477,7 +495,7 @@ StepResult AgentCore::step_newest(const std::set<guidance::AgentId>& live, bool 
       last_known_[i].alive = true;
       pre.state_tick[i] = tick_;
     } else if (nw.state) {
-      last_known_[i].state = nw.state->state;
+      last_known_[i].state = network_ ? predicted(*nw.state, tick_) : nw.state->state;
       last_known_[i].arrived = nw.state->arrived;
       last_known_[i].alive = live.count(id) > 0;
       pre.state_publish_ns[i] = nw.state->publish_ns;
@@ -604,6 +622,9 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
   inbox_.erase(inbox_.begin(), inbox_.upper_bound(k));
   tick_ = k + 1;
   if (network_) {
+    note_own_position();
+  }
+  if (linked()) {
     draw_fates();
   }
   return r;

@@ -87,14 +87,37 @@ transport::Participant make_participant(const CommonOptions& o, const std::strin
   return transport::Participant(participant_options(o, role, id));
 }
 
-transport::GateConfig gate_config(const LoadedScenario& ls) {
+transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmulation link) {
   transport::GateConfig c;
+  c.link = std::move(link);
   c.scenario_hash = ls.hash;
   c.agents = ls.s.agents;
   for (const guidance::Obstacle& ob : ls.s.obstacles) {
     c.obstacles.push_back(ob.id);
   }
   return c;
+}
+
+transport::LinkEmulation realtime_link(const scenario::Scenario& s, guidance::AgentId receiver,
+                                       double speedup) {
+  if (!s.network.enabled) {
+    return {};
+  }
+  static_assert(static_cast<std::size_t>(transport::TopicId::kAgentState) ==
+                    static_cast<std::size_t>(scenario::Stream::kAgentState) &&
+                static_cast<std::size_t>(transport::TopicId::kRadarTrack) ==
+                    static_cast<std::size_t>(scenario::Stream::kRadarTrack) &&
+                static_cast<std::size_t>(transport::TopicId::kGroupDecision) ==
+                    static_cast<std::size_t>(scenario::Stream::kGroupDecision) &&
+                static_cast<std::size_t>(transport::TopicId::kEvent) ==
+                    static_cast<std::size_t>(scenario::Stream::kEvent));
+  auto model = std::make_shared<scenario::LinkModel>(s.network);
+  return {[model, receiver, speedup](transport::TopicId t, std::uint32_t sender,
+                                     std::uint64_t tick) -> std::optional<double> {
+    const scenario::Fate f =
+        model->fate_before_content(static_cast<scenario::Stream>(t), sender, receiver, tick);
+    return f.lost ? std::nullopt : std::optional<double>(f.delay_s / speedup);
+  }};
 }
 
 std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s) {
@@ -163,11 +186,11 @@ std::size_t drain_into(std::optional<transport::Reader<Msg>>& r,
 }  // namespace
 
 Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const std::string& who,
-             Topics topics)
+             Topics topics, transport::LinkEmulation link)
     : wake_(std::make_shared<transport::WakeSignal>()),
       states_(part.make_reader<msg::AgentState>(
           {.max_instances = ls.s.agents.size() + kUnknownInstanceHeadroom, .wake = wake_})),
-      gate_(gate_config(ls), reject_logger(who)),
+      gate_(gate_config(ls, std::move(link)), reject_logger(who)),
       watch_(agent_ids(ls.s)) {
   if (topics.tracks) {
     tracks_.emplace(part.make_reader<msg::RadarTrack>({.wake = wake_}));
@@ -181,13 +204,13 @@ Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const
   }
 }
 
-const Inbox::Pumped& Inbox::pump(std::uint64_t tick) {
+const Inbox::Pumped& Inbox::pump() {
   Pumped& p = pumped_;
   p.heard.clear();
   p.losses.clear();
   p.radar_changed = false;
   p.released.clear();
-  const transport::GateTime now{tick, seconds_since(t_start_)};
+  const transport::GateTime now{seconds_since(t_start_)};
   state_samples_.clear();
   states_.drain(state_samples_);
   for (const transport::Sample<msg::AgentState>& s : state_samples_) {

@@ -42,7 +42,7 @@ class RadarProcess {
     app::Clock::time_point last_sample = app::Clock::now();
     while (remaining() > 0) {
       const std::uint64_t gen = inbox_.generation();
-      const app::Inbox::Pumped& in = inbox_.pump(0);
+      const app::Inbox::Pumped& in = inbox_.pump();
       for (const membership::Loss& l : in.losses) {
         std::fprintf(stderr, "radar: agent %u lost (silent %.0f ms): no more tracks for it\n", l.id,
                      static_cast<double>(l.silence_ns) / 1e6);

@@ -265,7 +265,7 @@ class SupervisorProcess {
       return false;
     }
     const std::uint64_t gen = inbox_->generation();
-    const app::Inbox::Pumped& in = inbox_->pump(as_.next_tick());
+    const app::Inbox::Pumped& in = inbox_->pump();
     for (const msg::AgentState& m : in.released.agent_states) {
       journal_->add(m);
       log_state(m);

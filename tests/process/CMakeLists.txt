@@ -35,6 +35,11 @@ endfunction()
 skein_realtime_test(realtime_split_x1 paper_split 26 1 --set time.duration_s=45)
 skein_realtime_test(realtime_split_x5 paper_split 27 5 --set time.duration_s=50)
 skein_realtime_test(realtime_preserved_x5 paper_preserved 28 5 --set time.duration_s=50)
+# Real time over a degraded link (200 ms, 30 % loss, in the receive gates): no violation, the
+# decisions of skein sim over the same link, the delay in the state age (200 ms / x2 = 100 ms).
+skein_realtime_test(realtime_lossy_link paper_split 52 2 --set time.duration_s=45
+                    --link delay_s=0.2,loss=0.3,seed=5)
+set_tests_properties(process.realtime_lossy_link PROPERTIES ENVIRONMENT EXPECT_STATE_AGE_P50_MIN_MS=95)
 # The container entry point, run directly (there is no Docker engine on the test machines).
 add_test(NAME process.docker_roles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_roles.sh $<TARGET_FILE:skein>

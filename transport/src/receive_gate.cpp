@@ -60,9 +60,6 @@ std::vector<std::string> validate(const GateConfig& c) {
   if (!(c.position_bound_m > 0.0)) {  // +inf is allowed: no bound
     problems.push_back("position_bound_m must be > 0, got " + num(c.position_bound_m));
   }
-  for (std::string& p : c.link.problems()) {
-    problems.push_back(std::move(p));
-  }
   return problems;
 }
 
@@ -202,14 +199,18 @@ std::optional<Verdict> ReceiveGate::check_reals(TopicId s, const Msg& m, double 
 }
 
 template <class Msg>
-Verdict ReceiveGate::admit(TopicId s, std::uint32_t sender, std::uint64_t tick, const Msg& m,
-                           const GateTime& now, std::deque<Pending<Msg>>& queue) {
-  const LinkEmulation::Fate fate = config_.link.fate(s, sender, tick, now.time_s);
-  if (fate.lost) {
-    ++dropped_[static_cast<std::size_t>(s)];
-    return Verdict{Verdict::Kind::kDropped, RejectReason::kBadValue};
+Verdict ReceiveGate::admit(TopicId s, std::uint32_t sender, std::uint64_t tick, bool last,
+                           const Msg& m, const GateTime& now, std::deque<Pending<Msg>>& queue) {
+  double due = now.time_s;
+  if (config_.link.enabled() && tick > 0 && !last) {
+    const std::optional<double> delay = config_.link.draw(s, sender, tick);
+    if (!delay) {
+      ++dropped_[static_cast<std::size_t>(s)];
+      return Verdict{Verdict::Kind::kDropped, RejectReason::kBadValue};
+    }
+    due += *delay;
   }
-  queue.push_back(Pending<Msg>{m, fate});
+  queue.push_back(Pending<Msg>{m, due});
   ++accepted_[static_cast<std::size_t>(s)];
   return Verdict{};
 }
@@ -220,7 +221,7 @@ void ReceiveGate::release_queue(const GateTime& now, std::deque<Pending<Msg>>& q
   // Keep acceptance order among the due ones; the rest stay queued in their order.
   std::deque<Pending<Msg>> keep;
   for (Pending<Msg>& p : queue) {
-    if (config_.link.due(p.fate, now.tick, now.time_s)) {
+    if (now.time_s >= p.due_s) {
       out.push_back(std::move(p.msg));
       ++n;
     } else {
@@ -288,7 +289,7 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
     return *v;
   }
   agent_ticks_[key] = m.tick();
-  return admit(kTopic, m.agent_id(), m.tick(), m, now, agent_states_);
+  return admit(kTopic, m.agent_id(), m.tick(), m.last_sample(), m, now, agent_states_);
 }
 
 // ---- RadarTrack ---------------------------------------------------------------------------------
@@ -346,7 +347,7 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
   for (const msg::AgentTracksMsg& a : m.agents()) {
     radar_ticks_[std::make_pair(a.agent_id(), m.incarnation())] = m.tick();
   }
-  return admit(kTopic, 0, m.tick(), m, now, radar_tracks_);
+  return admit(kTopic, 0, m.tick(), false, m, now, radar_tracks_);
 }
 
 // ---- GroupDecision ------------------------------------------------------------------------------
@@ -408,7 +409,7 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now) {
     return *v;
   }
   group_ticks_[key] = m.tick();
-  return admit(kTopic, m.group_id(), m.tick(), m, now, group_decisions_);
+  return admit(kTopic, m.leader_id(), m.tick(), false, m, now, group_decisions_);
 }
 
 // ---- Event --------------------------------------------------------------------------------------
@@ -443,7 +444,7 @@ Verdict ReceiveGate::accept(const msg::Event& m, const GateTime& now) {
   if (m.side() < -1 || m.side() > 1) {
     return reject(kTopic, RejectReason::kEnumRange, from() + ": side " + std::to_string(m.side()));
   }
-  return admit(kTopic, 0, m.tick(), m, now, events_);
+  return admit(kTopic, 0, m.tick(), false, m, now, events_);
 }
 
 }  // namespace skein::transport

@@ -219,6 +219,53 @@ TEST(AgentCore, RealTimeStepUsesNewestDataAndReportsItsAge) {
   EXPECT_EQ(r.state_publish_ns[0], 1001);
 }
 
+// Real time with a link model: the receive gate applies delay and loss, the core takes what it
+// releases (as without a model), carries a late peer state to the current tick along its
+// velocity, and drops what range-dependent loss says is out of range.
+TEST(AgentCore, RealTimeWithALinkModelDeadReckonsLateStatesAndAppliesRangeLoss) {
+  const std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
+  auto fly = [&live](const std::vector<std::string>& sets) {
+    const scenario::Scenario s = load("paper_split", sets);
+    std::vector<AgentCore> peers;
+    for (guidance::AgentId id = 1; id <= 5; ++id) {
+      peers.emplace_back(s, id, Pace::kRealtime);
+    }
+    AgentCore me(s, 3, Pace::kRealtime);
+    std::vector<PeerState> first;
+    for (AgentCore& c : peers) {
+      first.push_back(c.initial_state());
+      first.back().publish_ns = 100 + c.self();
+    }
+    StepResult r;
+    for (int k = 0; k < 60; ++k) {
+      if (k == 0) {
+        for (const PeerState& p : first) {
+          me.offer_state(p);
+        }
+      } else if (k == 1) {
+        // Tick 1's samples (the gate lets tick 0 pass untouched): the range check applies.
+        for (PeerState p : first) {
+          p.tick = 1;
+          p.publish_ns = 200 + p.id;
+          me.offer_state(p);
+        }
+      }
+      r = me.step_newest(live);
+    }
+    return r;  // tick 59, on peer states of tick 0 or 1
+  };
+  const StepResult plain = fly({});
+  const StepResult linked = fly({"network.seed=1"});
+  const StepResult ranged = fly({"network.range_d0_m=1", "network.range_dmax_m=2"});
+  // Tick 1's samples were used (a core in real time with a model takes the gate's samples).
+  EXPECT_EQ(linked.state_publish_ns, (std::vector<std::int64_t>{201, 202, 0, 204, 205}));
+  EXPECT_EQ(linked.state_tick, plain.state_tick);
+  // Dead reckoning: the same stale states, another command (the leader is where it flew since).
+  EXPECT_NE(linked.output.command.V_c, plain.output.command.V_c);
+  // Every peer is more than 2 m away: tick 1's samples are lost by range, tick 0's are used.
+  EXPECT_EQ(ranged.state_publish_ns, (std::vector<std::int64_t>{101, 102, 0, 104, 105}));
+}
+
 // The radar lost: the barrier no longer needs tracks; the last ones are kept for
 // faults.radar_hold_s of simulated time, then there are none.
 TEST(AgentCore, RadarLostHoldsTheLastTracksThenNone) {

@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -99,7 +101,7 @@ struct Logged {
 
 TEST(ReceiveGate, GivenInRangeSamplesWhenAcceptedThenReleasedAtOnceInOrder) {
   ReceiveGate gate(config());
-  const GateTime now{10, 0.1};
+  const GateTime now{0.1};
   EXPECT_TRUE(gate.accept(state(1, 9), now).accepted());
   EXPECT_TRUE(gate.accept(state(2, 9), now).accepted());
   EXPECT_TRUE(gate.accept(radar(1, 9), now).accepted());
@@ -294,82 +296,80 @@ TEST(ReceiveGate, GivenBadConfigWhenConstructedThenThrows) {
   c.agents.clear();
   EXPECT_THROW(ReceiveGate{c}, std::invalid_argument);
   c = config();
-  c.link.loss_probability = 1.5;
-  EXPECT_THROW(ReceiveGate{c}, std::invalid_argument);
-  c = config();
   c.agents.push_back(c.agents.front());  // duplicate id
   EXPECT_FALSE(validate(c).empty());
 }
 
-TEST(ReceiveGateLink, GivenDelayInTicksWhenReleasedThenDueAtSampleTickPlusDelay) {
-  GateConfig c = config();
-  c.link.unit = LinkEmulation::Unit::kTicks;
-  c.link.delay = 2.0;
-  ReceiveGate gate(c);
-  // Arrival time does not matter in ticks: the state of tick 10 is due at receiver tick 12.
-  ASSERT_TRUE(gate.accept(state(1, 10), {11, 0.0}).accepted());
-  ASSERT_TRUE(gate.accept(state(2, 10), {10, 0.0}).accepted());
-  EXPECT_TRUE(gate.release({11, 0.0}).empty());
-  const Released r = gate.release({12, 0.0});
-  ASSERT_EQ(r.agent_states.size(), 2U);
-  EXPECT_EQ(r.agent_states[0].agent_id(), 1U);  // acceptance order kept
-  // Events pass through unless included.
-  ASSERT_TRUE(gate.accept(event(), {0, 0.0}).accepted());
-  EXPECT_EQ(gate.release({0, 0.0}).events.size(), 1U);
-}
-
-TEST(ReceiveGateLink, GivenDelayInSecondsWhenReleasedThenDueAtArrivalPlusDelay) {
-  GateConfig c = config();
-  c.link.unit = LinkEmulation::Unit::kSeconds;
-  c.link.delay = 0.05;
-  ReceiveGate gate(c);
-  ASSERT_TRUE(gate.accept(state(1, 1), {0, 1.00}).accepted());
-  EXPECT_TRUE(gate.release({0, 1.04}).empty());
-  EXPECT_EQ(gate.release({0, 1.05}).agent_states.size(), 1U);
-}
-
-TEST(ReceiveGateLink, GivenLossWhenSeededThenRepeatableAndAboutTheConfiguredRate) {
-  GateConfig c = config(1);
-  c.link.loss_probability = 0.3;
-  c.link.seed = 12345;
-  auto run = [&c](std::vector<std::uint64_t>& kept) {
-    ReceiveGate gate(c);
-    for (std::uint64_t k = 0; k < 2000; ++k) {
-      if (gate.accept(state(1, k), {k, 0.0}).accepted()) {
-        kept.push_back(k);
+// A link whose draw delays agent 1 by 0.05 s, loses agent 2's samples and every odd tick of the
+// radar's, and remembers what it was asked.
+struct FakeLink {
+  std::vector<std::tuple<TopicId, std::uint32_t, std::uint64_t>> asked;
+  LinkEmulation emulation() {
+    return {[this](TopicId t, std::uint32_t sender, std::uint64_t tick) -> std::optional<double> {
+      asked.emplace_back(t, sender, tick);
+      if (sender == 2 || (t == TopicId::kRadarTrack && tick % 2 == 1)) {
+        return std::nullopt;
       }
-    }
-    return gate.dropped(TopicId::kAgentState);
-  };
-  std::vector<std::uint64_t> a;
-  std::vector<std::uint64_t> b;
-  const std::uint64_t dropped = run(a);
-  run(b);
-  EXPECT_EQ(a, b);  // same seed, same losses
-  EXPECT_NEAR(static_cast<double>(dropped) / 2000.0, 0.3, 0.05);
-  c.link.seed = 54321;
-  std::vector<std::uint64_t> other;
-  run(other);
-  EXPECT_NE(a, other);
+      return sender == 1 ? 0.05 : 0.0;
+    }};
+  }
+};
+
+TEST(ReceiveGateLink, GivenADelayWhenReleasedThenDueItsDelayAfterArrival) {
+  FakeLink link;
+  GateConfig c = config();
+  c.link = link.emulation();
+  ReceiveGate gate(c);
+  ASSERT_TRUE(gate.accept(state(1, 1), {1.00}).accepted());
+  ASSERT_TRUE(gate.accept(state(3, 1), {1.01}).accepted());
+  EXPECT_EQ(gate.release({1.04}).agent_states.size(), 1U);  // agent 3's, undelayed
+  EXPECT_EQ(gate.pending(), 1U);
+  const Released r = gate.release({1.05});
+  ASSERT_EQ(r.agent_states.size(), 1U);
+  EXPECT_EQ(r.agent_states[0].agent_id(), 1U);
 }
 
-TEST(ReceiveGateLink, GivenJitterWhenReleasedThenEachSampleWithinDelayPlusJitter) {
-  GateConfig c = config(1);
-  c.link.delay = 1.0;
-  c.link.jitter = 3.0;
+TEST(ReceiveGateLink, GivenALossWhenAcceptedThenDroppedCountedAndNeverReleased) {
+  FakeLink link;
+  GateConfig c = config();
+  c.link = link.emulation();
   ReceiveGate gate(c);
-  for (std::uint64_t k = 0; k < 50; ++k) {
-    ASSERT_TRUE(gate.accept(state(1, k), {k, 0.0}).accepted());
-  }
-  std::size_t released = 0;
-  for (std::uint64_t now = 0; now <= 60; ++now) {
-    for (const msg::AgentState& s : gate.release({now, 0.0}).agent_states) {
-      EXPECT_GE(now, s.tick() + 1);
-      EXPECT_LE(now, s.tick() + 4);
-      ++released;
-    }
-  }
-  EXPECT_EQ(released, 50U);
+  EXPECT_EQ(gate.accept(state(2, 5), {}).kind, Verdict::Kind::kDropped);
+  EXPECT_EQ(gate.accept(radar(1, 5), {}).kind, Verdict::Kind::kDropped);
+  EXPECT_TRUE(gate.accept(radar(1, 6), {}).accepted());
+  EXPECT_EQ(gate.dropped(TopicId::kAgentState), 1U);
+  EXPECT_EQ(gate.dropped(TopicId::kRadarTrack), 1U);
+  EXPECT_EQ(gate.rejected_total(), 0U);
+  const Released r = gate.release({100.0});
+  EXPECT_TRUE(r.agent_states.empty());
+  EXPECT_EQ(r.radar_tracks.size(), 1U);
+}
+
+TEST(ReceiveGateLink, GivenTheStartOrALastSampleWhenAcceptedThenTheLinkIsNotAsked) {
+  FakeLink link;
+  GateConfig c = config();
+  c.link = link.emulation();
+  ReceiveGate gate(c);
+  EXPECT_TRUE(gate.accept(state(2, 0), {}).accepted());  // tick 0: the start's handshake
+  msg::AgentState last = state(2, 7);
+  last.last_sample(true);
+  EXPECT_TRUE(gate.accept(last, {}).accepted());  // the end of the run
+  EXPECT_TRUE(link.asked.empty());
+  EXPECT_EQ(gate.release({}).agent_states.size(), 2U);
+}
+
+TEST(ReceiveGateLink, GivenEachTopicWhenAcceptedThenTheDrawNamesTopicSenderAndTick) {
+  FakeLink link;
+  GateConfig c = config();
+  c.link = link.emulation();
+  ReceiveGate gate(c);
+  gate.accept(state(3, 4), {});
+  gate.accept(radar(1, 4), {});
+  gate.accept(decision(2, 4), {});  // sender: its leader (1), not the group id
+  using A = std::tuple<TopicId, std::uint32_t, std::uint64_t>;
+  EXPECT_EQ(link.asked,
+            (std::vector<A>{A{TopicId::kAgentState, 3, 4}, A{TopicId::kRadarTrack, 0, 4},
+                            A{TopicId::kGroupDecision, 1, 4}}));
 }
 
 // Every real-number field the wire list names is checked: a NaN in any of them is rejected as

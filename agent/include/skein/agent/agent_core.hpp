@@ -36,10 +36,15 @@ struct StepResult {
   std::int64_t track_publish_ns = 0;
 };
 
+// How the core is stepped: step() (lockstep, the barrier) or step_newest() (real time). With a
+// link model the two emulate it differently: lockstep in ticks, here; real time in seconds, in
+// the receive gate (app::realtime_link), with range-dependent loss here.
+enum class Pace : std::uint8_t { kLockstep, kRealtime };
+
 class AgentCore {
  public:
   // Throws std::invalid_argument when self is not an agent of the scenario.
-  AgentCore(const scenario::Scenario& s, guidance::AgentId self);
+  AgentCore(const scenario::Scenario& s, guidance::AgentId self, Pace pace = Pace::kLockstep);
 
   guidance::AgentId self() const { return self_; }
   std::uint64_t tick() const { return tick_; }
@@ -83,7 +88,8 @@ class AgentCore {
 
   // Real time: computes the current tick from the newest state of every agent and the newest
   // tracks received so far (of this tick or earlier; later ones wait for their tick), its own
-  // state being exact. An agent never heard from keeps its initial state. Never blocks.
+  // state being exact. An agent never heard from keeps its initial state. With a link model a
+  // peer's state is carried to this tick by dead reckoning, as in lockstep. Never blocks.
   StepResult step_newest(const std::set<guidance::AgentId>& live, bool radar_live = true);
 
   // Rejoining (lockstep only). A lost agent that comes back (frozen longer than the lease, then
@@ -132,6 +138,11 @@ class AgentCore {
     std::map<std::uint64_t, std::uint64_t> in_flight;  // sample tick → tick it is usable from
     std::optional<std::uint64_t> used;                 // the newest sample tick used
   };
+  // Lockstep with a link model: the model is emulated here, in ticks.
+  bool linked() const { return network_ && pace_ == Pace::kLockstep; }
+  // Remembers this agent's position at tick_ (range-dependent loss), for as long as a sample
+  // can be late.
+  void note_own_position();
   // Draws the fates of every sender's samples up to tick_ (called whenever tick_ moves on).
   void draw_fates();
   // The newest sample of a channel usable at tick_, newer than the one used; nullopt: none.
@@ -170,6 +181,7 @@ class AgentCore {
                      const std::vector<guidance::TrackSet>& tracks);
 
   scenario::Scenario scenario_;
+  Pace pace_;
   guidance::SwarmGuidance guidance_;
   guidance::AgentId self_;
   std::size_t self_index_;
@@ -192,9 +204,9 @@ class AgentCore {
   std::vector<guidance::VehicleCommand> last_command_of_;  // and the command in that sample
   bool partial_table_ = false;
   std::optional<std::uint64_t> radar_lost_tick_;  // first tick stepped with the radar lost
-  // Lockstep with a link model (network_ set): the senders' channels (scenario order; self's
-  // unused), the radar's, every sample held until it is used or superseded, and this agent's
-  // positions by tick (range-dependent loss).
+  // With a link model (network_ set), lockstep: the senders' channels (scenario order; self's
+  // unused), the radar's, every sample held until it is used or superseded; both paces: this
+  // agent's positions by tick (range-dependent loss).
   std::optional<scenario::LinkModel> network_;
   std::uint64_t drawn_ = 0;  // fates are drawn for sample ticks < drawn_
   std::vector<Channel> state_ch_;

@@ -18,6 +18,7 @@
 #include "skein/app/options.hpp"
 #include "skein/membership/peer_state.hpp"
 #include "skein/membership/peer_watch.hpp"
+#include "skein/scenario/network.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/transport/participant.hpp"
 #include "skein/transport/receive_gate.hpp"
@@ -46,7 +47,13 @@ transport::Participant make_participant(const CommonOptions& o, const LoadedScen
                                         const std::string& role, std::uint32_t id);
 transport::Participant make_participant(const CommonOptions& o, const std::string& role,
                                         std::uint32_t id);
-transport::GateConfig gate_config(const LoadedScenario& ls);
+transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmulation link = {});
+// The real-time link emulation of a receiver: the scenario's link model (its network: section)
+// on the receive path; off without one. Its delays are simulated seconds, so at `speedup` x they
+// are x times shorter on the wall clock: the flight sees the delay every engine sees. Range-
+// dependent loss needs the receiver's position: AgentCore applies it.
+transport::LinkEmulation realtime_link(const scenario::Scenario& s, guidance::AgentId receiver,
+                                       double speedup);
 std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s);
 
 // Keyed readers keep this many instances beyond the swarm, so that samples with unknown agent
@@ -130,7 +137,7 @@ class Inbox {
     bool events = false;     // skein/event
   };
   Inbox(const transport::Participant& part, const LoadedScenario& ls, const std::string& who,
-        Topics topics);
+        Topics topics, transport::LinkEmulation link = {});
 
   // What one pump() brought.
   struct Pumped {
@@ -143,9 +150,9 @@ class Inbox {
     // frame again while it waits: that is no sign of the swarm's progress).
     std::size_t received = 0;
   };
-  // Drains every reader through the gate at the receiver's tick; feeds the PeerWatch with the
-  // accepted states and the readers' liveliness events. The result is valid until the next call.
-  const Pumped& pump(std::uint64_t tick);
+  // Drains every reader through the gate; feeds the PeerWatch with the accepted states and the
+  // readers' liveliness events. The result is valid until the next call.
+  const Pumped& pump();
 
   // Sleeps until `samples` samples or any status event came since generation seen (remember
   // generation() before pump()), or timeout.

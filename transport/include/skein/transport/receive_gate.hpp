@@ -11,7 +11,8 @@
 // position within a bound, ...), the tick not going backwards per (agent, incarnation) (per
 // group for GroupDecision), enum bytes and sequence bounds.
 //
-// Link emulation (link_emulation.hpp) sits between accept and release; off by default.
+// Link emulation (link_emulation.hpp, real time) sits between accept and release; off by
+// default.
 //
 // Pure: no DDS, no clocks (the caller passes now), no logging (the callback does). Not
 // thread-safe: call it from the application's loop thread only.
@@ -72,8 +73,7 @@ struct Verdict {
 
 // The receiver's notion of now.
 struct GateTime {
-  std::uint64_t tick = 0;  // the receiver's current lockstep tick
-  double time_s = 0.0;     // the receiver's clock [s] (e.g. steady clock since start)
+  double time_s = 0.0;  // the receiver's clock [s] (e.g. steady clock since start)
 };
 
 struct GateConfig {
@@ -82,7 +82,7 @@ struct GateConfig {
   std::vector<guidance::ObstacleId> obstacles;  // the scenario's obstacle ids; empty: unchecked
   double position_bound_m = 1.0e6;              // |x|, |y|, |z| (and goals) must not exceed [m]
   std::size_t log_first = 5;  // rejects reported per reason, the rest only counted
-  LinkEmulation link;         // off by default
+  LinkEmulation link;         // real time; off by default
 };
 
 // Problems with a config (empty when it is usable).
@@ -149,7 +149,7 @@ class ReceiveGate {
   template <class Msg>
   struct Pending {
     Msg msg;
-    LinkEmulation::Fate fate;
+    double due_s = 0.0;  // released at GateTime::time_s >= due_s
   };
 
   Verdict reject(TopicId s, RejectReason r, const std::string& message);
@@ -157,9 +157,9 @@ class ReceiveGate {
   // the top speed allowed (kSpeed fields). who() names the sample: built only for a rejection.
   template <class Msg, class Who>
   std::optional<Verdict> check_reals(TopicId s, const Msg& m, double v_top, const Who& who);
-  // Applies the link emulation; queues the sample or drops it.
+  // Applies the link emulation (not to tick 0 or a last sample); queues the sample or drops it.
   template <class Msg>
-  Verdict admit(TopicId s, std::uint32_t sender, std::uint64_t tick, const Msg& m,
+  Verdict admit(TopicId s, std::uint32_t sender, std::uint64_t tick, bool last, const Msg& m,
                 const GateTime& now, std::deque<Pending<Msg>>& queue);
   template <class Msg>
   void release_queue(const GateTime& now, std::deque<Pending<Msg>>& queue, std::vector<Msg>& out,
