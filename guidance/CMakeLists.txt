@@ -7,7 +7,8 @@ add_library(skein_guidance
   src/dg_law.cpp
   src/formation.cpp
   src/sensing.cpp
-  src/swarm_guidance.cpp)
+  src/swarm_guidance.cpp
+  src/group_adoption.cpp)
 add_library(skein::guidance ALIAS skein_guidance)
 target_include_directories(skein_guidance PUBLIC include)
 target_link_libraries(skein_guidance PUBLIC Eigen3::Eigen PRIVATE skein_warnings)

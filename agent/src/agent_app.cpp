@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <set>
@@ -101,6 +102,15 @@ class AgentProcess {
     const app::Inbox::Pumped& in = inbox_.pump();
     for (const auto& [id, tick] : in.heard) {
       rejoin_.on_sample(id, tick, inbox_.watch().lost(id));
+      if (realtime() && id != o_.id && inbox_.watch().lost(id)) {
+        // A false loss (starved, or behind a lossy link): heard again, admitted again.
+        inbox_.watch().revive(id);
+        core_.readmit(id);
+        std::fprintf(stderr,
+                     "%s: agent %u heard again at tick %llu (its tick %llu): admitted again\n",
+                     who_.c_str(), id, static_cast<unsigned long long>(core_.tick()),
+                     static_cast<unsigned long long>(tick));
+      }
     }
     for (const msg::AgentState& m : in.released.agent_states) {
       const PeerState p = transport::from_msg(m);
@@ -123,7 +133,18 @@ class AgentProcess {
       const transport::GroupDecisionValues v = transport::from_msg(m);
       // An agent that rejoined knows only its own group: it cannot check the others'; one that
       // is rejoining never computed the ticks those decisions are about.
-      if (v.group.leader != o_.id && !core_.partial_table() && !rejoin_.rejoining()) {
+      if (v.group.leader == o_.id || core_.partial_table() || rejoin_.rejoining()) {
+        continue;
+      }
+      if (!realtime()) {
+        pending_decisions_.push_back(v);
+        continue;
+      }
+      // Real time: the leader is the authority on its group (AgentCore::offer_decision); only a
+      // member's copy has to agree with it.
+      core_.offer_decision(v.tick, v.group);
+      if (std::find(v.group.members.begin(), v.group.members.end(), o_.id) !=
+          v.group.members.end()) {
         pending_decisions_.push_back(v);
       }
     }
@@ -231,7 +252,18 @@ class AgentProcess {
                       membership::group_event_index(i, o_.id, core_.partial_table()));
       }
     }
-    for (const guidance::Group* g : check_.record(k, core_.groups(), o_.id)) {
+    std::vector<const guidance::Group*> decided = check_.record(k, core_.groups(), o_.id);
+    if (realtime() && k % republish_ticks_ == 0) {
+      // Real time: a leader repeats its groups' decisions, so that a member that missed one
+      // (a lossy link) or was wrongly declared lost learns it (docs/network.md).
+      decided.clear();
+      for (const guidance::Group& g : core_.groups().groups) {
+        if (g.leader == o_.id) {
+          decided.push_back(&g);
+        }
+      }
+    }
+    for (const guidance::Group* g : decided) {
       transport::GroupDecisionValues v;
       v.tick = k;
       v.t = static_cast<double>(k) * ls_.s.dt;
@@ -399,7 +431,15 @@ class AgentProcess {
       sleep_until_realtime(boundary);
       pump();
       const std::int64_t now = app::realtime_ns();
+      const std::uint64_t left = core_.consistency().left;
       const StepResult r = core_.step_newest(live(), inbox_.radar_live());
+      if (core_.consistency().left > left) {
+        std::fprintf(stderr,
+                     "%s: its leader no longer counts it (it was declared lost): flying on as "
+                     "group %u of its own from tick %llu\n",
+                     who_.c_str(), AgentCore::kReadmittedGroupBase + o_.id,
+                     static_cast<unsigned long long>(k));
+      }
       membership::TickTiming timing = timing_of(r, now, k);
       timing.lateness_us = (now - boundary) / 1000;
       timing.deadline_missed = static_cast<double>(now - boundary) >= period_ns;
@@ -429,6 +469,9 @@ class AgentProcess {
   membership::DecisionCheck check_;
   std::vector<transport::GroupDecisionValues> pending_decisions_;
   std::int64_t latest_tick0_ns_ = 0;
+  // Real time: how often a leader repeats its groups' decisions (1 s of simulated time).
+  const std::uint64_t republish_ticks_ =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / ls_.s.dt)));
 };
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "skein/membership/decision_check.hpp"
+
 namespace skein::agent {
 
 namespace {
@@ -520,6 +522,70 @@ StepResult AgentCore::step_newest(const std::set<guidance::AgentId>& live, bool 
   return r;
 }
 
+void AgentCore::offer_decision(std::uint64_t tick, const guidance::Group& theirs) {
+  decisions_.emplace_back(tick, theirs);
+}
+
+void AgentCore::readmit(guidance::AgentId id) {
+  if (guidance_.index_of(id) >= 0 && id != self_) {
+    readmit_.push_back(id);
+  }
+}
+
+namespace {
+
+const guidance::Group* group_of(const guidance::GroupTable& t, guidance::AgentId id) {
+  for (const guidance::Group& g : t.groups) {
+    if (std::find(g.members.begin(), g.members.end(), id) != g.members.end()) {
+      return &g;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
+  if (decisions_.empty() && readmit_.empty()) {
+    return;
+  }
+  const double t = static_cast<double>(tick_) * scenario_.dt;
+  // The ids of readmitted groups are reserved: they do not move next_id, which numbers the
+  // groups a split creates (an adopted split group does).
+  guidance::GroupId next_id = table_.next_id;
+  for (const auto& [k, theirs] : decisions_) {
+    const guidance::Group* mine = group_of(table_, self_);
+    const bool member =
+        std::find(theirs.members.begin(), theirs.members.end(), self_) != theirs.members.end();
+    if (k < own_changed_tick_ || theirs.leader == self_) {
+      continue;  // older than this agent's own latest change of its group, or its own
+    }
+    if (member && (mine == nullptr || membership::key_of(*mine) != membership::key_of(theirs))) {
+      table_ = guidance_.adopt(table_, theirs, self_, t);
+      ++consistency_.adopted;
+    } else if (!member && mine != nullptr && mine->id == theirs.id &&
+               mine->leader == theirs.leader) {
+      table_ = guidance_.rejoin(guidance_.leave(table_, self_), self_, kReadmittedGroupBase + self_,
+                                t, &events);
+      ++consistency_.left;
+    }
+  }
+  decisions_.clear();
+  for (guidance::AgentId id : readmit_) {
+    if (group_of(table_, id) == nullptr) {
+      table_ = guidance_.rejoin(table_, id, kReadmittedGroupBase + id, t, &events);
+      ++consistency_.readmitted;
+    }
+  }
+  readmit_.clear();
+  for (const guidance::Group& g : table_.groups) {
+    if (g.id < kReadmittedGroupBase) {
+      next_id = std::max(next_id, g.id + 1);
+    }
+  }
+  table_.next_id = next_id;
+}
+
 StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents,
                               const std::vector<guidance::TrackSet>& tracks) {
   StepResult r;
@@ -539,7 +605,15 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
     }
     it = rejoins_.erase(it);
   }
+  reconcile(r.events);
+  const guidance::Group* before = group_of(table_, self_);
+  const std::optional<membership::DecisionKey> key_before =
+      before != nullptr ? std::optional(membership::key_of(*before)) : std::nullopt;
   table_ = guidance_.update_groups(table_, in, &r.events);
+  const guidance::Group* after = group_of(table_, self_);
+  if ((after != nullptr ? std::optional(membership::key_of(*after)) : std::nullopt) != key_before) {
+    own_changed_tick_ = k;
+  }
   const guidance::Group* mine = nullptr;
   for (const guidance::Group& g : table_.groups) {
     if (std::find(g.members.begin(), g.members.end(), self_) != g.members.end()) {

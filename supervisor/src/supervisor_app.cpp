@@ -278,11 +278,17 @@ class SupervisorProcess {
       rejects_.note("radar", transport::from_msg(in.released.radar_tracks.back()).gate_rejects);
     }
     for (const msg::GroupDecision& m : in.released.group_decisions) {
+      // Real-time leaders repeat their decisions (docs/network.md): only a change counts.
+      const transport::GroupDecisionValues v = transport::from_msg(m);
+      const membership::DecisionKey key = membership::key_of(v.group);
+      const auto [last, added] = last_decision_.try_emplace(v.group.id, key);
+      if (!added && last->second == key) {
+        continue;
+      }
+      last->second = key;
       timing_.count_group_decision();
       if (!o_.quiet) {
-        const transport::GroupDecisionValues v = transport::from_msg(m);
-        std::printf("DECISION t=%.2f %s\n", v.t,
-                    membership::describe(membership::key_of(v.group)).c_str());
+        std::printf("DECISION t=%.2f %s\n", v.t, membership::describe(key).c_str());
       }
     }
     for (const msg::Event& m : in.released.events) {
@@ -415,6 +421,7 @@ class SupervisorProcess {
   app::Clock::time_point last_status_{};
   app::Clock::time_point last_sample_{};
   std::size_t events_seen_ = 0;
+  std::map<guidance::GroupId, membership::DecisionKey> last_decision_;  // per group, the last
   std::string why_unfinished_;  // why the loop ended before the record did
 };
 

@@ -40,6 +40,14 @@ skein_realtime_test(realtime_preserved_x5 paper_preserved 28 5 --set time.durati
 skein_realtime_test(realtime_lossy_link paper_split 52 2 --set time.duration_s=45
                     --link delay_s=0.2,loss=0.3,seed=5)
 set_tests_properties(process.realtime_lossy_link PROPERTIES ENVIRONMENT EXPECT_STATE_AGE_P50_MIN_MS=95)
+# Real time, 30 % loss and 200 ms delay, an agent stopped longer than the lease: declared lost,
+# heard again, admitted again as a group of its own; no violation.
+add_test(NAME process.realtime_false_loss_heals
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/realtime_false_loss.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 53 2 stop:2@15s+1.5s 2 --set time.duration_s=45
+                 --link delay_s=0.2,loss=0.3,seed=5)
+set_tests_properties(process.realtime_false_loss_heals PROPERTIES LABELS "process" TIMEOUT 300
+                     RUN_SERIAL TRUE)
 # The container entry point, run directly (there is no Docker engine on the test machines).
 add_test(NAME process.docker_roles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_roles.sh $<TARGET_FILE:skein>

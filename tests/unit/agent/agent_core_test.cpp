@@ -266,6 +266,86 @@ TEST(AgentCore, RealTimeWithALinkModelDeadReckonsLateStatesAndAppliesRangeLoss) 
   EXPECT_EQ(ranged.state_publish_ns, (std::vector<std::int64_t>{101, 102, 0, 104, 105}));
 }
 
+// Real-time consistency: the leader is the authority on its group. A member adopts the
+// leader's decision, leaves (as a group of its own) when the leader no longer counts it, and a
+// peer declared lost is admitted again when heard again; none of it moves next_id.
+const guidance::Group* group_with(const AgentCore& c, guidance::AgentId id) {
+  for (const guidance::Group& g : c.groups().groups) {
+    if (std::find(g.members.begin(), g.members.end(), id) != g.members.end()) {
+      return &g;
+    }
+  }
+  return nullptr;
+}
+
+TEST(AgentCore, RealTimeMemberAdoptsItsLeadersDecisionUnlessItsOwnIsNewer) {
+  const scenario::Scenario s = load("paper_split");
+  const std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
+  AgentCore me(s, 3, Pace::kRealtime);
+  me.step_newest(live);
+  guidance::Group theirs = *group_with(me, 3);
+  theirs.mode = guidance::GroupMode::kAvoid;
+  theirs.side = guidance::Side::kLeft;
+  theirs.commanding = 4;
+  theirs.obstacle = 1;
+  me.offer_decision(0, theirs);
+  me.step_newest(live);
+  ASSERT_NE(group_with(me, 3), nullptr);
+  EXPECT_EQ(group_with(me, 3)->side, guidance::Side::kLeft);
+  EXPECT_EQ(group_with(me, 3)->commanding, 4U);
+  EXPECT_EQ(me.consistency().adopted, 1U);
+  const guidance::GroupId next_id = me.groups().next_id;
+  // Its own group then changes (agent 5 lost in its view, at tick 2): a decision of tick 1 is
+  // older than that change and is not adopted; one of tick 2 is.
+  std::set<guidance::AgentId> without5{1, 2, 3, 4};
+  me.step_newest(without5);
+  ASSERT_EQ(group_with(me, 3)->members, (std::vector<guidance::AgentId>{1, 2, 3, 4}));
+  me.offer_decision(1, theirs);
+  me.step_newest(without5);
+  EXPECT_EQ(group_with(me, 3)->members, (std::vector<guidance::AgentId>{1, 2, 3, 4}));
+  EXPECT_EQ(me.consistency().adopted, 1U);
+  me.offer_decision(2, theirs);
+  me.step_newest(live);
+  EXPECT_EQ(group_with(me, 3)->members, (std::vector<guidance::AgentId>{1, 2, 3, 4, 5}));
+  EXPECT_EQ(me.consistency().adopted, 2U);
+  EXPECT_EQ(me.groups().next_id, next_id);
+}
+
+TEST(AgentCore, RealTimeMemberDroppedByItsLeaderLeavesAndAPeerHeardAgainIsReadmitted) {
+  const scenario::Scenario s = load("paper_split");
+  const std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
+  AgentCore two(s, 2, Pace::kRealtime);
+  AgentCore one(s, 1, Pace::kRealtime);
+  two.step_newest(live);
+  one.step_newest(live);
+  // Agent 1 (the leader) declares 2 lost: its group goes on without it.
+  const std::set<guidance::AgentId> without2{1, 3, 4, 5};
+  one.step_newest(without2);
+  const guidance::Group reformed = *group_with(one, 1);
+  ASSERT_EQ(reformed.members, (std::vector<guidance::AgentId>{1, 3, 4, 5}));
+  const guidance::GroupId next_id = one.groups().next_id;
+  // Agent 2 hears that decision: its leader no longer counts it, so it leaves.
+  two.offer_decision(1, reformed);
+  const StepResult r = two.step_newest(live);
+  const guidance::Group* own = group_with(two, 2);
+  ASSERT_NE(own, nullptr);
+  EXPECT_EQ(own->id, AgentCore::kReadmittedGroupBase + 2);
+  EXPECT_EQ(own->members, (std::vector<guidance::AgentId>{2}));
+  EXPECT_EQ(group_with(two, 1)->members, reformed.members);
+  EXPECT_EQ(two.consistency().left, 1U);
+  EXPECT_TRUE(std::any_of(r.events.begin(), r.events.end(), [](const guidance::GuidanceEvent& e) {
+    return e.type == guidance::EventType::kRejoined;
+  }));
+  // Agent 1 hears 2 again: admitted again, as the same group of its own.
+  one.readmit(2);
+  one.step_newest(live);
+  ASSERT_NE(group_with(one, 2), nullptr);
+  EXPECT_EQ(group_with(one, 2)->id, AgentCore::kReadmittedGroupBase + 2);
+  EXPECT_EQ(one.consistency().readmitted, 1U);
+  EXPECT_EQ(one.groups().next_id, next_id);
+  EXPECT_EQ(two.groups().next_id, next_id);
+}
+
 // The radar lost: the barrier no longer needs tracks; the last ones are kept for
 // faults.radar_hold_s of simulated time, then there are none.
 TEST(AgentCore, RadarLostHoldsTheLastTracksThenNone) {

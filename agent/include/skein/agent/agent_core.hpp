@@ -92,10 +92,28 @@ class AgentCore {
   // peer's state is carried to this tick by dead reckoning, as in lockstep. Never blocks.
   StepResult step_newest(const std::set<guidance::AgentId>& live, bool radar_live = true);
 
-  // Rejoining (lockstep only). A lost agent that comes back (frozen longer than the lease, then
-  // resumed) asks to rejoin (PeerState::rejoin_request); the app hands the request over here.
-  // The coordinator — the live agent with the smallest id that never rejoined (an agent that
-  // rejoined knows only its own group) — answers in its next sample: the
+  // Real-time consistency (docs/network.md). Each agent computes the group update on its own,
+  // newest view; the leader of a group is the authority on it. offer_decision() hands over a
+  // decision a leader published for tick `tick`; at its next step this agent adopts it when it
+  // is a member and its own copy differs, unless its copy changed after that tick (a newer
+  // decision of its own the leader cannot have seen yet). A decision of its own group's leader
+  // that no longer counts it makes it leave, as a group of its own (kReadmittedGroupBase + id).
+  static constexpr guidance::GroupId kReadmittedGroupBase = 1U << 16U;
+  void offer_decision(std::uint64_t tick, const guidance::Group& theirs);
+  // Real time: a peer this agent declared lost is heard again: at the next step it is admitted
+  // again, as a group of its own (kReadmittedGroupBase + id) unless it is in one already.
+  void readmit(guidance::AgentId id);
+  struct Consistency {
+    std::uint64_t adopted = 0;     // decisions adopted
+    std::uint64_t left = 0;        // times this agent left a group whose leader dropped it
+    std::uint64_t readmitted = 0;  // peers admitted again
+  };
+  const Consistency& consistency() const { return consistency_; }
+
+  // Rejoining (lockstep only).  // Rejoining (lockstep only). A lost agent that comes back (frozen
+  // longer than the lease, then resumed) asks to rejoin (PeerState::rejoin_request); the app hands
+  // the request over here. The coordinator — the live agent with the smallest id that never
+  // rejoined (an agent that rejoined knows only its own group) — answers in its next sample: the
   // agent is live again from kRejoinLeadTicks after that sample, as a group of its own. Every
   // agent reads that sample at the same tick, reserves the group id then, and applies the rejoin
   // (guidance rejoin, an agent_rejoined event) at the announced tick, so all tables stay equal.
@@ -176,6 +194,8 @@ class AgentCore {
   bool track_held() const;
   // Remembers the tick at which the radar was first seen lost (cleared when it is live).
   void note_radar(bool radar_live);
+  // Real time: applies the decisions and readmissions offered since the last step.
+  void reconcile(std::vector<guidance::GuidanceEvent>& events);
   // The guidance step of tick tick_ on the given inputs (both modes); advances tick_.
   StepResult compute(const std::vector<guidance::AgentSnapshot>& agents,
                      const std::vector<guidance::TrackSet>& tracks);
@@ -204,6 +224,12 @@ class AgentCore {
   std::vector<guidance::VehicleCommand> last_command_of_;  // and the command in that sample
   bool partial_table_ = false;
   std::optional<std::uint64_t> radar_lost_tick_;  // first tick stepped with the radar lost
+  // Real-time consistency: decisions offered (tick, group), peers to admit again, and the tick
+  // at which this agent's own group last changed in its own computation.
+  std::vector<std::pair<std::uint64_t, guidance::Group>> decisions_;
+  std::vector<guidance::AgentId> readmit_;
+  std::uint64_t own_changed_tick_ = 0;
+  Consistency consistency_;
   // With a link model (network_ set), lockstep: the senders' channels (scenario order; self's
   // unused), the radar's, every sample held until it is used or superseded; both paces: this
   // agent's positions by tick (range-dependent loss).

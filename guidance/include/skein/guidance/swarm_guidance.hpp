@@ -93,6 +93,17 @@ class SwarmGuidance {
   GroupTable rejoin(const GroupTable& prev, AgentId agent, GroupId id, double t,
                     std::vector<GuidanceEvent>* events) const;
 
+  // Real time (docs/network.md, consistency): `self` adopts `theirs`, a group as its leader
+  // published it (a GroupDecision's fields), into prev. It replaces the copy of that group; its
+  // members leave every other group (one left empty goes, one that lost its leader is led by
+  // the member nearest the old leader's slot, with a new epoch). The fields a decision does not
+  // carry come from the copy of the same group if there is one (else: the mode since t, the
+  // limits recomputed). Unchanged when self is not a member of theirs.
+  GroupTable adopt(const GroupTable& prev, const Group& theirs, AgentId self, double t) const;
+  // Real time: `agent` leaves its group (its leader no longer counts it), as above for a group
+  // that loses a member; then rejoin() makes it a group of its own.
+  GroupTable leave(const GroupTable& prev, AgentId agent) const;
+
   // The group command of one group of the (updated) table.
   GroupCommand group_command(const Group& g, const StepInput& in) const;
 
@@ -116,6 +127,8 @@ class SwarmGuidance {
   void update_group(Group g, const StepInput& in, GroupTable& out,
                     std::vector<GuidanceEvent>* events) const;
   bool drop_lost_members(Group& g, const StepInput& in, std::vector<GuidanceEvent>* events) const;
+  // Removes `gone` from every group of t but `except` (adopt, leave).
+  void remove_members(GroupTable& t, const std::vector<AgentId>& gone, GroupId except) const;
   void continue_avoidance(Group& g, const Knowledge& k, const StepInput& in,
                           std::vector<GuidanceEvent>* events) const;
   ObstacleId conflict_obstacle(const Group& g, const Knowledge& k, const StepInput& in) const;
