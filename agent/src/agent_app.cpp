@@ -99,7 +99,7 @@ class AgentProcess {
   // Hands everything received so far through the receive path to the core; tracks the latest
   // tick-0 publish time (the real-time epoch).
   void pump() {
-    const app::Inbox::Pumped& in = inbox_.pump();
+    const app::Inbox::Pumped& in = inbox_.pump(late_);
     for (const auto& [id, tick] : in.heard) {
       rejoin_.on_sample(id, tick, inbox_.watch().lost(id));
       if (realtime() && id != o_.id && inbox_.watch().lost(id)) {
@@ -279,6 +279,14 @@ class AgentProcess {
   }
 
   int finish() {
+    const membership::PeerWatch& w = inbox_.watch();
+    if (w.suspected() > 0) {
+      std::fprintf(stderr,
+                   "%s: %llu lease expiries while a peer or this agent was late were suspected, "
+                   "not declared; %llu of them were heard again in time\n",
+                   who_.c_str(), static_cast<unsigned long long>(w.suspected()),
+                   static_cast<unsigned long long>(w.cleared()));
+    }
     // Linger until every reader has acknowledged the final samples (bounded).
     state_w_.writer().wait_for_acknowledgments(std::chrono::seconds(5));
     event_w_.wait_for_acknowledgments(std::chrono::seconds(5));
@@ -443,6 +451,7 @@ class AgentProcess {
       membership::TickTiming timing = timing_of(r, now, k);
       timing.lateness_us = (now - boundary) / 1000;
       timing.deadline_missed = static_cast<double>(now - boundary) >= period_ns;
+      late_ = timing.deadline_missed;
       if (!publish(k, r, timing)) {
         return app::kExitInternal;
       }
@@ -469,6 +478,7 @@ class AgentProcess {
   membership::DecisionCheck check_;
   std::vector<transport::GroupDecisionValues> pending_decisions_;
   std::int64_t latest_tick0_ns_ = 0;
+  bool late_ = false;  // real time: this agent's last step began a period or more late
   // Real time: how often a leader repeats its groups' decisions (1 s of simulated time).
   const std::uint64_t republish_ticks_ =
       std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / ls_.s.dt)));

@@ -191,7 +191,8 @@ Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const
       states_(part.make_reader<msg::AgentState>(
           {.max_instances = ls.s.agents.size() + kUnknownInstanceHeadroom, .wake = wake_})),
       gate_(gate_config(ls, std::move(link)), reject_logger(who)),
-      watch_(agent_ids(ls.s)) {
+      watch_(agent_ids(ls.s)),
+      lease_ns_(static_cast<std::int64_t>(ls.s.faults.lease_s * 1e9)) {
   if (topics.tracks) {
     tracks_.emplace(part.make_reader<msg::RadarTrack>({.wake = wake_}));
   }
@@ -204,7 +205,7 @@ Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const
   }
 }
 
-const Inbox::Pumped& Inbox::pump() {
+const Inbox::Pumped& Inbox::pump(bool self_late) {
   Pumped& p = pumped_;
   p.heard.clear();
   p.losses.clear();
@@ -218,7 +219,7 @@ const Inbox::Pumped& Inbox::pump() {
     // dead predecessor must still be declared lost (its expiry is the loss) before it rejoins.
     if (gate_.accept(s.msg, now).accepted() && !s.msg.rejoin_request()) {
       watch_.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
-                       s.msg.last_sample());
+                       s.msg.last_sample(), s.msg.deadline_missed());
       p.heard.emplace_back(s.msg.agent_id(), s.msg.tick());
     }
   }
@@ -232,10 +233,13 @@ const Inbox::Pumped& Inbox::pump() {
     tally_.count(e);
     if (e.kind == transport::ReaderEventKind::kWriterLost) {
       if (const std::optional<membership::Loss> l =
-              watch_.on_writer_lost(e.key, e.writer_guid, now_ns)) {
+              watch_.on_writer_lost(e.key, e.writer_guid, now_ns, self_late)) {
         p.losses.push_back(*l);
       }
     }
+  }
+  for (const membership::Loss& l : watch_.expire_suspects(now_ns, lease_ns_)) {
+    p.losses.push_back(l);
   }
   if (tracks_) {
     reader_events_.clear();

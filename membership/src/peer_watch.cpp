@@ -9,13 +9,18 @@ PeerWatch::PeerWatch(const std::vector<guidance::AgentId>& ids) : live_(ids.begi
 }
 
 void PeerWatch::on_sample(guidance::AgentId id, const std::string& guid, std::uint64_t tick,
-                          std::int64_t publish_ns, bool final) {
+                          std::int64_t publish_ns, bool final, bool late) {
   const auto it = peers_.find(id);
   if (it == peers_.end() || lost_.count(id) > 0) {
     return;
   }
   Peer& p = it->second;
   p.guid = guid;
+  p.late = late;
+  if (p.suspect_ns) {
+    p.suspect_ns.reset();
+    ++cleared_;
+  }
   if (tick >= p.last_tick) {
     p.last_tick = tick;
     p.last_publish_ns = publish_ns;
@@ -29,20 +34,41 @@ void PeerWatch::revive(guidance::AgentId id) {
   }
 }
 
+Loss PeerWatch::declare(guidance::AgentId id, Peer& p, std::int64_t now_ns) {
+  p.suspect_ns.reset();
+  lost_.insert(id);
+  live_.erase(id);
+  Loss l{id, p.last_tick, p.last_publish_ns, now_ns - p.last_publish_ns};
+  losses_.push_back(l);
+  return l;
+}
+
+std::vector<Loss> PeerWatch::expire_suspects(std::int64_t now_ns, std::int64_t grace_ns) {
+  std::vector<Loss> out;
+  for (auto& [id, p] : peers_) {
+    if (p.suspect_ns && now_ns - *p.suspect_ns >= grace_ns) {
+      out.push_back(declare(id, p, now_ns));
+    }
+  }
+  return out;
+}
+
 std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,
-                                              const std::string& guid, std::int64_t now_ns) {
+                                              const std::string& guid, std::int64_t now_ns,
+                                              bool self_late) {
   for (auto& [id, p] : peers_) {
     if (p.guid.empty() || p.guid != guid || (key && *key != id)) {
       continue;
     }
-    if (p.final || lost_.count(id) > 0) {
+    if (p.final || lost_.count(id) > 0 || p.suspect_ns) {
       return std::nullopt;
     }
-    lost_.insert(id);
-    live_.erase(id);
-    Loss l{id, p.last_tick, p.last_publish_ns, now_ns - p.last_publish_ns};
-    losses_.push_back(l);
-    return l;
+    if (p.late || self_late) {
+      p.suspect_ns = now_ns;
+      ++suspected_;
+      return std::nullopt;
+    }
+    return declare(id, p, now_ns);
   }
   return std::nullopt;  // a writer we never accepted a sample from, or a dead predecessor
 }

@@ -143,10 +143,12 @@ void RecordAssembler::skip_to(std::uint64_t tick, const std::string& why) {
 bool RecordAssembler::complete(std::uint64_t k) const {
   const auto here = samples_.find(k);
   const auto after = samples_.find(k + 1);
+  bool anyone = false;
   for (guidance::AgentId id : ids_) {
     if (absent(id, k)) {
       continue;
     }
+    anyone = true;
     if (here == samples_.end() || here->second.count(id) == 0 || after == samples_.end() ||
         after->second.count(id) == 0) {
       return false;
@@ -166,7 +168,10 @@ bool RecordAssembler::complete(std::uint64_t k) const {
       }
     }
   }
-  return true;
+  // Nobody expected at k: a row of nobody is written only once a later tick has data (a lost
+  // agent came back); without that, the loop appended empty ticks until memory ran out (seen:
+  // 6–9 GB when every agent was declared lost at once).
+  return anyone || samples_.upper_bound(k) != samples_.end();
 }
 
 void RecordAssembler::append(std::uint64_t k) {

@@ -266,6 +266,18 @@ class SupervisorProcess {
     }
     const std::uint64_t gen = inbox_->generation();
     const app::Inbox::Pumped& in = inbox_->pump();
+    if (o_.common.mode == app::TimeMode::kRealtime) {
+      // A false loss heals in real time (docs/network.md): an agent heard again is back in the
+      // record from the tick of that sample.
+      for (const auto& [id, tick] : in.heard) {
+        if (inbox_->watch().lost(id)) {
+          inbox_->watch().revive(id);
+          as_.rejoin(id, tick);
+          std::printf("BACK agent %u heard again at its tick %llu\n", id,
+                      static_cast<unsigned long long>(tick));
+        }
+      }
+    }
     for (const msg::AgentState& m : in.released.agent_states) {
       journal_->add(m);
       log_state(m);

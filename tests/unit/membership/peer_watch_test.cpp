@@ -34,6 +34,33 @@ TEST(PeerWatch, ADeadPredecessorOrAStrangerIsNoLoss) {
   EXPECT_TRUE(w.on_writer_lost(std::nullopt, "new", 400).has_value());  // key unknown: by GUID
 }
 
+// Overload: a peer that said it was late, or a watcher that is late itself, only suspects the
+// loss; heard again within the grace it is not lost, still silent after it, it is.
+TEST(PeerWatch, ALatePeersExpiryIsSuspectedThenClearedOrDeclared) {
+  PeerWatch w({1, 2, 3});
+  w.on_sample(2, "g2", 10, 1'000, false, /*late=*/true);
+  EXPECT_FALSE(w.on_writer_lost(2U, "g2", 5'000).has_value());
+  EXPECT_FALSE(w.lost(2));
+  EXPECT_EQ(w.suspected(), 1U);
+  EXPECT_TRUE(w.expire_suspects(5'999, 1'000).empty());
+  w.on_sample(2, "g2", 11, 6'000, false, false);  // heard again in time
+  EXPECT_EQ(w.cleared(), 1U);
+  EXPECT_TRUE(w.expire_suspects(9'000, 1'000).empty());
+  EXPECT_FALSE(w.lost(2));
+  // On time, but the watcher is late: suspected; silent for the grace: lost then.
+  w.on_sample(3, "g3", 10, 1'000, false, false);
+  EXPECT_FALSE(w.on_writer_lost(3U, "g3", 5'000, /*self_late=*/true).has_value());
+  const std::vector<Loss> l = w.expire_suspects(6'000, 1'000);
+  ASSERT_EQ(l.size(), 1U);
+  EXPECT_EQ(l[0].id, 3U);
+  EXPECT_EQ(l[0].silence_ns, 5'000);
+  EXPECT_TRUE(w.lost(3));
+  // On time, watcher on time: lost at once, as before.
+  w.on_sample(1, "g1", 10, 1'000, false, false);
+  EXPECT_TRUE(w.on_writer_lost(1U, "g1", 5'000).has_value());
+  EXPECT_EQ(w.suspected(), 2U);
+}
+
 TEST(PeerWatch, AFinishedAgentIsNeverLost) {
   PeerWatch w({1, 2});
   w.on_sample(2, "g", 100, 100, true);

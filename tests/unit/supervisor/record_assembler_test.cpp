@@ -184,6 +184,42 @@ TEST(RecordAssembler, ALostAgentIsInNoFinalGroup) {
   EXPECT_EQ(sum["overall"]["complete"], true);
 }
 
+// Every agent declared lost at once (a machine-wide stall in real time): no row of nobody is
+// appended past the data (the loop used to append empty ticks until memory ran out); when they
+// are heard again (real time heals false losses) the record goes on from there.
+TEST(RecordAssembler, EveryoneLostAppendsNothingPastTheDataAndResumesWhenHeardAgain) {
+  const scenario::Scenario s = load("paper_split", {"time.duration_s=8"});
+  const std::vector<PeerState> pub = fly_replicated(s, 7, nullptr);
+  supervisor::RecordAssembler as(s);
+  for (const PeerState& p : pub) {
+    if (p.tick <= 300) {
+      as.add_state(p);
+    }
+  }
+  for (guidance::AgentId id = 1; id <= 5; ++id) {
+    as.mark_lost(id, 300);
+  }
+  as.flush();
+  EXPECT_LE(as.next_tick(), 301U);
+  EXPECT_FALSE(as.finished());
+  for (guidance::AgentId id = 1; id <= 5; ++id) {
+    as.rejoin(id, 350);
+  }
+  for (const PeerState& p : pub) {
+    if (p.tick >= 350) {
+      as.add_state(p);
+    }
+  }
+  const sim::RunRecord got = as.finish();
+  EXPECT_TRUE(got.missing.empty());
+  EXPECT_EQ(got.ticks, sim::Simulator(s).run().ticks);
+  std::size_t rows_after = 0;
+  for (const sim::AgentTickRecord& r : got.states) {
+    rows_after += r.tick >= 350 ? 1U : 0U;
+  }
+  EXPECT_EQ(rows_after, 5U * (got.ticks - 350));
+}
+
 // Agent 4 freezes at tick 300 (the others declare it lost at tick 301 and fly on), comes back
 // at tick 400 and asks to rejoin. The coordinator (agent 1) answers; every core, agent 4's
 // included, then holds the same table at every tick: {4} is a group of its own from the

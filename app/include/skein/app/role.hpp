@@ -151,8 +151,10 @@ class Inbox {
     std::size_t received = 0;
   };
   // Drains every reader through the gate; feeds the PeerWatch with the accepted states and the
-  // readers' liveliness events. The result is valid until the next call.
-  const Pumped& pump();
+  // readers' liveliness events (self_late: this process's last step was late, so an expired
+  // lease is only suspected; a suspect still silent a lease later is lost). The result is valid
+  // until the next call.
+  const Pumped& pump(bool self_late = false);
 
   // Sleeps until `samples` samples or any status event came since generation seen (remember
   // generation() before pump()), or timeout.
@@ -193,6 +195,7 @@ class Inbox {
   std::optional<transport::Reader<msg::Event>> events_;
   transport::ReceiveGate gate_;
   membership::PeerWatch watch_;
+  std::int64_t lease_ns_;  // the grace of a suspected loss
   ReaderTally tally_;
   bool radar_live_ = true;
   Pumped pumped_;

@@ -7,6 +7,12 @@
 // were accepted last: a restarted agent has a new writer GUID, so the expiry of its dead
 // predecessor's lease — which Fast DDS may report after the new one started — is not a loss.
 // An agent that ended its run normally (its final sample) is finished, never lost.
+//
+// Overload (real time): a process that cannot keep up says so in its samples (its steps' lateness,
+// AgentState.deadline_missed). When the lease of a peer expires while that peer's last sample said
+// it was late, or while this process is late itself, the loss is only suspected: it is declared a
+// grace later if the peer is still silent, and forgotten if it is heard meanwhile. A starved peer
+// is then not taken for a dead one; a dead or frozen one that was on time is lost at its lease.
 #pragma once
 
 #include <cstdint>
@@ -31,13 +37,20 @@ class PeerWatch {
  public:
   explicit PeerWatch(const std::vector<guidance::AgentId>& ids);
 
-  // An accepted sample of agent id from writer guid.
+  // An accepted sample of agent id from writer guid; late: it says its step was late.
   void on_sample(guidance::AgentId id, const std::string& guid, std::uint64_t tick,
-                 std::int64_t publish_ns, bool final);
+                 std::int64_t publish_ns, bool final, bool late = false);
   // The readers reported that writer guid (of key, when known) lost its liveliness at now_ns.
-  // Returns the loss when it was the current writer of a live, unfinished agent.
+  // Returns the loss when it was the current writer of a live, unfinished agent, unless the
+  // peer's last sample said it was late or self_late (this process is late): then it is suspected.
   std::optional<Loss> on_writer_lost(std::optional<std::uint32_t> key, const std::string& guid,
-                                     std::int64_t now_ns);
+                                     std::int64_t now_ns, bool self_late = false);
+  // The suspects still silent grace_ns after their lease expired: declared lost now.
+  std::vector<Loss> expire_suspects(std::int64_t now_ns, std::int64_t grace_ns);
+  // How many lease expiries were suspected instead of declared, and how many of those were
+  // heard again in time (false losses avoided).
+  std::uint64_t suspected() const { return suspected_; }
+  std::uint64_t cleared() const { return cleared_; }
 
   // A lost agent that rejoined: live again, and lost again when its writer's lease next expires.
   void revive(guidance::AgentId id);
@@ -54,11 +67,16 @@ class PeerWatch {
     std::uint64_t last_tick = 0;
     std::int64_t last_publish_ns = 0;
     bool final = false;
+    bool late = false;                       // its last sample said its step was late
+    std::optional<std::int64_t> suspect_ns;  // its lease expired then; not declared yet
   };
+  Loss declare(guidance::AgentId id, Peer& p, std::int64_t now_ns);
   std::map<guidance::AgentId, Peer> peers_;
   std::set<guidance::AgentId> live_;
   std::set<guidance::AgentId> lost_;
   std::vector<Loss> losses_;
+  std::uint64_t suspected_ = 0;
+  std::uint64_t cleared_ = 0;
 };
 
 }  // namespace skein::membership
