@@ -7,6 +7,7 @@ add_library(skein_guidance
   src/dg_law.cpp
   src/formation.cpp
   src/sensing.cpp
+  src/separation.cpp
   src/swarm_guidance.cpp)
 add_library(skein::guidance ALIAS skein_guidance)
 target_include_directories(skein_guidance PUBLIC include)

@@ -67,6 +67,14 @@ std::vector<std::string> validate(const FormationKeepingParams& p) {
   return e;
 }
 
+std::vector<std::string> validate(const SeparationParams& p) {
+  std::vector<std::string> e;
+  require(e, p.radius > 0.0, "radius", p.radius, "> 0");
+  require(e, p.horizon > 0.0, "horizon", p.horizon, "> 0");
+  require(e, p.tie_band >= 0.0 && p.tie_band < kPi / 2.0, "tie_band", p.tie_band, "in [0, π/2)");
+  return e;
+}
+
 std::vector<std::string> validate(const SwarmSpec& spec) {
   std::vector<std::string> e;
   if (spec.agents.empty()) {
@@ -106,6 +114,9 @@ std::vector<std::string> validate(const SwarmSpec& spec) {
   }
   for (const std::string& m : validate(spec.params.formation)) {
     e.push_back("formation_keeping: " + m);
+  }
+  for (const std::string& m : validate(spec.params.separation)) {
+    e.push_back("separation: " + m);
   }
   return e;
 }

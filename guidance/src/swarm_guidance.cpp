@@ -9,6 +9,7 @@
 #include "skein/guidance/angles.hpp"
 #include "skein/guidance/collision_cone.hpp"
 #include "skein/guidance/formation.hpp"
+#include "skein/guidance/separation.hpp"
 
 namespace skein::guidance {
 
@@ -742,6 +743,42 @@ GroupCommand SwarmGuidance::group_command(const Group& g, const StepInput& in) c
 
 AgentOutput SwarmGuidance::agent_command(AgentId id, const Group& g, const GroupCommand& gc,
                                          const StepInput& in) const {
+  AgentOutput o = formation_command(id, g, gc, in);
+  if (spec_.params.separation.enabled && o.status != Status::kUnknownAgent) {
+    separate(id, g, in, o);
+  }
+  return o;
+}
+
+// Agent-to-agent separation (separation.hpp): between agents of different groups, and within the
+// group only with separation.same_group, the most urgent conflict's DG command replaces the
+// agent's heading command, at cruise speed (§2.1: the vehicle whose DG command is tracked holds
+// V_cruise), limited by the agent's own ω_eff only (it steers itself, not its group).
+void SwarmGuidance::separate(AgentId id, const Group& g, const StepInput& in,
+                             AgentOutput& o) const {
+  const SeparationParams& sp = spec_.params.separation;
+  const AgentSnapshot* self = snapshot(in, id);
+  const int si = index_of(id);
+  if (self == nullptr || si < 0 || self->arrived) {
+    return;
+  }
+  const std::span<const AgentId> ignore =
+      sp.same_group ? std::span<const AgentId>() : std::span<const AgentId>(g.members);
+  const SeparationThreat threat =
+      separation_threat(*self, in.agents, ignore, sp, spec_.params.avoidance);
+  if (threat.other == kNoAgent || threat.dg.status == DgStatus::kNonFiniteInput) {
+    return;
+  }
+  const VehicleModel& model = models_[static_cast<std::size_t>(si)];
+  const double omega = clamp_abs(threat.dg.rate, model.omega_eff(self->state));
+  o.omega_cmd = omega;
+  o.command.V_c = model.limits().v_cruise;
+  o.command.psi_c = model.heading_command_for_rate(self->state.psi, omega);
+  o.separating_from = threat.other;
+}
+
+AgentOutput SwarmGuidance::formation_command(AgentId id, const Group& g, const GroupCommand& gc,
+                                             const StepInput& in) const {
   AgentOutput o;
   o.group = g.id;
   o.leader = g.leader;

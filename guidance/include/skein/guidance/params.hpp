@@ -78,10 +78,24 @@ struct FormationKeepingParams {
   double k_z = 0.5;     // altitude gain K_z [1/s]
 };
 
+// Agent-to-agent separation (not in the paper; docs/architecture.md, "Agent-to-agent
+// separation"): another agent is a moving obstacle of protective radius R_sep, avoided with the
+// collision cone and the DG law of the obstacles. The defaults never act in a shipped scenario.
+struct SeparationParams {
+  bool enabled = true;      // separation on
+  double radius = 15.0;     // protective radius R_sep; guidance radius (1 + ε_g) R_sep [m]
+  double horizon = 5.0;     // act on a conflict only when t_cpa ≤ horizon [s]
+  double tie_band = 0.1;    // |σ| ≤ tie_band: both agents of the pair turn right [rad]
+  bool same_group = false;  // also between members of one group (off: slot keeping holds them)
+
+  bool operator==(const SeparationParams&) const = default;
+};
+
 struct GuidanceParams {
   AvoidanceParams avoidance;
   GoalParams goal;
   FormationKeepingParams formation;
+  SeparationParams separation;
 };
 
 // One vehicle of the swarm: its id, its slot in the formation and its airframe.
@@ -106,6 +120,7 @@ std::vector<std::string> validate(const VehicleLimits& p);
 std::vector<std::string> validate(const AvoidanceParams& p);
 std::vector<std::string> validate(const GoalParams& p);
 std::vector<std::string> validate(const FormationKeepingParams& p);
+std::vector<std::string> validate(const SeparationParams& p);
 std::vector<std::string> validate(const SwarmSpec& spec);
 
 // Slots of the paper's V formation (GUIDANCE.md §9): leader 1 at the vertex, left branch

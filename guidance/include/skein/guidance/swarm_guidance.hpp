@@ -58,6 +58,9 @@ struct AgentOutput {
   GroupMode mode = GroupMode::kCruise;
   double omega_cmd = 0.0;  // heading-rate command behind command.psi_c [rad/s]
   bool at_goal = false;    // within arrival_radius of its goal: from the next tick on, arrived
+  // The agent this one steers away from (agent-to-agent separation overrode the command above);
+  // kNoAgent when the group or slot command stands.
+  AgentId separating_from = kNoAgent;
 };
 
 // An agent's own DG commands for both pass sides, against the obstacle its group watches
@@ -96,7 +99,8 @@ class SwarmGuidance {
   // The group command of one group of the (updated) table.
   GroupCommand group_command(const Group& g, const StepInput& in) const;
 
-  // The command of one agent, given its group's command. Never throws; NaN-safe.
+  // The command of one agent, given its group's command, overridden by agent-to-agent separation
+  // when another agent is in conflict with it (separation.hpp). Never throws; NaN-safe.
   AgentOutput agent_command(AgentId id, const Group& g, const GroupCommand& gc,
                             const StepInput& in) const;
 
@@ -113,6 +117,9 @@ class SwarmGuidance {
   struct VerticalChoice;  // the best vertical-plane avoidance of a group
 
   Knowledge gather(const Group& g, const StepInput& in) const;
+  AgentOutput formation_command(AgentId id, const Group& g, const GroupCommand& gc,
+                                const StepInput& in) const;
+  void separate(AgentId id, const Group& g, const StepInput& in, AgentOutput& o) const;
   void update_group(Group g, const StepInput& in, GroupTable& out,
                     std::vector<GuidanceEvent>* events) const;
   bool drop_lost_members(Group& g, const StepInput& in, std::vector<GuidanceEvent>* events) const;
