@@ -59,6 +59,11 @@ std::string to_yaml(const Scenario& s) {
     Writer w = top.section("safety");
     internal::visit_safety(w, s);
   }
+  if (!(s.guidance.separation == guidance::SeparationParams{})) {
+    // At its defaults: left out, the file (and its hash) as before separation existed.
+    Writer w = top.section("separation");
+    internal::visit_separation(w, s.guidance.separation);
+  }
   if (s.agents.empty()) {
     top.empty_list("agents");
   } else {

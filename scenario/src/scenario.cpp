@@ -369,6 +369,11 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
     internal::visit_safety(r, s);
     r.finish();
   }
+  {
+    Reader r = top.section("separation");
+    internal::visit_separation(r, s.guidance.separation);
+    r.finish();
+  }
   std::vector<AgentEntry> entries;
   for (Reader& item : top.list("agents")) entries.push_back(read_agent(ctx, item, s.vehicle));
   Reader faults = top.section("faults");  // read once the agents are known
@@ -394,6 +399,7 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
   report_first(ctx, "avoidance", guidance::validate(s.guidance.avoidance));
   report_first(ctx, "goal", guidance::validate(s.guidance.goal));
   report_first(ctx, "formation_keeping", guidance::validate(s.guidance.formation));
+  report_first(ctx, "separation", guidance::validate(s.guidance.separation));
   const std::vector<std::string> swarm_problems = guidance::validate(to_swarm_spec(s));
   if (!swarm_problems.empty()) throw ScenarioError(ctx.file(), 0, "", swarm_problems.front());
 

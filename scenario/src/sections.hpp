@@ -131,6 +131,18 @@ void visit_safety(V& v, S& s) {
   v.number("min_inter_agent_m", s.min_inter_agent, Range::non_negative());
 }
 
+// Agent-to-agent separation (guidance::SeparationParams, docs/architecture.md). to_yaml() writes
+// the section only when it differs from the defaults, so the hash of a file without it is the one
+// it had before the section existed.
+template <typename V, typename P>
+void visit_separation(V& v, P& p) {
+  v.boolean("enabled", p.enabled);
+  v.number("radius_m", p.radius, Range::positive());
+  v.number("horizon_s", p.horizon, Range::open_closed(0.0, 600.0));
+  v.number("tie_band_rad", p.tie_band, Range::closed_open(0.0, guidance::kPi / 2.0));
+  v.boolean("same_group", p.same_group);
+}
+
 // One item of faults.plan: its canonical text in the file. The order rules over the whole plan
 // (check_fault_plan) and the sort by time are applied by the loader after reading.
 struct FaultCodec {

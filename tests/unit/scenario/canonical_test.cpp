@@ -201,6 +201,25 @@ agents:
   EXPECT_EQ(scenario_hash(sa), scenario_hash(sb)) << to_yaml(sa) << "\n---\n" << to_yaml(sb);
 }
 
+// The separation: section is written only when it differs from the defaults, so a file without
+// it keeps the hash it had before the section existed (GoldenText pins one), and writing the
+// defaults out changes nothing.
+TEST(ScenarioHash, SeparationAtItsDefaultsIsLeftOut) {
+  const Scenario absent = load_scenario_text(minimal_yaml(), "a.yaml");
+  const Scenario defaults = load_scenario_text(
+      minimal_yaml() +
+          "separation: {enabled: true, radius_m: 15, horizon_s: 5, tie_band_rad: 0.1, "
+          "same_group: false}\n",
+      "b.yaml");
+  EXPECT_EQ(to_yaml(absent).find("separation:"), std::string::npos) << to_yaml(absent);
+  EXPECT_EQ(scenario_hash(absent), scenario_hash(defaults));
+  const Scenario off = load_scenario_text(minimal_yaml(), "c.yaml", {"separation.enabled=false"});
+  EXPECT_NE(to_yaml(off).find("separation:\n  enabled: false\n  radius_m: 15\n"), std::string::npos)
+      << to_yaml(off);
+  EXPECT_NE(scenario_hash(absent), scenario_hash(off));
+  expect_same(off, round_trip(off));
+}
+
 TEST(ScenarioHash, ChangesWhenAnyOneValueChanges) {
   const Scenario base = load_scenario_text(full_yaml(), "full.yaml");
   ASSERT_GE(base.obstacles.size(), 2U);
@@ -261,6 +280,13 @@ TEST(ScenarioHash, ChangesWhenAnyOneValueChanges) {
       {"radar.dropout_probability", [](Scenario& s) { s.radar.dropout_probability += 0.01; }},
       {"radar.seed", [](Scenario& s) { s.radar.seed -= 1; }},
       {"min_inter_agent", [](Scenario& s) { s.min_inter_agent += 1; }},
+      {"separation.enabled",
+       [](Scenario& s) { s.guidance.separation.enabled = !s.guidance.separation.enabled; }},
+      {"separation.radius", [](Scenario& s) { s.guidance.separation.radius += 0.5; }},
+      {"separation.horizon", [](Scenario& s) { s.guidance.separation.horizon += 0.5; }},
+      {"separation.tie_band", [](Scenario& s) { s.guidance.separation.tie_band += 0.01; }},
+      {"separation.same_group",
+       [](Scenario& s) { s.guidance.separation.same_group = !s.guidance.separation.same_group; }},
       {"agents (one fewer)", [](Scenario& s) { s.agents.pop_back(); }},
       {"faults.lease_s", [](Scenario& s) { s.faults.lease_s += 0.1; }},
       {"faults.radar_hold_s", [](Scenario& s) { s.faults.radar_hold_s += 0.1; }},

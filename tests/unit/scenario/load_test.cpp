@@ -47,6 +47,11 @@ TEST(ScenarioLoad, MinimalFileGivesTheStructDefaults) {
   EXPECT_EQ(s.guidance.formation.k_h, 1.5);
   EXPECT_EQ(s.radar.seed, 1U);
   EXPECT_EQ(s.min_inter_agent, 15.0);
+  EXPECT_TRUE(s.guidance.separation.enabled);
+  EXPECT_EQ(s.guidance.separation.radius, 15.0);
+  EXPECT_EQ(s.guidance.separation.horizon, 5.0);
+  EXPECT_EQ(s.guidance.separation.tie_band, 0.1);
+  EXPECT_FALSE(s.guidance.separation.same_group);
   EXPECT_TRUE(s.warnings.empty());
   EXPECT_EQ(s.source_path, "minimal.yaml");
 }
@@ -127,6 +132,11 @@ TEST(ScenarioLoad, EveryKeyIsReadInItsUnits) {
   EXPECT_EQ(s.radar.dropout_probability, 0.05);
   EXPECT_EQ(s.radar.seed, 18446744073709551615ULL);
   EXPECT_EQ(s.min_inter_agent, 12.0);
+  EXPECT_FALSE(s.guidance.separation.enabled);
+  EXPECT_EQ(s.guidance.separation.radius, 12.5);
+  EXPECT_EQ(s.guidance.separation.horizon, 7.5);
+  EXPECT_EQ(s.guidance.separation.tie_band, 0.2);
+  EXPECT_TRUE(s.guidance.separation.same_group);
 }
 
 TEST(ScenarioLoad, PerAgentOverridesApplyToThatAgentOnly) {

@@ -80,6 +80,12 @@ radar:
   seed: 18446744073709551615
 safety:
   min_inter_agent_m: 12
+separation:
+  enabled: false
+  radius_m: 12.5
+  horizon_s: 7.5
+  tie_band_rad: 0.2
+  same_group: true
 agents:
   - id: 4
     slot_m: [-50, 50, 5]
@@ -241,6 +247,11 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.radar.dropout_probability, b.radar.dropout_probability);
   EXPECT_EQ(a.radar.seed, b.radar.seed);
   EXPECT_EQ(a.min_inter_agent, b.min_inter_agent);
+  EXPECT_EQ(a.guidance.separation.enabled, b.guidance.separation.enabled);
+  EXPECT_EQ(a.guidance.separation.radius, b.guidance.separation.radius);
+  EXPECT_EQ(a.guidance.separation.horizon, b.guidance.separation.horizon);
+  EXPECT_EQ(a.guidance.separation.tie_band, b.guidance.separation.tie_band);
+  EXPECT_EQ(a.guidance.separation.same_group, b.guidance.separation.same_group);
 
   ASSERT_EQ(a.agents.size(), b.agents.size());
   for (std::size_t i = 0; i < a.agents.size(); ++i) {
