@@ -14,6 +14,39 @@ bool finite_snapshot(const AgentSnapshot& a) {
          std::isfinite(a.state.psi);
 }
 
+// Time until the straight relative path of a conflict enters the circle of radius R (0 inside).
+double time_to_enter(const ConeResult& c, double v_r, double radius) {
+  if (c.inside || v_r < kTinySpeed) {
+    return 0.0;
+  }
+  return std::max(0.0,
+                  c.t_cpa - std::sqrt(std::max(0.0, radius * radius - c.d_miss * c.d_miss)) / v_r);
+}
+
+// The desired own horizontal velocity: the pair's relative velocity turned onto the tangent of
+// side s (outward-tilted inside R_g, §3.4, at least kSeparationEscapeSpeed), `share` of that
+// change taken by this agent.
+Eigen::Vector3d desired_velocity(const Eigen::Vector3d& r, const Eigen::Vector3d& v_self,
+                                 const Eigen::Vector3d& v_r, double r_g, Side side, double share,
+                                 const AvoidanceParams& ap) {
+  const Eigen::Vector2d r2 = r.head<2>();
+  const Eigen::Vector2d v_r2 = v_r.head<2>();
+  const double d = r2.norm();
+  const double lambda = std::atan2(r2.y(), r2.x());
+  double alpha = 0.0;
+  double speed = v_r2.norm();
+  if (d <= r_g) {
+    alpha = kPi / 2.0 + std::min(kPi / 2.0, ap.c_in * (r_g - d) / r_g);
+    speed = std::max(speed, kSeparationEscapeSpeed);
+  } else {
+    alpha = std::asin(r_g / d);
+  }
+  const double theta = lambda + sign(side) * alpha;
+  const Eigen::Vector2d v_r_hat(speed * std::cos(theta), speed * std::sin(theta));
+  const Eigen::Vector2d v = v_self.head<2>() + share * (v_r_hat - v_r2);
+  return Eigen::Vector3d(v.x(), v.y(), 0.0);
+}
+
 }  // namespace
 
 Eigen::Vector3d agent_velocity_W(const AgentSnapshot& a) {
@@ -52,24 +85,23 @@ SeparationThreat separation_threat(const AgentSnapshot& self, std::span<const Ag
         std::find(ignore.begin(), ignore.end(), other.id) != ignore.end()) {
       continue;
     }
-    const Eigen::Vector3d v_other = agent_velocity_W(other);
-    const ConeResult c = analyze_cone(other.state.p_W - self.state.p_W, v_self - v_other, r_g);
-    if (!c.conflict || c.t_cpa > sp.horizon ||
-        (best.other != kNoAgent && !(c.t_cpa < best.t_cpa))) {
+    const Eigen::Vector3d r = other.state.p_W - self.state.p_W;
+    const Eigen::Vector3d v_r = v_self - agent_velocity_W(other);
+    const ConeResult c = analyze_cone(r, v_r, r_g);
+    if (!c.conflict) {
+      continue;  // clear, or inside R_g and receding
+    }
+    const double t_in = time_to_enter(c, v_r.norm(), r_g);
+    if (t_in > sp.horizon || (best.other != kNoAgent && !(t_in < best.t_in))) {
       continue;
     }
     best.other = other.id;
-    best.t_cpa = c.t_cpa;
-    best.d_miss = c.d_miss;
+    best.t_in = t_in;
+    best.d = c.d;
     best.side = separation_side(self, other, sp.tie_band);
-    DgInput in;
-    in.p_W = self.state.p_W;
-    in.v_ref_W = v_self;
-    in.p_obs_W = other.state.p_W;
-    in.v_obs_W = v_other;
-    in.safety_radius = sp.radius;
-    in.side = best.side;
-    best.dg = dg_horizontal(in, ap);
+    // Reciprocal: the other agent, seeing the same pair, takes the other half (an arrived agent
+    // does not move: this one takes all of it).
+    best.v_des_W = desired_velocity(r, v_self, v_r, r_g, best.side, other.arrived ? 1.0 : 0.5, ap);
   }
   return best;
 }

@@ -750,10 +750,11 @@ AgentOutput SwarmGuidance::agent_command(AgentId id, const Group& g, const Group
   return o;
 }
 
-// Agent-to-agent separation (separation.hpp): between agents of different groups, and within the
-// group only with separation.same_group, the most urgent conflict's DG command replaces the
-// agent's heading command, at cruise speed (§2.1: the vehicle whose DG command is tracked holds
-// V_cruise), limited by the agent's own ω_eff only (it steers itself, not its group).
+// Agent-to-agent separation (separation.hpp): between agents of different groups (within the
+// group too with separation.same_group, and always against a member that has arrived and holds
+// still) the most urgent conflict replaces the agent's command: the heading of its desired
+// velocity (the heading-hold form of GUIDANCE.md §2.2, the turn limited by its own ω_eff only: it
+// steers itself, not its group) and that velocity's speed within [V_min, V_max].
 void SwarmGuidance::separate(AgentId id, const Group& g, const StepInput& in,
                              AgentOutput& o) const {
   const SeparationParams& sp = spec_.params.separation;
@@ -762,18 +763,29 @@ void SwarmGuidance::separate(AgentId id, const Group& g, const StepInput& in,
   if (self == nullptr || si < 0 || self->arrived) {
     return;
   }
-  const std::span<const AgentId> ignore =
-      sp.same_group ? std::span<const AgentId>() : std::span<const AgentId>(g.members);
+  std::vector<AgentId> ignore;
+  if (!sp.same_group) {
+    ignore.reserve(g.members.size());
+    for (AgentId m : g.members) {
+      const AgentSnapshot* a = snapshot(in, m);
+      if (a == nullptr || !a->arrived) {
+        ignore.push_back(m);
+      }
+    }
+  }
   const SeparationThreat threat =
       separation_threat(*self, in.agents, ignore, sp, spec_.params.avoidance);
-  if (threat.other == kNoAgent || threat.dg.status == DgStatus::kNonFiniteInput) {
+  const double speed = threat.v_des_W.head<2>().norm();
+  if (threat.other == kNoAgent || !(speed > kTinySpeed)) {
     return;
   }
   const VehicleModel& model = models_[static_cast<std::size_t>(si)];
-  const double omega = clamp_abs(threat.dg.rate, model.omega_eff(self->state));
-  o.omega_cmd = omega;
-  o.command.V_c = model.limits().v_cruise;
-  o.command.psi_c = model.heading_command_for_rate(self->state.psi, omega);
+  const VehicleLimits& lim = model.limits();
+  const double psi_c = std::atan2(threat.v_des_W.y(), threat.v_des_W.x());
+  o.omega_cmd =
+      clamp_abs(wrap(psi_c - self->state.psi) / lim.tau_psi, model.omega_eff(self->state));
+  o.command.V_c = std::clamp(speed, lim.v_min, lim.v_max);
+  o.command.psi_c = psi_c;
   o.separating_from = threat.other;
 }
 
