@@ -5,5 +5,6 @@ skein_add_test_executable(guidance_test
     formation_test.cpp
     swarm_guidance_test.cpp
   OWN_UNIT dg_law_test.cpp  # its polar() is collision_cone_test's
+    separation_test.cpp  # its fly() and Start are its own
   LINK skein_guidance
   DISCOVERY_TIMEOUT 60)

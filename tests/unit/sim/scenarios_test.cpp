@@ -149,6 +149,18 @@ TEST(PaperScenarioB, MirrorSplitsRightBranch) {
   EXPECT_EQ(f.summary.at("overall").at("violations").get<int>(), 0);
 }
 
+// Agent-to-agent separation: the groups of a split cross; with it (the default) no pair comes
+// within R_sep = 15 m, without it two agents of different groups come within a few metres.
+TEST(CrossingGroups, SeparationKeepsRsepBetweenGroups) {
+  const Flight on = fly(load("crossing_groups"));
+  ASSERT_EQ(on.summary.at("splits").size(), 1U);
+  EXPECT_GE(on.summary.at("overall").at("min_inter_agent_distance_m").get<double>(), 15.0);
+  EXPECT_EQ(on.summary.at("overall").at("separation_violations").get<int>(), 0);
+  EXPECT_EQ(on.summary.at("overall").at("violations").get<int>(), 0);
+  const Flight off = fly(load("crossing_groups", {"separation.enabled=false"}));
+  EXPECT_LT(off.summary.at("overall").at("min_inter_agent_distance_m").get<double>(), 7.5);
+}
+
 // B-strict: the split is necessary.
 TEST(SplitNeeded, WithoutSplittingTheFormationCollides) {
   const Flight on = fly(load("split_needed"));
