@@ -7,6 +7,7 @@ add_library(skein_guidance
   src/dg_law.cpp
   src/formation.cpp
   src/sensing.cpp
+  src/separation.cpp
   src/swarm_guidance.cpp
   src/group_adoption.cpp)
 add_library(skein::guidance ALIAS skein_guidance)

@@ -9,6 +9,7 @@
 #include "skein/guidance/angles.hpp"
 #include "skein/guidance/collision_cone.hpp"
 #include "skein/guidance/formation.hpp"
+#include "skein/guidance/separation.hpp"
 
 namespace skein::guidance {
 
@@ -742,6 +743,54 @@ GroupCommand SwarmGuidance::group_command(const Group& g, const StepInput& in) c
 
 AgentOutput SwarmGuidance::agent_command(AgentId id, const Group& g, const GroupCommand& gc,
                                          const StepInput& in) const {
+  AgentOutput o = formation_command(id, g, gc, in);
+  if (spec_.params.separation.enabled && o.status != Status::kUnknownAgent) {
+    separate(id, g, in, o);
+  }
+  return o;
+}
+
+// Agent-to-agent separation (separation.hpp): between agents of different groups (within the
+// group too with separation.same_group, and always against a member that has arrived and holds
+// still) the most urgent conflict replaces the agent's command: the heading of its desired
+// velocity (the heading-hold form of GUIDANCE.md §2.2, the turn limited by its own ω_eff only: it
+// steers itself, not its group) and that velocity's speed within [V_min, V_max].
+void SwarmGuidance::separate(AgentId id, const Group& g, const StepInput& in,
+                             AgentOutput& o) const {
+  const SeparationParams& sp = spec_.params.separation;
+  const AgentSnapshot* self = snapshot(in, id);
+  const int si = index_of(id);
+  if (self == nullptr || si < 0 || self->arrived) {
+    return;
+  }
+  std::vector<AgentId> ignore;
+  if (!sp.same_group) {
+    ignore.reserve(g.members.size());
+    for (AgentId m : g.members) {
+      const AgentSnapshot* a = snapshot(in, m);
+      if (a == nullptr || !a->arrived) {
+        ignore.push_back(m);
+      }
+    }
+  }
+  const SeparationThreat threat =
+      separation_threat(*self, in.agents, ignore, sp, spec_.params.avoidance);
+  const double speed = threat.v_des_W.head<2>().norm();
+  if (threat.other == kNoAgent || !(speed > kTinySpeed)) {
+    return;
+  }
+  const VehicleModel& model = models_[static_cast<std::size_t>(si)];
+  const VehicleLimits& lim = model.limits();
+  const double psi_c = std::atan2(threat.v_des_W.y(), threat.v_des_W.x());
+  o.omega_cmd =
+      clamp_abs(wrap(psi_c - self->state.psi) / lim.tau_psi, model.omega_eff(self->state));
+  o.command.V_c = std::clamp(speed, lim.v_min, lim.v_max);
+  o.command.psi_c = psi_c;
+  o.separating_from = threat.other;
+}
+
+AgentOutput SwarmGuidance::formation_command(AgentId id, const Group& g, const GroupCommand& gc,
+                                             const StepInput& in) const {
   AgentOutput o;
   o.group = g.id;
   o.leader = g.leader;
