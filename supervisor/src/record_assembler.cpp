@@ -8,7 +8,10 @@
 namespace skein::supervisor {
 
 RecordAssembler::RecordAssembler(const scenario::Scenario& s)
-    : scenario_(s), monitor_(s), last_tick_(scenario::last_tick(s)) {
+    : scenario_(s),
+      monitor_(s),
+      last_tick_(scenario::last_tick(s)),
+      hole_after_ticks_(static_cast<std::uint64_t>(std::ceil(s.faults.lease_s / s.dt))) {
   for (const guidance::AgentSpec& a : s.agents) {
     ids_.push_back(a.id);
   }
@@ -47,6 +50,8 @@ void RecordAssembler::add_state(const membership::PeerState& p) {
     return;  // already logged (exactly once)
   }
   samples_[p.tick].emplace(p.id, p);
+  std::uint64_t& newest = newest_of_[p.id];
+  newest = std::max(newest, p.tick);
 }
 
 void RecordAssembler::add_event(std::uint64_t tick, std::uint32_t index, const sim::EventRecord& e,
@@ -151,7 +156,15 @@ bool RecordAssembler::complete(std::uint64_t k) const {
     anyone = true;
     if (here == samples_.end() || here->second.count(id) == 0 || after == samples_.end() ||
         after->second.count(id) == 0) {
-      return false;
+      // Once that agent's samples are a lease's worth of ticks further, the missing one is
+      // lost for good (a reader that fell behind a keep-last history, real time): the row is a
+      // hole, not something to wait for. (A writer's samples arrive in order; the margin
+      // covers any reordering on the way.)
+      const auto newest = newest_of_.find(id);
+      if (newest == newest_of_.end() || newest->second <= k + 1 + hole_after_ticks_) {
+        return false;
+      }
+      continue;
     }
     // The agent's group events of tick k travel on another topic: wait for all it announced.
     const std::uint32_t expected = after->second.at(id).event_count;
@@ -191,6 +204,15 @@ void RecordAssembler::append(std::uint64_t k) {
     if (h == here.end() || a == after.end()) {
       snap[i].alive = false;
       snap[i].state.p_W = Eigen::Vector3d::Constant(std::nan(""));
+      if (!absent(id, k)) {  // a lost sample: a hole in its rows
+        const auto g = std::find_if(gaps_.rbegin(), gaps_.rend(),
+                                    [id](const Gap& x) { return x.agent == id; });
+        if (g != gaps_.rend() && g->to_tick + 1 == k) {
+          g->to_tick = k;
+        } else {
+          gaps_.push_back(Gap{id, k, k});
+        }
+      }
       continue;
     }
     snap[i].state = h->second.state;

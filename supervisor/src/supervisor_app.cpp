@@ -391,10 +391,24 @@ class SupervisorProcess {
     rec.timing = timing_.report();
     rejects_.note("supervisor", inbox_->gate().rejects());
     rec.rejects = rejects_.report();
+    const bool realtime = o_.common.mode == app::TimeMode::kRealtime;
     for (const Gap& g : as_.gaps()) {
       std::fprintf(stderr, "supervisor: gap: agent %u, ticks %llu..%llu missing\n", g.agent,
                    static_cast<unsigned long long>(g.from_tick),
                    static_cast<unsigned long long>(g.to_tick));
+      if (realtime) {
+        // Real time that cannot keep up is a measurement (docs/network.md#overload): the
+        // supervisor's reader fell behind the writers' keep-last histories; the record says so.
+        sim::EventRecord e;
+        e.type = "samples_lost";
+        e.tick = g.from_tick;
+        e.t = static_cast<double>(g.from_tick) * ls_.s.dt;
+        e.agent = g.agent;
+        e.detail = "ticks " + std::to_string(g.from_tick) + ".." + std::to_string(g.to_tick) +
+                   ": the supervisor fell behind (samples lost: " + inbox_->tally().describe() +
+                   ")";
+        rec.events.push_back(e);
+      }
     }
     if (!journal_->error().empty()) {
       std::fprintf(stderr, "supervisor: no run folder written to %s\n", o_.out.c_str());
@@ -412,8 +426,8 @@ class SupervisorProcess {
       return g_stop_signal != 0 ? app::kExitSignalBase + static_cast<int>(g_stop_signal)
                                 : app::kExitInternal;
     }
-    if (!as_.gaps().empty()) {
-      return app::kExitInternal;
+    if (!as_.gaps().empty() && !realtime) {
+      return app::kExitInternal;  // lockstep never loses a sample: a hole is a bug
     }
     return summary.at("overall").at("violations").get<long>() > 0 ? app::kExitViolation
                                                                   : app::kExitOk;

@@ -184,6 +184,29 @@ TEST(RecordAssembler, ALostAgentIsInNoFinalGroup) {
   EXPECT_EQ(sum["overall"]["complete"], true);
 }
 
+// A sample lost on the way (a supervisor behind a keep-last history, real time): once a later
+// sample of that agent is here the row is a hole, not something to wait for; the rest follows.
+TEST(RecordAssembler, ALostSampleIsAHoleOnceALaterOneOfThatAgentCame) {
+  const scenario::Scenario s = load("paper_split", {"time.duration_s=4"});
+  const sim::RunRecord rec = sim::Simulator(s).run();
+  const std::vector<PeerState> pub = fly_replicated(s, 7, nullptr);
+  supervisor::RecordAssembler as(s);
+  for (const PeerState& p : pub) {
+    if (p.id != 3 || p.tick != 100) {
+      as.add_state(p);
+      as.flush();
+    }
+  }
+  EXPECT_TRUE(as.finished());
+  ASSERT_EQ(as.gaps().size(), 1U);
+  EXPECT_EQ(as.gaps()[0].agent, 3U);
+  EXPECT_EQ(as.gaps()[0].from_tick, 99U);  // row 99 needs sample 100's command
+  EXPECT_EQ(as.gaps()[0].to_tick, 100U);
+  const sim::RunRecord got = as.finish();
+  EXPECT_EQ(got.states.size(), rec.states.size() - 2);
+  EXPECT_TRUE(got.missing.empty());
+}
+
 // Every agent declared lost at once (a machine-wide stall in real time): no row of nobody is
 // appended past the data (the loop used to append empty ticks until memory ran out); when they
 // are heard again (real time heals false losses) the record goes on from there.

@@ -75,6 +75,7 @@ class RecordAssembler {
   scenario::Scenario scenario_;
   std::vector<guidance::AgentId> ids_;
   std::map<std::uint64_t, std::map<guidance::AgentId, membership::PeerState>> samples_;
+  std::map<guidance::AgentId, std::uint64_t> newest_of_;  // per agent, its newest sample's tick
   std::map<std::uint64_t, std::map<std::uint32_t, sim::EventRecord>> events_;
   // Per agent, the ticks [first, end) it is not expected in: lost (end: max until it rejoins).
   std::map<guidance::AgentId, std::vector<std::pair<std::uint64_t, std::uint64_t>>> absent_;
@@ -90,6 +91,7 @@ class RecordAssembler {
   std::uint64_t final_tick_ = UINT64_MAX;                // tick of the agents' final samples
   std::map<guidance::AgentId, std::uint64_t> final_of_;  // per agent, the tick of its final sample
   std::uint64_t last_tick_ = 0;                          // the last tick time.duration_s allows
+  std::uint64_t hole_after_ticks_;  // a missing sample is lost once the agent is this far ahead
 };
 
 }  // namespace skein::supervisor
