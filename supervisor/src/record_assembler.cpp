@@ -160,8 +160,12 @@ bool RecordAssembler::complete(std::uint64_t k) const {
       // lost for good (a reader that fell behind a keep-last history, real time): the row is a
       // hole, not something to wait for. (A writer's samples arrive in order; the margin
       // covers any reordering on the way.)
+      // Its final sample, later than k + 1, says the same.
       const auto newest = newest_of_.find(id);
-      if (newest == newest_of_.end() || newest->second <= k + 1 + hole_after_ticks_) {
+      const auto fin = final_of_.find(id);
+      const bool final_later = fin != final_of_.end() && fin->second > k + 1;
+      if (!final_later &&
+          (newest == newest_of_.end() || newest->second <= k + 1 + hole_after_ticks_)) {
         return false;
       }
       continue;
