@@ -94,6 +94,20 @@ guidance::VehicleState AgentCore::predicted(const PeerState& p, std::uint64_t k)
   return x;
 }
 
+guidance::TrackSet AgentCore::carried(const TimedTracks& t) const {
+  // A late frame's obstacles are carried to tick_ along their velocity, as peer states are: the
+  // DG loop steers this agent's exact state against where the obstacle is now, not where it
+  // was (a static obstacle's track is unchanged). Range and ζ stay the radar's.
+  guidance::TrackSet out = t.tracks;
+  if (tick_ > t.tick) {
+    const double age = static_cast<double>(tick_ - t.tick) * scenario_.dt;
+    for (guidance::ObstacleTrack& o : out.tracks) {
+      o.p_W += age * o.v_W;
+    }
+  }
+  return out;
+}
+
 std::optional<std::uint64_t> AgentCore::newest_due(const Channel& c) const {
   // in_flight is ordered by sample tick: the newest usable one is the last with due <= tick_.
   for (auto it = c.in_flight.rbegin(); it != c.in_flight.rend(); ++it) {
@@ -437,7 +451,7 @@ StepResult AgentCore::step_linked(const std::set<guidance::AgentId>& live_in, bo
     tracks[i] = guidance::TrackSet{id, {}};
     if (agents[i].alive && frame_usable) {
       if (const auto tr = frame->second.find(id); tr != frame->second.end()) {
-        tracks[i] = tr->second.tracks;
+        tracks[i] = carried(tr->second);
         pre.track_publish_ns = i == self_index_ ? tr->second.publish_ns : pre.track_publish_ns;
       }
     }
@@ -507,7 +521,7 @@ StepResult AgentCore::step_newest(const std::set<guidance::AgentId>& live, bool 
     }
     agents[i] = last_known_[i];
     if (agents[i].alive && nw.tracks && (radar_live || track_held())) {
-      tracks[i] = nw.tracks->tracks;
+      tracks[i] = network_ ? carried(*nw.tracks) : nw.tracks->tracks;
       if (i == self_index_) {
         pre.track_publish_ns = nw.tracks->publish_ns;
       }

@@ -165,6 +165,8 @@ class AgentCore {
   void draw_fates();
   // The newest sample of a channel usable at tick_, newer than the one used; nullopt: none.
   std::optional<std::uint64_t> newest_due(const Channel& c) const;
+  // A radar frame's tracks carried to tick_ (each obstacle along its velocity).
+  guidance::TrackSet carried(const TimedTracks& t) const;
   // A peer's state of an earlier tick carried to tick k (constant velocity).
   guidance::VehicleState predicted(const PeerState& p, std::uint64_t k) const;
   // The state of agent i to use at tick_: the newest delivered one that range-dependent loss
