@@ -54,6 +54,16 @@ TEST(LinkedSim, ALossyLinkChangesTheFlightAndRepeatsExactly) {
   EXPECT_TRUE(differs) << "a 0.2 s, 30 % loss link left the flight unchanged";
 }
 
+// Safety does not wait for the network: every agent decides on its own view, so with every
+// group decision and event lost (and the states and frames on time) each one still avoids at
+// the same tick as the reference simulator: the flight is unchanged.
+TEST(LinkedSim, LosingEveryDecisionAndEventChangesNoAvoidance) {
+  const sim::RunRecord ref = sim::Simulator(paper_split({})).run();
+  const sim::RunRecord linked = fly_linked(
+      paper_split({"network.group_decision.loss=1", "network.event.loss=1", "network.seed=2"}));
+  expect_same_states(ref, linked);
+}
+
 TEST(LinkedSim, RefusesAScenarioWithoutALinkModel) {
   EXPECT_THROW(fly_linked(paper_split({})), std::invalid_argument);
 }
