@@ -546,19 +546,6 @@ void AgentCore::readmit(guidance::AgentId id) {
   }
 }
 
-namespace {
-
-const guidance::Group* group_of(const guidance::GroupTable& t, guidance::AgentId id) {
-  for (const guidance::Group& g : t.groups) {
-    if (std::find(g.members.begin(), g.members.end(), id) != g.members.end()) {
-      return &g;
-    }
-  }
-  return nullptr;
-}
-
-}  // namespace
-
 void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
   if (decisions_.empty() && readmit_.empty()) {
     return;
@@ -568,7 +555,7 @@ void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
   // groups a split creates (an adopted split group does).
   guidance::GroupId next_id = table_.next_id;
   for (const auto& [k, theirs] : decisions_) {
-    const guidance::Group* mine = group_of(table_, self_);
+    const guidance::Group* mine = guidance::group_of(table_, self_);
     const bool member =
         std::find(theirs.members.begin(), theirs.members.end(), self_) != theirs.members.end();
     if (k < own_changed_tick_ || theirs.leader == self_) {
@@ -586,7 +573,7 @@ void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
   }
   decisions_.clear();
   for (guidance::AgentId id : readmit_) {
-    if (group_of(table_, id) == nullptr) {
+    if (guidance::group_of(table_, id) == nullptr) {
       table_ = guidance_.rejoin(table_, id, kReadmittedGroupBase + id, t, &events);
       ++consistency_.readmitted;
     }
@@ -620,19 +607,13 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
     it = rejoins_.erase(it);
   }
   reconcile(r.events);
-  const guidance::Group* before = group_of(table_, self_);
+  const guidance::Group* before = guidance::group_of(table_, self_);
   const std::optional<membership::DecisionKey> key_before =
       before != nullptr ? std::optional(membership::key_of(*before)) : std::nullopt;
   table_ = guidance_.update_groups(table_, in, &r.events);
-  const guidance::Group* after = group_of(table_, self_);
-  if ((after != nullptr ? std::optional(membership::key_of(*after)) : std::nullopt) != key_before) {
+  const guidance::Group* mine = guidance::group_of(table_, self_);
+  if ((mine != nullptr ? std::optional(membership::key_of(*mine)) : std::nullopt) != key_before) {
     own_changed_tick_ = k;
-  }
-  const guidance::Group* mine = nullptr;
-  for (const guidance::Group& g : table_.groups) {
-    if (std::find(g.members.begin(), g.members.end(), self_) != g.members.end()) {
-      mine = &g;
-    }
   }
   if (mine != nullptr) {
     r.output = guidance_.agent_command(self_, *mine, guidance_.group_command(*mine, in), in);

@@ -15,20 +15,11 @@ namespace skein::launcher {
 
 namespace {
 
-const guidance::Group* group_of(const guidance::GroupTable& t, guidance::AgentId id) {
-  for (const guidance::Group& g : t.groups) {
-    if (std::find(g.members.begin(), g.members.end(), id) != g.members.end()) {
-      return &g;
-    }
-  }
-  return nullptr;
-}
-
 // Whether some flying agent's group differs from its leader's copy of it.
 bool tables_disagree(const std::vector<agent::AgentCore>& cores, const std::vector<bool>& flying) {
   for (std::size_t i = 0; i < cores.size(); ++i) {
     const guidance::Group* mine =
-        flying[i] ? group_of(cores[i].groups(), cores[i].self()) : nullptr;
+        flying[i] ? guidance::group_of(cores[i].groups(), cores[i].self()) : nullptr;
     if (mine == nullptr || mine->leader == cores[i].self()) {
       continue;
     }
@@ -37,7 +28,7 @@ bool tables_disagree(const std::vector<agent::AgentCore>& cores, const std::vect
       continue;
     }
     const guidance::Group* theirs =
-        group_of(cores[static_cast<std::size_t>(l)].groups(), mine->leader);
+        guidance::group_of(cores[static_cast<std::size_t>(l)].groups(), mine->leader);
     if (theirs == nullptr || membership::key_of(*mine) != membership::key_of(*theirs)) {
       return true;
     }

@@ -185,11 +185,19 @@ json fly_process(const SweepOptions& o, const Run& r, const std::string& dir, in
   const json agents = sj.value("timing", json::object()).value("agents", json::array());
   m["state_age_p50_s"] = age_ms_to_s(agents, "state_age_ms_p50");
   m["state_age_p99_s"] = age_ms_to_s(agents, "state_age_ms_p99");
-  int lost = 0;
-  for (const json& e : sj.value("events", json::array())) {
-    lost += e.value("type", std::string()) == "agent_lost" ? 1 : 0;
+  // Agents reported lost (no fault is planned in a sweep): the agent column of events.csv's
+  // agent_lost rows (its first five columns are never quoted).
+  std::set<std::string> lost;
+  std::ifstream ev(fs::path(dir) / "events.csv");
+  std::string line;
+  std::getline(ev, line);  // t_s,tick,event,group,agent,...
+  while (std::getline(ev, line)) {
+    std::istringstream row(line);
+    std::string f[5];
+    for (std::string& x : f) std::getline(row, x, ',');
+    if (f[2] == "agent_lost") lost.insert(f[4]);
   }
-  m["false_losses"] = lost;
+  m["false_losses"] = lost.size();
   return m;
 }
 

@@ -48,6 +48,12 @@ add_test(NAME process.realtime_false_loss_heals
                  --link delay_s=0.2,loss=0.3,seed=5)
 set_tests_properties(process.realtime_false_loss_heals PROPERTIES LABELS "process" TIMEOUT 300
                      RUN_SERIAL TRUE)
+# skein sweep's process engines: lockstep gives the sim engine's figures, real time flies, a
+# second call skips what is done.
+add_test(NAME process.sweep_engines
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_engines.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 54)
+set_tests_properties(process.sweep_engines PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
 # The container entry point, run directly (there is no Docker engine on the test machines).
 add_test(NAME process.docker_roles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_roles.sh $<TARGET_FILE:skein>

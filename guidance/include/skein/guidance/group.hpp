@@ -4,6 +4,7 @@
 // the same table without a vote; the leader of each group publishes it as a GroupDecision.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -54,6 +55,16 @@ struct GroupTable {
   std::vector<Group> groups;  // sorted by id
   GroupId next_id = 1;
 };
+
+// The group of the table that has `id` as a member; nullptr when there is none.
+inline const Group* group_of(const GroupTable& t, AgentId id) {
+  for (const Group& g : t.groups) {
+    if (std::find(g.members.begin(), g.members.end(), id) != g.members.end()) {
+      return &g;
+    }
+  }
+  return nullptr;
+}
 
 enum class EventType : std::uint8_t {
   kAvoidStart,     // group entered AVOID (side, commanding, ω_c, ω_lim, decision)
