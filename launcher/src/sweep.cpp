@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/app/exit_codes.hpp"
+#include "skein/app/role.hpp"
 #include "skein/launcher/linked_sim.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/sim/output_paths.hpp"
@@ -103,9 +104,14 @@ std::vector<Run> expand(const SweepOptions& o) {
   return runs;
 }
 
-double age_ms_to_s(const json& agents, const char* key) {
+// The real-time engine's speed-up: its state ages (wall clock) times this are simulated seconds,
+// the unit of the other engines' ages.
+constexpr double kRealtimeSpeedup = 5.0;
+
+// The worst agent's age [simulated s] from the timing report's wall-clock ages [ms].
+double age_ms_to_s(const json& agents, const char* key, double speedup) {
   double worst = 0.0;
-  for (const json& a : agents) worst = std::max(worst, a.value(key, 0.0) / 1e3);
+  for (const json& a : agents) worst = std::max(worst, a.value(key, 0.0) / 1e3 * speedup);
   return worst;
 }
 
@@ -159,7 +165,9 @@ json fly_process(const SweepOptions& o, const Run& r, const std::string& dir, in
                                    "--loopback",
                                    "--domain",
                                    std::to_string(domain)};
-  if (o.engine == "realtime") args.insert(args.end(), {"--speedup", "5"});
+  if (o.engine == "realtime") {
+    args.insert(args.end(), {"--speedup", app::number_text(kRealtimeSpeedup)});
+  }
   for (const std::string& s : r.overrides) args.insert(args.end(), {"--set", s});
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -183,8 +191,9 @@ json fly_process(const SweepOptions& o, const Run& r, const std::string& dir, in
   const json sj = sim::read_json(summary);
   json m = common_metrics(sj, ref_decision_s);
   const json agents = sj.value("timing", json::object()).value("agents", json::array());
-  m["state_age_p50_s"] = age_ms_to_s(agents, "state_age_ms_p50");
-  m["state_age_p99_s"] = age_ms_to_s(agents, "state_age_ms_p99");
+  const double speedup = o.engine == "realtime" ? kRealtimeSpeedup : 1.0;
+  m["state_age_p50_s"] = age_ms_to_s(agents, "state_age_ms_p50", speedup);
+  m["state_age_p99_s"] = age_ms_to_s(agents, "state_age_ms_p99", speedup);
   // Agents reported lost (no fault is planned in a sweep): the agent column of events.csv's
   // agent_lost rows (its first five columns are never quoted).
   std::set<std::string> lost;
