@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "skein/guidance/angles.hpp"
 #include "skein/guidance/collision_cone.hpp"
@@ -72,21 +73,31 @@ Side separation_side(const AgentSnapshot& a, const AgentSnapshot& b, double tie_
 }
 
 SeparationThreat separation_threat(const AgentSnapshot& self, std::span<const AgentSnapshot> agents,
-                                   std::span<const AgentId> ignore, const SeparationParams& sp,
+                                   std::span<const AgentId> own_group, const SeparationParams& sp,
                                    const AvoidanceParams& ap) {
   SeparationThreat best;
   if (!finite_snapshot(self) || self.arrived || !self.alive) {
     return best;
   }
   const double r_g = guidance_radius(ap, sp.radius);
-  const Eigen::Vector3d v_self = velocity_W(self.state);
+  std::optional<Eigen::Vector3d> v_own;  // computed for the first candidate only
   for (const AgentSnapshot& other : agents) {
-    if (other.id == self.id || !other.alive || !finite_snapshot(other) ||
-        std::find(ignore.begin(), ignore.end(), other.id) != ignore.end()) {
+    // The cheap tests first: this runs for every agent and tick.
+    if (other.id == self.id || !other.alive ||
+        (!other.arrived &&
+         std::find(own_group.begin(), own_group.end(), other.id) != own_group.end()) ||
+        !finite_snapshot(other)) {
       continue;
     }
+    if (!v_own) {
+      v_own = velocity_W(self.state);
+    }
+    const Eigen::Vector3d& v_self = *v_own;
     const Eigen::Vector3d r = other.state.p_W - self.state.p_W;
     const Eigen::Vector3d v_r = v_self - agent_velocity_W(other);
+    if (r.norm() - r_g > v_r.norm() * sp.horizon) {
+      continue;  // cannot reach R_g within the horizon: no cone needed
+    }
     const ConeResult c = analyze_cone(r, v_r, r_g);
     if (!c.conflict) {
       continue;  // clear, or inside R_g and receding

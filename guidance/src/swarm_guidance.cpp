@@ -763,18 +763,9 @@ void SwarmGuidance::separate(AgentId id, const Group& g, const StepInput& in,
   if (self == nullptr || si < 0 || self->arrived) {
     return;
   }
-  std::vector<AgentId> ignore;
-  if (!sp.same_group) {
-    ignore.reserve(g.members.size());
-    for (AgentId m : g.members) {
-      const AgentSnapshot* a = snapshot(in, m);
-      if (a == nullptr || !a->arrived) {
-        ignore.push_back(m);
-      }
-    }
-  }
-  const SeparationThreat threat =
-      separation_threat(*self, in.agents, ignore, sp, spec_.params.avoidance);
+  const SeparationThreat threat = separation_threat(
+      *self, in.agents, sp.same_group ? std::span<const AgentId>{} : std::span(g.members), sp,
+      spec_.params.avoidance);
   const double speed = threat.v_des_W.head<2>().norm();
   if (threat.other == kNoAgent || !(speed > kTinySpeed)) {
     return;

@@ -43,11 +43,12 @@ struct SeparationThreat {
 Eigen::Vector3d agent_velocity_W(const AgentSnapshot& a);
 
 // The conflict of self with the smallest t_in among the alive, finite agents of `agents` (itself
-// and the ids in `ignore` left out): a conflict of the collision cone of radius R_g (3D), closing,
-// with t_in ≤ horizon. Ties go to the first in `agents` (spec order: the lowest id). No threat
-// when self is not finite, not alive or has arrived. Never throws.
+// left out, and the members of `own_group` that have not arrived: slot keeping holds those
+// apart): a conflict of the collision cone of radius R_g (3D), closing, with t_in ≤ horizon.
+// Ties go to the first in `agents` (spec order: the lowest id). No threat when self is not
+// finite, not alive or has arrived. Never throws, never allocates.
 SeparationThreat separation_threat(const AgentSnapshot& self, std::span<const AgentSnapshot> agents,
-                                   std::span<const AgentId> ignore, const SeparationParams& sp,
+                                   std::span<const AgentId> own_group, const SeparationParams& sp,
                                    const AvoidanceParams& ap);
 
 }  // namespace skein::guidance
