@@ -50,8 +50,11 @@ void RecordAssembler::add_state(const membership::PeerState& p) {
     return;  // already logged (exactly once)
   }
   samples_[p.tick].emplace(p.id, p);
-  std::uint64_t& newest = newest_of_[p.id];
-  newest = std::max(newest, p.tick);
+  const auto [it, added] = seen_of_.try_emplace(p.id, p.tick, p.tick);
+  if (!added) {
+    it->second.first = std::min(it->second.first, p.tick);
+    it->second.second = std::max(it->second.second, p.tick);
+  }
 }
 
 void RecordAssembler::add_event(std::uint64_t tick, std::uint32_t index, const sim::EventRecord& e,
@@ -160,12 +163,14 @@ bool RecordAssembler::complete(std::uint64_t k) const {
       // lost for good (a reader that fell behind a keep-last history, real time): the row is a
       // hole, not something to wait for. (A writer's samples arrive in order; the margin
       // covers any reordering on the way.)
-      // Its final sample, later than k + 1, says the same.
-      const auto newest = newest_of_.find(id);
+      // Its final sample, later than k + 1, says the same. Only between samples: before the
+      // first one this supervisor heard of that agent (a restarted supervisor hears only the
+      // writers' recent histories) it waits, for the resume plan to skip what nobody logged.
+      const auto seen = seen_of_.find(id);
       const auto fin = final_of_.find(id);
       const bool final_later = fin != final_of_.end() && fin->second > k + 1;
-      if (!final_later &&
-          (newest == newest_of_.end() || newest->second <= k + 1 + hole_after_ticks_)) {
+      if (seen == seen_of_.end() || seen->second.first >= k ||
+          (!final_later && seen->second.second <= k + 1 + hole_after_ticks_)) {
         return false;
       }
       continue;

@@ -12,6 +12,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "skein/membership/peer_state.hpp"
@@ -75,7 +76,8 @@ class RecordAssembler {
   scenario::Scenario scenario_;
   std::vector<guidance::AgentId> ids_;
   std::map<std::uint64_t, std::map<guidance::AgentId, membership::PeerState>> samples_;
-  std::map<guidance::AgentId, std::uint64_t> newest_of_;  // per agent, its newest sample's tick
+  // Per agent, the ticks of the oldest and the newest sample heard.
+  std::map<guidance::AgentId, std::pair<std::uint64_t, std::uint64_t>> seen_of_;
   std::map<std::uint64_t, std::map<std::uint32_t, sim::EventRecord>> events_;
   // Per agent, the ticks [first, end) it is not expected in: lost (end: max until it rejoins).
   std::map<guidance::AgentId, std::vector<std::pair<std::uint64_t, std::uint64_t>>> absent_;
