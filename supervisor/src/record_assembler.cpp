@@ -169,7 +169,7 @@ bool RecordAssembler::complete(std::uint64_t k) const {
       const auto seen = seen_of_.find(id);
       const auto fin = final_of_.find(id);
       const bool final_later = fin != final_of_.end() && fin->second > k + 1;
-      if (seen == seen_of_.end() || seen->second.first >= k ||
+      if (!holes_allowed_ || seen == seen_of_.end() || seen->second.first >= k ||
           (!final_later && seen->second.second <= k + 1 + hole_after_ticks_)) {
         return false;
       }

@@ -160,7 +160,11 @@ class SupervisorProcess {
         as_(ls_.s),
         timing_(TimingSetup{app::to_string(o.common.mode), ls_.s.dt, o.common.speedup,
                             o.launched_at_ns}),
-        resume_(o.resume) {}
+        resume_(o.resume) {
+    if (o.common.mode == app::TimeMode::kRealtime) {
+      as_.allow_holes();
+    }
+  }
 
   int run() {
     if (o_.plots && !sim::gnuplot_available()) {

@@ -184,19 +184,25 @@ TEST(RecordAssembler, ALostAgentIsInNoFinalGroup) {
   EXPECT_EQ(sum["overall"]["complete"], true);
 }
 
-// A sample lost on the way (a supervisor behind a keep-last history, real time): once a later
-// sample of that agent is here the row is a hole, not something to wait for; the rest follows.
+// A sample lost on the way (a supervisor behind a keep-last history, real time): once that
+// agent's samples went a lease further the row is a hole, not something to wait for; the rest
+// follows. In lockstep (holes not allowed) the record waits.
 TEST(RecordAssembler, ALostSampleIsAHoleOnceALaterOneOfThatAgentCame) {
   const scenario::Scenario s = load("paper_split", {"time.duration_s=4"});
   const sim::RunRecord rec = sim::Simulator(s).run();
   const std::vector<PeerState> pub = fly_replicated(s, 7, nullptr);
+  supervisor::RecordAssembler lockstep(s);
   supervisor::RecordAssembler as(s);
+  as.allow_holes();
   for (const PeerState& p : pub) {
     if (p.id != 3 || p.tick != 100) {
+      lockstep.add_state(p);
+      lockstep.flush();
       as.add_state(p);
       as.flush();
     }
   }
+  EXPECT_EQ(lockstep.next_tick(), 99U);  // lockstep waits: it never loses a sample
   EXPECT_TRUE(as.finished());
   ASSERT_EQ(as.gaps().size(), 1U);
   EXPECT_EQ(as.gaps()[0].agent, 3U);

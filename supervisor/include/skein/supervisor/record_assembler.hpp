@@ -31,6 +31,10 @@ class RecordAssembler {
  public:
   explicit RecordAssembler(const scenario::Scenario& s);
 
+  // Real time: a sample that cannot come any more (that agent's samples went on a lease
+  // further, or its final one came) makes its rows a hole instead of a tick to wait for. Off in
+  // lockstep, where no sample is ever lost and a restarted supervisor's resume plan decides.
+  void allow_holes() { holes_allowed_ = true; }
   // A validated agent sample (any order, duplicates ignored).
   void add_state(const membership::PeerState& p);
   // A group event of tick `tick`, `index` its position in that tick's list. A fault event
@@ -78,6 +82,7 @@ class RecordAssembler {
   std::map<std::uint64_t, std::map<guidance::AgentId, membership::PeerState>> samples_;
   // Per agent, the ticks of the oldest and the newest sample heard.
   std::map<guidance::AgentId, std::pair<std::uint64_t, std::uint64_t>> seen_of_;
+  bool holes_allowed_ = false;
   std::map<std::uint64_t, std::map<std::uint32_t, sim::EventRecord>> events_;
   // Per agent, the ticks [first, end) it is not expected in: lost (end: max until it rejoins).
   std::map<guidance::AgentId, std::vector<std::pair<std::uint64_t, std::uint64_t>>> absent_;
