@@ -86,10 +86,7 @@ guidance::VehicleState AgentCore::predicted(const PeerState& p, std::uint64_t k)
   // 2 s old leader state put members inside R_p (docs/network.md).
   guidance::VehicleState x = p.state;
   if (k > p.tick && !p.arrived) {
-    const double age = static_cast<double>(k - p.tick) * scenario_.dt;
-    const double c = std::cos(x.gamma);
-    x.p_W +=
-        age * x.V * Eigen::Vector3d(c * std::cos(x.psi), c * std::sin(x.psi), std::sin(x.gamma));
+    x.p_W += static_cast<double>(k - p.tick) * scenario_.dt * guidance::velocity_W(x);
   }
   return x;
 }
@@ -606,15 +603,19 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
     }
     it = rejoins_.erase(it);
   }
+  // Real time only (reconcile's guard): the tick at which this agent's own group last changed.
+  const auto own_key = [this]() -> std::optional<membership::DecisionKey> {
+    const guidance::Group* g = guidance::group_of(table_, self_);
+    return g != nullptr ? std::optional(membership::key_of(*g)) : std::nullopt;
+  };
+  const bool realtime = pace_ == Pace::kRealtime;
   reconcile(r.events);
-  const guidance::Group* before = guidance::group_of(table_, self_);
-  const std::optional<membership::DecisionKey> key_before =
-      before != nullptr ? std::optional(membership::key_of(*before)) : std::nullopt;
+  const std::optional<membership::DecisionKey> key_before = realtime ? own_key() : std::nullopt;
   table_ = guidance_.update_groups(table_, in, &r.events);
-  const guidance::Group* mine = guidance::group_of(table_, self_);
-  if ((mine != nullptr ? std::optional(membership::key_of(*mine)) : std::nullopt) != key_before) {
+  if (realtime && own_key() != key_before) {
     own_changed_tick_ = k;
   }
+  const guidance::Group* mine = guidance::group_of(table_, self_);
   if (mine != nullptr) {
     r.output = guidance_.agent_command(self_, *mine, guidance_.group_command(*mine, in), in);
   } else {
