@@ -283,9 +283,11 @@ class AgentProcess {
     if (w.suspected() > 0) {
       std::fprintf(stderr,
                    "%s: %llu lease expiries while a peer or this agent was late were suspected, "
-                   "not declared; %llu of them were heard again in time\n",
+                   "not declared; %llu of them were heard again in time (this agent went %llu "
+                   "times half a lease or more without reading its inputs)\n",
                    who_.c_str(), static_cast<unsigned long long>(w.suspected()),
-                   static_cast<unsigned long long>(w.cleared()));
+                   static_cast<unsigned long long>(w.cleared()),
+                   static_cast<unsigned long long>(w.starved()));
     }
     // Linger until every reader has acknowledged the final samples (bounded).
     state_w_.writer().wait_for_acknowledgments(std::chrono::seconds(5));

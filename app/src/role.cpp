@@ -212,6 +212,8 @@ const Inbox::Pumped& Inbox::pump(bool self_late) {
   p.radar_changed = false;
   p.released.clear();
   const transport::GateTime now{seconds_since(t_start_)};
+  const std::int64_t now_ns = realtime_ns();
+  const bool late = watch_.note_read(now_ns, lease_ns_) || self_late;
   state_samples_.clear();
   states_.drain(state_samples_);
   for (const transport::Sample<msg::AgentState>& s : state_samples_) {
@@ -228,12 +230,11 @@ const Inbox::Pumped& Inbox::pump(bool self_late) {
                drain_into(events_, event_samples_, gate_, now);
   reader_events_.clear();
   states_.drain_events(reader_events_);
-  const std::int64_t now_ns = realtime_ns();
   for (const transport::ReaderEvent& e : reader_events_) {
     tally_.count(e);
     if (e.kind == transport::ReaderEventKind::kWriterLost) {
       if (const std::optional<membership::Loss> l =
-              watch_.on_writer_lost(e.key, e.writer_guid, now_ns, self_late)) {
+              watch_.on_writer_lost(e.key, e.writer_guid, now_ns, late)) {
         p.losses.push_back(*l);
       }
     }

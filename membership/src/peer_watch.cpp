@@ -43,6 +43,15 @@ Loss PeerWatch::declare(guidance::AgentId id, Peer& p, std::int64_t now_ns) {
   return l;
 }
 
+bool PeerWatch::note_read(std::int64_t now_ns, std::int64_t lease_ns) {
+  if (last_read_ns_ && now_ns - *last_read_ns_ >= lease_ns / 2) {
+    starved_until_ns_ = now_ns + lease_ns;
+    ++starved_;
+  }
+  last_read_ns_ = now_ns;
+  return now_ns < starved_until_ns_;
+}
+
 std::vector<Loss> PeerWatch::expire_suspects(std::int64_t now_ns, std::int64_t grace_ns) {
   std::vector<Loss> out;
   for (auto& [id, p] : peers_) {

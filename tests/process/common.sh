@@ -116,3 +116,17 @@ check_no_processes() {
     fail "processes of domain $1 are still running"
   fi
 }
+
+# shm_left BEFORE: the /dev/shm files that are not in the list BEFORE (from `ls /dev/shm | sort`)
+# and that no live process holds open or mapped, one per line: what this test's processes left,
+# once check_no_processes has passed. A file another run beside the test has in use is not
+# counted (the launcher's remove_stale_shm uses the same rule).
+shm_left() {
+  local before=$1 f
+  comm -13 <(echo "$before") <(ls /dev/shm 2> /dev/null | sort) | while read -r f; do
+    [ -n "$f" ] || continue
+    if ls -l /proc/[0-9]*/fd 2> /dev/null | grep -qF -- "/dev/shm/$f"; then continue; fi
+    if grep -qsF -- "/dev/shm/$f" /proc/[0-9]*/maps; then continue; fi
+    echo "$f"
+  done
+}

@@ -29,6 +29,6 @@ for name in paper_preserved paper_split; do
 done
 ls "$out" | grep -q -e partial -e journal && fail "a partial folder or a journal was left in $out"
 check_no_processes "$domain"
-shm_after=$(ls /dev/shm 2> /dev/null | sort)
-[ "$shm_before" = "$shm_after" ] || fail "shared-memory files left: $(comm -13 <(echo "$shm_before") <(echo "$shm_after") | tr '\n' ' ')"
+left=$(shm_left "$shm_before")
+[ -z "$left" ] || fail "shared-memory files left: $(echo "$left" | tr '\n' ' ')"
 echo "demo_fresh_root: the demo flew into a new output root, both paper scenarios equal skein sim"

@@ -18,8 +18,10 @@ for a in $agents; do
   grep -q "^agent $a: agent $agent heard again at tick .*: admitted again" "$work/run.log" ||
     fail "agent $a did not admit agent $agent again"
 done
-grep -q "^agent $agent: its leader no longer counts it" "$work/run.log" ||
+if ! grep -q "^agent $agent: its leader no longer counts it" "$work/run.log"; then
+  grep -E "^agent $agent:|^FAULT|declared lost|agent_lost" "$work/run.log" | tail -n 30
   fail "agent $agent did not learn that it was dropped"
+fi
 grep -E "heard again|no longer counts" "$work/run.log"
 grep -q '"violations": 0' "$work/run/summary.json" || fail "summary.json reports violations"
 check_no_processes "$domain"

@@ -61,6 +61,33 @@ TEST(PeerWatch, ALatePeersExpiryIsSuspectedThenClearedOrDeclared) {
   EXPECT_EQ(w.suspected(), 2U);
 }
 
+// A watcher that did not read its inputs for half a lease or more (SIGSTOP, or starved of CPU)
+// is late itself for a lease after that gap: the expiries it sees then are its own silence.
+TEST(PeerWatch, AGapInTheWatchersOwnReadsMakesItLateForALease) {
+  constexpr std::int64_t kLease = 500;
+  PeerWatch w({1, 2});
+  EXPECT_FALSE(w.note_read(0, kLease));  // the first read: no gap to measure
+  EXPECT_FALSE(w.note_read(200, kLease));
+  EXPECT_FALSE(w.note_read(449, kLease));  // 249 < half a lease
+  EXPECT_EQ(w.starved(), 0U);
+  EXPECT_TRUE(w.note_read(2'000, kLease));  // frozen for 1.55 s
+  EXPECT_EQ(w.starved(), 1U);
+  EXPECT_TRUE(w.note_read(2'020, kLease));  // still within a lease of the gap
+  EXPECT_TRUE(w.note_read(2'200, kLease));
+  EXPECT_TRUE(w.note_read(2'400, kLease));
+  EXPECT_TRUE(w.note_read(2'499, kLease));
+  EXPECT_FALSE(w.note_read(2'500, kLease));  // a lease after it: on time again
+  EXPECT_EQ(w.starved(), 1U);
+  // Used as self_late: the expiry seen right after the gap is suspected, and the peer's queued
+  // samples, read next, clear it.
+  w.on_sample(2, "g2", 10, 100, false);
+  EXPECT_FALSE(w.on_writer_lost(2U, "g2", 5'000, w.note_read(5'000, kLease)).has_value());
+  w.on_sample(2, "g2", 11, 150, false);
+  EXPECT_EQ(w.cleared(), 1U);
+  EXPECT_TRUE(w.expire_suspects(9'000, kLease).empty());
+  EXPECT_FALSE(w.lost(2));
+}
+
 TEST(PeerWatch, AFinishedAgentIsNeverLost) {
   PeerWatch w({1, 2});
   w.on_sample(2, "g", 100, 100, true);

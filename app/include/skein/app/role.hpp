@@ -152,8 +152,9 @@ class Inbox {
   };
   // Drains every reader through the gate; feeds the PeerWatch with the accepted states and the
   // readers' liveliness events (self_late: this process's last step was late, so an expired
-  // lease is only suspected; a suspect still silent a lease later is lost). The result is valid
-  // until the next call.
+  // lease is only suspected; a suspect still silent a lease later is lost; the same after this
+  // process did not pump for half a lease: PeerWatch::note_read). The result is valid until the
+  // next call.
   const Pumped& pump(bool self_late = false);
 
   // Sleeps until `samples` samples or any status event came since generation seen (remember

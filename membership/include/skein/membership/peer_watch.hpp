@@ -13,6 +13,8 @@
 // it was late, or while this process is late itself, the loss is only suspected: it is declared a
 // grace later if the peer is still silent, and forgotten if it is heard meanwhile. A starved peer
 // is then not taken for a dead one; a dead or frozen one that was on time is lost at its lease.
+// The same holds in both modes after this process itself did not run for half a lease (frozen by
+// SIGSTOP, or starved): its own silence is not taken for everyone else's (note_read).
 #pragma once
 
 #include <cstdint>
@@ -45,6 +47,12 @@ class PeerWatch {
   // peer's last sample said it was late or self_late (this process is late): then it is suspected.
   std::optional<Loss> on_writer_lost(std::optional<std::uint32_t> key, const std::string& guid,
                                      std::int64_t now_ns, bool self_late = false);
+  // This process reads its inputs at now_ns (each pump). True from a gap of half a lease or more
+  // since its previous read (it was frozen, or starved of CPU) until a lease after it: a lease
+  // that expires then may have expired only in this process's view, with the peer's samples
+  // still queued behind its own absence, so the expiry is suspected, not declared.
+  bool note_read(std::int64_t now_ns, std::int64_t lease_ns);
+  std::uint64_t starved() const { return starved_; }  // such gaps so far
   // The suspects still silent grace_ns after their lease expired: declared lost now.
   std::vector<Loss> expire_suspects(std::int64_t now_ns, std::int64_t grace_ns);
   // How many lease expiries were suspected instead of declared, and how many of those were
@@ -77,6 +85,9 @@ class PeerWatch {
   std::vector<Loss> losses_;
   std::uint64_t suspected_ = 0;
   std::uint64_t cleared_ = 0;
+  std::optional<std::int64_t> last_read_ns_;
+  std::int64_t starved_until_ns_ = 0;
+  std::uint64_t starved_ = 0;
 };
 
 }  // namespace skein::membership
