@@ -758,6 +758,13 @@ AgentOutput SwarmGuidance::agent_command(AgentId id, const Group& g, const Group
 void SwarmGuidance::separate(AgentId id, const Group& g, const StepInput& in,
                              AgentOutput& o) const {
   const SeparationParams& sp = spec_.params.separation;
+  // The common case, first and cheaply: the whole swarm in this agent's group and nobody
+  // arrived leaves nobody to separate from (a formation that holds costs nothing here).
+  if (!sp.same_group && g.members.size() == in.agents.size() &&
+      std::none_of(in.agents.begin(), in.agents.end(),
+                   [](const AgentSnapshot& a) { return a.arrived; })) {
+    return;
+  }
   const AgentSnapshot* self = snapshot(in, id);
   const int si = index_of(id);
   if (self == nullptr || si < 0 || self->arrived) {

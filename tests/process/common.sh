@@ -3,9 +3,10 @@
 # a stalled start, CSV columns read by their header name, and the check that no process of the
 # test's domain is left.
 #
-# Known problem (open): about one start in a few dozen stalls (one agent's samples never reach
-# a reader, the run ends on its stall timeout). That attempt is shown in full and retried once,
-# so the log keeps every occurrence; a second failure fails the test.
+# Known problem (docs/known-problems.md): a start used to stall about once in a few dozen (one
+# agent's samples never reached a reader, the run ended on its stall timeout); not reproduced
+# since the UDP default. Such an attempt is shown in full and retried once, so the log keeps
+# every occurrence; a second failure fails the test.
 set -u
 work=$(mktemp -d)
 # A script with more to undo (children, mounts) defines on_exit; it runs before $work goes.
