@@ -123,11 +123,10 @@ check_no_processes() {
 # once check_no_processes has passed. A file another run beside the test has in use is not
 # counted (the launcher's remove_stale_shm uses the same rule).
 shm_left() {
-  local before=$1 f
-  comm -13 <(echo "$before") <(ls /dev/shm 2> /dev/null | sort) | while read -r f; do
-    [ -n "$f" ] || continue
-    if ls -l /proc/[0-9]*/fd 2> /dev/null | grep -qF -- "/dev/shm/$f"; then continue; fi
-    if grep -qsF -- "/dev/shm/$f" /proc/[0-9]*/maps; then continue; fi
-    echo "$f"
-  done
+  local before=$1 held
+  # Every /dev/shm path some process has open or mapped, read once.
+  held=$( (ls -l /proc/[0-9]*/fd 2> /dev/null; cat /proc/[0-9]*/maps 2> /dev/null) |
+    grep -o '/dev/shm/[^ ]*' | sed 's|^/dev/shm/||' | sort -u)
+  comm -13 <(echo "$before") <(ls /dev/shm 2> /dev/null | sort) | comm -23 - <(echo "$held") |
+    grep -v '^$'
 }

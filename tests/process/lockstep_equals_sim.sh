@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Process test: `skein run` (supervisor, radar and N agents as separate processes over Fast DDS,
 # loopback only, on its own domain) in lockstep writes the same states.csv as `skein sim`,
-# whatever the start order. Then: no process of ours is left, and no new Fast DDS file is left
-# in /dev/shm. Usage: lockstep_equals_sim.sh SKEIN SCENARIO DOMAIN START_ORDER [--set k=v ...]
+# whatever the start order. Then: no process of ours is left, and a Fast DDS file left in
+# /dev/shm that no process holds is noted. Usage: lockstep_equals_sim.sh SKEIN SCENARIO DOMAIN START_ORDER [--set k=v ...]
 skein=$1 scenario=$2 domain=$3 order=$4
 shift 4
-shm_before=$(ls /dev/shm 2>/dev/null | grep -E '^(fastrtps|fastdds|sem\.fastrtps)_' | sort)
+shm_before=$(ls /dev/shm 2>/dev/null | sort)
 . "$(dirname "$0")/common.sh"
 
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || [ $? -eq 3 ] || fail "skein sim failed"
@@ -15,7 +15,6 @@ run_skein_with_retry "$work/run.log" "$scenario" --out "$work/run" --force --no-
 "$skein" compare "$work/sim" "$work/run" || fail "states.csv of the distributed run differs from skein sim"
 cmp -s "$work/sim/events.csv" "$work/run/events.csv" || { diff "$work/sim/events.csv" "$work/run/events.csv" | head; fail "events.csv differs"; }
 check_no_processes "$domain"
-shm_after=$(ls /dev/shm 2>/dev/null | grep -E '^(fastrtps|fastdds|sem\.fastrtps)_' | sort)
-new=$(comm -13 <(echo "$shm_before") <(echo "$shm_after"))
-[ -z "$new" ] || echo "note: /dev/shm files appeared during the test (other tests may run in parallel): $(echo $new | wc -w)"
+new=$(shm_left "$shm_before" | grep -E '^(fastrtps|fastdds|sem\.fastrtps)_')
+[ -z "$new" ] || echo "note: Fast DDS files in /dev/shm that no process holds appeared during the test (other tests may run in parallel): $(echo $new | wc -w)"
 echo "lockstep_equals_sim: $scenario ($order) identical to skein sim"
