@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -67,7 +68,7 @@ class AgentProcess {
       ask_to_rejoin();
       std::fprintf(stderr, "%s: restarted: asking to rejoin the swarm\n", who_.c_str());
     }
-    if (!write_state(first)) {
+    if (!write_state(first) || !first_state_acknowledged()) {
       return app::kExitInternal;
     }
     return realtime() ? run_realtime() : run_lockstep();
@@ -94,6 +95,43 @@ class AgentProcess {
                  inbox_.tracks_matched(), state_w_.writer().matched(), readers_needed,
                  o_.common.domain_id);
     return false;
+  }
+
+  // Waits until every reader our state writer matched has acknowledged our first sample (tick 0).
+  // Discovery is asymmetric: our writer can match a reader (the supervisor's, say) before that
+  // reader has matched our writer, and until then the reader drops what we send. On a busy host
+  // that second match can come seconds later (a lost discovery datagram waits for the builtin
+  // heartbeat), when the keep-last history no longer holds tick 0: the supervisor then reported
+  // the samples lost and its record stalled at tick 0 (docs/known-problems.md). The supervisor is
+  // outside the lockstep barrier, so nothing else held the swarm back for it. A reader
+  // acknowledges only once it has matched our writer, so from here on every reader has tick 0.
+  bool first_state_acknowledged() {
+    const app::Clock::time_point start = app::Clock::now();
+    bool said = false;
+    while (!state_w_.writer().wait_for_acknowledgments(std::chrono::milliseconds(100))) {
+      state_w_.keep_alive();  // a long wait must not look like a dead agent to the peers
+      const double waited = app::seconds_since(start);
+      if (waited > o_.common.startup_timeout_s) {
+        std::fprintf(stderr,
+                     "%s: tick 0 not acknowledged by every one of the %d state readers matched "
+                     "after %.0f s (a reader that never matched this agent's writer: domain %d)\n",
+                     who_.c_str(), state_w_.writer().matched(), o_.common.startup_timeout_s,
+                     o_.common.domain_id);
+        return false;
+      }
+      if (!said && waited > 1.0) {
+        said = true;
+        std::fprintf(stderr,
+                     "%s: tick 0 not yet acknowledged by every one of the %d state readers "
+                     "matched: waiting (up to %.0f s)\n",
+                     who_.c_str(), state_w_.writer().matched(), o_.common.startup_timeout_s);
+      }
+    }
+    if (said) {
+      std::fprintf(stderr, "%s: tick 0 acknowledged by every state reader after %.1f s\n",
+                   who_.c_str(), app::seconds_since(start));
+    }
+    return true;
   }
 
   // Hands everything received so far through the receive path to the core; tracks the latest

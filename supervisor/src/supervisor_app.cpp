@@ -330,6 +330,7 @@ class SupervisorProcess {
                   static_cast<double>(l.silence_ns) / 1e6);
     }
     as_.flush();
+    report_reader();
     print_new_events();
     print_status();
     if (in.received > 0) {
@@ -356,6 +357,26 @@ class SupervisorProcess {
     }
     inbox_->wait(gen, std::chrono::milliseconds(200), std::max<std::uint64_t>(1, flying));
     return true;
+  }
+
+  // Says once when the agent_state reader has matched every agent's writer (a start-up stall is
+  // then not a discovery problem), and at once when DDS reports agent-state samples lost: they
+  // never reach the record, so it will stall at their tick.
+  void report_reader() {
+    const app::ReaderTally& t = inbox_->tally();
+    if (!said_matched_ && t.writers_matched >= static_cast<int>(ls_.s.agents.size())) {
+      said_matched_ = true;
+      std::printf("supervisor: the agent_state writers of all %zu agents matched\n",
+                  ls_.s.agents.size());
+      std::fflush(stdout);
+    }
+    if (t.samples_lost > lost_said_) {
+      lost_said_ = t.samples_lost;
+      std::fprintf(stderr,
+                   "supervisor: %d agent-state samples lost so far (gone from their writers' "
+                   "history before they reached this reader): the record stops at the first\n",
+                   t.samples_lost);
+    }
   }
 
   void print_new_events() {
@@ -451,6 +472,8 @@ class SupervisorProcess {
   app::Clock::time_point last_status_{};
   app::Clock::time_point last_sample_{};
   std::size_t events_seen_ = 0;
+  bool said_matched_ = false;
+  int lost_said_ = 0;
   std::map<guidance::GroupId, membership::DecisionKey> last_decision_;  // per group, the last
   std::string why_unfinished_;  // why the loop ended before the record did
 };

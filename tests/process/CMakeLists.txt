@@ -18,6 +18,13 @@ skein_process_test(lockstep_split_random paper_split 24 random --set time.durati
 skein_process_test(lockstep_lossy_link paper_split_lossy 50 random --set time.duration_s=45)
 skein_process_test(lockstep_burst_link paper_split 51 agents-first --set time.duration_s=45
                    --link delay_s=0.03,ge_p=0.05,ge_r=0.25,ge_loss_bad=0.9,ge_loss_good=0.01,seed=11)
+# The supervisor frozen after discovery, before the first tick: every agent waits at tick 0 until
+# it has acknowledged it (the cause of the stalled start), then the run equals skein sim.
+add_test(NAME process.startup_unacknowledged
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/startup_unacknowledged.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 55 --set time.duration_s=20 --set time.dt_s=0.02)
+set_tests_properties(process.startup_unacknowledged PROPERTIES LABELS "process" TIMEOUT 300
+                     RUN_SERIAL TRUE)
 # A test publisher injects bad samples (NaN, unknown id, tick going backwards, another hash):
 # rejected and counted by the receive gates, the flight unchanged.
 add_test(NAME process.bad_samples_rejected

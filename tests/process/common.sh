@@ -3,10 +3,10 @@
 # a stalled start, CSV columns read by their header name, and the check that no process of the
 # test's domain is left.
 #
-# Known problem (docs/known-problems.md): a start used to stall about once in a few dozen (one
-# agent's samples never reached a reader, the run ended on its stall timeout); not reproduced
-# since the UDP default. Such an attempt is shown in full and retried once, so the log keeps
-# every occurrence; a second failure fails the test.
+# docs/known-problems.md: a start used to stall about once in a few dozen (the supervisor's
+# reader matched an agent's writer after tick 0 had left its history; fixed, and tested by
+# startup_unacknowledged.sh). A failed attempt is still shown in full and retried once, so the log
+# keeps every occurrence; a second failure fails the test.
 set -u
 work=$(mktemp -d)
 # A script with more to undo (children, mounts) defines on_exit; it runs before $work goes.
