@@ -327,6 +327,14 @@ class AgentProcess {
                    static_cast<unsigned long long>(w.cleared()),
                    static_cast<unsigned long long>(w.starved()));
     }
+    const membership::RadarWatch& r = inbox_.radar_watch();
+    if (r.suspected() > 0) {
+      std::fprintf(stderr,
+                   "%s: the radar's lease expired %llu times while this agent was late: "
+                   "suspected, not declared; alive again in time %llu times\n",
+                   who_.c_str(), static_cast<unsigned long long>(r.suspected()),
+                   static_cast<unsigned long long>(r.cleared()));
+    }
     // Linger until every reader has acknowledged the final samples (bounded).
     state_w_.writer().wait_for_acknowledgments(std::chrono::seconds(5));
     event_w_.wait_for_acknowledgments(std::chrono::seconds(5));

@@ -245,14 +245,16 @@ const Inbox::Pumped& Inbox::pump(bool self_late) {
   if (tracks_) {
     reader_events_.clear();
     tracks_->drain_events(reader_events_);
+    const bool was_live = radar_.live();
     for (const transport::ReaderEvent& e : reader_events_) {
-      const bool lost = e.kind == transport::ReaderEventKind::kWriterLost;
-      if ((lost && radar_live_) ||
-          (e.kind == transport::ReaderEventKind::kWriterAlive && !radar_live_)) {
-        radar_live_ = !lost;
-        p.radar_changed = true;
+      if (e.kind == transport::ReaderEventKind::kWriterLost) {
+        radar_.on_lost(now_ns, late);
+      } else if (e.kind == transport::ReaderEventKind::kWriterAlive) {
+        radar_.on_alive();
       }
     }
+    radar_.expire(now_ns, lease_ns_);
+    p.radar_changed = radar_.live() != was_live;
   }
   gate_.release(now, p.released);
   return p;

@@ -181,7 +181,8 @@ class Inbox {
 
   membership::PeerWatch& watch() { return watch_; }
   const membership::PeerWatch& watch() const { return watch_; }
-  bool radar_live() const { return radar_live_; }
+  bool radar_live() const { return radar_.live(); }
+  const membership::RadarWatch& radar_watch() const { return radar_; }
   const transport::ReceiveGate& gate() const { return gate_; }
   const ReaderTally& tally() const { return tally_; }
   int states_matched() const { return states_.matched(); }
@@ -198,7 +199,7 @@ class Inbox {
   membership::PeerWatch watch_;
   std::int64_t lease_ns_;  // the grace of a suspected loss
   ReaderTally tally_;
-  bool radar_live_ = true;
+  membership::RadarWatch radar_;  // the radar's liveliness (its writer's lease)
   Pumped pumped_;
   std::vector<transport::Sample<msg::AgentState>> state_samples_;
   std::vector<transport::Sample<msg::RadarTrack>> track_samples_;

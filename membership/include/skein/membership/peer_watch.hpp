@@ -90,4 +90,31 @@ class PeerWatch {
   std::uint64_t starved_ = 0;
 };
 
+// The radar's liveliness as one process sees it, under PeerWatch's overload rule: when the
+// radar's lease expires while this process is late (it did not read its inputs for half a lease,
+// or its own step was late), the silence is only suspected. It is forgotten when the radar's
+// writer is alive again (its queued samples, read after this process's own absence, renew its
+// liveliness), and declared a grace later otherwise. A silent radar makes a lockstep agent stop
+// waiting for tracks, so a false one would take it off skein sim's path.
+class RadarWatch {
+ public:
+  // The radar's writer lost its liveliness at now_ns. True when live() became false.
+  bool on_lost(std::int64_t now_ns, bool self_late);
+  // Its writer is alive again. True when live() became true.
+  bool on_alive();
+  // A suspicion still standing grace_ns after it was raised: declared now. True when live()
+  // became false.
+  bool expire(std::int64_t now_ns, std::int64_t grace_ns);
+  bool live() const { return live_; }
+  bool suspected_now() const { return suspect_ns_.has_value(); }
+  std::uint64_t suspected() const { return suspected_; }  // expiries suspected, not declared
+  std::uint64_t cleared() const { return cleared_; }      // of those, alive again in time
+
+ private:
+  bool live_ = true;
+  std::optional<std::int64_t> suspect_ns_;
+  std::uint64_t suspected_ = 0;
+  std::uint64_t cleared_ = 0;
+};
+
 }  // namespace skein::membership
