@@ -78,22 +78,31 @@ class AgentProcess {
   bool realtime() const { return o_.common.mode == app::TimeMode::kRealtime; }
 
   // Every agent's state writer (ours included), the radar, and the readers of all peers, the
-  // radar and (if expected) the supervisor.
+  // radar and (if expected) the supervisor. A discovery that takes longer than a second says
+  // where it stands, and again whenever that changes.
   bool discover() {
     const int writers_needed = static_cast<int>(n_);
     const int readers_needed = static_cast<int>(n_) + 1 + (o_.expect_supervisor ? 1 : 0);
+    const app::Clock::time_point start = app::Clock::now();
+    std::string said;
+    const auto progress = [&] {
+      return std::to_string(inbox_.states_matched()) + " of " + std::to_string(writers_needed) +
+             " agent-state writers, " + std::to_string(inbox_.tracks_matched()) + " of 1 radar, " +
+             std::to_string(state_w_.writer().matched()) + " of " + std::to_string(readers_needed) +
+             " state readers matched";
+    };
     if (inbox_.wait_until(o_.common.startup_timeout_s, [&] {
+          if (app::seconds_since(start) > 1.0 && progress() != said) {
+            said = progress();
+            std::fprintf(stderr, "%s: discovery: %s\n", who_.c_str(), said.c_str());
+          }
           return inbox_.states_matched() >= writers_needed && inbox_.tracks_matched() >= 1 &&
                  state_w_.writer().matched() >= readers_needed;
         })) {
       return true;
     }
-    std::fprintf(stderr,
-                 "%s: discovery timed out after %.0f s: %d of %d agent-state writers, %d radar, "
-                 "%d of %d state readers matched (domain %d)\n",
-                 who_.c_str(), o_.common.startup_timeout_s, inbox_.states_matched(), writers_needed,
-                 inbox_.tracks_matched(), state_w_.writer().matched(), readers_needed,
-                 o_.common.domain_id);
+    std::fprintf(stderr, "%s: discovery timed out after %.0f s: %s (domain %d)\n", who_.c_str(),
+                 o_.common.startup_timeout_s, progress().c_str(), o_.common.domain_id);
     return false;
   }
 

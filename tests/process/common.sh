@@ -28,6 +28,22 @@ fail() {
 # show_log LOG LINES: the last LINES lines of a run's log, without the supervisor's status lines.
 show_log() { grep -v "supervisor: tick" "$1" | tail -n "$2"; }
 
+# reap_roles: waits for every PID in the array pids (roles the test started itself), leaves their
+# exit codes in the array codes, in the same order, empties pids, and shows the end of every
+# $work/*.log.
+reap_roles() {
+  local p f
+  codes=()
+  for p in "${pids[@]}"; do
+    wait "$p"
+    codes+=($?)
+  done
+  pids=()
+  for f in "$work"/*.log; do
+    show_log "$f" 3 | sed "s|^|$(basename "$f"): |"
+  done
+}
+
 # run_skein_with_retry LOG ARGS...: `$skein run ARGS... > LOG 2>&1`, once more if it failed with
 # anything but 0 or 3 (a violation is a verdict, not a stall). Leaves the exit code in $rc.
 run_skein_with_retry() {

@@ -55,15 +55,7 @@ for p in "${pids[@]}"; do
     fail "PID $p is not the skein role process: $(tr '\0' ' ' < /proc/$p/cmdline 2> /dev/null)"
 done
 echo "ok   every PID is the skein process itself"
-codes=()
-for p in "${pids[@]}"; do
-  wait "$p"
-  codes+=($?)
-done
-pids=()
-for f in "$work"/*.log; do
-  show_log "$f" 3 | sed "s|^|$(basename "$f"): |"
-done
+reap_roles
 [ "${codes[*]}" = "0 0 0 0 0 0 0" ] || fail "exit codes (supervisor radar agents 1-5): ${codes[*]}"
 "$skein" compare "$work/sim" "$work/run" > "$work/cmp.txt" || { cat "$work/cmp.txt"; fail "the containers' run differs from skein sim"; }
 # The roles took their domain from the environment, not the command line.

@@ -45,15 +45,24 @@ for id in $ids; do
   pids+=($!)
   agent_logs+=("$work/agent$id.log")
 done
-# The agents wait for the radar; the supervisor's reader matches every agent's writer.
+# The agents wait for the radar. Both sides of every match with the supervisor must be made
+# before it is frozen (discovery is asymmetric): its reader has matched every agent's writer,
+# and every agent's writer every reader, the supervisor's included (the agents say where their
+# discovery stands once it took a second).
 fail_log="$work/supervisor.log"
 wait_for 1 "agent_state writers of all $n agents matched" 60 "$work/supervisor.log" ||
   fail "the supervisor did not match the $n agents' state writers within 60 s"
+fail_log=
+# Every reader but the radar's, which is not started yet: the agents' and the supervisor's.
+readers=$((n + 1))
+wait_for "$n" "discovery: .* $readers of $((n + 2)) state readers matched" 60 "${agent_logs[@]}" || {
+  for f in "${agent_logs[@]}"; do show_log "$f" 3 | sed "s|^|$(basename "$f"): |"; done
+  fail "not every agent's writer matched the $readers state readers of the agents and the supervisor within 60 s"
+}
 kill -STOP "$sup"
-echo "ok   the supervisor matched the $n agents, then was stopped"
+echo "ok   the supervisor and the $n agents matched each other, then the supervisor was stopped"
 "$skein" radar "${common[@]}" > "$work/radar.log" 2>&1 &
 pids+=($!)
-fail_log=
 wait_for "$n" "tick 0 not yet acknowledged" 30 "${agent_logs[@]}" || {
   for f in "${agent_logs[@]}"; do show_log "$f" 3 | sed "s|^|$(basename "$f"): |"; done
   fail "not every agent waited for the stopped supervisor to acknowledge tick 0"
@@ -61,15 +70,7 @@ wait_for "$n" "tick 0 not yet acknowledged" 30 "${agent_logs[@]}" || {
 echo "ok   all $n agents wait at tick 0 for the stopped supervisor"
 kill -CONT "$sup"
 sup=
-codes=()
-for p in "${pids[@]}"; do
-  wait "$p"
-  codes+=($?)
-done
-pids=()
-for f in "$work"/*.log; do
-  show_log "$f" 3 | sed "s|^|$(basename "$f"): |"
-done
+reap_roles
 for c in "${codes[@]}"; do
   [ "$c" -eq 0 ] || [ "$c" -eq 3 ] || fail "exit codes (supervisor, agents, radar): ${codes[*]}"
 done
