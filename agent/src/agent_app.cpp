@@ -10,6 +10,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "skein/agent/agent_core.hpp"
@@ -92,9 +93,11 @@ class AgentProcess {
              " state readers matched";
     };
     if (inbox_.wait_until(o_.common.startup_timeout_s, [&] {
-          if (app::seconds_since(start) > 1.0 && progress() != said) {
-            said = progress();
-            std::fprintf(stderr, "%s: discovery: %s\n", who_.c_str(), said.c_str());
+          if (app::seconds_since(start) > 1.0) {
+            if (std::string now = progress(); now != said) {
+              said = std::move(now);
+              std::fprintf(stderr, "%s: discovery: %s\n", who_.c_str(), said.c_str());
+            }
           }
           return inbox_.states_matched() >= writers_needed && inbox_.tracks_matched() >= 1 &&
                  state_w_.writer().matched() >= readers_needed;

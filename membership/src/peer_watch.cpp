@@ -82,38 +82,31 @@ std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,
   return std::nullopt;  // a writer we never accepted a sample from, or a dead predecessor
 }
 
-bool RadarWatch::on_lost(std::int64_t now_ns, bool self_late) {
+void RadarWatch::on_lost(std::int64_t now_ns, bool self_late) {
   if (!live_ || suspect_ns_) {
-    return false;
+    return;
   }
   if (self_late) {
     suspect_ns_ = now_ns;
     ++suspected_;
-    return false;
+    return;
   }
   live_ = false;
-  return true;
 }
 
-bool RadarWatch::on_alive() {
+void RadarWatch::on_alive() {
   if (suspect_ns_) {
     suspect_ns_.reset();
     ++cleared_;
   }
-  if (live_) {
-    return false;
-  }
   live_ = true;
-  return true;
 }
 
-bool RadarWatch::expire(std::int64_t now_ns, std::int64_t grace_ns) {
-  if (!suspect_ns_ || now_ns - *suspect_ns_ < grace_ns) {
-    return false;
+void RadarWatch::expire(std::int64_t now_ns, std::int64_t grace_ns) {
+  if (suspect_ns_ && now_ns - *suspect_ns_ >= grace_ns) {
+    suspect_ns_.reset();
+    live_ = false;
   }
-  suspect_ns_.reset();
-  live_ = false;
-  return true;
 }
 
 }  // namespace skein::membership

@@ -28,20 +28,26 @@ fail() {
 # show_log LOG LINES: the last LINES lines of a run's log, without the supervisor's status lines.
 show_log() { grep -v "supervisor: tick" "$1" | tail -n "$2"; }
 
+# show_logs FILE...: the last 3 lines of each log (show_log), each line prefixed by its file name.
+show_logs() {
+  local f
+  for f in "$@"; do
+    show_log "$f" 3 | sed "s|^|$(basename "$f"): |"
+  done
+}
+
 # reap_roles: waits for every PID in the array pids (roles the test started itself), leaves their
 # exit codes in the array codes, in the same order, empties pids, and shows the end of every
 # $work/*.log.
 reap_roles() {
-  local p f
+  local p
   codes=()
   for p in "${pids[@]}"; do
     wait "$p"
     codes+=($?)
   done
   pids=()
-  for f in "$work"/*.log; do
-    show_log "$f" 3 | sed "s|^|$(basename "$f"): |"
-  done
+  show_logs "$work"/*.log
 }
 
 # run_skein_with_retry LOG ARGS...: `$skein run ARGS... > LOG 2>&1`, once more if it failed with

@@ -56,7 +56,7 @@ fail_log=
 # Every reader but the radar's, which is not started yet: the agents' and the supervisor's.
 readers=$((n + 1))
 wait_for "$n" "discovery: .* $readers of $((n + 2)) state readers matched" 60 "${agent_logs[@]}" || {
-  for f in "${agent_logs[@]}"; do show_log "$f" 3 | sed "s|^|$(basename "$f"): |"; done
+  show_logs "${agent_logs[@]}"
   fail "not every agent's writer matched the $readers state readers of the agents and the supervisor within 60 s"
 }
 kill -STOP "$sup"
@@ -64,7 +64,7 @@ echo "ok   the supervisor and the $n agents matched each other, then the supervi
 "$skein" radar "${common[@]}" > "$work/radar.log" 2>&1 &
 pids+=($!)
 wait_for "$n" "tick 0 not yet acknowledged" 30 "${agent_logs[@]}" || {
-  for f in "${agent_logs[@]}"; do show_log "$f" 3 | sed "s|^|$(basename "$f"): |"; done
+  show_logs "${agent_logs[@]}"
   fail "not every agent waited for the stopped supervisor to acknowledge tick 0"
 }
 echo "ok   all $n agents wait at tick 0 for the stopped supervisor"

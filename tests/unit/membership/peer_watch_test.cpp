@@ -97,32 +97,37 @@ TEST(PeerWatch, AFinishedAgentIsNeverLost) {
 
 TEST(RadarWatch, AnExpiryWhileOnTimeIsDeclaredAndTheWriterBackIsLiveAgain) {
   RadarWatch r;
-  EXPECT_TRUE(r.on_lost(1'000, false));
+  r.on_lost(1'000, false);
   EXPECT_FALSE(r.live());
-  EXPECT_FALSE(r.on_lost(2'000, false));  // already silent: no second change
-  EXPECT_TRUE(r.on_alive());
+  r.on_lost(2'000, false);  // already silent: stays so
+  EXPECT_FALSE(r.live());
+  r.on_alive();
   EXPECT_TRUE(r.live());
-  EXPECT_FALSE(r.on_alive());
+  r.on_alive();
+  EXPECT_TRUE(r.live());
   EXPECT_EQ(r.suspected(), 0U);
 }
 
 TEST(RadarWatch, AnExpiryWhileLateIsSuspectedThenClearedOrDeclaredAGraceLater) {
   const std::int64_t grace = 1'000'000'000;
   RadarWatch r;
-  EXPECT_FALSE(r.on_lost(5 * grace, true));  // this process was late: only suspected
+  r.on_lost(5 * grace, true);  // this process was late: only suspected
   EXPECT_TRUE(r.live());
   EXPECT_TRUE(r.suspected_now());
-  EXPECT_FALSE(r.expire(5 * grace + grace - 1, grace));
-  EXPECT_FALSE(r.on_alive());  // its queued samples renewed it: forgotten, nothing changed
+  r.expire(5 * grace + grace - 1, grace);
+  EXPECT_TRUE(r.live());
+  r.on_alive();  // its queued samples renewed it: forgotten, nothing changed
+  EXPECT_TRUE(r.live());
   EXPECT_FALSE(r.suspected_now());
-  EXPECT_FALSE(r.expire(10 * grace, grace));
+  r.expire(10 * grace, grace);
   EXPECT_TRUE(r.live());
   EXPECT_EQ(r.suspected(), 1U);
   EXPECT_EQ(r.cleared(), 1U);
 
-  EXPECT_FALSE(r.on_lost(20 * grace, true));       // late again, and this time the radar is dead
-  EXPECT_FALSE(r.on_lost(20 * grace + 1, false));  // one suspicion at a time
-  EXPECT_TRUE(r.expire(21 * grace, grace));
+  r.on_lost(20 * grace, true);       // late again, and this time the radar is dead
+  r.on_lost(20 * grace + 1, false);  // one suspicion at a time
+  EXPECT_TRUE(r.live());
+  r.expire(21 * grace, grace);
   EXPECT_FALSE(r.live());
   EXPECT_EQ(r.suspected(), 2U);
   EXPECT_EQ(r.cleared(), 1U);

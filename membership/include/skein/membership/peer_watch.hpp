@@ -98,13 +98,12 @@ class PeerWatch {
 // waiting for tracks, so a false one would take it off skein sim's path.
 class RadarWatch {
  public:
-  // The radar's writer lost its liveliness at now_ns. True when live() became false.
-  bool on_lost(std::int64_t now_ns, bool self_late);
-  // Its writer is alive again. True when live() became true.
-  bool on_alive();
-  // A suspicion still standing grace_ns after it was raised: declared now. True when live()
-  // became false.
-  bool expire(std::int64_t now_ns, std::int64_t grace_ns);
+  // The radar's writer lost its liveliness at now_ns (self_late: this process is late).
+  void on_lost(std::int64_t now_ns, bool self_late);
+  // Its writer is alive again.
+  void on_alive();
+  // A suspicion still standing grace_ns after it was raised: declared now.
+  void expire(std::int64_t now_ns, std::int64_t grace_ns);
   bool live() const { return live_; }
   bool suspected_now() const { return suspect_ns_.has_value(); }
   std::uint64_t suspected() const { return suspected_; }  // expiries suspected, not declared
