@@ -13,23 +13,28 @@ set(SKEIN_IDL_TYPES AgentState RadarTrack GroupDecision Event)
 set(SKEIN_IDL_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(SKEIN_IDL_GEN_DIR ${SKEIN_IDL_INCLUDE_DIR}/skein/msg)
 
+# One command for every type: fastddsgen generates an included IDL (AgentState.idl includes
+# GroupDecision.idl) again beside its includer, so a command per type would have two commands
+# write the same files in a parallel build.
 set(SKEIN_IDL_SOURCES)
+set(SKEIN_IDL_FILES)
 foreach(type IN LISTS SKEIN_IDL_TYPES)
-  set(idl ${CMAKE_CURRENT_SOURCE_DIR}/${type}.idl)
-  set(outputs
+  list(APPEND SKEIN_IDL_FILES ${CMAKE_CURRENT_SOURCE_DIR}/${type}.idl)
+  list(APPEND SKEIN_IDL_SOURCES
     ${SKEIN_IDL_GEN_DIR}/${type}.h
     ${SKEIN_IDL_GEN_DIR}/${type}.cxx
     ${SKEIN_IDL_GEN_DIR}/${type}PubSubTypes.h
     ${SKEIN_IDL_GEN_DIR}/${type}PubSubTypes.cxx)
-  add_custom_command(
-    OUTPUT ${outputs}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${SKEIN_IDL_GEN_DIR}
-    COMMAND ${SKEIN_FASTDDSGEN} -replace -d ${SKEIN_IDL_GEN_DIR} ${idl}
-    DEPENDS ${idl}
-    COMMENT "fastddsgen ${type}.idl"
-    VERBATIM)
-  list(APPEND SKEIN_IDL_SOURCES ${outputs})
 endforeach()
+add_custom_command(
+  OUTPUT ${SKEIN_IDL_SOURCES}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${SKEIN_IDL_GEN_DIR}
+  COMMAND ${SKEIN_FASTDDSGEN} -replace -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${SKEIN_IDL_GEN_DIR}
+          ${SKEIN_IDL_FILES}
+  DEPENDS ${SKEIN_IDL_FILES}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  COMMENT "fastddsgen ${SKEIN_IDL_TYPES}"
+  VERBATIM)
 
 add_library(skein_idl STATIC ${SKEIN_IDL_SOURCES})
 add_library(skein::idl ALIAS skein_idl)

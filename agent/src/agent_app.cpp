@@ -303,7 +303,7 @@ class AgentProcess {
       }
     }
     std::vector<const guidance::Group*> decided = check_.record(k, core_.groups(), o_.id);
-    if (realtime() && k % republish_ticks_ == 0) {
+    if (realtime() && core_.repeats_decision(k)) {
       // Real time: a leader repeats its groups' decisions, so that a member that missed one
       // (a lossy link) or was wrongly declared lost learns it (docs/network.md).
       decided.clear();
@@ -338,6 +338,15 @@ class AgentProcess {
                    who_.c_str(), static_cast<unsigned long long>(w.suspected()),
                    static_cast<unsigned long long>(w.cleared()),
                    static_cast<unsigned long long>(w.starved()));
+    }
+    if (const AgentCore::Consistency& c = core_.consistency();
+        c.adopted + c.left + c.readmitted > 0) {
+      std::fprintf(stderr,
+                   "%s: consistency: %llu leaders' decisions adopted, left a leader that no longer "
+                   "counted it %llu times, %llu peers admitted again\n",
+                   who_.c_str(), static_cast<unsigned long long>(c.adopted),
+                   static_cast<unsigned long long>(c.left),
+                   static_cast<unsigned long long>(c.readmitted));
     }
     const membership::RadarWatch& r = inbox_.radar_watch();
     if (r.suspected() > 0) {
@@ -539,9 +548,6 @@ class AgentProcess {
   std::vector<transport::GroupDecisionValues> pending_decisions_;
   std::int64_t latest_tick0_ns_ = 0;
   bool late_ = false;  // real time: this agent's last step began a period or more late
-  // Real time: how often a leader repeats its groups' decisions (1 s of simulated time).
-  const std::uint64_t republish_ticks_ =
-      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / ls_.s.dt)));
 };
 
 }  // namespace

@@ -38,6 +38,8 @@ AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self, Pace p
   last_command_of_.assign(ids_.size(), guidance::VehicleCommand{});
   last_tracks_.assign(ids_.size(), std::nullopt);
   last_tick_ = scenario::last_tick(s);
+  decision_repeat_ticks_ =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(kDecisionRepeatS / s.dt)));
   if (s.network.enabled) {
     network_.emplace(s.network);
     note_own_position();
@@ -184,6 +186,9 @@ void AgentCore::offer_state(const PeerState& s) {
   }
   if (linked()) {
     const int idx = guidance_.index_of(s.id);
+    if (idx >= 0 && s.id != self_ && !s.decisions.empty() && s.tick > 0) {
+      note_decisions(s);
+    }
     if (idx >= 0 && s.final) {
       final_tick_[static_cast<std::size_t>(idx)] = s.tick;  // no sample from there on
       final_arrived_[static_cast<std::size_t>(idx)] = s.arrived;
@@ -208,6 +213,41 @@ void AgentCore::offer_state(const PeerState& s) {
     return;
   }
   inbox_[s.tick].states[s.id] = s;
+}
+
+void AgentCore::note_decisions(const PeerState& s) {
+  const std::uint64_t k = s.tick - 1;  // the tick the sender decided at
+  const scenario::Fate f =
+      network_->fate_before_content(scenario::Stream::kGroupDecision, s.id, self_, k);
+  if (f.lost) {
+    return;
+  }
+  // Sent with the state of tick k + 1: usable from that tick on, plus the link's delay. A
+  // sample that comes again (a duplicate) finds its decisions noted already.
+  const std::uint64_t due = s.tick + scenario::LinkModel::delay_ticks(f.delay_s, scenario_.dt);
+  for (const guidance::Group& g : s.decisions) {
+    decisions_in_flight_.try_emplace({due, k, s.id, g.id},
+                                     DecisionInFlight{g, s.tick, s.state.p_W});
+  }
+}
+
+void AgentCore::take_due_decisions(const std::set<guidance::AgentId>& live) {
+  auto it = decisions_in_flight_.begin();
+  for (; it != decisions_in_flight_.end() && std::get<0>(it->first) <= tick_; ++it) {
+    const auto& [due, k, from, group] = it->first;
+    (void)due;
+    (void)group;
+    if (live.count(from) == 0) {
+      continue;  // a lost sender's samples may not have come to every agent alike
+    }
+    const auto own = own_p_.find(it->second.sample_tick);
+    const double d =
+        own != own_p_.end() ? (it->second.sender_p - own->second).norm() : std::nan("");
+    if (!network_->lost_by_range(scenario::Stream::kGroupDecision, from, self_, k, d)) {
+      decisions_.emplace_back(k, it->second.group);
+    }
+  }
+  decisions_in_flight_.erase(decisions_in_flight_.begin(), it);
 }
 
 void AgentCore::offer_tracks(std::uint64_t tick, const guidance::TrackSet& tracks,
@@ -464,6 +504,7 @@ StepResult AgentCore::step_linked(const std::set<guidance::AgentId>& live_in, bo
                       (radar_ch_.used && it->first == *radar_ch_.used);
     it = keep ? std::next(it) : held_frames_.erase(it);
   }
+  take_due_decisions(live);
   StepResult r = compute(agents, tracks);
   r.state_publish_ns = std::move(pre.state_publish_ns);
   r.state_tick = std::move(pre.state_tick);
@@ -551,21 +592,30 @@ void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
   // The ids of readmitted groups are reserved: they do not move next_id, which numbers the
   // groups a split creates (an adopted split group does).
   guidance::GroupId next_id = table_.next_id;
-  for (const auto& [k, theirs] : decisions_) {
-    const guidance::Group* mine = guidance::group_of(table_, self_);
-    const bool member =
-        std::find(theirs.members.begin(), theirs.members.end(), self_) != theirs.members.end();
-    if (k < own_changed_tick_ || theirs.leader == self_) {
-      continue;  // older than this agent's own latest change of its group, or its own
-    }
-    if (member && (mine == nullptr || membership::key_of(*mine) != membership::key_of(theirs))) {
-      table_ = guidance_.adopt(table_, theirs, self_, t);
-      ++consistency_.adopted;
-    } else if (!member && mine != nullptr && mine->id == theirs.id &&
-               mine->leader == theirs.leader) {
-      table_ = guidance_.rejoin(guidance_.leave(table_, self_), self_, kReadmittedGroupBase + self_,
-                                t, &events);
-      ++consistency_.left;
+  // The decisions that count this agent first, then those that do not: a leader's two halves
+  // of a split arrive together, and the half without this agent must not make it leave the
+  // group the other half puts it in.
+  for (const bool members_pass : {true, false}) {
+    for (const auto& [k, theirs] : decisions_) {
+      const guidance::Group* mine = guidance::group_of(table_, self_);
+      const bool member =
+          std::find(theirs.members.begin(), theirs.members.end(), self_) != theirs.members.end();
+      // Older than this agent's own latest change of its group, or its own. (With a link model
+      // an agent never receives its own decisions, and one naming it leader is another half of
+      // a split, sent by the leader it had.)
+      if (member != members_pass || k < own_changed_tick_ ||
+          (!linked() && theirs.leader == self_)) {
+        continue;
+      }
+      if (member && (mine == nullptr || membership::key_of(*mine) != membership::key_of(theirs))) {
+        table_ = guidance_.adopt(table_, theirs, self_, t);
+        ++consistency_.adopted;
+      } else if (!member && mine != nullptr && mine->leader == theirs.leader &&
+                 (linked() || mine->id == theirs.id)) {
+        table_ = guidance_.rejoin(guidance_.leave(table_, self_), self_,
+                                  kReadmittedGroupBase + self_, t, &events);
+        ++consistency_.left;
+      }
     }
   }
   decisions_.clear();
@@ -582,6 +632,47 @@ void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
     }
   }
   table_.next_id = next_id;
+}
+
+void AgentCore::attach_decisions(std::uint64_t k, const guidance::GroupTable& before,
+                                 PeerState& p) {
+  const guidance::Group* led = guidance::group_of(before, self_);
+  if (led != nullptr && led->leader != self_) {
+    led = nullptr;
+  }
+  const auto changed_now = [&before](const guidance::Group& g, const membership::DecisionKey& key) {
+    const auto was = std::find_if(before.groups.begin(), before.groups.end(),
+                                  [&g](const guidance::Group& b) { return b.id == g.id; });
+    return was == before.groups.end() || membership::key_of(*was) != key;
+  };
+  bool leads = false;
+  for (const guidance::Group& g : table_.groups) {
+    const bool own = g.leader == self_;
+    const bool from_led =
+        led != nullptr &&
+        std::any_of(g.members.begin(), g.members.end(), [led](guidance::AgentId m) {
+          return std::binary_search(led->members.begin(), led->members.end(), m);
+        });
+    if (!own && !from_led) {
+      continue;
+    }
+    membership::DecisionKey key = membership::key_of(g);
+    if (own) {
+      // Its own group: when it changed, when this agent became its leader, and every second.
+      leads = true;
+      if (changed_now(g, key) || !sent_key_ || *sent_key_ != key || repeats_decision(k)) {
+        p.decisions.push_back(membership::decision_fields(g));
+        sent_key_ = std::move(key);
+      }
+    } else if (changed_now(g, key)) {
+      // A group its members went to (the other half of a split): once. Its members that miss
+      // it leave when the repetitions of this agent's own group no longer count them.
+      p.decisions.push_back(membership::decision_fields(g));
+    }
+  }
+  if (!leads) {
+    sent_key_.reset();
+  }
 }
 
 StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents,
@@ -603,16 +694,18 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
     }
     it = rejoins_.erase(it);
   }
-  // Real time only (reconcile's guard): the tick at which this agent's own group last changed.
+  // Where leaders are authorities (real time, a link model; reconcile's guard): the tick at
+  // which this agent's own group last changed in its own computation.
   const auto own_key = [this]() -> std::optional<membership::DecisionKey> {
     const guidance::Group* g = guidance::group_of(table_, self_);
     return g != nullptr ? std::optional(membership::key_of(*g)) : std::nullopt;
   };
-  const bool realtime = pace_ == Pace::kRealtime;
+  const bool adopting = pace_ == Pace::kRealtime || linked();
   reconcile(r.events);
-  const std::optional<membership::DecisionKey> key_before = realtime ? own_key() : std::nullopt;
+  const std::optional<membership::DecisionKey> key_before = adopting ? own_key() : std::nullopt;
+  const guidance::GroupTable before = linked() ? table_ : guidance::GroupTable{};
   table_ = guidance_.update_groups(table_, in, &r.events);
-  if (realtime && own_key() != key_before) {
+  if (adopting && own_key() != key_before) {
     own_changed_tick_ = k;
   }
   const guidance::Group* mine = guidance::group_of(table_, self_);
@@ -640,6 +733,9 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
   }
   for (const guidance::ObstacleTrack& tr : tracks[self_index_].tracks) {
     p.zeta = p.zeta || tr.zeta;
+  }
+  if (linked()) {
+    attach_decisions(k, before, p);
   }
   // The coordinator answers one pending rejoin request per tick (lockstep: live_at_step_ is this
   // step's live set; empty in real time, where rejoining is not supported).

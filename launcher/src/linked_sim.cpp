@@ -145,6 +145,8 @@ sim::RunRecord fly_linked(const scenario::Scenario& s, LinkedStats* stats) {
     for (const agent::AgentCore& c : cores) {
       stats->states_sent += c.link_counts().first;
       stats->states_lost += c.link_counts().second;
+      stats->adopted += c.consistency().adopted;
+      stats->left += c.consistency().left;
     }
   }
   sim::RunRecord rec = record.finish();

@@ -90,8 +90,9 @@ int cmd_sim(const std::string& path, std::string out, const std::vector<std::str
   }
   skein::sim::prepare_output_folder(out, force, {path});
   const auto t0 = std::chrono::steady_clock::now();
+  skein::launcher::LinkedStats link;
   skein::sim::RunRecord rec =
-      s.network.enabled ? skein::launcher::fly_linked(s) : skein::sim::Simulator(s).run();
+      s.network.enabled ? skein::launcher::fly_linked(s, &link) : skein::sim::Simulator(s).run();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rec.scenario_hash = skein::scenario::scenario_hash(s);
   skein::sim::WriteOptions wo;
@@ -101,6 +102,17 @@ int cmd_sim(const std::string& path, std::string out, const std::vector<std::str
   const nlohmann::json summary = skein::sim::summarize(rec);
   if (!quiet) {
     std::cout << skein::sim::text_summary(summary);
+    if (s.network.enabled) {
+      std::printf(
+          "link        %llu of %llu peer states lost; group tables: %llu ticks with a member's "
+          "copy unlike its leader's, the longest %.2f s; %llu decisions adopted, %llu times a "
+          "member left a leader that no longer counted it\n",
+          static_cast<unsigned long long>(link.states_lost),
+          static_cast<unsigned long long>(link.states_sent),
+          static_cast<unsigned long long>(link.mismatch_ticks), link.longest_disagreement_s,
+          static_cast<unsigned long long>(link.adopted),
+          static_cast<unsigned long long>(link.left));
+    }
     std::printf("flew %.1f s of simulated time in %.3f s wall (%.0fx real time)\n", rec.end_time,
                 wall, wall > 0 ? rec.end_time / wall : 0.0);
     std::cout << "run folder: " << out << "\n";

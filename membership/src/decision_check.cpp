@@ -20,6 +20,22 @@ DecisionKey key_of(const guidance::Group& g) {
   return k;
 }
 
+guidance::Group decision_fields(const guidance::Group& g) {
+  guidance::Group d;
+  d.id = g.id;
+  d.epoch = g.epoch;
+  d.leader = g.leader;
+  d.members = g.members;
+  d.mode = g.mode;
+  d.side = g.side;
+  d.plane = g.plane;
+  d.commanding = g.commanding;
+  d.obstacle = g.obstacle;
+  d.omega_lim = g.omega_lim;
+  d.goal_W = g.goal_W;
+  return d;
+}
+
 std::string describe(const DecisionKey& k) {
   std::string members;
   for (guidance::AgentId id : k.members) {

@@ -18,6 +18,11 @@ skein_process_test(lockstep_split_random paper_split 24 random --set time.durati
 skein_process_test(lockstep_lossy_link paper_split_lossy 50 random --set time.duration_s=45)
 skein_process_test(lockstep_burst_link paper_split 51 agents-first --set time.duration_s=45
                    --link delay_s=0.03,ge_p=0.05,ge_r=0.25,ge_loss_bad=0.9,ge_loss_good=0.01,seed=11)
+# States 2 s late and 30 % lost: the leader decides a split the others have not computed, and
+# its members adopt it from the decisions its states carry (docs/network.md, consistency).
+skein_process_test(lockstep_adopting_link paper_preserved 56 reverse --set time.duration_s=45
+                   --link agent_state.delay_s=2,agent_state.loss=0.3,seed=2)
+set_tests_properties(process.lockstep_adopting_link PROPERTIES ENVIRONMENT EXPECT_ADOPTED=1)
 # The supervisor frozen after discovery, before the first tick: every agent waits at tick 0 until
 # it has acknowledged it (the cause of the stalled start), then the run equals skein sim.
 add_test(NAME process.startup_unacknowledged

@@ -244,6 +244,52 @@ std::size_t ReceiveGate::pending() const {
   return agent_states_.size() + radar_tracks_.size() + group_decisions_.size() + events_.size();
 }
 
+template <class From>
+std::optional<Verdict> ReceiveGate::check_decision(TopicId s, const msg::GroupDecision& m,
+                                                   const From& from) {
+  if (m.group_id() == 0) {
+    return reject(s, RejectReason::kBadValue, from() + ": group id 0");
+  }
+  if (agent(m.leader_id()) == nullptr) {
+    return reject(s, RejectReason::kUnknownAgent,
+                  from() + ": leader " + std::to_string(m.leader_id()) + " is not in the scenario");
+  }
+  const std::vector<std::uint32_t>& members = m.members();
+  if (members.empty() || members.size() > msg::GROUP_DECISION_MAX_MEMBERS ||
+      !std::is_sorted(members.begin(), members.end()) ||
+      std::adjacent_find(members.begin(), members.end()) != members.end() ||
+      !std::binary_search(members.begin(), members.end(), m.leader_id())) {
+    return reject(s, RejectReason::kBadMembers,
+                  from() + ": " + std::to_string(members.size()) +
+                      " members, not a sorted set (≤ " +
+                      std::to_string(msg::GROUP_DECISION_MAX_MEMBERS) + ") with the leader");
+  }
+  for (const std::uint32_t id : members) {
+    if (agent(id) == nullptr) {
+      return reject(s, RejectReason::kUnknownAgent,
+                    from() + ": member " + std::to_string(id) + " is not in the scenario");
+    }
+  }
+  if (m.mode() > static_cast<std::uint8_t>(guidance::GroupMode::kArrived) ||
+      m.plane() > static_cast<std::uint8_t>(guidance::AvoidPlane::kVertical) || m.side() < -1 ||
+      m.side() > 1) {
+    return reject(s, RejectReason::kEnumRange,
+                  from() + ": mode " + std::to_string(m.mode()) + ", plane " +
+                      std::to_string(m.plane()) + ", side " + std::to_string(m.side()));
+  }
+  if (!known_agent_or_none(m.commanding_id())) {
+    return reject(
+        s, RejectReason::kUnknownAgent,
+        from() + ": commanding " + std::to_string(m.commanding_id()) + " is not in the scenario");
+  }
+  if (m.obstacle_id() != guidance::kNoObstacle && !known_obstacle(m.obstacle_id())) {
+    return reject(
+        s, RejectReason::kUnknownObstacle,
+        from() + ": obstacle " + std::to_string(m.obstacle_id()) + " is not in the scenario");
+  }
+  return check_reals(s, m, 0.0, from);
+}
+
 // ---- AgentState ---------------------------------------------------------------------------------
 
 Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
@@ -282,6 +328,24 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
     return reject(
         kTopic, RejectReason::kUnknownAgent,
         who() + ": rejoin of agent " + std::to_string(m.rejoin_agent()) + ", not in the scenario");
+  }
+  for (const msg::GroupDecision& d : m.decisions()) {
+    // The writer's decisions of the tick before (AgentState.idl), of the same scenario and wire
+    // version.
+    const auto of = [&] {
+      return who() + " tick " + std::to_string(m.tick()) + ", its decision on group " +
+             std::to_string(d.group_id());
+    };
+    if (d.tick() + 1 != m.tick() || d.version() != msg::GROUP_DECISION_VERSION ||
+        d.scenario_hash() != m.scenario_hash()) {
+      return reject(kTopic, RejectReason::kBadValue,
+                    of() + ": tick " + std::to_string(d.tick()) + ", version " +
+                        std::to_string(d.version()) +
+                        " (a sample carries its writer's decisions of the tick before)");
+    }
+    if (auto v = check_decision(kTopic, d, of)) {
+      return *v;
+    }
   }
   const auto key = std::make_pair(m.agent_id(), m.incarnation());
   // A rejoin request repeats its tick.
@@ -360,48 +424,7 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now) {
   if (auto v = check_origin(kTopic, m, msg::GROUP_DECISION_VERSION, [&] { return who; })) {
     return *v;
   }
-  if (m.group_id() == 0) {
-    return reject(kTopic, RejectReason::kBadValue, from() + ": group id 0");
-  }
-  if (agent(m.leader_id()) == nullptr) {
-    return reject(
-        kTopic, RejectReason::kUnknownAgent,
-        "group_decision: leader " + std::to_string(m.leader_id()) + " is not in the scenario");
-  }
-  const std::vector<std::uint32_t>& members = m.members();
-  if (members.empty() || members.size() > msg::GROUP_DECISION_MAX_MEMBERS ||
-      !std::is_sorted(members.begin(), members.end()) ||
-      std::adjacent_find(members.begin(), members.end()) != members.end() ||
-      !std::binary_search(members.begin(), members.end(), m.leader_id())) {
-    return reject(kTopic, RejectReason::kBadMembers,
-                  from() + ": " + std::to_string(members.size()) +
-                      " members, not a sorted set (≤ " +
-                      std::to_string(msg::GROUP_DECISION_MAX_MEMBERS) + ") with the leader");
-  }
-  for (const std::uint32_t id : members) {
-    if (agent(id) == nullptr) {
-      return reject(kTopic, RejectReason::kUnknownAgent,
-                    from() + ": member " + std::to_string(id) + " is not in the scenario");
-    }
-  }
-  if (m.mode() > static_cast<std::uint8_t>(guidance::GroupMode::kArrived) ||
-      m.plane() > static_cast<std::uint8_t>(guidance::AvoidPlane::kVertical) || m.side() < -1 ||
-      m.side() > 1) {
-    return reject(kTopic, RejectReason::kEnumRange,
-                  from() + ": mode " + std::to_string(m.mode()) + ", plane " +
-                      std::to_string(m.plane()) + ", side " + std::to_string(m.side()));
-  }
-  if (!known_agent_or_none(m.commanding_id())) {
-    return reject(
-        kTopic, RejectReason::kUnknownAgent,
-        from() + ": commanding " + std::to_string(m.commanding_id()) + " is not in the scenario");
-  }
-  if (m.obstacle_id() != guidance::kNoObstacle && !known_obstacle(m.obstacle_id())) {
-    return reject(
-        kTopic, RejectReason::kUnknownObstacle,
-        from() + ": obstacle " + std::to_string(m.obstacle_id()) + " is not in the scenario");
-  }
-  if (auto v = check_reals(kTopic, m, 0.0, from)) {
+  if (auto v = check_decision(kTopic, m, from)) {
     return *v;
   }
   const auto key = std::make_pair(m.group_id(), std::uint64_t{0});

@@ -4,6 +4,8 @@
 #include <array>
 #include <charconv>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 namespace skein::transport {
 
@@ -162,6 +164,26 @@ msg::AgentState to_msg(const membership::PeerState& p, std::uint64_t scenario_ha
   m.rejoin_psi_rad(p.rejoin_state.psi);
   m.rejoin_arrived(p.rejoin_arrived);
   assign_cut(m.gate_rejects(), p.gate_rejects, msg::GATE_REJECT_REASONS);
+  // A sender's decisions of one tick are at most its group and the two halves of its split,
+  // and a scenario has at most GROUP_DECISION_MAX_MEMBERS agents (the loader checks it).
+  if (p.decisions.size() > msg::AGENT_STATE_MAX_DECISIONS) {
+    throw std::length_error("agent " + std::to_string(p.id) + " tick " + std::to_string(p.tick) +
+                            ": " + std::to_string(p.decisions.size()) +
+                            " group decisions, more than an AgentState holds");
+  }
+  m.decisions().resize(p.decisions.size());
+  for (std::size_t i = 0; i < p.decisions.size(); ++i) {
+    GroupDecisionValues v;
+    v.tick = p.tick - std::min<std::uint64_t>(p.tick, 1);
+    v.t = p.t;  // the carrying sample's time (AgentState.idl)
+    v.scenario_hash = scenario_hash;
+    v.group = p.decisions[i];
+    if (!to_msg(v, m.decisions()[i])) {
+      throw std::length_error("agent " + std::to_string(p.id) + ": group " +
+                              std::to_string(v.group.id) + " has more members than a " +
+                              "GroupDecision holds");
+    }
+  }
   return m;
 }
 
@@ -209,6 +231,9 @@ membership::PeerState from_msg(const msg::AgentState& m) {
   p.rejoin_state.psi = m.rejoin_psi_rad();
   p.rejoin_arrived = m.rejoin_arrived();
   p.gate_rejects.assign(m.gate_rejects().begin(), m.gate_rejects().end());
+  for (const msg::GroupDecision& d : m.decisions()) {
+    p.decisions.push_back(from_msg(d).group);
+  }
   return p;
 }
 

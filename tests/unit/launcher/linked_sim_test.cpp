@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "skein/agent/agent_core.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/sim/simulator.hpp"
 
@@ -62,6 +63,38 @@ TEST(LinkedSim, LosingEveryDecisionAndEventChangesNoAvoidance) {
   const sim::RunRecord linked = fly_linked(
       paper_split({"network.group_decision.loss=1", "network.event.loss=1", "network.seed=2"}));
   expect_same_states(ref, linked);
+}
+
+// Consistency (docs/network.md): with every agent's states 2 s late and 30 % lost, views
+// differ for long; at 41.35 s the leader decides alone to split. Members adopt the decisions
+// the leaders' states carry (the other half of the split included, sent by the leader that
+// split), so no member's copy of its group stays unlike its leader's for longer than the
+// leaders' once-a-second repetition. Without the decisions the copies differ for 1.7 s. Before
+// the other half was sent, its members kept the unsplit group for good (108 s over the whole
+// flight); without it but with the leave rule they fly on alone.
+TEST(LinkedSim, LateStatesLeaveNoMembersCopyUnlikeItsLeadersLongerThanARepetition) {
+  const auto fly = [](const char* decision_loss, LinkedStats* st) {
+    return fly_linked(
+        scenario::load_scenario(
+            std::string(SKEIN_SCENARIO_DIR) + "/paper_preserved.yaml",
+            {"time.duration_s=45", "network.agent_state.delay_s=2", "network.agent_state.loss=0.3",
+             "network.seed=2", std::string("network.group_decision.loss=") + decision_loss}),
+        st);
+  };
+  LinkedStats with;
+  LinkedStats without;
+  const sim::RunRecord a = fly("0", &with);
+  fly("1", &without);
+  EXPECT_GT(with.adopted, 0U);
+  EXPECT_EQ(without.adopted, 0U);
+  // The other half of the split reached its members: none was left to fly on alone.
+  EXPECT_EQ(with.left, 0U);
+  EXPECT_LE(with.longest_disagreement_s, agent::AgentCore::kDecisionRepeatS + 0.005);
+  EXPECT_LT(with.mismatch_ticks, without.mismatch_ticks);
+  EXPECT_GT(without.longest_disagreement_s, with.longest_disagreement_s);
+  LinkedStats again;
+  expect_same_states(a, fly("0", &again));  // adopting is as deterministic as the rest
+  EXPECT_EQ(again.adopted, with.adopted);
 }
 
 TEST(LinkedSim, RefusesAScenarioWithoutALinkModel) {

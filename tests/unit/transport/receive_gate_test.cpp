@@ -245,6 +245,29 @@ TEST(ReceiveGate, GivenMalformedDecisionsAndTracksWhenAcceptedThenRejected) {
   EXPECT_EQ(gate.accept(r, {}).reason, RejectReason::kTooManyTracks);
 }
 
+TEST(ReceiveGate, GivenAStateCarryingABadDecisionWhenAcceptedThenTheStateIsRejected) {
+  ReceiveGate gate(config());
+  msg::AgentState m = state(1, 5);
+  m.decisions().push_back(decision(1, 4));
+  EXPECT_EQ(gate.accept(m, {}).kind, Verdict::Kind::kAccepted);
+  m = state(1, 6);
+  m.decisions().push_back(decision(1, 4));  // not of the tick before
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kBadValue);
+  m = state(1, 7);
+  m.decisions().push_back(decision(1, 6));
+  m.decisions()[0].members({3, 5});  // without its leader
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kBadMembers);
+  m = state(1, 8);
+  m.decisions().push_back(decision(1, 7));
+  m.decisions()[0].scenario_hash(kOtherHash);
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kBadValue);
+  m = state(1, 9);
+  m.decisions().push_back(decision(1, 8));
+  m.decisions()[0].goal_x_m(std::nan(""));
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kNonFinite);
+  EXPECT_EQ(gate.accepted(TopicId::kAgentState), 1U);
+}
+
 TEST(ReceiveGate, GivenAFrameWithOneBadAgentThenTheWholeFrameIsRejected) {
   Logged log;
   ReceiveGate gate(config(5), log.sink());

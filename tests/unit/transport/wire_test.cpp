@@ -10,10 +10,13 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
 #include "cdr_roundtrip.hpp"
+
+#include "skein/membership/decision_check.hpp"
 
 namespace skein::transport {
 namespace {
@@ -77,6 +80,21 @@ membership::PeerState sample_peer_state() {
   v.rejoin_state.gamma = 1e-300;
   v.rejoin_state.psi = kPi;
   v.rejoin_arrived = true;
+  guidance::Group d;  // the fields a decision carries (membership::decision_fields)
+  d.id = 9;
+  d.epoch = 3;
+  d.leader = 7;
+  d.members = {2, 7};
+  d.mode = guidance::GroupMode::kAvoid;
+  d.side = guidance::Side::kRight;
+  d.commanding = 2;
+  d.obstacle = 1;
+  d.omega_lim = std::numeric_limits<double>::infinity();
+  d.goal_W = Eigen::Vector3d(kA, kB, -kSub);
+  v.decisions = {d, d};
+  v.decisions[1].id = 10;
+  v.decisions[1].leader = 2;
+  v.decisions[1].members = {2};
   return v;
 }
 
@@ -124,6 +142,16 @@ void expect_equal(const membership::PeerState& a, const membership::PeerState& b
   EXPECT_BITS(a.rejoin_state.gamma, b.rejoin_state.gamma);
   EXPECT_BITS(a.rejoin_state.psi, b.rejoin_state.psi);
   EXPECT_EQ(a.rejoin_arrived, b.rejoin_arrived);
+  ASSERT_EQ(a.decisions.size(), b.decisions.size());
+  for (std::size_t i = 0; i < a.decisions.size(); ++i) {
+    const guidance::Group& x = a.decisions[i];
+    const guidance::Group& y = b.decisions[i];
+    EXPECT_EQ(membership::key_of(x), membership::key_of(y)) << "decision " << i;
+    EXPECT_BITS(x.omega_lim, y.omega_lim);
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_BITS(x.goal_W[j], y.goal_W[j]);
+    }
+  }
 }
 
 TEST(ScenarioHash, GivenSixteenHexDigitsWhenParsedAndFormattedThenRoundTrips) {
@@ -155,6 +183,34 @@ TEST(AgentStateWire, GivenEveryFieldSetWhenSentThroughCdrThenEveryFieldIsBitExac
   // And the other way: a message mapped in and out again is the same message (a wire field that
   // the mapping forgot would come back at its default).
   EXPECT_TRUE(to_msg(from_msg(*wire), 0xfedcba9876543210ULL) == m);
+}
+
+TEST(AgentStateWire, GivenDecisionsWhenSentThenEachIsTheSampleTicksPredecessorsAndOfThisScenario) {
+  const msg::AgentState m = to_msg(sample_peer_state(), 0xfedcba9876543210ULL);
+  ASSERT_EQ(m.decisions().size(), 2U);
+  for (const msg::GroupDecision& d : m.decisions()) {
+    EXPECT_EQ(d.tick() + 1, m.tick());
+    EXPECT_EQ(d.version(), msg::GROUP_DECISION_VERSION);
+    EXPECT_EQ(d.scenario_hash(), m.scenario_hash());
+  }
+  // What skein sim hands a core (decision_fields) is what a lockstep core gets over the wire.
+  guidance::Group full = sample_peer_state().decisions[0];
+  full.zeta_seen = true;
+  full.mode_since = 3.5;
+  full.latched_side = true;
+  full.cruise_limit = 0.2;
+  full.track_time = 2.0;
+  membership::PeerState p = sample_peer_state();
+  p.decisions = {membership::decision_fields(full)};
+  const guidance::Group back = from_msg(to_msg(p, 1)).decisions.at(0);
+  EXPECT_EQ(back.zeta_seen, guidance::Group{}.zeta_seen);
+  EXPECT_EQ(back.mode_since, guidance::Group{}.mode_since);
+  EXPECT_EQ(back.latched_side, guidance::Group{}.latched_side);
+  EXPECT_EQ(back.cruise_limit, guidance::Group{}.cruise_limit);
+  EXPECT_EQ(back.track_time, guidance::Group{}.track_time);
+  EXPECT_EQ(membership::key_of(back), membership::key_of(full));
+  p.decisions.assign(msg::AGENT_STATE_MAX_DECISIONS + 1, full);
+  EXPECT_THROW((void)to_msg(p, 1), std::length_error);
 }
 
 TEST(AgentStateWire, GivenInvalidDgCommandsWhenConvertedThenWireCarriesNoObstacleAndNoNaN) {

@@ -11,11 +11,13 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "skein/guidance/sensing.hpp"
 #include "skein/guidance/swarm_guidance.hpp"
+#include "skein/membership/decision_check.hpp"
 #include "skein/membership/peer_state.hpp"
 #include "skein/scenario/scenario.hpp"
 
@@ -92,14 +94,26 @@ class AgentCore {
   // peer's state is carried to this tick by dead reckoning, as in lockstep. Never blocks.
   StepResult step_newest(const std::set<guidance::AgentId>& live, bool radar_live = true);
 
-  // Real-time consistency (docs/network.md). Each agent computes the group update on its own,
-  // newest view; the leader of a group is the authority on it. offer_decision() hands over a
-  // decision a leader published for tick `tick`; at its next step this agent adopts it when it
-  // is a member and its own copy differs, unless its copy changed after that tick (a newer
-  // decision of its own the leader cannot have seen yet). A decision of its own group's leader
-  // that no longer counts it makes it leave, as a group of its own (kReadmittedGroupBase + id).
+  // Consistency (docs/network.md), in real time and with a link model in lockstep. Each agent
+  // computes the group update on its own view; the leader of a group is the authority on it.
+  // A decision a leader published for tick `tick` is adopted at this agent's next step (real
+  // time) or at the tick the link model delivers it (lockstep) when this agent is a member and
+  // its own copy differs, unless its copy changed after that tick (a newer decision of its own
+  // the leader cannot have seen yet). A decision of its own group's leader that no longer counts
+  // it makes it leave, as a group of its own (kReadmittedGroupBase + id).
+  // Real time: offer_decision() hands over a GroupDecision sample. Lockstep: a leader's
+  // decisions travel in its next state sample (PeerState::decisions, set by step()), so the
+  // barrier, which waits for every live peer's state, has every decision sent by then. There a
+  // leader also sends, once, the groups its members went to when they changed (the other half
+  // of its split: that half's leader may not have computed the split), and a member leaves
+  // whenever its leader's decision no longer counts it, whatever the group's id.
   static constexpr guidance::GroupId kReadmittedGroupBase = 1U << 16U;
   void offer_decision(std::uint64_t tick, const guidance::Group& theirs);
+  // A leader publishes its group's decision when it changes and again every kDecisionRepeatS of
+  // simulated time, so that a member that missed one (a lossy link), or was wrongly declared
+  // lost, learns it. repeats_decision(k): tick k is such a repetition.
+  static constexpr double kDecisionRepeatS = 1.0;
+  bool repeats_decision(std::uint64_t k) const { return k % decision_repeat_ticks_ == 0; }
   // Real time: a peer this agent declared lost is heard again: at the next step it is admitted
   // again, as a group of its own (kReadmittedGroupBase + id) unless it is in one already.
   void readmit(guidance::AgentId id);
@@ -158,6 +172,15 @@ class AgentCore {
   };
   // Lockstep with a link model: the model is emulated here, in ticks.
   bool linked() const { return network_ && pace_ == Pace::kLockstep; }
+  // Lockstep with a link model: a peer's sample carried decisions: their fate (group_decision
+  // stream, drawn for the decisions' tick), and if they are not lost, on their way until due.
+  void note_decisions(const PeerState& s);
+  // Lockstep with a link model: the decisions to send in the sample of tick k + 1 (see
+  // offer_decision); before: the table before this tick's group update.
+  void attach_decisions(std::uint64_t k, const guidance::GroupTable& before, PeerState& p);
+  // Lockstep with a link model: the decisions due by tick_ from live senders, in (due tick,
+  // decision tick, sender, group) order, as offered decisions; range-dependent loss applied.
+  void take_due_decisions(const std::set<guidance::AgentId>& live);
   // Remembers this agent's position at tick_ (range-dependent loss), for as long as a sample
   // can be late.
   void note_own_position();
@@ -226,8 +249,8 @@ class AgentCore {
   std::vector<guidance::VehicleCommand> last_command_of_;  // and the command in that sample
   bool partial_table_ = false;
   std::optional<std::uint64_t> radar_lost_tick_;  // first tick stepped with the radar lost
-  // Real-time consistency: decisions offered (tick, group), peers to admit again, and the tick
-  // at which this agent's own group last changed in its own computation.
+  // Consistency: decisions offered (tick, group), peers to admit again, and the tick at which
+  // this agent's own group last changed in its own computation.
   std::vector<std::pair<std::uint64_t, guidance::Group>> decisions_;
   std::vector<guidance::AgentId> readmit_;
   std::uint64_t own_changed_tick_ = 0;
@@ -242,6 +265,20 @@ class AgentCore {
   std::vector<std::map<std::uint64_t, PeerState>> held_;
   std::map<std::uint64_t, std::map<guidance::AgentId, TimedTracks>> held_frames_;
   std::map<std::uint64_t, Eigen::Vector3d> own_p_;
+  // Decisions on their way (lockstep with a link model), by (tick usable from, decision tick,
+  // sender, group): the group, the tick of the sample that carried it and the sender's
+  // position then.
+  struct DecisionInFlight {
+    guidance::Group group;
+    std::uint64_t sample_tick = 0;
+    Eigen::Vector3d sender_p = Eigen::Vector3d::Zero();
+  };
+  std::map<std::tuple<std::uint64_t, std::uint64_t, guidance::AgentId, guidance::GroupId>,
+           DecisionInFlight>
+      decisions_in_flight_;
+  // The decision this agent last sent as its group's leader (nullopt: it does not lead).
+  std::optional<membership::DecisionKey> sent_key_;
+  std::uint64_t decision_repeat_ticks_ = 1;
   std::vector<std::uint64_t> final_tick_;  // per sender, the tick of its final sample
   std::vector<bool> final_arrived_;        // and whether it had arrived then
   std::uint64_t link_sent_ = 0;

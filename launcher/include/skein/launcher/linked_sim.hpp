@@ -20,6 +20,10 @@ struct LinkedStats {
   // table, and the longest run of such ticks [s].
   std::uint64_t mismatch_ticks = 0;
   double longest_disagreement_s = 0.0;
+  // Leaders' decisions adopted by members whose copy differed, and members that left a leader
+  // whose decision no longer counted them (agent::AgentCore::Consistency, summed).
+  std::uint64_t adopted = 0;
+  std::uint64_t left = 0;
   // Peer states on the agent_state stream: sent, and lost by the model before their content.
   std::uint64_t states_sent = 0;
   std::uint64_t states_lost = 0;

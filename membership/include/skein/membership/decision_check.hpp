@@ -32,6 +32,11 @@ struct DecisionKey {
   bool operator==(const DecisionKey& o) const = default;  // != too (C++20)
 };
 DecisionKey key_of(const guidance::Group& g);
+// The group as a GroupDecision carries it: the wire's fields (id, epoch, leader, members, mode,
+// side, plane, commanding, obstacle, omega_lim, goal_W); the others, which every agent derives
+// itself, at their defaults. What a decision sent over DDS is on arrival, so that skein sim and
+// lockstep adopt the same values.
+guidance::Group decision_fields(const guidance::Group& g);
 std::string describe(const DecisionKey& k);
 
 class DecisionCheck {

@@ -56,6 +56,10 @@ struct PeerState {
   guidance::GroupId rejoin_group = 0;
   guidance::VehicleState rejoin_state;  // its state at rejoin_tick (announcement only)
   bool rejoin_arrived = false;
+  // With a link model (lockstep and skein sim): the sender's group decisions of tick − 1 (the
+  // group it leads, and the groups its group's members went to; AgentState.idl,
+  // docs/network.md). Only the fields a GroupDecision carries (membership::decision_fields).
+  std::vector<guidance::Group> decisions;
 };
 
 // Fault events: what a role detects about a peer (group events are guidance::GuidanceEvent).

@@ -174,6 +174,12 @@ class ReceiveGate {
   std::optional<Verdict> check_origin(TopicId s, const Msg& m, std::uint32_t version,
                                       const Who& who);
 
+  // The checks of a group decision's content (a GroupDecision sample, or the one an AgentState
+  // carries): its group, members, enumerations, commanding vehicle, obstacle and reals. s is
+  // the topic it came on; from() names it: built only for a rejection.
+  template <class From>
+  std::optional<Verdict> check_decision(TopicId s, const msg::GroupDecision& m, const From& from);
+
   // Last admitted tick per (agent, incarnation of the sample's writer).
   using TickLog = std::map<std::pair<std::uint32_t, std::uint64_t>, std::uint64_t>;
   // The rejection of a tick that goes back from, or (unless repeat_ok) repeats, the last one
