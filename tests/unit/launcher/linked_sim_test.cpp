@@ -83,7 +83,7 @@ TEST(LinkedSim, LateStatesLeaveNoMembersCopyUnlikeItsLeadersLongerThanARepetitio
   };
   LinkedStats with;
   LinkedStats without;
-  const sim::RunRecord a = fly("0", &with);
+  fly("0", &with);
   fly("1", &without);
   EXPECT_GT(with.adopted, 0U);
   EXPECT_EQ(without.adopted, 0U);
@@ -92,9 +92,8 @@ TEST(LinkedSim, LateStatesLeaveNoMembersCopyUnlikeItsLeadersLongerThanARepetitio
   EXPECT_LE(with.longest_disagreement_s, agent::AgentCore::kDecisionRepeatS + 0.005);
   EXPECT_LT(with.mismatch_ticks, without.mismatch_ticks);
   EXPECT_GT(without.longest_disagreement_s, with.longest_disagreement_s);
-  LinkedStats again;
-  expect_same_states(a, fly("0", &again));  // adopting is as deterministic as the rest
-  EXPECT_EQ(again.adopted, with.adopted);
+  // That adopting is as deterministic as the rest: process.lockstep_adopting_link (the agent
+  // processes over DDS equal skein sim over this link).
 }
 
 TEST(LinkedSim, RefusesAScenarioWithoutALinkModel) {
