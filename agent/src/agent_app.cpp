@@ -181,9 +181,10 @@ class AgentProcess {
     }
     for (const msg::GroupDecision& m : in.released.group_decisions) {
       const transport::GroupDecisionValues v = transport::from_msg(m);
-      // An agent that rejoined knows only its own group: it cannot check the others'; one that
-      // is rejoining never computed the ticks those decisions are about.
-      if (v.group.leader == o_.id || core_.partial_table() || rejoin_.rejoining()) {
+      // Its own (a participant's readers get its own writers' samples). An agent that
+      // rejoined knows only its own group: it cannot check the others'; one that is rejoining
+      // never computed the ticks those decisions are about.
+      if (v.publisher == o_.id || core_.partial_table() || rejoin_.rejoining()) {
         continue;
       }
       if (!realtime()) {
@@ -192,7 +193,7 @@ class AgentProcess {
       }
       // Real time: the leader is the authority on its group (AgentCore::offer_decision); only a
       // member's copy has to agree with it.
-      core_.offer_decision(v.tick, v.group);
+      core_.offer_decision(v.tick, v.publisher, v.group);
       if (std::find(v.group.members.begin(), v.group.members.end(), o_.id) !=
           v.group.members.end()) {
         pending_decisions_.push_back(v);
@@ -303,14 +304,12 @@ class AgentProcess {
       }
     }
     std::vector<const guidance::Group*> decided = check_.record(k, core_.groups(), o_.id);
-    if (realtime() && core_.repeats_decision(k)) {
-      // Real time: a leader repeats its groups' decisions, so that a member that missed one
-      // (a lossy link) or was wrongly declared lost learns it (docs/network.md).
+    if (realtime()) {
+      // Real time: the core says what to send (its group when it changed and every second, the
+      // other half of its split first), so that members adopt it (docs/network.md).
       decided.clear();
-      for (const guidance::Group& g : core_.groups().groups) {
-        if (g.leader == o_.id) {
-          decided.push_back(&g);
-        }
+      for (const guidance::Group& g : r.decisions) {
+        decided.push_back(&g);
       }
     }
     for (const guidance::Group* g : decided) {
@@ -319,6 +318,7 @@ class AgentProcess {
       v.t = static_cast<double>(k) * ls_.s.dt;
       v.scenario_hash = ls_.hash;
       v.group = *g;
+      v.publisher = o_.id;
       msg::GroupDecision m;
       if (transport::to_msg(v, m)) {
         app::write_reliably(decision_w_, m, o_.common.stall_timeout_s);

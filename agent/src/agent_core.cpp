@@ -244,7 +244,7 @@ void AgentCore::take_due_decisions(const std::set<guidance::AgentId>& live) {
     const double d =
         own != own_p_.end() ? (it->second.sender_p - own->second).norm() : std::nan("");
     if (!network_->lost_by_range(scenario::Stream::kGroupDecision, from, self_, k, d)) {
-      decisions_.emplace_back(k, it->second.group);
+      decisions_.push_back(Offered{k, from, it->second.group});
     }
   }
   decisions_in_flight_.erase(decisions_in_flight_.begin(), it);
@@ -574,8 +574,9 @@ StepResult AgentCore::step_newest(const std::set<guidance::AgentId>& live, bool 
   return r;
 }
 
-void AgentCore::offer_decision(std::uint64_t tick, const guidance::Group& theirs) {
-  decisions_.emplace_back(tick, theirs);
+void AgentCore::offer_decision(std::uint64_t tick, guidance::AgentId publisher,
+                               const guidance::Group& theirs) {
+  decisions_.push_back(Offered{tick, publisher, theirs});
 }
 
 void AgentCore::readmit(guidance::AgentId id) {
@@ -595,23 +596,33 @@ void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
   // The decisions that count this agent first, then those that do not: a leader's two halves
   // of a split arrive together, and the half without this agent must not make it leave the
   // group the other half puts it in.
+  // Older than a decision already taken from the same publisher: dropped (before the passes,
+  // so that the order within a batch does not matter).
+  std::erase_if(decisions_, [this](const Offered& d) {
+    const auto it = newest_decision_.find(d.publisher);
+    return it != newest_decision_.end() && d.tick < it->second;
+  });
+  for (const Offered& d : decisions_) {
+    std::uint64_t& newest = newest_decision_[d.publisher];
+    newest = std::max(newest, d.tick);
+  }
   for (const bool members_pass : {true, false}) {
-    for (const auto& [k, theirs] : decisions_) {
+    for (const Offered& d : decisions_) {
+      const guidance::Group& theirs = d.group;
       const guidance::Group* mine = guidance::group_of(table_, self_);
       const bool member =
           std::find(theirs.members.begin(), theirs.members.end(), self_) != theirs.members.end();
-      // Older than this agent's own latest change of its group, or its own. (With a link model
-      // an agent never receives its own decisions, and one naming it leader is another half of
-      // a split, sent by the leader it had.)
-      if (member != members_pass || k < own_changed_tick_ ||
-          (!linked() && theirs.leader == self_)) {
+      // Older than this agent's own latest change of its group. (An agent is never offered its
+      // own decisions; one naming it leader is the other half of a split, sent by the leader it
+      // had.)
+      if (member != members_pass || d.tick < own_changed_tick_) {
         continue;
       }
       if (member && (mine == nullptr || membership::key_of(*mine) != membership::key_of(theirs))) {
         table_ = guidance_.adopt(table_, theirs, self_, t);
         ++consistency_.adopted;
       } else if (!member && mine != nullptr && mine->leader == theirs.leader &&
-                 (linked() || mine->id == theirs.id)) {
+                 mine->leader != self_) {
         table_ = guidance_.rejoin(guidance_.leave(table_, self_), self_,
                                   kReadmittedGroupBase + self_, t, &events);
         ++consistency_.left;
@@ -634,8 +645,9 @@ void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
   table_.next_id = next_id;
 }
 
-void AgentCore::attach_decisions(std::uint64_t k, const guidance::GroupTable& before,
-                                 PeerState& p) {
+std::vector<guidance::Group> AgentCore::decisions_to_send(std::uint64_t k,
+                                                          const guidance::GroupTable& before) {
+  std::vector<guidance::Group> out;  // the other halves first, its own group last
   const guidance::Group* led = guidance::group_of(before, self_);
   if (led != nullptr && led->leader != self_) {
     led = nullptr;
@@ -646,33 +658,38 @@ void AgentCore::attach_decisions(std::uint64_t k, const guidance::GroupTable& be
     return was == before.groups.end() || membership::key_of(*was) != key;
   };
   bool leads = false;
+  std::optional<guidance::Group> own;
   for (const guidance::Group& g : table_.groups) {
-    const bool own = g.leader == self_;
+    const bool leader = g.leader == self_;
     const bool from_led =
         led != nullptr &&
         std::any_of(g.members.begin(), g.members.end(), [led](guidance::AgentId m) {
           return std::binary_search(led->members.begin(), led->members.end(), m);
         });
-    if (!own && !from_led) {
+    if (!leader && !from_led) {
       continue;
     }
     membership::DecisionKey key = membership::key_of(g);
-    if (own) {
+    if (leader) {
       // Its own group: when it changed, when this agent became its leader, and every second.
       leads = true;
       if (changed_now(g, key) || !sent_key_ || *sent_key_ != key || repeats_decision(k)) {
-        p.decisions.push_back(membership::decision_fields(g));
+        own = membership::decision_fields(g);
         sent_key_ = std::move(key);
       }
     } else if (changed_now(g, key)) {
       // A group its members went to (the other half of a split): once. Its members that miss
       // it leave when the repetitions of this agent's own group no longer count them.
-      p.decisions.push_back(membership::decision_fields(g));
+      out.push_back(membership::decision_fields(g));
     }
   }
   if (!leads) {
     sent_key_.reset();
   }
+  if (own) {
+    out.push_back(std::move(*own));
+  }
+  return out;
 }
 
 StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents,
@@ -703,7 +720,7 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
   const bool adopting = pace_ == Pace::kRealtime || linked();
   reconcile(r.events);
   const std::optional<membership::DecisionKey> key_before = adopting ? own_key() : std::nullopt;
-  const guidance::GroupTable before = linked() ? table_ : guidance::GroupTable{};
+  const guidance::GroupTable before = adopting ? table_ : guidance::GroupTable{};
   table_ = guidance_.update_groups(table_, in, &r.events);
   if (adopting && own_key() != key_before) {
     own_changed_tick_ = k;
@@ -734,8 +751,11 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
   for (const guidance::ObstacleTrack& tr : tracks[self_index_].tracks) {
     p.zeta = p.zeta || tr.zeta;
   }
-  if (linked()) {
-    attach_decisions(k, before, p);
+  if (adopting) {
+    r.decisions = decisions_to_send(k, before);
+    if (linked()) {
+      p.decisions = r.decisions;
+    }
   }
   // The coordinator answers one pending rejoin request per tick (lockstep: live_at_step_ is this
   // step's live set; empty in real time, where rejoining is not supported).

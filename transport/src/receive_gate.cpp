@@ -337,10 +337,11 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
              std::to_string(d.group_id());
     };
     if (d.tick() + 1 != m.tick() || d.version() != msg::GROUP_DECISION_VERSION ||
-        d.scenario_hash() != m.scenario_hash()) {
+        d.scenario_hash() != m.scenario_hash() || d.publisher_id() != m.agent_id()) {
       return reject(kTopic, RejectReason::kBadValue,
                     of() + ": tick " + std::to_string(d.tick()) + ", version " +
-                        std::to_string(d.version()) +
+                        std::to_string(d.version()) + ", publisher " +
+                        std::to_string(d.publisher_id()) +
                         " (a sample carries its writer's decisions of the tick before)");
     }
     if (auto v = check_decision(kTopic, d, of)) {
@@ -418,8 +419,9 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
 
 Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now) {
   constexpr TopicId kTopic = TopicId::kGroupDecision;
-  const std::string who =
-      "leader " + std::to_string(m.leader_id()) + " (group " + std::to_string(m.group_id()) + ")";
+  const std::string who = "agent " + std::to_string(m.publisher_id()) + " (group " +
+                          std::to_string(m.group_id()) + ", leader " +
+                          std::to_string(m.leader_id()) + ")";
   const auto from = [&] { return "group_decision from " + who; };
   if (auto v = check_origin(kTopic, m, msg::GROUP_DECISION_VERSION, [&] { return who; })) {
     return *v;
@@ -427,12 +429,19 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now) {
   if (auto v = check_decision(kTopic, m, from)) {
     return *v;
   }
-  const auto key = std::make_pair(m.group_id(), std::uint64_t{0});
+  if (agent(m.publisher_id()) == nullptr) {
+    return reject(kTopic, RejectReason::kUnknownAgent,
+                  from() + ": the publisher is not in the scenario");
+  }
+  // Ticks go forward per group and publisher: the leader that split a group and the other
+  // half's own leader both publish that half.
+  const auto key = std::make_pair(m.group_id(), std::uint64_t{m.publisher_id()});
   if (auto v = out_of_order(kTopic, group_ticks_, key, m.tick(), /*repeat_ok=*/true, from)) {
     return *v;
   }
   group_ticks_[key] = m.tick();
-  return admit(kTopic, m.leader_id(), m.tick(), false, m, now, group_decisions_);
+  // The link model draws a decision's fate per publisher (as for the decisions a state carries).
+  return admit(kTopic, m.publisher_id(), m.tick(), false, m, now, group_decisions_);
 }
 
 // ---- Event --------------------------------------------------------------------------------------

@@ -178,6 +178,7 @@ msg::AgentState to_msg(const membership::PeerState& p, std::uint64_t scenario_ha
     v.t = p.t;  // the carrying sample's time (AgentState.idl)
     v.scenario_hash = scenario_hash;
     v.group = p.decisions[i];
+    v.publisher = p.id;
     if (!to_msg(v, m.decisions()[i])) {
       throw std::length_error("agent " + std::to_string(p.id) + ": group " +
                               std::to_string(v.group.id) + " has more members than a " +
@@ -334,6 +335,7 @@ bool to_msg(const GroupDecisionValues& v, msg::GroupDecision& out) {
   out.goal_x_m(g.goal_W.x());
   out.goal_y_m(g.goal_W.y());
   out.goal_z_m(g.goal_W.z());
+  out.publisher_id(v.publisher);
   return out.members().size() == g.members.size();
 }
 
@@ -354,6 +356,7 @@ GroupDecisionValues from_msg(const msg::GroupDecision& m) {
   g.obstacle = m.obstacle_id();
   g.omega_lim = m.omega_lim_radps();
   g.goal_W = Eigen::Vector3d(m.goal_x_m(), m.goal_y_m(), m.goal_z_m());
+  v.publisher = m.publisher_id();
   return v;
 }
 

@@ -288,7 +288,7 @@ TEST(AgentCore, RealTimeMemberAdoptsItsLeadersDecisionUnlessItsOwnIsNewer) {
   theirs.side = guidance::Side::kLeft;
   theirs.commanding = 4;
   theirs.obstacle = 1;
-  me.offer_decision(0, theirs);
+  me.offer_decision(0, 1, theirs);
   me.step_newest(live);
   ASSERT_NE(group_with(me, 3), nullptr);
   EXPECT_EQ(group_with(me, 3)->side, guidance::Side::kLeft);
@@ -300,15 +300,77 @@ TEST(AgentCore, RealTimeMemberAdoptsItsLeadersDecisionUnlessItsOwnIsNewer) {
   std::set<guidance::AgentId> without5{1, 2, 3, 4};
   me.step_newest(without5);
   ASSERT_EQ(group_with(me, 3)->members, (std::vector<guidance::AgentId>{1, 2, 3, 4}));
-  me.offer_decision(1, theirs);
+  me.offer_decision(1, 1, theirs);
   me.step_newest(without5);
   EXPECT_EQ(group_with(me, 3)->members, (std::vector<guidance::AgentId>{1, 2, 3, 4}));
   EXPECT_EQ(me.consistency().adopted, 1U);
-  me.offer_decision(2, theirs);
+  me.offer_decision(2, 1, theirs);
   me.step_newest(live);
   EXPECT_EQ(group_with(me, 3)->members, (std::vector<guidance::AgentId>{1, 2, 3, 4, 5}));
   EXPECT_EQ(me.consistency().adopted, 2U);
   EXPECT_EQ(me.groups().next_id, next_id);
+}
+
+// A leader that split its group alone sends the other half too (before its own): a member of
+// that half adopts it whatever the order the two come in, and does not leave; a decision of
+// that leader older than the split, coming late, changes nothing. A member of neither half
+// leaves.
+TEST(AgentCore, RealTimeMemberOfTheOtherHalfOfASplitAdoptsItAndAnOlderDecisionIsIgnored) {
+  const scenario::Scenario s = load("paper_split");
+  const std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
+  AgentCore four(s, 4, Pace::kRealtime);
+  AgentCore five(s, 5, Pace::kRealtime);
+  four.step_newest(live);
+  five.step_newest(live);
+  const guidance::Group unsplit = *group_with(four, 4);
+  guidance::Group left_half = unsplit;
+  left_half.id = unsplit.id + 1;
+  left_half.leader = 1;
+  left_half.members = {1, 3};
+  guidance::Group right_half = unsplit;
+  right_half.id = unsplit.id + 2;
+  right_half.leader = 2;
+  right_half.members = {2, 4};
+  four.offer_decision(5, 1, left_half);  // its own half first: the worse order
+  four.offer_decision(5, 1, right_half);
+  four.step_newest(live);
+  ASSERT_NE(group_with(four, 4), nullptr);
+  EXPECT_EQ(group_with(four, 4)->id, right_half.id);
+  EXPECT_EQ(group_with(four, 4)->leader, 2U);
+  EXPECT_EQ(four.consistency().left, 0U);
+  four.offer_decision(3, 1, unsplit);  // older than the split, from the same leader
+  four.step_newest(live);
+  EXPECT_EQ(group_with(four, 4)->id, right_half.id);
+  // Agent 5 is in neither half: its leader no longer counts it, although under another id.
+  five.offer_decision(5, 1, left_half);
+  five.step_newest(live);
+  ASSERT_NE(group_with(five, 5), nullptr);
+  EXPECT_EQ(group_with(five, 5)->id, AgentCore::kReadmittedGroupBase + 5);
+  EXPECT_EQ(five.consistency().left, 1U);
+}
+
+// The decisions a leader sends: its group when it changes, when it became its leader, and on
+// every repetition tick; nothing from a follower.
+TEST(AgentCore, RealTimeLeaderSendsItsGroupOnChangeAndEverySecondAFollowerNothing) {
+  const scenario::Scenario s = load("paper_split");
+  const std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
+  AgentCore one(s, 1, Pace::kRealtime);
+  AgentCore two(s, 2, Pace::kRealtime);
+  std::size_t sent = 0;
+  std::size_t repeats = 0;
+  for (int i = 0; i < 250; ++i) {
+    const std::uint64_t k = one.tick();
+    const StepResult r = one.step_newest(live);
+    EXPECT_TRUE(two.step_newest(live).decisions.empty()) << "tick " << k;
+    sent += r.decisions.size();
+    repeats += one.repeats_decision(k) ? 1U : 0U;
+    if (one.repeats_decision(k) || k == 0) {
+      ASSERT_EQ(r.decisions.size(), 1U) << "tick " << k;
+      EXPECT_EQ(r.decisions[0].leader, 1U);
+    }
+  }
+  EXPECT_EQ(repeats, 3U);  // ticks 0, 100, 200 at dt 0.01 s
+  EXPECT_EQ(sent, 3U);     // nothing changed in 2.5 s of cruise
 }
 
 TEST(AgentCore, RealTimeMemberDroppedByItsLeaderLeavesAndAPeerHeardAgainIsReadmitted) {
@@ -325,7 +387,7 @@ TEST(AgentCore, RealTimeMemberDroppedByItsLeaderLeavesAndAPeerHeardAgainIsReadmi
   ASSERT_EQ(reformed.members, (std::vector<guidance::AgentId>{1, 3, 4, 5}));
   const guidance::GroupId next_id = one.groups().next_id;
   // Agent 2 hears that decision: its leader no longer counts it, so it leaves.
-  two.offer_decision(1, reformed);
+  two.offer_decision(1, 1, reformed);
   const StepResult r = two.step_newest(live);
   const guidance::Group* own = group_with(two, 2);
   ASSERT_NE(own, nullptr);

@@ -562,6 +562,7 @@ TEST_F(DdsTest, GivenDecisionsPublishedBeforeAReaderExistsWhenItJoinsThenItGetsT
     v.group.epoch = epoch;
     v.group.leader = group;
     v.group.members = {group, group + 2};
+    v.publisher = group;
     msg::GroupDecision m;
     EXPECT_TRUE(to_msg(v, m));
     return m;

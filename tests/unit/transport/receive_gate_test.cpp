@@ -87,6 +87,7 @@ msg::GroupDecision decision(std::uint32_t group, std::uint64_t tick) {
   v.group.members = {1, 3, 5};
   v.group.omega_lim = std::numeric_limits<double>::infinity();
   v.group.goal_W = Eigen::Vector3d(1500.0, 0.0, 0.0);
+  v.publisher = 1;
   msg::GroupDecision m;
   EXPECT_TRUE(to_msg(v, m));
   return m;
@@ -233,6 +234,9 @@ TEST(ReceiveGate, GivenMalformedDecisionsAndTracksWhenAcceptedThenRejected) {
   d = decision(1, 1);
   d.side(2);
   EXPECT_EQ(gate.accept(d, {}).reason, RejectReason::kEnumRange);
+  d = decision(1, 1);
+  d.publisher_id(9);  // the scenario has agents 1..5
+  EXPECT_EQ(gate.accept(d, {}).reason, RejectReason::kUnknownAgent);
   msg::RadarTrack r = radar(2, 1);
   r.agents()[0].tracks()[0].obstacle_id(3);  // scenario has obstacles 1, 2
   EXPECT_EQ(gate.accept(r, {}).reason, RejectReason::kUnknownObstacle);
@@ -265,6 +269,10 @@ TEST(ReceiveGate, GivenAStateCarryingABadDecisionWhenAcceptedThenTheStateIsRejec
   m.decisions().push_back(decision(1, 8));
   m.decisions()[0].goal_x_m(std::nan(""));
   EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kNonFinite);
+  m = state(1, 10);
+  m.decisions().push_back(decision(1, 9));
+  m.decisions()[0].publisher_id(2);  // a state carries only its writer's decisions
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kBadValue);
   EXPECT_EQ(gate.accepted(TopicId::kAgentState), 1U);
 }
 
@@ -423,6 +431,7 @@ TEST(ReceiveGate, GivenNaNInAnyListedFieldWhenAcceptedThenRejectedAsNonFinite) {
   d.group.id = 1;
   d.group.leader = 1;
   d.group.members = {1, 2};
+  d.publisher = 1;
   msg::GroupDecision gd;
   ASSERT_TRUE(to_msg(d, gd));
   ASSERT_TRUE(ReceiveGate(c).accept(gd, {}).accepted());

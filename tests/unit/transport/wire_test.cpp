@@ -321,6 +321,7 @@ TEST(GroupDecisionConvert, GivenGroupWhenSentThroughCdrThenWireFieldsBitExact) {
   g.omega_lim = std::numeric_limits<double>::infinity();  // kNoLimit travels as +inf
   g.goal_W = Eigen::Vector3d(1500.0 + kA, -kB, kNegZero);
   g.zeta_seen = true;  // not on the wire
+  in.publisher = 4;
   msg::GroupDecision m;
   ASSERT_TRUE(to_msg(in, m));
   const std::optional<msg::GroupDecision> wire = cdr_roundtrip(m);
@@ -342,6 +343,7 @@ TEST(GroupDecisionConvert, GivenGroupWhenSentThroughCdrThenWireFieldsBitExact) {
     EXPECT_BITS(out.group.goal_W[k], g.goal_W[k]);
   }
   EXPECT_FALSE(out.group.zeta_seen);
+  EXPECT_EQ(out.publisher, 4U);
 }
 
 TEST(GroupDecisionConvert, GivenTooManyMembersWhenConvertedThenFalse) {

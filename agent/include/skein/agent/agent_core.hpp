@@ -28,6 +28,9 @@ using membership::PeerState;
 struct StepResult {
   PeerState next;                               // to publish: tick + 1 (or final)
   std::vector<guidance::GuidanceEvent> events;  // this tick's group events (same on every agent)
+  // The group decisions this agent sends for this tick (real time: on skein/group_decision, in
+  // this order; lockstep with a link model: in next.decisions), see offer_decision().
+  std::vector<guidance::Group> decisions;
   guidance::AgentOutput output;
   bool finished = false;  // the run ends at this tick (next.final is set)
   // What this tick used, for the timing report: per agent (scenario order) the publish time of
@@ -101,14 +104,16 @@ class AgentCore {
   // its own copy differs, unless its copy changed after that tick (a newer decision of its own
   // the leader cannot have seen yet). A decision of its own group's leader that no longer counts
   // it makes it leave, as a group of its own (kReadmittedGroupBase + id).
-  // Real time: offer_decision() hands over a GroupDecision sample. Lockstep: a leader's
-  // decisions travel in its next state sample (PeerState::decisions, set by step()), so the
-  // barrier, which waits for every live peer's state, has every decision sent by then. There a
-  // leader also sends, once, the groups its members went to when they changed (the other half
-  // of its split: that half's leader may not have computed the split), and a member leaves
-  // whenever its leader's decision no longer counts it, whatever the group's id.
+  // A leader also sends, once, the groups its members went to when they changed (the other half
+  // of its split: that half's leader may not have computed the split), before its own; a member
+  // leaves whenever its leader's decision no longer counts it. A decision older than one already
+  // taken from the same publisher is ignored. StepResult::decisions says what to send.
+  // Real time: offer_decision() hands over a GroupDecision sample (not one this agent wrote).
+  // Lockstep: the decisions travel in the sender's next state sample (PeerState::decisions), so
+  // the barrier, which waits for every live peer's state, has every decision sent by then.
   static constexpr guidance::GroupId kReadmittedGroupBase = 1U << 16U;
-  void offer_decision(std::uint64_t tick, const guidance::Group& theirs);
+  void offer_decision(std::uint64_t tick, guidance::AgentId publisher,
+                      const guidance::Group& theirs);
   // A leader publishes its group's decision when it changes and again every kDecisionRepeatS of
   // simulated time, so that a member that missed one (a lossy link), or was wrongly declared
   // lost, learns it. repeats_decision(k): tick k is such a repetition.
@@ -175,9 +180,10 @@ class AgentCore {
   // Lockstep with a link model: a peer's sample carried decisions: their fate (group_decision
   // stream, drawn for the decisions' tick), and if they are not lost, on their way until due.
   void note_decisions(const PeerState& s);
-  // Lockstep with a link model: the decisions to send in the sample of tick k + 1 (see
+  // Real time, or lockstep with a link model: the decisions to send for tick k (see
   // offer_decision); before: the table before this tick's group update.
-  void attach_decisions(std::uint64_t k, const guidance::GroupTable& before, PeerState& p);
+  std::vector<guidance::Group> decisions_to_send(std::uint64_t k,
+                                                 const guidance::GroupTable& before);
   // Lockstep with a link model: the decisions due by tick_ from live senders, in (due tick,
   // decision tick, sender, group) order, as offered decisions; range-dependent loss applied.
   void take_due_decisions(const std::set<guidance::AgentId>& live);
@@ -251,7 +257,15 @@ class AgentCore {
   std::optional<std::uint64_t> radar_lost_tick_;  // first tick stepped with the radar lost
   // Consistency: decisions offered (tick, group), peers to admit again, and the tick at which
   // this agent's own group last changed in its own computation.
-  std::vector<std::pair<std::uint64_t, guidance::Group>> decisions_;
+  struct Offered {
+    std::uint64_t tick = 0;
+    guidance::AgentId publisher = guidance::kNoAgent;
+    guidance::Group group;
+  };
+  std::vector<Offered> decisions_;
+  // Per publisher, the newest decision tick taken: an older one that comes later (jitter
+  // reorders) says nothing new.
+  std::map<guidance::AgentId, std::uint64_t> newest_decision_;
   std::vector<guidance::AgentId> readmit_;
   std::uint64_t own_changed_tick_ = 0;
   Consistency consistency_;

@@ -195,7 +195,7 @@ class ReceiveGate {
   std::array<std::uint64_t, kTopicCount> accepted_{};
   std::array<std::uint64_t, kTopicCount> dropped_{};
 
-  // Last tick per (agent, incarnation), per (agent, radar incarnation), per (group, 0).
+  // Last tick per (agent, incarnation), per (agent, radar incarnation), per (group, publisher).
   TickLog agent_ticks_;
   TickLog radar_ticks_;
   TickLog group_ticks_;

@@ -112,6 +112,7 @@ struct GroupDecisionValues {
   // goal_W. Not on the wire (every agent derives them itself): zeta_seen, mode_since,
   // latched_side, cruise_limit, track, track_time — from_msg() leaves them at their defaults.
   guidance::Group group;
+  guidance::AgentId publisher = guidance::kNoAgent;  // who wrote it (GroupDecision.idl)
 };
 
 // false: more than GROUP_DECISION_MAX_MEMBERS members; out holds the first ones.
