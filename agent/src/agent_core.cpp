@@ -40,6 +40,7 @@ AgentCore::AgentCore(const scenario::Scenario& s, guidance::AgentId self, Pace p
   last_tick_ = scenario::last_tick(s);
   decision_repeat_ticks_ =
       std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(kDecisionRepeatS / s.dt)));
+  own_half_ticks_ = static_cast<std::uint64_t>(std::llround(kOwnHalfGraceS / s.dt));
   if (s.network.enabled) {
     network_.emplace(s.network);
     note_own_position();
@@ -586,16 +587,13 @@ void AgentCore::readmit(guidance::AgentId id) {
 }
 
 void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
-  if (decisions_.empty() && readmit_.empty()) {
+  if (decisions_.empty() && readmit_.empty() && in_grace_.empty()) {
     return;
   }
   const double t = static_cast<double>(tick_) * scenario_.dt;
   // The ids of readmitted groups are reserved: they do not move next_id, which numbers the
   // groups a split creates (an adopted split group does).
   guidance::GroupId next_id = table_.next_id;
-  // The decisions that count this agent first, then those that do not: a leader's two halves
-  // of a split arrive together, and the half without this agent must not make it leave the
-  // group the other half puts it in.
   // Older than a decision already taken from the same publisher: dropped (before the passes,
   // so that the order within a batch does not matter).
   std::erase_if(decisions_, [this](const Offered& d) {
@@ -606,6 +604,31 @@ void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
     std::uint64_t& newest = newest_decision_[d.publisher];
     newest = std::max(newest, d.tick);
   }
+  // A decision that makes this agent the leader of a group another agent decided (the other
+  // half of a split) waits kOwnHalfGraceS: the split is usually this agent's own computation a
+  // few ticks later, and only its own computation emits the group's events (split, avoidance),
+  // which the record takes from the group's leader. Its own change then makes the decision
+  // older (the guard below); otherwise it is adopted when the grace is over.
+  const auto grace_over = [this](const Offered& d) { return tick_ >= d.tick + own_half_ticks_; };
+  for (auto it = decisions_.begin(); it != decisions_.end();) {
+    if (it->group.leader == self_ && it->publisher != self_ && !grace_over(*it)) {
+      in_grace_.push_back(std::move(*it));
+      it = decisions_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  for (auto it = in_grace_.begin(); it != in_grace_.end();) {
+    if (grace_over(*it)) {
+      decisions_.push_back(std::move(*it));
+      it = in_grace_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  // The decisions that count this agent first, then those that do not: a leader's two halves
+  // of a split arrive together, and the half without this agent must not make it leave the
+  // group the other half puts it in.
   for (const bool members_pass : {true, false}) {
     for (const Offered& d : decisions_) {
       const guidance::Group& theirs = d.group;
@@ -622,7 +645,7 @@ void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
         table_ = guidance_.adopt(table_, theirs, self_, t);
         ++consistency_.adopted;
       } else if (!member && mine != nullptr && mine->leader == theirs.leader &&
-                 mine->leader != self_) {
+                 mine->leader != self_ && in_grace_.empty()) {  // a held decision counts it
         table_ = guidance_.rejoin(guidance_.leave(table_, self_), self_,
                                   kReadmittedGroupBase + self_, t, &events);
         ++consistency_.left;

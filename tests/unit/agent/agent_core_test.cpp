@@ -349,6 +349,39 @@ TEST(AgentCore, RealTimeMemberOfTheOtherHalfOfASplitAdoptsItAndAnOlderDecisionIs
   EXPECT_EQ(five.consistency().left, 1U);
 }
 
+// The agent a split decision names leader of the other half waits kOwnHalfGraceS for its own
+// computation of the split (which emits the half's events; the record takes them from the
+// half's leader), and meanwhile does not leave because its old leader no longer counts it.
+TEST(AgentCore, RealTimeNewLeaderOfTheOtherHalfWaitsItsGraceBeforeAdoptingIt) {
+  const scenario::Scenario s = load("paper_split");
+  const std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
+  AgentCore two(s, 2, Pace::kRealtime);
+  two.step_newest(live);
+  const guidance::Group unsplit = *group_with(two, 2);
+  guidance::Group left_half = unsplit;
+  left_half.id = unsplit.id + 1;
+  left_half.leader = 1;
+  left_half.members = {1, 3, 5};
+  guidance::Group right_half = unsplit;
+  right_half.id = unsplit.id + 2;
+  right_half.leader = 2;
+  right_half.members = {2, 4};
+  const std::uint64_t k = two.tick();
+  two.offer_decision(k, 1, right_half);
+  two.offer_decision(k, 1, left_half);
+  const auto grace = static_cast<std::uint64_t>(std::llround(AgentCore::kOwnHalfGraceS / s.dt));
+  while (two.tick() < k + grace) {
+    two.step_newest(live);
+    ASSERT_EQ(group_with(two, 2)->id, unsplit.id) << "tick " << two.tick();
+  }
+  EXPECT_EQ(two.consistency().left, 0U);
+  two.step_newest(live);
+  EXPECT_EQ(group_with(two, 2)->id, right_half.id);
+  EXPECT_EQ(group_with(two, 2)->leader, 2U);
+  EXPECT_EQ(two.consistency().adopted, 1U);
+  EXPECT_EQ(two.consistency().left, 0U);
+}
+
 // The decisions a leader sends: its group when it changes, when it became its leader, and on
 // every repetition tick; nothing from a follower.
 TEST(AgentCore, RealTimeLeaderSendsItsGroupOnChangeAndEverySecondAFollowerNothing) {

@@ -118,6 +118,9 @@ class AgentCore {
   // simulated time, so that a member that missed one (a lossy link), or was wrongly declared
   // lost, learns it. repeats_decision(k): tick k is such a repetition.
   static constexpr double kDecisionRepeatS = 1.0;
+  // A decision naming this agent the leader of a group another agent decided waits this long
+  // (simulated time) for this agent's own computation of it, which emits the group's events.
+  static constexpr double kOwnHalfGraceS = 0.5;
   bool repeats_decision(std::uint64_t k) const { return k % decision_repeat_ticks_ == 0; }
   // Real time: a peer this agent declared lost is heard again: at the next step it is admitted
   // again, as a group of its own (kReadmittedGroupBase + id) unless it is in one already.
@@ -266,6 +269,8 @@ class AgentCore {
   // Per publisher, the newest decision tick taken: an older one that comes later (jitter
   // reorders) says nothing new.
   std::map<guidance::AgentId, std::uint64_t> newest_decision_;
+  std::vector<Offered> in_grace_;  // decisions naming this agent leader, in their grace
+  std::uint64_t own_half_ticks_ = 0;
   std::vector<guidance::AgentId> readmit_;
   std::uint64_t own_changed_tick_ = 0;
   Consistency consistency_;
