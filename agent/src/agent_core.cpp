@@ -736,16 +736,18 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
   }
   // Where leaders are authorities (real time, a link model; reconcile's guard): the tick at
   // which this agent's own group last changed in its own computation.
-  const auto own_key = [this]() -> std::optional<membership::DecisionKey> {
-    const guidance::Group* g = guidance::group_of(table_, self_);
+  const auto own_key =
+      [this](const guidance::GroupTable& table) -> std::optional<membership::DecisionKey> {
+    const guidance::Group* g = guidance::group_of(table, self_);
     return g != nullptr ? std::optional(membership::key_of(*g)) : std::nullopt;
   };
   const bool adopting = pace_ == Pace::kRealtime || linked();
   reconcile(r.events);
-  const std::optional<membership::DecisionKey> key_before = adopting ? own_key() : std::nullopt;
+  // The table before this tick's update: what changed in it (own_changed_tick_, and the
+  // decisions to send).
   const guidance::GroupTable before = adopting ? table_ : guidance::GroupTable{};
   table_ = guidance_.update_groups(table_, in, &r.events);
-  if (adopting && own_key() != key_before) {
+  if (adopting && own_key(table_) != own_key(before)) {
     own_changed_tick_ = k;
   }
   const guidance::Group* mine = guidance::group_of(table_, self_);
