@@ -174,14 +174,9 @@ PeerState AgentCore::initial_state() const {
 
 void AgentCore::offer_state(const PeerState& s) {
   if (network_ && !linked() && s.id != self_ && s.tick > 0 && !s.final) {
-    // Real time: the gate applied the delay and the loss; the distance needs this agent's
-    // position at the sample's tick (the nearest one remembered).
-    auto own = own_p_.lower_bound(s.tick);
-    if (own == own_p_.end() && !own_p_.empty()) {
-      own = std::prev(own);
-    }
-    const double d = own != own_p_.end() ? (s.state.p_W - own->second).norm() : std::nan("");
-    if (network_->lost_by_range(scenario::Stream::kAgentState, s.id, self_, s.tick, d)) {
+    // Real time: the gate applied the delay and the loss; the range-dependent loss is drawn here.
+    if (network_->lost_by_range(scenario::Stream::kAgentState, s.id, self_, s.tick,
+                                distance_near(s.state.p_W, s.tick))) {
       return;
     }
   }
@@ -575,8 +570,29 @@ StepResult AgentCore::step_newest(const std::set<guidance::AgentId>& live, bool 
   return r;
 }
 
+double AgentCore::distance_near(const Eigen::Vector3d& p, std::uint64_t tick) const {
+  auto own = own_p_.lower_bound(tick);
+  if (own == own_p_.end() && !own_p_.empty()) {
+    own = std::prev(own);
+  }
+  return own != own_p_.end() ? (p - own->second).norm() : std::nan("");
+}
+
 void AgentCore::offer_decision(std::uint64_t tick, guidance::AgentId publisher,
                                const guidance::Group& theirs) {
+  const int idx = guidance_.index_of(publisher);
+  if (network_ && idx >= 0) {
+    // Real time: the gate applied the delay and the loss; the range-dependent loss needs the
+    // publisher's position, from its newest state this agent used (carried to the decision's
+    // tick; before any, its initial one), as lockstep takes it from the carrying state.
+    const std::optional<PeerState>& nw = newest_[static_cast<std::size_t>(idx)].state;
+    const Eigen::Vector3d p =
+        nw ? predicted(*nw, tick).p_W : last_known_[static_cast<std::size_t>(idx)].state.p_W;
+    if (network_->lost_by_range(scenario::Stream::kGroupDecision, publisher, self_, tick,
+                                distance_near(p, tick))) {
+      return;
+    }
+  }
   decisions_.push_back(Offered{tick, publisher, theirs});
 }
 
@@ -606,9 +622,10 @@ void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
   }
   // A decision that makes this agent the leader of a group another agent decided (the other
   // half of a split) waits kOwnHalfGraceS: the split is usually this agent's own computation a
-  // few ticks later, and only its own computation emits the group's events (split, avoidance),
-  // which the record takes from the group's leader. Its own change then makes the decision
-  // older (the guard below); otherwise it is adopted when the grace is over.
+  // few ticks later, which emits the group's events (split, avoidance) in full; the record
+  // takes them from the group's leader. Its own change then makes the decision older (the
+  // guard below); otherwise it is adopted when the grace is over, and adopt() emits the
+  // half's split and avoidance start ("adopted", without ω_c) at the decision's time.
   const auto grace_over = [this](const Offered& d) { return tick_ >= d.tick + own_half_ticks_; };
   for (auto it = decisions_.begin(); it != decisions_.end();) {
     if (it->group.leader == self_ && it->publisher != self_ && !grace_over(*it)) {
@@ -642,7 +659,8 @@ void AgentCore::reconcile(std::vector<guidance::GuidanceEvent>& events) {
         continue;
       }
       if (member && (mine == nullptr || membership::key_of(*mine) != membership::key_of(theirs))) {
-        table_ = guidance_.adopt(table_, theirs, self_, t);
+        table_ = guidance_.adopt(table_, theirs, self_, t,
+                                 static_cast<double>(d.tick) * scenario_.dt, &events);
         ++consistency_.adopted;
       } else if (!member && mine != nullptr && mine->leader == theirs.leader &&
                  mine->leader != self_ && in_grace_.empty()) {  // a held decision counts it

@@ -1,6 +1,7 @@
 // Real-time consistency: a member adopts its leader's published group, or leaves a group whose
 // leader no longer counts it (docs/network.md). Pure table edits; no guidance step.
 #include <algorithm>
+#include <limits>
 
 #include "skein/guidance/swarm_guidance.hpp"
 
@@ -42,8 +43,8 @@ void SwarmGuidance::remove_members(GroupTable& t, const std::vector<AgentId>& go
   }
 }
 
-GroupTable SwarmGuidance::adopt(const GroupTable& prev, const Group& theirs, AgentId self,
-                                double t) const {
+GroupTable SwarmGuidance::adopt(const GroupTable& prev, const Group& theirs, AgentId self, double t,
+                                double decided_t, std::vector<GuidanceEvent>* events) const {
   if (!has(theirs.members, self) || theirs.id == 0) {
     return prev;
   }
@@ -60,6 +61,24 @@ GroupTable SwarmGuidance::adopt(const GroupTable& prev, const Group& theirs, Age
     out.groups.erase(copy);
   } else {
     g.mode_since = t;
+    if (g.leader == self) {
+      // A group new to this agent that names it leader: the other half of a split another
+      // agent decided. The record takes a group's events from its leader, so the events this
+      // agent's own computation of the split would have emitted are emitted here, at the
+      // decision's time: the half's split, and its avoidance start, the decision "adopted".
+      const Group* parent = group_of(prev, self);
+      GuidanceEvent split = group_event(EventType::kSplit, g, decided_t);
+      split.parent = parent != nullptr ? parent->id : 0;
+      split.commanding = kNoAgent;
+      emit_event(events, split);
+      if (g.mode == GroupMode::kAvoid) {
+        GuidanceEvent start = group_event(EventType::kAvoidStart, g, decided_t);
+        start.parent = split.parent;
+        start.omega_c = std::numeric_limits<double>::quiet_NaN();  // not carried
+        start.detail = "adopted";
+        emit_event(events, start);
+      }
+    }
   }
   refresh_limits(g);
   remove_members(out, g.members, g.id);

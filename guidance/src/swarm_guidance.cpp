@@ -67,27 +67,6 @@ bool finite_track(const ObstacleTrack& t) {
          t.safety_radius > 0.0;
 }
 
-GuidanceEvent make_event(EventType type, const Group& g, double t) {
-  GuidanceEvent e;
-  e.type = type;
-  e.t = t;
-  e.group = g.id;
-  e.leader = g.leader;
-  e.members = g.members;
-  e.side = g.side;
-  e.plane = g.plane;
-  e.commanding = g.commanding;
-  e.obstacle = g.obstacle;
-  e.omega_lim = g.omega_lim;
-  return e;
-}
-
-void emit(std::vector<GuidanceEvent>* events, GuidanceEvent e) {
-  if (events != nullptr) {
-    events->push_back(std::move(e));
-  }
-}
-
 }  // namespace
 
 SwarmGuidance::SwarmGuidance(SwarmSpec spec) : spec_(std::move(spec)) {
@@ -238,9 +217,9 @@ GroupTable SwarmGuidance::rejoin(const GroupTable& prev, AgentId agent, GroupId 
                                      [](GroupId v, const Group& x) { return v < x.id; }),
                     g);
   out.next_id = std::max(out.next_id, id + 1);
-  GuidanceEvent e = make_event(EventType::kRejoined, g, t);
+  GuidanceEvent e = group_event(EventType::kRejoined, g, t);
   e.detail = "agent=" + std::to_string(agent);
-  emit(events, e);
+  emit_event(events, e);
   return out;
 }
 
@@ -381,21 +360,21 @@ void SwarmGuidance::decide(Group g, const StepInput& in, Side forced_side, Group
       g.side = v.side;
       g.commanding = v.commanding;
       g.omega_lim = kNoLimit;  // a common climb or descent needs no speed change
-      GuidanceEvent e = make_event(EventType::kAvoidStart, g, in.t);
+      GuidanceEvent e = group_event(EventType::kAvoidStart, g, in.t);
       e.omega_c = v.dg.rate;
       e.detail = "vertical";
-      emit(events, e);
+      emit_event(events, e);
       out.groups.push_back(g);
       return;
     }
   }
   g.omega_lim = turn_limit(g, lead->state.V, side);
-  GuidanceEvent start = make_event(EventType::kAvoidStart, g, in.t);
+  GuidanceEvent start = group_event(EventType::kAvoidStart, g, in.t);
   start.omega_c = dg.rate;
   start.parent = parent;
   if (std::abs(dg.rate) <= g.omega_lim) {
     start.detail = "preserve";
-    emit(events, start);
+    emit_event(events, start);
     out.groups.push_back(g);
     return;
   }
@@ -415,19 +394,19 @@ void SwarmGuidance::split_or_clip(const Group& g, const StepInput& in, GuidanceE
   }
   if (!split_enabled || b_out.empty()) {
     start.detail = split_enabled ? "clip" : "clip (split disabled)";
-    emit(events, start);
-    GuidanceEvent clip = make_event(EventType::kLimitClip, g, in.t);
+    emit_event(events, start);
+    GuidanceEvent clip = group_event(EventType::kLimitClip, g, in.t);
     clip.omega_c = start.omega_c;
     clip.detail = start.detail;
-    emit(events, clip);
+    emit_event(events, clip);
     out.groups.push_back(g);
     return;
   }
   start.detail = "split";
-  emit(events, start);
-  GuidanceEvent end = make_event(EventType::kAvoidEnd, g, in.t);
+  emit_event(events, start);
+  GuidanceEvent end = group_event(EventType::kAvoidEnd, g, in.t);
   end.detail = "split";
-  emit(events, end);
+  emit_event(events, end);
 
   Group r = g;
   r.id = out.next_id++;
@@ -444,11 +423,11 @@ void SwarmGuidance::split_or_clip(const Group& g, const StepInput& in, GuidanceE
   refresh_limits(b);
 
   for (const Group* child : {&r, &b}) {
-    GuidanceEvent s = make_event(EventType::kSplit, *child, in.t);
+    GuidanceEvent s = group_event(EventType::kSplit, *child, in.t);
     s.parent = g.id;
     s.side = child == &r ? side : opposite(side);
     s.commanding = kNoAgent;
-    emit(events, s);
+    emit_event(events, s);
   }
   decide(r, in, side, out, events, g.id);
   decide(b, in, opposite(side), out, events, g.id);
@@ -551,7 +530,7 @@ void SwarmGuidance::update_group(Group g, const StepInput& in, GroupTable& out,
       })) {
     g.mode = GroupMode::kArrived;
     g.mode_since = in.t;
-    emit(events, make_event(EventType::kArrived, g, in.t));
+    emit_event(events, group_event(EventType::kArrived, g, in.t));
   }
   if (g.mode == GroupMode::kArrived) {
     out.groups.push_back(g);
@@ -583,9 +562,9 @@ bool SwarmGuidance::drop_lost_members(Group& g, const StepInput& in,
     if (a != nullptr && a->alive && finite_state(a->state)) {
       kept.push_back(m);
     } else {
-      GuidanceEvent e = make_event(EventType::kMemberLost, g, in.t);
+      GuidanceEvent e = group_event(EventType::kMemberLost, g, in.t);
       e.detail = "agent=" + std::to_string(m);
-      emit(events, e);
+      emit_event(events, e);
     }
   }
   if (kept.empty()) {
@@ -599,16 +578,16 @@ bool SwarmGuidance::drop_lost_members(Group& g, const StepInput& in,
       // Succession: the member whose slot is nearest the lost leader's.
       g.leader = nearest_member(kept, old_leader);
       g.goal_W = group_goal(g.leader);
-      emit(events, make_event(EventType::kLeaderChanged, g, in.t));
+      emit_event(events, group_event(EventType::kLeaderChanged, g, in.t));
     }
     if (g.mode == GroupMode::kAvoid && g.plane == AvoidPlane::kHorizontal &&
         std::find(kept.begin(), kept.end(), g.commanding) == kept.end()) {
       g.commanding = outermost(g, g.side);
     }
     refresh_limits(g);
-    GuidanceEvent reformed = make_event(EventType::kGroupReformed, g, in.t);
+    GuidanceEvent reformed = group_event(EventType::kGroupReformed, g, in.t);
     reformed.detail = "epoch=" + std::to_string(g.epoch);
-    emit(events, reformed);
+    emit_event(events, reformed);
   }
   return true;
 }
@@ -627,9 +606,9 @@ void SwarmGuidance::continue_avoidance(Group& g, const Knowledge& k, const StepI
   // leaves AVOID at once instead of steering to its tangent.
   const char* reason = "";
   if (exit_reason(g, k, in, &reason)) {
-    GuidanceEvent e = make_event(EventType::kAvoidEnd, g, in.t);
+    GuidanceEvent e = group_event(EventType::kAvoidEnd, g, in.t);
     e.detail = reason;
-    emit(events, e);
+    emit_event(events, e);
     g.mode = GroupMode::kCruise;
     g.mode_since = in.t;
     g.side = Side::kNone;

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 
 #include "skein/guidance/group.hpp"
 #include "skein/guidance/swarm_guidance.hpp"
@@ -44,6 +45,27 @@ const char* to_string(EventType e) {
                                      "leader_changed", "agent_rejoined", "group_reformed"};
   static_assert(static_cast<std::size_t>(EventType::kGroupReformed) + 1 == kNames.size());
   return name_of(e, kNames);
+}
+
+GuidanceEvent group_event(EventType type, const Group& g, double t) {
+  GuidanceEvent e;
+  e.type = type;
+  e.t = t;
+  e.group = g.id;
+  e.leader = g.leader;
+  e.members = g.members;
+  e.side = g.side;
+  e.plane = g.plane;
+  e.commanding = g.commanding;
+  e.obstacle = g.obstacle;
+  e.omega_lim = g.omega_lim;
+  return e;
+}
+
+void emit_event(std::vector<GuidanceEvent>* events, GuidanceEvent e) {
+  if (events != nullptr) {
+    events->push_back(std::move(e));
+  }
 }
 
 const char* to_string(Status s) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <random>
 #include <set>
 
@@ -349,6 +350,37 @@ TEST(AgentCore, RealTimeMemberOfTheOtherHalfOfASplitAdoptsItAndAnOlderDecisionIs
   EXPECT_EQ(five.consistency().left, 1U);
 }
 
+// Real time: range-dependent loss applies to decisions too, from the publisher's newest state
+// and this agent's position then, as lockstep takes it from the carrying state. Every agent of
+// the V is more than 2 m from every other: a range that ends at 2 m loses every decision; one
+// that begins far beyond the V loses none.
+TEST(AgentCore, RealTimeDecisionFromBeyondTheRangeIsLost) {
+  const std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
+  auto adopted = [&live](const std::vector<std::string>& sets) {
+    const scenario::Scenario s = load("paper_split", sets);
+    AgentCore me(s, 3, Pace::kRealtime);
+    me.step_newest(live);
+    guidance::Group theirs = *group_with(me, 3);
+    theirs.mode = guidance::GroupMode::kAvoid;
+    theirs.side = guidance::Side::kLeft;
+    theirs.commanding = 4;
+    theirs.obstacle = 1;
+    me.offer_decision(0, 1, theirs);
+    me.step_newest(live);
+    return me.consistency().adopted;
+  };
+  EXPECT_EQ(adopted({"network.seed=1"}), 1U);
+  EXPECT_EQ(adopted({"network.group_decision.range_d0_m=5000",
+                     "network.group_decision.range_dmax_m=6000"}),
+            1U);
+  EXPECT_EQ(
+      adopted({"network.group_decision.range_d0_m=1", "network.group_decision.range_dmax_m=2"}),
+      0U);
+  // The range of another stream does not touch decisions.
+  EXPECT_EQ(adopted({"network.agent_state.range_d0_m=1", "network.agent_state.range_dmax_m=2"}),
+            1U);
+}
+
 // The agent a split decision names leader of the other half waits kOwnHalfGraceS for its own
 // computation of the split (which emits the half's events; the record takes them from the
 // half's leader), and meanwhile does not leave because its old leader no longer counts it.
@@ -375,11 +407,59 @@ TEST(AgentCore, RealTimeNewLeaderOfTheOtherHalfWaitsItsGraceBeforeAdoptingIt) {
     ASSERT_EQ(group_with(two, 2)->id, unsplit.id) << "tick " << two.tick();
   }
   EXPECT_EQ(two.consistency().left, 0U);
-  two.step_newest(live);
+  const StepResult r = two.step_newest(live);
   EXPECT_EQ(group_with(two, 2)->id, right_half.id);
   EXPECT_EQ(group_with(two, 2)->leader, 2U);
   EXPECT_EQ(two.consistency().adopted, 1U);
   EXPECT_EQ(two.consistency().left, 0U);
+  // Adopted, the half's events are this agent's to emit (the record takes a group's events from
+  // its leader): its split from the unsplit group, at the decision's time; it is not avoiding.
+  std::vector<guidance::GuidanceEvent> mine;
+  std::copy_if(
+      r.events.begin(), r.events.end(), std::back_inserter(mine),
+      [&right_half](const guidance::GuidanceEvent& e) { return e.group == right_half.id; });
+  ASSERT_EQ(mine.size(), 1U);
+  EXPECT_EQ(mine[0].type, guidance::EventType::kSplit);
+  EXPECT_EQ(mine[0].parent, unsplit.id);
+  EXPECT_EQ(mine[0].leader, 2U);
+  EXPECT_EQ(mine[0].members, right_half.members);
+  EXPECT_DOUBLE_EQ(mine[0].t, static_cast<double>(k) * s.dt);
+}
+
+// The same, for a half that is avoiding: its avoidance start comes with its split, "adopted".
+TEST(AgentCore, RealTimeAdoptedHalfInAvoidanceEmitsItsSplitAndAvoidanceStart) {
+  const scenario::Scenario s = load("paper_split");
+  const std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
+  AgentCore two(s, 2, Pace::kRealtime);
+  two.step_newest(live);
+  const guidance::Group unsplit = *group_with(two, 2);
+  guidance::Group right_half = unsplit;
+  right_half.id = unsplit.id + 2;
+  right_half.leader = 2;
+  right_half.members = {2, 4};
+  right_half.mode = guidance::GroupMode::kAvoid;
+  right_half.side = guidance::Side::kRight;
+  right_half.commanding = 4;
+  right_half.obstacle = 1;
+  const std::uint64_t k = two.tick();
+  two.offer_decision(k, 1, right_half);
+  std::vector<guidance::GuidanceEvent> events;
+  for (int i = 0; i < 100 && two.consistency().adopted == 0; ++i) {
+    const StepResult r = two.step_newest(live);
+    events.insert(events.end(), r.events.begin(), r.events.end());
+  }
+  ASSERT_EQ(two.consistency().adopted, 1U);
+  std::erase_if(
+      events, [&right_half](const guidance::GuidanceEvent& e) { return e.group != right_half.id; });
+  ASSERT_EQ(events.size(), 2U);
+  EXPECT_EQ(events[0].type, guidance::EventType::kSplit);
+  EXPECT_EQ(events[0].side, guidance::Side::kRight);
+  EXPECT_EQ(events[1].type, guidance::EventType::kAvoidStart);
+  EXPECT_EQ(events[1].detail, "adopted");
+  EXPECT_EQ(events[1].commanding, 4U);
+  EXPECT_EQ(events[1].parent, unsplit.id);
+  EXPECT_TRUE(std::isnan(events[1].omega_c));
+  EXPECT_DOUBLE_EQ(events[1].t, static_cast<double>(k) * s.dt);
 }
 
 // The decisions a leader sends: its group when it changes, when it became its leader, and on

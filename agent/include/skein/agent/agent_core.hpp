@@ -119,7 +119,8 @@ class AgentCore {
   // lost, learns it. repeats_decision(k): tick k is such a repetition.
   static constexpr double kDecisionRepeatS = 1.0;
   // A decision naming this agent the leader of a group another agent decided waits this long
-  // (simulated time) for this agent's own computation of it, which emits the group's events.
+  // (simulated time) for this agent's own computation of it, which emits the group's events in
+  // full (adopting it emits only its split and avoidance start, without ω_c).
   static constexpr double kOwnHalfGraceS = 0.5;
   bool repeats_decision(std::uint64_t k) const { return k % decision_repeat_ticks_ == 0; }
   // Real time: a peer this agent declared lost is heard again: at the next step it is admitted
@@ -284,6 +285,9 @@ class AgentCore {
   std::vector<std::map<std::uint64_t, PeerState>> held_;
   std::map<std::uint64_t, std::map<guidance::AgentId, TimedTracks>> held_frames_;
   std::map<std::uint64_t, Eigen::Vector3d> own_p_;
+  // Real time: the distance from p to this agent's remembered position nearest tick (NaN before
+  // any): range-dependent loss of what the gate let through.
+  double distance_near(const Eigen::Vector3d& p, std::uint64_t tick) const;
   // Decisions on their way (lockstep with a link model), by (tick usable from, decision tick,
   // sender, group): the group, the tick of the sample that carried it and the sender's
   // position then.

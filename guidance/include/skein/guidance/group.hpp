@@ -96,4 +96,9 @@ struct GuidanceEvent {
   std::string detail;      // short free text: decision, exit reason
 };
 
+// An event of group g at time t, with the group's fields (id, leader, members, side, plane,
+// commanding, obstacle, ω_lim); emit_event() appends it when events is not null.
+GuidanceEvent group_event(EventType type, const Group& g, double t);
+void emit_event(std::vector<GuidanceEvent>* events, GuidanceEvent e);
+
 }  // namespace skein::guidance

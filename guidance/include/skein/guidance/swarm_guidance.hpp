@@ -101,8 +101,11 @@ class SwarmGuidance {
   // members leave every other group (one left empty goes, one that lost its leader is led by
   // the member nearest the old leader's slot, with a new epoch). The fields a decision does not
   // carry come from the copy of the same group if there is one (else: the mode since t, the
-  // limits recomputed). Unchanged when self is not a member of theirs.
-  GroupTable adopt(const GroupTable& prev, const Group& theirs, AgentId self, double t) const;
+  // limits recomputed). Unchanged when self is not a member of theirs. A group new to prev
+  // that names self leader (the other half of a split another agent decided) emits its split
+  // and, in AVOID, its avoidance start ("adopted") at decided_t, the decision's time.
+  GroupTable adopt(const GroupTable& prev, const Group& theirs, AgentId self, double t,
+                   double decided_t, std::vector<GuidanceEvent>* events) const;
   // Real time: `agent` leaves its group (its leader no longer counts it), as above for a group
   // that loses a member; then rejoin() makes it a group of its own.
   GroupTable leave(const GroupTable& prev, AgentId agent) const;
