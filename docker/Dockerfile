@@ -14,7 +14,7 @@ RUN apt-get update && apt-get install -y --no-install-recommends \
       libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev \
       libgtest-dev libgmock-dev libbenchmark-dev \
       gnuplot-nox libfastrtps-dev fastddsgen fastdds-tools \
-      clang-format clang-tidy iproute2 procps \
+      clang-format clang-tidy iproute2 iptables procps \
     && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /opt/skein

@@ -1,6 +1,6 @@
-# The launcher's children (ProcessGroup): a library of its own, so that its unit test does not need
+# The launcher's children (ProcessGroup) and their hosts (NetHosts): a library of its own, so that its unit test does not need
 # the rest of the launcher (and, through it, the role apps).
-add_library(skein_processes src/processes.cpp)
+add_library(skein_processes src/processes.cpp src/net_hosts.cpp)
 target_include_directories(skein_processes PUBLIC include)
 target_link_libraries(skein_processes PUBLIC skein_role PRIVATE skein_warnings)
 

@@ -26,6 +26,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,6 +41,7 @@
 #include "skein/launcher/faults_matrix.hpp"
 #include "skein/launcher/inject.hpp"
 #include "skein/launcher/linked_sim.hpp"
+#include "skein/launcher/net_hosts.hpp"
 #include "skein/launcher/run.hpp"
 #include "skein/launcher/sweep.hpp"
 #include "skein/obstacle_sensor/radar_app.hpp"
@@ -304,6 +306,28 @@ int main(int argc, char** argv) {
   run->add_option("--faults", run_opts.faults,
                   "Fault plan in simulated time, e.g. kill:4@30s,stop:1@25s+5s,kill:radar@20s "
                   "(becomes the scenario's faults.plan)");
+  run->add_option("--hosts", run_opts.hosts,
+                  "Every process on a host of its own (per-process) or one per role (per-role): "
+                  "network namespaces on a bridge, subnet 10.77.2D.0/23 for domain D; root")
+      ->check(CLI::IsMember({"per-process", "per-role"}));
+  run->add_option("--host-rate-kbit", run_opts.kernel_link.rate_kbit,
+                  "With --hosts: a token bucket (tc tbf) of this rate on what each host sends")
+      ->check(CLI::Range(1.0, 1e7));
+  run->add_option("--host-burst-kb", run_opts.kernel_link.burst_kb,
+                  "With --host-rate-kbit: the bucket [KiB] (default 10 ms at the rate, >= 4)")
+      ->check(CLI::Range(1.0, 1e6));
+  run->add_option("--host-loss", run_opts.kernel_link.loss,
+                  "With --hosts: drop this fraction of what each host receives (iptables "
+                  "statistic match; the kernel's random draws)")
+      ->check(CLI::Range(0.0, 0.99));
+
+  std::optional<int> net_domain;
+  CLI::App* net_cmd = app.add_subcommand("net", "The network namespaces of `skein run --hosts`")
+                          ->require_subcommand(1);
+  CLI::App* net_clean = net_cmd->add_subcommand(
+      "clean", "Remove the namespaces, veths and bridges a killed `skein run --hosts` left");
+  net_clean->add_option("--domain", net_domain, "Only this DDS domain's")
+      ->check(CLI::Range(0, 232));
 
   skein::agent::AgentOptions agent_opts;
   CLI::App* agent = app.add_subcommand("agent", "One UAV as its own process");
@@ -424,6 +448,10 @@ int main(int argc, char** argv) {
       }
       return skein::launcher::run_swarm(run_opts);
     }
+    if (net_clean->parsed()) {
+      skein::launcher::net_clean(net_domain);
+      return kExitOk;
+    }
     if (rtt->parsed()) {
       rtt_opts.loopback = !rtt_default_profile;
       return skein::launcher::run_rtt(rtt_opts, nullptr);
@@ -454,6 +482,9 @@ int main(int argc, char** argv) {
       sup_opts.plots = !sup_no_plots;
       return skein::supervisor::run_supervisor(sup_opts);
     }
+  } catch (const skein::launcher::NetError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
   } catch (const skein::scenario::ScenarioError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;

@@ -3,6 +3,7 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <pthread.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -55,10 +56,12 @@ pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string
     args.push_back(const_cast<char*>(a.c_str()));
   }
   args.push_back(nullptr);
+  const std::string netns = netns_of_ ? netns_of_(name) : std::string();
   int pipefd[2];
   if (pipe2(pipefd, O_CLOEXEC) != 0) {
     throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
   }
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) {
     throw std::runtime_error("fork: " + std::string(std::strerror(errno)));
@@ -67,6 +70,21 @@ pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string
     // Child: default signal mask, then exec. On failure, tell the parent through the pipe.
     pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
     close(pipefd[0]);
+    // A launcher that dies (SIGKILL) takes its processes with it: SIGTERM, so that they end as
+    // when it stops them (the supervisor writes the run folder with what it logged). A parent
+    // gone already, before the prctl, would never send it.
+    if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) {
+      _exit(127);
+    }
+    if (!netns.empty()) {
+      const int fd = open(netns.c_str(), O_RDONLY | O_CLOEXEC);
+      if (fd < 0 || setns(fd, CLONE_NEWNET) != 0) {
+        const int err = errno;
+        (void)!write(pipefd[1], &err, sizeof err);
+        _exit(127);
+      }
+      close(fd);
+    }
     execv(path.c_str(), args.data());
     const int err = errno;
     (void)!write(pipefd[1], &err, sizeof err);
@@ -78,7 +96,8 @@ pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string
   close(pipefd[0]);
   if (n == static_cast<ssize_t>(sizeof err)) {
     waitpid(pid, nullptr, 0);
-    throw std::runtime_error("cannot start " + name + " (" + argv[0] + "): " + std::strerror(err));
+    throw std::runtime_error("cannot start " + name + " (" + argv[0] +
+                             (netns.empty() ? "" : ", in " + netns) + "): " + std::strerror(err));
   }
   children_.push_back(Child{
       .name = name, .pid = pid, .running = true, .started = std::chrono::steady_clock::now()});

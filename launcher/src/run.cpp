@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -17,6 +18,7 @@
 
 #include "skein/app/exit_codes.hpp"
 #include "skein/launcher/fault_injector.hpp"
+#include "skein/launcher/net_hosts.hpp"
 #include "skein/launcher/processes.hpp"
 #include "skein/supervisor/supervisor_app.hpp"
 
@@ -138,12 +140,70 @@ int run_swarm(const RunOptions& opts) {
     return app::kExitBadInput;
   }
 
+  // --hosts: every process on a host of its own (or one per role), the launcher's own
+  // participant (the fault injector's) too; the network goes when the run does, also after
+  // Ctrl-C (the loop below stops the swarm, then this object is destroyed).
+  std::optional<NetHosts> net;
+  std::optional<HostLayout> layout;
+  if (o.hosts.empty() && o.kernel_link.any()) {
+    std::fprintf(stderr,
+                 "error: --host-rate-kbit and --host-loss act on the hosts of --hosts: "
+                 "add --hosts per-process or per-role\n");
+    return app::kExitBadInput;
+  }
+  if (!o.hosts.empty()) {
+    layout = parse_host_layout(o.hosts);
+    if (!layout) {
+      std::fprintf(stderr, "error: --hosts %s: one of per-process, per-role\n", o.hosts.c_str());
+      return app::kExitBadInput;
+    }
+    if (o.common.loopback || o.common.shm) {
+      std::fprintf(stderr,
+                   "error: --hosts puts the processes on hosts of their own, reached "
+                   "over the network: leave out %s\n",
+                   o.common.loopback ? "--loopback" : "--shm");
+      return app::kExitBadInput;
+    }
+    std::vector<std::string> hosts;
+    for (const Planned& p : plan) {
+      const std::string h = host_of(p.name, *layout);
+      if (std::find(hosts.begin(), hosts.end(), h) == hosts.end()) {
+        hosts.push_back(h);
+      }
+    }
+    if (!ls.s.faults.plan.empty()) {
+      hosts.emplace_back("launcher");
+    }
+    try {
+      net.emplace(o.common.domain_id, hosts, o.kernel_link);
+    } catch (const NetError& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return app::kExitBadInput;
+    }
+    std::printf("skein run: %zu hosts in network namespaces on bridge %s, subnet 10.77.%d.0/23",
+                hosts.size(), bridge_name(o.common.domain_id).c_str(), 2 * o.common.domain_id);
+    if (o.kernel_link.rate_kbit > 0.0) {
+      std::printf("; tbf %g kbit/s per host", o.kernel_link.rate_kbit);
+    }
+    if (o.kernel_link.loss > 0.0) {
+      std::printf("; %g %% random loss on receive", 100.0 * o.kernel_link.loss);
+    }
+    std::printf("\n");
+  }
   const std::set<std::string> shm_before = shm_files();
   int rc = 0;
   {
     ProcessGroup pg;
+    if (net) {
+      pg.set_netns([&net, &layout](const std::string& name) {
+        return net->netns_path(host_of(name, *layout));
+      });
+    }
     std::unique_ptr<FaultInjector> faults;
     if (!ls.s.faults.plan.empty()) {
+      if (net) {
+        net->enter("launcher");  // its participant talks to the swarm from a host of its own
+      }
       faults = std::make_unique<FaultInjector>(o.common, ls);  // throws for what it cannot do
       std::vector<std::string> again = sup.argv;
       again.emplace_back("--resume");

@@ -144,3 +144,11 @@ skein_output_test(output_rules output_rules.sh 41)
 skein_output_test(interrupted_run interrupted_run.sh 42)
 skein_output_test(output_full_disk full_disk.sh 43)
 skein_output_test(supervisor_stall supervisor_stall.sh 44)
+# Hosts of their own (skein run --hosts): lockstep across 7 network namespaces equals skein sim;
+# Ctrl-C and a killed launcher (then skein net clean) leave no namespace, veth or bridge.
+# Skipped (77) where namespaces cannot be made (not root).
+add_test(NAME process.hosts
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hosts.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 57)
+set_tests_properties(process.hosts PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77)

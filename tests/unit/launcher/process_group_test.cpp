@@ -1,6 +1,8 @@
 // ProcessGroup: the launcher's children, their exit codes, and the stop order of a run (the
 // supervisor last, so that it still logs the others' final samples). Real child processes
 // (/bin/sh), each ended by this test; nothing is left behind.
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -11,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "skein/app/exit_codes.hpp"
+#include "skein/launcher/net_hosts.hpp"
 #include "skein/launcher/processes.hpp"
 
 namespace skein::launcher {
@@ -29,6 +32,51 @@ TEST(ProcessGroup, ReportsEachChildsExitCodeByName) {
   }
   EXPECT_EQ(ProcessGroup::exit_code(*pg.find("ok")), app::kExitOk);
   EXPECT_EQ(ProcessGroup::exit_code(*pg.find("violation")), app::kExitViolation);
+}
+
+// A launcher killed with SIGKILL takes its children with it: each gets SIGTERM (and ends as when
+// the launcher stops it). This test is the grandchildren's subreaper, so it reaps the child and
+// reads what ended it.
+TEST(ProcessGroup, ChildGetsSigtermWhenItsLauncherDies) {
+  ASSERT_EQ(prctl(PR_SET_CHILD_SUBREAPER, 1), 0);
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  const pid_t launcher = fork();
+  ASSERT_GE(launcher, 0);
+  if (launcher == 0) {
+    close(fds[0]);
+    ProcessGroup pg;
+    const pid_t child = pg.spawn("agent 1", {"/bin/sh", "-c", "exec sleep 60"});
+    (void)!write(fds[1], &child, sizeof child);
+    for (;;) {
+      pause();  // until the test kills this "launcher"
+    }
+  }
+  close(fds[1]);
+  pid_t child = -1;
+  ASSERT_EQ(read(fds[0], &child, sizeof child), static_cast<ssize_t>(sizeof child));
+  close(fds[0]);
+  ASSERT_EQ(kill(launcher, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(launcher, &status, 0), launcher);
+  ASSERT_EQ(waitpid(child, &status, 0), child);  // reparented to this test, then ended
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(WTERMSIG(status), SIGTERM);
+  ASSERT_EQ(prctl(PR_SET_CHILD_SUBREAPER, 0), 0);
+}
+
+// --hosts: which host each process of the launcher goes to.
+TEST(NetHosts, EachProcessHasItsHostPerProcessOrPerRoleAndARestartKeepsIt) {
+  EXPECT_EQ(parse_host_layout("per-process"), HostLayout::kPerProcess);
+  EXPECT_EQ(parse_host_layout("per-role"), HostLayout::kPerRole);
+  EXPECT_EQ(parse_host_layout("per-host"), std::nullopt);
+  EXPECT_EQ(host_of("agent 3", HostLayout::kPerProcess), "agent-3");
+  EXPECT_EQ(host_of("agent 3 (restarted)", HostLayout::kPerProcess), "agent-3");
+  EXPECT_EQ(host_of("agent 12", HostLayout::kPerRole), "agents");
+  EXPECT_EQ(host_of("supervisor (restarted)", HostLayout::kPerRole), "supervisor");
+  EXPECT_EQ(host_of("radar", HostLayout::kPerRole), "radar");
+  EXPECT_EQ(netns_name(57, "agent-3"), "skein-d57-agent-3");
+  EXPECT_EQ(bridge_name(57), "skd57br");
 }
 
 TEST(ProcessGroup, StopsTheOthersFirstAndTheLastOneAfterThem) {

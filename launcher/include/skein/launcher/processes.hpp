@@ -8,6 +8,7 @@
 #include <functional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace skein::launcher {
@@ -42,6 +43,11 @@ class ProcessGroup {
   // rebuild during a long run or fault matrix replaces the file, and a child started after that
   // (a restart, the next case) must still start, and from the same build as its launcher.
   pid_t spawn(const std::string& name, const std::vector<std::string>& argv);
+  // From now on a child is started in the network namespace at netns_of(name) (a path such as
+  // /run/netns/X; "" for the launcher's own): `skein run --hosts` (net_hosts.hpp).
+  void set_netns(std::function<std::string(const std::string& name)> netns_of) {
+    netns_of_ = std::move(netns_of);
+  }
 
   // Waits for a child to end or for SIGINT/SIGTERM, up to timeout. Returns the name of the child
   // that ended ("" on timeout); *interrupted is set when a signal asked us to stop.
@@ -72,6 +78,7 @@ class ProcessGroup {
   void stop_matching(const std::function<bool(const Child&)>& pick,
                      std::chrono::milliseconds grace);
   std::vector<Child> children_;
+  std::function<std::string(const std::string&)> netns_of_;
   sigset_t signals_{};  // SIGCHLD, SIGINT, SIGTERM: blocked, and what wait_any waits for
   sigset_t old_mask_{};
 };

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "skein/app/role.hpp"
+#include "skein/launcher/net_hosts.hpp"
 
 namespace skein::launcher {
 
@@ -21,6 +22,8 @@ struct RunOptions {
   std::string start_order = "default";  // default | agents-first | reverse | random
   int start_gap_ms = 0;                 // pause between two starts (makes the order matter)
   std::string self_exe;                 // the skein binary (default /proc/self/exe)
+  std::string hosts;       // "" (this machine's namespace), per-process or per-role (net_hosts.hpp)
+  KernelLink kernel_link;  // --hosts: tbf and random loss on every host
 };
 
 int run_swarm(const RunOptions& o);

@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# Process test: `skein run --hosts` (docs/network.md#hosts). Skipped (exit 77, with why) where
+# network namespaces cannot be made: not root, no iproute2.
+# 1. Lockstep with every process on a host of its own (a network namespace each, on one bridge,
+#    the network profile, not loopback) equals `skein sim` bit for bit, and the processes really
+#    ran in namespaces of their own (read from /proc while they fly).
+# 2. Ctrl-C (SIGINT to the launcher) in the middle of a per-role run: exit 130, nothing left.
+# 3. A launcher killed (SIGKILL) leaves its network: a new run on that domain is refused with a
+#    message naming `skein net clean`, which removes it; then nothing is left.
+# After each: no namespace, veth or bridge of the domain remains (ip netns, /sys/class/net).
+# Usage: hosts.sh SKEIN SCENARIO DOMAIN
+skein=$1 scenario=$2 domain=$3
+. "$(dirname "$0")/common.sh"
+pid=""
+on_exit() {
+  if [ -n "$pid" ] && kill -0 "$pid" 2> /dev/null; then kill -KILL "$pid"; wait "$pid"; fi
+  "$skein" net clean --domain "$domain" > /dev/null 2>&1 || true
+}
+
+if [ "$(id -u)" -ne 0 ]; then echo "SKIP: --hosts needs root (network namespaces)"; exit 77; fi
+command -v ip > /dev/null || { echo "SKIP: no ip command (Debian package iproute2)"; exit 77; }
+probe="skein-probe-$$"
+ip netns add "$probe" 2> "$work/probe.err" ||
+  { echo "SKIP: network namespaces cannot be made here: $(cat "$work/probe.err")"; exit 77; }
+ip netns del "$probe"
+
+# leftovers: what of domain $domain's network is there (empty: nothing).
+leftovers() {
+  { ip netns list 2> /dev/null | awk '{ print $1 }' | grep -E "^skein-d$domain-"
+    ls /sys/class/net | grep -E "^skd${domain}(br|h[0-9]+)$"; } || true
+}
+check_nothing_left() {
+  local left
+  left=$(leftovers)
+  [ -z "$left" ] || fail "$1: left behind: $(echo $left)"
+}
+# wait_for_tick LOG K: until the supervisor's status in LOG passes tick K (bounded: 120 s).
+wait_for_tick() {
+  local k=""
+  for _ in $(seq 1 1200); do
+    k=$(sed -n 's/^supervisor: tick \([0-9]*\) .*/\1/p' "$1" | tail -n 1)
+    [ -n "$k" ] && [ "$k" -ge "$2" ] && return 0
+    kill -0 "$pid" 2> /dev/null || break
+    sleep 0.1
+  done
+  tail -n 20 "$1"
+  fail "the flight never reached tick $2"
+}
+
+check_nothing_left "before the test"
+
+# 1. Per process, lockstep: bit for bit the simulator's flight.
+"$skein" sim "$scenario" --out "$work/sim" --no-plots --set time.duration_s=30 > "$work/sim.log" ||
+  { cat "$work/sim.log"; fail "skein sim failed"; }
+"$skein" run "$scenario" --hosts per-process --out "$work/run" --no-plots --domain "$domain" \
+  --stall-timeout 10 --set time.duration_s=30 > "$work/run.log" 2>&1 &
+pid=$!
+# While it flies: the namespaces of its processes (the launcher stays in the machine's own).
+wait_for_tick "$work/run.log" 100
+namespaces=$(for p in $(pgrep -f -- "--domain $domain( |$)"); do readlink "/proc/$p/ns/net"; done |
+  sort -u | wc -l)
+wait "$pid"
+rc=$?
+pid=""
+show_log "$work/run.log" 12
+[ $rc -eq 0 ] || fail "skein run --hosts per-process exited $rc"
+grep -q "skein run: 7 hosts in network namespaces" "$work/run.log" ||
+  fail "the launcher did not say it made 7 hosts"
+echo "network namespaces seen while flying: $namespaces (7 hosts and the launcher's own)"
+[ "$namespaces" -eq 8 ] || fail "expected 8 network namespaces (7 hosts and the launcher's), saw $namespaces"
+"$skein" compare "$work/sim" "$work/run" || fail "states.csv across 7 hosts differs from skein sim"
+cmp -s "$work/sim/events.csv" "$work/run/events.csv" ||
+  { diff "$work/sim/events.csv" "$work/run/events.csv" | head; fail "events.csv differs"; }
+check_no_processes "$domain"
+check_nothing_left "after the per-process run"
+
+# 2. Per role, interrupted.
+"$skein" run "$scenario" --hosts per-role --out "$work/int" --no-plots --domain "$domain" \
+  --set time.duration_s=60 > "$work/int.log" 2>&1 &
+pid=$!
+wait_for_tick "$work/int.log" 300
+grep -q "skein run: 3 hosts in network namespaces" "$work/int.log" ||
+  fail "the per-role run did not make 3 hosts"
+kill -INT "$pid"
+wait "$pid"
+rc=$?
+pid=""
+[ $rc -eq 130 ] || fail "skein run --hosts exited $rc after SIGINT, expected 130"
+check_no_processes "$domain"
+check_nothing_left "after Ctrl-C"
+
+# 3. The launcher killed: its network stays (its children die with it), is refused, and cleaned.
+"$skein" run "$scenario" --hosts per-role --out "$work/kill" --no-plots --domain "$domain" \
+  --set time.duration_s=60 > "$work/kill.log" 2>&1 &
+pid=$!
+wait_for_tick "$work/kill.log" 100
+kill -KILL "$pid"
+wait "$pid"
+pid=""
+for _ in $(seq 1 100); do
+  pgrep -f -- "--domain $domain( |$)" > /dev/null || break
+  sleep 0.1
+done
+check_no_processes "$domain"
+[ -n "$(leftovers)" ] || fail "a killed launcher left nothing: the next check would prove nothing"
+"$skein" run "$scenario" --hosts per-role --out "$work/again" --no-plots --domain "$domain" \
+  > "$work/again.log" 2>&1
+rc=$?
+cat "$work/again.log"
+[ $rc -eq 2 ] || fail "a run on a domain whose network was left behind exited $rc, expected 2"
+grep -q "skein net clean --domain $domain" "$work/again.log" ||
+  fail "the refusal does not name skein net clean"
+[ ! -e "$work/again" ] || fail "the refused run wrote a run folder"
+"$skein" net clean --domain "$domain" | tee "$work/clean.log"
+grep -q "removed namespace skein-d$domain-agents" "$work/clean.log" ||
+  fail "skein net clean did not remove the agents' namespace"
+check_nothing_left "after skein net clean"
+"$skein" net clean --domain "$domain" | grep -q "nothing of Skein's network to remove" ||
+  fail "a second skein net clean found something"
+echo "hosts: lockstep across 7 namespaces equals skein sim; Ctrl-C and skein net clean leave nothing"
