@@ -4,6 +4,7 @@ find_package(fastrtps REQUIRED)
 include(GNUInstallDirs)
 
 add_library(skein_transport
+  src/datagram_shim.cpp
   src/dds_util.cpp
   src/journal.cpp
   src/participant.cpp

@@ -40,7 +40,8 @@ class AgentProcess {
   explicit AgentProcess(const AgentOptions& o)
       : o_(o),
         ls_(app::load(o.common)),
-        core_(ls_.s, o.id, realtime() ? Pace::kRealtime : Pace::kLockstep),
+        core_(app::core_scenario(o.common, ls_), o.id,
+              realtime() ? Pace::kRealtime : Pace::kLockstep),
         n_(ls_.s.agents.size()),
         who_("agent " + std::to_string(o.id)),
         part_(app::make_participant(o.common, ls_, "agent", o.id)),
@@ -48,8 +49,9 @@ class AgentProcess {
         event_w_(part_.make_writer<msg::Event>({})),
         decision_w_(part_.make_writer<msg::GroupDecision>({.max_instances = app::kGroupInstances})),
         inbox_(part_, ls_, who_, {.tracks = true, .decisions = true, .events = false},
-               realtime() ? app::realtime_link(ls_.s, o.id, o.common.speedup)
-                          : transport::LinkEmulation{}),
+               realtime() && o.common.link_layer == "app"
+                   ? app::realtime_link(ls_.s, o.id, o.common.speedup)
+                   : transport::LinkEmulation{}),
         incarnation_(app::random_incarnation()),
         rejoin_(o.id) {}
 
@@ -347,6 +349,14 @@ class AgentProcess {
                    who_.c_str(), static_cast<unsigned long long>(c.adopted),
                    static_cast<unsigned long long>(c.left),
                    static_cast<unsigned long long>(c.readmitted));
+    }
+    if (const std::optional<transport::DatagramCounts> d = part_.datagram_counts()) {
+      std::fprintf(stderr,
+                   "%s: dds link: %llu datagrams received, %llu dropped, %llu held for their "
+                   "delay\n",
+                   who_.c_str(), static_cast<unsigned long long>(d->received),
+                   static_cast<unsigned long long>(d->dropped),
+                   static_cast<unsigned long long>(d->delayed));
     }
     const membership::RadarWatch& r = inbox_.radar_watch();
     if (r.suspected() > 0) {

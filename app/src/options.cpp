@@ -63,6 +63,12 @@ void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional)
   c.add_flag("--shm", o.shm,
              "Shared memory as well as UDP: faster on one host, but a SIGKILLed process stalls "
              "its peers' writes (runs without faults only)");
+  c.add_option("--link-layer", o.link_layer,
+               "Where the link model acts: app (the receive gate; lockstep: each agent's view), "
+               "dds (every datagram an agent's participant receives, DDS's own traffic too) or "
+               "kernel (skein run --hosts per-process: its loss in each agent host's kernel)")
+      ->check(CLI::IsMember({"app", "dds", "kernel"}))
+      ->envname("SKEIN_LINK_LAYER");
   c.add_option("--startup-timeout", o.startup_timeout_s, "Discovery wait before tick 0 [s] (> 0)");
   c.add_option("--stall-timeout", o.stall_timeout_s,
                "Longest wait for one lockstep tick [s] (> 0)");
@@ -96,6 +102,9 @@ std::vector<std::string> to_args(const CommonOptions& o) {
   }
   if (o.shm) {
     a.emplace_back("--shm");
+  }
+  if (o.link_layer != "app") {
+    a.insert(a.end(), {"--link-layer", o.link_layer});
   }
   a.insert(a.end(), {"--startup-timeout", exact(o.startup_timeout_s), "--stall-timeout",
                      exact(o.stall_timeout_s), "--mode", to_string(o.mode)});

@@ -79,6 +79,9 @@ transport::Participant make_participant(const CommonOptions& o, const LoadedScen
                                         const std::string& role, std::uint32_t id) {
   transport::ParticipantOptions po = participant_options(o, role, id);
   po.liveliness_lease_s = ls.s.faults.lease_s;
+  if (o.link_layer == "dds" && role == "agent") {
+    po.datagram_draw = dds_link(ls.s, id, o.mode == TimeMode::kRealtime ? o.speedup : 1.0);
+  }
   return transport::Participant(po);
 }
 
@@ -118,6 +121,30 @@ transport::LinkEmulation realtime_link(const scenario::Scenario& s, guidance::Ag
         model->fate_before_content(static_cast<scenario::Stream>(t), sender, receiver, tick);
     return f.lost ? std::nullopt : std::optional<double>(f.delay_s / speedup);
   }};
+}
+
+transport::DatagramDraw dds_link(const scenario::Scenario& s, guidance::AgentId receiver,
+                                 double speedup) {
+  if (!s.network.enabled) {
+    return {};
+  }
+  auto model = std::make_shared<scenario::LinkModel>(s.network);
+  return
+      [model, receiver, speedup](std::uint32_t sender, std::uint64_t n) -> std::optional<double> {
+        const scenario::Fate f =
+            model->fate_before_content(scenario::Stream::kAgentState, sender, receiver, n);
+        return f.lost ? std::nullopt : std::optional<double>(f.delay_s / speedup);
+      };
+}
+
+scenario::Scenario core_scenario(const CommonOptions& o, const LoadedScenario& ls) {
+  scenario::Scenario s = ls.s;
+  if (o.link_layer != "app" && s.network.enabled) {
+    const bool realtime = o.mode == TimeMode::kRealtime;
+    s.network = scenario::NetworkConfig{};
+    s.network.enabled = realtime;
+  }
+  return s;
 }
 
 std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s) {

@@ -233,11 +233,18 @@ std::string netns_name(int domain, const std::string& host) {
 
 std::string bridge_name(int domain) { return "skd" + std::to_string(domain) + "br"; }
 
-NetHosts::NetHosts(int domain, const std::vector<std::string>& hosts, const KernelLink& link)
+NetHosts::NetHosts(int domain, const std::vector<std::string>& hosts, const KernelLink& every,
+                   const std::vector<KernelLink>& links)
     : domain_(domain), hosts_(hosts) {
-  if (!(link.rate_kbit >= 0.0) || !(link.burst_kb >= 0.0) || !(link.loss >= 0.0) ||
-      !(link.loss < 1.0)) {
-    throw NetError("--host-rate-kbit, --host-burst-kb must be >= 0 and --host-loss in [0, 1)");
+  if (!links.empty() && links.size() != hosts.size()) {
+    throw NetError("NetHosts: " + std::to_string(links.size()) + " links for " +
+                   std::to_string(hosts.size()) + " hosts");
+  }
+  for (const KernelLink& link : links.empty() ? std::vector<KernelLink>{every} : links) {
+    if (!(link.rate_kbit >= 0.0) || !(link.burst_kb >= 0.0) || !(link.loss >= 0.0) ||
+        !(link.loss < 1.0)) {
+      throw NetError("--host-rate-kbit, --host-burst-kb must be >= 0 and --host-loss in [0, 1)");
+    }
   }
   if (geteuid() != 0) {
     throw NetError(
@@ -299,7 +306,9 @@ NetHosts::NetHosts(int domain, const std::vector<std::string>& hosts, const Kern
       root += "link set " + veth + " master " + br + " up\n";
     }
     run_ip({"-batch", "-"}, root);
-    for (const std::string& h : hosts) {
+    for (std::size_t i = 0; i < hosts.size(); ++i) {
+      const std::string& h = hosts[i];
+      const KernelLink& link = links.empty() ? every : links[i];
       run_ip({"-n", netns_name(domain, h), "-batch", "-"},
              "addr add " + address(h) + "/23 dev eth0\nlink set eth0 up\nlink set lo up\n" +
                  "route add default dev eth0\n");
@@ -378,6 +387,42 @@ void NetHosts::enter(const std::string& host) {
   if (rc != 0) {
     throw NetError("cannot enter " + netns_path(host) + ": " + std::strerror(err));
   }
+}
+
+KernelLink kernel_link_of(const scenario::NetworkConfig& n) {
+  if (!n.enabled) {
+    throw NetError("--link-layer kernel: the scenario has no link model (network: or --link)");
+  }
+  const scenario::Link& d = n.defaults;
+  std::vector<std::string> cannot;
+  const auto check = [&cannot](bool bad, const char* what) {
+    if (bad) {
+      cannot.emplace_back(what);
+    }
+  };
+  for (const scenario::Link& l : n.streams) {
+    check(l.delay_s > 0.0 || l.jitter_s > 0.0, "delay_s/jitter_s (the kernel has no netem)");
+    check(l.ge_p > 0.0, "ge_* bursts");
+    check(l.duplicate > 0.0 || l.reorder > 0.0, "duplicate/reorder");
+    check(l.range_loss(), "range_* loss (the kernel does not know where the agents are)");
+    check(l.loss != d.loss, "a stream's own loss (the kernel does not know the streams)");
+  }
+  check(!n.pairs.empty(), "pairs (per-pair links)");
+  if (!cannot.empty()) {
+    std::sort(cannot.begin(), cannot.end());
+    cannot.erase(std::unique(cannot.begin(), cannot.end()), cannot.end());
+    std::string what;
+    for (const std::string& c : cannot) {
+      what += (what.empty() ? "" : ", ") + c;
+    }
+    throw NetError(
+        "--link-layer kernel drops datagrams at random (iptables' statistic match) and "
+        "can do nothing else; this link also has: " +
+        what);
+  }
+  KernelLink k;
+  k.loss = d.loss;
+  return k;
 }
 
 std::vector<std::string> net_leftovers(std::optional<int> domain) {

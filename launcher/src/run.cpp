@@ -145,6 +145,12 @@ int run_swarm(const RunOptions& opts) {
   // Ctrl-C (the loop below stops the swarm, then this object is destroyed).
   std::optional<NetHosts> net;
   std::optional<HostLayout> layout;
+  if (o.hosts.empty() && o.common.link_layer == "kernel") {
+    std::fprintf(stderr,
+                 "error: --link-layer kernel acts on the hosts of --hosts: add --hosts "
+                 "per-process\n");
+    return app::kExitBadInput;
+  }
   if (o.hosts.empty() && o.kernel_link.any()) {
     std::fprintf(stderr,
                  "error: --host-rate-kbit and --host-loss act on the hosts of --hosts: "
@@ -174,8 +180,26 @@ int run_swarm(const RunOptions& opts) {
     if (!ls.s.faults.plan.empty()) {
       hosts.emplace_back("launcher");
     }
+    // --link-layer kernel: the link's loss on each agent's host (the link model, like the
+    // application's, impairs what agents receive); --host-* on every host.
+    std::vector<KernelLink> links;
     try {
-      net.emplace(o.common.domain_id, hosts, o.kernel_link);
+      if (o.common.link_layer == "kernel") {
+        if (*layout != HostLayout::kPerProcess) {
+          throw NetError(
+              "--link-layer kernel needs --hosts per-process: agents that share a "
+              "host talk to each other inside it, past its interface");
+        }
+        const KernelLink agents = kernel_link_of(ls.s.network);
+        for (const std::string& h : hosts) {
+          KernelLink k = o.kernel_link;
+          if (h.rfind("agent-", 0) == 0) {
+            k.loss = 1.0 - (1.0 - k.loss) * (1.0 - agents.loss);
+          }
+          links.push_back(k);
+        }
+      }
+      net.emplace(o.common.domain_id, hosts, o.kernel_link, links);
     } catch (const NetError& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
       return app::kExitBadInput;
@@ -187,6 +211,10 @@ int run_swarm(const RunOptions& opts) {
     }
     if (o.kernel_link.loss > 0.0) {
       std::printf("; %g %% random loss on receive", 100.0 * o.kernel_link.loss);
+    }
+    if (o.common.link_layer == "kernel") {
+      std::printf("; the link's %g %% loss in every agent host's kernel",
+                  100.0 * ls.s.network.defaults.loss);
     }
     std::printf("\n");
   }

@@ -152,3 +152,9 @@ add_test(NAME process.hosts
                  ${_scen}/paper_split.yaml 57)
 set_tests_properties(process.hosts PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE
                      SKIP_RETURN_CODE 77)
+# The link model at the DDS level: lost datagrams are repaired by reliable QoS, and lockstep
+# still equals skein sim without a link.
+add_test(NAME process.dds_link
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds_link.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 58)
+set_tests_properties(process.dds_link PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)

@@ -74,6 +74,30 @@ cmp -s "$work/sim/events.csv" "$work/run/events.csv" ||
 check_no_processes "$domain"
 check_nothing_left "after the per-process run"
 
+# 1b. The link model in the hosts' kernels (--link-layer kernel): 5 % of what each agent's host
+#     receives is dropped by iptables; reliable QoS repairs it, so lockstep still equals skein
+#     sim without a link. A link the kernel cannot make (a delay: no netem) is refused first.
+"$skein" run "$scenario" --hosts per-process --link-layer kernel --link delay_s=0.1 \
+  --out "$work/refused" --no-plots --domain "$domain" > "$work/refused.log" 2>&1
+rc=$?
+cat "$work/refused.log"
+[ $rc -eq 2 ] || fail "a delay at the kernel layer was not refused (exit $rc, expected 2)"
+grep -q "delay_s/jitter_s" "$work/refused.log" || fail "the refusal does not name the delay"
+check_nothing_left "after the refused run"
+"$skein" sim "$scenario" --out "$work/sim3" --no-plots --set time.duration_s=3 > "$work/sim3.log" ||
+  fail "skein sim (3 s) failed"
+"$skein" run "$scenario" --hosts per-process --link-layer kernel --link loss=0.05,seed=3 \
+  --out "$work/kernel" --no-plots --domain "$domain" --stall-timeout 20 \
+  --set time.duration_s=3 > "$work/kernel.log" 2>&1
+rc=$?
+show_log "$work/kernel.log" 4
+[ $rc -eq 0 ] || fail "skein run --link-layer kernel exited $rc"
+grep -q "the link's 5 % loss in every agent host's kernel" "$work/kernel.log" ||
+  fail "the launcher did not say it put the loss in the agents' kernels"
+"$skein" compare "$work/sim3" "$work/kernel" || fail "lockstep over kernel-level loss differs from skein sim"
+check_no_processes "$domain"
+check_nothing_left "after the kernel-layer run"
+
 # 2. Per role, interrupted.
 "$skein" run "$scenario" --hosts per-role --out "$work/int" --no-plots --domain "$domain" \
   --set time.duration_s=60 > "$work/int.log" 2>&1 &

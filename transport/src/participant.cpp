@@ -97,6 +97,18 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
                              profiles_.file + " (" + to_string(rc) + ")");
   }
   pqos.name(name_);
+  if (options_.datagram_draw) {
+    // The DDS-level link: each of the profile's transports under a shim with the draws.
+    for (auto& t : pqos.transport().user_transports) {
+      auto shim = std::make_shared<DatagramShimDescriptor>(t, options_.datagram_draw);
+      shims_.push_back(shim);
+      t = shim;
+    }
+    if (shims_.empty()) {
+      throw std::invalid_argument("participant profile '" + options_.profile +
+                                  "' has no user transport for the DDS-level link to wrap");
+    }
+  }
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options_.domain_id), pqos,
                                              nullptr, dds::StatusMask::none());
   if (participant_ == nullptr) {
@@ -133,6 +145,20 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
 }
 
 ParticipantCore::~ParticipantCore() { close(); }
+
+std::optional<DatagramCounts> ParticipantCore::datagram_counts() const {
+  if (shims_.empty()) {
+    return std::nullopt;
+  }
+  DatagramCounts sum;
+  for (const auto& shim : shims_) {
+    const DatagramCounts c = shim->counts();
+    sum.received += c.received;
+    sum.dropped += c.dropped;
+    sum.delayed += c.delayed;
+  }
+  return sum;
+}
 
 dds::DomainParticipantQos ParticipantCore::participant_qos() const {
   const std::shared_lock<std::shared_mutex> lock(mutex_);

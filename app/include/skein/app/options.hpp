@@ -26,8 +26,12 @@ struct CommonOptions {
   double speedup = 1.0;          // real time: wall clock runs this many times faster than sim time
   std::int64_t start_at_ns = 0;  // real time: tick 0 at this CLOCK_REALTIME instant; 0: agreed
   int domain_id = 0;
-  bool loopback = false;            // the loopback-only participant profile (tests)
-  bool shm = false;                 // shared memory as well as UDP (the *_shm profiles)
+  bool loopback = false;  // the loopback-only participant profile (tests)
+  bool shm = false;       // shared memory as well as UDP (the *_shm profiles)
+  // Where the scenario's link model acts: "app" (the receive gate, and the agent's own view in
+  // lockstep), "dds" (every datagram an agent's participant receives: datagram_shim.hpp) or
+  // "kernel" (skein run --hosts: iptables in each agent's namespace; the processes ignore it).
+  std::string link_layer = "app";
   double startup_timeout_s = 30.0;  // discovery wait before tick 0
   double stall_timeout_s = 20.0;    // a lockstep tick that waits longer is an error
 };

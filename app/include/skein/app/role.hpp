@@ -54,6 +54,18 @@ transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmula
 // dependent loss needs the receiver's position: AgentCore applies it.
 transport::LinkEmulation realtime_link(const scenario::Scenario& s, guidance::AgentId receiver,
                                        double speedup);
+// --link-layer dds: the link model on the datagrams an agent's participant receives
+// (transport/datagram_shim.hpp), with the agent_state stream's link for every datagram (DDS's
+// own traffic has no stream), `sender` the remote locator's key and the tick the n-th datagram
+// from it; delays x times shorter at `speedup` x. Range-dependent loss and per-pair overrides
+// need agent ids, which a datagram does not carry: they do not apply. Off without a link model.
+transport::DatagramDraw dds_link(const scenario::Scenario& s, guidance::AgentId receiver,
+                                 double speedup);
+// The scenario an agent's AgentCore flies: the scenario itself, or with --link-layer dds or
+// kernel the same without the link's impairments in the agent (lockstep: no link model at all, so
+// the run equals `skein sim` without one; real time: a link without impairments, so that dead
+// reckoning of late states stays on).
+scenario::Scenario core_scenario(const CommonOptions& o, const LoadedScenario& ls);
 std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s);
 
 // Keyed readers keep this many instances beyond the swarm, so that samples with unknown agent

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "skein/scenario/network.hpp"
+
 namespace skein::launcher {
 
 // What a network command could not do, with the command and what it printed.
@@ -48,7 +50,9 @@ class NetHosts {
   // 10.77.2D.(i + 2)). Throws NetError (what is made so far is removed again) when not root,
   // when `ip` fails, or when domain D's network is there already (a live run, or one a killed
   // launcher left: `skein net clean`).
-  NetHosts(int domain, const std::vector<std::string>& hosts, const KernelLink& link = {});
+  // links[i] (when given) impairs host i; else every host has `link`.
+  NetHosts(int domain, const std::vector<std::string>& hosts, const KernelLink& link = {},
+           const std::vector<KernelLink>& links = {});
   ~NetHosts();  // leaves any namespace it entered, removes every namespace, veth and the bridge
   NetHosts(const NetHosts&) = delete;
   NetHosts& operator=(const NetHosts&) = delete;
@@ -69,6 +73,11 @@ class NetHosts {
   bool made_owner_ = false;  // the owner file is ours: so is every name of domain D
   int home_ns_fd_ = -1;      // the namespace enter() left
 };
+
+// --link-layer kernel: the scenario's link as a KernelLink, or an error naming what the kernel
+// here cannot do (it has no netem: no delay, jitter, bursts, duplicates or reordering; no range
+// or per-pair loss). Only loss, the same on every stream.
+KernelLink kernel_link_of(const scenario::NetworkConfig& n);
 
 // The namespace, bridge and veth names of domain D (above).
 std::string netns_name(int domain, const std::string& host);

@@ -72,6 +72,7 @@ class Participant {
   // The topic's name on the wire: topic_name(id) plus the suffix of the options.
   const std::string& topic_name(TopicId id) const { return core_->topic_name(id); }
   const LoadedProfiles& profiles() const { return core_->profiles(); }
+  std::optional<DatagramCounts> datagram_counts() const { return core_->datagram_counts(); }
 
  private:
   std::shared_ptr<detail::ParticipantCore> core_;

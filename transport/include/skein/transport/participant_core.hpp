@@ -7,6 +7,7 @@
 #include <optional>
 #include <shared_mutex>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -21,6 +22,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
+#include "skein/transport/datagram_shim.hpp"
 #include "skein/transport/dds_util.hpp"
 #include "skein/transport/endpoint_options.hpp"
 #include "skein/transport/qos_profiles.hpp"
@@ -45,6 +47,9 @@ struct ParticipantOptions {
   // liveliness (agent_state, radar_track): set once here, so no endpoint can miss it; unset:
   // the profiles' (0.5 s). Leases under ~0.25 s gave false losses under CPU load (DESIGN.md §4).
   std::optional<double> liveliness_lease_s{};
+  // The DDS-level link (datagram_shim.hpp): every datagram this participant receives passes
+  // through these draws. Empty: off.
+  DatagramDraw datagram_draw;
 };
 
 namespace detail {
@@ -95,6 +100,8 @@ class ParticipantCore {
   const ErrorSink& error_sink() const { return options_.on_error; }
   // The participant's QoS as created (profile plus name).
   eprosima::fastdds::dds::DomainParticipantQos participant_qos() const;
+  // With ParticipantOptions::datagram_draw: what the DDS-level link did so far.
+  std::optional<DatagramCounts> datagram_counts() const;
 
  private:
   static std::size_t index(TopicId t) { return static_cast<std::size_t>(t); }
@@ -107,6 +114,7 @@ class ParticipantCore {
                : std::nullopt;
   }
   ParticipantOptions options_;
+  std::vector<std::shared_ptr<DatagramShimDescriptor>> shims_;
   LoadedProfiles profiles_;
   std::string name_;
   std::string guid_;
