@@ -47,6 +47,16 @@ wait_for_tick() {
   fail "the flight never reached tick $2"
 }
 
+# start_run OUT LOG ARGS...: `skein run $scenario --out OUT … ARGS` in the background (its PID in
+# $pid), 60 s of flight: long enough to be interrupted.
+start_run() {
+  local out=$1 log=$2
+  shift 2
+  "$skein" run "$scenario" --out "$out" --no-plots --domain "$domain" --set time.duration_s=60 \
+    "$@" > "$log" 2>&1 &
+  pid=$!
+}
+
 check_nothing_left "before the test"
 
 # 1. Per process, lockstep: bit for bit the simulator's flight.
@@ -99,9 +109,7 @@ check_no_processes "$domain"
 check_nothing_left "after the kernel-layer run"
 
 # 2. Per role, interrupted.
-"$skein" run "$scenario" --hosts per-role --out "$work/int" --no-plots --domain "$domain" \
-  --set time.duration_s=60 > "$work/int.log" 2>&1 &
-pid=$!
+start_run "$work/int" "$work/int.log" --hosts per-role
 wait_for_tick "$work/int.log" 300
 grep -q "skein run: 3 hosts in network namespaces" "$work/int.log" ||
   fail "the per-role run did not make 3 hosts"
@@ -114,9 +122,7 @@ check_no_processes "$domain"
 check_nothing_left "after Ctrl-C"
 
 # 3. The launcher killed: its network stays (its children die with it), is refused, and cleaned.
-"$skein" run "$scenario" --hosts per-role --out "$work/kill" --no-plots --domain "$domain" \
-  --set time.duration_s=60 > "$work/kill.log" 2>&1 &
-pid=$!
+start_run "$work/kill" "$work/kill.log" --hosts per-role
 wait_for_tick "$work/kill.log" 100
 kill -KILL "$pid"
 wait "$pid"

@@ -279,16 +279,23 @@ const guidance::Group* group_with(const AgentCore& c, guidance::AgentId id) {
   return nullptr;
 }
 
+// Agent 3's group as its leader would decide it: avoiding obstacle 1 on the left, UAV 4
+// commanding.
+guidance::Group avoiding_left(const AgentCore& c) {
+  guidance::Group g = *group_with(c, 3);
+  g.mode = guidance::GroupMode::kAvoid;
+  g.side = guidance::Side::kLeft;
+  g.commanding = 4;
+  g.obstacle = 1;
+  return g;
+}
+
 TEST(AgentCore, RealTimeMemberAdoptsItsLeadersDecisionUnlessItsOwnIsNewer) {
   const scenario::Scenario s = load("paper_split");
   const std::set<guidance::AgentId> live{1, 2, 3, 4, 5};
   AgentCore me(s, 3, Pace::kRealtime);
   me.step_newest(live);
-  guidance::Group theirs = *group_with(me, 3);
-  theirs.mode = guidance::GroupMode::kAvoid;
-  theirs.side = guidance::Side::kLeft;
-  theirs.commanding = 4;
-  theirs.obstacle = 1;
+  const guidance::Group theirs = avoiding_left(me);
   me.offer_decision(0, 1, theirs);
   me.step_newest(live);
   ASSERT_NE(group_with(me, 3), nullptr);
@@ -360,12 +367,7 @@ TEST(AgentCore, RealTimeDecisionFromBeyondTheRangeIsLost) {
     const scenario::Scenario s = load("paper_split", sets);
     AgentCore me(s, 3, Pace::kRealtime);
     me.step_newest(live);
-    guidance::Group theirs = *group_with(me, 3);
-    theirs.mode = guidance::GroupMode::kAvoid;
-    theirs.side = guidance::Side::kLeft;
-    theirs.commanding = 4;
-    theirs.obstacle = 1;
-    me.offer_decision(0, 1, theirs);
+    me.offer_decision(0, 1, avoiding_left(me));
     me.step_newest(live);
     return me.consistency().adopted;
   };

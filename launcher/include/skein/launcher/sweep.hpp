@@ -14,8 +14,11 @@ struct SweepOptions {
   // --vary KEY=V1,V2,…: the grid's axes, in order (the first is the plots' x axis, the second
   // their lines).
   std::vector<std::pair<std::string, std::vector<std::string>>> vary;
-  int seeds = 1;                  // network.seed = 1..seeds at every grid point
-  std::string engine = "sim";     // sim | lockstep | realtime
+  int seeds = 1;               // network.seed = 1..seeds at every grid point
+  std::string engine = "sim";  // sim | lockstep | realtime
+  // Process engines: where the link model acts (--link-layer of skein run): app, dds, or kernel
+  // (every process on a host of its own, the link's loss in the agents' kernels; root).
+  std::string layer = "app";
   int jobs = 1;                   // runs at once
   std::string out;                // the sweep folder
   std::vector<std::string> sets;  // --set/--link overrides applied to every run
