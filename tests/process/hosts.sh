@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Process test: `skein run --hosts` (docs/network.md#hosts). Skipped (exit 77, with why) where
-# network namespaces cannot be made: not root, no iproute2.
+# Process test: `skein run --hosts` (docs/distributed.md#hosts-of-their-own---hosts). Skipped
+# (exit 77, saying why) on a machine that cannot make what it needs: not root, no iproute2 or
+# iptables, or no namespace, bridge, veth or statistic match.
 # 1. Lockstep with every process on a host of its own (a network namespace each, on one bridge,
 #    the network profile, not loopback) equals `skein sim` bit for bit, and the processes really
 #    ran in namespaces of their own (read from /proc while they fly).
@@ -19,10 +20,24 @@ on_exit() {
 
 if [ "$(id -u)" -ne 0 ]; then echo "SKIP: --hosts needs root (network namespaces)"; exit 77; fi
 command -v ip > /dev/null || { echo "SKIP: no ip command (Debian package iproute2)"; exit 77; }
-probe="skein-probe-$$"
-ip netns add "$probe" 2> "$work/probe.err" ||
-  { echo "SKIP: network namespaces cannot be made here: $(cat "$work/probe.err")"; exit 77; }
-ip netns del "$probe"
+# What the test needs of the machine, tried once: a namespace, a bridge, a veth into the
+# namespace, and iptables' statistic match inside it. A machine that cannot is skipped, saying
+# which; everything after this is Skein's to get right.
+probe="skein-probe-$$" pbr="skpb$$" pveth="skpv$$"
+probe_cleanup() {
+  ip link del "$pbr" 2> /dev/null
+  ip link del "$pveth" 2> /dev/null
+  ip netns del "$probe" 2> /dev/null
+  true
+}
+try() { "$@" 2>> "$work/probe.err" || { probe_cleanup; echo "SKIP: this machine cannot: $* ($(tail -n 1 "$work/probe.err"))"; exit 77; }; }
+try ip netns add "$probe"
+try ip link add "$pbr" type bridge
+try ip link add "$pveth" type veth peer name eth0 netns "$probe"
+try ip link set "$pveth" master "$pbr"
+command -v iptables > /dev/null || { probe_cleanup; echo "SKIP: no iptables (Debian package iptables)"; exit 77; }
+try ip netns exec "$probe" iptables -w -A INPUT -m statistic --mode random --probability 0.5 -j DROP
+probe_cleanup
 
 # leftovers: what of domain $domain's network is there (empty: nothing).
 leftovers() {
