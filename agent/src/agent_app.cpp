@@ -49,7 +49,7 @@ class AgentProcess {
         event_w_(part_.make_writer<msg::Event>({})),
         decision_w_(part_.make_writer<msg::GroupDecision>({.max_instances = app::kGroupInstances})),
         inbox_(part_, ls_, who_, {.tracks = true, .decisions = true, .events = false},
-               realtime() && o.common.link_layer == "app"
+               realtime() && o.common.link_layer == app::LinkLayer::kApp
                    ? app::realtime_link(ls_.s, o.id, o.common.speedup)
                    : transport::LinkEmulation{}),
         incarnation_(app::random_incarnation()),

@@ -33,6 +33,19 @@ void add_link(std::vector<std::string>& sets, const std::string& value) {
 
 const char* to_string(TimeMode m) { return m == TimeMode::kRealtime ? "realtime" : "lockstep"; }
 
+const char* to_string(LinkLayer l) {
+  return l == LinkLayer::kDds ? "dds" : l == LinkLayer::kKernel ? "kernel" : "app";
+}
+
+LinkLayer link_layer_from(const std::string& option, const std::string& text) {
+  for (const LinkLayer l : {LinkLayer::kApp, LinkLayer::kDds, LinkLayer::kKernel}) {
+    if (text == to_string(l)) {
+      return l;
+    }
+  }
+  throw CLI::ValidationError(option, text + " is not one of app, dds, kernel");
+}
+
 void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional) {
   (scenario_positional ? c.add_option("scenario", o.scenario_path, "Scenario YAML file")
                        : c.add_option("--scenario", o.scenario_path, "Scenario YAML file"))
@@ -63,11 +76,12 @@ void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional)
   c.add_flag("--shm", o.shm,
              "Shared memory as well as UDP: faster on one host, but a SIGKILLed process stalls "
              "its peers' writes (runs without faults only)");
-  c.add_option("--link-layer", o.link_layer,
-               "Where the link model acts: app (the receive gate; lockstep: each agent's view), "
-               "dds (every datagram an agent's participant receives, DDS's own traffic too) or "
-               "kernel (skein run --hosts per-process: its loss in each agent host's kernel)")
-      ->check(CLI::IsMember({"app", "dds", "kernel"}))
+  c.add_option_function<std::string>(
+       "--link-layer",
+       [&o](const std::string& v) { o.link_layer = link_layer_from("--link-layer", v); },
+       "Where the link model acts: app (the receive gate; lockstep: each agent's view), "
+       "dds (every datagram an agent's participant receives, DDS's own traffic too) or "
+       "kernel (skein run --hosts per-process: its loss in each agent host's kernel)")
       ->envname("SKEIN_LINK_LAYER");
   c.add_option("--startup-timeout", o.startup_timeout_s, "Discovery wait before tick 0 [s] (> 0)");
   c.add_option("--stall-timeout", o.stall_timeout_s,
@@ -103,8 +117,8 @@ std::vector<std::string> to_args(const CommonOptions& o) {
   if (o.shm) {
     a.emplace_back("--shm");
   }
-  if (o.link_layer != "app") {
-    a.insert(a.end(), {"--link-layer", o.link_layer});
+  if (o.link_layer != LinkLayer::kApp) {
+    a.insert(a.end(), {"--link-layer", to_string(o.link_layer)});
   }
   a.insert(a.end(), {"--startup-timeout", exact(o.startup_timeout_s), "--stall-timeout",
                      exact(o.stall_timeout_s), "--mode", to_string(o.mode)});

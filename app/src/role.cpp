@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 #include <stdexcept>
 
@@ -79,7 +80,7 @@ transport::Participant make_participant(const CommonOptions& o, const LoadedScen
                                         const std::string& role, std::uint32_t id) {
   transport::ParticipantOptions po = participant_options(o, role, id);
   po.liveliness_lease_s = ls.s.faults.lease_s;
-  if (o.link_layer == "dds" && role == "agent") {
+  if (o.link_layer == LinkLayer::kDds && role == "agent") {
     po.datagram_draw = dds_link(ls.s, id, o.mode == TimeMode::kRealtime ? o.speedup : 1.0);
   }
   return transport::Participant(po);
@@ -101,6 +102,23 @@ transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmula
   return c;
 }
 
+namespace {
+
+// The link model's fate of (stream, sender, tick) at this receiver, before the content: nullopt
+// when lost, else the delay on the wall clock at `speedup` x (the model's delays are simulated
+// seconds). One model per receiver, shared by the copies of the function.
+std::function<std::optional<double>(scenario::Stream, std::uint32_t, std::uint64_t)> wall_fate(
+    const scenario::Scenario& s, guidance::AgentId receiver, double speedup) {
+  auto model = std::make_shared<scenario::LinkModel>(s.network);
+  return [model, receiver, speedup](scenario::Stream st, std::uint32_t sender,
+                                    std::uint64_t tick) -> std::optional<double> {
+    const scenario::Fate f = model->fate_before_content(st, sender, receiver, tick);
+    return f.lost ? std::nullopt : std::optional<double>(f.delay_s / speedup);
+  };
+}
+
+}  // namespace
+
 transport::LinkEmulation realtime_link(const scenario::Scenario& s, guidance::AgentId receiver,
                                        double speedup) {
   if (!s.network.enabled) {
@@ -114,12 +132,9 @@ transport::LinkEmulation realtime_link(const scenario::Scenario& s, guidance::Ag
                     static_cast<std::size_t>(scenario::Stream::kGroupDecision) &&
                 static_cast<std::size_t>(transport::TopicId::kEvent) ==
                     static_cast<std::size_t>(scenario::Stream::kEvent));
-  auto model = std::make_shared<scenario::LinkModel>(s.network);
-  return {[model, receiver, speedup](transport::TopicId t, std::uint32_t sender,
-                                     std::uint64_t tick) -> std::optional<double> {
-    const scenario::Fate f =
-        model->fate_before_content(static_cast<scenario::Stream>(t), sender, receiver, tick);
-    return f.lost ? std::nullopt : std::optional<double>(f.delay_s / speedup);
+  return {[d = wall_fate(s, receiver, speedup)](transport::TopicId t, std::uint32_t sender,
+                                                std::uint64_t tick) {
+    return d(static_cast<scenario::Stream>(t), sender, tick);
   }};
 }
 
@@ -128,18 +143,14 @@ transport::DatagramDraw dds_link(const scenario::Scenario& s, guidance::AgentId 
   if (!s.network.enabled) {
     return {};
   }
-  auto model = std::make_shared<scenario::LinkModel>(s.network);
-  return
-      [model, receiver, speedup](std::uint32_t sender, std::uint64_t n) -> std::optional<double> {
-        const scenario::Fate f =
-            model->fate_before_content(scenario::Stream::kAgentState, sender, receiver, n);
-        return f.lost ? std::nullopt : std::optional<double>(f.delay_s / speedup);
-      };
+  return [d = wall_fate(s, receiver, speedup)](std::uint32_t sender, std::uint64_t n) {
+    return d(scenario::Stream::kAgentState, sender, n);
+  };
 }
 
 scenario::Scenario core_scenario(const CommonOptions& o, const LoadedScenario& ls) {
   scenario::Scenario s = ls.s;
-  if (o.link_layer != "app" && s.network.enabled) {
+  if (o.link_layer != LinkLayer::kApp && s.network.enabled) {
     const bool realtime = o.mode == TimeMode::kRealtime;
     s.network = scenario::NetworkConfig{};
     s.network.enabled = realtime;

@@ -237,11 +237,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000));
   sweep->add_option("--engine", sweep_o.engine, "sim (default), lockstep or realtime")
       ->check(CLI::IsMember({"sim", "lockstep", "realtime"}));
-  sweep
-      ->add_option("--layer", sweep_o.layer,
-                   "Process engines: where the link acts, app (default), dds or kernel "
-                   "(hosts of their own, the loss in their kernels; root)")
-      ->check(CLI::IsMember({"app", "dds", "kernel"}));
+  sweep->add_option_function<std::string>(
+      "--layer",
+      [&sweep_o](const std::string& v) {
+        sweep_o.layer = skein::app::link_layer_from("--layer", v);
+      },
+      "Process engines: where the link acts, app (default), dds or kernel (hosts of their own, "
+      "the loss in their kernels; root)");
   sweep->add_option("--jobs", sweep_o.jobs, "Runs at once (default: the number of cores)")
       ->check(CLI::Range(1, 256));
   sweep->add_option("--out", sweep_o.out, "Sweep folder (a second call skips the runs done)")

@@ -145,7 +145,7 @@ int run_swarm(const RunOptions& opts) {
   // Ctrl-C (the loop below stops the swarm, then this object is destroyed).
   std::optional<NetHosts> net;
   std::optional<HostLayout> layout;
-  if (o.hosts.empty() && o.common.link_layer == "kernel") {
+  if (o.hosts.empty() && o.common.link_layer == app::LinkLayer::kKernel) {
     std::fprintf(stderr,
                  "error: --link-layer kernel acts on the hosts of --hosts: add --hosts "
                  "per-process\n");
@@ -184,7 +184,7 @@ int run_swarm(const RunOptions& opts) {
     // application's, impairs what agents receive); --host-* on every host.
     std::vector<KernelLink> links;
     try {
-      if (o.common.link_layer == "kernel") {
+      if (o.common.link_layer == app::LinkLayer::kKernel) {
         if (*layout != HostLayout::kPerProcess) {
           throw NetError(
               "--link-layer kernel needs --hosts per-process: agents that share a "
@@ -212,7 +212,7 @@ int run_swarm(const RunOptions& opts) {
     if (o.kernel_link.loss > 0.0) {
       std::printf("; %g %% random loss on receive", 100.0 * o.kernel_link.loss);
     }
-    if (o.common.link_layer == "kernel") {
+    if (o.common.link_layer == app::LinkLayer::kKernel) {
       std::printf("; the link's %g %% loss in every agent host's kernel",
                   100.0 * ls.s.network.defaults.loss);
     }

@@ -169,10 +169,10 @@ json fly_process(const SweepOptions& o, const Run& r, const std::string& dir, in
   if (o.engine == "realtime") {
     args.insert(args.end(), {"--speedup", app::number_text(kRealtimeSpeedup)});
   }
-  if (o.layer != "app") {
-    args.insert(args.end(), {"--link-layer", o.layer});
+  if (o.layer != app::LinkLayer::kApp) {
+    args.insert(args.end(), {"--link-layer", app::to_string(o.layer)});
   }
-  if (o.layer == "kernel") {  // hosts of their own instead of loopback
+  if (o.layer == app::LinkLayer::kKernel) {  // hosts of their own instead of loopback
     const auto lo = std::find(args.begin(), args.end(), "--loopback");
     *lo = "--hosts";
     args.insert(std::next(lo), "per-process");
@@ -440,7 +440,7 @@ void prepare(const SweepOptions& o) {
   json m;
   m["kind"] = "sweep";
   m["engine"] = o.engine;
-  m["layer"] = o.layer;
+  m["layer"] = app::to_string(o.layer);
   m["scenarios"] = o.scenarios;
   json vary = json::object();
   for (const auto& [k, v] : o.vary) vary[k] = v;
@@ -471,11 +471,8 @@ int run_sweep(const SweepOptions& o) {
   if (o.engine != "sim" && o.engine != "lockstep" && o.engine != "realtime") {
     throw std::invalid_argument("--engine " + o.engine + ": use sim, lockstep or realtime");
   }
-  if (o.layer != "app" && o.layer != "dds" && o.layer != "kernel") {
-    throw std::invalid_argument("--layer " + o.layer + ": use app, dds or kernel");
-  }
-  if (o.layer != "app" && o.engine == "sim") {
-    throw std::invalid_argument("--layer " + o.layer +
+  if (o.layer != app::LinkLayer::kApp && o.engine == "sim") {
+    throw std::invalid_argument(std::string("--layer ") + app::to_string(o.layer) +
                                 " needs processes: --engine lockstep or realtime");
   }
   const std::vector<Run> runs = expand(o);
@@ -488,7 +485,7 @@ int run_sweep(const SweepOptions& o) {
   for (const Run& r : runs) {
     loaded.push_back(scenario::load_scenario(o.scenarios[r.scenario], r.overrides));
     hashes.push_back(scenario::scenario_hash(loaded.back()));
-    if (o.layer == "kernel" && loaded.back().network.enabled) {
+    if (o.layer == app::LinkLayer::kKernel && loaded.back().network.enabled) {
       try {
         (void)kernel_link_of(loaded.back().network);  // what the kernel cannot do: refused now
       } catch (const NetError& e) {
@@ -516,7 +513,7 @@ int run_sweep(const SweepOptions& o) {
         const json j = sim::read_json(f);
         if (j.value("scenario_hash", std::string()) == hashes[i] &&
             j.value("engine", std::string()) == o.engine &&
-            j.value("layer", std::string("app")) == o.layer) {
+            j.value("layer", std::string("app")) == app::to_string(o.layer)) {
           results[i] = j;
           continue;
         }
@@ -527,8 +524,8 @@ int run_sweep(const SweepOptions& o) {
     todo.push_back(i);
   }
   std::fprintf(stderr, "sweep: %zu runs (%zu done before), engine %s, link layer %s, %d job%s\n",
-               runs.size(), runs.size() - todo.size(), o.engine.c_str(), o.layer.c_str(), o.jobs,
-               o.jobs == 1 ? "" : "s");
+               runs.size(), runs.size() - todo.size(), o.engine.c_str(), app::to_string(o.layer),
+               o.jobs, o.jobs == 1 ? "" : "s");
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> finished{0};
   std::mutex mu;
@@ -565,7 +562,7 @@ int run_sweep(const SweepOptions& o) {
                                                  ref_decision[r.scenario]);
         j["scenario_hash"] = hashes[todo[t]];
         j["engine"] = o.engine;
-        j["layer"] = o.layer;
+        j["layer"] = app::to_string(o.layer);
         j["overrides"] = r.overrides;
         sim::write_file_atomically((dir / (r.id + ".json")).string(), j.dump(1) + "\n");
         results[todo[t]] = std::move(j);

@@ -108,20 +108,12 @@ class DatagramShim : public rtps::ChainingTransport {
 
   bool CloseInputChannel(const Locator_t& loc) override {
     // Fast DDS closes a channel before its receiver goes (ReceiverResource::disable): what is
-    // held for it is discarded, and the datagram being handed on, if any, is waited for (not
-    // under mtx_: the channel's receive thread may be in receive() meanwhile).
+    // held for it is skipped when due (deliver_loop checks closed_), and the datagram being
+    // handed on, if any, is waited for (not under mtx_: the channel's receive thread may be in
+    // receive() meanwhile).
     {
       const std::lock_guard<std::mutex> lock(mtx_);
       closed_.push_back(loc);
-      std::priority_queue<Held, std::vector<Held>, Later> keep;
-      while (!held_.empty()) {
-        Held h = held_.top();
-        held_.pop();
-        if (!low_level_transport_->DoInputLocatorsMatch(h.local, loc)) {
-          keep.push(std::move(h));
-        }
-      }
-      held_ = std::move(keep);
     }
     { const std::lock_guard<std::mutex> deliver(deliver_mtx_); }
     return ChainingTransport::CloseInputChannel(loc);

@@ -18,6 +18,14 @@ namespace skein::app {
 enum class TimeMode { kLockstep, kRealtime };
 const char* to_string(TimeMode m);
 
+// Where the scenario's link model acts: the receive gate and the agent's own view in lockstep
+// (kApp), every datagram an agent's participant receives (kDds: datagram_shim.hpp), or each
+// agent host's kernel (kKernel: skein run --hosts; the processes ignore the model).
+enum class LinkLayer { kApp, kDds, kKernel };
+const char* to_string(LinkLayer l);
+// "app", "dds" or "kernel"; else CLI::ValidationError naming `option`.
+LinkLayer link_layer_from(const std::string& option, const std::string& text);
+
 struct CommonOptions {
   std::string scenario_path;
   std::vector<std::string> sets;  // --set overrides
@@ -28,10 +36,7 @@ struct CommonOptions {
   int domain_id = 0;
   bool loopback = false;  // the loopback-only participant profile (tests)
   bool shm = false;       // shared memory as well as UDP (the *_shm profiles)
-  // Where the scenario's link model acts: "app" (the receive gate, and the agent's own view in
-  // lockstep), "dds" (every datagram an agent's participant receives: datagram_shim.hpp) or
-  // "kernel" (skein run --hosts: iptables in each agent's namespace; the processes ignore it).
-  std::string link_layer = "app";
+  LinkLayer link_layer = LinkLayer::kApp;
   double startup_timeout_s = 30.0;  // discovery wait before tick 0
   double stall_timeout_s = 20.0;    // a lockstep tick that waits longer is an error
 };

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "skein/app/options.hpp"
+
 namespace skein::launcher {
 
 struct SweepOptions {
@@ -18,7 +20,7 @@ struct SweepOptions {
   std::string engine = "sim";  // sim | lockstep | realtime
   // Process engines: where the link model acts (--link-layer of skein run): app, dds, or kernel
   // (every process on a host of its own, the link's loss in the agents' kernels; root).
-  std::string layer = "app";
+  app::LinkLayer layer = app::LinkLayer::kApp;
   int jobs = 1;                   // runs at once
   std::string out;                // the sweep folder
   std::vector<std::string> sets;  // --set/--link overrides applied to every run
