@@ -1,26 +1,47 @@
-# The Skein image: Debian 12 with Fast DDS 2.9.1 from Debian's packages, Skein built from this
-# checkout (release preset). One image for every role; docker/entrypoint.sh picks the role.
+# The Skein images, multi-stage. The base image is a build argument; by default it is the local
+# Debian 12 that ./skein image makes with debootstrap (no registry is needed).
 #
-#   docker build -f docker/Dockerfile -t skein .
-#   docker run --rm skein sim                      # the reference simulator, no DDS
-#   docker compose -f docker/compose.yaml up       # supervisor, radar and 5 agents, one each
-FROM debian:12
+#   ./skein image                  base image (once, cached) + runtime image localhost/skein
+#   podman build -f docker/Dockerfile --target runtime -t localhost/skein .   (the same, by hand)
+#
+# Stages:
+#   builder   the toolchain from docker/packages/build.txt, Skein built from this checkout
+#             (release preset), the binary stripped
+#   runtime-libs  the base plus docker/packages/runtime.txt only (shared libraries), the QoS
+#             profiles, the entry script and the scenarios
+#   runtime   runtime-libs + the builder's binary (the default target)
+#   prebuilt  runtime-libs + a binary built outside (build arg SKEIN_BINARY, a path in the build
+#             context): ./skein image --binary and the container test use it, without a builder
+ARG BASE=localhost/debian:12
 
+FROM ${BASE} AS builder
 ENV DEBIAN_FRONTEND=noninteractive
-# The same package list as ./skein setup (which would install them itself as root; listed here
-# so that the layer is cached).
-RUN apt-get update && apt-get install -y --no-install-recommends \
-      cmake ninja-build g++ pkg-config \
-      libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev \
-      libgtest-dev libgmock-dev libbenchmark-dev \
-      gnuplot-nox libfastrtps-dev fastddsgen fastdds-tools \
-      clang-format clang-tidy iproute2 iptables procps \
+COPY docker/packages/build.txt /tmp/packages.txt
+RUN apt-get update \
+    && sed 's/#.*//' /tmp/packages.txt | xargs apt-get install -y --no-install-recommends \
     && rm -rf /var/lib/apt/lists/*
-
 WORKDIR /opt/skein
 COPY . /opt/skein
-RUN rm -rf build runs && ./skein setup release
+RUN rm -rf build runs && ./skein setup release \
+    && mkdir -p /out && strip -o /out/skein build/release/bin/skein
 
-VOLUME /runs
-ENTRYPOINT ["/opt/skein/docker/entrypoint.sh"]
+FROM ${BASE} AS runtime-libs
+ENV DEBIAN_FRONTEND=noninteractive
+COPY docker/packages/runtime.txt /tmp/packages.txt
+RUN apt-get update \
+    && sed 's/#.*//' /tmp/packages.txt | xargs apt-get install -y --no-install-recommends \
+    && apt-get clean && rm -rf /var/lib/apt/lists/* /var/cache/apt/* /tmp/packages.txt \
+       /usr/share/doc/*/changelog* /usr/share/man/* /usr/share/info/*
+ENV SKEIN_BIN=/usr/local/bin/skein SKEIN_SCENARIO=/opt/skein/scenarios/paper_split.yaml
+COPY scenarios /opt/skein/scenarios
+COPY transport/qos /usr/local/share/skein/qos
+COPY docker/entrypoint.sh /usr/local/bin/skein-entrypoint
+ENTRYPOINT ["/usr/local/bin/skein-entrypoint"]
 CMD ["run"]
+
+FROM runtime-libs AS prebuilt
+ARG SKEIN_BINARY=build/release/bin/skein
+COPY ${SKEIN_BINARY} /usr/local/bin/skein
+
+FROM runtime-libs AS runtime
+COPY --from=builder /out/skein /usr/local/bin/skein

@@ -158,3 +158,13 @@ add_test(NAME process.dds_link
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds_link.sh $<TARGET_FILE:skein>
                  ${_scen}/paper_split.yaml 58)
 set_tests_properties(process.dds_link PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
+# Real containers (podman): the README's container section, command by command; lockstep in 7
+# containers equals skein sim, real time is clean, podman kill of an agent is the fault matrix's
+# kill; no container, network, volume or image of the test is left. Skipped (77) only where
+# podman cannot run (not root, not installed). The first run also makes the cached base image
+# (debootstrap, about a minute).
+add_test(NAME process.containers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/containers.sh $<TARGET_FILE:skein>
+                 ${PROJECT_SOURCE_DIR} 60)
+set_tests_properties(process.containers PROPERTIES LABELS "process" TIMEOUT 900 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77)

@@ -152,3 +152,31 @@ shm_left() {
   comm -13 <(echo "$before") <(ls /dev/shm 2> /dev/null | sort) | comm -23 - <(echo "$held") |
     grep -v '^$'
 }
+
+# check_kill_outcome RUN VICTIM: the expected outcome of killing agent VICTIM mid-flight (the fault
+# matrix's kill, fault_kill.sh, and a container killed by podman, containers.sh), read from the
+# run folder RUN: every survivor reported the victim lost, the victim's rows end before the run's,
+# and every survivor reached the goal.
+check_kill_outcome() {
+  local run=$1 victim=$2 states agents a last_all last_victim arrived
+  states="$run/states.csv"
+  agents=$(agent_ids "$states")
+  for a in $agents; do
+    [ "$a" = "$victim" ] && continue
+    has_event "$run/events.csv" agent_lost "$victim" "by agent $a" ||
+      fail "agent $a did not report agent $victim lost (events.csv)"
+  done
+  echo "ok   every survivor reported agent $victim lost"
+  last_all=$(csv_awk '{ if (col("tick") > m) m = col("tick") } END { print m }' "$states")
+  last_victim=$(csv_awk -v v="$victim" 'col("id") == v { if (col("tick") > m) m = col("tick") } END { print m }' \
+    "$states")
+  [ "$last_victim" -lt "$last_all" ] || fail "agent $victim's rows do not end (last $last_victim of $last_all)"
+  echo "ok   agent $victim's rows end at tick $last_victim (the run at $last_all)"
+  # Survivors at the goal: their last row says arrived.
+  for a in $agents; do
+    [ "$a" = "$victim" ] && continue
+    arrived=$(last_of "$states" "$a" arrived)
+    [ "$arrived" = "1" ] || fail "agent $a did not reach the goal (arrived=$arrived)"
+  done
+  echo "ok   every survivor reached the goal"
+}
