@@ -22,7 +22,8 @@ RUN apt-get update \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /opt/skein
 COPY . /opt/skein
-RUN rm -rf build runs && ./skein setup release \
+# (cmake itself, not ./skein setup: that would also install the launching host's packages.)
+RUN rm -rf build runs && cmake --preset release && cmake --build --preset release \
     && mkdir -p /out && strip -o /out/skein build/release/bin/skein
 
 FROM ${BASE} AS runtime-libs

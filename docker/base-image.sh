@@ -52,6 +52,9 @@ Dir::Cache::pkgcache ""; Dir::Cache::srcpkgcache "";
 CFG
 rm -rf "${root}"/var/cache/apt/* "${root}"/var/lib/apt/lists/* "${root}"/usr/share/man/* \
   "${root}"/usr/share/info/* "${root}"/usr/share/lintian/* "${root}"/var/log/*
+# Packages whose scripts link into man1 (openjdk's update-alternatives, for fastddsgen) need
+# the folder, even though dpkg leaves the pages out.
+mkdir -p "${root}/usr/share/man/man1"
 find "${root}/usr/share/locale" -mindepth 1 -maxdepth 1 ! -name locale.alias -exec rm -rf {} +
 find "${root}/usr/share/doc" -mindepth 1 ! -name copyright ! -type d -delete
 tar -C "${root}" -c . | podman import --quiet --message "skein base: debootstrap minbase bookworm" - "${image}" >/dev/null

@@ -16,6 +16,7 @@
 #include <map>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -46,7 +47,7 @@ std::string owner_file(int domain) {
 
 // Runs ARGV (argv[0] looked up in PATH), its standard input the given text. Throws NetError with
 // the command and what it printed when it fails.
-void run_tool(const std::vector<std::string>& args, const std::string& input = "") {
+std::string run_tool(const std::vector<std::string>& args, const std::string& input = "") {
   std::vector<std::string> argv = args;
   std::vector<char*> cargv;
   for (std::string& a : argv) {
@@ -113,6 +114,7 @@ void run_tool(const std::vector<std::string>& args, const std::string& input = "
     throw NetError("`" + command + "` failed" + (printed.empty() ? "" : ": " + printed) +
                    (input.empty() ? "" : " (commands: " + input.substr(0, 300) + ")"));
   }
+  return printed;
 }
 
 // `ip ARGS...` (batch mode when the input holds commands, one per line).
@@ -235,7 +237,7 @@ std::string bridge_name(int domain) { return "skd" + std::to_string(domain) + "b
 
 NetHosts::NetHosts(int domain, const std::vector<std::string>& hosts, const KernelLink& every,
                    const std::vector<KernelLink>& links)
-    : domain_(domain), hosts_(hosts) {
+    : domain_(domain), hosts_(hosts), every_(every), links_(links) {
   if (!links.empty() && links.size() != hosts.size()) {
     throw NetError("NetHosts: " + std::to_string(links.size()) + " links for " +
                    std::to_string(hosts.size()) + " hosts");
@@ -326,6 +328,10 @@ NetHosts::NetHosts(int domain, const std::vector<std::string>& hosts, const Kern
       if (link.loss > 0.0) {
         char p[32];
         std::snprintf(p, sizeof p, "%.6f", link.loss);
+        // A rule that only counts what arrives, then the one that drops: their counters give
+        // the delivery ratio (counters()).
+        run_tool({"ip", "netns", "exec", netns_name(domain, h), "iptables", "-w", "-A", "INPUT",
+                  "-i", "eth0"});
         run_tool({"ip", "netns", "exec", netns_name(domain, h), "iptables", "-w", "-A", "INPUT",
                   "-i", "eth0", "-m", "statistic", "--mode", "random", "--probability", p, "-j",
                   "DROP"});
@@ -357,6 +363,51 @@ void NetHosts::remove_all() noexcept {
                  domain_, e.what());
   }
   made_owner_ = false;
+}
+
+std::vector<HostCounters> NetHosts::counters() const {
+  std::vector<HostCounters> out;
+  for (std::size_t i = 0; i < hosts_.size(); ++i) {
+    const KernelLink& link = links_.empty() ? every_ : links_[i];
+    if (!link.any()) {
+      continue;
+    }
+    HostCounters c;
+    c.host = hosts_[i];
+    const std::string ns = netns_name(domain_, hosts_[i]);
+    if (link.loss > 0.0) {
+      // iptables-save -c: "[packets:bytes] -A INPUT -i eth0" (the counting rule), then the
+      // same with "-m statistic ... -j DROP".
+      const std::string saved =
+          run_tool({"ip", "netns", "exec", ns, "iptables-save", "-c", "-t", "filter"});
+      static const std::regex rule(R"(^\[(\d+):\d+\] -A INPUT -i eth0( .*)?$)");
+      std::istringstream lines(saved);
+      for (std::string line; std::getline(lines, line);) {
+        std::smatch m;
+        if (!std::regex_match(line, m, rule)) {
+          continue;
+        }
+        const std::uint64_t n = std::stoull(m[1].str());
+        if (m[2].str().find("statistic") != std::string::npos) {
+          c.loss_dropped = n;
+        } else if (m[2].str().empty()) {
+          c.received = n;
+        }
+      }
+    }
+    if (link.rate_kbit > 0.0) {
+      // tc -s: " Sent B bytes P pkt (dropped D, overlimits ...".
+      const std::string shown = run_tool({"tc", "-s", "-n", ns, "qdisc", "show", "dev", "eth0"});
+      static const std::regex sent(R"(Sent \d+ bytes (\d+) pkt \(dropped (\d+))");
+      std::smatch m;
+      if (std::regex_search(shown, m, sent)) {
+        c.tbf_sent = std::stoull(m[1].str());
+        c.tbf_dropped = std::stoull(m[2].str());
+      }
+    }
+    out.push_back(c);
+  }
+  return out;
 }
 
 std::string NetHosts::netns_path(const std::string& host) const {

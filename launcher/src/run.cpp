@@ -40,6 +40,67 @@ using Clock = std::chrono::steady_clock;
 
 // Prints every process's CPU time and peak RSS and, when the run folder exists, writes them to
 // its processes.json (atomically: a temporary file renamed into place).
+// The kernel's counters of every impaired host (--host-rate-kbit, --host-loss, --link-layer
+// kernel), printed and added to the run folder as network.json, before the hosts go. The
+// delivery ratio is over the agents' hosts: datagrams that passed the loss rule / those that
+// reached it, and what each host's tbf sent / offered.
+void report_kernel_counters(const NetHosts& net, const std::string& out) {
+  std::vector<HostCounters> counts;
+  try {
+    counts = net.counters();
+  } catch (const NetError& e) {
+    std::fprintf(stderr, "skein run: the kernel's counters: %s\n", e.what());
+    return;
+  }
+  if (counts.empty()) {
+    return;
+  }
+  nlohmann::json hosts = nlohmann::json::array();
+  std::uint64_t received = 0, dropped = 0, sent = 0, tbf_dropped = 0;
+  for (const HostCounters& c : counts) {
+    hosts.push_back({{"host", c.host},
+                     {"received", c.received},
+                     {"loss_dropped", c.loss_dropped},
+                     {"tbf_sent", c.tbf_sent},
+                     {"tbf_dropped", c.tbf_dropped}});
+    std::printf(
+        "skein run: host %s: %llu datagrams in, %llu dropped by the loss rule; tbf sent "
+        "%llu, dropped %llu\n",
+        c.host.c_str(), static_cast<unsigned long long>(c.received),
+        static_cast<unsigned long long>(c.loss_dropped),
+        static_cast<unsigned long long>(c.tbf_sent),
+        static_cast<unsigned long long>(c.tbf_dropped));
+    if (c.host.rfind("agent", 0) == 0) {
+      received += c.received;
+      dropped += c.loss_dropped;
+      sent += c.tbf_sent;
+      tbf_dropped += c.tbf_dropped;
+    }
+  }
+  nlohmann::json j = {{"hosts", hosts}};
+  const auto ratio = [](std::uint64_t kept, std::uint64_t of) {
+    return of == 0 ? nlohmann::json()
+                   : nlohmann::json(static_cast<double>(kept) / static_cast<double>(of));
+  };
+  j["agent_receive_delivery"] = ratio(received - dropped, received);
+  j["agent_tbf_delivery"] = ratio(sent, sent + tbf_dropped);
+  const auto percent = [](const nlohmann::json& r) {
+    if (!r.is_number()) {
+      return std::string("-");
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f %%", 100.0 * r.get<double>());
+    return std::string(buf);
+  };
+  std::printf(
+      "skein run: delivery on the agents' hosts: %s of %llu datagrams received kept, %s "
+      "of %llu offered sent by tbf\n",
+      percent(j["agent_receive_delivery"]).c_str(), static_cast<unsigned long long>(received),
+      percent(j["agent_tbf_delivery"]).c_str(),
+      static_cast<unsigned long long>(sent + tbf_dropped));
+  add_json_to_run_folder(out, "network.json", j);
+}
+
 void report_resources(const ProcessGroup& pg, const std::string& out) {
   nlohmann::json procs = nlohmann::json::array();
   int width = 12;
@@ -302,6 +363,9 @@ int run_swarm(const RunOptions& opts) {
       }
     }
     report_resources(pg, o.out);
+    if (net) {
+      report_kernel_counters(*net, o.out);
+    }
     if (faults) {
       faults->print_report();
       add_json_to_run_folder(o.out, "faults.json", faults->report());

@@ -120,6 +120,24 @@ show_log "$work/kernel.log" 4
 grep -q "the link's 5 % loss in every agent host's kernel" "$work/kernel.log" ||
   fail "the launcher did not say it put the loss in the agents' kernels"
 "$skein" compare "$work/sim3" "$work/kernel" || fail "lockstep over kernel-level loss differs from skein sim"
+# The kernel's counters, read before the hosts went: every agent host dropped some of what it
+# received, near the 5 % asked for (thousands of datagrams each: 1-15 % is far outside chance),
+# and the other hosts are not listed (their kernels drop nothing).
+[ -f "$work/kernel/network.json" ] || fail "no network.json in the run folder"
+python3 - "$work/kernel/network.json" <<'EOF' || fail "network.json: the kernel's counters are off"
+import json, sys
+j = json.load(open(sys.argv[1]))
+hosts = {h["host"]: h for h in j["hosts"]}
+assert sorted(hosts) == ["agent-%d" % i for i in range(1, 6)], sorted(hosts)
+for name, h in hosts.items():
+    assert h["received"] > 1000, (name, h)
+    frac = h["loss_dropped"] / h["received"]
+    assert 0.01 < frac < 0.15, (name, frac)
+d = j["agent_receive_delivery"]
+assert 0.85 < d < 0.99, d
+print("ok   network.json: the agents' hosts kept %.3f of %d datagrams" %
+      (d, sum(h["received"] for h in hosts.values())))
+EOF
 check_no_processes "$domain"
 check_nothing_left "after the kernel-layer run"
 

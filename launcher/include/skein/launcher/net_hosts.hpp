@@ -11,6 +11,7 @@
 //   owner file  /run/skein/net-dD (the launcher's PID, while the run lives)
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -44,6 +45,17 @@ struct KernelLink {
   bool any() const { return rate_kbit > 0.0 || loss > 0.0; }
 };
 
+// What the kernel did on one impaired host, read from its counters before it is removed: the
+// datagrams that reached its INPUT chain on eth0 and those --host-loss (or --link-layer kernel)
+// dropped there; what its tbf sent and dropped. Zero where that impairment is off.
+struct HostCounters {
+  std::string host;
+  std::uint64_t received = 0;
+  std::uint64_t loss_dropped = 0;
+  std::uint64_t tbf_sent = 0;
+  std::uint64_t tbf_dropped = 0;
+};
+
 class NetHosts {
  public:
   // Creates the bridge and a namespace per host (in this order: hosts[i] is index i + 1, at
@@ -65,13 +77,18 @@ class NetHosts {
   // The address of a host (10.77.2D.(i + 2)).
   std::string address(const std::string& host) const;
   const std::vector<std::string>& hosts() const { return hosts_; }
+  // The counters of every impaired host (iptables-save -c, tc -s), while the hosts live.
+  // Throws NetError when a tool fails.
+  std::vector<HostCounters> counters() const;
 
  private:
   void remove_all() noexcept;
   int domain_;
   std::vector<std::string> hosts_;
-  bool made_owner_ = false;  // the owner file is ours: so is every name of domain D
-  int home_ns_fd_ = -1;      // the namespace enter() left
+  KernelLink every_;               // the impairment of every host, or
+  std::vector<KernelLink> links_;  // one per host
+  bool made_owner_ = false;        // the owner file is ours: so is every name of domain D
+  int home_ns_fd_ = -1;            // the namespace enter() left
 };
 
 // --link-layer kernel: the scenario's link as a KernelLink, or an error naming what the kernel
