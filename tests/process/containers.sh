@@ -8,8 +8,8 @@
 # and the environment SKEIN_DOMAIN, SKEIN_IMAGE, SKEIN_RUNS. Three flights, 7 containers each (the
 # supervisor, the radar, 5 agents) on a podman network:
 #   1. lockstep: the run folder equals skein sim's (bit for bit);
-#   2. real time at 50 Hz x5: 0 violations;
-#   3. lockstep with `podman kill` of agent 4's container in flight: the fault matrix's kill
+#   2. real time at 50 Hz x5, the first 60 s (through the avoidance): 0 violations;
+#   3. lockstep with `podman kill` of agent 4's container at t >= 30 s: the fault matrix's kill
 #      outcome (check_kill_outcome: every survivor reports it lost, its rows end, the survivors
 #      reach the goal), and 0 violations.
 # After each flight, and on any exit, nothing of the test's is left: containers, networks,
@@ -122,7 +122,8 @@ fly lockstep
 echo "ok   lockstep in 7 containers ($(export_count "$work/runs/lockstep") agents) equals skein sim"
 
 # 2. Real time, 50 Hz x5: no violation.
-SKEIN_MODE=realtime SKEIN_RATE=50 SKEIN_SPEEDUP=5 fly realtime
+# (60 s of the flight, through the avoidance: the suite's time is short.)
+SKEIN_MODE=realtime SKEIN_RATE=50 SKEIN_SPEEDUP=5 SKEIN_SET=time.duration_s=60 fly realtime
 [ "$sup_code" = 0 ] || fail "real time: the supervisor exited '$sup_code' (3: a violation)"
 [ "$(violations "$work/runs/realtime")" = 0 ] || fail "real time: violations in summary.json"
 grep -E "^timing" "$work/realtime.supervisor.log" || true
