@@ -48,7 +48,8 @@ class AgentProcess {
         state_w_(part_.make_writer<msg::AgentState>({.max_instances = 1}), ls_.s.faults.lease_s),
         event_w_(part_.make_writer<msg::Event>({})),
         decision_w_(part_.make_writer<msg::GroupDecision>({.max_instances = app::kGroupInstances})),
-        inbox_(part_, ls_, who_, {.tracks = true, .decisions = true, .events = false},
+        inbox_(part_, ls_, who_,
+               {.tracks = true, .decisions = true, .events = false, .newest_states = realtime()},
                realtime() && o.common.link_layer == app::LinkLayer::kApp
                    ? app::realtime_link(ls_.s, o.id, o.common.speedup)
                    : transport::LinkEmulation{}),
