@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -150,6 +151,36 @@ json fly_sim(const scenario::Scenario& s, double ref_decision_s) {
   return m;
 }
 
+// The delivery ratio below the application, where something there measured it (null else):
+// kernel, the agents' hosts' loss rule and tbf (network.json, from the kernel's counters); dds,
+// the agents' shims ("agent N: dds link: R datagrams received, D dropped" in the run's log).
+json below_app_delivery(app::LinkLayer layer, const std::string& dir) {
+  if (layer == app::LinkLayer::kKernel) {
+    const fs::path net = fs::path(dir) / "network.json";
+    if (!fs::exists(net)) return json();
+    const json j = sim::read_json(net);
+    const json& rx = j.value("agent_receive_delivery", json());
+    const json& tx = j.value("agent_tbf_delivery", json());
+    if (!rx.is_number() && !tx.is_number()) return json();
+    return (rx.is_number() ? rx.get<double>() : 1.0) * (tx.is_number() ? tx.get<double>() : 1.0);
+  }
+  if (layer == app::LinkLayer::kDds) {
+    std::ifstream log(dir + ".log");
+    static const std::regex line(R"(agent \d+: dds link: (\d+) datagrams received, (\d+) dropped)");
+    double received = 0.0;
+    double dropped = 0.0;
+    for (std::string l; std::getline(log, l);) {
+      std::smatch m;
+      if (std::regex_search(l, m, line)) {
+        received += std::stod(m[1].str());
+        dropped += std::stod(m[2].str());
+      }
+    }
+    return received > 0.0 ? json(1.0 - dropped / received) : json();
+  }
+  return json();
+}
+
 // A process engine: `skein run` as a child, then its summary.json.
 json fly_process(const SweepOptions& o, const Run& r, const std::string& dir, int domain,
                  double ref_decision_s) {
@@ -216,6 +247,7 @@ json fly_process(const SweepOptions& o, const Run& r, const std::string& dir, in
     if (f[2] == "agent_lost") lost.insert(f[4]);
   }
   m["false_losses"] = lost.size();
+  m["delivery_ratio"] = below_app_delivery(o.layer, dir);
   return m;
 }
 
