@@ -227,10 +227,7 @@ Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const
              Topics topics, transport::LinkEmulation link)
     : wake_(std::make_shared<transport::WakeSignal>()),
       states_(part.make_reader<msg::AgentState>(
-          {.max_instances = ls.s.agents.size() + kUnknownInstanceHeadroom,
-           .profile = topics.newest_states ? std::string(transport::kAgentStateNewestReaderProfile)
-                                           : std::string(),
-           .wake = wake_})),
+          {.max_instances = ls.s.agents.size() + kUnknownInstanceHeadroom, .wake = wake_})),
       gate_(gate_config(ls, std::move(link)), reject_logger(who)),
       watch_(agent_ids(ls.s)),
       lease_ns_(static_cast<std::int64_t>(ls.s.faults.lease_s * 1e9)) {

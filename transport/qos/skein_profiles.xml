@@ -269,48 +269,6 @@
       </qos>
     </data_reader>
 
-    <!-- skein/agent_state as a real-time agent reads it: the newest state only. BEST_EFFORT:
-         a reliable reader delivers in order, so one lost datagram held every later state of
-         that peer until a heartbeat and a NACK repaired it, and under 30 % datagram loss the
-         keep-last 32 history became a queue of states tens of seconds old that cost separation
-         (docs/network.md#three-layers-application-dds-kernel). In real time a lost state is
-         replaced by the next one 1/rate later; waiting for its repair only makes every later
-         one older. VOLATILE and depth 1 go with it: nothing old is wanted. The writers stay
-         RELIABLE with their history, so the supervisor and the radar (reliable readers) still
-         get every state repaired; a reliable writer serves a best-effort reader. -->
-    <data_reader profile_name="skein_agent_state_reader_newest">
-      <topic>
-        <historyQos>
-          <kind>KEEP_LAST</kind>
-          <depth>1</depth>
-        </historyQos>
-      </topic>
-      <qos>
-        <reliability>
-          <kind>BEST_EFFORT</kind>
-        </reliability>
-        <durability>
-          <kind>VOLATILE</kind>
-        </durability>
-        <liveliness>
-          <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration>
-            <sec>0</sec>
-            <nanosec>500000000</nanosec>
-          </lease_duration>
-        </liveliness>
-        <deadline>
-          <period>
-            <sec>1</sec>
-            <nanosec>0</nanosec>
-          </period>
-        </deadline>
-        <data_sharing>
-          <kind>OFF</kind>
-        </data_sharing>
-      </qos>
-    </data_reader>
-
     <!-- skein/radar_track: the radar's frames, one per tick with every agent's tracks (one
          writer, not keyed; RadarTrack.idl says why). Liveliness MANUAL_BY_TOPIC like agent_state
          (the radar asserts it while it waits): a killed or frozen radar is reported within the

@@ -257,18 +257,16 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     const dds::DataReaderQos r2 =
         p.reader_qos<msg::AgentState>({.max_instances = 2, .deadline_s = 0.0});
     EXPECT_EQ(r2.deadline().period, eprosima::fastrtps::c_TimeInfinite);
-    // Real-time agents read the newest state only: best effort, volatile, depth 1, the same
-    // liveliness and deadline (and sized from the swarm like the others).
-    const dds::DataReaderQos rn = p.reader_qos<msg::AgentState>(
-        {.max_instances = 30, .profile = std::string(kAgentStateNewestReaderProfile)});
-    EXPECT_EQ(rn.reliability().kind, dds::BEST_EFFORT_RELIABILITY_QOS);
-    EXPECT_EQ(rn.durability().kind, dds::VOLATILE_DURABILITY_QOS);
-    EXPECT_EQ(rn.history().kind, dds::KEEP_LAST_HISTORY_QOS);
-    EXPECT_EQ(rn.history().depth, 1);
-    EXPECT_EQ(rn.resource_limits().max_samples, 30);
-    EXPECT_EQ(rn.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
-    EXPECT_EQ(rn.liveliness().lease_duration, half_s);
-    EXPECT_EQ(rn.deadline().period, one_s);
+    // Newest only (a real-time agent's writer): depth 1, and the limits sized from it; the rest
+    // as the profile.
+    const dds::DataWriterQos w1 = p.writer_qos<msg::AgentState>({.max_instances = 1, .depth = 1});
+    EXPECT_EQ(w1.history().kind, dds::KEEP_LAST_HISTORY_QOS);
+    EXPECT_EQ(w1.history().depth, 1);
+    EXPECT_EQ(w1.resource_limits().max_samples, 1);
+    EXPECT_EQ(w1.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
+    EXPECT_EQ(w1.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
+    EXPECT_THROW((void)p.writer_qos<msg::AgentState>({.max_instances = 1, .depth = 0}),
+                 std::invalid_argument);
   }
   {
     // Frames: not keyed, so the profile's limits stand (no max_instances).
@@ -405,35 +403,6 @@ TEST_F(DdsTest, GivenALiveWriterWhenItStopsWritingThenLivelinessLostWithinTheLea
   // one process, Fast DDS 2.9.1 reports the loss twice and then no recovery in about half the
   // runs (across processes it reports one loss and the recovery at the next sample, see
   // GivenAWriterProcessWhenKilledThenLivelinessLostWithinTheLease).
-}
-
-// A real-time agent's newest-only reader (best effort) matches the agents' reliable writers,
-// gets their states, and still reports a writer that falls silent lost (liveliness rides on the
-// data and heartbeats, not on the reader's acknowledgements).
-TEST_F(DdsTest, GivenAReliableStateWriterWhenANewestOnlyReaderMatchesThenItGetsStatesAndLosses) {
-  Participant pub(options("agent", 2));
-  Participant sub(options("agent", 3));
-  auto writer = pub.make_writer<msg::AgentState>({.max_instances = 1});
-  auto reader = sub.make_reader<msg::AgentState>(
-      {.max_instances = 4, .profile = std::string(kAgentStateNewestReaderProfile)});
-  record_shm();
-  ASSERT_TRUE(writer.wait_matched(1, kMatchTimeout));
-  ASSERT_TRUE(reader.wait_matched(1, kMatchTimeout));
-  ASSERT_TRUE(writer.write(agent_state(2, 1)));
-  ASSERT_TRUE(reader.wait_for(
-      [](const MailboxView<msg::AgentState>& v) { return !v.samples.empty(); }, kDataTimeout))
-      << "the newest-only reader got no state from a reliable writer";
-  std::vector<Sample<msg::AgentState>> got;
-  reader.drain(got);
-  ASSERT_FALSE(got.empty());
-  EXPECT_TRUE(got.back().msg == agent_state(2, 1));
-  EventLog seen;
-  ASSERT_TRUE(wait_event(reader, ReaderEventKind::kWriterAlive, kDataTimeout, seen).has_value());
-  const std::optional<ReaderEvent> lost =
-      wait_event(reader, ReaderEventKind::kWriterLost, 5s, seen);
-  ASSERT_TRUE(lost.has_value()) << "a silent writer was never reported lost";
-  ASSERT_TRUE(lost->key.has_value());
-  EXPECT_EQ(*lost->key, 2U);
 }
 
 // The child process of the next test: this same binary, started with

@@ -147,9 +147,6 @@ class Inbox {
     bool tracks = false;     // skein/radar_track (and the radar's liveliness)
     bool decisions = false;  // skein/group_decision
     bool events = false;     // skein/event
-    // skein/agent_state newest only (best effort, depth 1; real-time agents): a state lost on
-    // the wire is not waited for, the next one replaces it (skein_profiles.xml says why).
-    bool newest_states = false;
   };
   Inbox(const transport::Participant& part, const LoadedScenario& ls, const std::string& who,
         Topics topics, transport::LinkEmulation link = {});

@@ -32,11 +32,6 @@ inline constexpr std::string_view kLoopbackProfile = "skein_loopback";        //
 inline constexpr std::string_view kParticipantShmProfile = "skein_participant_shm";
 inline constexpr std::string_view kLoopbackShmProfile = "skein_loopback_shm";
 
-// The reader profile of skein/agent_state for real-time agents: the newest state only
-// (best effort, depth 1; the XML says why).
-inline constexpr std::string_view kAgentStateNewestReaderProfile =
-    "skein_agent_state_reader_newest";
-
 namespace detail {
 struct TopicNames {
   std::string_view topic;
