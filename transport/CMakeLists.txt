@@ -6,6 +6,7 @@ include(GNUInstallDirs)
 add_library(skein_transport
   src/datagram_shim.cpp
   src/dds_util.cpp
+  src/discovery.cpp
   src/journal.cpp
   src/participant.cpp
   src/qos_profiles.cpp

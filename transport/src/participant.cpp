@@ -97,6 +97,12 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
                              profiles_.file + " (" + to_string(rc) + ")");
   }
   pqos.name(name_);
+  if (options_.discovery_server) {
+    detail::make_client(pqos, *options_.discovery_server);  // Fast DDS then ignores the variable
+  } else if (pqos.wire_protocol().builtin.discovery_config.discoveryProtocol ==
+             eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE) {
+    check_no_ros_discovery_server();
+  }
   if (options_.datagram_draw) {
     // The DDS-level link: each of the profile's transports under a shim with the draws.
     for (auto& t : pqos.transport().user_transports) {

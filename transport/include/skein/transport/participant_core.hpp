@@ -24,6 +24,7 @@
 
 #include "skein/transport/datagram_shim.hpp"
 #include "skein/transport/dds_util.hpp"
+#include "skein/transport/discovery.hpp"
 #include "skein/transport/endpoint_options.hpp"
 #include "skein/transport/qos_profiles.hpp"
 #include "skein/transport/topic_names.hpp"
@@ -50,6 +51,9 @@ struct ParticipantOptions {
   // The DDS-level link (datagram_shim.hpp): every datagram this participant receives passes
   // through these draws. Empty: off.
   DatagramDraw datagram_draw;
+  // Discovery (discovery.hpp): unset, the profile's (simple discovery; refused while
+  // ROS_DISCOVERY_SERVER is set); set, a Discovery Server CLIENT of the server at this address.
+  std::optional<ServerAddress> discovery_server{};
 };
 
 namespace detail {
