@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "skein/scenario/network.hpp"
+#include "skein/transport/discovery.hpp"
 
 namespace skein::app {
 
@@ -44,6 +45,32 @@ LinkLayer link_layer_from(const std::string& option, const std::string& text) {
     }
   }
   throw CLI::ValidationError(option, text + " is not one of app, dds, kernel");
+}
+
+std::string to_string(const Discovery& d) {
+  if (!d.server) {
+    return "simple";
+  }
+  return d.address.empty() ? "server" : "server=" + d.address;
+}
+
+Discovery discovery_from(const std::string& option, const std::string& text) {
+  if (text == "simple") {
+    return {};
+  }
+  if (text == "server") {
+    return {.server = true, .address = {}};
+  }
+  const std::string prefix = "server=";
+  if (text.rfind(prefix, 0) != 0) {
+    throw CLI::ValidationError(option, text + " is not one of simple, server, server=IP:PORT");
+  }
+  try {
+    return {.server = true,
+            .address = transport::parse_server_address(text.substr(prefix.size())).text()};
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError(option, e.what());
+  }
 }
 
 void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional) {
@@ -83,6 +110,13 @@ void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional)
        "dds (every datagram an agent's participant receives, DDS's own traffic too) or "
        "kernel (skein run --hosts per-process: its loss in each agent host's kernel)")
       ->envname("SKEIN_LINK_LAYER");
+  c.add_option_function<std::string>(
+       "--discovery",
+       [&o](const std::string& v) { o.discovery = discovery_from("--discovery", v); },
+       "simple (multicast, the default), or server=IP:PORT: every participant a Fast DDS "
+       "Discovery Server client of the server there; plain server: skein run starts the "
+       "server itself")
+      ->envname("SKEIN_DISCOVERY");
   c.add_option("--startup-timeout", o.startup_timeout_s, "Discovery wait before tick 0 [s] (> 0)");
   c.add_option("--stall-timeout", o.stall_timeout_s,
                "Longest wait for one lockstep tick [s] (> 0)");
@@ -120,6 +154,8 @@ std::vector<std::string> to_args(const CommonOptions& o) {
   if (o.link_layer != LinkLayer::kApp) {
     a.insert(a.end(), {"--link-layer", to_string(o.link_layer)});
   }
+  // Always explicit: a child must not take SKEIN_DISCOVERY from the environment instead.
+  a.insert(a.end(), {"--discovery", to_string(o.discovery)});
   a.insert(a.end(), {"--startup-timeout", exact(o.startup_timeout_s), "--stall-timeout",
                      exact(o.stall_timeout_s), "--mode", to_string(o.mode)});
   if (o.rate_hz > 0.0) {

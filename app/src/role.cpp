@@ -60,17 +60,30 @@ LoadedScenario load(const CommonOptions& o) {
   return ls;
 }
 
+std::string participant_profile(const CommonOptions& o) {
+  return std::string(
+      o.loopback ? (o.shm ? transport::kLoopbackShmProfile : transport::kLoopbackProfile)
+                 : (o.shm ? transport::kParticipantShmProfile : transport::kParticipantProfile));
+}
+
 namespace {
 
 transport::ParticipantOptions participant_options(const CommonOptions& o, const std::string& role,
                                                   std::uint32_t id) {
   transport::ParticipantOptions po;
   po.domain_id = o.domain_id;
-  po.profile = o.loopback
-                   ? (o.shm ? transport::kLoopbackShmProfile : transport::kLoopbackProfile)
-                   : (o.shm ? transport::kParticipantShmProfile : transport::kParticipantProfile);
+  po.profile = participant_profile(o);
   po.role = role;
   po.id = id;
+  if (o.discovery.server) {
+    if (o.discovery.address.empty()) {
+      throw std::invalid_argument(
+          "--discovery server: a " + role +
+          " needs the server's address, server=IP:PORT (only skein run starts a Discovery "
+          "Server itself)");
+    }
+    po.discovery_server = transport::parse_server_address(o.discovery.address);
+  }
   return po;
 }
 

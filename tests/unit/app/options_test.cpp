@@ -2,6 +2,7 @@
 // container's environment sets them.
 #include "skein/app/options.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include <CLI/CLI.hpp>
@@ -31,6 +32,7 @@ void expect_same(const CommonOptions& a, const CommonOptions& b) {
   EXPECT_EQ(a.shm, b.shm);
   EXPECT_EQ(a.startup_timeout_s, b.startup_timeout_s);
   EXPECT_EQ(a.stall_timeout_s, b.stall_timeout_s);
+  EXPECT_EQ(a.discovery, b.discovery);
 }
 
 TEST(CommonOptions, ToArgsParsesBackToTheSameOptions) {
@@ -46,6 +48,7 @@ TEST(CommonOptions, ToArgsParsesBackToTheSameOptions) {
   o.shm = true;
   o.startup_timeout_s = 12.25;
   o.stall_timeout_s = 0.1;
+  o.discovery = {.server = true, .address = "10.77.118.9:7405"};
   expect_same(parse(to_args(o)), o);
   CommonOptions defaults;
   defaults.scenario_path = "a.yaml";
@@ -68,6 +71,52 @@ TEST(CommonOptions, TheEnvironmentConfiguresAContainer) {
   EXPECT_EQ(o.mode, TimeMode::kRealtime);
   EXPECT_EQ(o.sets, (std::vector<std::string>{"time.duration_s=60", "obstacles.0.radius_m=35"}));
   EXPECT_TRUE(o.loopback);
+}
+
+TEST(CommonOptions, GivenDiscoveryValuesWhenParsedThenSimpleServerOrItsAddress) {
+  EXPECT_EQ(parse({"--scenario", "a.yaml"}).discovery, Discovery{});  // simple is the default
+  EXPECT_EQ(parse({"--scenario", "a.yaml", "--discovery", "simple"}).discovery, Discovery{});
+  EXPECT_EQ(parse({"--scenario", "a.yaml", "--discovery", "server"}).discovery,
+            (Discovery{.server = true, .address = {}}));
+  EXPECT_EQ(parse({"--scenario", "a.yaml", "--discovery", "server=127.0.0.1:11811"}).discovery,
+            (Discovery{.server = true, .address = "127.0.0.1:11811"}));
+  EXPECT_EQ(to_string(Discovery{}), "simple");
+  EXPECT_EQ(to_string(Discovery{.server = true, .address = {}}), "server");
+  EXPECT_EQ(
+      to_string(parse({"--scenario", "a.yaml", "--discovery", "server=10.0.0.1:7405"}).discovery),
+      "server=10.0.0.1:7405");
+}
+
+TEST(CommonOptions, GivenABadDiscoveryValueWhenParsedThenRefusedNamingIt) {
+  const auto error_of = [](const std::string& v) -> std::string {
+    try {
+      parse({"--scenario", "a.yaml", "--discovery", v});
+    } catch (const CLI::ParseError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(error_of("multicast").find("multicast is not one of simple, server, server=IP:PORT"),
+            std::string::npos)
+      << error_of("multicast");
+  EXPECT_NE(error_of("server=").find("no port"), std::string::npos) << error_of("server=");
+  EXPECT_NE(error_of("server=host:11811").find("'host' is not an IPv4 address"), std::string::npos);
+  EXPECT_NE(error_of("server=1.2.3.4:99999").find("port '99999'"), std::string::npos);
+  EXPECT_NE(error_of("server=1.2.3.4:99999").find("--discovery"), std::string::npos);
+}
+
+TEST(CommonOptions, GivenSkeinDiscoveryInTheEnvironmentThenItIsUsedUnlessTheCommandLineSaysOther) {
+  setenv("SKEIN_DISCOVERY", "server=10.1.2.3:7405", 1);
+  const CommonOptions from_env = parse({"--scenario", "a.yaml"});
+  const CommonOptions from_cli = parse({"--scenario", "a.yaml", "--discovery", "simple"});
+  unsetenv("SKEIN_DISCOVERY");
+  EXPECT_EQ(from_env.discovery, (Discovery{.server = true, .address = "10.1.2.3:7405"}));
+  EXPECT_EQ(from_cli.discovery, Discovery{});
+  // A child always gets its discovery explicitly, so that its environment cannot change it.
+  const std::vector<std::string> args = to_args(from_cli);
+  const auto it = std::find(args.begin(), args.end(), "--discovery");
+  ASSERT_NE(it, args.end());
+  EXPECT_EQ(*(it + 1), "simple");
 }
 
 }  // namespace

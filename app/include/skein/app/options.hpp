@@ -26,6 +26,17 @@ const char* to_string(LinkLayer l);
 // "app", "dds" or "kernel"; else CLI::ValidationError naming `option`.
 LinkLayer link_layer_from(const std::string& option, const std::string& text);
 
+// --discovery simple|server[=IP:PORT] (transport/discovery.hpp, docs/network.md#discovery).
+struct Discovery {
+  bool server = false;  // false: simple discovery (the default)
+  std::string address;  // server: the server's "IP:PORT"; empty: `skein run` starts one itself
+  bool operator==(const Discovery&) const = default;
+};
+std::string to_string(const Discovery& d);  // "simple", "server", "server=10.0.0.1:11811"
+// "simple", "server" or "server=IP:PORT" (the address checked); else CLI::ValidationError naming
+// `option`.
+Discovery discovery_from(const std::string& option, const std::string& text);
+
 struct CommonOptions {
   std::string scenario_path;
   std::vector<std::string> sets;  // --set overrides
@@ -37,6 +48,7 @@ struct CommonOptions {
   bool loopback = false;  // the loopback-only participant profile (tests)
   bool shm = false;       // shared memory as well as UDP (the *_shm profiles)
   LinkLayer link_layer = LinkLayer::kApp;
+  Discovery discovery;              // how participants find each other (default simple)
   double startup_timeout_s = 30.0;  // discovery wait before tick 0
   double stall_timeout_s = 20.0;    // a lockstep tick that waits longer is an error
 };

@@ -41,6 +41,8 @@ struct LoadedScenario {
 // Throws std::invalid_argument for bad options, scenario::ScenarioError for a bad scenario.
 LoadedScenario load(const CommonOptions& o);
 
+// The participant profile the options ask for (--loopback, --shm).
+std::string participant_profile(const CommonOptions& o);
 // The participant of a role: the profile the options ask for, with the scenario's lease on
 // every endpoint with liveliness (without a scenario: the profiles' lease).
 transport::Participant make_participant(const CommonOptions& o, const LoadedScenario& ls,
