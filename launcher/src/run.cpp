@@ -21,6 +21,7 @@
 #include "skein/launcher/net_hosts.hpp"
 #include "skein/launcher/processes.hpp"
 #include "skein/supervisor/supervisor_app.hpp"
+#include "skein/transport/discovery.hpp"
 
 namespace skein::launcher {
 namespace {
@@ -37,6 +38,9 @@ std::string fmt(const char* f, double v) {
 }
 
 using Clock = std::chrono::steady_clock;
+
+// How long a user's Discovery Server (--discovery server=ADDR) has to answer the launcher's probe.
+constexpr std::chrono::milliseconds kServerProbeTimeout{5000};
 
 // Prints every process's CPU time and peak RSS and, when the run folder exists, writes them to
 // its processes.json (atomically: a temporary file renamed into place).
@@ -104,39 +108,32 @@ int run_swarm(const RunOptions& opts) {
   // The supervisor's own check, made here before any process starts (and its parents created).
   supervisor::prepare_output(o.out, o.force, false, o.common.scenario_path);
   const std::string exe = o.self_exe.empty() ? self_exe_path() : o.self_exe;
-  const std::vector<std::string> common = app::to_args(o.common);
-  auto with = [&](std::vector<std::string> head) {
-    head.insert(head.begin(), exe);
-    head.insert(head.end(), common.begin(), common.end());
-    return head;
-  };
-  const std::int64_t launched_at = app::realtime_ns();
-  Planned sup{"supervisor", with({"supervisor", "--out", o.out, "--launched-at-ns",
-                                  std::to_string(launched_at)})};
-  if (o.force) {
-    sup.argv.emplace_back("--force");
-  }
-  if (!o.plots) {
-    sup.argv.emplace_back("--no-plots");
-  }
-  if (o.quiet) {
-    sup.argv.emplace_back("--quiet");
-  }
-  std::vector<Planned> plan{sup, Planned{"radar", with({"radar"})}};
+  // The processes in their start order; their command lines are made once the network and the
+  // discovery server are known (below).
+  std::vector<std::string> names{"supervisor", "radar"};
   for (const guidance::AgentSpec& a : ls.s.agents) {
-    plan.push_back(
-        Planned{"agent " + std::to_string(a.id), with({"agent", "--id", std::to_string(a.id)})});
+    names.push_back("agent " + std::to_string(a.id));
   }
   if (o.start_order == "agents-first") {
-    std::rotate(plan.begin(), plan.begin() + 2, plan.end());
+    std::rotate(names.begin(), names.begin() + 2, names.end());
   } else if (o.start_order == "reverse") {
-    std::reverse(plan.begin(), plan.end());
+    std::reverse(names.begin(), names.end());
   } else if (o.start_order == "random") {
     std::mt19937 rng(std::random_device{}());
-    std::shuffle(plan.begin(), plan.end(), rng);
+    std::shuffle(names.begin(), names.end(), rng);
   } else if (o.start_order != "default") {
     std::fprintf(stderr, "error: --start-order %s: one of default, agents-first, reverse, random\n",
                  o.start_order.c_str());
+    return app::kExitBadInput;
+  }
+  // --discovery server: the launcher's own server (plain `server`), or the user's (server=ADDR).
+  const bool own_server = o.common.discovery.server && o.common.discovery.address.empty();
+  if (o.common.discovery.server && !own_server && !o.hosts.empty()) {
+    std::fprintf(stderr,
+                 "error: --discovery server=%s with --hosts: the hosts' bridge reaches nothing "
+                 "outside its test subnet; use --discovery server (the launcher then runs the "
+                 "server on a host of its own)\n",
+                 o.common.discovery.address.c_str());
     return app::kExitBadInput;
   }
 
@@ -171,14 +168,14 @@ int run_swarm(const RunOptions& opts) {
       return app::kExitBadInput;
     }
     std::vector<std::string> hosts;
-    for (const Planned& p : plan) {
-      const std::string h = host_of(p.name, *layout);
+    for (const std::string& name : names) {
+      const std::string h = host_of(name, *layout);
       if (std::find(hosts.begin(), hosts.end(), h) == hosts.end()) {
         hosts.push_back(h);
       }
     }
-    if (!ls.s.faults.plan.empty()) {
-      hosts.emplace_back("launcher");
+    if (!ls.s.faults.plan.empty() || own_server) {
+      hosts.emplace_back("launcher");  // the fault injector's participant, the discovery server
     }
     // --link-layer kernel: the link's loss on each agent's host (the link model, like the
     // application's, impairs what agents receive); --host-* on every host.
@@ -218,6 +215,54 @@ int run_swarm(const RunOptions& opts) {
     }
     std::printf("\n");
   }
+  std::optional<transport::ServerAddress> server_at;
+  if (own_server) {
+    server_at = transport::ServerAddress{net ? net->address("launcher") : "127.0.0.1",
+                                         transport::default_server_port(o.common.domain_id)};
+    o.common.discovery.address = server_at->text();
+  } else if (o.common.discovery.server) {
+    // The user's server: it must answer before anything starts.
+    const transport::ServerAddress at = transport::parse_server_address(o.common.discovery.address);
+    if (!transport::discovery_server_answers(o.common.domain_id, app::participant_profile(o.common),
+                                             at, kServerProbeTimeout)) {
+      std::fprintf(stderr,
+                   "error: --discovery server=%s: no Discovery Server answered there within %lld "
+                   "s (is `fast-discovery-server -i 0 -l %s -p %u` running and reachable from "
+                   "here?)\n",
+                   at.text().c_str(), static_cast<long long>(kServerProbeTimeout.count() / 1000),
+                   at.ip.c_str(), static_cast<unsigned>(at.port));
+      return app::kExitBadInput;
+    }
+  }
+  const std::vector<std::string> common = app::to_args(o.common);
+  auto with = [&](std::vector<std::string> head) {
+    head.insert(head.begin(), exe);
+    head.insert(head.end(), common.begin(), common.end());
+    return head;
+  };
+  // From here on: the launch whose first tick launch_to_first_tick_s measures.
+  const std::int64_t launched_at = app::realtime_ns();
+  Planned sup{"supervisor", with({"supervisor", "--out", o.out, "--launched-at-ns",
+                                  std::to_string(launched_at)})};
+  if (o.force) {
+    sup.argv.emplace_back("--force");
+  }
+  if (!o.plots) {
+    sup.argv.emplace_back("--no-plots");
+  }
+  if (o.quiet) {
+    sup.argv.emplace_back("--quiet");
+  }
+  std::vector<Planned> plan;
+  for (const std::string& name : names) {
+    if (name == "supervisor") {
+      plan.push_back(sup);
+    } else if (name == "radar") {
+      plan.push_back(Planned{name, with({"radar"})});
+    } else {
+      plan.push_back(Planned{name, with({"agent", "--id", name.substr(6)})});
+    }
+  }
   const std::set<std::string> shm_before = shm_files();
   int rc = 0;
   {
@@ -227,11 +272,26 @@ int run_swarm(const RunOptions& opts) {
         return net->netns_path(host_of(name, *layout));
       });
     }
+    if (net && (!ls.s.faults.plan.empty() || own_server)) {
+      net->enter("launcher");  // its participants talk to the swarm from a host of its own
+    }
+    // After pg: its threads inherit the blocked SIGINT/SIGTERM, so Ctrl-C reaches pg.
+    std::optional<transport::DiscoveryServer> server;
+    if (server_at) {
+      try {
+        server.emplace(o.common.domain_id, app::participant_profile(o.common), *server_at);
+      } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return app::kExitBadInput;
+      }
+    }
+    if (o.common.discovery.server) {
+      std::printf("skein run: discovery through the Discovery Server at %s (%s)\n",
+                  o.common.discovery.address.c_str(),
+                  server ? (net ? "the launcher's, on host launcher" : "the launcher's") : "yours");
+    }
     std::unique_ptr<FaultInjector> faults;
     if (!ls.s.faults.plan.empty()) {
-      if (net) {
-        net->enter("launcher");  // its participant talks to the swarm from a host of its own
-      }
       faults = std::make_unique<FaultInjector>(o.common, ls);  // throws for what it cannot do
       std::vector<std::string> again = sup.argv;
       again.emplace_back("--resume");
@@ -302,6 +362,10 @@ int run_swarm(const RunOptions& opts) {
       }
     }
     report_resources(pg, o.out);
+    if (server) {
+      std::printf("skein run: the Discovery Server at %s served %d participants\n",
+                  server->address().text().c_str(), server->clients());
+    }
     if (faults) {
       faults->print_report();
       add_json_to_run_folder(o.out, "faults.json", faults->report());

@@ -75,5 +75,34 @@ check "montecarlo --force on its own folder" 0 $?
 "$skein" swarm-bench --out "$work/notes/notes.txt" > "$work/b.txt" 2>&1
 check "swarm-bench refuses an existing report before measuring" 2 $?
 
+# --discovery (docs/network.md#discovery): bad values and what cannot work are refused, exit 2,
+# naming the problem, before any process starts. Domain 59 (the discovery tests' own); the only
+# participant made is the launcher's probe, a client that talks to nobody but 127.0.0.1:7404.
+expect_refused() {  # expect_refused NAME PATTERN COMMAND...
+  local name=$1 pattern=$2; shift 2
+  "$@" > "$work/d.txt" 2>&1; check "$name" 2 $?
+  grep -q -- "$pattern" "$work/d.txt" || { echo "FAIL $name message: $(cat "$work/d.txt")"; fail=1; }
+}
+s=$scenarios/paper_split.yaml
+expect_refused "--discovery bogus" "multicast is not one of simple, server, server=IP:PORT" \
+  "$skein" run "$s" --discovery multicast --loopback --domain 59 --out "$work/d1"
+expect_refused "--discovery server=host" "'localhost' is not an IPv4 address" \
+  "$skein" run "$s" --discovery server=localhost:11811 --loopback --domain 59 --out "$work/d2"
+expect_refused "--discovery server=ip without port" "no port" \
+  "$skein" agent --id 1 --scenario "$s" --discovery server=127.0.0.1 --loopback --domain 59
+expect_refused "SKEIN_DISCOVERY bad" "port '0' is not in 1..65535" \
+  env SKEIN_DISCOVERY=server=127.0.0.1:0 "$skein" radar --scenario "$s" --loopback --domain 59
+expect_refused "a role with plain server" "needs the server's address, server=IP:PORT" \
+  "$skein" agent --id 1 --scenario "$s" --discovery server --loopback --domain 59
+expect_refused "server=ADDR with --hosts" "bridge reaches nothing outside" \
+  "$skein" run "$s" --discovery server=10.0.0.1:11811 --hosts per-process --domain 59 --out "$work/d3"
+expect_refused "ROS_DISCOVERY_SERVER set" "ROS_DISCOVERY_SERVER=127.0.0.1:11811 would make" \
+  env ROS_DISCOVERY_SERVER=127.0.0.1:11811 "$skein" agent --id 1 --scenario "$s" --loopback --domain 59
+expect_refused "no server at ADDR" "server=127.0.0.1:7404: no Discovery Server answered there" \
+  "$skein" run "$s" --discovery server=127.0.0.1:7404 --loopback --domain 59 --out "$work/d4"
+for d in d1 d2 d3 d4; do
+  [ ! -e "$work/$d" ] || { echo "FAIL a refused run wrote $d"; fail=1; }
+done
+
 if [ $fail -ne 0 ]; then echo "cli_test: FAILED"; exit 1; fi
 echo "cli_test: all checks passed"
