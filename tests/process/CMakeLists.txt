@@ -158,3 +158,12 @@ add_test(NAME process.dds_link
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds_link.sh $<TARGET_FILE:skein>
                  ${_scen}/paper_split.yaml 58)
 set_tests_properties(process.dds_link PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
+# Discovery through a Fast DDS Discovery Server (--discovery server[=IP:PORT]): lockstep through
+# the launcher's server and through fast-discovery-server equals skein sim; clients of an absent
+# server find nobody; Ctrl-C ends the server too; across namespaces (skipped, saying why, where
+# they cannot be made).
+add_test(NAME process.discovery_server
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/discovery_server.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 59)
+set_tests_properties(process.discovery_server PROPERTIES LABELS "process" TIMEOUT 300
+                     RUN_SERIAL TRUE)
