@@ -21,7 +21,12 @@
   cores); use it (--shm) for runs without faults.
   All: a participant lease of 4 s announced every 0.5 s (Fast DDS defaults are 20 s and 3 s: a
   late joiner waited up to 3 s to be discovered, a dead process lingered 20 s), and 5 initial
-  announcements 100 ms apart.
+  announcements 100 ms apart. With Discovery Server discovery (skein run --discovery server: the
+  clients and the launcher's server take these profiles too), clientAnnouncementPeriod is
+  100 ms (default 450 ms): a client pings its server, and the server processes what its clients
+  announced, at that period; 5 agents on loopback matched in 0.24 s instead of 0.95 s, 32 in
+  1.1-1.2 s instead of 2.2-3.6 s (docs/distributed.md#discovery---discovery). Simple discovery
+  does not use it.
 
   Endpoint profiles: skein_<topic>_writer / skein_<topic>_reader, one pair per topic.
   The code raises resource_limits (max_instances, max_samples) from the swarm size after loading
@@ -63,6 +68,10 @@
       <rtps>
         <builtin>
           <discovery_config>
+            <clientAnnouncementPeriod>
+              <sec>0</sec>
+              <nanosec>100000000</nanosec>
+            </clientAnnouncementPeriod>
             <leaseDuration>
               <sec>4</sec>
               <nanosec>0</nanosec>
@@ -108,6 +117,10 @@
         </defaultMulticastLocatorList>
         <builtin>
           <discovery_config>
+            <clientAnnouncementPeriod>
+              <sec>0</sec>
+              <nanosec>100000000</nanosec>
+            </clientAnnouncementPeriod>
             <leaseDuration>
               <sec>4</sec>
               <nanosec>0</nanosec>
@@ -136,6 +149,10 @@
       <rtps>
         <builtin>
           <discovery_config>
+            <clientAnnouncementPeriod>
+              <sec>0</sec>
+              <nanosec>100000000</nanosec>
+            </clientAnnouncementPeriod>
             <leaseDuration>
               <sec>4</sec>
               <nanosec>0</nanosec>
@@ -165,6 +182,10 @@
       <rtps>
         <builtin>
           <discovery_config>
+            <clientAnnouncementPeriod>
+              <sec>0</sec>
+              <nanosec>100000000</nanosec>
+            </clientAnnouncementPeriod>
             <leaseDuration>
               <sec>4</sec>
               <nanosec>0</nanosec>

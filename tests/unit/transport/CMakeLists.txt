@@ -15,6 +15,6 @@ skein_add_test_executable(transport_test
 target_compile_definitions(transport_test PRIVATE SKEIN_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
 
 skein_add_test_executable(transport_dds_test
-  SOURCES dds_test.cpp
+  SOURCES dds_test.cpp discovery_dds_test.cpp
   LINK skein_transport
   LABEL dds TIMEOUT 60 DISCOVERY_TIMEOUT 60)
