@@ -126,6 +126,9 @@ int run_swarm(const RunOptions& opts) {
                  o.start_order.c_str());
     return app::kExitBadInput;
   }
+  if (!o.common.discovery.server) {
+    transport::check_no_ros_discovery_server();  // every process would refuse it: say so once
+  }
   // --discovery server: the launcher's own server (plain `server`), or the user's (server=ADDR).
   const bool own_server = o.common.discovery.server && o.common.discovery.address.empty();
   if (o.common.discovery.server && !own_server && !o.hosts.empty()) {

@@ -98,9 +98,12 @@ expect_refused "server=ADDR with --hosts" "bridge reaches nothing outside" \
   "$skein" run "$s" --discovery server=10.0.0.1:11811 --hosts per-process --domain 59 --out "$work/d3"
 expect_refused "ROS_DISCOVERY_SERVER set" "ROS_DISCOVERY_SERVER=127.0.0.1:11811 would make" \
   env ROS_DISCOVERY_SERVER=127.0.0.1:11811 "$skein" agent --id 1 --scenario "$s" --loopback --domain 59
+expect_refused "skein run with ROS_DISCOVERY_SERVER set" "ROS_DISCOVERY_SERVER=127.0.0.1:11811 would make" \
+  env ROS_DISCOVERY_SERVER=127.0.0.1:11811 "$skein" run "$s" --loopback --domain 59 --out "$work/d5"
+grep -q "agent 1" "$work/d.txt" && { echo "FAIL skein run started processes despite ROS_DISCOVERY_SERVER"; fail=1; }
 expect_refused "no server at ADDR" "server=127.0.0.1:7404: no Discovery Server answered there" \
   "$skein" run "$s" --discovery server=127.0.0.1:7404 --loopback --domain 59 --out "$work/d4"
-for d in d1 d2 d3 d4; do
+for d in d1 d2 d3 d4 d5; do
   [ ! -e "$work/$d" ] || { echo "FAIL a refused run wrote $d"; fail=1; }
 done
 
