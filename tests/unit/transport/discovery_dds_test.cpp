@@ -21,9 +21,9 @@ namespace {
 using namespace std::chrono_literals;
 
 constexpr int kDiscoveryDomain = 59;
-// 7409 + 250·59: in domain 59's gap, beside the process test's 7405..7408.
+// 7409 and 7404 + 250·59: in domain 59's gap, beside the process test's 7405..7408.
 const ServerAddress kServerAt{"127.0.0.1", static_cast<std::uint16_t>(7409 + 250 * 59)};
-const ServerAddress kNobodyAt{"127.0.0.1", static_cast<std::uint16_t>(7407 + 250 * 59)};
+const ServerAddress kNobodyAt{"127.0.0.1", static_cast<std::uint16_t>(7404 + 250 * 59)};
 
 ParticipantOptions client(std::uint32_t id, const std::string& tag) {
   ParticipantOptions o;
