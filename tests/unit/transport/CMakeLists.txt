@@ -8,12 +8,13 @@ skein_add_test_executable(transport_test
     mailbox_test.cpp
     profiles_test.cpp
     datagram_shim_test.cpp
+    discovery_test.cpp
   OWN_UNIT journal_test.cpp  # its state() is receive_gate_test's
   LINK skein_transport
   TIMEOUT 60 DISCOVERY_TIMEOUT 60)
 target_compile_definitions(transport_test PRIVATE SKEIN_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
 
 skein_add_test_executable(transport_dds_test
-  SOURCES dds_test.cpp
+  SOURCES dds_test.cpp discovery_dds_test.cpp
   LINK skein_transport
   LABEL dds TIMEOUT 60 DISCOVERY_TIMEOUT 60)
