@@ -81,19 +81,21 @@ fly() {
   local name=$1 hook=${2:-} line out
   export SKEIN_RUN_NAME="$name"
   sup_code=""
-  while IFS= read -r line; do
+  # (The steps come in on fd 3 and every command gets /dev/null as stdin: podman healthcheck
+  # and podman-compose read stdin, and would eat the rest of the steps.)
+  while IFS= read -r line <&3; do
     case "$line" in
       "./skein image"*) [ $built = 1 ] && continue ;;
     esac
     echo "\$ $line"
-    out=$(cd "$root" && eval "$line" 2>&1)
+    out=$(cd "$root" && eval "$line" 2>&1 < /dev/null)
     local rc=$?
     echo "$out" | grep -v "unable to get systemd connection to start healthchecks" | tail -n 3 | sed 's/^/  /'
     case "$line" in
       "./skein image"*) [ $rc = 0 ] || fail "the image failed (exit $rc)"; built=1 ;;
       *"up -d"*)
         [ $rc = 0 ] || fail "compose up failed (exit $rc)"
-        [ -z "$hook" ] || $hook
+        [ -z "$hook" ] || $hook < /dev/null
         ;;
       "podman wait "*)
         [ $rc = 0 ] || fail "podman wait failed (exit $rc)"
@@ -102,7 +104,7 @@ fly() {
         ;;
       *) [ $rc = 0 ] || fail "'$line' exited $rc" ;;
     esac
-  done < "$work/steps.sh"
+  done 3< "$work/steps.sh"
   [ -z "$(leftovers | grep -v '^image ')" ] || fail "left after the README's commands: $(leftovers | tr '\n' ' ')"
   echo "ok   nothing left but the image after the README's last command"
   show_log "$work/$name.supervisor.log" 6
