@@ -45,14 +45,7 @@ class AgentProcess {
         n_(ls_.s.agents.size()),
         who_("agent " + std::to_string(o.id)),
         part_(app::make_participant(o.common, ls_, "agent", o.id)),
-        // Real time: the newest state only (depth 1), so that a reader missing a state is sent
-        // a GAP and gets the next one, instead of every later state waiting behind the repair
-        // of that one (docs/network.md#three-layers-application-dds-kernel). Tick 0 stays
-        // reliable: nothing newer is written until every reader has acknowledged it.
-        state_w_(part_.make_writer<msg::AgentState>(
-                     {.max_instances = 1,
-                      .depth = realtime() ? std::optional<std::int32_t>(1) : std::nullopt}),
-                 ls_.s.faults.lease_s),
+        state_w_(part_.make_writer<msg::AgentState>({.max_instances = 1}), ls_.s.faults.lease_s),
         event_w_(part_.make_writer<msg::Event>({})),
         decision_w_(part_.make_writer<msg::GroupDecision>({.max_instances = app::kGroupInstances})),
         inbox_(part_, ls_, who_, {.tracks = true, .decisions = true, .events = false},

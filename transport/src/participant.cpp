@@ -56,20 +56,6 @@ void apply_timing(Qos& qos, const std::optional<double>& lease_s,
   }
 }
 
-// WriterOptions::depth: a keep-last history of that depth.
-void apply_depth(eprosima::fastdds::dds::HistoryQosPolicy& history,
-                 const std::optional<std::int32_t>& depth, std::string_view topic) {
-  if (!depth) {
-    return;
-  }
-  if (*depth < 1) {
-    throw std::invalid_argument("history depth on " + std::string(topic) + " must be >= 1, got " +
-                                std::to_string(*depth));
-  }
-  history.kind = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;
-  history.depth = *depth;
-}
-
 void check_instances(TopicId topic, bool keyed, std::size_t max_instances) {
   if (!keyed) {
     return;
@@ -235,7 +221,6 @@ dds::DataWriterQos ParticipantCore::writer_qos(TopicId topic, bool keyed,
                              " (" + to_string(rc) + ")");
   }
   apply_timing(qos, lease_for(qos.liveliness()), options.deadline_s);
-  apply_depth(qos.history(), options.depth, topic_name(topic));
   if (keyed) {
     size_resource_limits(qos.history(), qos.resource_limits(), options.max_instances);
   }

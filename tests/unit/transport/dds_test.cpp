@@ -257,16 +257,6 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     const dds::DataReaderQos r2 =
         p.reader_qos<msg::AgentState>({.max_instances = 2, .deadline_s = 0.0});
     EXPECT_EQ(r2.deadline().period, eprosima::fastrtps::c_TimeInfinite);
-    // Newest only (a real-time agent's writer): depth 1, and the limits sized from it; the rest
-    // as the profile.
-    const dds::DataWriterQos w1 = p.writer_qos<msg::AgentState>({.max_instances = 1, .depth = 1});
-    EXPECT_EQ(w1.history().kind, dds::KEEP_LAST_HISTORY_QOS);
-    EXPECT_EQ(w1.history().depth, 1);
-    EXPECT_EQ(w1.resource_limits().max_samples, 1);
-    EXPECT_EQ(w1.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
-    EXPECT_EQ(w1.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
-    EXPECT_THROW((void)p.writer_qos<msg::AgentState>({.max_instances = 1, .depth = 0}),
-                 std::invalid_argument);
   }
   {
     // Frames: not keyed, so the profile's limits stand (no max_instances).

@@ -23,10 +23,6 @@ struct WriterOptions {
   std::optional<double> deadline_s{};
   // Data writer profile; empty: writer_profile(topic).
   std::string profile{};
-  // Keep-last depth per instance (≥ 1, else construction throws); unset: the profile's. Depth 1
-  // is "newest only": a reader that asks for a sample the writer no longer holds gets a GAP, not
-  // a repair, so the samples after it are not held back (real-time states: docs/network.md).
-  std::optional<std::int32_t> depth{};
 };
 
 struct ReaderOptions {
