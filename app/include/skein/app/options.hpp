@@ -26,7 +26,8 @@ const char* to_string(LinkLayer l);
 // "app", "dds" or "kernel"; else CLI::ValidationError naming `option`.
 LinkLayer link_layer_from(const std::string& option, const std::string& text);
 
-// --discovery simple|server[=IP:PORT] (transport/discovery.hpp, docs/network.md#discovery).
+// --discovery simple|server[=IP:PORT] (transport/discovery.hpp,
+// docs/distributed.md#discovery---discovery).
 struct Discovery {
   bool server = false;  // false: simple discovery (the default)
   std::string address;  // server: the server's "IP:PORT"; empty: `skein run` starts one itself

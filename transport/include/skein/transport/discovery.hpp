@@ -1,4 +1,4 @@
-// How Skein's participants find each other (docs/network.md#discovery).
+// How Skein's participants find each other (docs/distributed.md#discovery---discovery).
 //
 //   simple   Fast DDS's simple discovery: every participant announces itself by multicast
 //            (the default; nothing to run).
