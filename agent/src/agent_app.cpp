@@ -104,7 +104,7 @@ class AgentProcess {
           return inbox_.states_matched() >= writers_needed && inbox_.tracks_matched() >= 1 &&
                  state_w_.writer().matched() >= readers_needed;
         })) {
-      // One stable line per agent: the figure discovery is measured by (docs/network.md).
+      // One stable line per agent: the figure discovery is measured by (docs/distributed.md).
       std::fprintf(stderr, "%s: discovery complete after %.2f s (%s discovery): %s\n", who_.c_str(),
                    app::seconds_since(start), o_.common.discovery.server ? "server" : "simple",
                    progress().c_str());

@@ -237,12 +237,14 @@ std::string bridge_name(int domain) { return "skd" + std::to_string(domain) + "b
 
 NetHosts::NetHosts(int domain, const std::vector<std::string>& hosts, const KernelLink& every,
                    const std::vector<KernelLink>& links)
-    : domain_(domain), hosts_(hosts), every_(every), links_(links) {
+    : domain_(domain),
+      hosts_(hosts),
+      links_(links.empty() ? std::vector<KernelLink>(hosts.size(), every) : links) {
   if (!links.empty() && links.size() != hosts.size()) {
     throw NetError("NetHosts: " + std::to_string(links.size()) + " links for " +
                    std::to_string(hosts.size()) + " hosts");
   }
-  for (const KernelLink& link : links.empty() ? std::vector<KernelLink>{every} : links) {
+  for (const KernelLink& link : links_) {
     if (!(link.rate_kbit >= 0.0) || !(link.burst_kb >= 0.0) || !(link.loss >= 0.0) ||
         !(link.loss < 1.0)) {
       throw NetError("--host-rate-kbit, --host-burst-kb must be >= 0 and --host-loss in [0, 1)");
@@ -310,7 +312,7 @@ NetHosts::NetHosts(int domain, const std::vector<std::string>& hosts, const Kern
     run_ip({"-batch", "-"}, root);
     for (std::size_t i = 0; i < hosts.size(); ++i) {
       const std::string& h = hosts[i];
-      const KernelLink& link = links.empty() ? every : links[i];
+      const KernelLink& link = links_[i];
       run_ip({"-n", netns_name(domain, h), "-batch", "-"},
              "addr add " + address(h) + "/23 dev eth0\nlink set eth0 up\nlink set lo up\n" +
                  "route add default dev eth0\n");
@@ -368,7 +370,7 @@ void NetHosts::remove_all() noexcept {
 std::vector<HostCounters> NetHosts::counters() const {
   std::vector<HostCounters> out;
   for (std::size_t i = 0; i < hosts_.size(); ++i) {
-    const KernelLink& link = links_.empty() ? every_ : links_[i];
+    const KernelLink& link = links_[i];
     if (!link.any()) {
       continue;
     }

@@ -42,8 +42,6 @@ using Clock = std::chrono::steady_clock;
 // How long a user's Discovery Server (--discovery server=ADDR) has to answer the launcher's probe.
 constexpr std::chrono::milliseconds kServerProbeTimeout{5000};
 
-// Prints every process's CPU time and peak RSS and, when the run folder exists, writes them to
-// its processes.json (atomically: a temporary file renamed into place).
 // The kernel's counters of every impaired host (--host-rate-kbit, --host-loss, --link-layer
 // kernel), printed and added to the run folder as network.json, before the hosts go. The
 // delivery ratio is over the agents' hosts: datagrams that passed the loss rule / those that
@@ -105,6 +103,8 @@ void report_kernel_counters(const NetHosts& net, const std::string& out) {
   add_json_to_run_folder(out, "network.json", j);
 }
 
+// Prints every process's CPU time and peak RSS and, when the run folder exists, writes them to
+// its processes.json (atomically: a temporary file renamed into place).
 void report_resources(const ProcessGroup& pg, const std::string& out) {
   nlohmann::json procs = nlohmann::json::array();
   int width = 12;
@@ -192,6 +192,9 @@ int run_swarm(const RunOptions& opts) {
   }
   // --discovery server: the launcher's own server (plain `server`), or the user's (server=ADDR).
   const bool own_server = o.common.discovery.server && o.common.discovery.address.empty();
+  // The launcher's own participants (the fault injector's, the discovery server) with --hosts
+  // live on a host of their own.
+  const bool launcher_host = !ls.s.faults.plan.empty() || own_server;
   if (o.common.discovery.server && !own_server && !o.hosts.empty()) {
     std::fprintf(stderr,
                  "error: --discovery server=%s with --hosts: the hosts' bridge reaches nothing "
@@ -238,8 +241,8 @@ int run_swarm(const RunOptions& opts) {
         hosts.push_back(h);
       }
     }
-    if (!ls.s.faults.plan.empty() || own_server) {
-      hosts.emplace_back("launcher");  // the fault injector's participant, the discovery server
+    if (launcher_host) {
+      hosts.emplace_back("launcher");
     }
     // --link-layer kernel: the link's loss on each agent's host (the link model, like the
     // application's, impairs what agents receive); --host-* on every host.
@@ -336,7 +339,7 @@ int run_swarm(const RunOptions& opts) {
         return net->netns_path(host_of(name, *layout));
       });
     }
-    if (net && (!ls.s.faults.plan.empty() || own_server)) {
+    if (net && launcher_host) {
       net->enter("launcher");  // its participants talk to the swarm from a host of its own
     }
     // After pg: its threads inherit the blocked SIGINT/SIGTERM, so Ctrl-C reaches pg.

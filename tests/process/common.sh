@@ -180,3 +180,16 @@ check_kill_outcome() {
   done
   echo "ok   every survivor reached the goal"
 }
+
+# hosts_left DOMAIN: what of `skein run --hosts` on DOMAIN is there, one name a line (its
+# namespaces skein-dD-*, its bridge and veths skdD*); nothing when none is.
+hosts_left() {
+  { ip netns list 2> /dev/null | awk '{ print $1 }' | grep -E "^skein-d$1-"
+    ls /sys/class/net | grep -E "^skd$1(br|h[0-9]+)$"; } || true
+}
+# check_no_hosts_left DOMAIN WHEN: the test fails, saying when, unless hosts_left is empty.
+check_no_hosts_left() {
+  local left
+  left=$(hosts_left "$1")
+  [ -z "$left" ] || fail "$2: left behind: $(echo $left)"
+}

@@ -50,16 +50,27 @@ equals_sim() {  # equals_sim RUN_FOLDER WHAT
   echo "ok: $2 equals skein sim"
 }
 
+# fly_through_launchers_server NAME WHERE WHAT ARGS...: lockstep `skein run` into $work/NAME
+# with the launcher's own Discovery Server (and ARGS): it exits 0, says it ran the server at
+# WHERE (an ERE), served all 7 processes, and the run equals skein sim; nothing of the domain
+# is left running.
+fly_through_launchers_server() {
+  local name=$1 where=$2 what=$3 n
+  shift 3
+  run_skein_with_retry "$work/$name.log" "$scenario" --out "$work/$name" --no-plots \
+    --domain "$domain" --discovery server --stall-timeout 10 --set time.duration_s=30 "$@"
+  [ $rc -eq 0 ] || fail "$what: skein run --discovery server exited $rc"
+  grep -Eq "Discovery Server at $where" "$work/$name.log" ||
+    fail "$what: the launcher did not say it ran the server at $where"
+  n=$(served "$work/$name.log")
+  [ -n "$n" ] && [ "$n" -ge 7 ] || fail "$what: the server served ${n:-no} participants, not 7"
+  equals_sim "$work/$name" "$what"
+  check_no_processes "$domain"
+}
+
 # 1. The launcher's server, on loopback.
-run_skein_with_retry "$work/run1.log" "$scenario" --out "$work/run1" --no-plots --loopback \
-  --domain "$domain" --discovery server --stall-timeout 10 --set time.duration_s=30
-[ $rc -eq 0 ] || fail "skein run --discovery server exited $rc"
-grep -q "discovery through the Discovery Server at 127.0.0.1:$port (the launcher's)" \
-  "$work/run1.log" || fail "the launcher did not say it ran the server at 127.0.0.1:$port"
-n=$(served "$work/run1.log")
-[ -n "$n" ] && [ "$n" -ge 7 ] || fail "the server served ${n:-no} participants, not the 7 processes"
-equals_sim "$work/run1" "lockstep through the launcher's Discovery Server"
-check_no_processes "$domain"
+fly_through_launchers_server run1 "127\.0\.0\.1:$port \(the launcher's\)" \
+  "lockstep through the launcher's Discovery Server" --loopback
 port_free "$port" || fail "the server's port $port is still bound after the run"
 
 # 2. Two agents, clients of a server that is not there: each finds only itself. (With simple
@@ -166,19 +177,10 @@ fi
 if [ -n "$skip_hosts" ]; then
   echo "SKIP part 5 (--hosts per-process): $skip_hosts"
 else
-  run_skein_with_retry "$work/run5.log" "$scenario" --out "$work/run5" --no-plots \
-    --hosts per-process --domain "$domain" --discovery server --stall-timeout 10 \
-    --set time.duration_s=30
-  [ $rc -eq 0 ] || fail "skein run --hosts per-process --discovery server exited $rc"
-  grep -Eq "Discovery Server at 10\.77\.$((2 * domain))\.[0-9]+:$port \(the launcher's, on host launcher\)" \
-    "$work/run5.log" || fail "the launcher did not put the server on its host in 10.77.$((2 * domain)).0/23"
-  n=$(served "$work/run5.log")
-  [ -n "$n" ] && [ "$n" -ge 7 ] || fail "--hosts: the server served ${n:-no} participants, not 7"
-  equals_sim "$work/run5" "lockstep across 8 namespaces through the Discovery Server"
-  check_no_processes "$domain"
-  left=$({ ip netns list | awk '{ print $1 }' | grep -E "^skein-d$domain-"
-    ls /sys/class/net | grep -E "^skd${domain}(br|h[0-9]+)$"; } || true)
-  [ -z "$left" ] || fail "--hosts: left behind: $(echo $left)"
+  fly_through_launchers_server run5 \
+    "10\.77\.$((2 * domain))\.[0-9]+:$port \(the launcher's, on host launcher\)" \
+    "lockstep across 8 namespaces through the Discovery Server" --hosts per-process
+  check_no_hosts_left "$domain" "--hosts"
 fi
 
 new=$(shm_left "$shm_before" | grep -E '^(fastrtps|fastdds|sem\.fastrtps)_')

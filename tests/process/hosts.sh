@@ -39,16 +39,6 @@ command -v iptables > /dev/null || { probe_cleanup; echo "SKIP: no iptables (Deb
 try ip netns exec "$probe" iptables -w -A INPUT -m statistic --mode random --probability 0.5 -j DROP
 probe_cleanup
 
-# leftovers: what of domain $domain's network is there (empty: nothing).
-leftovers() {
-  { ip netns list 2> /dev/null | awk '{ print $1 }' | grep -E "^skein-d$domain-"
-    ls /sys/class/net | grep -E "^skd${domain}(br|h[0-9]+)$"; } || true
-}
-check_nothing_left() {
-  local left
-  left=$(leftovers)
-  [ -z "$left" ] || fail "$1: left behind: $(echo $left)"
-}
 # wait_for_tick LOG K: until the supervisor's status in LOG passes tick K (bounded: 120 s).
 wait_for_tick() {
   local k=""
@@ -72,7 +62,7 @@ start_run() {
   pid=$!
 }
 
-check_nothing_left "before the test"
+check_no_hosts_left "$domain" "before the test"
 
 # 1. Per process, lockstep: bit for bit the simulator's flight.
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --set time.duration_s=30 > "$work/sim.log" ||
@@ -97,7 +87,7 @@ echo "network namespaces seen while flying: $namespaces (7 hosts and the launche
 cmp -s "$work/sim/events.csv" "$work/run/events.csv" ||
   { diff "$work/sim/events.csv" "$work/run/events.csv" | head; fail "events.csv differs"; }
 check_no_processes "$domain"
-check_nothing_left "after the per-process run"
+check_no_hosts_left "$domain" "after the per-process run"
 
 # 1b. The link model in the hosts' kernels (--link-layer kernel): 5 % of what each agent's host
 #     receives is dropped by iptables; reliable QoS repairs it, so lockstep still equals skein
@@ -108,7 +98,7 @@ rc=$?
 cat "$work/refused.log"
 [ $rc -eq 2 ] || fail "a delay at the kernel layer was not refused (exit $rc, expected 2)"
 grep -q "delay_s/jitter_s" "$work/refused.log" || fail "the refusal does not name the delay"
-check_nothing_left "after the refused run"
+check_no_hosts_left "$domain" "after the refused run"
 "$skein" sim "$scenario" --out "$work/sim3" --no-plots --set time.duration_s=3 > "$work/sim3.log" ||
   fail "skein sim (3 s) failed"
 "$skein" run "$scenario" --hosts per-process --link-layer kernel --link loss=0.05,seed=3 \
@@ -139,7 +129,7 @@ print("ok   network.json: the agents' hosts kept %.3f of %d datagrams" %
       (d, sum(h["received"] for h in hosts.values())))
 EOF
 check_no_processes "$domain"
-check_nothing_left "after the kernel-layer run"
+check_no_hosts_left "$domain" "after the kernel-layer run"
 
 # 2. Per role, interrupted.
 start_run "$work/int" "$work/int.log" --hosts per-role
@@ -152,7 +142,7 @@ rc=$?
 pid=""
 [ $rc -eq 130 ] || fail "skein run --hosts exited $rc after SIGINT, expected 130"
 check_no_processes "$domain"
-check_nothing_left "after Ctrl-C"
+check_no_hosts_left "$domain" "after Ctrl-C"
 
 # 3. The launcher killed: its network stays (its children die with it), is refused, and cleaned.
 start_run "$work/kill" "$work/kill.log" --hosts per-role
@@ -165,7 +155,7 @@ for _ in $(seq 1 100); do
   sleep 0.1
 done
 check_no_processes "$domain"
-[ -n "$(leftovers)" ] || fail "a killed launcher left nothing: the next check would prove nothing"
+[ -n "$(hosts_left "$domain")" ] || fail "a killed launcher left nothing: the next check would prove nothing"
 "$skein" run "$scenario" --hosts per-role --out "$work/again" --no-plots --domain "$domain" \
   > "$work/again.log" 2>&1
 rc=$?
@@ -177,7 +167,7 @@ grep -q "skein net clean --domain $domain" "$work/again.log" ||
 "$skein" net clean --domain "$domain" | tee "$work/clean.log"
 grep -q "removed namespace skein-d$domain-agents" "$work/clean.log" ||
   fail "skein net clean did not remove the agents' namespace"
-check_nothing_left "after skein net clean"
+check_no_hosts_left "$domain" "after skein net clean"
 "$skein" net clean --domain "$domain" | grep -q "nothing of Skein's network to remove" ||
   fail "a second skein net clean found something"
 echo "hosts: lockstep across 7 namespaces equals skein sim; Ctrl-C and skein net clean leave nothing"

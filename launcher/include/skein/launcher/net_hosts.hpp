@@ -85,8 +85,7 @@ class NetHosts {
   void remove_all() noexcept;
   int domain_;
   std::vector<std::string> hosts_;
-  KernelLink every_;               // the impairment of every host, or
-  std::vector<KernelLink> links_;  // one per host
+  std::vector<KernelLink> links_;  // the impairment of each host (hosts_[i]: links_[i])
   bool made_owner_ = false;        // the owner file is ours: so is every name of domain D
   int home_ns_fd_ = -1;            // the namespace enter() left
 };
