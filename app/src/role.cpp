@@ -66,6 +66,19 @@ std::string participant_profile(const CommonOptions& o) {
                  : (o.shm ? transport::kParticipantShmProfile : transport::kParticipantProfile));
 }
 
+std::optional<int> swarm_participant_id(const std::string& role, std::uint32_t id) {
+  if (role == "supervisor") {
+    return 0;
+  }
+  if (role == "radar") {
+    return 1;
+  }
+  if (role == "agent") {
+    return 1 + static_cast<int>(id);
+  }
+  return std::nullopt;
+}
+
 namespace {
 
 transport::ParticipantOptions participant_options(const CommonOptions& o, const std::string& role,
@@ -75,6 +88,7 @@ transport::ParticipantOptions participant_options(const CommonOptions& o, const 
   po.profile = participant_profile(o);
   po.role = role;
   po.id = id;
+  po.participant_id = swarm_participant_id(role, id);
   if (o.discovery.server) {
     if (o.discovery.address.empty()) {
       throw std::invalid_argument(

@@ -106,7 +106,13 @@
              multicast datagram out of each (every reader receives it twice), and between hosts
              multicast may not be routed at all while unicast is. One group for every topic:
              with a second group on the same port (one per hot topic) no radar frame arrived and
-             the run stalled. -->
+             the run stalled.
+             And a unicast locator (port 0: 7411 + 250 × domain + 2 × participant id): the code
+             gives every reader the group as its only locator, so that each writer still sends
+             one datagram to all its readers while a reader's ACKNACK goes to the writer alone.
+             With the group as the writers' only locator, every participant received every
+             reader's ACKNACK to every writer: 76 % of all UDP receptions with 16 agents at
+             20 Hz (64,000/s, now 15,600/s), a count that grows as N³ (participant.cpp). -->
         <defaultMulticastLocatorList>
           <locator>
             <udpv4>
@@ -115,6 +121,14 @@
             </udpv4>
           </locator>
         </defaultMulticastLocatorList>
+        <defaultUnicastLocatorList>
+          <locator>
+            <udpv4>
+              <address>127.0.0.1</address>
+              <port>0</port>
+            </udpv4>
+          </locator>
+        </defaultUnicastLocatorList>
         <builtin>
           <discovery_config>
             <clientAnnouncementPeriod>

@@ -1,5 +1,6 @@
 #include "skein/transport/participant.hpp"
 
+#include <map>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,7 @@
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
+#include <fastdds/rtps/common/PortParameters.h>
 
 #include "skein/transport/topic_traits.hpp"
 
@@ -23,6 +25,29 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 std::string participant_name(const std::string& role, std::uint32_t id) {
   return "skein/" + role + "/" + std::to_string(id);
+}
+
+PortPlan port_plan(int domain, int participant_id) {
+  if (participant_id < 0 || participant_id > kMaxParticipantId) {
+    throw std::invalid_argument("participant id must be in 0.." +
+                                std::to_string(kMaxParticipantId) + ", got " +
+                                std::to_string(participant_id));
+  }
+  const eprosima::fastrtps::rtps::PortParameters p;  // the RTPS defaults the profiles keep
+  const int base = p.portBase + p.domainIDGain * domain;
+  PortPlan plan;
+  plan.discovery_multicast = base + p.offsetd0;
+  plan.user_multicast = base + p.offsetd2;
+  plan.discovery_unicast = base + p.offsetd1 + p.participantIDGain * participant_id;
+  plan.user_unicast = base + p.offsetd3 + p.participantIDGain * participant_id;
+  if (plan.user_unicast >= kFirstEphemeralPort) {
+    throw std::invalid_argument(
+        "participant id " + std::to_string(participant_id) + " on domain " +
+        std::to_string(domain) + " would listen on UDP port " + std::to_string(plan.user_unicast) +
+        ", among the kernel's ephemeral ports (from " + std::to_string(kFirstEphemeralPort) +
+        "): use a lower domain id or fewer processes");
+  }
+  return plan;
 }
 
 namespace detail {
@@ -70,6 +95,36 @@ void check_instances(TopicId topic, bool keyed, std::size_t max_instances) {
   }
 }
 
+// The explicit participant ids in use in this process, per domain, with the participant's name.
+// Fast DDS 2.9 refuses a second participant with the same id, but the failed creation leaves the
+// factory so that deleting the first one crashes (seen: a segfault in delete_contained_entities).
+class ExplicitIds {
+ public:
+  static void claim(int domain, int id, const std::string& name) {
+    const std::lock_guard<std::mutex> lock(mutex());
+    const auto [it, inserted] = in_use().try_emplace({domain, id}, name);
+    if (!inserted) {
+      throw std::runtime_error("cannot create participant " + name + ": participant id " +
+                               std::to_string(id) + " on domain " + std::to_string(domain) +
+                               " is already " + it->second + "'s in this process");
+    }
+  }
+  static void release(int domain, int id) {
+    const std::lock_guard<std::mutex> lock(mutex());
+    in_use().erase({domain, id});
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static std::map<std::pair<int, int>, std::string>& in_use() {
+    static std::map<std::pair<int, int>, std::string> m;
+    return m;
+  }
+};
+
 }  // namespace
 
 ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::move(options)) {
@@ -97,6 +152,28 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
                              profiles_.file + " (" + to_string(rc) + ")");
   }
   pqos.name(name_);
+  if (options_.participant_id) {
+    (void)port_plan(options_.domain_id, *options_.participant_id);  // throws when out of range
+    pqos.wire_protocol().participant_id = *options_.participant_id;
+  }
+  // A profile that sends user data to a multicast group gives each reader that group as its
+  // only locator, and each writer the participant's unicast locator as well. So a writer sends
+  // one datagram to all its readers, while a reader's acknowledgements go to the writer alone:
+  // with the group as the writer's only locator too, every participant received every reader's
+  // ACKNACK to every writer (80 % of all receptions with 16 agents, growing as N³). Readers
+  // cannot keep a unicast locator beside the group: a Fast DDS 2.9 writer sends its first
+  // heartbeat to a new reader's unicast locator without opening a channel to it first, and
+  // Debian's build (with the statistics module and assertions) aborts there
+  // (OutputTrafficManager.hpp:87, `it != collection_.end()`).
+  for (eprosima::fastrtps::rtps::Locator_t loc :
+       pqos.wire_protocol().default_multicast_locator_list) {
+    if (loc.port == 0) {
+      const eprosima::fastrtps::rtps::PortParameters& p = pqos.wire_protocol().port;
+      loc.port =
+          static_cast<std::uint32_t>(p.portBase + p.domainIDGain * options_.domain_id + p.offsetd2);
+    }
+    reader_multicast_.push_back(loc);
+  }
   if (options_.discovery_server) {
     detail::make_client(pqos, *options_.discovery_server);  // Fast DDS then ignores the variable
   } else if (pqos.wire_protocol().builtin.discovery_config.discoveryProtocol ==
@@ -115,9 +192,15 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
                                   "' has no user transport for the DDS-level link to wrap");
     }
   }
+  if (options_.participant_id) {
+    ExplicitIds::claim(options_.domain_id, *options_.participant_id, name_);
+  }
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options_.domain_id), pqos,
                                              nullptr, dds::StatusMask::none());
   if (participant_ == nullptr) {
+    if (options_.participant_id) {
+      ExplicitIds::release(options_.domain_id, *options_.participant_id);
+    }
     throw std::runtime_error("cannot create participant " + name_ + " on domain " +
                              std::to_string(options_.domain_id) + " with profile '" +
                              options_.profile + "'");
@@ -200,6 +283,9 @@ void ParticipantCore::destroy() noexcept {
     report(options_.on_error, name_ + ": delete_participant failed: " + to_string(rc));
   }
   participant_ = nullptr;
+  if (options_.participant_id) {
+    ExplicitIds::release(options_.domain_id, *options_.participant_id);
+  }
   publisher_ = nullptr;
   subscriber_ = nullptr;
   topics_.fill(nullptr);
@@ -263,6 +349,10 @@ dds::DataReaderQos ParticipantCore::reader_qos(TopicId topic, bool keyed,
   apply_timing(qos, lease_for(qos.liveliness()), options.deadline_s);
   if (keyed) {
     size_resource_limits(qos.history(), qos.resource_limits(), options.max_instances);
+  }
+  if (!reader_multicast_.empty() && qos.endpoint().unicast_locator_list.empty() &&
+      qos.endpoint().multicast_locator_list.empty()) {
+    qos.endpoint().multicast_locator_list = reader_multicast_;  // see the constructor
   }
   return qos;
 }

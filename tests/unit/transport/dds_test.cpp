@@ -753,5 +753,94 @@ TEST(DdsMulticastTest, GivenLoopbackParticipantsWhenAWriterHasTwoReadersThenBoth
   }
 }
 
+// The same profile's acknowledgement path: every reader listens on the group alone (a writer
+// sends each sample once), while a writer also has the participant's unicast locator, so that
+// a reader's ACKNACK goes to that writer only instead of to every participant on the group.
+TEST(DdsMulticastTest, GivenTheLoopbackProfileThenReadersUseTheGroupAndWritersAlsoUnicast) {
+  ParticipantOptions o = test::loopback("test", 1, "acknack");
+  o.profile = std::string(kLoopbackProfile);
+  Participant p(o);
+  auto text = [](const eprosima::fastdds::rtps::LocatorList& list) {
+    std::vector<std::string> out;
+    for (const eprosima::fastrtps::rtps::Locator_t& l : list) {
+      out.push_back(eprosima::fastrtps::rtps::IPLocator::toIPv4string(l) + ":" +
+                    std::to_string(l.port));
+    }
+    return out;
+  };
+  EXPECT_EQ(text(p.participant_qos().wire_protocol().default_unicast_locator_list),
+            std::vector<std::string>{"127.0.0.1:0"});
+  const std::string group = "239.255.0.1:" + std::to_string(7401 + 250 * test::test_domain());
+  for (const auto& r : {p.reader_qos<msg::AgentState>({.max_instances = 4}).endpoint(),
+                        p.reader_qos<msg::RadarTrack>().endpoint(),
+                        p.reader_qos<msg::GroupDecision>({.max_instances = 4}).endpoint(),
+                        p.reader_qos<msg::Event>().endpoint()}) {
+    EXPECT_EQ(text(r.multicast_locator_list), std::vector<std::string>{group});
+    EXPECT_TRUE(r.unicast_locator_list.empty());
+  }
+  const auto w = p.writer_qos<msg::AgentState>({.max_instances = 1}).endpoint();
+  EXPECT_TRUE(w.unicast_locator_list.empty());  // the participant's: unicast and the group
+  EXPECT_TRUE(w.multicast_locator_list.empty());
+  // The network profile has no group: its readers keep the participant's unicast locators.
+  ParticipantOptions net = test::loopback("test", 2, "acknack");
+  net.profile = std::string(kParticipantProfile);
+  Participant pn(net);
+  EXPECT_TRUE(pn.reader_qos<msg::AgentState>({.max_instances = 4})
+                  .endpoint()
+                  .multicast_locator_list.empty());
+}
+
+TEST(PortPlan, GivenADomainAndAParticipantIdThenThePortsAreTheRtpsOnes) {
+  const PortPlan p = port_plan(3, 7);
+  EXPECT_EQ(p.discovery_multicast, 7400 + 750);
+  EXPECT_EQ(p.user_multicast, 7401 + 750);
+  EXPECT_EQ(p.discovery_unicast, 7410 + 750 + 14);
+  EXPECT_EQ(p.user_unicast, 7411 + 750 + 14);
+  EXPECT_NO_THROW(port_plan(60, 258));  // 256 agents, radar, supervisor on a test domain
+  try {
+    (void)port_plan(101, 60);
+    ADD_FAILURE() << "no error for a port among the ephemeral ones";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("UDP port 32781"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)port_plan(0, -1), std::invalid_argument);
+  EXPECT_THROW((void)port_plan(0, kMaxParticipantId + 1), std::invalid_argument);
+}
+
+// An explicit participant id fixes the ports: the participant listens on its plan's unicast
+// ports, and a second participant with that id in the same process is refused by name.
+TEST(PortPlan, GivenAnExplicitParticipantIdThenItListensOnItsPlannedPorts) {
+  ParticipantOptions o = test::loopback("test", 1, "portplan");
+  o.profile = std::string(kLoopbackProfile);
+  o.participant_id = 37;
+  Participant p(o);
+  EXPECT_EQ(p.participant_qos().wire_protocol().participant_id, 37);
+  const PortPlan plan = port_plan(test::test_domain(), 37);
+  std::set<int> ports;
+  std::ifstream udp("/proc/self/net/udp");
+  std::string line;
+  std::getline(udp, line);  // header
+  while (std::getline(udp, line)) {
+    std::istringstream in(line);
+    std::string sl, addr;
+    in >> sl >> addr;
+    ports.insert(std::stoi(addr.substr(addr.find(':') + 1), nullptr, 16));
+  }
+  EXPECT_EQ(ports.count(plan.discovery_unicast), 1U) << plan.discovery_unicast;
+  EXPECT_EQ(ports.count(plan.user_unicast), 1U) << plan.user_unicast;
+  ParticipantOptions again = o;
+  again.id = 2;
+  try {
+    Participant twice(again);
+    ADD_FAILURE() << "a second participant with id 37 in one process was created";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("participant id 37 on domain " +
+                                         std::to_string(test::test_domain()) +
+                                         " is already skein/test/1's"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace skein::transport

@@ -43,8 +43,13 @@ LoadedScenario load(const CommonOptions& o);
 
 // The participant profile the options ask for (--loopback, --shm).
 std::string participant_profile(const CommonOptions& o);
-// The participant of a role: the profile the options ask for, with the scenario's lease on
-// every endpoint with liveliness (without a scenario: the profiles' lease).
+// The swarm's port plan (docs/distributed.md#port-plan): the RTPS participant id of a role's
+// process, supervisor 0, radar 1, agent k 1 + k, so that no process of a swarm walks the ports
+// (Fast DDS gives up after 100 tries: the 101st process of a host). Other roles (the launcher,
+// skein inject, skein rtt): nullopt, Fast DDS's automatic id.
+std::optional<int> swarm_participant_id(const std::string& role, std::uint32_t id);
+// The participant of a role: its swarm_participant_id, the profile the options ask for, with the
+// scenario's lease on every endpoint with liveliness (without a scenario: the profiles' lease).
 transport::Participant make_participant(const CommonOptions& o, const LoadedScenario& ls,
                                         const std::string& role, std::uint32_t id);
 transport::Participant make_participant(const CommonOptions& o, const std::string& role,

@@ -21,6 +21,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/rtps/common/LocatorList.hpp>
 
 #include "skein/transport/datagram_shim.hpp"
 #include "skein/transport/dds_util.hpp"
@@ -54,7 +55,26 @@ struct ParticipantOptions {
   // Discovery (discovery.hpp): unset, the profile's (simple discovery; refused while
   // ROS_DISCOVERY_SERVER is set); set, a Discovery Server CLIENT of the server at this address.
   std::optional<ServerAddress> discovery_server{};
+  // The RTPS participant id, which fixes the participant's unicast ports (port_plan below).
+  // Unset: Fast DDS's automatic id, which starts at 0 in every process and walks the ports up
+  // to 100 times: the 101st process of a host is refused (docs/distributed.md#port-plan).
+  std::optional<int> participant_id{};
 };
+
+// The ports of participant `participant_id` on `domain` (RTPS defaults: PB 7400, DG 250, PG 2):
+// discovery multicast 7400 + 250·domain, user multicast + 1, the participant's discovery unicast
+// 7410 + 250·domain + 2·id and user unicast one above. Ids from 120 up take ports of the next
+// domain's range. Throws std::invalid_argument, naming the port, when the user unicast port
+// reaches kFirstEphemeralPort (Linux's ephemeral ports: a port the kernel lends out may be taken).
+inline constexpr int kFirstEphemeralPort = 32768;
+inline constexpr int kMaxParticipantId = 1000;
+struct PortPlan {
+  int discovery_multicast = 0;
+  int user_multicast = 0;
+  int discovery_unicast = 0;
+  int user_unicast = 0;
+};
+PortPlan port_plan(int domain, int participant_id);
 
 namespace detail {
 
@@ -129,6 +149,9 @@ class ParticipantCore {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::array<eprosima::fastdds::dds::Topic*, kTopicCount> topics_{};
   std::array<std::string, kTopicCount> topic_names_;
+  // With a profile whose user traffic goes to a multicast group (kLoopbackProfile): that group,
+  // port filled in, for every reader; empty otherwise (see reader_qos in participant.cpp).
+  eprosima::fastdds::rtps::LocatorList reader_multicast_;
 };
 
 }  // namespace detail
