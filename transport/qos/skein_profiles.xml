@@ -28,6 +28,12 @@
   1.1-1.2 s instead of 2.2-3.6 s (docs/distributed.md#discovery---discovery). Simple discovery
   does not use it.
 
+  UDP sockets ask for a 4 MiB receive buffer (the kernel caps it at net.core.rmem_max; Fast DDS
+  takes the system default otherwise, 208 KiB on Debian): a lockstep tick delivers every
+  agent's state to every participant at once, and the default buffer overflowed. 32 agents in
+  lockstep on loopback: 22,427 datagrams dropped (/proc/net/snmp RcvbufErrors) and 15 ticks/s;
+  with 4 MiB none and 34 ticks/s, discovery 3.6 s -> 1.9 s.
+
   Endpoint profiles: skein_<topic>_writer / skein_<topic>_reader, one pair per topic.
   The code raises resource_limits (max_instances, max_samples) from the swarm size after loading
   these: a keyed endpoint keeps only 10 instances by default and silently drops the 11th agent.
@@ -54,10 +60,12 @@
       <transport_descriptor>
         <transport_id>skein_udp</transport_id>
         <type>UDPv4</type>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>skein_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>

@@ -211,6 +211,7 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
       if (auto udp =
               std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
         *udp_loopback_only = udp->interfaceWhiteList == std::vector<std::string>{"127.0.0.1"};
+        EXPECT_EQ(udp->receiveBufferSize, 4194304U);  // the XML says why
       }
     }
     return q.transport().user_transports.size();

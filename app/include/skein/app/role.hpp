@@ -81,7 +81,7 @@ std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s);
 inline constexpr std::size_t kUnknownInstanceHeadroom = 8;
 
 // GroupDecision instances a writer or reader keeps (group ids over a run, splits included).
-inline constexpr std::size_t kGroupInstances = 64;
+inline constexpr std::size_t kGroupInstances = 1024;  // 4 × the largest swarm
 
 // Logs a rejected sample on stderr: "<role>: rejected <topic> (<reason>, n so far): message".
 transport::RejectLog reject_logger(const std::string& who);
