@@ -20,7 +20,7 @@
 
 namespace skein::scenario::internal {
 
-inline constexpr int kMaxAgents = 64;
+inline constexpr int kMaxAgents = 256;  // the most agents of a scenario (the IDL bounds match)
 
 inline const std::vector<std::pair<std::string_view, std::string>>& shape_options() {
   static const std::vector<std::pair<std::string_view, std::string>> kOptions = {

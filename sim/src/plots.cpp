@@ -33,6 +33,9 @@ using guidance::AgentId;
 
 constexpr std::size_t kMaxPointsPerAgent = 2000;
 constexpr int kCirclePoints = 180;
+// Above this many agents the key names no UAV (one entry for them all): a key of hundreds of
+// entries would cover the plot.
+constexpr std::size_t kMaxKeyAgents = 16;
 
 // The full path of gnuplot on PATH, or empty.
 std::string find_gnuplot() {
@@ -150,6 +153,13 @@ std::string quoted(const std::string& s) {
     q += c;
   }
   return q + "'";
+}
+
+// The title of the series of the a-th of n agents (id): "UAV id", or with more than
+// kMaxKeyAgents one "n UAVs" entry on the first series and none on the others.
+std::string agent_title(std::size_t a, std::size_t n, AgentId id) {
+  if (n <= kMaxKeyAgents) return "title " + quoted("UAV " + std::to_string(id));
+  return a == 0 ? "title " + quoted(std::to_string(n) + " UAVs (one line each)") : "notitle";
 }
 
 // A gnuplot double-quoted string: backslash and quote escaped, line breaks as \n.
@@ -287,8 +297,8 @@ std::vector<std::string> trajectory_series(const PlotData& d, const std::string&
   std::vector<std::string> series;
   for (std::size_t b = 0; b < d.blocks.size(); ++b) {
     series.push_back("'trajectory.dat' index " + std::to_string(d.blocks[b].second) + " using " +
-                     columns + " with lines lw 1.5 lt " + std::to_string(b + 1) + " title " +
-                     quoted("UAV " + std::to_string(d.blocks[b].first)));
+                     columns + " with lines lw 1.5 lt " + std::to_string(b + 1) + " " +
+                     agent_title(b, d.blocks.size(), d.blocks[b].first));
   }
   return series;
 }
@@ -556,8 +566,8 @@ double write_distances(const fs::path& out, const RunRecord& rec, const std::vec
     dist = nearest_obstacle_table(rec, ids, rows, d_max);
     for (std::size_t a = 0; a < ids.size(); ++a) {
       series.push_back("'distance.dat' using 1:" + std::to_string(a + 2) +
-                       " with lines lw 1.5 lt " + std::to_string(a + 1) + " title " +
-                       quoted("UAV " + std::to_string(ids[a])));
+                       " with lines lw 1.5 lt " + std::to_string(a + 1) + " " +
+                       agent_title(a, ids.size(), ids[a]));
     }
   } else {
     dist = "# t_s min_inter_agent_m (no obstacles)\n";
