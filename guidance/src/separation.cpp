@@ -81,11 +81,16 @@ SeparationThreat separation_threat(const AgentSnapshot& self, std::span<const Ag
   }
   const double r_g = guidance_radius(ap, sp.radius);
   std::optional<Eigen::Vector3d> v_own;  // computed for the first candidate only
+  // Group members are sorted by id (Group::members): a binary search, not a scan, per other
+  // agent (a scan made this cubic in the swarm size); a scan for an unsorted list all the same.
+  const bool sorted = std::is_sorted(own_group.begin(), own_group.end());
+  const auto in_own_group = [&](AgentId id) {
+    return sorted ? std::binary_search(own_group.begin(), own_group.end(), id)
+                  : std::find(own_group.begin(), own_group.end(), id) != own_group.end();
+  };
   for (const AgentSnapshot& other : agents) {
     // The cheap tests first: this runs for every agent and tick.
-    if (other.id == self.id || !other.alive ||
-        (!other.arrived &&
-         std::find(own_group.begin(), own_group.end(), other.id) != own_group.end()) ||
+    if (other.id == self.id || !other.alive || (!other.arrived && in_own_group(other.id)) ||
         !finite_snapshot(other)) {
       continue;
     }
