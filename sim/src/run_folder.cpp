@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -23,11 +24,14 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Doubles with 17 significant digits: parsing the text gives back the same bits.
+// Doubles with 17 significant digits: parsing the text gives back the same bits. The text of
+// printf's "%.17g" (to_chars with a precision is specified as that), several times faster: with
+// hundreds of agents, formatting states.csv took longer than the flight.
 void put_double(std::string& out, double v) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  out += buf;
+  const std::to_chars_result r =
+      std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  out.append(buf, r.ptr);
 }
 
 void put_uint(std::string& out, std::uint64_t v) { out += std::to_string(v); }
