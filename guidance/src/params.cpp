@@ -106,6 +106,21 @@ std::vector<std::string> validate(const SwarmSpec& spec) {
   require(e, spec.dt > 0.0, "dt", spec.dt, "> 0");
   require(e, std::isfinite(spec.formation_heading), "formation_heading", spec.formation_heading,
           "finite");
+  std::size_t next = 0;
+  for (std::size_t f = 0; f < spec.formations.size(); ++f) {
+    const FormationSpec& fs = spec.formations[f];
+    const std::string which = "formations[" + std::to_string(f) + "]: ";
+    if (fs.first != next || fs.count == 0) {
+      e.push_back(which + "must hold the next agents in order, at least one");
+    }
+    next = fs.first + fs.count;
+    if (!fs.goal_W.allFinite() || !std::isfinite(fs.heading)) {
+      e.push_back(which + "goal or heading not finite");
+    }
+  }
+  if (!spec.formations.empty() && next != spec.agents.size()) {
+    e.emplace_back("formations: must cover every agent once, in order");
+  }
   for (const std::string& m : validate(spec.params.avoidance)) {
     e.push_back("avoidance: " + m);
   }

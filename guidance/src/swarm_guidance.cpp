@@ -78,6 +78,22 @@ SwarmGuidance::SwarmGuidance(SwarmSpec spec) : spec_(std::move(spec)) {
   for (const AgentSpec& a : spec_.agents) {
     models_.emplace_back(a.limits, spec_.dt);
   }
+  formations_ = spec_.formations;
+  if (formations_.empty()) {
+    formations_.push_back(
+        FormationSpec{0, spec_.agents.size(), spec_.goal_W, spec_.formation_heading});
+  }
+  formation_index_.resize(spec_.agents.size(), 0);
+  for (std::size_t f = 0; f < formations_.size(); ++f) {
+    for (std::size_t i = 0; i < formations_[f].count; ++i) {
+      formation_index_[formations_[f].first + i] = f;
+    }
+  }
+}
+
+const FormationSpec& SwarmGuidance::formation_of(AgentId id) const {
+  const int i = index_of(id);
+  return formations_[i < 0 ? 0 : formation_index_[static_cast<std::size_t>(i)]];
 }
 
 int SwarmGuidance::index_of(AgentId id) const {
@@ -113,13 +129,16 @@ Eigen::Vector3d SwarmGuidance::slot_rel(AgentId id, AgentId leader) const {
          spec_.agents[static_cast<std::size_t>(l)].slot_B;
 }
 
+// The goal of a (new) group leader: its formation's goal plus its slot relative to the
+// formation's leader (GUIDANCE.md §7, "Goals after a split").
 Eigen::Vector3d SwarmGuidance::group_goal(AgentId leader) const {
-  const Eigen::Vector3d off = slot_rel(leader, spec_.agents.front().id);
-  return slot_position(spec_.goal_W, spec_.formation_heading, off);
+  const FormationSpec& f = formation_of(leader);
+  const Eigen::Vector3d off = slot_rel(leader, spec_.agents[f.first].id);
+  return slot_position(f.goal_W, f.heading, off);
 }
 
 Eigen::Vector3d SwarmGuidance::agent_goal(AgentId id, const Group& g) const {
-  return slot_position(g.goal_W, spec_.formation_heading, slot_rel(id, g.leader));
+  return slot_position(g.goal_W, formation_of(g.leader).heading, slot_rel(id, g.leader));
 }
 
 double SwarmGuidance::turn_limit(const Group& g, double v_leader, Side side) const {
@@ -177,19 +196,20 @@ AgentId SwarmGuidance::outermost(const Group& g, Side side) const {
 
 GroupTable SwarmGuidance::initial_groups() const {
   GroupTable t;
-  Group g;
-  g.id = 1;
-  g.leader = spec_.agents.front().id;
-  for (const AgentSpec& a : spec_.agents) {
-    g.members.push_back(a.id);
+  for (const FormationSpec& f : formations_) {
+    Group g;
+    g.id = t.next_id++;
+    g.leader = spec_.agents[f.first].id;
+    for (std::size_t i = f.first; i < f.first + f.count; ++i) {
+      g.members.push_back(spec_.agents[i].id);
+    }
+    g.mode = GroupMode::kCruise;
+    g.mode_since = kNever;
+    g.goal_W = group_goal(g.leader);
+    g.epoch = 1;
+    refresh_limits(g);
+    t.groups.push_back(g);
   }
-  g.mode = GroupMode::kCruise;
-  g.mode_since = kNever;
-  g.goal_W = group_goal(g.leader);
-  g.epoch = 1;
-  refresh_limits(g);
-  t.groups.push_back(g);
-  t.next_id = 2;
   return t;
 }
 

@@ -3,6 +3,7 @@
 // the scenario loader reports those with file and line.
 #pragma once
 
+#include <cstddef>
 #include <limits>
 #include <string>
 #include <vector>
@@ -107,11 +108,25 @@ struct AgentSpec {
   VehicleLimits limits;
 };
 
+// One formation of a swarm of several: the agents agents[first .. first + count) of the spec, led
+// by agents[first], whose slots are relative to that leader. Its leader flies to goal_W; every
+// member to goal_W plus its slot offset in the frame of heading.
+struct FormationSpec {
+  std::size_t first = 0;
+  std::size_t count = 0;
+  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  // goal of the formation's leader [m]
+  double heading = 0.0;  // heading of the slot frame used for goal offsets [rad]
+};
+
 // Everything the swarm guidance needs that does not change during a run.
 struct SwarmSpec {
   std::vector<AgentSpec> agents;  // sorted by id; agents[0] leads the initial formation
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  // goal G of the initial leader [m]
   double formation_heading = 0.0;  // heading of the slot frame used for goal offsets [rad]
+  // Several formations (each its own initial group, goal and heading), in agent order, covering
+  // every agent once; empty: one formation of every agent, led by agents[0], with goal_W and
+  // formation_heading above.
+  std::vector<FormationSpec> formations;
   GuidanceParams params;
   double dt = 0.01;  // guidance and integration step Δt [s]
 };

@@ -82,8 +82,14 @@ class SwarmGuidance {
   // Index of an agent id in spec().agents, or −1.
   int index_of(AgentId id) const;
 
-  // One group of every agent, led by agents[0], in CRUISE.
+  // One group per formation (ids 1..F in spec order; without spec().formations, one group of
+  // every agent), each led by its formation's first agent, in CRUISE.
   GroupTable initial_groups() const;
+
+  // The formations: spec().formations, or the one formation of every agent when it is empty.
+  const std::vector<FormationSpec>& formations() const { return formations_; }
+  // The formation an agent belongs to (the first one for an unknown id).
+  const FormationSpec& formation_of(AgentId id) const;
 
   // Replicated group update for tick k (events appended when non-null). Never throws.
   GroupTable update_groups(const GroupTable& prev, const StepInput& in,
@@ -123,7 +129,8 @@ class SwarmGuidance {
 
   OwnDgCommands own_dg_commands(AgentId id, const GroupTable& table, const StepInput& in) const;
 
-  // The goal of an agent: its group leader's goal plus the agent's slot relative to the leader.
+  // The goal of an agent: its group leader's goal plus the agent's slot relative to the leader,
+  // in the slot frame of the leader's formation.
   Eigen::Vector3d agent_goal(AgentId id, const Group& g) const;
 
  private:
@@ -162,6 +169,8 @@ class SwarmGuidance {
 
   SwarmSpec spec_;
   std::vector<VehicleModel> models_;
+  std::vector<FormationSpec> formations_;
+  std::vector<std::size_t> formation_index_;  // per agent index: its formation in formations_
 };
 
 }  // namespace skein::guidance
