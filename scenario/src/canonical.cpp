@@ -26,13 +26,19 @@ std::string to_yaml(const Scenario& s) {
     Writer w = top.section("vehicle");
     internal::visit_vehicle(w, s.vehicle);
   }
-  {
+  if (s.formations.empty()) {
     Writer w = top.section("formation");
     internal::visit_formation(w, s.formation);
+  } else {
+    Writer w = top.list("formations");
+    for (const ListedFormation& f : s.formations) {
+      w.begin_item();
+      internal::visit_listed_formation(w, f);
+    }
   }
   {
     Writer w = top.section("goal");
-    internal::visit_goal(w, s);
+    internal::visit_goal(w, s, s.formations.empty());
   }
   if (s.obstacles.empty()) {
     top.empty_list("obstacles");
@@ -78,7 +84,7 @@ std::string to_yaml(const Scenario& s) {
   }
   {
     Writer w = top.section("faults");
-    internal::visit_faults(w, s.faults, s.formation.count);
+    internal::visit_faults(w, s.faults, static_cast<int>(s.agents.size()));
   }
   if (s.network.enabled) {  // absent: the file (and its hash) as before the link model existed
     Writer w = top.section("network");

@@ -7,10 +7,12 @@
 #include <cerrno>
 #include <climits>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -162,6 +164,72 @@ void resolve_agents(const Context& ctx, Scenario& s, bool count_given,
   }
 }
 
+// Scenario::agents from the formations: list and the agents: entries: agents numbered 1..N
+// across the formations in list order, each formation's slots relative to its own leader.
+void resolve_listed_agents(const Context& ctx, Scenario& s, const std::vector<bool>& count_given,
+                           const std::vector<AgentEntry>& entries) {
+  int n = 0;
+  std::vector<std::size_t> formation_of;  // per agent index
+  for (std::size_t f = 0; f < s.formations.size(); ++f) {
+    const FormationConfig& c = s.formations[f].formation;
+    if (c.shape == "custom" && !count_given[f]) {
+      ctx.fail_at("formations[" + std::to_string(f) + "]",
+                  "count is required with shape custom in a formations: entry (its agents are "
+                  "the next count ids; agents: gives their slot_m)");
+    }
+    n += c.count;
+    formation_of.insert(formation_of.end(), static_cast<std::size_t>(c.count), f);
+  }
+  if (n > internal::kMaxAgents) {
+    ctx.fail_at("formations", "at most " + std::to_string(internal::kMaxAgents) +
+                                  " agents in all, got " + std::to_string(n) +
+                                  " (the sum of the formations' count)");
+  }
+  std::vector<const AgentEntry*> by_id(static_cast<std::size_t>(n), nullptr);
+  for (const AgentEntry& e : entries) {
+    const std::string id_key = e.path + ".id";
+    if (e.id < 1 || e.id > n) {
+      ctx.fail(id_key, e.id_mark,
+               "agent id " + std::to_string(e.id) + " is out of range: must be in 1.." +
+                   std::to_string(n) + " (the sum of the formations' count)");
+    }
+    const AgentEntry*& slot = by_id[static_cast<std::size_t>(e.id - 1)];
+    if (slot != nullptr) {
+      ctx.fail(id_key, e.id_mark,
+               "duplicate agent id " + std::to_string(e.id) + " (also in " + slot->path + ")");
+    }
+    slot = &e;
+  }
+  s.agents.clear();
+  std::size_t i = 0;
+  for (std::size_t f = 0; f < s.formations.size(); ++f) {
+    const FormationConfig& c = s.formations[f].formation;
+    const bool custom = c.shape == "custom";
+    std::vector<Eigen::Vector3d> slots(static_cast<std::size_t>(c.count), Eigen::Vector3d::Zero());
+    if (!custom) slots = guidance::v_formation_slots(c.count, c.half_angle, c.spacing);
+    for (std::size_t k = 0; k < slots.size(); ++k, ++i) {
+      guidance::AgentSpec a;
+      a.id = static_cast<guidance::AgentId>(i + 1);
+      a.slot_B = slots[k];
+      a.limits = s.vehicle;
+      const AgentEntry* e = by_id[i];
+      if (custom && (e == nullptr || !e->has_slot)) {
+        ctx.fail_at(e != nullptr ? e->path : "formations[" + std::to_string(f) + "]",
+                    "slot_m is required for agent " + std::to_string(i + 1) + ": formations[" +
+                        std::to_string(f) +
+                        "] has shape custom (give it an agents: entry with id and slot_m)");
+      }
+      if (e != nullptr) {
+        if (e->has_slot) a.slot_B = e->slot;
+        a.limits = e->limits;
+      }
+      s.agents.push_back(a);
+    }
+  }
+  s.formation = s.formations.front().formation;
+  s.goal_W = s.formations.front().goal_W;
+}
+
 std::string fixed1(double x) {
   std::array<char, 32> buf{};
   std::snprintf(buf.data(), buf.size(), "%.1f", x);
@@ -192,7 +260,16 @@ void add_warnings(const Scenario& s, std::vector<std::string>& warnings) {
   }
   if (s.agents.empty()) return;
   const double v = s.agents.front().limits.v_cruise;
-  const double omega = available_turn_rate(s.agents);
+  const std::vector<ResolvedFormation> formations = formations_of(s);
+  double omega = available_turn_rate(s.agents);
+  if (formations.size() > 1) {  // the most constrained formation
+    omega = std::numeric_limits<double>::infinity();
+    for (const ResolvedFormation& f : formations) {
+      const auto first = s.agents.begin() + static_cast<std::ptrdiff_t>(f.first);
+      omega = std::min(omega, available_turn_rate(std::vector<guidance::AgentSpec>(
+                                  first, first + static_cast<std::ptrdiff_t>(f.count))));
+    }
+  }
   const guidance::AvoidanceParams& avoidance = s.guidance.avoidance;
   const bool can_split = s.agents.size() > 1 && avoidance.split_enabled;
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
@@ -225,9 +302,21 @@ void add_warnings(const Scenario& s, std::vector<std::string>& warnings) {
                        ".." + format_number(a.limits.v_max) +
                        " m/s): it cannot hold its slot even in straight flight");
   }
+  // Within a formation the slots; between formations the initial positions.
+  std::vector<std::size_t> formation_index(s.agents.size(), 0);
+  for (std::size_t f = 0; f < formations.size(); ++f) {
+    for (std::size_t i = formations[f].first;
+         i < formations[f].first + formations[f].count && i < s.agents.size(); ++i) {
+      formation_index[i] = f;
+    }
+  }
+  const std::vector<guidance::AgentSnapshot> start =
+      formations.size() > 1 ? initial_snapshot(s) : std::vector<guidance::AgentSnapshot>{};
   for (std::size_t i = 0; i < s.agents.size(); ++i) {
     for (std::size_t j = i + 1; j < s.agents.size(); ++j) {
-      const double d = (s.agents[i].slot_B - s.agents[j].slot_B).norm();
+      const double d = formation_index[i] == formation_index[j]
+                           ? (s.agents[i].slot_B - s.agents[j].slot_B).norm()
+                           : (start[i].state.p_W - start[j].state.p_W).norm();
       if (d < s.min_inter_agent) {
         warnings.push_back("agents " + std::to_string(s.agents[i].id) + " and " +
                            std::to_string(s.agents[j].id) + " start " + fixed1(d) +
@@ -330,14 +419,45 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
     r.finish();
   }
   bool count_given = false;
+  const bool listed = top.has("formations");
+  if (listed && top.has("formation")) {
+    ctx.fail("formation", top.key_mark("formation"),
+             "formation: and formations: (line " +
+                 std::to_string(top.key_mark("formations").line + 1) +
+                 ") are alternatives: give one formation with formation: and goal:, or a list "
+                 "with formations:");
+  }
   {
     Reader r = top.section("formation");
     internal::visit_formation(r, s.formation);
     r.finish();
     count_given = r.has("count");
   }
+  std::vector<bool> listed_count_given;
+  {
+    std::vector<Reader> items = top.list("formations");
+    if (listed && items.empty()) {
+      ctx.fail("formations", top.key_mark("formations"),
+               "the list is empty: give at least one formation (or formation: and goal:)");
+    }
+    for (Reader& item : items) {
+      ListedFormation f;
+      if (!item.has("goal_m")) {
+        ctx.fail_at(item.path(),
+                    "goal_m is required: the goal [x, y, z] of this formation's leader");
+      }
+      internal::visit_listed_formation(item, f);
+      item.finish();
+      listed_count_given.push_back(item.has("count"));
+      s.formations.push_back(f);
+    }
+  }
   {
     Reader r = top.section("goal");
+    if (listed && r.has("position_m")) {
+      ctx.fail(r.key_path("position_m"), r.key_mark("position_m"),
+               "with formations: each formation has its own goal_m: leave goal.position_m out");
+    }
     internal::visit_goal(r, s);
     r.finish();
   }
@@ -385,11 +505,16 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
   for (const AgentEntry& e : entries) {
     if (e.has_vehicle) check_speeds(ctx, e.path + ".vehicle", e.limits);
   }
-  resolve_agents(ctx, s, count_given, entries);
-  internal::visit_faults(faults, s.faults, s.formation.count);
+  if (s.formations.empty()) {
+    resolve_agents(ctx, s, count_given, entries);
+  } else {
+    resolve_listed_agents(ctx, s, listed_count_given, entries);
+  }
+  const int agent_count = static_cast<int>(s.agents.size());
+  internal::visit_faults(faults, s.faults, agent_count);
   faults.finish();
   resolve_fault_plan(ctx, s.faults);
-  read_network(ctx, network, s.network, s.formation.count);
+  read_network(ctx, network, s.network, agent_count);
   network.finish();
 
   report_first(ctx, "vehicle", guidance::validate(s.vehicle));

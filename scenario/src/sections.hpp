@@ -77,9 +77,17 @@ void visit_formation(V& v, F& f) {
   v.angle_deg("heading_deg", f.heading, Range::closed(-360.0, 360.0));
 }
 
+// One entry of the formations: list: the keys of formation:, and the goal of its leader.
+template <typename V, typename F>
+void visit_listed_formation(V& v, F& f) {
+  visit_formation(v, f.formation);
+  v.vector3("goal_m", f.goal_W);
+}
+
+// with_position false: the formations: list gives the goals (goal.position_m is not written).
 template <typename V, typename S>
-void visit_goal(V& v, S& s) {
-  v.vector3("position_m", s.goal_W);
+void visit_goal(V& v, S& s, bool with_position = true) {
+  if (with_position) v.vector3("position_m", s.goal_W);
   v.number("arrival_radius_m", s.guidance.goal.arrival_radius, Range::positive());
   v.number("gain_k_g_per_s", s.guidance.goal.gain_k_g, Range::positive());
 }
@@ -151,7 +159,8 @@ struct FaultCodec {
   static std::string format(const Fault& f) { return to_string(f); }
 };
 
-// agent_count is the resolved formation.count (with shape custom, the agents: entries).
+// agent_count is the number of agents N (formation.count, the agents: entries with shape custom,
+// or the sum over formations:).
 template <typename V, typename F>
 void visit_faults(V& v, F& f, int agent_count) {
   v.number("lease_s", f.lease_s, Range::open_closed(0.05, 60.0));

@@ -6,6 +6,7 @@
 // resolved scenario is what they compare.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -38,6 +39,12 @@ struct FormationConfig {
   double heading = 0.0;  // initial heading of the whole formation [rad]
 };
 
+// One entry of the formations: list: a formation and the goal of its leader.
+struct ListedFormation {
+  FormationConfig formation;
+  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  // goal of this formation's leader [m]
+};
+
 struct Scenario {
   int schema_version = kSchemaVersion;
   std::string name;         // short identifier, used for default run-folder names
@@ -50,7 +57,11 @@ struct Scenario {
   guidance::VehicleLimits vehicle;  // defaults for every agent
   FormationConfig formation;
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  // goal G [m]
-  std::vector<guidance::Obstacle> obstacles;         // ids 1, 2, … in file order
+  // Several formations (the file's formations: list, instead of formation: and goal.position_m):
+  // agents numbered 1..N across them in list order. Empty for the single form. When given,
+  // formation and goal_W above are copies of the first entry's (count: the first entry's too).
+  std::vector<ListedFormation> formations;
+  std::vector<guidance::Obstacle> obstacles;  // ids 1, 2, … in file order
   guidance::GuidanceParams guidance;
   RadarConfig radar;
   double min_inter_agent = 15.0;  // inter-agent separation below which a violation is logged [m]
@@ -106,6 +117,16 @@ std::string to_yaml(const Scenario& s);
 // 16 hex digits identifying the resolved scenario (a hash of to_yaml()).
 std::string scenario_hash(const Scenario& s);
 
+// The formations of a scenario with the agents each holds, agents[first .. first + count): one
+// per formations: entry, or the one of formation: and goal: (every agent).
+struct ResolvedFormation {
+  FormationConfig formation;
+  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
+  std::size_t first = 0;
+  std::size_t count = 0;
+};
+std::vector<ResolvedFormation> formations_of(const Scenario& s);
+
 // What the guidance core needs.
 guidance::SwarmSpec to_swarm_spec(const Scenario& s);
 
@@ -116,7 +137,8 @@ guidance::RadarModel radar_model(const Scenario& s);
 // its own tick). The simulator and every agent process stop there: bit-identity depends on it.
 std::uint64_t last_tick(const Scenario& s);
 
-// The initial state of every agent: formation slots around leader_start, heading, V = v_cruise.
+// The initial state of every agent: its formation's slots around that formation's leader_start,
+// its heading, V = v_cruise.
 std::vector<guidance::AgentSnapshot> initial_snapshot(const Scenario& s);
 
 }  // namespace skein::scenario
