@@ -27,6 +27,12 @@ namespace skein::sim {
 EncounterResult fly_encounter(const scenario::Scenario& base, const MonteCarloConfig& config,
                               int run) {
   using guidance::uniform01;
+  if (!base.formations.empty()) {
+    // The encounter is set up for one formation, its leader at the origin heading +x.
+    throw std::invalid_argument(
+        "montecarlo: the base scenario must have one formation (formation: "
+        "and goal:), not a formations: list");
+  }
   const auto stream = static_cast<std::uint64_t>(run);
   EncounterResult r;
   r.run = run;

@@ -400,8 +400,11 @@ void write_obstacles(const fs::path& out, const RunRecord& rec, std::size_t n_a,
   write_file((out / "obstacles.dat").string(), obstacles);
   write_file((out / "guard_circles.dat").string(), guard);
   if (d.any_moving) write_file((out / "obstacle_tracks.dat").string(), tracks);
-  write_file((out / "goal.dat").string(),
-             "# goal x_m y_m\n" + g(sc.goal_W.x()) + " " + g(sc.goal_W.y()) + "\n");
+  std::string goals = "# goal x_m y_m\n";  // one line per formation
+  for (const scenario::ResolvedFormation& f : scenario::formations_of(sc)) {
+    goals += g(f.goal_W.x()) + " " + g(f.goal_W.y()) + "\n";
+  }
+  write_file((out / "goal.dat").string(), goals);
 }
 
 // avoid_start.dat, avoid_end.dat and splits.dat: where the guidance changed mode.
@@ -652,6 +655,12 @@ void render_plots(const std::string& dir, const RunRecord& rec) {
   const std::string name = rec.scenario.name.empty() ? std::string("run") : rec.scenario.name;
   const std::vector<AgentId> ids = agent_ids(rec);
   PlotData d(rec.scenario.goal_W);
+  for (const scenario::ResolvedFormation& f : scenario::formations_of(rec.scenario)) {
+    d.full_x_lo = std::min(d.full_x_lo, f.goal_W.x());
+    d.full_x_hi = std::max(d.full_x_hi, f.goal_W.x());
+    d.full_y_lo = std::min(d.full_y_lo, f.goal_W.y());
+    d.full_y_hi = std::max(d.full_y_hi, f.goal_W.y());
+  }
   write_trajectories(out, rec, ids, d);
   write_obstacles(out, rec, ids.size(), d);
   write_transitions(out, rec, d);

@@ -66,6 +66,7 @@ void collect_loader_keys(const YAML::Node& root, const YAML::Node& node, const s
     const std::string key_path = path.empty() ? key : path + "." + key;
     keys.insert(key_path);
     const YAML::Node child = node[key];
+    if (!child.IsDefined()) continue;  // an alternative this file does not use (formations:)
     if (child.IsMap()) {
       collect_loader_keys(root, child, key_path, keys);
     } else if (child.IsSequence() && child.size() > 0 && child[0].IsMap()) {
@@ -76,11 +77,19 @@ void collect_loader_keys(const YAML::Node& root, const YAML::Node& node, const s
   }
 }
 
+// The keys of the full file, and those of the formations: list (the alternative to formation:,
+// so in a file of its own).
 KeySet loader_keys() {
-  const Scenario s = load_scenario_text(testing::full_yaml(), "full.yaml");
-  const YAML::Node root = YAML::Load(to_yaml(s));
   KeySet keys;
-  collect_loader_keys(root, root, "", keys);
+  const std::string listed = testing::minimal_yaml() +
+                             "formations:\n  - goal_m: [1000, 0, 0]\n  - goal_m: [1000, 500, 0]\n"
+                             "    leader_start_m: [0, 500, 0]\n"
+                             "obstacles:\n  - position_m: [500, 250, 0]\n";
+  for (const std::string& text : {testing::full_yaml(), listed}) {
+    const Scenario s = load_scenario_text(text, "full.yaml");
+    const YAML::Node root = YAML::Load(to_yaml(s));
+    collect_loader_keys(root, root, "", keys);
+  }
   return keys;
 }
 

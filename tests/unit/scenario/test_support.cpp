@@ -211,6 +211,19 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.formation.heading, b.formation.heading);
 
   expect_same_vector(a.goal_W, b.goal_W, "goal");
+  ASSERT_EQ(a.formations.size(), b.formations.size());
+  for (std::size_t i = 0; i < a.formations.size(); ++i) {
+    const std::string where = "formations[" + std::to_string(i) + "]";
+    const FormationConfig& f = a.formations[i].formation;
+    const FormationConfig& g = b.formations[i].formation;
+    EXPECT_EQ(f.shape, g.shape) << where;
+    EXPECT_EQ(f.count, g.count) << where;
+    EXPECT_EQ(f.half_angle, g.half_angle) << where;
+    EXPECT_EQ(f.spacing, g.spacing) << where;
+    expect_same_vector(f.leader_start_W, g.leader_start_W, where + ".leader_start");
+    EXPECT_EQ(f.heading, g.heading) << where;
+    expect_same_vector(a.formations[i].goal_W, b.formations[i].goal_W, where + ".goal");
+  }
   ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
   for (std::size_t i = 0; i < a.obstacles.size(); ++i) {
     const std::string where = "obstacle " + std::to_string(i);

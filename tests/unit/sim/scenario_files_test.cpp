@@ -24,5 +24,46 @@ TEST(ShippedScenarios, KeepTheirHashes) {
   }
 }
 
+// Sixteen formations whose paths cross: each its own group to its own goal, the splits inside a
+// formation, agent-to-agent separation keeping the groups apart (GUIDANCE.md §6, §7).
+TEST(ShippedScenarios, SixteenCrossingFormationsKeepTheirSeparation) {
+  const scenario::Scenario s = load("scale_16x8");
+  ASSERT_EQ(s.formations.size(), 16U);
+  ASSERT_EQ(s.agents.size(), 128U);
+  const Flight f = fly(s);
+  const nlohmann::json& o = f.summary.at("overall");
+  EXPECT_EQ(o.at("violations").get<int>(), 0);
+  EXPECT_EQ(o.at("separation_violations").get<int>(), 0);
+  EXPECT_GT(o.at("min_inter_agent_distance_m").get<double>(), s.min_inter_agent);
+  EXPECT_TRUE(o.at("all_reached_goal").get<bool>());
+  EXPECT_GE(events_of(f.record, "split").size(), 2U);
+  // Every final group lies within one formation (8 consecutive ids), and every agent ended
+  // within the arrival radius of its formation's goal plus its slot offset.
+  const std::vector<scenario::ResolvedFormation> formations = scenario::formations_of(s);
+  for (const guidance::Group& g : f.record.final_groups.groups) {
+    const std::size_t of = (g.leader - 1) / 8;
+    for (guidance::AgentId m : g.members) EXPECT_EQ((m - 1) / 8, of) << "group " << g.id;
+  }
+  std::vector<guidance::AgentSnapshot> start = scenario::initial_snapshot(s);
+  std::vector<Eigen::Vector3d> last(s.agents.size(), Eigen::Vector3d::Zero());
+  for (const AgentTickRecord& r : f.record.states) last[r.id - 1] = r.state.p_W;
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    const scenario::ResolvedFormation& fm = formations[i / 8];
+    const Eigen::Vector3d offset = start[i].state.p_W - fm.formation.leader_start_W;
+    EXPECT_LT((last[i] - (fm.goal_W + offset)).norm(), s.guidance.goal.arrival_radius + 1.0)
+        << "UAV " << i + 1;
+  }
+}
+
+// One formation of 64 past an obstacle: it splits into its branches, safely.
+TEST(ShippedScenarios, AVOf64SplitsSafely) {
+  const Flight f = fly(load("scale_v64"));
+  const nlohmann::json& o = f.summary.at("overall");
+  EXPECT_EQ(o.at("violations").get<int>(), 0);
+  EXPECT_EQ(o.at("separation_violations").get<int>(), 0);
+  EXPECT_TRUE(o.at("all_reached_goal").get<bool>());
+  EXPECT_EQ(f.record.final_groups.groups.size(), 2U);
+}
+
 }  // namespace
 }  // namespace skein::sim::test
