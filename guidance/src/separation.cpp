@@ -89,16 +89,28 @@ SeparationThreat separation_threat(const AgentSnapshot& self, std::span<const Ag
                   : std::find(own_group.begin(), own_group.end(), id) != own_group.end();
   };
   for (const AgentSnapshot& other : agents) {
-    // The cheap tests first: this runs for every agent and tick.
-    if (other.id == self.id || !other.alive || (!other.arrived && in_own_group(other.id)) ||
-        !finite_snapshot(other)) {
+    // The cheap tests first: this runs for every pair of agents and tick.
+    if (other.id == self.id || !other.alive) {
+      continue;
+    }
+    const Eigen::Vector3d r = other.state.p_W - self.state.p_W;
+    // Out of reach even at the largest closing speed |V_self| + |V_other| (|v_r| cannot exceed
+    // it), with a margin far above rounding: the horizon test below would skip it too, so the
+    // result is the same, without the other's velocity (sin, cos) or a square root for most
+    // pairs. A non-finite other is never skipped here (NaN compares false): the test after is.
+    const double closing_max =
+        std::abs(self.state.V) + (other.arrived ? 0.0 : std::abs(other.state.V));
+    const double reach = (r_g + closing_max * sp.horizon * (1.0 + 1e-9)) * (1.0 + 1e-9);
+    if (r.squaredNorm() > reach * reach) {
+      continue;
+    }
+    if ((!other.arrived && in_own_group(other.id)) || !finite_snapshot(other)) {
       continue;
     }
     if (!v_own) {
       v_own = velocity_W(self.state);
     }
     const Eigen::Vector3d& v_self = *v_own;
-    const Eigen::Vector3d r = other.state.p_W - self.state.p_W;
     const Eigen::Vector3d v_r = v_self - agent_velocity_W(other);
     if (r.norm() - r_g > v_r.norm() * sp.horizon) {
       continue;  // cannot reach R_g within the horizon: no cone needed

@@ -44,13 +44,17 @@ SeparationRecord measure_separations(std::uint64_t tick, double t,
 
   rec.min_inter_agent = kNaN;
   double best = std::numeric_limits<double>::infinity();
+  double best_sq = best;  // best * best: a pair further than that cannot be closer (no sqrt)
   for (std::size_t a = 0; a < agents.size(); ++a) {
     if (!agents[a].alive) continue;
     for (std::size_t b = a + 1; b < agents.size(); ++b) {
       if (!agents[b].alive) continue;
-      const double d = (agents[a].state.p_W - agents[b].state.p_W).norm();
+      const Eigen::Vector3d diff = agents[a].state.p_W - agents[b].state.p_W;
+      if (diff.squaredNorm() > best_sq) continue;  // sqrt is monotonic: not below best
+      const double d = diff.norm();
       if (d < best) {
         best = d;
+        best_sq = diff.squaredNorm();
         rec.min_inter_agent = d;
         rec.closest_a = agents[a].id;
         rec.closest_b = agents[b].id;
