@@ -23,6 +23,9 @@ skein_process_test(lockstep_burst_link paper_split 51 agents-first --set time.du
 skein_process_test(lockstep_adopting_link paper_preserved 56 reverse --set time.duration_s=45
                    --link agent_state.delay_s=2,agent_state.loss=0.3,seed=2)
 set_tests_properties(process.lockstep_adopting_link PROPERTIES ENVIRONMENT EXPECT_ADOPTED=1)
+# Several formations (four V's of six, 24 agents, each its own group and goal, one splitting):
+# the distributed run equals skein sim bit for bit.
+skein_process_test(lockstep_formations four_formations 61 random --set time.duration_s=20)
 # The supervisor frozen after discovery, before the first tick: every agent waits at tick 0 until
 # it has acknowledged it (the cause of the stalled start), then the run equals skein sim.
 add_test(NAME process.startup_unacknowledged
