@@ -4,6 +4,8 @@ add_library(skein_processes src/processes.cpp src/net_hosts.cpp)
 target_include_directories(skein_processes PUBLIC include)
 target_link_libraries(skein_processes PUBLIC skein_role PRIVATE skein_warnings)
 
+include(GNUInstallDirs)
+
 # skein sim with a link model (one AgentCore per agent, the record as the supervisor builds it):
 # its own library, for the same reason.
 add_library(skein_linked_sim src/linked_sim.cpp)
@@ -17,6 +19,10 @@ add_library(skein_launcher src/run.cpp src/inject.cpp src/bench.cpp
 # small file-local helpers of common names.
 set_source_files_properties(src/faults_matrix.cpp src/sweep.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(skein_launcher PUBLIC include)
+# skein swarm-bench finds the project's scenarios from anywhere (installed, else the source tree).
+target_compile_definitions(skein_launcher PRIVATE
+  SKEIN_SCENARIOS_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/skein/scenarios"
+  SKEIN_SCENARIOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_libraries(skein_launcher PUBLIC skein_processes skein_linked_sim skein_role skein_supervisor_core skein_supervisor_app skein_simulator
                       PRIVATE skein_warnings)
 

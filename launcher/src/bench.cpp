@@ -150,11 +150,15 @@ struct RunFigures {
   int rc = 0;
 };
 
+std::string scenarios_dir(const SwarmBenchOptions& o) {
+  return o.scenarios_dir.empty() ? default_scenarios_dir() : o.scenarios_dir;
+}
+
 RunFigures fly(const SwarmBenchOptions& o, const std::string& scenario,
                const std::vector<std::string>& sets, app::TimeMode mode, double rate, int domain,
                const std::filesystem::path& out) {
   RunOptions r;
-  r.common.scenario_path = o.scenarios_dir + "/" + scenario + ".yaml";
+  r.common.scenario_path = scenarios_dir(o) + "/" + scenario + ".yaml";
   r.common.sets = sets;
   r.common.mode = mode;
   r.common.rate_hz = rate;
@@ -183,7 +187,86 @@ double num(const nlohmann::json& j, const char* key) {
   return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : -1.0;
 }
 
+// One point of the cost curve: real time at o.scale_rate_hz with n agents.
+nlohmann::json scale_point(const SwarmBenchOptions& o, int n, int domain,
+                           const std::filesystem::path& out) {
+  const RunFigures f = fly(
+      o, "paper_preserved",
+      {"formation.count=" + std::to_string(n), "time.duration_s=" + std::to_string(o.realtime_s)},
+      app::TimeMode::kRealtime, o.scale_rate_hz, domain, out);
+  double cpu_all = 0.0;
+  double cpu_agents = 0.0;
+  double wall = 0.0;
+  double rss_max = 0.0;
+  double pss_max = 0.0;
+  for (const nlohmann::json& p : f.processes) {
+    cpu_all += num(p, "cpu_s");
+    wall = std::max(wall, num(p, "wall_s"));
+    if (p.at("name").get<std::string>().rfind("agent", 0) == 0) {
+      cpu_agents += num(p, "cpu_s");
+      rss_max = std::max(rss_max, num(p, "max_rss_mb"));
+      pss_max = std::max(pss_max, num(p, "max_pss_mb"));
+    }
+  }
+  // Agent-ticks the agents flew: every agent, every tick of the run (the CPU of start-up and
+  // discovery is in it too: it is what an agent costs).
+  const double agent_ticks = n * o.scale_rate_hz * o.realtime_s;
+  const int missed = f.timing.value("missed_deadlines", -1);
+  return {
+      {"agents", n},
+      {"rate_hz", o.scale_rate_hz},
+      {"exit_code", f.rc},
+      {"cpu_us_per_agent_tick", agent_ticks > 0 ? 1e6 * cpu_agents / agent_ticks : -1.0},
+      {"cores", wall > 0 ? cpu_all / wall : -1.0},
+      {"state_age_ms_p99", num(f.timing.at("state_age_ms"), "p99")},
+      {"state_age_periods_p99", num(f.timing.at("state_age_ms"), "p99") * o.scale_rate_hz / 1000.0},
+      {"missed_deadlines", missed},
+      {"missed_deadlines_percent", missed >= 0 ? 100.0 * missed / agent_ticks : -1.0},
+      {"agent_max_rss_mb", rss_max},
+      {"agent_max_pss_mb", pss_max},
+      {"launch_to_first_tick_s", num(f.timing, "launch_to_first_tick_s")}};
+}
+
+int run_scale(const SwarmBenchOptions& o, const std::filesystem::path& work) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const int n : o.scale) {
+    // One after the other on one domain: run_swarm reaps a swarm before it returns.
+    points.push_back(scale_point(o, n, o.domain_id + 1, work / ("n" + std::to_string(n))));
+  }
+  std::printf(
+      "\nswarm-bench --scale: real time at %.0f Hz, %.0f s each, paper_preserved, loopback "
+      "profile (targets: p99 <= 1.5 periods, < 1 %% missed)\n",
+      o.scale_rate_hz, o.realtime_s);
+  std::printf("  %6s %8s %7s %12s %9s %10s %8s %8s %12s\n", "agents", "us/tick", "cores",
+              "p99 age ms", "periods", "missed %", "RSS MB", "PSS MB", "first tick s");
+  for (const nlohmann::json& p : points) {
+    std::printf(
+        "  %6d %8.0f %7.2f %12.1f %9.2f %10.2f %8.1f %8.1f %12.2f%s\n", p.at("agents").get<int>(),
+        p.at("cpu_us_per_agent_tick").get<double>(), p.at("cores").get<double>(),
+        p.at("state_age_ms_p99").get<double>(), p.at("state_age_periods_p99").get<double>(),
+        p.at("missed_deadlines_percent").get<double>(), p.at("agent_max_rss_mb").get<double>(),
+        p.at("agent_max_pss_mb").get<double>(), p.at("launch_to_first_tick_s").get<double>(),
+        p.at("exit_code").get<int>() == 0 ? "" : "  (run failed)");
+  }
+  if (!o.out.empty()) {
+    sim::write_file_atomically(o.out, nlohmann::json{{"scale", points}}.dump(2) + "\n");
+    std::printf("  written to %s\n", o.out.c_str());
+  }
+  return app::kExitOk;
+}
+
 }  // namespace
+
+std::string default_scenarios_dir() {
+  for (const char* dir : {SKEIN_SCENARIOS_INSTALL_DIR, SKEIN_SCENARIOS_SOURCE_DIR}) {
+    if (std::filesystem::is_directory(dir)) {
+      return dir;
+    }
+  }
+  throw std::runtime_error(std::string("the project's scenarios are in neither ") +
+                           SKEIN_SCENARIOS_INSTALL_DIR + " nor " + SKEIN_SCENARIOS_SOURCE_DIR +
+                           ": give --scenarios DIR");
+}
 
 int run_swarm_bench(const SwarmBenchOptions& o) {
   if (!o.out.empty()) {
@@ -201,6 +284,9 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
     }
   } cleanup{work};
 
+  if (!o.scale.empty()) {
+    return run_scale(o, work);
+  }
   RttOptions ro;
   ro.domain_id = o.domain_id;
   ro.self_exe = o.self_exe;

@@ -383,13 +383,21 @@ int main(int argc, char** argv) {
       app.add_subcommand("swarm-bench",
                          "Figures of the distributed swarm: DDS round trip, lockstep ticks/s for 5 "
                          "and 9 agents, launch to first tick, CPU/RSS per agent at 50 Hz");
-  sb->add_option("--scenarios", sb_opts.scenarios_dir, "Folder of the scenario files");
+  sb->add_option("--scenarios", sb_opts.scenarios_dir,
+                 "Folder of the scenario files (default: the project's own)");
   sb->add_option("--out", sb_opts.out, "Also write the figures to this JSON file");
   sb->add_flag("--force", sb_opts.force, "Replace an existing --out file");
   sb->add_option("--domain", sb_opts.domain_id, "First of the four DDS domain ids it uses")
       ->check(CLI::Range(0, 98));
-  sb->add_option("--realtime-s", sb_opts.realtime_s, "Length of the 50 Hz real-time run [s]")
+  sb->add_option("--realtime-s", sb_opts.realtime_s,
+                 "Length of the 50 Hz real-time run, or of each --scale run [s]")
       ->check(CLI::Range(2.0, 600.0));
+  sb->add_option("--scale", sb_opts.scale,
+                 "Cost curve instead: real time with each of these swarm sizes, e.g. 5,16,32")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 256));
+  sb->add_option("--rate", sb_opts.scale_rate_hz, "Tick rate of the --scale runs [Hz]")
+      ->check(CLI::Range(1.0, 200.0));
 
   skein::launcher::FaultsMatrixOptions fm_opts;
   CLI::App* fm = app.add_subcommand(

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "skein/app/role.hpp"
 
@@ -32,14 +33,23 @@ struct RttResult {
 int run_rtt(const RttOptions& o, RttResult* result);
 
 struct SwarmBenchOptions {
-  std::string scenarios_dir = "scenarios";
+  // The scenario files' folder; empty: the project's own (default_scenarios_dir()).
+  std::string scenarios_dir;
   std::string out;           // JSON report (default: bench/results/swarm-<time>.json is not
                              // written; the table is printed)
   bool force = false;        // replace an existing report file
   int domain_id = 91;        // rtt on this domain, the runs on the next ones
   double realtime_s = 20.0;  // simulated (= wall) seconds of the 50 Hz real-time run
   std::string self_exe;
+  // --scale: instead of the fixed figures, real time at scale_rate_hz with each of these swarm
+  // sizes (paper_preserved with formation.count=N) for realtime_s, and a cost curve per N.
+  std::vector<int> scale;
+  double scale_rate_hz = 20.0;
 };
 int run_swarm_bench(const SwarmBenchOptions& o);
+
+// The project's scenario folder: the installed one, else the source tree's (the build knows
+// both); throws std::runtime_error naming both when neither exists.
+std::string default_scenarios_dir();
 
 }  // namespace skein::launcher
