@@ -45,7 +45,10 @@ class AgentProcess {
         n_(ls_.s.agents.size()),
         who_("agent " + std::to_string(o.id)),
         part_(app::make_participant(o.common, ls_, "agent", o.id)),
-        state_w_(part_.make_writer<msg::AgentState>({.max_instances = 1}), ls_.s.faults.lease_s),
+        state_w_(
+            part_.make_writer<msg::AgentState>(
+                {.max_instances = 1, .heartbeat_period_s = app::per_tick_heartbeat_s(o.common)}),
+            ls_.s.faults.lease_s),
         event_w_(part_.make_writer<msg::Event>({})),
         decision_w_(part_.make_writer<msg::GroupDecision>({.max_instances = app::kGroupInstances})),
         inbox_(part_, ls_, who_, {.tracks = true, .decisions = true, .events = false},

@@ -118,6 +118,11 @@ void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional)
        "server itself")
       ->envname("SKEIN_DISCOVERY");
   c.add_option("--startup-timeout", o.startup_timeout_s, "Discovery wait before tick 0 [s] (> 0)");
+  c.add_option("--heartbeat-s", o.heartbeat_s,
+               "Heartbeat period of the writers that write every tick [s] (default: 0.1 in "
+               "lockstep, 0.25 in real time; docs/distributed.md#heartbeats-per-time-mode)")
+      ->check(CLI::Range(0.01, 10.0))
+      ->envname("SKEIN_HEARTBEAT_S");
   c.add_option("--stall-timeout", o.stall_timeout_s,
                "Longest wait for one lockstep tick [s] (> 0)");
   c.add_option("--mode", o.mode,
@@ -160,6 +165,9 @@ std::vector<std::string> to_args(const CommonOptions& o) {
                      exact(o.stall_timeout_s), "--mode", to_string(o.mode)});
   if (o.rate_hz > 0.0) {
     a.insert(a.end(), {"--rate", exact(o.rate_hz)});
+  }
+  if (o.heartbeat_s) {
+    a.insert(a.end(), {"--heartbeat-s", exact(*o.heartbeat_s)});
   }
   if (o.mode == TimeMode::kRealtime) {
     a.insert(a.end(), {"--speedup", exact(o.speedup)});

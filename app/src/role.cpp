@@ -79,6 +79,13 @@ std::optional<int> swarm_participant_id(const std::string& role, std::uint32_t i
   return std::nullopt;
 }
 
+std::optional<double> per_tick_heartbeat_s(const CommonOptions& o) {
+  if (o.heartbeat_s) {
+    return o.heartbeat_s;
+  }
+  return o.mode == TimeMode::kRealtime ? std::optional<double>(kRealtimeHeartbeatS) : std::nullopt;
+}
+
 namespace {
 
 transport::ParticipantOptions participant_options(const CommonOptions& o, const std::string& role,

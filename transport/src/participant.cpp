@@ -307,6 +307,14 @@ dds::DataWriterQos ParticipantCore::writer_qos(TopicId topic, bool keyed,
                              " (" + to_string(rc) + ")");
   }
   apply_timing(qos, lease_for(qos.liveliness()), options.deadline_s);
+  if (options.heartbeat_period_s) {
+    if (!(*options.heartbeat_period_s > 0.0)) {
+      throw std::invalid_argument("heartbeat_period_s must be > 0, got " +
+                                  std::to_string(*options.heartbeat_period_s));
+    }
+    qos.reliable_writer_qos().times.heartbeatPeriod =
+        duration_from_seconds(*options.heartbeat_period_s);
+  }
   if (keyed) {
     size_resource_limits(qos.history(), qos.resource_limits(), options.max_instances);
   }

@@ -8,6 +8,8 @@
 #include <CLI/CLI.hpp>
 #include <gtest/gtest.h>
 
+#include "skein/app/role.hpp"
+
 namespace skein::app {
 namespace {
 
@@ -33,6 +35,7 @@ void expect_same(const CommonOptions& a, const CommonOptions& b) {
   EXPECT_EQ(a.startup_timeout_s, b.startup_timeout_s);
   EXPECT_EQ(a.stall_timeout_s, b.stall_timeout_s);
   EXPECT_EQ(a.discovery, b.discovery);
+  EXPECT_EQ(a.heartbeat_s, b.heartbeat_s);
 }
 
 TEST(CommonOptions, ToArgsParsesBackToTheSameOptions) {
@@ -49,10 +52,30 @@ TEST(CommonOptions, ToArgsParsesBackToTheSameOptions) {
   o.startup_timeout_s = 12.25;
   o.stall_timeout_s = 0.1;
   o.discovery = {.server = true, .address = "10.77.118.9:7405"};
+  o.heartbeat_s = 0.3;
   expect_same(parse(to_args(o)), o);
   CommonOptions defaults;
   defaults.scenario_path = "a.yaml";
   expect_same(parse(to_args(defaults)), defaults);
+}
+
+// The per-tick writers' heartbeat follows the time mode unless --heartbeat-s says otherwise; the
+// swarm's roles have fixed participant ids (the port plan), others Fast DDS's automatic one.
+TEST(Role, HeartbeatPerTimeModeAndParticipantIdsPerRole) {
+  CommonOptions o;
+  EXPECT_EQ(per_tick_heartbeat_s(o), std::nullopt);  // lockstep: the profiles' 100 ms
+  o.mode = TimeMode::kRealtime;
+  EXPECT_EQ(per_tick_heartbeat_s(o), kRealtimeHeartbeatS);
+  o.heartbeat_s = 0.05;
+  EXPECT_EQ(per_tick_heartbeat_s(o), 0.05);
+  EXPECT_THROW(parse({"--scenario", "a.yaml", "--heartbeat-s", "0"}), CLI::ValidationError);
+
+  EXPECT_EQ(swarm_participant_id("supervisor", 0), 0);
+  EXPECT_EQ(swarm_participant_id("radar", 0), 1);
+  EXPECT_EQ(swarm_participant_id("agent", 1), 2);
+  EXPECT_EQ(swarm_participant_id("agent", 256), 257);
+  EXPECT_EQ(swarm_participant_id("launcher", 0), std::nullopt);
+  EXPECT_EQ(swarm_participant_id("inject", 0), std::nullopt);
 }
 
 TEST(CommonOptions, TheEnvironmentConfiguresAContainer) {

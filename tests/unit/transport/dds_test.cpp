@@ -258,6 +258,13 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     const dds::DataReaderQos r2 =
         p.reader_qos<msg::AgentState>({.max_instances = 2, .deadline_s = 0.0});
     EXPECT_EQ(r2.deadline().period, eprosima::fastrtps::c_TimeInfinite);
+    // And the heartbeat period (real time's, app::per_tick_heartbeat_s).
+    const dds::DataWriterQos w2 =
+        p.writer_qos<msg::AgentState>({.max_instances = 1, .heartbeat_period_s = 0.25});
+    EXPECT_EQ(w2.reliable_writer_qos().times.heartbeatPeriod, Duration_t(0, 250000000));
+    EXPECT_THROW(
+        (void)p.writer_qos<msg::AgentState>({.max_instances = 1, .heartbeat_period_s = 0.0}),
+        std::invalid_argument);
   }
   {
     // Frames: not keyed, so the profile's limits stand (no max_instances).

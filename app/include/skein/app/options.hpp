@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,7 +50,10 @@ struct CommonOptions {
   bool loopback = false;  // the loopback-only participant profile (tests)
   bool shm = false;       // shared memory as well as UDP (the *_shm profiles)
   LinkLayer link_layer = LinkLayer::kApp;
-  Discovery discovery;              // how participants find each other (default simple)
+  Discovery discovery;  // how participants find each other (default simple)
+  // Heartbeat period of the writers that write every tick [s]; unset: per_tick_heartbeat_s()'s
+  // default for the time mode (role.hpp).
+  std::optional<double> heartbeat_s;
   double startup_timeout_s = 30.0;  // discovery wait before tick 0
   double stall_timeout_s = 20.0;    // a lockstep tick that waits longer is an error
 };

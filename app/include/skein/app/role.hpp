@@ -48,6 +48,12 @@ std::string participant_profile(const CommonOptions& o);
 // (Fast DDS gives up after 100 tries: the 101st process of a host). Other roles (the launcher,
 // skein inject, skein rtt): nullopt, Fast DDS's automatic id.
 std::optional<int> swarm_participant_id(const std::string& role, std::uint32_t id);
+// The heartbeat period of the writers that write every tick (agent_state, radar_track) in this
+// time mode: lockstep keeps the profiles' 100 ms, since a barrier waits for a lost sample's
+// repair; real time kRealtimeHeartbeatS, since every heartbeat is answered by every reader
+// (docs/distributed.md#heartbeats-per-time-mode); --heartbeat-s overrides both.
+inline constexpr double kRealtimeHeartbeatS = 0.25;
+std::optional<double> per_tick_heartbeat_s(const CommonOptions& o);
 // The participant of a role: its swarm_participant_id, the profile the options ask for, with the
 // scenario's lease on every endpoint with liveliness (without a scenario: the profiles' lease).
 transport::Participant make_participant(const CommonOptions& o, const LoadedScenario& ls,

@@ -23,6 +23,8 @@ struct WriterOptions {
   std::optional<double> deadline_s{};
   // Data writer profile; empty: writer_profile(topic).
   std::string profile{};
+  // A reliable writer's heartbeat period [s] (> 0); unset: the profile's (100 ms).
+  std::optional<double> heartbeat_period_s{};
 };
 
 struct ReaderOptions {
