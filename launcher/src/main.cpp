@@ -38,6 +38,7 @@
 #include "skein/app/exit_codes.hpp"
 #include "skein/app/options.hpp"
 #include "skein/launcher/bench.hpp"
+#include "skein/launcher/discovery_bench.hpp"
 #include "skein/launcher/faults_matrix.hpp"
 #include "skein/launcher/inject.hpp"
 #include "skein/launcher/linked_sim.hpp"
@@ -399,6 +400,30 @@ int main(int argc, char** argv) {
   sb->add_option("--rate", sb_opts.scale_rate_hz, "Tick rate of the --scale runs [Hz]")
       ->check(CLI::Range(1.0, 200.0));
 
+  skein::launcher::DiscoveryBenchOptions db_opts;
+  CLI::App* db = app.add_subcommand(
+      "discovery-bench",
+      "Discovery against the swarm size: N processes with an agent's endpoints on one host, the "
+      "time until every one has matched every other, and their idle CPU");
+  db->add_option("--agents", db_opts.agents, "Swarm sizes, e.g. 5,32,110")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 256));
+  db->add_flag("--server", db_opts.server,
+               "Through a Discovery Server in this process (default: simple discovery)");
+  db->add_flag("--auto-ids", db_opts.auto_ids,
+               "Fast DDS's automatic participant ids instead of the port plan's fixed ones");
+  db->add_option("--domain", db_opts.domain_id, "DDS domain id")->check(CLI::Range(0, 101));
+  db->add_option("--timeout", db_opts.timeout_s, "Longest wait per swarm size [s]")
+      ->check(CLI::Range(1.0, 3600.0));
+  db->add_option("--idle-s", db_opts.idle_s, "CPU measured over this long once discovered [s]")
+      ->check(CLI::Range(0.5, 600.0));
+  db->add_option("--out", db_opts.out, "Also write the figures to this JSON file");
+  db->add_flag("--force", db_opts.force, "Replace an existing --out file");
+  db->add_option("--probe", db_opts.probe, "Be probe K (started by the measuring side)")->group("");
+  db->add_option("--probe-agents", db_opts.probe_agents)->group("");
+  db->add_option("--probe-dir", db_opts.probe_dir)->group("");
+  db->add_option("--probe-server", db_opts.probe_server)->group("");
+
   skein::launcher::FaultsMatrixOptions fm_opts;
   CLI::App* fm = app.add_subcommand(
       "faults", "The fault matrix: every agent killed before, during and after the avoidance");
@@ -473,6 +498,9 @@ int main(int argc, char** argv) {
     }
     if (sb->parsed()) {
       return skein::launcher::run_swarm_bench(sb_opts);
+    }
+    if (db->parsed()) {
+      return skein::launcher::run_discovery_bench(db_opts);
     }
     if (fm->parsed()) {
       fm_opts.common = common;
