@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "json_files.hpp"
+#include "scratch_dir.hpp"
 
 #include "skein/app/exit_codes.hpp"
 #include "skein/launcher/processes.hpp"
@@ -187,6 +188,36 @@ double num(const nlohmann::json& j, const char* key) {
   return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : -1.0;
 }
 
+// What a run's processes.json says of its processes: every process, and the agents alone.
+struct ProcessFigures {
+  double cpu_s_all = 0.0;  // every process's CPU [s]
+  double wall_s = 0.0;     // the longest process [s]
+  int agents = 0;
+  double agent_cpu_s_sum = 0.0;
+  double agent_cpu_percent_sum = 0.0;
+  double agent_cpu_percent_max = 0.0;
+  double agent_rss_max_mb = 0.0;
+  double agent_pss_max_mb = 0.0;
+};
+
+ProcessFigures process_figures(const nlohmann::json& processes) {
+  ProcessFigures f;
+  for (const nlohmann::json& p : processes) {
+    f.cpu_s_all += num(p, "cpu_s");
+    f.wall_s = std::max(f.wall_s, num(p, "wall_s"));
+    if (p.at("name").get<std::string>().rfind("agent", 0) != 0) {
+      continue;
+    }
+    ++f.agents;
+    f.agent_cpu_s_sum += num(p, "cpu_s");
+    f.agent_cpu_percent_sum += num(p, "cpu_percent");
+    f.agent_cpu_percent_max = std::max(f.agent_cpu_percent_max, num(p, "cpu_percent"));
+    f.agent_rss_max_mb = std::max(f.agent_rss_max_mb, num(p, "max_rss_mb"));
+    f.agent_pss_max_mb = std::max(f.agent_pss_max_mb, num(p, "max_pss_mb"));
+  }
+  return f;
+}
+
 // One point of the cost curve: real time at o.scale_rate_hz with n agents.
 nlohmann::json scale_point(const SwarmBenchOptions& o, int n, int domain,
                            const std::filesystem::path& out) {
@@ -194,20 +225,12 @@ nlohmann::json scale_point(const SwarmBenchOptions& o, int n, int domain,
       o, "paper_preserved",
       {"formation.count=" + std::to_string(n), "time.duration_s=" + std::to_string(o.realtime_s)},
       app::TimeMode::kRealtime, o.scale_rate_hz, domain, out);
-  double cpu_all = 0.0;
-  double cpu_agents = 0.0;
-  double wall = 0.0;
-  double rss_max = 0.0;
-  double pss_max = 0.0;
-  for (const nlohmann::json& p : f.processes) {
-    cpu_all += num(p, "cpu_s");
-    wall = std::max(wall, num(p, "wall_s"));
-    if (p.at("name").get<std::string>().rfind("agent", 0) == 0) {
-      cpu_agents += num(p, "cpu_s");
-      rss_max = std::max(rss_max, num(p, "max_rss_mb"));
-      pss_max = std::max(pss_max, num(p, "max_pss_mb"));
-    }
-  }
+  const ProcessFigures pf = process_figures(f.processes);
+  const double cpu_all = pf.cpu_s_all;
+  const double cpu_agents = pf.agent_cpu_s_sum;
+  const double wall = pf.wall_s;
+  const double rss_max = pf.agent_rss_max_mb;
+  const double pss_max = pf.agent_pss_max_mb;
   // Agent-ticks the agents flew: every agent, every tick of the run (the CPU of start-up and
   // discovery is in it too: it is what an agent costs).
   const double agent_ticks = n * o.scale_rate_hz * o.realtime_s;
@@ -272,17 +295,8 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
   if (!o.out.empty()) {
     sim::prepare_output_file(o.out, o.force);  // before a minute of measuring
   }
-  const std::filesystem::path work =
-      std::filesystem::temp_directory_path() /
-      ("skein-swarm-bench-" + std::to_string(static_cast<long>(getpid())));
-  std::filesystem::create_directories(work);
-  struct Cleanup {
-    std::filesystem::path p;
-    ~Cleanup() {
-      std::error_code ec;
-      std::filesystem::remove_all(p, ec);
-    }
-  } cleanup{work};
+  const ScratchDir scratch("skein-swarm-bench");
+  const std::filesystem::path& work = scratch.path();
 
   if (!o.scale.empty()) {
     return run_scale(o, work);
@@ -302,21 +316,12 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
                             app::TimeMode::kRealtime, 50.0, o.domain_id + 3, work / "rt");
 
   // Per agent process in real time: the mean and the largest over the agents.
-  double cpu_sum = 0.0;
-  double cpu_max = 0.0;
-  double rss_max = 0.0;
-  double pss_max = 0.0;
-  int agents = 0;
-  for (const nlohmann::json& p : rt.processes) {
-    if (p.at("name").get<std::string>().rfind("agent", 0) != 0) {
-      continue;
-    }
-    ++agents;
-    cpu_sum += num(p, "cpu_percent");
-    cpu_max = std::max(cpu_max, num(p, "cpu_percent"));
-    rss_max = std::max(rss_max, num(p, "max_rss_mb"));
-    pss_max = std::max(pss_max, num(p, "max_pss_mb"));
-  }
+  const ProcessFigures pf = process_figures(rt.processes);
+  const int agents = pf.agents;
+  const double cpu_sum = pf.agent_cpu_percent_sum;
+  const double cpu_max = pf.agent_cpu_percent_max;
+  const double rss_max = pf.agent_rss_max_mb;
+  const double pss_max = pf.agent_pss_max_mb;
   const double hop_bound = rtt.p50_us > 0 ? 1e6 / (1.5 * rtt.p50_us) : -1.0;  // 3 hops = 1.5 RTT
   nlohmann::json report = {
       {"rtt_us", {{"p50", rtt.p50_us}, {"p99", rtt.p99_us}, {"max", rtt.max_us}}},

@@ -16,6 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scratch_dir.hpp"
+
 #include "skein/app/exit_codes.hpp"
 #include "skein/app/role.hpp"
 #include "skein/launcher/processes.hpp"
@@ -221,16 +223,8 @@ int run_discovery_bench(const DiscoveryBenchOptions& o) {
   if (!o.out.empty()) {
     sim::prepare_output_file(o.out, o.force);
   }
-  const std::filesystem::path work =
-      std::filesystem::temp_directory_path() /
-      ("skein-discovery-bench-" + std::to_string(static_cast<long>(getpid())));
-  struct Cleanup {
-    std::filesystem::path p;
-    ~Cleanup() {
-      std::error_code ec;
-      std::filesystem::remove_all(p, ec);
-    }
-  } cleanup{work};
+  const ScratchDir scratch("skein-discovery-bench");
+  const std::filesystem::path& work = scratch.path();
   nlohmann::json points = nlohmann::json::array();
   bool all_ok = true;
   for (const int n : o.agents) {

@@ -96,6 +96,29 @@ AgentEntry read_agent(Context& ctx, Reader& item, const guidance::VehicleLimits&
   return e;
 }
 
+// The agents: entries by id (1..n; nullptr where no entry names an id). An id out of range
+// (`whence` says where n comes from) or given twice is an error at that entry's id.
+std::vector<const AgentEntry*> index_by_id(const Context& ctx,
+                                           const std::vector<AgentEntry>& entries, int n,
+                                           const std::string& whence) {
+  std::vector<const AgentEntry*> by_id(static_cast<std::size_t>(n), nullptr);
+  for (const AgentEntry& e : entries) {
+    const std::string id_key = e.path + ".id";
+    if (e.id < 1 || e.id > n) {
+      ctx.fail(id_key, e.id_mark,
+               "agent id " + std::to_string(e.id) + " is out of range: must be in 1.." +
+                   std::to_string(n) + whence);
+    }
+    const AgentEntry*& slot = by_id[static_cast<std::size_t>(e.id - 1)];
+    if (slot != nullptr) {
+      ctx.fail(id_key, e.id_mark,
+               "duplicate agent id " + std::to_string(e.id) + " (also in " + slot->path + ")");
+    }
+    slot = &e;
+  }
+  return by_id;
+}
+
 // Scenario::agents from the formation and the agents: entries.
 void resolve_agents(const Context& ctx, Scenario& s, bool count_given,
                     const std::vector<AgentEntry>& entries) {
@@ -121,21 +144,9 @@ void resolve_agents(const Context& ctx, Scenario& s, bool count_given,
   }
   const int n = s.formation.count;
 
-  std::vector<const AgentEntry*> by_id(static_cast<std::size_t>(n), nullptr);
+  const std::vector<const AgentEntry*> by_id = index_by_id(
+      ctx, entries, n, custom ? " (the number of agents: entries)" : " (formation.count)");
   for (const AgentEntry& e : entries) {
-    const std::string id_key = e.path + ".id";
-    if (e.id < 1 || e.id > n) {
-      ctx.fail(id_key, e.id_mark,
-               "agent id " + std::to_string(e.id) + " is out of range: must be in 1.." +
-                   std::to_string(n) +
-                   (custom ? " (the number of agents: entries)" : " (formation.count)"));
-    }
-    const AgentEntry*& slot = by_id[static_cast<std::size_t>(e.id - 1)];
-    if (slot != nullptr) {
-      ctx.fail(id_key, e.id_mark,
-               "duplicate agent id " + std::to_string(e.id) + " (also in " + slot->path + ")");
-    }
-    slot = &e;
     if (custom && !e.has_slot) {
       ctx.fail_at(e.path, "slot_m is required for every agent with formation.shape custom");
     }
@@ -185,21 +196,8 @@ void resolve_listed_agents(const Context& ctx, Scenario& s, const std::vector<bo
                                   " agents in all, got " + std::to_string(n) +
                                   " (the sum of the formations' count)");
   }
-  std::vector<const AgentEntry*> by_id(static_cast<std::size_t>(n), nullptr);
-  for (const AgentEntry& e : entries) {
-    const std::string id_key = e.path + ".id";
-    if (e.id < 1 || e.id > n) {
-      ctx.fail(id_key, e.id_mark,
-               "agent id " + std::to_string(e.id) + " is out of range: must be in 1.." +
-                   std::to_string(n) + " (the sum of the formations' count)");
-    }
-    const AgentEntry*& slot = by_id[static_cast<std::size_t>(e.id - 1)];
-    if (slot != nullptr) {
-      ctx.fail(id_key, e.id_mark,
-               "duplicate agent id " + std::to_string(e.id) + " (also in " + slot->path + ")");
-    }
-    slot = &e;
-  }
+  const std::vector<const AgentEntry*> by_id =
+      index_by_id(ctx, entries, n, " (the sum of the formations' count)");
   s.agents.clear();
   std::size_t i = 0;
   for (std::size_t f = 0; f < s.formations.size(); ++f) {
