@@ -26,11 +26,11 @@ set_tests_properties(process.lockstep_adopting_link PROPERTIES ENVIRONMENT EXPEC
 # Several formations (four V's of six, 24 agents, each its own group and goal, one splitting):
 # the distributed run equals skein sim bit for bit.
 skein_process_test(lockstep_formations four_formations 61 random --set time.duration_s=20)
-# Past the 100-participants-per-host ceiling: 110 processes with an agent's endpoints discover
-# each other with the port plan's fixed participant ids (about 105 s on 2 idle cores). Domain
+# Past the 100-participants-per-host ceiling: 104 processes with an agent's endpoints discover
+# each other with the port plan's fixed participant ids (110 took 105 s on 2 idle cores). Domain
 # 62; their unicast ports reach into domain 63's block, which no test uses.
 add_test(NAME process.many_participants
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/many_participants.sh $<TARGET_FILE:skein> 62 110)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/many_participants.sh $<TARGET_FILE:skein> 62 104)
 set_tests_properties(process.many_participants PROPERTIES LABELS "process" TIMEOUT 600
                      RUN_SERIAL TRUE)
 # The supervisor frozen after discovery, before the first tick: every agent waits at tick 0 until

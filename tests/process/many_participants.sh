@@ -2,8 +2,8 @@
 # Process test: past Fast DDS's 100-participants-per-host ceiling (docs/distributed.md#port-plan).
 # N processes (N > 100), each an agent's participant with an agent's endpoints (skein
 # discovery-bench's probes), on one host and one domain, with the port plan's fixed participant
-# ids: every probe discovers every other (simple discovery). With Fast DDS's automatic ids the
-# same 110 probes matched at most about a quarter of the others in 240 s (measured, not run here:
+# ids: every probe discovers every other (simple discovery). With Fast DDS's automatic ids,
+# 110 probes matched at most about a quarter of the others in 240 s (measured, not run here:
 # it takes the whole timeout). Then no process of the domain is left.
 # Usage: many_participants.sh SKEIN DOMAIN N
 skein=$1 domain=$2 n=$3
