@@ -57,7 +57,8 @@ struct ParticipantOptions {
   std::optional<ServerAddress> discovery_server{};
   // The RTPS participant id, which fixes the participant's unicast ports (port_plan below).
   // Unset: Fast DDS's automatic id, which starts at 0 in every process and walks the ports up
-  // to 100 times: the 101st process of a host is refused (docs/distributed.md#port-plan).
+  // to 100 times: 110 such processes on one host never discovered each other
+  // (docs/distributed.md#port-plan).
   std::optional<int> participant_id{};
 };
 
