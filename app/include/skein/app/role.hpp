@@ -46,8 +46,7 @@ std::string participant_profile(const CommonOptions& o);
 // The swarm's port plan (docs/distributed.md#port-plan): the RTPS participant id of a role's
 // process, supervisor 0, radar 1, agent k 1 + k, so that no process of a swarm walks the ports
 // (Fast DDS walks at most 100 ports: 110 processes with automatic ids never discovered each
-// other). Other roles (the launcher,
-// skein inject, skein rtt): nullopt, Fast DDS's automatic id.
+// other). Other roles (the launcher, skein inject, skein rtt): nullopt, Fast DDS's automatic id.
 std::optional<int> swarm_participant_id(const std::string& role, std::uint32_t id);
 // The heartbeat period of the writers that write every tick (agent_state, radar_track) in this
 // time mode: lockstep keeps the profiles' 100 ms, since a barrier waits for a lost sample's
