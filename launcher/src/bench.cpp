@@ -226,11 +226,6 @@ nlohmann::json scale_point(const SwarmBenchOptions& o, int n, int domain,
       {"formation.count=" + std::to_string(n), "time.duration_s=" + std::to_string(o.realtime_s)},
       app::TimeMode::kRealtime, o.scale_rate_hz, domain, out);
   const ProcessFigures pf = process_figures(f.processes);
-  const double cpu_all = pf.cpu_s_all;
-  const double cpu_agents = pf.agent_cpu_s_sum;
-  const double wall = pf.wall_s;
-  const double rss_max = pf.agent_rss_max_mb;
-  const double pss_max = pf.agent_pss_max_mb;
   // Agent-ticks the agents flew: every agent, every tick of the run (the CPU of start-up and
   // discovery is in it too: it is what an agent costs).
   const double agent_ticks = n * o.scale_rate_hz * o.realtime_s;
@@ -239,14 +234,14 @@ nlohmann::json scale_point(const SwarmBenchOptions& o, int n, int domain,
       {"agents", n},
       {"rate_hz", o.scale_rate_hz},
       {"exit_code", f.rc},
-      {"cpu_us_per_agent_tick", agent_ticks > 0 ? 1e6 * cpu_agents / agent_ticks : -1.0},
-      {"cores", wall > 0 ? cpu_all / wall : -1.0},
+      {"cpu_us_per_agent_tick", agent_ticks > 0 ? 1e6 * pf.agent_cpu_s_sum / agent_ticks : -1.0},
+      {"cores", pf.wall_s > 0 ? pf.cpu_s_all / pf.wall_s : -1.0},
       {"state_age_ms_p99", num(f.timing.at("state_age_ms"), "p99")},
       {"state_age_periods_p99", num(f.timing.at("state_age_ms"), "p99") * o.scale_rate_hz / 1000.0},
       {"missed_deadlines", missed},
       {"missed_deadlines_percent", missed >= 0 ? 100.0 * missed / agent_ticks : -1.0},
-      {"agent_max_rss_mb", rss_max},
-      {"agent_max_pss_mb", pss_max},
+      {"agent_max_rss_mb", pf.agent_rss_max_mb},
+      {"agent_max_pss_mb", pf.agent_pss_max_mb},
       {"launch_to_first_tick_s", num(f.timing, "launch_to_first_tick_s")}};
 }
 
@@ -317,11 +312,7 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
 
   // Per agent process in real time: the mean and the largest over the agents.
   const ProcessFigures pf = process_figures(rt.processes);
-  const int agents = pf.agents;
-  const double cpu_sum = pf.agent_cpu_percent_sum;
-  const double cpu_max = pf.agent_cpu_percent_max;
-  const double rss_max = pf.agent_rss_max_mb;
-  const double pss_max = pf.agent_pss_max_mb;
+  const double cpu_mean = pf.agents > 0 ? pf.agent_cpu_percent_sum / pf.agents : -1.0;
   const double hop_bound = rtt.p50_us > 0 ? 1e6 / (1.5 * rtt.p50_us) : -1.0;  // 3 hops = 1.5 RTT
   nlohmann::json report = {
       {"rtt_us", {{"p50", rtt.p50_us}, {"p99", rtt.p99_us}, {"max", rtt.max_us}}},
@@ -334,10 +325,10 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
        {{"ticks_per_s", num(l9.timing, "ticks_per_s")},
         {"launch_to_first_tick_s", num(l9.timing, "launch_to_first_tick_s")}}},
       {"realtime_50hz_5_agents",
-       {{"agent_cpu_percent_mean", agents > 0 ? cpu_sum / agents : -1.0},
-        {"agent_cpu_percent_max", cpu_max},
-        {"agent_max_rss_mb", rss_max},
-        {"agent_max_pss_mb", pss_max},
+       {{"agent_cpu_percent_mean", cpu_mean},
+        {"agent_cpu_percent_max", pf.agent_cpu_percent_max},
+        {"agent_max_rss_mb", pf.agent_rss_max_mb},
+        {"agent_max_pss_mb", pf.agent_pss_max_mb},
         {"missed_deadlines", rt.timing.value("missed_deadlines", -1)},
         {"state_age_ms_p50", num(rt.timing.at("state_age_ms"), "p50")},
         {"state_age_ms_p99", num(rt.timing.at("state_age_ms"), "p99")},
@@ -356,7 +347,7 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
   std::printf(
       "  real time 50 Hz, per agent     CPU %.1f %% mean (%.1f %% max), RSS %.1f MB max "
       "[<= 20 MB], PSS %.1f MB max\n",
-      agents > 0 ? cpu_sum / agents : -1.0, cpu_max, rss_max, pss_max);
+      cpu_mean, pf.agent_cpu_percent_max, pf.agent_rss_max_mb, pf.agent_pss_max_mb);
   std::printf("  real time 50 Hz, state age     p50 %.2f ms, p99 %.2f ms, %d missed deadlines\n",
               num(rt.timing.at("state_age_ms"), "p50"), num(rt.timing.at("state_age_ms"), "p99"),
               rt.timing.value("missed_deadlines", -1));

@@ -34,6 +34,12 @@ std::int64_t steady_ns() {
       .count();
 }
 
+// Now plus s seconds.
+Clock::time_point after(double s) {
+  return Clock::now() +
+         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
 app::CommonOptions probe_common(int domain, const std::string& server) {
   app::CommonOptions c;
   c.domain_id = domain;
@@ -62,9 +68,7 @@ int run_probe(const DiscoveryBenchOptions& o) {
     auto decision_w = part.make_writer<msg::GroupDecision>({.max_instances = app::kGroupInstances});
     auto decision_r = part.make_reader<msg::GroupDecision>({.max_instances = app::kGroupInstances});
     auto event_w = part.make_writer<msg::Event>({});
-    const Clock::time_point deadline =
-        Clock::now() +
-        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
+    const Clock::time_point deadline = after(o.timeout_s);
     while (state_w.matched() < o.probe_agents || state_r.matched() < o.probe_agents) {
       if (Clock::now() > deadline) {
         std::fprintf(stderr, "probe %u: %d of %d state readers, %d of %d writers after %.0f s\n",
@@ -152,13 +156,10 @@ nlohmann::json measure(const DiscoveryBenchOptions& o, int n, const std::filesys
     }
     pg.spawn("probe " + std::to_string(k), argv);
   }
-  std::vector<std::int64_t> done;
   std::string failed;
-  bool interrupted = false;
-  const Clock::time_point deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                         std::chrono::duration<double>(o.timeout_s + 10.0));
-  while (static_cast<int>(done.size()) < n && failed.empty() && Clock::now() < deadline) {
+  // Waits up to 100 ms for a probe to end (a failure: a probe only ends when stopped).
+  const auto watch = [&pg, &failed] {
+    bool interrupted = false;
     const std::string ended = pg.wait_any(std::chrono::milliseconds(100), &interrupted);
     if (interrupted) {
       throw std::runtime_error("interrupted");
@@ -166,31 +167,36 @@ nlohmann::json measure(const DiscoveryBenchOptions& o, int n, const std::filesys
     if (!ended.empty()) {
       failed = ended + " exited " + std::to_string(ProcessGroup::exit_code(*pg.find(ended)));
     }
-    done.clear();
+  };
+  std::vector<std::optional<std::int64_t>> done_at(static_cast<std::size_t>(n));  // per probe
+  int discovered = 0;
+  const Clock::time_point deadline = after(o.timeout_s + 10.0);
+  while (discovered < n && failed.empty() && Clock::now() < deadline) {
+    watch();
     for (int k = 1; k <= n; ++k) {
-      std::ifstream in(dir / std::to_string(k));
-      std::int64_t t = 0;
-      if (in >> t) {
-        done.push_back(t);
+      std::optional<std::int64_t>& t = done_at[static_cast<std::size_t>(k - 1)];
+      std::int64_t ns = 0;
+      if (!t && std::ifstream(dir / std::to_string(k)) >> ns) {
+        t = ns;
+        ++discovered;
       }
     }
   }
-  const int discovered = static_cast<int>(done.size());
   std::optional<double> all_s;
   if (discovered == n) {
-    all_s = static_cast<double>(*std::max_element(done.begin(), done.end()) - t0) * 1e-9;
+    std::int64_t last = t0;
+    for (const std::optional<std::int64_t>& t : done_at) {
+      last = std::max(last, *t);
+    }
+    all_s = static_cast<double>(last - t0) * 1e-9;
   }
   std::optional<double> idle_cores;
   if (all_s) {
     const double c0 = total_cpu_s(pg);
     const Clock::time_point i0 = Clock::now();
-    const Clock::time_point until =
-        i0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.idle_s));
+    const Clock::time_point until = after(o.idle_s);
     while (Clock::now() < until && failed.empty()) {
-      const std::string ended = pg.wait_any(std::chrono::milliseconds(100), &interrupted);
-      if (!ended.empty()) {
-        failed = ended + " exited " + std::to_string(ProcessGroup::exit_code(*pg.find(ended)));
-      }
+      watch();
     }
     idle_cores = (total_cpu_s(pg) - c0) / std::chrono::duration<double>(Clock::now() - i0).count();
   }

@@ -27,6 +27,15 @@ std::string participant_name(const std::string& role, std::uint32_t id) {
   return "skein/" + role + "/" + std::to_string(id);
 }
 
+namespace {
+
+// The domain's user multicast port under these port parameters (RTPS: PB + DG·domain + d2).
+int user_multicast_port(const eprosima::fastrtps::rtps::PortParameters& p, int domain) {
+  return p.portBase + p.domainIDGain * domain + p.offsetd2;
+}
+
+}  // namespace
+
 PortPlan port_plan(int domain, int participant_id) {
   if (participant_id < 0 || participant_id > kMaxParticipantId) {
     throw std::invalid_argument("participant id must be in 0.." +
@@ -37,7 +46,7 @@ PortPlan port_plan(int domain, int participant_id) {
   const int base = p.portBase + p.domainIDGain * domain;
   PortPlan plan;
   plan.discovery_multicast = base + p.offsetd0;
-  plan.user_multicast = base + p.offsetd2;
+  plan.user_multicast = user_multicast_port(p, domain);
   plan.discovery_unicast = base + p.offsetd1 + p.participantIDGain * participant_id;
   plan.user_unicast = base + p.offsetd3 + p.participantIDGain * participant_id;
   if (plan.user_unicast >= kFirstEphemeralPort) {
@@ -167,10 +176,9 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
   // (OutputTrafficManager.hpp:87, `it != collection_.end()`).
   for (eprosima::fastrtps::rtps::Locator_t loc :
        pqos.wire_protocol().default_multicast_locator_list) {
-    if (loc.port == 0) {
-      const eprosima::fastrtps::rtps::PortParameters& p = pqos.wire_protocol().port;
-      loc.port =
-          static_cast<std::uint32_t>(p.portBase + p.domainIDGain * options_.domain_id + p.offsetd2);
+    if (loc.port == 0) {  // as Fast DDS fills it in: the profile's port parameters
+      loc.port = static_cast<std::uint32_t>(
+          user_multicast_port(pqos.wire_protocol().port, options_.domain_id));
     }
     reader_multicast_.push_back(loc);
   }
