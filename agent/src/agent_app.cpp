@@ -56,7 +56,15 @@ class AgentProcess {
                    ? app::realtime_link(ls_.s, o.id, o.common.speedup)
                    : transport::LinkEmulation{}),
         incarnation_(app::random_incarnation()),
-        rejoin_(o.id) {}
+        rejoin_(o.id) {
+    if (realtime()) {
+      // Real time: peers step by their clocks, so a peer can lead by what clocks and a start
+      // differ: a second of ticks, beyond the lockstep allowance.
+      inbox_.set_max_ticks_ahead(
+          static_cast<std::uint64_t>(std::ceil(o.common.speedup / ls_.s.dt)) +
+          transport::GateConfig{}.max_ticks_ahead);
+    }
+  }
 
   int run() {
     if (o_.rejoin && o_.common.mode != app::TimeMode::kLockstep) {
@@ -158,7 +166,10 @@ class AgentProcess {
   // Hands everything received so far through the receive path to the core; tracks the latest
   // tick-0 publish time (the real-time epoch).
   void pump() {
-    const app::Inbox::Pumped& in = inbox_.pump(late_);
+    const app::Inbox::Pumped& in = inbox_.pump(late_, tick_reference());
+    for (const auto& [id, tick] : in.ahead) {
+      rejoin_.on_sample(id, tick, inbox_.watch().lost(id));
+    }
     for (const auto& [id, tick] : in.heard) {
       rejoin_.on_sample(id, tick, inbox_.watch().lost(id));
       if (realtime() && id != o_.id && inbox_.watch().lost(id)) {
@@ -210,6 +221,36 @@ class AgentProcess {
     }
     check_decisions();
     report_liveliness(in);
+  }
+
+  // The tick the receive gate measures a peer's lead from (transport::GateTime::tick): in
+  // lockstep this agent's, in real time the clock's once the epoch is agreed; none while
+  // rejoining, since the answer comes from a swarm far ahead.
+  std::optional<std::uint64_t> tick_reference() const {
+    if (rejoin_.rejoining()) {
+      return std::nullopt;
+    }
+    std::uint64_t t = core_.tick();
+    if (epoch_ns_) {
+      const double since = static_cast<double>(app::realtime_ns() - *epoch_ns_);
+      const double period_ns = ls_.s.dt / o_.common.speedup * 1e9;
+      if (since > 0.0) {
+        t = std::max(t, static_cast<std::uint64_t>(since / period_ns));
+      }
+    }
+    return t;
+  }
+
+  // Rejoin announcements from an agent that is not the coordinator: ignored by the core,
+  // counted by the gate.
+  void count_foreign_announcements() {
+    for (const auto& [sender, who] : core_.take_foreign_announcements()) {
+      inbox_.count_reject(transport::TopicId::kAgentState, transport::RejectReason::kNotCoordinator,
+                          "agent_state from agent " + std::to_string(sender) +
+                              ": announces the rejoin of agent " + std::to_string(who) +
+                              ", but agent " + std::to_string(core_.coordinator()) +
+                              " coordinates");
+    }
   }
 
   // Losses of peers (their state writer's lease expired) and of the radar (its track writer's):
@@ -467,6 +508,7 @@ class AgentProcess {
       while (core_.ready(live(), inbox_.radar_live())) {
         const std::uint64_t k = core_.tick();
         const StepResult r = core_.step(live(), inbox_.radar_live());
+        count_foreign_announcements();
         for (guidance::AgentId id : core_.take_rejoined()) {
           inbox_.watch().revive(id);
           if (id != o_.id) {
@@ -517,6 +559,7 @@ class AgentProcess {
     }
     const std::int64_t epoch =
         o_.common.start_at_ns > 0 ? o_.common.start_at_ns : latest_tick0_ns_ + kEpochMarginNs;
+    epoch_ns_ = epoch;
     const double period_ns = ls_.s.dt / o_.common.speedup * 1e9;
     for (;;) {
       const std::uint64_t k = core_.tick();
@@ -564,6 +607,7 @@ class AgentProcess {
   membership::DecisionCheck check_;
   std::vector<transport::GroupDecisionValues> pending_decisions_;
   std::int64_t latest_tick0_ns_ = 0;
+  std::optional<std::int64_t> epoch_ns_;  // real time: tick 0 on the clock, once agreed
   bool late_ = false;  // real time: this agent's last step began a period or more late
 };
 

@@ -289,11 +289,33 @@ void AgentCore::request_rejoin(guidance::AgentId id) {
   }
 }
 
+guidance::AgentId AgentCore::coordinator() const {
+  for (guidance::AgentId id : live_at_step_) {
+    if (partial_.count(id) == 0) {
+      return id;
+    }
+  }
+  return guidance::kNoAgent;
+}
+
+std::vector<std::pair<guidance::AgentId, guidance::AgentId>>
+AgentCore::take_foreign_announcements() {
+  std::vector<std::pair<guidance::AgentId, guidance::AgentId>> out;
+  out.swap(foreign_announcements_);
+  return out;
+}
+
 void AgentCore::read_announcements(const TickInbox& box) {
+  // Called before this step's live set replaces the last one: the set the announcing step used.
+  // An agent that rejoined (partial table) or never stepped cannot tell: it takes them all.
+  const guidance::AgentId coord = partial_table_ ? guidance::kNoAgent : coordinator();
   for (const auto& [id, st] : box.states) {
-    (void)id;
     const guidance::AgentId who = st.rejoin_agent;
     if (who == guidance::kNoAgent || st.rejoin_tick <= tick_ || rejoins_.count(who) > 0) {
+      continue;
+    }
+    if (coord != guidance::kNoAgent && id != coord) {  // only the coordinator lets one back
+      foreign_announcements_.emplace_back(id, who);
       continue;
     }
     rejoins_[who] = Rejoin{st.rejoin_tick, st.rejoin_group};
@@ -804,14 +826,7 @@ StepResult AgentCore::compute(const std::vector<guidance::AgentSnapshot>& agents
   // step's live set; empty in real time, where rejoining is not supported).
   // Agents that rejoined hold partial tables: they never coordinate (every core knows who they
   // are, since every core applied the same rejoins).
-  guidance::AgentId coordinator = guidance::kNoAgent;
-  for (guidance::AgentId id : live_at_step_) {
-    if (partial_.count(id) == 0) {
-      coordinator = id;
-      break;
-    }
-  }
-  if (coordinator == self_) {
+  if (coordinator() == self_) {
     for (guidance::AgentId who : rejoin_requests_) {
       if (live_at_step_.count(who) == 0 && rejoins_.count(who) == 0) {
         p.rejoin_agent = who;
@@ -878,13 +893,26 @@ membership::TickTiming timing_of(const StepResult& r, std::int64_t now_ns, std::
 }
 
 void RejoinTracker::on_sample(guidance::AgentId id, std::uint64_t tick, bool lost) {
-  if (id != self_ && !lost) {
-    newest_peer_tick_ = std::max(newest_peer_tick_, tick);
+  if (id == self_) {
+    return;
   }
+  if (lost) {
+    newest_.erase(id);
+    return;
+  }
+  std::uint64_t& t = newest_[id];
+  t = std::max(t, tick);
+  newest_peer_tick_ = std::max(newest_peer_tick_, tick);
 }
 
 bool RejoinTracker::left_behind(std::uint64_t own_tick) const {
-  return !rejoining_ && newest_peer_tick_ > own_tick + 1;
+  if (rejoining_ || newest_.empty()) {
+    return false;
+  }
+  const auto ahead = static_cast<std::size_t>(
+      std::count_if(newest_.begin(), newest_.end(),
+                    [own_tick](const auto& e) { return e.second > own_tick + 1; }));
+  return 2 * ahead >= newest_.size();
 }
 
 void RejoinTracker::on_released(const PeerState& p, std::uint64_t own_tick) {

@@ -130,6 +130,7 @@ transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmula
   c.link = std::move(link);
   c.scenario_hash = ls.hash;
   c.agents = ls.s.agents;
+  c.dt_s = ls.s.dt;
   for (const guidance::Obstacle& ob : ls.s.obstacles) {
     c.obstacles.push_back(ob.id);
   }
@@ -250,7 +251,7 @@ std::size_t drain_into(std::optional<transport::Reader<Msg>>& r,
     r->drain(buf);
   }
   for (const transport::Sample<Msg>& s : buf) {
-    gate.accept(s.msg, now);
+    gate.accept(s.msg, now, s.writer_guid);
   }
   return buf.size();
 }
@@ -277,24 +278,29 @@ Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const
   }
 }
 
-const Inbox::Pumped& Inbox::pump(bool self_late) {
+const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> tick) {
   Pumped& p = pumped_;
   p.heard.clear();
+  p.ahead.clear();
   p.losses.clear();
   p.radar_changed = false;
   p.released.clear();
-  const transport::GateTime now{seconds_since(t_start_)};
   const std::int64_t now_ns = realtime_ns();
+  const transport::GateTime now{seconds_since(t_start_), tick, now_ns};
   const bool late = watch_.note_read(now_ns, lease_ns_) || self_late;
   state_samples_.clear();
   states_.drain(state_samples_);
   for (const transport::Sample<msg::AgentState>& s : state_samples_) {
     // A rejoin request does not make its writer the agent's current one: a restarted agent's
     // dead predecessor must still be declared lost (its expiry is the loss) before it rejoins.
-    if (gate_.accept(s.msg, now).accepted() && !s.msg.rejoin_request()) {
+    const transport::Verdict v = gate_.accept(s.msg, now, s.writer_guid);
+    if (v.accepted() && !s.msg.rejoin_request()) {
       watch_.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
                        s.msg.last_sample(), s.msg.deadline_missed());
       p.heard.emplace_back(s.msg.agent_id(), s.msg.tick());
+    } else if (v.kind == transport::Verdict::Kind::kRejected &&
+               v.reason == transport::RejectReason::kTickAhead) {
+      p.ahead.emplace_back(s.msg.agent_id(), s.msg.tick());
     }
   }
   drain_into(tracks_, track_samples_, gate_, now);
@@ -305,6 +311,9 @@ const Inbox::Pumped& Inbox::pump(bool self_late) {
   for (const transport::ReaderEvent& e : reader_events_) {
     tally_.count(e);
     if (e.kind == transport::ReaderEventKind::kWriterLost) {
+      // A participant that asked to rejoin for the agent may speak for it now (its held states
+      // are admitted, and released below).
+      gate_.on_writer_lost(e.writer_guid, now);
       if (const std::optional<membership::Loss> l =
               watch_.on_writer_lost(e.key, e.writer_guid, now_ns, late)) {
         p.losses.push_back(*l);

@@ -1,5 +1,6 @@
 #include "skein/launcher/inject.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,73 @@
 #include "skein/app/exit_codes.hpp"
 
 namespace skein::launcher {
+
+namespace {
+
+// --forge: copies of agent o.forge's samples, published as they come until its last one (or
+// 5 s without one).
+int run_forger(const InjectOptions& o, double dt, transport::Writer<msg::AgentState>& w,
+               transport::Reader<msg::AgentState>& r, transport::WakeSignal& wake) {
+  std::vector<transport::Sample<msg::AgentState>> got;
+  std::uint64_t shifted = 0, ahead = 0, last = 0;
+  auto heard = std::chrono::steady_clock::now();
+  bool seen = false;
+  for (;;) {
+    const std::uint64_t gen = wake.generation();
+    got.clear();
+    r.drain(got);
+    bool ended = false;
+    for (const auto& s : got) {
+      if (s.msg.agent_id() != o.forge || s.msg.rejoin_request()) {
+        continue;
+      }
+      seen = true;
+      heard = std::chrono::steady_clock::now();
+      if (s.msg.last_sample()) {
+        ended = true;
+        break;
+      }
+      msg::AgentState m = s.msg;  // the next tick, 400 m off
+      m.tick(s.msg.tick() + 1);
+      m.t_s(static_cast<double>(m.tick()) * dt);
+      m.x_m(s.msg.x_m() + 400.0);
+      shifted += w.write(m) ? 1U : 0U;
+      if (s.msg.tick() >= 100 && ahead == 0) {
+        msg::AgentState f = m;  // two ticks ahead, three times
+        f.tick(s.msg.tick() + 2);
+        f.t_s(static_cast<double>(f.tick()) * dt);
+        for (int i = 0; i < 3; ++i) {
+          ahead += w.write(f) ? 1U : 0U;
+        }
+      }
+      if (s.msg.tick() >= 150 && last == 0) {
+        msg::AgentState l = s.msg;  // its last sample, long before the end
+        l.last_sample(true);
+        last += w.write(l) ? 1U : 0U;
+      }
+    }
+    const double silent =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - heard).count();
+    if (ended || silent > (seen ? 5.0 : o.common.startup_timeout_s)) {
+      break;
+    }
+    wake.wait_for_change(gen, std::chrono::milliseconds(50));
+  }
+  w.wait_for_acknowledgments(std::chrono::seconds(5));
+  std::printf(
+      "inject: forged agent %u: %llu samples one tick on and 400 m off, %llu two ticks "
+      "ahead, %llu last samples\n",
+      o.forge, static_cast<unsigned long long>(shifted), static_cast<unsigned long long>(ahead),
+      static_cast<unsigned long long>(last));
+  if (!seen) {
+    std::fprintf(stderr, "inject: no sample of agent %u seen on domain %d\n", o.forge,
+                 o.common.domain_id);
+    return app::kExitInternal;
+  }
+  return app::kExitOk;
+}
+
+}  // namespace
 
 int run_injector(const InjectOptions& o) {
   const app::LoadedScenario ls = app::load(o.common);
@@ -18,6 +86,14 @@ int run_injector(const InjectOptions& o) {
       part.make_writer<msg::AgentState>({.max_instances = n + 8});
   transport::Reader<msg::AgentState> r =
       part.make_reader<msg::AgentState>({.max_instances = n, .wake = wake});
+  if (o.forge != 0) {
+    if (std::none_of(ls.s.agents.begin(), ls.s.agents.end(),
+                     [&o](const guidance::AgentSpec& a) { return a.id == o.forge; })) {
+      std::fprintf(stderr, "inject: --forge %u: the scenario has no agent %u\n", o.forge, o.forge);
+      return app::kExitBadInput;
+    }
+    return run_forger(o, ls.s.dt, w, r, *wake);
+  }
   // A real sample of agent 1 from the middle of the flight, to copy.
   std::vector<transport::Sample<msg::AgentState>> got;
   std::optional<msg::AgentState> model;

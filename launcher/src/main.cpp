@@ -445,6 +445,11 @@ int main(int argc, char** argv) {
   CLI::App* inject = app.add_subcommand("inject", "Test publisher of bad AgentState samples");
   add_common(inject, false);
   inject->add_option("--repeat", inject_opts.repeat, "Samples of each bad kind");
+  inject
+      ->add_option("--forge", inject_opts.forge,
+                   "Forge this agent's samples instead, from a participant of its own: the next "
+                   "tick 400 m off, two ticks ahead, a last sample (docs/distributed.md)")
+      ->check(CLI::PositiveNumber);
 
   try {
     app.parse(argc, argv);

@@ -50,6 +50,17 @@ add_test(NAME process.bad_samples_rejected
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_samples_rejected.sh $<TARGET_FILE:skein>
                  ${_scen}/paper_split.yaml 25 --set time.duration_s=30)
 set_tests_properties(process.bad_samples_rejected PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
+# A hostile participant forges agent 3's states (the next tick 400 m off, two ticks ahead, a
+# last sample) from its own participant: rejected by every gate (foreign_writer), the flight
+# unchanged, in lockstep and in real time.
+add_test(NAME process.forged_states_lockstep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/forged_states.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 44 lockstep --set time.duration_s=30)
+add_test(NAME process.forged_states_realtime
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/forged_states.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 45 realtime 50 5 --set time.duration_s=30)
+set_tests_properties(process.forged_states_lockstep process.forged_states_realtime
+                     PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
 # Real time at 50 Hz, speed-up 1 and 5: the same decisions as skein sim at that step, no
 # violation, the timing report in summary.json.
 function(skein_realtime_test name scenario domain speedup)

@@ -16,6 +16,15 @@ static_assert(kRejectReasonCount <= msg::GATE_REJECT_REASONS);
 constexpr double kHalfPi = guidance::kPi / 2.0;
 constexpr double kAngleSlack = 1e-9;  // [rad]: ψ wrapped to (−π, π] may round a hair beyond π
 
+// The participant of a writer: its GUID's prefix ("<prefix>|<entity>").
+std::string_view participant_of(std::string_view writer) {
+  return writer.substr(0, writer.find('|'));
+}
+
+constexpr std::size_t kMaxHeld = 64;        // states held per agent from one rejoin candidate
+constexpr std::size_t kMaxCandidates = 8;   // participants that may ask to rejoin for one agent
+constexpr double kTimeRelTolerance = 1e-9;  // t_s against tick·dt, relative (at least 1 s)
+
 std::string num(double v) {
   std::ostringstream os;
   os.precision(17);
@@ -30,8 +39,9 @@ const char* to_string(RejectReason r) {
   static constexpr std::array<const char*, kRejectReasonCount> kNames{
       "version",        "scenario_hash", "unknown_agent",   "unknown_obstacle", "non_finite",
       "tick_backwards", "tick_repeated", "speed_range",     "angle_range",      "position_range",
-      "enum_range",     "bad_members",   "too_many_tracks", "bad_value"};
-  static_assert(static_cast<std::size_t>(RejectReason::kBadValue) + 1 == kRejectReasonCount);
+      "enum_range",     "bad_members",   "too_many_tracks", "bad_value",        "foreign_writer",
+      "tick_ahead",     "time_mismatch", "discontinuous",   "clock_ahead",      "not_coordinator"};
+  static_assert(static_cast<std::size_t>(RejectReason::kNotCoordinator) + 1 == kRejectReasonCount);
   const auto i = static_cast<std::size_t>(r);
   return i < kNames.size() ? kNames[i] : "unknown";
 }
@@ -56,6 +66,9 @@ std::vector<std::string> validate(const GateConfig& c) {
                            std::to_string(a.id));
       }
     }
+  }
+  if (!(c.dt_s >= 0.0) || !std::isfinite(c.dt_s)) {
+    problems.push_back("dt_s must be finite and >= 0 (0: unchecked), got " + num(c.dt_s));
   }
   if (!(c.position_bound_m > 0.0)) {  // +inf is allowed: no bound
     problems.push_back("position_bound_m must be > 0, got " + num(c.position_bound_m));
@@ -292,7 +305,8 @@ std::optional<Verdict> ReceiveGate::check_decision(TopicId s, const msg::GroupDe
 
 // ---- AgentState ---------------------------------------------------------------------------------
 
-Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
+Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now,
+                            std::string_view writer) {
   constexpr TopicId kTopic = TopicId::kAgentState;
   // Texts are made only for a rejection: this runs for every sample.
   const auto who = [&m] { return "agent_state from agent " + std::to_string(m.agent_id()); };
@@ -353,13 +367,191 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now) {
   if (auto v = out_of_order(kTopic, agent_ticks_, key, m.tick(), m.rejoin_request(), who)) {
     return *v;
   }
-  agent_ticks_[key] = m.tick();
-  return admit(kTopic, m.agent_id(), m.tick(), m.last_sample(), m, now, agent_states_);
+  // Only now, so that a rejected sample changes nothing (a forged tick would otherwise make the
+  // real agent's next samples "backwards").
+  if (!writer.empty()) {
+    if (auto v = check_writer(m, participant_of(writer), now)) {
+      return *v;
+    }
+  }
+  if (auto v = check_physics(m, *spec, now)) {
+    return *v;
+  }
+  return admit_state(m, now);
+}
+
+Verdict ReceiveGate::admit_state(const msg::AgentState& m, const GateTime& now) {
+  agent_ticks_[std::make_pair(m.agent_id(), m.incarnation())] = m.tick();
+  if (!m.rejoin_request()) {
+    Fix& f = fixes_[m.agent_id()];
+    if (m.tick() >= f.tick) {
+      f = Fix{m.tick(), m.x_m(), m.y_m(), m.z_m()};
+    }
+  }
+  return admit(TopicId::kAgentState, m.agent_id(), m.tick(), m.last_sample(), m, now,
+               agent_states_);
+}
+
+std::optional<Verdict> ReceiveGate::check_writer(const msg::AgentState& m,
+                                                 std::string_view participant,
+                                                 const GateTime& now) {
+  (void)now;
+  constexpr TopicId kTopic = TopicId::kAgentState;
+  const std::uint32_t id = m.agent_id();
+  const auto from = [&] {
+    return "agent_state for agent " + std::to_string(id) + " tick " + std::to_string(m.tick()) +
+           " from participant " + std::string(participant);
+  };
+  if (const auto it = bound_.find(participant); it != bound_.end() && it->second != id) {
+    return reject(kTopic, RejectReason::kForeignWriter,
+                  from() + ", which speaks for agent " + std::to_string(it->second));
+  }
+  if (!radar_participant_.empty() && participant == radar_participant_) {
+    return reject(kTopic, RejectReason::kForeignWriter, from() + ", the radar's");
+  }
+  Speaker& sp = speakers_[id];
+  if (sp.current.empty()) {  // the first to speak for the agent
+    sp.current = participant;
+    bound_.emplace(sp.current, id);
+    return std::nullopt;
+  }
+  if (sp.current == participant) {
+    sp.open = false;  // its own writer again (a frozen agent resumed, a false loss)
+    return std::nullopt;
+  }
+  const bool candidate =
+      std::find(sp.candidates.begin(), sp.candidates.end(), participant) != sp.candidates.end();
+  if (m.rejoin_request()) {  // a restarted agent asks: heard (the coordinator answers), not bound
+    if (!candidate) {
+      if (sp.candidates.size() >= kMaxCandidates) {
+        return reject(kTopic, RejectReason::kForeignWriter,
+                      from() + ": a rejoin request, and " + std::to_string(kMaxCandidates) +
+                          " other participants asked already");
+      }
+      sp.candidates.emplace_back(participant);
+      bound_.emplace(sp.candidates.back(), id);
+    }
+    return std::nullopt;
+  }
+  if (!candidate) {
+    return reject(
+        kTopic, RejectReason::kForeignWriter,
+        from() + ", not the agent's (" + sp.current + "), and it did not ask to rejoin for it");
+  }
+  if (sp.open) {  // the agent's writer is gone and this participant asked: it is the agent now
+    sp.current = participant;
+    sp.open = false;
+    sp.candidates.clear();
+    sp.held.clear();
+    return std::nullopt;
+  }
+  // Its states may come before this receiver saw the old writer's liveliness expire: held.
+  if (sp.held_from != participant) {
+    sp.held.clear();
+    sp.held_from = participant;
+  }
+  if (sp.held.size() >= kMaxHeld) {
+    sp.held.pop_front();
+  }
+  sp.held.push_back(m);
+  return Verdict{Verdict::Kind::kHeld, RejectReason::kBadValue};
+}
+
+std::optional<Verdict> ReceiveGate::check_physics(const msg::AgentState& m,
+                                                  const guidance::AgentSpec& spec,
+                                                  const GateTime& now) {
+  constexpr TopicId kTopic = TopicId::kAgentState;
+  const auto who = [&m] {
+    return "agent_state from agent " + std::to_string(m.agent_id()) + " tick " +
+           std::to_string(m.tick());
+  };
+  if (!m.rejoin_request()) {  // a request repeats an old tick, or a restarted agent's first
+    if (auto v = check_time(kTopic, m, now, who)) {
+      return *v;
+    }
+  }
+  if (now.realtime_ns && m.publish_time_ns() > *now.realtime_ns + kMaxClockAheadNs) {
+    return reject(kTopic, RejectReason::kClockAhead,
+                  who() + ": published " +
+                      num(static_cast<double>(m.publish_time_ns() - *now.realtime_ns) / 1e9) +
+                      " s ahead of this receiver's clock (at most " +
+                      num(static_cast<double>(kMaxClockAheadNs) / 1e9) + " s)");
+  }
+  if (config_.dt_s > 0.0 && !m.rejoin_request()) {
+    const auto it = fixes_.find(m.agent_id());
+    if (it != fixes_.end() && m.tick() > it->second.tick) {
+      const Fix& f = it->second;
+      const double d = std::hypot(m.x_m() - f.x, m.y_m() - f.y, m.z_m() - f.z);
+      const double reach =
+          2.0 * spec.limits.v_max * static_cast<double>(m.tick() - f.tick) * config_.dt_s +
+          kContinuitySlackM;
+      if (d > reach) {
+        return reject(kTopic, RejectReason::kDiscontinuous,
+                      who() + ": " + num(d) + " m from its state of tick " +
+                          std::to_string(f.tick) + ", it can have flown at most " + num(reach) +
+                          " m (2 v_max dt per tick + " + num(kContinuitySlackM) + " m)");
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+template <class Msg, class Who>
+std::optional<Verdict> ReceiveGate::check_time(TopicId s, const Msg& m, const GateTime& now,
+                                               const Who& who) {
+  if (now.tick && m.tick() > *now.tick + config_.max_ticks_ahead) {
+    return reject(s, RejectReason::kTickAhead,
+                  who() + ": this receiver is at tick " + std::to_string(*now.tick) +
+                      ", and a peer can be at most " + std::to_string(config_.max_ticks_ahead) +
+                      " ahead");
+  }
+  if (config_.dt_s > 0.0) {
+    const double expected = static_cast<double>(m.tick()) * config_.dt_s;
+    if (std::abs(m.t_s() - expected) > kTimeRelTolerance * std::max(1.0, expected)) {
+      return reject(s, RejectReason::kTimeMismatch,
+                    who() + ": t_s " + num(m.t_s()) + ", tick·dt is " + num(expected));
+    }
+  }
+  return std::nullopt;
+}
+
+std::size_t ReceiveGate::on_writer_lost(std::string_view writer, const GateTime& now) {
+  const auto b = bound_.find(participant_of(writer));
+  if (b == bound_.end()) {
+    return 0;
+  }
+  Speaker& sp = speakers_[b->second];
+  if (sp.current != b->first) {
+    return 0;  // a candidate's, or a dead predecessor's
+  }
+  sp.open = true;
+  if (sp.held.empty()) {
+    return 0;
+  }
+  sp.current = sp.held_from;
+  sp.open = false;
+  sp.candidates.clear();
+  std::deque<msg::AgentState> held;
+  held.swap(sp.held);
+  std::size_t n = 0;
+  for (const msg::AgentState& m : held) {
+    const guidance::AgentSpec* spec = agent(m.agent_id());
+    if (out_of_order(TopicId::kAgentState, agent_ticks_,
+                     std::make_pair(m.agent_id(), m.incarnation()), m.tick(), false,
+                     [&m] { return "held agent_state from agent " + std::to_string(m.agent_id()); })
+            .has_value() ||
+        check_physics(m, *spec, now).has_value()) {
+      continue;
+    }
+    n += admit_state(m, now).accepted() ? std::size_t{1} : std::size_t{0};
+  }
+  return n;
 }
 
 // ---- RadarTrack ---------------------------------------------------------------------------------
 
-Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
+Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now,
+                            std::string_view writer) {
   constexpr TopicId kTopic = TopicId::kRadarTrack;
   const auto who = [&m] { return "radar (frame of tick " + std::to_string(m.tick()) + ")"; };
   const auto from = [&] { return "radar_track from " + who(); };
@@ -409,6 +601,23 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
       return *v;
     }
   }
+  if (auto v = check_time(kTopic, m, now, from)) {
+    return *v;
+  }
+  if (!writer.empty()) {
+    const std::string_view p = participant_of(writer);
+    if (const auto it = bound_.find(p); it != bound_.end()) {
+      return reject(kTopic, RejectReason::kForeignWriter,
+                    from() + ": from the participant of agent " + std::to_string(it->second));
+    }
+    if (radar_participant_.empty()) {
+      radar_participant_ = p;  // the first to send tracks is the radar
+    } else if (p != radar_participant_) {
+      return reject(kTopic, RejectReason::kForeignWriter,
+                    from() + ": from participant " + std::string(p) + ", not the radar's (" +
+                        radar_participant_ + ")");
+    }
+  }
   for (const msg::AgentTracksMsg& a : m.agents()) {
     radar_ticks_[std::make_pair(a.agent_id(), m.incarnation())] = m.tick();
   }
@@ -417,7 +626,8 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now) {
 
 // ---- GroupDecision ------------------------------------------------------------------------------
 
-Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now) {
+Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now,
+                            std::string_view writer) {
   constexpr TopicId kTopic = TopicId::kGroupDecision;
   const std::string who = "agent " + std::to_string(m.publisher_id()) + " (group " +
                           std::to_string(m.group_id()) + ", leader " +
@@ -439,6 +649,19 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now) {
   if (auto v = out_of_order(kTopic, group_ticks_, key, m.tick(), /*repeat_ok=*/true, from)) {
     return *v;
   }
+  if (auto v = check_time(kTopic, m, now, from)) {
+    return *v;
+  }
+  if (!writer.empty()) {
+    const auto it = bound_.find(participant_of(writer));
+    if (it == bound_.end() || it->second != m.publisher_id()) {
+      return reject(
+          kTopic, RejectReason::kForeignWriter,
+          from() + ": from participant " + std::string(participant_of(writer)) +
+              (it == bound_.end() ? std::string(", which speaks for no agent")
+                                  : ", which speaks for agent " + std::to_string(it->second)));
+    }
+  }
   group_ticks_[key] = m.tick();
   // The link model draws a decision's fate per publisher (as for the decisions a state carries).
   return admit(kTopic, m.publisher_id(), m.tick(), false, m, now, group_decisions_);
@@ -446,7 +669,7 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now) {
 
 // ---- Event --------------------------------------------------------------------------------------
 
-Verdict ReceiveGate::accept(const msg::Event& m, const GateTime& now) {
+Verdict ReceiveGate::accept(const msg::Event& m, const GateTime& now, std::string_view writer) {
   constexpr TopicId kTopic = TopicId::kEvent;
   const std::string who = m.source().to_string();
   const auto from = [&] { return "event from " + who; };
@@ -475,6 +698,16 @@ Verdict ReceiveGate::accept(const msg::Event& m, const GateTime& now) {
   }
   if (m.side() < -1 || m.side() > 1) {
     return reject(kTopic, RejectReason::kEnumRange, from() + ": side " + std::to_string(m.side()));
+  }
+  if (!writer.empty()) {
+    const auto it = bound_.find(participant_of(writer));
+    if (it == bound_.end() || who != "agent " + std::to_string(it->second)) {
+      return reject(
+          kTopic, RejectReason::kForeignWriter,
+          from() + ": from participant " + std::string(participant_of(writer)) +
+              (it == bound_.end() ? std::string(", which speaks for no agent")
+                                  : ", which speaks for agent " + std::to_string(it->second)));
+    }
   }
   return admit(kTopic, 0, m.tick(), false, m, now, events_);
 }

@@ -166,6 +166,54 @@ TEST(AgentCore, AFrozenAgentRejoinsAsAGroupOfItsOwnWithTheSameTableEverywhere) {
   EXPECT_EQ(frozen.tick(), cores[0].tick());
 }
 
+// Only the coordinator (the live agent with the smallest id) lets a lost agent back: the same
+// announcement from agent 3 is ignored by every core, and counted.
+TEST(AgentCore, ARejoinAnnouncementFromANonCoordinatorIsIgnored) {
+  const scenario::Scenario s = load("paper_split", {"time.duration_s=2"});
+  std::vector<AgentCore> cores;
+  for (const guidance::AgentSpec& a : s.agents) {
+    cores.emplace_back(s, a.id);
+  }
+  const guidance::RadarModel radar = scenario::radar_model(s);
+  std::set<guidance::AgentId> live{1, 2, 3, 5};  // agent 4 lost
+  std::vector<PeerState> current;
+  for (const AgentCore& c : cores) {
+    current.push_back(c.initial_state());
+  }
+  std::size_t ignored = 0;
+  for (int k = 0; k < 30; ++k) {
+    std::vector<PeerState> next;
+    for (AgentCore& c : cores) {
+      if (c.self() == 4) {
+        continue;
+      }
+      for (const PeerState& p : current) {
+        c.offer_state(p);
+        c.offer_tracks(p.tick,
+                       guidance::radar_tracks(radar, p.id, p.state, s.obstacles, p.tick, p.t));
+      }
+      ASSERT_TRUE(c.ready(live, true));
+      PeerState p = c.step(live, true).next;
+      if (k == 10 && c.self() == 3) {  // agent 3 announces agent 4's rejoin
+        p.rejoin_agent = 4;
+        p.rejoin_tick = p.tick + AgentCore::kRejoinLeadTicks;
+        p.rejoin_group = 77;
+      }
+      EXPECT_EQ(c.coordinator(), 1U);
+      ignored += c.take_foreign_announcements().size();
+      EXPECT_TRUE(c.take_rejoined().empty()) << "agent " << c.self() << " tick " << k;
+      next.push_back(p);
+    }
+    current = next;
+  }
+  EXPECT_EQ(ignored, 4U) << "every live core ignored it once";
+  for (const AgentCore& c : cores) {
+    for (const guidance::Group& g : c.groups().groups) {
+      EXPECT_NE(g.id, 77U);
+    }
+  }
+}
+
 TEST(AgentCore, BarrierWaitsForEveryLiveAgentAndTheRadar) {
   const scenario::Scenario s = load("paper_split");
   AgentCore c(s, 3);

@@ -16,6 +16,18 @@ TEST(RejoinTracker, LeftBehindWhenALivePeerIsTwoTicksAhead) {
   EXPECT_FALSE(r.left_behind(11));
 }
 
+TEST(RejoinTracker, OnePeerFarAheadOfTheOthersIsNotTheSwarmMovingOn) {
+  // A forged or lying sample of tick k+2 (issue 15): it made every agent ask to rejoin.
+  RejoinTracker r(5);
+  r.on_sample(1, 10, false);
+  r.on_sample(2, 10, false);
+  r.on_sample(3, 12, false);
+  r.on_sample(4, 10, false);
+  EXPECT_FALSE(r.left_behind(9)) << "one of four peers ahead";
+  r.on_sample(1, 12, false);
+  EXPECT_TRUE(r.left_behind(9)) << "half of the peers ahead";
+}
+
 TEST(RejoinTracker, OwnSamplesAndLostPeersDoNotCount) {
   RejoinTracker r(3);
   r.on_sample(3, 50, false);  // its own sample

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -436,6 +437,181 @@ TEST(ReceiveGate, GivenNaNInAnyListedFieldWhenAcceptedThenRejectedAsNonFinite) {
   ASSERT_TRUE(to_msg(d, gd));
   ASSERT_TRUE(ReceiveGate(c).accept(gd, {}).accepted());
   expect_nan_rejected_in_every_field(gd, c);
+}
+
+// ---- Who may say what, and what is physically possible ---------------------------------------
+
+// Writer GUIDs as transport::guid_string prints them: participant prefix | entity.
+constexpr const char* kAgent1 = "01.0f.00.00.00.00.00.01.00.00.00.01|0.0.1.3";
+constexpr const char* kAgent2 = "01.0f.00.00.00.00.00.02.00.00.00.01|0.0.1.3";
+constexpr const char* kAgent2Decisions = "01.0f.00.00.00.00.00.02.00.00.00.01|0.0.3.3";
+constexpr const char* kRogue = "01.0f.00.00.00.00.00.99.00.00.00.01|0.0.1.3";
+constexpr const char* kRestarted = "01.0f.00.00.00.00.00.12.00.00.00.01|0.0.1.3";
+constexpr const char* kRadar = "01.0f.00.00.00.00.00.50.00.00.00.01|0.0.2.3";
+
+GateConfig physical_config() {
+  GateConfig c = config();
+  c.dt_s = 0.01;
+  return c;
+}
+
+TEST(ReceiveGateWriters,
+     GivenACopiedStateFromAnotherParticipantWhenAcceptedThenForeignAndHarmless) {
+  // The forgery of issue 15: agent 1's sample copied (its incarnation too), one tick later, 400 m
+  // off, from the rogue's own participant. Rejected, and the real agent's next tick still in order.
+  ReceiveGate gate(physical_config());
+  ASSERT_TRUE(gate.accept(state(1, 10), {}, kAgent1).accepted());
+  msg::AgentState forged = state(1, 11);
+  forged.x_m(forged.x_m() + 400.0);
+  Verdict v = gate.accept(forged, {}, kRogue);
+  EXPECT_EQ(v.kind, Verdict::Kind::kRejected);
+  EXPECT_EQ(v.reason, RejectReason::kForeignWriter);
+  msg::AgentState future = state(1, 12);  // the "tick k+2" forgery
+  EXPECT_EQ(gate.accept(future, {}, kRogue).reason, RejectReason::kForeignWriter);
+  msg::AgentState last = state(1, 11);  // a forged last sample
+  last.last_sample(true);
+  EXPECT_EQ(gate.accept(last, {}, kRogue).reason, RejectReason::kForeignWriter);
+  EXPECT_TRUE(gate.accept(state(1, 11), {}, kAgent1).accepted()) << "its tick log was untouched";
+  EXPECT_EQ(gate.rejected(RejectReason::kForeignWriter), 3U);
+  EXPECT_EQ(gate.rejected(RejectReason::kTickBackwards), 0U);
+}
+
+TEST(ReceiveGateWriters, GivenAgent2sParticipantWhenItSpeaksForAgent3ThenForeign) {
+  ReceiveGate gate(physical_config());
+  ASSERT_TRUE(gate.accept(state(2, 5), {}, kAgent2).accepted());
+  EXPECT_EQ(gate.accept(state(3, 5), {}, kAgent2).reason, RejectReason::kForeignWriter);
+  // Another writer of the same participant (its decisions) is the same speaker.
+  msg::AgentState other_entity = state(3, 6);
+  EXPECT_EQ(gate.accept(other_entity, {}, kAgent2Decisions).reason, RejectReason::kForeignWriter);
+  // Agent 3 itself is still free to speak first, from a participant of its own.
+  EXPECT_TRUE(gate.accept(state(3, 5), {}, kAgent1).accepted());
+  EXPECT_EQ(gate.accept(state(1, 5), {}, kAgent1).reason, RejectReason::kForeignWriter)
+      << "that participant speaks for agent 3 now";
+}
+
+TEST(ReceiveGateWriters, GivenARestartedAgentWhenItAskedAndTheOldWriterIsLostThenItTakesOver) {
+  ReceiveGate g(physical_config());
+  ASSERT_TRUE(g.accept(state(3, 100, 1), {}, kAgent2).accepted());  // kAgent2 speaks for 3 here
+  msg::AgentState request = state(3, 0, 7);  // the restarted process: a new incarnation
+  request.rejoin_request(true);
+  request.x_m(0.0);  // its initial state: far from the last one, and no continuity for a request
+  EXPECT_TRUE(g.accept(request, {}, kRestarted).accepted()) << "heard, so that it is answered";
+  // Its first state at the rejoin tick, before this receiver saw the old writer's lease expire:
+  // held, then admitted when it does.
+  const Verdict held = g.accept(state(3, 103, 7), {}, kRestarted);
+  EXPECT_EQ(held.kind, Verdict::Kind::kHeld);
+  EXPECT_EQ(g.release({}).agent_states.size(), 2U);  // the old one and the request
+  EXPECT_EQ(g.on_writer_lost(kRogue, {}), 0U) << "not the agent's writer";
+  EXPECT_EQ(g.on_writer_lost(kAgent2, {}), 1U);
+  const Released r = g.release({});
+  ASSERT_EQ(r.agent_states.size(), 1U);
+  EXPECT_EQ(r.agent_states[0].tick(), 103U);
+  EXPECT_TRUE(g.accept(state(3, 104, 7), {}, kRestarted).accepted());
+  EXPECT_EQ(g.accept(state(3, 105, 1), {}, kAgent2).reason, RejectReason::kForeignWriter)
+      << "the dead predecessor's late samples";
+}
+
+TEST(ReceiveGateWriters, GivenALostAgentWhenAParticipantThatNeverAskedSpeaksThenForeign) {
+  ReceiveGate gate(physical_config());
+  ASSERT_TRUE(gate.accept(state(3, 100), {}, kAgent2).accepted());
+  EXPECT_EQ(gate.on_writer_lost(kAgent2, {}), 0U);
+  EXPECT_EQ(gate.accept(state(3, 101), {}, kRogue).reason, RejectReason::kForeignWriter);
+  // Its own participant may come back (a frozen agent resumed, a false loss).
+  EXPECT_TRUE(gate.accept(state(3, 101), {}, kAgent2).accepted());
+  // One that asked while the agent was lost takes over at its first state.
+  ASSERT_EQ(gate.on_writer_lost(kAgent2, {}), 0U);
+  msg::AgentState request = state(3, 0, 7);
+  request.rejoin_request(true);
+  ASSERT_TRUE(gate.accept(request, {}, kRestarted).accepted());
+  EXPECT_TRUE(gate.accept(state(3, 104, 7), {}, kRestarted).accepted());
+  EXPECT_EQ(gate.accept(state(3, 105), {}, kAgent2).reason, RejectReason::kForeignWriter);
+}
+
+TEST(ReceiveGateWriters, GivenDecisionsEventsAndTracksThenOnlyFromTheirRightfulParticipants) {
+  ReceiveGate gate(config());
+  ASSERT_TRUE(gate.accept(state(1, 9), {}, kAgent1).accepted());
+  ASSERT_TRUE(gate.accept(state(2, 9), {}, kAgent2).accepted());
+  EXPECT_TRUE(gate.accept(decision(1, 9), {}, kAgent1).accepted());  // publisher 1
+  EXPECT_EQ(gate.accept(decision(2, 9), {}, kAgent2Decisions).reason,
+            RejectReason::kForeignWriter);  // agent 2's participant, publisher 1
+  EXPECT_EQ(gate.accept(decision(3, 9), {}, kRogue).reason, RejectReason::kForeignWriter);
+  msg::Event e;
+  sim::EventRecord rec;
+  ASSERT_TRUE(to_msg(rec, kOurHash, "agent 2", 0, e));
+  EXPECT_TRUE(gate.accept(e, {}, kAgent2).accepted());
+  EXPECT_EQ(gate.accept(e, {}, kAgent1).reason, RejectReason::kForeignWriter);
+  EXPECT_EQ(gate.accept(e, {}, kRogue).reason, RejectReason::kForeignWriter);
+  EXPECT_EQ(gate.accept(radar(1, 9), {}, kAgent1).reason, RejectReason::kForeignWriter)
+      << "an agent publishes no tracks";
+  EXPECT_TRUE(gate.accept(radar(1, 9), {}, kRadar).accepted()) << "the first to send tracks";
+  EXPECT_EQ(gate.accept(radar(1, 10), {}, kRogue).reason, RejectReason::kForeignWriter);
+  EXPECT_TRUE(gate.accept(radar(1, 10), {}, kRadar).accepted());
+  EXPECT_EQ(gate.accept(state(4, 9), {}, kRadar).reason, RejectReason::kForeignWriter)
+      << "the radar speaks for no agent";
+}
+
+TEST(ReceiveGatePhysics, GivenATeleportWhenAcceptedThenDiscontinuousAndTheLastFixKept) {
+  ReceiveGate gate(physical_config());  // v_max 25 m/s, dt 0.01 s: 0.5 m per tick, + 1 m
+  ASSERT_TRUE(gate.accept(state(1, 10), {}).accepted());
+  msg::AgentState jump = state(1, 11);
+  jump.x_m(jump.x_m() + 400.0);
+  EXPECT_EQ(gate.accept(jump, {}).reason, RejectReason::kDiscontinuous);
+  msg::AgentState edge = state(1, 11);
+  edge.x_m(edge.x_m() + 1.49);  // within 2 v_max dt + the slack
+  EXPECT_TRUE(gate.accept(edge, {}).accepted());
+  msg::AgentState far = state(1, 111);  // 100 ticks later: 50 m + 1 m reachable
+  far.x_m(edge.x_m() + 50.9);
+  EXPECT_TRUE(gate.accept(far, {}).accepted());
+  msg::AgentState beyond = state(1, 112);
+  beyond.x_m(far.x_m() + 1.6);
+  EXPECT_EQ(gate.accept(beyond, {}).reason, RejectReason::kDiscontinuous);
+  msg::AgentState request = state(1, 112);  // a rejoin request is exempt (a restart's start)
+  request.x_m(0.0);
+  request.rejoin_request(true);
+  request.incarnation(2);
+  EXPECT_TRUE(gate.accept(request, {}).accepted());
+}
+
+TEST(ReceiveGatePhysics, GivenATimeThatIsNotTickTimesDtThenTimeMismatch) {
+  ReceiveGate gate(physical_config());
+  msg::AgentState m = state(1, 10);
+  m.t_s(0.2);
+  EXPECT_EQ(gate.accept(m, {}).reason, RejectReason::kTimeMismatch);
+  msg::GroupDecision d = decision(1, 10);
+  d.t_s(5.0);
+  EXPECT_EQ(gate.accept(d, {}).reason, RejectReason::kTimeMismatch);
+  EXPECT_TRUE(gate.accept(state(1, 10), {}).accepted());
+}
+
+TEST(ReceiveGatePhysics, GivenATickTooFarAheadOfTheReceiversThenTickAhead) {
+  ReceiveGate gate(physical_config());  // max_ticks_ahead 3
+  EXPECT_TRUE(gate.accept(state(1, 13), {0.0, 10}).accepted());
+  const Verdict v = gate.accept(state(2, 14), {0.0, 10});
+  EXPECT_EQ(v.reason, RejectReason::kTickAhead);
+  EXPECT_TRUE(gate.accept(state(2, 14), {0.0, std::nullopt}).accepted()) << "no tick: unchecked";
+  EXPECT_EQ(gate.accept(radar(1, 20), {0.0, 10}).reason, RejectReason::kTickAhead);
+  gate.set_max_ticks_ahead(100);
+  EXPECT_TRUE(gate.accept(state(3, 100), {0.0, 10}).accepted());
+}
+
+TEST(ReceiveGatePhysics, GivenAPublishTimeFarAheadOfTheReceiversClockThenClockAhead) {
+  ReceiveGate gate(physical_config());
+  const std::int64_t now_ns = 1'700'000'000'000'000'000;
+  msg::AgentState m = state(1, 10);
+  m.publish_time_ns(now_ns + kMaxClockAheadNs + 1);
+  EXPECT_EQ(gate.accept(m, {0.0, std::nullopt, now_ns}).reason, RejectReason::kClockAhead);
+  m.publish_time_ns(now_ns + 1'000'000);
+  EXPECT_TRUE(gate.accept(m, {0.0, std::nullopt, now_ns}).accepted());
+}
+
+TEST(ReceiveGate, EveryReasonHasItsOwnName) {
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < kRejectReasonCount; ++i) {
+    names.insert(to_string(static_cast<RejectReason>(i)));
+  }
+  EXPECT_EQ(names.size(), kRejectReasonCount);
+  EXPECT_EQ(names.count("unknown"), 0U);
+  EXPECT_STREQ(to_string(RejectReason::kForeignWriter), "foreign_writer");
 }
 
 }  // namespace

@@ -157,6 +157,12 @@ class AgentCore {
   // in its PeerWatch (until their rejoin tick they are not live; at that tick the core counts
   // them in itself).
   std::vector<guidance::AgentId> take_rejoined();
+  // The rejoin announcements ignored since the last call because their sender was not the
+  // coordinator (sender, the agent it announced): the app counts them (kNotCoordinator).
+  std::vector<std::pair<guidance::AgentId, guidance::AgentId>> take_foreign_announcements();
+  // The coordinator of the last step's live set: the live agent with the smallest id that never
+  // rejoined (kNoAgent before the first step).
+  guidance::AgentId coordinator() const;
 
  private:
   struct TimedTracks {
@@ -255,7 +261,8 @@ class AgentCore {
   std::set<guidance::AgentId> live_at_step_;     // effective live of the current step
   std::vector<guidance::AgentId> rejoined_;      // applied since take_rejoined()
   std::set<guidance::AgentId> partial_;          // agents that rejoined (partial tables)
-  std::vector<std::uint64_t> last_tick_of_;      // lockstep: tick of each agent\'s last state used
+  std::vector<std::pair<guidance::AgentId, guidance::AgentId>> foreign_announcements_;
+  std::vector<std::uint64_t> last_tick_of_;  // lockstep: tick of each agent\'s last state used
   std::vector<guidance::VehicleCommand> last_command_of_;  // and the command in that sample
   bool partial_table_ = false;
   std::optional<std::uint64_t> radar_lost_tick_;  // first tick stepped with the radar lost
@@ -322,8 +329,11 @@ class RejoinTracker {
   // not. Only live peers count: a lost agent that was let back publishes its first sample at
   // its rejoin tick, ahead of everyone (CI caught a healthy agent taking that for being left
   // behind).
+  // The same for a state the gate rejected as too far ahead of this agent's tick.
   void on_sample(guidance::AgentId id, std::uint64_t tick, bool lost);
-  // Whether this agent, at own_tick and not rejoining yet, was left behind.
+  // Whether this agent, at own_tick and not rejoining yet, was left behind: at least half of
+  // the live peers heard are more than one tick ahead. One peer alone cannot make the others
+  // believe they were dropped (a lying or forged sample far in the future).
   bool left_behind(std::uint64_t own_tick) const;
   // Asking to rejoin (left behind, or a restarted process).
   void ask() { rejoining_ = true; }
@@ -336,6 +346,7 @@ class RejoinTracker {
 
  private:
   guidance::AgentId self_;
+  std::map<guidance::AgentId, std::uint64_t> newest_;  // per live peer heard
   std::uint64_t newest_peer_tick_ = 0;
   bool rejoining_ = false;  // declared lost, asked to rejoin, not answered yet
   std::optional<PeerState> answer_;

@@ -169,6 +169,9 @@ class Inbox {
     transport::Released released;  // validated samples that are due, per topic
     // Accepted agent states that are not rejoin requests, in arrival order (id, tick).
     std::vector<std::pair<guidance::AgentId, std::uint64_t>> heard;
+    // States of bound writers rejected as too far ahead of this receiver's tick (id, tick): a
+    // swarm that moved on without this agent (RejoinTracker), or one agent that lies.
+    std::vector<std::pair<guidance::AgentId, std::uint64_t>> ahead;
     std::vector<membership::Loss> losses;  // agents whose state writer went silent for a lease
     bool radar_changed = false;            // radar_live() changed
     // Samples drained, valid or not, of every topic but radar_track (the radar writes its last
@@ -180,7 +183,13 @@ class Inbox {
   // lease is only suspected; a suspect still silent a lease later is lost; the same after this
   // process did not pump for half a lease: PeerWatch::note_read). The result is valid until the
   // next call.
-  const Pumped& pump(bool self_late = false);
+  // tick: this receiver's tick, where it has one (transport::GateTime::tick).
+  const Pumped& pump(bool self_late = false, std::optional<std::uint64_t> tick = std::nullopt);
+  // A rejection the role found (transport::ReceiveGate::count_reject).
+  void count_reject(transport::TopicId s, transport::RejectReason r, const std::string& message) {
+    gate_.count_reject(s, r, message);
+  }
+  void set_max_ticks_ahead(std::uint64_t n) { gate_.set_max_ticks_ahead(n); }
 
   // Sleeps until `samples` samples or any status event came since generation seen (remember
   // generation() before pump()), or timeout.

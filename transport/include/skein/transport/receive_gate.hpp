@@ -11,6 +11,17 @@
 // position within a bound, ...), the tick not going backwards per (agent, incarnation) (per
 // group for GroupDecision), enum bytes and sequence bounds.
 //
+// Who may say what (docs/distributed.md#who-may-say-what), when the caller passes the writer's
+// GUID: a participant (the GUID's prefix) speaks for the one agent whose state it sent first,
+// and for no other; an agent's states come from that participant only, until its writer's
+// liveliness is lost (on_writer_lost) and a participant that asked to rejoin for it
+// (rejoin_request) takes over. Decisions and events only from a participant bound to an agent
+// (decisions: the one they name as publisher); radar tracks only from the first participant that
+// sent them, never from an agent's. And what is physically possible: t_s = tick·dt, a position
+// that follows from the last one within 2·v_max·Δt + kContinuitySlackM, a tick at most
+// max_ticks_ahead beyond the receiver's (GateTime::tick), a publish time at most
+// kMaxClockAheadNs beyond the receiver's clock.
+//
 // Link emulation (link_emulation.hpp, real time) sits between accept and release; off by
 // default.
 //
@@ -27,6 +38,7 @@
 #include <numeric>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -56,8 +68,20 @@ enum class RejectReason : std::uint8_t {
   kBadMembers,       // member list empty, unsorted, duplicated, too long, or without its leader
   kTooManyTracks,    // more tracks (agents) in a radar frame than RADAR_TRACK_MAX_TRACKS (_AGENTS)
   kBadValue,         // any other field out of its range (group 0, negative radius, rate ≤ 0, ...)
+  kForeignWriter,    // a participant speaking for an agent (or the radar) that is not its own
+  kTickAhead,        // a tick further beyond the receiver's than a legitimate peer can be
+  kTimeMismatch,     // t_s is not tick·dt
+  kDiscontinuous,    // a position the agent cannot have reached from its last one
+  kClockAhead,       // publish_time_ns beyond the receiver's clock by more than kMaxClockAheadNs
+  kNotCoordinator,   // a rejoin announcement from an agent that is not the coordinator
 };
-inline constexpr std::size_t kRejectReasonCount = 14;
+inline constexpr std::size_t kRejectReasonCount = 20;
+// A position may be this much beyond 2·v_max·Δt from the last one (rounding, a rejoin's dead
+// reckoning) [m].
+inline constexpr double kContinuitySlackM = 1.0;
+// How far a sample's publish time may be ahead of the receiver's clock [ns] (clocks of hosts
+// kept by NTP differ by milliseconds).
+inline constexpr std::int64_t kMaxClockAheadNs = 5'000'000'000;
 const char* to_string(RejectReason r);  // "version", "scenario_hash", ...
 
 struct Verdict {
@@ -65,6 +89,8 @@ struct Verdict {
     kAccepted,  // valid; queued for release()
     kRejected,  // invalid; counted under reason, never released
     kDropped,   // valid, but lost by the link emulation
+    kHeld,      // from a participant that asked to rejoin for an agent whose writer is still
+                // live: held until that writer's liveliness is lost (on_writer_lost), then admitted
   };
   Kind kind = Kind::kAccepted;
   RejectReason reason = RejectReason::kBadValue;  // meaningful for kRejected only
@@ -73,7 +99,18 @@ struct Verdict {
 
 // The receiver's notion of now.
 struct GateTime {
+  GateTime() = default;
+  GateTime(double t, std::optional<std::uint64_t> k = std::nullopt,  // NOLINT: {0.5} reads well
+           std::optional<std::int64_t> rt = std::nullopt)
+      : time_s(t), tick(k), realtime_ns(rt) {}
   double time_s = 0.0;  // the receiver's clock [s] (e.g. steady clock since start)
+  // The receiver's tick, where it has one (an agent): a sample more than max_ticks_ahead beyond
+  // it is rejected (kTickAhead). nullopt: not checked (the radar, the supervisor, an agent that
+  // is rejoining).
+  std::optional<std::uint64_t> tick;
+  // The receiver's CLOCK_REALTIME [ns]: a publish time more than kMaxClockAheadNs beyond it is
+  // rejected. nullopt: not checked.
+  std::optional<std::int64_t> realtime_ns;
 };
 
 struct GateConfig {
@@ -81,6 +118,10 @@ struct GateConfig {
   std::vector<guidance::AgentSpec> agents;      // the scenario's agents (ids, v_max)
   std::vector<guidance::ObstacleId> obstacles;  // the scenario's obstacle ids; empty: unchecked
   double position_bound_m = 1.0e6;              // |x|, |y|, |z| (and goals) must not exceed [m]
+  double dt_s = 0.0;  // the scenario's step: t_s = tick·dt_s and continuity; 0: unchecked
+  // The furthest a legitimate sample's tick can be beyond GateTime::tick (app::gate_config: in
+  // lockstep one tick of the barrier plus a rejoin's lead; in real time a second of ticks).
+  std::uint64_t max_ticks_ahead = 3;
   std::size_t log_first = 5;  // rejects reported per reason, the rest only counted
   LinkEmulation link;         // real time; off by default
 };
@@ -121,10 +162,24 @@ class ReceiveGate {
   // Throws std::invalid_argument listing validate(config)'s problems.
   explicit ReceiveGate(GateConfig config, RejectLog log = {});
 
-  Verdict accept(const msg::AgentState& m, const GateTime& now);
-  Verdict accept(const msg::RadarTrack& m, const GateTime& now);
-  Verdict accept(const msg::GroupDecision& m, const GateTime& now);
-  Verdict accept(const msg::Event& m, const GateTime& now);
+  // writer: the sample's writer GUID as text ("<prefix>|<entity>", transport::guid_string);
+  // empty: unknown, and who may say what is not checked.
+  Verdict accept(const msg::AgentState& m, const GateTime& now, std::string_view writer = {});
+  Verdict accept(const msg::RadarTrack& m, const GateTime& now, std::string_view writer = {});
+  Verdict accept(const msg::GroupDecision& m, const GateTime& now, std::string_view writer = {});
+  Verdict accept(const msg::Event& m, const GateTime& now, std::string_view writer = {});
+
+  // The readers reported that this writer's liveliness was lost. When it was an agent's current
+  // state writer, a participant that asked to rejoin for that agent may now take over: the
+  // first one whose samples are held does at once (they are admitted now). Returns how many
+  // held samples were admitted.
+  std::size_t on_writer_lost(std::string_view writer, const GateTime& now);
+  // Counts a rejection found by the application (kNotCoordinator: it knows who coordinates).
+  void count_reject(TopicId s, RejectReason r, const std::string& message) {
+    reject(s, r, message);
+  }
+  // The receiver's time mode decides how far a peer can lead (GateConfig::max_ticks_ahead).
+  void set_max_ticks_ahead(std::uint64_t n) { config_.max_ticks_ahead = n; }
 
   // Moves the samples due at now into out (appending); returns how many.
   std::size_t release(const GateTime& now, Released& out);
@@ -180,6 +235,16 @@ class ReceiveGate {
   template <class From>
   std::optional<Verdict> check_decision(TopicId s, const msg::GroupDecision& m, const From& from);
 
+  // Who may say what: nullopt when it may, else the rejection (or kHeld).
+  std::optional<Verdict> check_writer(const msg::AgentState& m, std::string_view participant,
+                                      const GateTime& now);
+  // The physical checks of an agent's state: its tick ahead, t_s, continuity, clock.
+  std::optional<Verdict> check_physics(const msg::AgentState& m, const guidance::AgentSpec& spec,
+                                       const GateTime& now);
+  template <class Msg, class Who>
+  std::optional<Verdict> check_time(TopicId s, const Msg& m, const GateTime& now, const Who& who);
+  Verdict admit_state(const msg::AgentState& m, const GateTime& now);
+
   // Last admitted tick per (agent, incarnation of the sample's writer).
   using TickLog = std::map<std::pair<std::uint32_t, std::uint64_t>, std::uint64_t>;
   // The rejection of a tick that goes back from, or (unless repeat_ok) repeats, the last one
@@ -199,6 +264,24 @@ class ReceiveGate {
   TickLog agent_ticks_;
   TickLog radar_ticks_;
   TickLog group_ticks_;
+
+  // Who may say what, by participant (a writer GUID's prefix).
+  struct Speaker {
+    std::string current;                  // the participant whose states are the agent's
+    bool open = false;                    // its writer's liveliness was lost: another may take over
+    std::vector<std::string> candidates;  // participants that asked to rejoin for it
+    std::deque<msg::AgentState> held;     // a candidate's states while `current` is live
+    std::string held_from;
+  };
+  std::map<std::uint32_t, Speaker> speakers_;                // per agent
+  std::map<std::string, std::uint32_t, std::less<>> bound_;  // participant -> agent
+  std::string radar_participant_;
+  // Last admitted position per agent (not rejoin requests), for continuity.
+  struct Fix {
+    std::uint64_t tick = 0;
+    double x = 0.0, y = 0.0, z = 0.0;
+  };
+  std::map<std::uint32_t, Fix> fixes_;
 
   std::deque<Pending<msg::AgentState>> agent_states_;
   std::deque<Pending<msg::RadarTrack>> radar_tracks_;
