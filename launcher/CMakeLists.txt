@@ -13,7 +13,7 @@ target_include_directories(skein_linked_sim PUBLIC include)
 target_link_libraries(skein_linked_sim PUBLIC skein_agent_core skein_supervisor_core skein_record
                       PRIVATE skein_warnings)
 # The launcher (skein run) and the command line of every role.
-add_library(skein_launcher src/run.cpp src/inject.cpp src/bench.cpp src/discovery_bench.cpp
+add_library(skein_launcher src/run.cpp src/inject.cpp src/bench.cpp src/discovery_bench.cpp src/raw_bench.cpp
             src/fault_injector.cpp src/faults_matrix.cpp src/json_files.cpp src/sweep.cpp)
 # Outside the unity batch (SKEIN_UNITY_BUILD): its num() is bench.cpp's; sweep.cpp has many
 # small file-local helpers of common names.

@@ -18,6 +18,7 @@
 
 #include "skein/app/exit_codes.hpp"
 #include "skein/launcher/processes.hpp"
+#include "skein/launcher/raw_bench.hpp"
 #include "skein/launcher/run.hpp"
 #include "skein/sim/output_paths.hpp"
 #include "skein/sim/summary.hpp"
@@ -245,6 +246,52 @@ nlohmann::json scale_point(const SwarmBenchOptions& o, int n, int domain,
       {"launch_to_first_tick_s", num(f.timing, "launch_to_first_tick_s")}};
 }
 
+// --raw: the bare program beside Skein's runs, and Skein's figures as a ratio of it. Skein's
+// 16-agent lockstep run is flown here (paper_preserved with formation.count=16).
+nlohmann::json raw_comparison(const SwarmBenchOptions& o, const RunFigures& l5,
+                              const RunFigures& rt, const std::filesystem::path& work) {
+  const std::string self = self_exe(o.self_exe);
+  const int domain = o.domain_id + 4;
+  constexpr int kRawTicks = 500;
+  constexpr double kTimeoutS = 60.0;
+  std::printf("swarm-bench: the raw program ...\n");
+  std::fflush(stdout);
+  const nlohmann::json raw5 = run_raw(self, 5, kRawTicks, 0.0, domain, kTimeoutS);
+  const RunFigures l16 = fly(o, "paper_preserved", {"formation.count=16", "time.duration_s=30"},
+                             app::TimeMode::kLockstep, 0.0, o.domain_id + 5, work / "l16");
+  const nlohmann::json raw16 = run_raw(self, 16, kRawTicks, 0.0, domain, kTimeoutS);
+  const int rt_ticks = static_cast<int>(50.0 * o.realtime_s);
+  const nlohmann::json raw_rt = run_raw(self, 5, rt_ticks, 50.0, domain, kTimeoutS);
+  const ProcessFigures pf = process_figures(rt.processes);
+  const double skein_rt_us =
+      pf.agents > 0 ? 1e6 * pf.agent_cpu_s_sum / (pf.agents * rt_ticks) : -1.0;
+  const auto ratio = [](double a, double b) { return a > 0 && b > 0 ? a / b : -1.0; };
+  const auto why = [](const nlohmann::json& raw) {
+    const std::string f = raw.at("failed").get<std::string>();
+    return f.empty() ? f : "  (raw: " + f + ")";
+  };
+  const double s5 = num(l5.timing, "ticks_per_s"), s16 = num(l16.timing, "ticks_per_s");
+  const double r5 = num(raw5, "ticks_per_s"), r16 = num(raw16, "ticks_per_s");
+  const double rrt = num(raw_rt, "agent_process_cpu_us_per_tick");
+  std::printf(
+      "\nswarm-bench --raw (the bare program: the same processes, QoS and sample sizes, no "
+      "guidance; target >= 0.9)\n");
+  std::printf("  lockstep, 5 agents             Skein %.0f ticks/s, raw %.0f: %.2f of raw%s\n", s5,
+              r5, ratio(s5, r5), why(raw5).c_str());
+  std::printf("  lockstep, 16 agents            Skein %.0f ticks/s, raw %.0f: %.2f of raw%s\n", s16,
+              r16, ratio(s16, r16), why(raw16).c_str());
+  std::printf(
+      "  real time 50 Hz, 5 agents      Skein %.0f us CPU per agent-tick, raw %.0f: %.2fx "
+      "raw%s\n",
+      skein_rt_us, rrt, ratio(skein_rt_us, rrt), why(raw_rt).c_str());
+  return {{"lockstep_5", {{"skein_ticks_per_s", s5}, {"raw", raw5}, {"ratio", ratio(s5, r5)}}},
+          {"lockstep_16", {{"skein_ticks_per_s", s16}, {"raw", raw16}, {"ratio", ratio(s16, r16)}}},
+          {"realtime_50hz_5",
+           {{"skein_agent_cpu_us_per_tick", skein_rt_us},
+            {"raw", raw_rt},
+            {"cpu_ratio", ratio(skein_rt_us, rrt)}}}};
+}
+
 int run_scale(const SwarmBenchOptions& o, const std::filesystem::path& work) {
   nlohmann::json points = nlohmann::json::array();
   for (const int n : o.scale) {
@@ -351,6 +398,9 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
   std::printf("  real time 50 Hz, state age     p50 %.2f ms, p99 %.2f ms, %d missed deadlines\n",
               num(rt.timing.at("state_age_ms"), "p50"), num(rt.timing.at("state_age_ms"), "p99"),
               rt.timing.value("missed_deadlines", -1));
+  if (o.raw) {
+    report["raw"] = raw_comparison(o, l5, rt, work);
+  }
   if (!o.out.empty()) {
     sim::write_file_atomically(o.out, report.dump(2) + "\n");
     std::printf("  written to %s\n", o.out.c_str());

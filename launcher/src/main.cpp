@@ -43,6 +43,7 @@
 #include "skein/launcher/inject.hpp"
 #include "skein/launcher/linked_sim.hpp"
 #include "skein/launcher/net_hosts.hpp"
+#include "skein/launcher/raw_bench.hpp"
 #include "skein/launcher/run.hpp"
 #include "skein/launcher/sweep.hpp"
 #include "skein/obstacle_sensor/radar_app.hpp"
@@ -399,6 +400,21 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   sb->add_option("--rate", sb_opts.scale_rate_hz, "Tick rate of the --scale runs [Hz]")
       ->check(CLI::Range(1.0, 200.0));
+  sb->add_flag("--raw", sb_opts.raw,
+               "Also run a bare program of the same topology, QoS and sample sizes without "
+               "guidance (the lockstep barrier with 5 and 16 agents, all-to-all at 50 Hz) and "
+               "print Skein's figures as a ratio of it");
+
+  skein::launcher::RawPeerOptions raw_opts;
+  CLI::App* raw = app.add_subcommand("raw-peer", "A process of swarm-bench --raw")->group("");
+  raw->add_option("--role", raw_opts.role)->required();
+  raw->add_option("--id", raw_opts.id);
+  raw->add_option("--agents", raw_opts.agents)->check(CLI::Range(1, 256));
+  raw->add_option("--ticks", raw_opts.ticks)->check(CLI::Range(1, 1000000));
+  raw->add_option("--rate", raw_opts.rate_hz)->check(CLI::Range(0.0, 1000.0));
+  raw->add_option("--domain", raw_opts.domain_id)->check(CLI::Range(0, 101));
+  raw->add_option("--out-dir", raw_opts.out_dir);
+  raw->add_option("--timeout", raw_opts.timeout_s)->check(CLI::Range(1.0, 3600.0));
 
   skein::launcher::DiscoveryBenchOptions db_opts;
   CLI::App* db = app.add_subcommand(
@@ -503,6 +519,9 @@ int main(int argc, char** argv) {
     }
     if (sb->parsed()) {
       return skein::launcher::run_swarm_bench(sb_opts);
+    }
+    if (raw->parsed()) {
+      return skein::launcher::run_raw_peer(raw_opts);
     }
     if (db->parsed()) {
       return skein::launcher::run_discovery_bench(db_opts);

@@ -45,6 +45,9 @@ struct SwarmBenchOptions {
   // sizes (paper_preserved with formation.count=N) for realtime_s, and a cost curve per N.
   std::vector<int> scale;
   double scale_rate_hz = 20.0;
+  // --raw: also the bare program of raw_bench.hpp (lockstep barrier with 5 and 16 agents,
+  // all-to-all at 50 Hz with 5), and Skein's figures as a ratio of it.
+  bool raw = false;
 };
 int run_swarm_bench(const SwarmBenchOptions& o);
 
