@@ -77,7 +77,7 @@ std::string to_yaml(const Scenario& s) {
     for (const guidance::AgentSpec& a : s.agents) {
       w.begin_item();
       w.unsigned64("id", a.id);
-      w.vector3("slot_m", a.slot_B);
+      w.vector3("slot_m", a.slot_B, kMaxCoordinate);
       Writer v = w.section("vehicle");
       internal::visit_vehicle(v, a.limits);
     }

@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -86,7 +88,7 @@ AgentEntry read_agent(Context& ctx, Reader& item, const guidance::VehicleLimits&
   item.integer("id", e.id, INT_MIN, INT_MAX);
   e.id_mark = item.key_mark("id");
   e.has_slot = item.has("slot_m");
-  item.vector3("slot_m", e.slot);
+  item.vector3("slot_m", e.slot, kMaxCoordinate);
   e.has_vehicle = item.has("vehicle");
   e.limits = defaults;
   Reader vehicle = item.section("vehicle");
@@ -410,6 +412,14 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
     Reader r = top.section("time");
     internal::visit_time(r, s);
     r.finish();
+    // Every process keeps per-tick state up to last_tick(): bounded, and far from overflow.
+    const double ticks = std::floor(s.duration / s.dt + 1e-9);
+    if (ticks > static_cast<double>(kMaxTicks)) {
+      ctx.fail_at("time.duration_s",
+                  "duration_s / dt_s = " + format_number(s.duration) + " / " + format_number(s.dt) +
+                      " is " + std::to_string(static_cast<std::uint64_t>(ticks)) +
+                      " ticks, more than the " + std::to_string(kMaxTicks) + " a run may have");
+    }
   }
   {
     Reader r = top.section("vehicle");
@@ -460,6 +470,10 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
     r.finish();
   }
   std::vector<Reader> obstacles = top.list("obstacles");
+  if (obstacles.size() > static_cast<std::size_t>(kMaxObstacles)) {
+    ctx.fail_at("obstacles", "at most " + std::to_string(kMaxObstacles) + " obstacles, got " +
+                                 std::to_string(obstacles.size()));
+  }
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     guidance::Obstacle o;
     o.id = static_cast<guidance::ObstacleId>(i + 1);
@@ -509,6 +523,14 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
     resolve_listed_agents(ctx, s, listed_count_given, entries);
   }
   const int agent_count = static_cast<int>(s.agents.size());
+  if (const std::uint64_t ticks = last_tick(s) + 1;
+      static_cast<std::uint64_t>(agent_count) * ticks > kMaxAgentTicks) {
+    ctx.fail_at("time.duration_s", std::to_string(agent_count) + " agents × " +
+                                       std::to_string(ticks) + " ticks (" +
+                                       format_number(s.duration) + " s / " + format_number(s.dt) +
+                                       " s) is more than the " + std::to_string(kMaxAgentTicks) +
+                                       " agent-ticks a run record may hold");
+  }
   internal::visit_faults(faults, s.faults, agent_count);
   faults.finish();
   resolve_fault_plan(ctx, s.faults);
@@ -529,6 +551,42 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
   add_warnings(s, ctx.warnings());
   s.warnings = ctx.warnings();
   return s;
+}
+
+// A key given twice in one map of the file, at the line of its second occurrence. One pass over
+// the tree (a hash set per map), without recursion: the nesting depth is the file's choice. A
+// collection reached again through an alias (*a) is not walked again (aliases of aliases would
+// make the walk exponential in the file's size); its position in the text identifies it.
+void check_duplicate_keys(const std::string& file, const YAML::Node& root) {
+  std::vector<std::pair<YAML::Node, std::string>> todo = {{root, ""}};
+  std::unordered_set<int> walked;  // Mark::pos of the collections walked
+  while (!todo.empty()) {
+    const YAML::Node node = todo.back().first;
+    const std::string path = std::move(todo.back().second);
+    todo.pop_back();
+    if (!node.IsSequence() && !node.IsMap()) continue;
+    if (!node.Mark().is_null() && !walked.insert(node.Mark().pos).second) continue;
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        todo.emplace_back(node[i], path + "[" + std::to_string(i) + "]");
+      }
+      continue;
+    }
+    std::unordered_map<std::string, int> lines;  // key -> 1-based line of its first occurrence
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;  // by value: the iterator's pair is a temporary
+      if (!key.IsScalar()) continue;     // refused by the reader, naming the key's place
+      const std::string key_path = path.empty() ? key.Scalar() : path + "." + key.Scalar();
+      const int line = key.Mark().is_null() ? 0 : key.Mark().line + 1;
+      const auto [first, inserted] = lines.emplace(key.Scalar(), line);
+      if (!inserted) {
+        throw ScenarioError(
+            file, line, key_path,
+            "duplicate key (first given at line " + std::to_string(first->second) + ")");
+      }
+      todo.emplace_back(it->second, key_path);
+    }
+  }
 }
 
 }  // namespace
@@ -595,6 +653,8 @@ Scenario load_scenario_text(const std::string& text, const std::string& path,
              "'schema_version: 1')");
   }
 
+  // Before the overrides, which would take the blame for what they did not write.
+  check_duplicate_keys(path, root);
   try {
     for (const std::string& o : overrides) internal::apply_override(ctx, root, o);
     Scenario s = read_tree(ctx, root);

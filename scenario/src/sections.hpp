@@ -21,6 +21,7 @@
 namespace skein::scenario::internal {
 
 inline constexpr int kMaxAgents = 256;  // the most agents of a scenario (the IDL bounds match)
+inline constexpr double kMaxDuration = 36000.0;  // time.duration_s, and other durations [s]
 
 inline const std::vector<std::pair<std::string_view, std::string>>& shape_options() {
   static const std::vector<std::pair<std::string_view, std::string>> kOptions = {
@@ -46,25 +47,25 @@ inline const std::vector<std::pair<std::string_view, guidance::AvoidanceLaw>>& l
 
 template <typename V, typename S>
 void visit_time(V& v, S& s) {
-  v.number("dt_s", s.dt, Range::open_closed(0.0, 0.1));
-  v.number("duration_s", s.duration, Range::open_closed(0.0, 36000.0));
+  v.number("dt_s", s.dt, Range::closed(kMinDt, 0.1));
+  v.number("duration_s", s.duration, Range::open_closed(0.0, kMaxDuration));
   v.boolean("stop_when_arrived", s.stop_when_arrived);
 }
 
 // GUIDANCE.md §2.3. The order v_min ≤ v_cruise ≤ v_max is checked by the loader.
 template <typename V, typename L>
 void visit_vehicle(V& v, L& p) {
-  v.number("v_cruise_mps", p.v_cruise, Range::positive());
-  v.number("v_min_mps", p.v_min, Range::positive());
-  v.number("v_max_mps", p.v_max, Range::positive());
-  v.number("tau_v_s", p.tau_v, Range::positive());
-  v.number("a_x_max_mps2", p.a_x_max, Range::positive());
-  v.number("tau_psi_s", p.tau_psi, Range::positive());
-  v.number("tau_gamma_s", p.tau_gamma, Range::positive());
-  v.number("omega_max_radps", p.omega_max, Range::positive());
-  v.number("a_lat_max_mps2", p.a_lat_max, Range::positive());
+  v.number("v_cruise_mps", p.v_cruise, Range::open_closed(0.0, kMaxSpeed));
+  v.number("v_min_mps", p.v_min, Range::open_closed(0.0, kMaxSpeed));
+  v.number("v_max_mps", p.v_max, Range::open_closed(0.0, kMaxSpeed));
+  v.number("tau_v_s", p.tau_v, Range::open_closed(0.0, kMaxTimeConstant));
+  v.number("a_x_max_mps2", p.a_x_max, Range::open_closed(0.0, kMaxAcceleration));
+  v.number("tau_psi_s", p.tau_psi, Range::open_closed(0.0, kMaxTimeConstant));
+  v.number("tau_gamma_s", p.tau_gamma, Range::open_closed(0.0, kMaxTimeConstant));
+  v.number("omega_max_radps", p.omega_max, Range::open_closed(0.0, kMaxRate));
+  v.number("a_lat_max_mps2", p.a_lat_max, Range::open_closed(0.0, kMaxAcceleration));
   v.angle_deg("gamma_max_deg", p.gamma_max, Range::open(0.0, 90.0));
-  v.number("q_max_radps", p.q_max, Range::positive());
+  v.number("q_max_radps", p.q_max, Range::open_closed(0.0, kMaxRate));
 }
 
 template <typename V, typename F>
@@ -72,8 +73,8 @@ void visit_formation(V& v, F& f) {
   v.choice("shape", f.shape, shape_options());
   v.integer("count", f.count, 1, kMaxAgents);
   v.angle_deg("half_angle_deg", f.half_angle, Range::open(0.0, 90.0));
-  v.number("spacing_m", f.spacing, Range::positive());
-  v.vector3("leader_start_m", f.leader_start_W);
+  v.number("spacing_m", f.spacing, Range::open_closed(0.0, kMaxLength));
+  v.vector3("leader_start_m", f.leader_start_W, kMaxCoordinate);
   v.angle_deg("heading_deg", f.heading, Range::closed(-360.0, 360.0));
 }
 
@@ -81,62 +82,62 @@ void visit_formation(V& v, F& f) {
 template <typename V, typename F>
 void visit_listed_formation(V& v, F& f) {
   visit_formation(v, f.formation);
-  v.vector3("goal_m", f.goal_W);
+  v.vector3("goal_m", f.goal_W, kMaxCoordinate);
 }
 
 // with_position false: the formations: list gives the goals (goal.position_m is not written).
 template <typename V, typename S>
 void visit_goal(V& v, S& s, bool with_position = true) {
-  if (with_position) v.vector3("position_m", s.goal_W);
-  v.number("arrival_radius_m", s.guidance.goal.arrival_radius, Range::positive());
-  v.number("gain_k_g_per_s", s.guidance.goal.gain_k_g, Range::positive());
+  if (with_position) v.vector3("position_m", s.goal_W, kMaxCoordinate);
+  v.number("arrival_radius_m", s.guidance.goal.arrival_radius, Range::open_closed(0.0, kMaxLength));
+  v.number("gain_k_g_per_s", s.guidance.goal.gain_k_g, Range::open_closed(0.0, kMaxGain));
 }
 
 template <typename V, typename O>
 void visit_obstacle(V& v, O& o) {
-  v.vector3("position_m", o.p0_W);
-  v.vector3("velocity_mps", o.v_W);
-  v.number("safety_radius_m", o.safety_radius, Range::positive());
+  v.vector3("position_m", o.p0_W, kMaxCoordinate);
+  v.vector3("velocity_mps", o.v_W, kMaxSpeed);
+  v.number("safety_radius_m", o.safety_radius, Range::open_closed(0.0, kMaxLength));
 }
 
 // GUIDANCE.md §3–§6, §8.
 template <typename V, typename A>
 void visit_avoidance(V& v, A& p) {
   v.number("guidance_margin", p.eps_g, Range::closed(0.0, 1.0));
-  v.number("recognition_range_m", p.recognition_range, Range::positive());
-  v.number("exit_margin", p.exit_margin, Range::at_least(1.0));
-  v.number("gain_k_per_s", p.gain_k, Range::positive());
+  v.number("recognition_range_m", p.recognition_range, Range::open_closed(0.0, kMaxRange));
+  v.number("exit_margin", p.exit_margin, Range::closed(1.0, kMaxGain));
+  v.number("gain_k_per_s", p.gain_k, Range::open_closed(0.0, kMaxGain));
   v.number("boundary_layer_rad", p.boundary_layer, Range::open_closed(0.0, 1.0));
   v.number("d0_margin", p.eps_d, Range::open_closed(0.0, 1.0));
-  v.number("inside_gain", p.c_in, Range::non_negative());
+  v.number("inside_gain", p.c_in, Range::closed(0.0, kMaxGain));
   v.boolean("split_enabled", p.split_enabled);
   v.choice("exit_rule", p.exit_rule, exit_rule_options());
   v.choice("law", p.law, law_options());
-  v.number("dwell_s", p.dwell, Range::non_negative());
+  v.number("dwell_s", p.dwell, Range::closed(0.0, kMaxDuration));
   v.boolean("vertical_enabled", p.vertical_enabled);
   v.number_or_null("altitude_floor_m", p.altitude_floor, -std::numeric_limits<double>::infinity(),
-                   Range::any());
+                   Range::closed(-kMaxCoordinate, kMaxCoordinate));
 }
 
 // GUIDANCE.md §9.
 template <typename V, typename K>
 void visit_formation_keeping(V& v, K& p) {
-  v.number("k_f_per_s", p.k_f, Range::non_negative());
-  v.number("dv_max_mps", p.dv_max, Range::non_negative());
-  v.number("k_h_per_s", p.k_h, Range::positive());
-  v.number("k_z_per_s", p.k_z, Range::non_negative());
+  v.number("k_f_per_s", p.k_f, Range::closed(0.0, kMaxGain));
+  v.number("dv_max_mps", p.dv_max, Range::closed(0.0, kMaxSpeed));
+  v.number("k_h_per_s", p.k_h, Range::open_closed(0.0, kMaxGain));
+  v.number("k_z_per_s", p.k_z, Range::closed(0.0, kMaxGain));
 }
 
 template <typename V, typename R>
 void visit_radar(V& v, R& r) {
-  v.number("range_noise_sigma_m", r.range_noise_sigma, Range::non_negative());
+  v.number("range_noise_sigma_m", r.range_noise_sigma, Range::closed(0.0, kMaxLength));
   v.number("dropout_probability", r.dropout_probability, Range::closed_open(0.0, 1.0));
   v.unsigned64("seed", r.seed);
 }
 
 template <typename V, typename S>
 void visit_safety(V& v, S& s) {
-  v.number("min_inter_agent_m", s.min_inter_agent, Range::non_negative());
+  v.number("min_inter_agent_m", s.min_inter_agent, Range::closed(0.0, kMaxLength));
 }
 
 // Agent-to-agent separation (guidance::SeparationParams, docs/architecture.md). to_yaml() writes
@@ -145,7 +146,7 @@ void visit_safety(V& v, S& s) {
 template <typename V, typename P>
 void visit_separation(V& v, P& p) {
   v.boolean("enabled", p.enabled);
-  v.number("radius_m", p.radius, Range::positive());
+  v.number("radius_m", p.radius, Range::open_closed(0.0, kMaxLength));
   v.number("horizon_s", p.horizon, Range::open_closed(0.0, 600.0));
   v.number("tie_band_rad", p.tie_band, Range::closed_open(0.0, guidance::kPi / 2.0));
   v.boolean("same_group", p.same_group);
@@ -186,9 +187,9 @@ void visit_link(V& v, L& l) {
   v.number("ge_r", l.ge_r, Range::closed(0.0, 1.0));
   v.number("ge_loss_bad", l.ge_loss_bad, Range::closed(0.0, 1.0));
   v.number("ge_loss_good", l.ge_loss_good, Range::closed(0.0, 1.0));
-  v.number("range_d0_m", l.range_d0_m, Range::non_negative());
+  v.number("range_d0_m", l.range_d0_m, Range::closed(0.0, kMaxRange));
   v.number_or_null("range_dmax_m", l.range_dmax_m, std::numeric_limits<double>::infinity(),
-                   Range::positive());
+                   Range::open_closed(0.0, kMaxRange));
   v.number("duplicate", l.duplicate, Range::closed(0.0, 1.0));
   v.number("reorder", l.reorder, Range::closed(0.0, 1.0));
 }

@@ -6,7 +6,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <ranges>
 #include <string>
 #include <system_error>
 
@@ -199,25 +198,21 @@ std::string format_number(double x) {
 
 void Context::record(const std::string& key, const YAML::Mark& mark) {
   if (mark.is_null()) return;
-  for (auto& [k, line] : lines_) {
-    if (k == key) {
-      line = mark.line + 1;
-      return;
-    }
-  }
-  lines_.emplace_back(key, mark.line + 1);
+  lines_[key] = mark.line + 1;
 }
 
 const Override* Context::covering(const std::string& key) const {
-  for (const Override& o : std::views::reverse(overrides_)) {
-    if (is_at_or_under(key, o.root)) return &o;
+  // Newest first. (Reverse iterators, not std::views::reverse: clang 14, the fuzz preset's
+  // compiler, cannot compile libstdc++ 12's <ranges>.)
+  for (auto o = overrides_.rbegin(); o != overrides_.rend(); ++o) {
+    if (is_at_or_under(key, o->root)) return &*o;
   }
   return nullptr;
 }
 
 const Override* Context::last_below(const std::string& key) const {
-  for (const Override& o : std::views::reverse(overrides_)) {
-    if (is_under(o.path, key)) return &o;
+  for (auto o = overrides_.rbegin(); o != overrides_.rend(); ++o) {
+    if (is_under(o->path, key)) return &*o;
   }
   return nullptr;
 }
@@ -225,9 +220,7 @@ const Override* Context::last_below(const std::string& key) const {
 int Context::recorded_line(const std::string& key) const {
   std::string k = key;
   while (true) {
-    for (const auto& [path, line] : lines_) {
-      if (path == k) return line;
-    }
+    if (const auto it = lines_.find(k); it != lines_.end()) return it->second;
     if (k.empty()) return 0;
     k = parent_path(k);
   }
@@ -272,44 +265,37 @@ Reader::Reader(Context& ctx, std::string path, const YAML::Node& node, const YAM
       ctx_->fail(path_, key.Mark(), "keys must be plain names, got " + describe(key));
     }
     const std::string name = key.Scalar();
-    for (const Entry& e : entries_) {
-      if (e.key == name) {
-        ctx_->fail(key_path(name), key.Mark(),
-                   "duplicate key (first given at line " + std::to_string(e.mark.line + 1) + ")");
-      }
+    const auto [at, inserted] = index_.emplace(name, entries_.size());
+    if (!inserted) {
+      ctx_->fail(key_path(name), key.Mark(),
+                 "duplicate key (first given at line " +
+                     std::to_string(entries_[at->second].mark.line + 1) + ")");
     }
     entries_.push_back({name, value, key.Mark(), false});
     ctx_->record(key_path(name), key.Mark());
   }
 }
 
-bool Reader::has(std::string_view key) const {
-  return std::any_of(entries_.begin(), entries_.end(),
-                     [&](const Entry& e) { return e.key == key; });
-}
+bool Reader::has(std::string_view key) const { return index_.count(std::string(key)) > 0; }
 
 std::string Reader::key_path(std::string_view key) const {
   return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
 }
 
 YAML::Mark Reader::key_mark(std::string_view key) const {
-  for (const Entry& e : entries_) {
-    if (e.key == key) return e.mark;
-  }
-  return mark_;
+  const auto it = index_.find(std::string(key));
+  return it == index_.end() ? mark_ : entries_[it->second].mark;
 }
 
 const Reader::Entry* Reader::find(std::string_view key) {
   if (std::find(allowed_.begin(), allowed_.end(), key) == allowed_.end()) {
     allowed_.emplace_back(key);
   }
-  for (Entry& e : entries_) {
-    if (e.key == key) {
-      e.used = true;
-      return &e;
-    }
-  }
-  return nullptr;
+  const auto it = index_.find(std::string(key));
+  if (it == index_.end()) return nullptr;
+  Entry& e = entries_[it->second];
+  e.used = true;
+  return &e;
 }
 
 double Reader::scalar_number(const std::string& key, const YAML::Node& value,
@@ -410,7 +396,7 @@ void Reader::boolean(std::string_view key, bool& field) {
   }
 }
 
-void Reader::vector3(std::string_view key, Eigen::Vector3d& field) {
+void Reader::vector3(std::string_view key, Eigen::Vector3d& field, double bound) {
   const Entry* e = find(key);
   if (e == nullptr) return;
   const std::string kp = key_path(key);
@@ -423,8 +409,14 @@ void Reader::vector3(std::string_view key, Eigen::Vector3d& field) {
   for (std::size_t i = 0; i < 3; ++i) {
     const YAML::Node element = e->value[i];
     const YAML::Mark mark = element.Mark().is_null() ? e->mark : element.Mark();
-    v[static_cast<Eigen::Index>(i)] =
-        scalar_number(kp + "[" + std::to_string(i) + "]", element, mark, false);
+    const std::string component = kp + "[" + std::to_string(i) + "]";
+    const double x = scalar_number(component, element, mark, false);
+    if (!(std::abs(x) <= bound)) {
+      ctx_->fail(component, mark,
+                 "value " + format_number(x) + " is out of range: must be in [" +
+                     format_number(-bound) + ", " + format_number(bound) + "]" + unit_of(key));
+    }
+    v[static_cast<Eigen::Index>(i)] = x;
   }
   field = v;
 }
@@ -573,7 +565,7 @@ void Writer::unsigned64(std::string_view key, std::uint64_t field) {
 
 void Writer::boolean(std::string_view key, bool field) { line(key, field ? "true" : "false"); }
 
-void Writer::vector3(std::string_view key, const Eigen::Vector3d& field) {
+void Writer::vector3(std::string_view key, const Eigen::Vector3d& field, double /*bound*/) {
   line(key, "[" + file_text(field.x(), 1.0) + ", " + file_text(field.y(), 1.0) + ", " +
                 file_text(field.z(), 1.0) + "]");
 }

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -78,7 +79,7 @@ class Context {
 
   std::string file_;
   std::vector<Override> overrides_;
-  std::vector<std::pair<std::string, int>> lines_;
+  std::unordered_map<std::string, int> lines_;  // key path -> 1-based line
   std::vector<std::string> warnings_;
 };
 
@@ -102,7 +103,8 @@ class Reader {
   void integer(std::string_view key, int& field, int lo, int hi);
   void unsigned64(std::string_view key, std::uint64_t& field);
   void boolean(std::string_view key, bool& field);
-  void vector3(std::string_view key, Eigen::Vector3d& field);
+  // Each component finite and within [-bound, bound].
+  void vector3(std::string_view key, Eigen::Vector3d& field, double bound);
   void text(std::string_view key, std::string& field, bool allow_null);
 
   // One of a fixed set of names.
@@ -165,7 +167,8 @@ class Reader {
   Context* ctx_;
   std::string path_;
   YAML::Mark mark_;
-  std::vector<Entry> entries_;
+  std::vector<Entry> entries_;                          // in file order
+  std::unordered_map<std::string, std::size_t> index_;  // key -> its entry
   std::vector<std::string> allowed_;
 };
 
@@ -183,7 +186,7 @@ class Writer {
   void integer(std::string_view key, int field, int lo, int hi);
   void unsigned64(std::string_view key, std::uint64_t field);
   void boolean(std::string_view key, bool field);
-  void vector3(std::string_view key, const Eigen::Vector3d& field);
+  void vector3(std::string_view key, const Eigen::Vector3d& field, double bound);
   void text(std::string_view key, const std::string& field, bool allow_null);
   // "key: []", or "key:" followed by one "- \"text\"" line per item, text = codec.format(item).
   template <typename T, typename Codec>

@@ -26,6 +26,20 @@ printf 'schema_version: 1\nname: nan\ngoal:\n  position_m: [.nan, 0, 0]\n' > "$w
 "$skein" sim "$work/nan.yaml" --out "$work/out_nan" > "$work/nan.txt" 2>&1; check "NaN value" 2 $?
 grep -q "nan.yaml:4" "$work/nan.txt" || { echo "FAIL NaN message: $(cat "$work/nan.txt")"; fail=1; }
 
+# Bounds (docs/scenario-reference.md): a step of 1e-7 s (once std::bad_alloc, exit 1) and an
+# obstacle at x = 1e300 (once a gnuplot failure that lost the CSVs) → exit 2, the bound and the
+# value named, nothing written.
+"$skein" sim "$scenarios/paper_split.yaml" --set time.dt_s=1e-7 --out "$work/out_dt" > "$work/dt.txt" 2>&1
+check "step below its bound" 2 $?
+grep -q -- "paper_split.yaml: --set time.dt_s=1e-7: time.dt_s: value 1e-07 is out of range: must be \[1e-04, 0.1\] s" "$work/dt.txt" \
+  || { echo "FAIL dt message: $(cat "$work/dt.txt")"; fail=1; }
+[ ! -e "$work/out_dt" ] || { echo "FAIL a folder was written for a step below its bound"; fail=1; }
+printf 'schema_version: 1\nname: far\nobstacles:\n  - safety_radius_m: 40\n    position_m: [1e300, 0, 0]\n' > "$work/far.yaml"
+"$skein" sim "$work/far.yaml" --out "$work/out_far" > "$work/far.txt" 2>&1; check "coordinate beyond its bound" 2 $?
+grep -q "far.yaml:5: obstacles\[0\].position_m\[0\]: value 1e+300 is out of range: must be in \[-1e+06, 1e+06\] m" "$work/far.txt" \
+  || { echo "FAIL far message: $(cat "$work/far.txt")"; fail=1; }
+[ ! -e "$work/out_far" ] || { echo "FAIL a folder was written for a coordinate beyond its bound"; fail=1; }
+
 # A missing file and a bad override.
 "$skein" sim "$work/none.yaml" --out "$work/o1" > /dev/null 2>&1; check "missing file" 2 $?
 "$skein" sim "$scenarios/paper_split.yaml" --set avoidance.gain_k_per_s=abc --out "$work/o2" > "$work/set.txt" 2>&1

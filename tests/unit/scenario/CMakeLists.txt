@@ -7,6 +7,7 @@ skein_add_test_executable(scenario_test
     feasibility_test.cpp
     network_test.cpp
     reference_doc_test.cpp
+    bounds_test.cpp
   # Each defines its own contains() (faults_test and overrides_test their own load() too).
   OWN_UNIT load_test.cpp faults_test.cpp overrides_test.cpp formations_test.cpp
   LINK skein_scenario yaml-cpp)

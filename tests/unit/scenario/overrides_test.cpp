@@ -117,7 +117,7 @@ TEST(ScenarioOverrideErrors, BadValueNamesTheOverride) {
 TEST(ScenarioOverrideErrors, OutOfRangeNamesTheOverride) {
   const ScenarioError e = load_error(minimal_yaml(), {"time.dt_s=1"});
   EXPECT_EQ(e.override_text(), "time.dt_s=1");
-  EXPECT_CONTAINS(std::string(e.what()), "(0, 0.1]");
+  EXPECT_CONTAINS(std::string(e.what()), "[1e-04, 0.1]");
 }
 
 TEST(ScenarioOverrideErrors, UnknownKeyNamesTheOverride) {

@@ -24,6 +24,24 @@ namespace skein::scenario {
 
 inline constexpr int kSchemaVersion = 1;
 
+// Bounds of the loader (docs/scenario-reference.md, "Bounds"): generous for any flight the
+// guidance is meant for, tight enough that no product, sum or tick count derived from them
+// overflows or allocates without end. A file past one is refused naming the key, the bound and
+// the value.
+inline constexpr double kMaxCoordinate = 1.0e6;    // |x|, |y|, |z| of positions, slots, goals [m]
+inline constexpr double kMaxSpeed = 1.0e3;         // speeds, and each velocity component [m/s]
+inline constexpr double kMaxLength = 1.0e5;        // radii, spacings, separations, noise [m]
+inline constexpr double kMaxRange = 1.0e6;         // ranges (recognition, link range model) [m]
+inline constexpr double kMaxAcceleration = 1.0e3;  // accelerations [m/s^2]
+inline constexpr double kMaxRate = 1.0e2;          // angular rates [rad/s]
+inline constexpr double kMaxGain = 1.0e3;          // gains [1/s] and dimensionless gains [-]
+inline constexpr double kMaxTimeConstant = 1.0e3;  // lags τ [s]
+inline constexpr double kMinDt = 1.0e-4;           // time.dt_s [s]
+inline constexpr std::uint64_t kMaxTicks = 10'000'000;  // last_tick(): duration_s / dt_s
+// Agents × ticks: the rows of a run record (held in memory, then states.csv).
+inline constexpr std::uint64_t kMaxAgentTicks = 50'000'000;
+inline constexpr int kMaxObstacles = 10'000;  // entries of obstacles:
+
 struct RadarConfig {
   double range_noise_sigma = 0.0;    // standard deviation of the range noise [m]
   double dropout_probability = 0.0;  // probability that one track of one tick is not sent [-]
