@@ -28,8 +28,11 @@ RunRecord Simulator::run(const SimOptions& options, const TickObserver& observer
   const double dt = scenario_.dt;
   const std::uint64_t last_tick = scenario::last_tick(scenario_);
   if (options.record) {
-    rec.states.reserve(n * (last_tick + 1));
-    rec.separations.reserve(last_tick + 1);
+    // A flight usually ends long before last_tick (stop_when_arrived): reserve what a typical
+    // run needs, not what the longest one allowed would (10^7 ticks × 256 agents).
+    constexpr std::uint64_t kReserveRows = 1U << 20;
+    rec.states.reserve(std::min<std::uint64_t>(n * (last_tick + 1), kReserveRows));
+    rec.separations.reserve(std::min<std::uint64_t>(last_tick + 1, kReserveRows));
   }
   std::uint64_t k = 0;
   for (;; ++k) {
