@@ -4,6 +4,9 @@ project(skein VERSION 0.1.0 LANGUAGES CXX)
 option(SKEIN_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(SKEIN_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(SKEIN_WERROR "Treat warnings as errors" OFF)
+# The libFuzzer executables (clang; the fuzz preset). Their bodies, fuzz/src, are built with the
+# tests too: the regression test replays the inputs fuzzing found.
+option(SKEIN_BUILD_FUZZ "Build the libFuzzer targets (clang, -fsanitize=fuzzer)" OFF)
 # Unity builds (several sources per translation unit): much less compile time for a full build
 # (the ci, asan and tsan presets), more for an edit-compile cycle (the dev preset keeps it off).
 option(SKEIN_UNITY_BUILD "Compile each target's sources in unity batches" OFF)
@@ -42,6 +45,9 @@ add_subdirectory(launcher)
 
 if(SKEIN_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SKEIN_BUILD_TESTS OR SKEIN_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(SKEIN_BUILD_TESTS)
   enable_testing()

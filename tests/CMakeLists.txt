@@ -13,6 +13,7 @@ add_subdirectory(unit/agent)
 add_subdirectory(unit/supervisor)
 add_subdirectory(unit/launcher)
 add_subdirectory(unit/obstacle_sensor)
+add_subdirectory(unit/fuzz)
 
 # guidance/ is pure: only the standard library, Eigen and its own headers.
 add_test(NAME guidance.purity
