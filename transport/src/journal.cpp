@@ -6,6 +6,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include <fastcdr/exceptions/Exception.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "skein/transport/topic_traits.hpp"
@@ -32,10 +33,19 @@ template <class Msg>
 Msg decode(const std::string& bytes, const std::string& where) {
   typename TopicTraits<Msg>::PubSubType type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
-  std::memcpy(payload.data, bytes.data(), bytes.size());
+  if (!bytes.empty()) std::memcpy(payload.data, bytes.data(), bytes.size());
   payload.length = static_cast<std::uint32_t>(bytes.size());
   Msg out;
-  if (!type.deserialize(&payload, &out)) {
+  // The generated deserialize() turns a record cut short into false, but lets Fast CDR's other
+  // exceptions through (a boolean byte other than 0 or 1 throws BadParamException): both are
+  // "does not decode", reported as the runtime_error read_journal promises.
+  bool decoded = false;
+  try {
+    decoded = type.deserialize(&payload, &out);
+  } catch (const eprosima::fastcdr::exception::Exception& e) {
+    throw std::runtime_error(where + ": a sample that does not decode (" + e.what() + ")");
+  }
+  if (!decoded) {
     throw std::runtime_error(where + ": a sample that does not decode");
   }
   return out;
