@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "overrides.hpp"
@@ -553,6 +554,55 @@ Scenario read_tree(Context& ctx, const YAML::Node& root) {
   return s;
 }
 
+// Where each of the first two documents of text starts (fewer when it has fewer): the mark of
+// its start, and of its first node (the start's when it has none). Not YAML::LoadAll: in
+// yaml-cpp 0.7 it never returns on a document that starts with a stray ',' (the parser stops
+// consuming and yields empty documents without end, gigabytes in seconds).
+struct DocumentStart {
+  YAML::Mark start;
+  YAML::Mark first_node;
+  bool has_node = false;
+};
+
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  std::vector<DocumentStart> documents;
+  void OnDocumentStart(const YAML::Mark& mark) override { documents.push_back({mark, mark}); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t /*anchor*/) override { node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t /*anchor*/) override { node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                const std::string& /*value*/) override {
+    node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& /*tag*/,
+                       YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {
+    node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                  YAML::EmitterStyle::value /*style*/) override {
+    node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& mark) {
+    if (documents.empty() || documents.back().has_node) return;
+    documents.back().first_node = mark;
+    documents.back().has_node = true;
+  }
+};
+
+std::vector<DocumentStart> document_starts(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts handler;
+  while (handler.documents.size() < 2 && parser.HandleNextDocument(handler)) {
+  }
+  return handler.documents;
+}
+
 // A key given twice in one map of the file, at the line of its second occurrence. One pass over
 // the tree (a hash set per map), without recursion: the nesting depth is the file's choice. A
 // collection reached again through an alias (*a) is not walked again (aliases of aliases would
@@ -627,9 +677,16 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 Scenario load_scenario_text(const std::string& text, const std::string& path,
                             const std::vector<std::string>& overrides) {
   Context ctx(path);
-  std::vector<YAML::Node> documents;
+  YAML::Node root;
+  std::vector<DocumentStart> documents;
   try {
-    documents = YAML::LoadAll(text);
+    documents = document_starts(text);
+    if (documents.size() == 2 && documents[1].start.pos == documents[0].start.pos) {
+      // The parser did not move (a stray ',' where a document should start).
+      throw YAML::ParserException(documents[0].start,
+                                  "unexpected ',' or ']' where a document starts");
+    }
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ScenarioError(
         path, e.mark.is_null() ? 0 : e.mark.line + 1, "",
@@ -637,16 +694,15 @@ Scenario load_scenario_text(const std::string& text, const std::string& path,
             (e.mark.is_null() ? std::string()
                               : " (column " + std::to_string(e.mark.column + 1) + ")"));
   }
-  if (documents.empty() || documents.front().IsNull()) {
-    throw ScenarioError(path, 0, "",
-                        "the file is empty: a scenario needs at least schema_version and name");
-  }
   if (documents.size() > 1) {
-    const YAML::Mark mark = documents[1].Mark();
+    const YAML::Mark mark = documents[1].first_node;
     throw ScenarioError(path, mark.is_null() ? 0 : mark.line + 1, "",
                         "more than one YAML document (---): a scenario file holds one");
   }
-  YAML::Node root = documents.front();
+  if (documents.empty() || root.IsNull()) {
+    throw ScenarioError(path, 0, "",
+                        "the file is empty: a scenario needs at least schema_version and name");
+  }
   if (!root.IsMap()) {
     ctx.fail("", root.Mark(),
              "a scenario file is a map of sections (key: value lines, starting with "

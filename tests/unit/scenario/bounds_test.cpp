@@ -123,5 +123,14 @@ TEST(ScenarioBounds, ADuplicateKeyOfTheFileIsTheFilesFault) {
   expect_names(nested, 5, "obstacles[0].position_m", {"first given at line 4"});
 }
 
+// Given a document that starts with a stray ',' (yaml-cpp 0.7's LoadAll never returned on it,
+// allocating gigabytes: found by fuzz_scenario_loader), then it is a syntax error at its line.
+TEST(ScenarioBounds, AStrayCommaIsASyntaxErrorNotAHang) {
+  const ScenarioError e = load_error(", x\nschema_version: 1\nname: comma\n");
+  EXPECT_EQ(e.line(), 1) << e.what();
+  EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos) << e.what();
+  EXPECT_EQ(load_error("# a comment\n,\n").line(), 2);
+}
+
 }  // namespace
 }  // namespace skein::scenario
