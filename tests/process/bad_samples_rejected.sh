@@ -13,20 +13,7 @@ on_exit() { [ -n "$run_pid" ] && kill "$run_pid" 2> /dev/null; wait 2> /dev/null
 
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || fail "skein sim failed"
 # A stalled start (the known discovery race, see lockstep_equals_sim.sh) is shown and retried once.
-for attempt in 1 2; do
-  "$skein" run "$scenario" --out "$work/run" --force --no-plots --domain "$domain" --loopback \
-    --stall-timeout 10 "$@" > "$work/run.log" 2>&1 &
-  run_pid=$!
-  "$skein" inject --scenario "$scenario" --domain "$domain" --loopback "$@" > "$work/inject.log" 2>&1
-  inject_rc=$?
-  cat "$work/inject.log"
-  wait "$run_pid"
-  rc=$?
-  run_pid=""
-  if { [ $rc -eq 0 ] && [ $inject_rc -eq 0 ]; } || [ $attempt -eq 2 ]; then break; fi
-  echo "RETRY: attempt $attempt: skein run exited $rc, skein inject $inject_rc; the run's log:"
-  show_log "$work/run.log" 25
-done
+run_beside_injector "" "$@"
 [ $inject_rc -eq 0 ] || fail "skein inject failed"
 [ $rc -eq 0 ] || fail "skein run exited $rc"
 for reason in non_finite unknown_agent tick_backwards scenario_hash; do

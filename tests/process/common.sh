@@ -66,6 +66,34 @@ run_skein_with_retry() {
   show_log "$log" 22
 }
 
+# run_beside_injector INJECT_OPTIONS ARGS...: `$skein run $scenario ARGS...` (loopback, domain
+# $domain, into $work/run, log $work/run.log) in the background while `skein inject
+# INJECT_OPTIONS --scenario $scenario --domain $domain --loopback ARGS...` publishes on the same
+# domain (log $work/inject.log, printed); INJECT_OPTIONS is one word list ("" for none). A failed
+# start is shown and retried once. Leaves the exit codes in $rc and $inject_rc; the caller's
+# on_exit kills $run_pid if the test ends early.
+run_beside_injector() {
+  local inject_options=$1
+  shift
+  local attempt
+  for attempt in 1 2; do
+    "$skein" run "$scenario" --out "$work/run" --force --no-plots --domain "$domain" --loopback \
+      --stall-timeout 10 "$@" > "$work/run.log" 2>&1 &
+    run_pid=$!
+    # shellcheck disable=SC2086  # the options are words
+    "$skein" inject $inject_options --scenario "$scenario" --domain "$domain" --loopback "$@" \
+      > "$work/inject.log" 2>&1
+    inject_rc=$?
+    cat "$work/inject.log"
+    wait "$run_pid"
+    rc=$?
+    run_pid=""
+    if { [ $rc -eq 0 ] && [ $inject_rc -eq 0 ]; } || [ $attempt -eq 2 ]; then break; fi
+    echo "RETRY: attempt $attempt: skein run exited $rc, skein inject $inject_rc; the run's log:"
+    show_log "$work/run.log" 25
+  done
+}
+
 # fly_with_faults STALL_TIMEOUT FAULTS [ARGS...]: `skein run $scenario` in lockstep over loopback
 # into $work/run (log $work/run.log), retried as above, with the fault plan FAULTS; the test fails
 # unless it exits 0.

@@ -22,21 +22,7 @@ run_pid=""
 on_exit() { [ -n "$run_pid" ] && kill "$run_pid" 2> /dev/null; wait 2> /dev/null; }
 
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || fail "skein sim failed"
-for attempt in 1 2; do
-  "$skein" run "$scenario" "${rt_args[@]}" --out "$work/run" --force --no-plots \
-    --domain "$domain" --loopback --stall-timeout 10 "$@" > "$work/run.log" 2>&1 &
-  run_pid=$!
-  "$skein" inject --forge 3 --scenario "$scenario" --domain "$domain" --loopback "$@" \
-    > "$work/inject.log" 2>&1
-  inject_rc=$?
-  cat "$work/inject.log"
-  wait "$run_pid"
-  rc=$?
-  run_pid=""
-  if { [ $rc -eq 0 ] && [ $inject_rc -eq 0 ]; } || [ $attempt -eq 2 ]; then break; fi
-  echo "RETRY: attempt $attempt: skein run exited $rc, skein inject $inject_rc; the run's log:"
-  show_log "$work/run.log" 25
-done
+run_beside_injector "--forge 3" "${rt_args[@]}" "$@"
 [ $inject_rc -eq 0 ] || fail "skein inject --forge failed"
 [ $rc -eq 0 ] || { show_log "$work/run.log" 40; fail "skein run exited $rc"; }
 # The forger did send all three kinds.
