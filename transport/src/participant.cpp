@@ -16,6 +16,7 @@
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
 #include <fastdds/rtps/common/PortParameters.h>
 
+#include "skein/transport/checked_type.hpp"
 #include "skein/transport/topic_traits.hpp"
 
 namespace skein::transport {
@@ -67,7 +68,7 @@ bool ok(const ReturnCode_t& rc) { return rc == ReturnCode_t::RETCODE_OK; }
 
 template <class Msg>
 void register_type(dds::DomainParticipant* p, std::string& type_name) {
-  dds::TypeSupport type(new typename TopicTraits<Msg>::PubSubType());
+  dds::TypeSupport type(new CheckedPubSubType<typename TopicTraits<Msg>::PubSubType>());
   type_name = type.get_type_name();
   const ReturnCode_t rc = type.register_type(p);
   if (!ok(rc)) {

@@ -9,6 +9,7 @@ skein_add_test_executable(transport_test
     profiles_test.cpp
     datagram_shim_test.cpp
     discovery_test.cpp
+    checked_type_test.cpp
   OWN_UNIT journal_test.cpp  # its state() is receive_gate_test's
   LINK skein_transport
   TIMEOUT 60 DISCOVERY_TIMEOUT 60)
