@@ -60,9 +60,9 @@ class AgentProcess {
     if (realtime()) {
       // Real time: peers step by their clocks, so a peer can lead by what clocks and a start
       // differ: a second of ticks, beyond the lockstep allowance.
-      inbox_.set_max_ticks_ahead(
-          static_cast<std::uint64_t>(std::ceil(o.common.speedup / ls_.s.dt)) +
-          transport::GateConfig{}.max_ticks_ahead);
+      inbox_.set_ahead_policy(static_cast<std::uint64_t>(std::ceil(o.common.speedup / ls_.s.dt)) +
+                                  transport::GateConfig{}.max_ticks_ahead,
+                              /*hold=*/false);
     }
   }
 

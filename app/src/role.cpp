@@ -131,6 +131,11 @@ transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmula
   c.scenario_hash = ls.hash;
   c.agents = ls.s.agents;
   c.dt_s = ls.s.dt;
+  // Every role of a swarm runs on the port plan's ids: the gate checks them.
+  c.agent_participant_id = [](std::uint32_t agent) {
+    return static_cast<std::uint32_t>(*swarm_participant_id("agent", agent));
+  };
+  c.radar_participant_id = static_cast<std::uint32_t>(*swarm_participant_id("radar", 0));
   for (const guidance::Obstacle& ob : ls.s.obstacles) {
     c.obstacles.push_back(ob.id);
   }
@@ -298,8 +303,9 @@ const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> ti
       watch_.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
                        s.msg.last_sample(), s.msg.deadline_missed());
       p.heard.emplace_back(s.msg.agent_id(), s.msg.tick());
-    } else if (v.kind == transport::Verdict::Kind::kRejected &&
-               v.reason == transport::RejectReason::kTickAhead) {
+    } else if (v.kind == transport::Verdict::Kind::kAhead ||
+               (v.kind == transport::Verdict::Kind::kRejected &&
+                v.reason == transport::RejectReason::kTickAhead)) {
       p.ahead.emplace_back(s.msg.agent_id(), s.msg.tick());
     }
   }

@@ -1,6 +1,7 @@
 #include "skein/transport/receive_gate.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -21,8 +22,34 @@ std::string_view participant_of(std::string_view writer) {
   return writer.substr(0, writer.find('|'));
 }
 
+// The RTPS participant id in a writer's GUID text ("01.0f.h.h.p.p.p.p.i0.i1.i2.i3|e.e.e.e"):
+// bytes 8..11 of the prefix, little endian (Fast DDS 2.9, GuidUtils::guid_prefix_create).
+std::optional<std::uint32_t> participant_id_of(std::string_view writer) {
+  const std::string_view prefix = participant_of(writer);
+  std::uint32_t id = 0;
+  std::size_t at = 0;
+  for (int byte = 0; byte < 12; ++byte) {
+    const std::size_t end = std::min(prefix.find('.', at), prefix.size());
+    const std::string_view hex = prefix.substr(at, end - at);
+    unsigned value = 0;
+    const auto [p, ec] = std::from_chars(hex.data(), hex.data() + hex.size(), value, 16);
+    if (ec != std::errc{} || p != hex.data() + hex.size() || hex.empty() || value > 0xFF) {
+      return std::nullopt;
+    }
+    if (byte >= 8) {
+      id |= static_cast<std::uint32_t>(value) << (8U * static_cast<unsigned>(byte - 8));
+    }
+    at = end + 1;
+    if (byte < 11 && end >= prefix.size()) {
+      return std::nullopt;
+    }
+  }
+  return id;
+}
+
 constexpr std::size_t kMaxHeld = 64;        // states held per agent from one rejoin candidate
 constexpr std::size_t kMaxCandidates = 8;   // participants that may ask to rejoin for one agent
+constexpr std::size_t kMaxAhead = 65536;    // states held as ahead, all agents together
 constexpr double kTimeRelTolerance = 1e-9;  // t_s against tick·dt, relative (at least 1 s)
 
 std::string num(double v) {
@@ -245,6 +272,18 @@ void ReceiveGate::release_queue(const GateTime& now, std::deque<Pending<Msg>>& q
 }
 
 std::size_t ReceiveGate::release(const GateTime& now, Released& out) {
+  // States held as ahead that the receiver is now close enough to: through the checks again.
+  if (!ahead_.empty()) {
+    std::deque<std::pair<msg::AgentState, std::string>> held;
+    held.swap(ahead_);
+    for (auto& [m, writer] : held) {
+      if (!now.tick || m.tick() <= *now.tick + config_.max_ticks_ahead) {
+        accept(m, now, writer);
+      } else {
+        ahead_.emplace_back(std::move(m), std::move(writer));
+      }
+    }
+  }
   std::size_t n = 0;
   release_queue(now, agent_states_, out.agent_states, n);
   release_queue(now, radar_tracks_, out.radar_tracks, n);
@@ -374,6 +413,16 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now,
       return *v;
     }
   }
+  if (config_.hold_ahead && now.tick && !m.rejoin_request() &&
+      m.tick() > *now.tick + config_.max_ticks_ahead) {
+    if (ahead_.size() >= kMaxAhead) {
+      return reject(kTopic, RejectReason::kTickAhead,
+                    at_tick() + ": this receiver is at tick " + std::to_string(*now.tick) +
+                        ", and " + std::to_string(kMaxAhead) + " states ahead are held already");
+    }
+    ahead_.emplace_back(m, std::string(writer));
+    return Verdict{Verdict::Kind::kAhead, RejectReason::kTickAhead};
+  }
   if (auto v = check_physics(m, *spec, now)) {
     return *v;
   }
@@ -402,6 +451,9 @@ std::optional<Verdict> ReceiveGate::check_writer(const msg::AgentState& m,
     return "agent_state for agent " + std::to_string(id) + " tick " + std::to_string(m.tick()) +
            " from participant " + std::string(participant);
   };
+  if (auto v = check_participant_id(kTopic, m.agent_id(), participant, from)) {
+    return *v;
+  }
   if (const auto it = bound_.find(participant); it != bound_.end() && it->second != id) {
     return reject(kTopic, RejectReason::kForeignWriter,
                   from() + ", which speaks for agent " + std::to_string(it->second));
@@ -515,6 +567,30 @@ std::optional<Verdict> ReceiveGate::check_time(TopicId s, const Msg& m, const Ga
   return std::nullopt;
 }
 
+template <class From>
+std::optional<Verdict> ReceiveGate::check_participant_id(TopicId s,
+                                                         std::optional<std::uint32_t> agent,
+                                                         std::string_view participant,
+                                                         const From& from) {
+  const std::optional<std::uint32_t> expected =
+      agent ? (config_.agent_participant_id
+                   ? std::optional<std::uint32_t>(config_.agent_participant_id(*agent))
+                   : std::nullopt)
+            : config_.radar_participant_id;
+  if (!expected) {
+    return std::nullopt;
+  }
+  const std::optional<std::uint32_t> got = participant_id_of(participant);
+  if (got == expected) {
+    return std::nullopt;
+  }
+  return reject(s, RejectReason::kForeignWriter,
+                from() + ": participant id " + (got ? std::to_string(*got) : std::string("?")) +
+                    ", the port plan's for " +
+                    (agent ? "agent " + std::to_string(*agent) : std::string("the radar")) +
+                    " is " + std::to_string(*expected));
+}
+
 std::size_t ReceiveGate::on_writer_lost(std::string_view writer, const GateTime& now) {
   const auto b = bound_.find(participant_of(writer));
   if (b == bound_.end()) {
@@ -606,6 +682,9 @@ Verdict ReceiveGate::accept(const msg::RadarTrack& m, const GateTime& now,
   }
   if (!writer.empty()) {
     const std::string_view p = participant_of(writer);
+    if (auto v = check_participant_id(kTopic, std::nullopt, p, from)) {
+      return *v;
+    }
     if (const auto it = bound_.find(p); it != bound_.end()) {
       return reject(kTopic, RejectReason::kForeignWriter,
                     from() + ": from the participant of agent " + std::to_string(it->second));
@@ -653,6 +732,9 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now,
     return *v;
   }
   if (!writer.empty()) {
+    if (auto v = check_participant_id(kTopic, m.publisher_id(), participant_of(writer), from)) {
+      return *v;
+    }
     const auto it = bound_.find(participant_of(writer));
     if (it == bound_.end() || it->second != m.publisher_id()) {
       return reject(

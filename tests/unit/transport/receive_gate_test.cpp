@@ -550,6 +550,31 @@ TEST(ReceiveGateWriters, GivenDecisionsEventsAndTracksThenOnlyFromTheirRightfulP
       << "the radar speaks for no agent";
 }
 
+// The port plan: agent k's participant has RTPS id 1 + k, the radar's 1, in bytes 8..11 of the
+// GUID prefix (little endian).
+TEST(ReceiveGateWriters, GivenThePortPlanThenOnlyTheAgentsOwnParticipantIdSpeaksForIt) {
+  GateConfig c = config();
+  c.agent_participant_id = [](std::uint32_t agent) { return 1 + agent; };
+  c.radar_participant_id = 1;
+  ReceiveGate gate(c);
+  constexpr const char* kId3 = "01.0f.aa.bb.cc.dd.ee.ff.03.00.00.00|0.0.1.3";  // agent 2's
+  constexpr const char* kId7 = "01.0f.aa.bb.cc.dd.ee.99.07.00.00.00|0.0.1.3";  // a forger's
+  constexpr const char* kId1 = "01.0f.aa.bb.cc.dd.ee.ff.01.00.00.00|0.0.2.3";  // the radar's
+  constexpr const char* kId259 = "01.0f.aa.bb.cc.dd.ee.ff.03.01.00.00|0.0.1.3";
+  // The forger speaks first for agent 2 (it copied the sample before agent 2's own reached this
+  // reader): still refused, and agent 2's own participant is not locked out.
+  const Verdict first = gate.accept(state(2, 1), {}, kId7);
+  EXPECT_EQ(first.reason, RejectReason::kForeignWriter);
+  EXPECT_TRUE(gate.accept(state(2, 0), {}, kId3).accepted());
+  EXPECT_EQ(gate.accept(state(2, 1), {}, kId259).reason, RejectReason::kForeignWriter)
+      << "id 259 is not 3";
+  EXPECT_EQ(gate.accept(state(2, 1), {}, "not a guid").reason, RejectReason::kForeignWriter);
+  EXPECT_TRUE(gate.accept(radar(1, 0), {}, kId1).accepted());
+  EXPECT_EQ(gate.accept(radar(1, 1), {}, kId3).reason, RejectReason::kForeignWriter);
+  EXPECT_EQ(gate.accept(decision(1, 0), {}, kId3).reason, RejectReason::kForeignWriter)
+      << "publisher 1's participant is id 2";
+}
+
 TEST(ReceiveGatePhysics, GivenATeleportWhenAcceptedThenDiscontinuousAndTheLastFixKept) {
   ReceiveGate gate(physical_config());  // v_max 25 m/s, dt 0.01 s: 0.5 m per tick, + 1 m
   ASSERT_TRUE(gate.accept(state(1, 10), {}).accepted());
@@ -583,15 +608,29 @@ TEST(ReceiveGatePhysics, GivenATimeThatIsNotTickTimesDtThenTimeMismatch) {
   EXPECT_TRUE(gate.accept(state(1, 10), {}).accepted());
 }
 
-TEST(ReceiveGatePhysics, GivenATickTooFarAheadOfTheReceiversThenTickAhead) {
-  ReceiveGate gate(physical_config());  // max_ticks_ahead 3
+TEST(ReceiveGatePhysics, GivenATickTooFarAheadInLockstepThenHeldUntilTheReceiverIsClose) {
+  ReceiveGate gate(physical_config());  // max_ticks_ahead 3, hold_ahead (lockstep)
   EXPECT_TRUE(gate.accept(state(1, 13), {0.0, 10}).accepted());
   const Verdict v = gate.accept(state(2, 14), {0.0, 10});
-  EXPECT_EQ(v.reason, RejectReason::kTickAhead);
-  EXPECT_TRUE(gate.accept(state(2, 14), {0.0, std::nullopt}).accepted()) << "no tick: unchecked";
+  EXPECT_EQ(v.kind, Verdict::Kind::kAhead);
+  EXPECT_EQ(gate.held_ahead(), 1U);
+  Released r = gate.release({0.0, 10});
+  ASSERT_EQ(r.agent_states.size(), 1U) << "agent 1's only: agent 2's is not used yet";
+  EXPECT_EQ(r.agent_states[0].agent_id(), 1U);
+  r = gate.release({0.0, 11});  // the receiver got there: checked again, admitted
+  ASSERT_EQ(r.agent_states.size(), 1U);
+  EXPECT_EQ(r.agent_states[0].tick(), 14U);
+  EXPECT_EQ(gate.held_ahead(), 0U);
+  EXPECT_TRUE(gate.accept(state(3, 14), {0.0, std::nullopt}).accepted()) << "no tick: unchecked";
   EXPECT_EQ(gate.accept(radar(1, 20), {0.0, 10}).reason, RejectReason::kTickAhead);
-  gate.set_max_ticks_ahead(100);
-  EXPECT_TRUE(gate.accept(state(3, 100), {0.0, 10}).accepted());
+}
+
+TEST(ReceiveGatePhysics, GivenATickTooFarAheadInRealTimeThenRejected) {
+  ReceiveGate gate(physical_config());
+  gate.set_ahead_policy(100, /*hold=*/false);
+  EXPECT_TRUE(gate.accept(state(3, 110), {0.0, 10}).accepted());
+  EXPECT_EQ(gate.accept(state(2, 111), {0.0, 10}).reason, RejectReason::kTickAhead);
+  EXPECT_EQ(gate.held_ahead(), 0U);
 }
 
 TEST(ReceiveGatePhysics, GivenAPublishTimeFarAheadOfTheReceiversClockThenClockAhead) {

@@ -169,8 +169,8 @@ class Inbox {
     transport::Released released;  // validated samples that are due, per topic
     // Accepted agent states that are not rejoin requests, in arrival order (id, tick).
     std::vector<std::pair<guidance::AgentId, std::uint64_t>> heard;
-    // States of bound writers rejected as too far ahead of this receiver's tick (id, tick): a
-    // swarm that moved on without this agent (RejoinTracker), or one agent that lies.
+    // States of bound writers too far ahead of this receiver's tick, held or rejected (id,
+    // tick): a swarm that moved on without this agent (RejoinTracker), or one agent that lies.
     std::vector<std::pair<guidance::AgentId, std::uint64_t>> ahead;
     std::vector<membership::Loss> losses;  // agents whose state writer went silent for a lease
     bool radar_changed = false;            // radar_live() changed
@@ -189,7 +189,9 @@ class Inbox {
   void count_reject(transport::TopicId s, transport::RejectReason r, const std::string& message) {
     gate_.count_reject(s, r, message);
   }
-  void set_max_ticks_ahead(std::uint64_t n) { gate_.set_max_ticks_ahead(n); }
+  void set_ahead_policy(std::uint64_t max_ticks, bool hold) {
+    gate_.set_ahead_policy(max_ticks, hold);
+  }
 
   // Sleeps until `samples` samples or any status event came since generation seen (remember
   // generation() before pump()), or timeout.

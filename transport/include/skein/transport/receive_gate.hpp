@@ -91,6 +91,9 @@ struct Verdict {
     kDropped,   // valid, but lost by the link emulation
     kHeld,      // from a participant that asked to rejoin for an agent whose writer is still
                 // live: held until that writer's liveliness is lost (on_writer_lost), then admitted
+    kAhead,     // an agent's state further ahead of the receiver than max_ticks_ahead, with
+                // hold_ahead (lockstep): held, and checked again once the receiver is close
+                // enough (release); never used before (issue 15's forged future tick)
   };
   Kind kind = Kind::kAccepted;
   RejectReason reason = RejectReason::kBadValue;  // meaningful for kRejected only
@@ -122,6 +125,17 @@ struct GateConfig {
   // The furthest a legitimate sample's tick can be beyond GateTime::tick (app::gate_config: in
   // lockstep one tick of the barrier plus a rejoin's lead; in real time a second of ticks).
   std::uint64_t max_ticks_ahead = 3;
+  // What a state beyond it becomes: held until the receiver is close enough (lockstep: a peer
+  // that wrongly declared this agent lost runs ahead, and its samples, delivered once, are needed
+  // when this agent gets there), or rejected (real time: newer ones follow).
+  bool hold_ahead = true;
+  // The port plan's RTPS participant ids (app::swarm_participant_id), which Fast DDS writes into
+  // bytes 8..11 of every GUID prefix: agent k's states, decisions and events must come from the
+  // participant of id agent_participant_id(k), radar tracks from radar_participant_id. Unset: not
+  // checked (only the first-speaker binding below). This one does not depend on who is heard
+  // first: a forger that copies an agent's tick-0 sample can reach a reader before the agent does.
+  std::function<std::uint32_t(std::uint32_t agent)> agent_participant_id;
+  std::optional<std::uint32_t> radar_participant_id;
   std::size_t log_first = 5;  // rejects reported per reason, the rest only counted
   LinkEmulation link;         // real time; off by default
 };
@@ -178,8 +192,13 @@ class ReceiveGate {
   void count_reject(TopicId s, RejectReason r, const std::string& message) {
     reject(s, r, message);
   }
-  // The receiver's time mode decides how far a peer can lead (GateConfig::max_ticks_ahead).
-  void set_max_ticks_ahead(std::uint64_t n) { config_.max_ticks_ahead = n; }
+  // The receiver's time mode decides how far a peer can lead and what a state beyond becomes
+  // (GateConfig::max_ticks_ahead, hold_ahead).
+  void set_ahead_policy(std::uint64_t max_ticks, bool hold) {
+    config_.max_ticks_ahead = max_ticks;
+    config_.hold_ahead = hold;
+  }
+  std::size_t held_ahead() const { return ahead_.size(); }
 
   // Moves the samples due at now into out (appending); returns how many.
   std::size_t release(const GateTime& now, Released& out);
@@ -238,6 +257,11 @@ class ReceiveGate {
   // Who may say what: nullopt when it may, else the rejection (or kHeld).
   std::optional<Verdict> check_writer(const msg::AgentState& m, std::string_view participant,
                                       const GateTime& now);
+  // The port plan's participant id of agent (or, nullopt, of the radar) against the one in the
+  // participant's GUID prefix; nullopt when it matches or is not checked.
+  template <class From>
+  std::optional<Verdict> check_participant_id(TopicId s, std::optional<std::uint32_t> agent,
+                                              std::string_view participant, const From& from);
   // The physical checks of an agent's state: its tick ahead, t_s, continuity, clock.
   std::optional<Verdict> check_physics(const msg::AgentState& m, const guidance::AgentSpec& spec,
                                        const GateTime& now);
@@ -282,6 +306,8 @@ class ReceiveGate {
     double x = 0.0, y = 0.0, z = 0.0;
   };
   std::map<std::uint32_t, Fix> fixes_;
+  // States held as ahead (hold_ahead), in arrival order, with their writers.
+  std::deque<std::pair<msg::AgentState, std::string>> ahead_;
 
   std::deque<Pending<msg::AgentState>> agent_states_;
   std::deque<Pending<msg::RadarTrack>> radar_tracks_;
