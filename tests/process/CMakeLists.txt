@@ -55,7 +55,7 @@ set_tests_properties(process.bad_samples_rejected PROPERTIES LABELS "process" TI
 # unchanged, in lockstep and in real time.
 add_test(NAME process.forged_states_lockstep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/forged_states.sh $<TARGET_FILE:skein>
-                 ${_scen}/paper_split.yaml 44 lockstep --set time.duration_s=30)
+                 ${_scen}/paper_split.yaml 46 lockstep --set time.duration_s=30)
 add_test(NAME process.forged_states_realtime
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/forged_states.sh $<TARGET_FILE:skein>
                  ${_scen}/paper_split.yaml 45 realtime 50 5 --set time.duration_s=30)
@@ -167,6 +167,7 @@ function(skein_output_test name script domain)
 endfunction()
 skein_output_test(output_rules output_rules.sh 41)
 skein_output_test(interrupted_run interrupted_run.sh 42)
+skein_output_test(launcher_killed launcher_killed.sh 47)
 skein_output_test(output_full_disk full_disk.sh 43)
 skein_output_test(supervisor_stall supervisor_stall.sh 44)
 # Hosts of their own (skein run --hosts): lockstep across 7 network namespaces equals skein sim;
