@@ -21,6 +21,7 @@
 #include "skein/app/role.hpp"
 #include "skein/launcher/processes.hpp"
 #include "skein/sim/output_paths.hpp"
+#include "skein/sim/summary.hpp"
 #include "skein/transport/receive_gate.hpp"
 
 namespace skein::launcher {
