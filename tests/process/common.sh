@@ -66,6 +66,26 @@ run_skein_with_retry() {
   show_log "$log" 22
 }
 
+# start_run_until_tick TICK ARGS...: `$skein run $scenario --out $work/run ARGS...` (domain
+# $domain, loopback, 60 s of flight; log $work/run.log) in the background, its PID in $pid, and
+# waits (bounded, 120 s) until the supervisor's record passes TICK; the test fails if it never
+# does.
+start_run_until_tick() {
+  local tick=$1
+  shift
+  "$skein" run "$scenario" --out "$work/run" --domain "$domain" --loopback --no-plots \
+    --set time.duration_s=60 "$@" > "$work/run.log" 2>&1 &
+  pid=$!
+  local k=""
+  for _ in $(seq 1 1200); do
+    k=$(sed -n 's/^supervisor: tick \([0-9]*\) .*/\1/p' "$work/run.log" | tail -n 1)
+    [ -n "$k" ] && [ "$k" -ge "$tick" ] && break
+    kill -0 "$pid" 2> /dev/null || break
+    sleep 0.1
+  done
+  [ -n "$k" ] && [ "$k" -ge "$tick" ] || { tail -n 20 "$work/run.log"; fail "the flight never reached tick $tick"; }
+}
+
 # run_beside_injector INJECT_OPTIONS ARGS...: `$skein run $scenario ARGS...` (loopback, domain
 # $domain, into $work/run, log $work/run.log) in the background while `skein inject
 # INJECT_OPTIONS --scenario $scenario --domain $domain --loopback ARGS...` publishes on the same

@@ -11,17 +11,8 @@ skein=$1 scenario=$2 domain=$3
 pid=""
 on_exit() { if [ -n "$pid" ] && kill -0 "$pid" 2> /dev/null; then kill -KILL "$pid"; fi; }
 
-"$skein" run "$scenario" --out "$work/run" --domain "$domain" --loopback --no-plots \
-  --set time.duration_s=60 > "$work/run.log" 2>&1 &
-pid=$!
-# Wait (bounded) for the record to pass tick 300, then kill the launcher outright.
-for _ in $(seq 1 1200); do
-  k=$(sed -n 's/^supervisor: tick \([0-9]*\) .*/\1/p' "$work/run.log" | tail -n 1)
-  [ -n "$k" ] && [ "$k" -ge 300 ] && break
-  kill -0 "$pid" 2> /dev/null || break
-  sleep 0.1
-done
-[ -n "${k:-}" ] && [ "$k" -ge 300 ] || { tail -n 20 "$work/run.log"; fail "the flight never reached tick 300"; }
+# Wait for the record to pass tick 300, then kill the launcher outright.
+start_run_until_tick 300
 children=$(pgrep -P "$pid" | tr '\n' ' ')
 [ -n "$children" ] || fail "the launcher has no children"
 kill -KILL "$pid"
