@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <chrono>
 #include <csignal>
@@ -21,7 +22,12 @@
 #include <thread>
 #include <vector>
 
+#include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -29,6 +35,7 @@
 
 #include "dds_test_util.hpp"
 
+#include "skein/msg/AgentStatePubSubTypes.h"
 #include "skein/transport/participant.hpp"
 #include "skein/transport/qos_profiles.hpp"
 #include "skein/transport/wire.hpp"
@@ -848,6 +855,77 @@ TEST(PortPlan, GivenAnExplicitParticipantIdThenItListensOnItsPlannedPorts) {
               std::string::npos)
         << e.what();
   }
+}
+
+// A participant of the domain that is not Skein's sends an agent_state sample Fast CDR throws on
+// (its arrived byte is 2), between two good ones. Skein's reader drops it and takes the next: the
+// generated deserialize() would throw, and Fast DDS 2.9 then keeps the change at the head of the
+// instance, so every later take throws on it again (transport/checked_type.hpp).
+class CorruptingAgentStateType : public msg::AgentStatePubSubType {
+ public:
+  static constexpr std::uint64_t kBadTick = 666;
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    auto* m = static_cast<msg::AgentState*>(data);
+    if (!msg::AgentStatePubSubType::serialize(data, payload) || m->tick() != kBadTick) {
+      return true;
+    }
+    // The arrived flag's byte: where the sample with arrived set differs.
+    msg::AgentState flipped = *m;
+    flipped.arrived(!m->arrived());
+    eprosima::fastrtps::rtps::SerializedPayload_t other(payload->max_size);
+    msg::AgentStatePubSubType::serialize(&flipped, &other);
+    for (std::uint32_t i = 0; i < payload->length; ++i) {
+      if (payload->data[i] != other.data[i]) {
+        payload->data[i] = 2;
+        break;
+      }
+    }
+    return true;
+  }
+};
+
+TEST_F(DdsTest, GivenAnUndecodableSampleFromAForeignWriterThenItIsDroppedAndTheNextArrives) {
+  namespace dds = eprosima::fastdds::dds;
+  Participant sub(options("test", 2));
+  auto reader = sub.make_reader<msg::AgentState>({.max_instances = 4});
+  dds::DomainParticipant* raw =
+      dds::DomainParticipantFactory::get_instance()->create_participant_with_profile(
+          static_cast<dds::DomainId_t>(test::test_domain()), std::string(kLoopbackShmProfile));
+  ASSERT_NE(raw, nullptr);
+  dds::TypeSupport type(new CorruptingAgentStateType());
+  ASSERT_EQ(type.register_type(raw), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  dds::Topic* topic = raw->create_topic(sub.topic_name(TopicId::kAgentState), type.get_type_name(),
+                                        dds::TOPIC_QOS_DEFAULT);
+  ASSERT_NE(topic, nullptr);
+  dds::Publisher* pub = raw->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  ASSERT_NE(pub, nullptr);
+  dds::DataWriter* w =
+      pub->create_datawriter_with_profile(topic, std::string(writer_profile(TopicId::kAgentState)));
+  ASSERT_NE(w, nullptr);
+  record_shm();
+  ASSERT_TRUE(reader.wait_matched(1, kMatchTimeout));
+  for (const std::uint64_t tick :
+       {std::uint64_t{1}, CorruptingAgentStateType::kBadTick, std::uint64_t{2}, std::uint64_t{3}}) {
+    msg::AgentState m = agent_state(5, tick);
+    ASSERT_TRUE(w->write(&m));
+  }
+  const bool arrived = reader.wait_for(
+      [&](const MailboxView<msg::AgentState>& v) {
+        return std::any_of(v.samples.begin(), v.samples.end(),
+                           [](const auto& x) { return x.msg.tick() == 3; });
+      },
+      kDataTimeout);
+  std::vector<Sample<msg::AgentState>> got;
+  reader.drain(got);
+  std::vector<std::uint64_t> ticks;
+  for (const Sample<msg::AgentState>& x : got) {
+    ticks.push_back(x.msg.tick());
+  }
+  raw->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(raw);
+  ASSERT_TRUE(arrived) << "the sample after the undecodable one never arrived (" << ticks.size()
+                       << " did)";
+  EXPECT_EQ(ticks, (std::vector<std::uint64_t>{1, 2, 3}));
 }
 
 }  // namespace
