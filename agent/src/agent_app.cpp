@@ -233,13 +233,15 @@ class AgentProcess {
     std::uint64_t t = core_.tick();
     if (epoch_ns_) {
       const double since = static_cast<double>(app::realtime_ns() - *epoch_ns_);
-      const double period_ns = ls_.s.dt / o_.common.speedup * 1e9;
       if (since > 0.0) {
-        t = std::max(t, static_cast<std::uint64_t>(since / period_ns));
+        t = std::max(t, static_cast<std::uint64_t>(since / period_ns()));
       }
     }
     return t;
   }
+
+  // Real time: one tick on the wall clock [ns].
+  double period_ns() const { return ls_.s.dt / o_.common.speedup * 1e9; }
 
   // Rejoin announcements from an agent that is not the coordinator: ignored by the core,
   // counted by the gate.
@@ -560,7 +562,7 @@ class AgentProcess {
     const std::int64_t epoch =
         o_.common.start_at_ns > 0 ? o_.common.start_at_ns : latest_tick0_ns_ + kEpochMarginNs;
     epoch_ns_ = epoch;
-    const double period_ns = ls_.s.dt / o_.common.speedup * 1e9;
+    const double period_ns = this->period_ns();
     for (;;) {
       const std::uint64_t k = core_.tick();
       const std::int64_t boundary =

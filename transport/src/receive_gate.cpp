@@ -409,7 +409,7 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now,
   // Only now, so that a rejected sample changes nothing (a forged tick would otherwise make the
   // real agent's next samples "backwards").
   if (!writer.empty()) {
-    if (auto v = check_writer(m, participant_of(writer), now)) {
+    if (auto v = check_writer(m, participant_of(writer))) {
       return *v;
     }
   }
@@ -442,9 +442,7 @@ Verdict ReceiveGate::admit_state(const msg::AgentState& m, const GateTime& now) 
 }
 
 std::optional<Verdict> ReceiveGate::check_writer(const msg::AgentState& m,
-                                                 std::string_view participant,
-                                                 const GateTime& now) {
-  (void)now;
+                                                 std::string_view participant) {
   constexpr TopicId kTopic = TopicId::kAgentState;
   const std::uint32_t id = m.agent_id();
   const auto from = [&] {
@@ -607,19 +605,14 @@ std::size_t ReceiveGate::on_writer_lost(std::string_view writer, const GateTime&
   sp.current = sp.held_from;
   sp.open = false;
   sp.candidates.clear();
+  const std::string from = sp.held_from;
   std::deque<msg::AgentState> held;
   held.swap(sp.held);
+  // Through every check again, now from the agent's participant (as release() does with the
+  // states held as ahead).
   std::size_t n = 0;
   for (const msg::AgentState& m : held) {
-    const guidance::AgentSpec* spec = agent(m.agent_id());
-    if (out_of_order(TopicId::kAgentState, agent_ticks_,
-                     std::make_pair(m.agent_id(), m.incarnation()), m.tick(), false,
-                     [&m] { return "held agent_state from agent " + std::to_string(m.agent_id()); })
-            .has_value() ||
-        check_physics(m, *spec, now).has_value()) {
-      continue;
-    }
-    n += admit_state(m, now).accepted() ? std::size_t{1} : std::size_t{0};
+    n += accept(m, now, from).accepted() ? std::size_t{1} : std::size_t{0};
   }
   return n;
 }

@@ -255,8 +255,7 @@ class ReceiveGate {
   std::optional<Verdict> check_decision(TopicId s, const msg::GroupDecision& m, const From& from);
 
   // Who may say what: nullopt when it may, else the rejection (or kHeld).
-  std::optional<Verdict> check_writer(const msg::AgentState& m, std::string_view participant,
-                                      const GateTime& now);
+  std::optional<Verdict> check_writer(const msg::AgentState& m, std::string_view participant);
   // The port plan's participant id of agent (or, nullopt, of the radar) against the one in the
   // participant's GUID prefix; nullopt when it matches or is not checked.
   template <class From>
