@@ -35,6 +35,7 @@ add_subdirectory(scenario)
 add_subdirectory(sim)
 # The distributed system (Fast DDS 2.9): wire types, adapters, the processes.
 add_subdirectory(membership)
+add_subdirectory(security)
 add_subdirectory(idl)
 add_subdirectory(transport)
 add_subdirectory(agent)

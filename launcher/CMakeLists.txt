@@ -28,5 +28,5 @@ target_link_libraries(skein_launcher PUBLIC skein_processes skein_linked_sim ske
 
 add_executable(skein src/main.cpp)
 target_link_libraries(skein PRIVATE skein_launcher skein_agent_app skein_radar_app
-                      skein_supervisor_app skein_simulator skein_record skein_scenario CLI11::CLI11
+                      skein_supervisor_app skein_simulator skein_record skein_scenario skein_security CLI11::CLI11
                       skein_warnings)

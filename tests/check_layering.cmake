@@ -5,8 +5,9 @@
 #   scenario     guidance
 #   sim          guidance scenario                    (the run record, the reference simulator)
 #   membership   guidance                             (what every role knows about its peers)
+#   security     (OpenSSL only)                       (the PKI of DDS Security)
 #   transport    guidance sim membership msg          (DDS adapters, the wire mapping)
-#   app          + scenario transport                 (the role skeleton)
+#   app          + scenario transport security        (the role skeleton)
 #   agent, obstacle_sensor, supervisor: + app         (the roles; never each other)
 #   launcher, bench: anything
 # Besides: a role's core (a file of agent/, obstacle_sensor/ or supervisor/ whose name does not
@@ -16,13 +17,14 @@ set(allowed_guidance guidance)
 set(allowed_scenario guidance scenario)
 set(allowed_sim guidance scenario sim)
 set(allowed_membership guidance membership)
+set(allowed_security security)
 set(allowed_transport guidance scenario sim membership msg transport)
-set(allowed_app guidance scenario sim membership msg transport app)
-set(role_base guidance scenario sim membership msg transport app)
+set(allowed_app guidance scenario sim membership msg transport security app)
+set(role_base guidance scenario sim membership msg transport security app)
 set(allowed_agent ${role_base} agent)
 set(allowed_obstacle_sensor ${role_base} obstacle_sensor)
 set(allowed_supervisor ${role_base} supervisor)
-set(layers guidance scenario sim membership transport app agent obstacle_sensor supervisor)
+set(layers guidance scenario sim membership security transport app agent obstacle_sensor supervisor)
 set(roles agent obstacle_sensor supervisor)
 
 set(bad "")

@@ -142,6 +142,10 @@ void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional)
                "Real time: wall clock this many times faster than simulated time")
       ->check(CLI::Range(0.01, 1000.0))
       ->envname("SKEIN_SPEEDUP");
+  c.add_option("--secure", o.secure_dir,
+               "DDS Security with the PKI in this folder (skein pki init; docs/security.md): "
+               "authenticated, encrypted, each process only what its permissions allow")
+      ->envname("SKEIN_SECURE");
   c.add_option("--start-at-ns", o.start_at_ns,
                "Real time: tick 0 at this CLOCK_REALTIME instant [ns since the Unix epoch] "
                "(default: agreed by the agents at start)");
@@ -174,6 +178,9 @@ std::vector<std::string> to_args(const CommonOptions& o) {
     if (o.start_at_ns > 0) {
       a.insert(a.end(), {"--start-at-ns", std::to_string(o.start_at_ns)});
     }
+  }
+  if (!o.secure_dir.empty()) {
+    a.insert(a.end(), {"--secure", o.secure_dir});
   }
   for (const std::string& s : o.sets) {
     a.insert(a.end(), {"--set", s});

@@ -6,6 +6,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "skein/security/pki.hpp"
+
 namespace skein::app {
 
 double seconds_since(Clock::time_point t0) {
@@ -86,6 +88,23 @@ std::optional<double> per_tick_heartbeat_s(const CommonOptions& o) {
   return o.mode == TimeMode::kRealtime ? std::optional<double>(kRealtimeHeartbeatS) : std::nullopt;
 }
 
+std::string identity_of(const CommonOptions& o, const std::string& role, std::uint32_t id) {
+  if (!o.identity.empty()) {
+    return o.identity;
+  }
+  if (role == "agent") {
+    return security::agent_identity(id);
+  }
+  if (role == "radar" || role == "supervisor") {
+    return role;
+  }
+  if (role == "launcher") {
+    return std::string(security::kWatcher);
+  }
+  throw std::invalid_argument("--secure: a " + role +
+                              " has no identity of its own: name one with --identity");
+}
+
 namespace {
 
 transport::ParticipantOptions participant_options(const CommonOptions& o, const std::string& role,
@@ -104,6 +123,16 @@ transport::ParticipantOptions participant_options(const CommonOptions& o, const 
           "Server itself)");
     }
     po.discovery_server = transport::parse_server_address(o.discovery.address);
+  }
+  if (!o.secure_dir.empty()) {
+    if (o.discovery.server) {
+      throw std::invalid_argument(
+          "--secure with --discovery server: not supported yet (the server would need an "
+          "identity of its own; docs/security.md#what-is-not-there-yet)");
+    }
+    const security::Files f = security::files_of(o.secure_dir, identity_of(o, role, id));
+    security::verify(f);  // refused here, said clearly, before Fast DDS refuses it in its log
+    po.security_properties = security::dds_properties(f);
   }
   return po;
 }
@@ -125,7 +154,8 @@ transport::Participant make_participant(const CommonOptions& o, const std::strin
   return transport::Participant(participant_options(o, role, id));
 }
 
-transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmulation link) {
+transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmulation link,
+                                  bool secure) {
   transport::GateConfig c;
   c.link = std::move(link);
   c.scenario_hash = ls.hash;
@@ -136,6 +166,12 @@ transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmula
     return static_cast<std::uint32_t>(*swarm_participant_id("agent", agent));
   };
   c.radar_participant_id = static_cast<std::uint32_t>(*swarm_participant_id("radar", 0));
+  if (secure) {  // the authenticated identities instead (the participant ids are hashed away)
+    for (const guidance::AgentSpec& a : ls.s.agents) {
+      c.agent_identity[a.id] = security::guid_prefix_bits(security::agent_identity(a.id));
+    }
+    c.radar_identity = security::guid_prefix_bits(security::kRadar);
+  }
   for (const guidance::Obstacle& ob : ls.s.obstacles) {
     c.obstacles.push_back(ob.id);
   }
@@ -268,7 +304,7 @@ Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const
     : wake_(std::make_shared<transport::WakeSignal>()),
       states_(part.make_reader<msg::AgentState>(
           {.max_instances = ls.s.agents.size() + kUnknownInstanceHeadroom, .wake = wake_})),
-      gate_(gate_config(ls, std::move(link)), reject_logger(who)),
+      gate_(gate_config(ls, std::move(link), part.secure()), reject_logger(who)),
       watch_(agent_ids(ls.s)),
       lease_ns_(static_cast<std::int64_t>(ls.s.faults.lease_s * 1e9)) {
   if (topics.tracks) {

@@ -48,6 +48,7 @@
 #include "skein/launcher/sweep.hpp"
 #include "skein/obstacle_sensor/radar_app.hpp"
 #include "skein/scenario/scenario.hpp"
+#include "skein/security/pki.hpp"
 #include "skein/sim/compare.hpp"
 #include "skein/sim/montecarlo.hpp"
 #include "skein/sim/output_paths.hpp"
@@ -303,6 +304,12 @@ int main(int argc, char** argv) {
   skein::launcher::RunOptions run_opts;
   CLI::App* run = app.add_subcommand("run", "Fly a scenario as separate processes over DDS");
   add_common(run, true);
+  // skein run --secure alone: a throw-away PKI for this run (run_swarm).
+  run->get_option("--secure")
+      ->expected(0, 1)
+      ->description(
+          "DDS Security with the PKI in this folder (skein pki init); without a folder, a PKI "
+          "made for this run and removed after it (docs/security.md)");
   run->add_option("--out", run_opts.out, "Run folder (default runs/<name>-<time>)")
       ->envname("SKEIN_OUT");
   run->add_flag("--force", run_opts.force, "Replace an existing run folder");
@@ -457,6 +464,21 @@ int main(int argc, char** argv) {
                  "under load)")
       ->check(CLI::Range(0, 64));
 
+  CLI::App* pki = app.add_subcommand("pki", "The PKI of DDS Security (docs/security.md)")
+                      ->require_subcommand(1);
+  CLI::App* pki_init =
+      pki->add_subcommand("init",
+                          "Make a CA, an identity per process, signed governance and "
+                          "permissions, in DIR");
+  std::string pki_dir;
+  skein::security::InitOptions pki_opts;
+  pki_init->add_option("dir", pki_dir, "Folder of the PKI (created)")->required();
+  pki_init->add_option("--agents", pki_opts.agents, "Identities agent-1 .. agent-N")->required();
+  pki_init->add_option("--days", pki_opts.days, "Validity of the certificates and grants [days]")
+      ->check(CLI::Range(1, 36500));
+  pki_init->add_flag("--force", pki_opts.force,
+                     "Replace a PKI skein pki init wrote there (nothing else is ever removed)");
+
   skein::launcher::InjectOptions inject_opts;
   CLI::App* inject = app.add_subcommand("inject", "Test publisher of bad AgentState samples");
   add_common(inject, false);
@@ -466,6 +488,8 @@ int main(int argc, char** argv) {
                    "Forge this agent's samples instead, from a participant of its own: the next "
                    "tick 400 m off, two ticks ahead, a last sample (docs/distributed.md)")
       ->check(CLI::PositiveNumber);
+  inject->add_option("--identity", common.identity,
+                     "With --secure: the PKI identity to speak as (agent-2, radar, ...)");
 
   try {
     app.parse(argc, argv);
@@ -502,6 +526,8 @@ int main(int argc, char** argv) {
     }
     if (run->parsed()) {
       run_opts.common = common;
+      run_opts.secure_throwaway = run->count("--secure") > 0 && common.secure_dir.empty();
+      run_opts.start_gap_given = run->count("--start-gap-ms") > 0;
       run_opts.plots = !run_no_plots;
       if (run_opts.out.empty()) {
         run_opts.out =
@@ -530,6 +556,14 @@ int main(int argc, char** argv) {
       fm_opts.common = common;
       return skein::launcher::run_faults_matrix(fm_opts);
     }
+    if (pki_init->parsed()) {
+      const std::vector<std::string> files = skein::security::init_pki(pki_dir, pki_opts);
+      std::cout << "pki: " << pki_dir << ": a CA, " << pki_opts.agents + 3
+                << " identities (agent-1 .. agent-" << pki_opts.agents
+                << ", radar, supervisor, watcher), signed governance and permissions; "
+                << files.size() << " files, valid " << pki_opts.days << " days\n";
+      return kExitOk;
+    }
     if (inject->parsed()) {
       inject_opts.common = common;
       return skein::launcher::run_injector(inject_opts);
@@ -553,6 +587,9 @@ int main(int argc, char** argv) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const skein::scenario::ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const skein::security::SecurityError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {

@@ -15,11 +15,13 @@
 #include <nlohmann/json.hpp>
 
 #include "json_files.hpp"
+#include "scratch_dir.hpp"
 
 #include "skein/app/exit_codes.hpp"
 #include "skein/launcher/fault_injector.hpp"
 #include "skein/launcher/net_hosts.hpp"
 #include "skein/launcher/processes.hpp"
+#include "skein/security/pki.hpp"
 #include "skein/supervisor/supervisor_app.hpp"
 #include "skein/transport/discovery.hpp"
 
@@ -166,6 +168,37 @@ int run_swarm(const RunOptions& opts) {
     o.common.sets.push_back(set);
   }
   const app::LoadedScenario ls = app::load(o.common);  // bad input: throws before anything starts
+  // --secure: the PKI (given, or one for this run), checked for every process before any starts.
+  std::optional<ScratchDir> throwaway_pki;
+  if (o.secure_throwaway) {
+    throwaway_pki.emplace("skein-pki");
+    const std::filesystem::path dir = throwaway_pki->path() / "pki";
+    std::uint32_t agents = 1;
+    for (const guidance::AgentSpec& a : ls.s.agents) {
+      agents = std::max(agents, a.id);
+    }
+    security::init_pki(dir, {.agents = agents});
+    o.common.secure_dir = dir.string();
+  }
+  if (!o.common.secure_dir.empty()) {
+    if (o.common.discovery.server) {
+      std::fprintf(stderr,
+                   "error: --secure with --discovery server: not supported yet "
+                   "(docs/security.md#what-is-not-there-yet)\n");
+      return app::kExitBadInput;
+    }
+    std::vector<std::string> ids{std::string(security::kSupervisor), std::string(security::kRadar),
+                                 std::string(security::kWatcher)};
+    for (const guidance::AgentSpec& a : ls.s.agents) {
+      ids.push_back(security::agent_identity(a.id));
+    }
+    for (const std::string& id : ids) {
+      security::verify(security::files_of(o.common.secure_dir, id));  // throws, naming the file
+    }
+    if (!o.start_gap_given) {
+      o.start_gap_ms = kSecureStartGapMs;
+    }
+  }
   // The supervisor's own check, made here before any process starts (and its parents created).
   supervisor::prepare_output(o.out, o.force, false, o.common.scenario_path);
   const std::string exe = o.self_exe.empty() ? self_exe_path() : o.self_exe;
@@ -372,11 +405,17 @@ int run_swarm(const RunOptions& opts) {
       }
     }
     std::printf(
-        "skein run: %s (hash %s), %zu agents, %s at %g Hz%s, domain %d\n", ls.s.name.c_str(),
+        "skein run: %s (hash %s), %zu agents, %s at %g Hz%s, domain %d%s\n", ls.s.name.c_str(),
         ls.hash_text.c_str(), ls.s.agents.size(), app::to_string(o.common.mode), 1.0 / ls.s.dt,
         o.common.mode == app::TimeMode::kRealtime ? (" x" + fmt("%g", o.common.speedup)).c_str()
                                                   : "",
-        o.common.domain_id);
+        o.common.domain_id,
+        o.common.secure_dir.empty()
+            ? ""
+            : (", DDS Security (" +
+               (throwaway_pki ? std::string("a PKI made for this run") : o.common.secure_dir) +
+               ", starts " + std::to_string(o.start_gap_ms) + " ms apart)")
+                  .c_str());
     std::fflush(stdout);
     for (const Planned& p : plan) {
       pg.spawn(p.name, p.argv);

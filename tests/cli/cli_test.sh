@@ -117,7 +117,25 @@ expect_refused "skein run with ROS_DISCOVERY_SERVER set" "ROS_DISCOVERY_SERVER=1
 grep -q "agent 1" "$work/d.txt" && { echo "FAIL skein run started processes despite ROS_DISCOVERY_SERVER"; fail=1; }
 expect_refused "no server at ADDR" "server=127.0.0.1:7404: no Discovery Server answered there" \
   "$skein" run "$s" --discovery server=127.0.0.1:7404 --loopback --domain 59 --out "$work/d4"
-for d in d1 d2 d3 d4 d5; do
+# DDS Security: the PKI, and every file a role would give Fast DDS checked first, named when bad.
+"$skein" pki init "$work/pki" --agents 2 > /dev/null; check "pki init" 0 $?
+expect_refused "pki init over a PKI" "a Skein PKI: --force replaces it" "$skein" pki init "$work/pki" --agents 2
+"$skein" pki init "$work/pki" --agents 2 --force > /dev/null; check "pki init --force over its own" 0 $?
+mkdir -p "$work/mine" && echo mine > "$work/mine/notes"
+expect_refused "pki init --force over a foreign folder" "not a PKI skein pki init wrote" \
+  "$skein" pki init "$work/mine" --agents 2 --force
+[ "$(cat "$work/mine/notes")" = mine ] || { echo "FAIL pki init --force touched a foreign file"; fail=1; }
+cp -r "$work/pki" "$work/pki-gov" && sed -i 's/ENCRYPT</NONE</' "$work/pki-gov/governance.p7s"
+expect_refused "tampered governance" "governance.p7s: the governance's signature does not verify against the CA" \
+  "$skein" agent --id 1 --scenario "$s" --secure "$work/pki-gov" --loopback --domain 59 --set formation.count=2
+cp -r "$work/pki" "$work/pki-perm" && sed -i 's/<topic>skein\/radar_track\*</<topic>*</' "$work/pki-perm/radar/permissions.p7s"
+expect_refused "tampered permissions" "radar/permissions.p7s: the permissions's signature does not verify" \
+  "$skein" radar --scenario "$s" --secure "$work/pki-perm" --loopback --domain 59 --set formation.count=2
+expect_refused "an agent the PKI has no identity for" "no identity agent-3 (it has 2 agents" \
+  "$skein" run "$s" --secure "$work/pki" --loopback --domain 59 --out "$work/d6" --set formation.count=3
+expect_refused "inject --secure without --identity" "name one with --identity" \
+  "$skein" inject --forge 1 --scenario "$s" --secure "$work/pki" --loopback --domain 59 --set formation.count=2
+for d in d1 d2 d3 d4 d5 d6; do
   [ ! -e "$work/$d" ] || { echo "FAIL a refused run wrote $d"; fail=1; }
 done
 

@@ -59,7 +59,13 @@ add_test(NAME process.forged_states_lockstep
 add_test(NAME process.forged_states_realtime
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/forged_states.sh $<TARGET_FILE:skein>
                  ${_scen}/paper_split.yaml 45 realtime 50 5 --set time.duration_s=30)
+# The same with DDS Security: agent 2's certificate cannot speak for agent 3, and a participant
+# without one hears and reaches nobody.
+add_test(NAME process.forged_states_secure
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/forged_states_secure.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 48 --set time.duration_s=30)
 set_tests_properties(process.forged_states_lockstep process.forged_states_realtime
+                     process.forged_states_secure
                      PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
 # Real time at 50 Hz, speed-up 1 and 5: the same decisions as skein sim at that step, no
 # violation, the timing report in summary.json.

@@ -201,6 +201,9 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
                                   "' has no user transport for the DDS-level link to wrap");
     }
   }
+  for (const auto& [name, value] : options_.security_properties) {
+    pqos.properties().properties().emplace_back(name, value);
+  }
   if (options_.participant_id) {
     ExplicitIds::claim(options_.domain_id, *options_.participant_id, name_);
   }
@@ -212,7 +215,11 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
     }
     throw std::runtime_error("cannot create participant " + name_ + " on domain " +
                              std::to_string(options_.domain_id) + " with profile '" +
-                             options_.profile + "'");
+                             options_.profile + "'" +
+                             (options_.security_properties.empty()
+                                  ? std::string()
+                                  : ": DDS Security refused its identity, governance or "
+                                    "permissions (Fast DDS's log above says which)"));
   }
   try {
     guid_ = to_string(participant_->guid());

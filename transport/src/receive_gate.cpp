@@ -22,13 +22,12 @@ std::string_view participant_of(std::string_view writer) {
   return writer.substr(0, writer.find('|'));
 }
 
-// The RTPS participant id in a writer's GUID text ("01.0f.h.h.p.p.p.p.i0.i1.i2.i3|e.e.e.e"):
-// bytes 8..11 of the prefix, little endian (Fast DDS 2.9, GuidUtils::guid_prefix_create).
-std::optional<std::uint32_t> participant_id_of(std::string_view writer) {
+// The 12 bytes of a writer's GUID prefix, from its text ("01.0f.h.h.p.p.p.p.i0.i1.i2.i3|e.e.e.e").
+std::optional<std::array<std::uint8_t, 12>> prefix_bytes_of(std::string_view writer) {
   const std::string_view prefix = participant_of(writer);
-  std::uint32_t id = 0;
+  std::array<std::uint8_t, 12> bytes{};
   std::size_t at = 0;
-  for (int byte = 0; byte < 12; ++byte) {
+  for (std::size_t byte = 0; byte < bytes.size(); ++byte) {
     const std::size_t end = std::min(prefix.find('.', at), prefix.size());
     const std::string_view hex = prefix.substr(at, end - at);
     unsigned value = 0;
@@ -36,15 +35,34 @@ std::optional<std::uint32_t> participant_id_of(std::string_view writer) {
     if (ec != std::errc{} || p != hex.data() + hex.size() || hex.empty() || value > 0xFF) {
       return std::nullopt;
     }
-    if (byte >= 8) {
-      id |= static_cast<std::uint32_t>(value) << (8U * static_cast<unsigned>(byte - 8));
-    }
+    bytes[byte] = static_cast<std::uint8_t>(value);
     at = end + 1;
     if (byte < 11 && end >= prefix.size()) {
       return std::nullopt;
     }
   }
+  return bytes;
+}
+
+// The RTPS participant id in a writer's GUID: bytes 8..11 of the prefix, little endian (Fast DDS
+// 2.9, GuidUtils::guid_prefix_create).
+std::optional<std::uint32_t> participant_id_of(std::string_view writer) {
+  const auto bytes = prefix_bytes_of(writer);
+  if (!bytes) {
+    return std::nullopt;
+  }
+  std::uint32_t id = 0;
+  for (unsigned i = 0; i < 4; ++i) {
+    id |= static_cast<std::uint32_t>((*bytes)[8 + i]) << (8U * i);
+  }
   return id;
+}
+
+// Whether a writer's GUID prefix starts with an identity's 47 bits (GateConfig::agent_identity).
+bool identity_matches(std::string_view writer, const GateConfig::IdentityBits& expected) {
+  const auto bytes = prefix_bytes_of(writer);
+  return bytes && std::equal(expected.begin(), expected.begin() + 5, bytes->begin()) &&
+         (expected[5] & 0xFEU) == ((*bytes)[5] & 0xFEU);
 }
 
 constexpr std::size_t kMaxHeld = 64;        // states held per agent from one rejoin candidate
@@ -570,6 +588,22 @@ std::optional<Verdict> ReceiveGate::check_participant_id(TopicId s,
                                                          std::optional<std::uint32_t> agent,
                                                          std::string_view participant,
                                                          const From& from) {
+  const std::string whose = agent ? "agent " + std::to_string(*agent) : std::string("the radar");
+  if (!config_.agent_identity.empty() || config_.radar_identity) {
+    const GateConfig::IdentityBits* expected = nullptr;
+    if (agent) {
+      const auto it = config_.agent_identity.find(*agent);
+      expected = it == config_.agent_identity.end() ? nullptr : &it->second;
+    } else if (config_.radar_identity) {
+      expected = &*config_.radar_identity;
+    }
+    if (expected != nullptr && identity_matches(participant, *expected)) {
+      return std::nullopt;
+    }
+    return reject(s, RejectReason::kForeignWriter,
+                  from() + ": participant " + std::string(participant_of(participant)) +
+                      " is not authenticated as " + whose);
+  }
   const std::optional<std::uint32_t> expected =
       agent ? (config_.agent_participant_id
                    ? std::optional<std::uint32_t>(config_.agent_participant_id(*agent))
@@ -584,9 +618,7 @@ std::optional<Verdict> ReceiveGate::check_participant_id(TopicId s,
   }
   return reject(s, RejectReason::kForeignWriter,
                 from() + ": participant id " + (got ? std::to_string(*got) : std::string("?")) +
-                    ", the port plan's for " +
-                    (agent ? "agent " + std::to_string(*agent) : std::string("the radar")) +
-                    " is " + std::to_string(*expected));
+                    ", the port plan's for " + whose + " is " + std::to_string(*expected));
 }
 
 std::size_t ReceiveGate::on_writer_lost(std::string_view writer, const GateTime& now) {

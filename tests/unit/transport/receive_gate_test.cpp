@@ -575,6 +575,47 @@ TEST(ReceiveGateWriters, GivenThePortPlanThenOnlyTheAgentsOwnParticipantIdSpeaks
       << "publisher 1's participant is id 2";
 }
 
+// With DDS Security the first 47 bits of the prefix name the certificate (PKI-DH), the participant
+// id is hashed away: the identity rule replaces the port plan's, which must not apply any more.
+TEST(ReceiveGateWriters,
+     GivenIdentitiesThenOnlyTheAuthenticatedAgentSpeaksForItAndThePortPlanIsOff) {
+  GateConfig c = config();
+  c.agent_participant_id = [](std::uint32_t agent) { return 1 + agent; };
+  c.radar_participant_id = 1;
+  c.agent_identity[2] = {0x9a, 0x11, 0x22, 0x33, 0x44, 0x55};
+  c.agent_identity[3] = {0x81, 0x01, 0x02, 0x03, 0x04, 0x06};
+  c.radar_identity = GateConfig::IdentityBits{0xc0, 0xee, 0xee, 0xee, 0xee, 0xee};
+  Logged log;
+  ReceiveGate gate(c, log.sink());
+  // agent-2's certificate, any participant id (here not the port plan's 3), any candidate bytes.
+  constexpr const char* kAgent2Cert = "9a.11.22.33.44.55.de.ad.be.ef.07.00|0.0.1.3";
+  constexpr const char* kAgent2Other = "9a.11.22.33.44.54.00.00.00.00.00.00|0.0.1.3";  // bit 48
+  constexpr const char* kAgent3Cert = "81.01.02.03.04.06.12.34.56.78.9a.bc|0.0.1.3";
+  constexpr const char* kRadarCert = "c0.ee.ee.ee.ee.ee.01.02.03.04.05.06|0.0.2.3";
+  constexpr const char* kPortPlan3 =
+      "01.0f.aa.bb.cc.dd.ee.ff.03.00.00.00|0.0.1.3";  // id 3, no cert
+  EXPECT_TRUE(gate.accept(state(2, 0), {}, kAgent2Cert).accepted());
+  const Verdict forged = gate.accept(state(3, 0), {}, kAgent2Cert);
+  EXPECT_EQ(forged.reason, RejectReason::kForeignWriter) << "agent 2 speaking for agent 3";
+  ASSERT_FALSE(log.rejections.empty());
+  EXPECT_NE(log.rejections.back().message.find("is not authenticated as agent 3"),
+            std::string::npos)
+      << log.rejections.back().message;
+  EXPECT_TRUE(gate.accept(state(3, 0), {}, kAgent3Cert).accepted());
+  EXPECT_EQ(gate.accept(state(2, 1), {}, kPortPlan3).reason, RejectReason::kForeignWriter)
+      << "the port plan's id says nothing with security";
+  EXPECT_EQ(gate.accept(state(2, 1), {}, kAgent2Other).reason, RejectReason::kForeignWriter)
+      << "a second participant with agent-2's identity: agent 2 is bound to the first";
+  ReceiveGate fresh(c);
+  EXPECT_TRUE(fresh.accept(state(2, 0), {}, kAgent2Other).accepted())
+      << "PKI-DH authenticates 47 bits: the 48th is the candidate's";
+  EXPECT_EQ(gate.accept(state(4, 0), {}, kAgent3Cert).reason, RejectReason::kForeignWriter)
+      << "an agent without an identity";
+  EXPECT_TRUE(gate.accept(radar(1, 0), {}, kRadarCert).accepted());
+  EXPECT_EQ(gate.accept(radar(1, 1), {}, kAgent2Cert).reason, RejectReason::kForeignWriter);
+  EXPECT_EQ(gate.accept(decision(3, 0), {}, kAgent2Cert).reason, RejectReason::kForeignWriter);
+}
+
 TEST(ReceiveGatePhysics, GivenATeleportWhenAcceptedThenDiscontinuousAndTheLastFixKept) {
   ReceiveGate gate(physical_config());  // v_max 25 m/s, dt 0.01 s: 0.5 m per tick, + 1 m
   ASSERT_TRUE(gate.accept(state(1, 10), {}).accepted());

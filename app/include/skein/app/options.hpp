@@ -56,6 +56,11 @@ struct CommonOptions {
   std::optional<double> heartbeat_s;
   double startup_timeout_s = 30.0;  // discovery wait before tick 0
   double stall_timeout_s = 20.0;    // a lockstep tick that waits longer is an error
+  // DDS Security (docs/security.md): the PKI folder (skein pki init); empty: off.
+  std::string secure_dir;
+  // The identity of the PKI this process speaks as; empty: its role's (agent-<id>, radar,
+  // supervisor; the launcher's watcher). Only skein inject sets it (--identity).
+  std::string identity;
 };
 
 // Adds the shared options to a subcommand; the scenario is positional for run and faults,

@@ -60,7 +60,13 @@ transport::Participant make_participant(const CommonOptions& o, const LoadedScen
                                         const std::string& role, std::uint32_t id);
 transport::Participant make_participant(const CommonOptions& o, const std::string& role,
                                         std::uint32_t id);
-transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmulation link = {});
+// secure: the participants are authenticated (--secure): the gate checks their identities instead
+// of the port plan's participant ids.
+transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmulation link = {},
+                                  bool secure = false);
+// The PKI identity a role's process speaks as with --secure: o.identity, else agent-<id>,
+// radar, supervisor, or watcher for the launcher; std::invalid_argument for other roles.
+std::string identity_of(const CommonOptions& o, const std::string& role, std::uint32_t id);
 // The real-time link emulation of a receiver: the scenario's link model (its network: section)
 // on the receive path; off without one. Its delays are simulated seconds, so at `speedup` x they
 // are x times shorter on the wall clock: the flight sees the delay every engine sees. Range-

@@ -21,10 +21,18 @@ struct RunOptions {
   std::string faults;  // a fault plan ("kill:4@30s,stop:1@25s+5s"), added to faults.plan
   std::string start_order = "default";  // default | agents-first | reverse | random
   int start_gap_ms = 0;                 // pause between two starts (makes the order matter)
-  std::string self_exe;                 // the skein binary (default /proc/self/exe)
+  bool start_gap_given = false;         // --start-gap-ms given (else: kSecureStartGapMs if secure)
+  // --secure without a folder: a PKI made for this run in a scratch folder, removed at the end.
+  bool secure_throwaway = false;
+  std::string self_exe;    // the skein binary (default /proc/self/exe)
   std::string hosts;       // "" (this machine's namespace), per-process or per-role (net_hosts.hpp)
   KernelLink kernel_link;  // --hosts: tbf and random loss on every host
 };
+
+// With DDS Security the processes start this far apart unless --start-gap-ms says otherwise:
+// Fast DDS 2.9.1 leaves some endpoints of participants whose handshakes overlap unmatched for
+// good (docs/known-problems.md#secure-discovery-needs-staggered-starts).
+inline constexpr int kSecureStartGapMs = 300;
 
 int run_swarm(const RunOptions& o);
 

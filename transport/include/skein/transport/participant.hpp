@@ -67,6 +67,7 @@ class Participant {
   }
 
   const std::string& name() const { return core_->name(); }  // "skein/<role>/<id>"
+  bool secure() const { return core_->secure(); }            // DDS Security on
   int domain_id() const { return core_->domain_id(); }
   std::string guid() const { return core_->guid(); }  // the participant's GUID
   // The topic's name on the wire: topic_name(id) plus the suffix of the options.

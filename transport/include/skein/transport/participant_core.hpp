@@ -7,6 +7,7 @@
 #include <optional>
 #include <shared_mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
@@ -60,6 +61,8 @@ struct ParticipantOptions {
   // to 100 times: 110 such processes on one host never discovered each other
   // (docs/distributed.md#port-plan).
   std::optional<int> participant_id{};
+  // DDS Security: the participant's dds.sec.* properties (security::dds_properties). Empty: off.
+  std::vector<std::pair<std::string, std::string>> security_properties{};
 };
 
 // The ports of participant `participant_id` on `domain` (RTPS defaults: PB 7400, DG 250, PG 2):
@@ -118,6 +121,7 @@ class ParticipantCore {
   bool closed() const { return closed_; }  // read under mutex()
 
   const std::string& name() const { return name_; }
+  bool secure() const { return !options_.security_properties.empty(); }
   int domain_id() const { return options_.domain_id; }
   std::string guid() const { return guid_; }
   const std::string& topic_name(TopicId t) const { return topic_names_[index(t)]; }

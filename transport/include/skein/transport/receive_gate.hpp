@@ -136,6 +136,15 @@ struct GateConfig {
   // first: a forger that copies an agent's tick-0 sample can reach a reader before the agent does.
   std::function<std::uint32_t(std::uint32_t agent)> agent_participant_id;
   std::optional<std::uint32_t> radar_participant_id;
+  // With DDS Security, instead: PKI-DH makes the first 47 bits of a participant's GUID prefix from
+  // its certificate's subject and refuses to authenticate one whose prefix disagrees
+  // (security::guid_prefix_bits), so they name the authenticated identity; the participant id
+  // is hashed away. Agent k's states, decisions and events must come from a participant whose
+  // prefix starts with agent_identity[k], radar tracks from radar_identity. An agent without an
+  // entry: rejected. Empty and unset: not checked.
+  using IdentityBits = std::array<std::uint8_t, 6>;
+  std::map<std::uint32_t, IdentityBits> agent_identity;
+  std::optional<IdentityBits> radar_identity;
   std::size_t log_first = 5;  // rejects reported per reason, the rest only counted
   LinkEmulation link;         // real time; off by default
 };

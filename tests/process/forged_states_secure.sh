@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Process test: the forgeries of forged_states.sh against a swarm with DDS Security
+# (skein run --secure DIR, a PKI from skein pki init), in lockstep.
+#   1. A forger with agent 2's certificate (skein inject --forge 3 --secure DIR --identity agent-2)
+#      hears agent 3 (agent 2 may read every state) and publishes agent 3's states as its own:
+#      every gate rejects them as foreign_writer (its participant is authenticated as agent-2,
+#      not agent-3), nobody asks to rejoin, the record is complete, the flight is skein sim's.
+#   2. A forger without a certificate (skein inject --forge 3, no --secure) hears nothing and
+#      reaches nobody: no sample of agent 3 seen, not one reject anywhere, the flight again.
+# Usage: forged_states_secure.sh SKEIN SCENARIO DOMAIN [--set k=v ...]
+skein=$1 scenario=$2 domain=$3
+shift 3
+. "$(dirname "$0")/common.sh"
+run_pid=""
+on_exit() { [ -n "$run_pid" ] && kill "$run_pid" 2> /dev/null; wait 2> /dev/null; }
+
+"$skein" pki init "$work/pki" --agents 5 > /dev/null || fail "skein pki init failed"
+"$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || fail "skein sim failed"
+
+# 1. agent 2's certificate, agent 3's states.
+run_beside_injector "--forge 3 --identity agent-2" --secure "$work/pki" "$@"
+[ $inject_rc -eq 0 ] || fail "skein inject --forge with agent 2's certificate failed"
+[ $rc -eq 0 ] || { show_log "$work/run.log" 40; fail "skein run --secure exited $rc"; }
+grep -q "DDS Security" "$work/run.log" || fail "the run did not say it was secure"
+grep -qE "forged agent 3: [1-9][0-9]* samples one tick on" "$work/inject.log" ||
+  fail "the forger with a certificate sent nothing"
+grep -q "rejected agent_state (foreign_writer.*is not authenticated as agent 3" "$work/run.log" ||
+  fail "no foreign_writer rejection naming the authenticated identity"
+! grep -q "asking to rejoin" "$work/run.log" || fail "an agent was made to believe it was dropped"
+grep -q '"complete": true' "$work/run/summary.json" || fail "the supervisor's record is not complete"
+awk '
+  /"rejects": \{/ { in_rejects = 1 }
+  in_rejects && match($0, /"(agent [0-9]+|radar|supervisor)": \{/) { proc = substr($0, RSTART + 1, RLENGTH - 5) }
+  in_rejects && proc != "" && /"foreign_writer": [0-9]+/ { match($0, /[0-9]+/); n[proc] = substr($0, RSTART, RLENGTH) + 0 }
+  END {
+    for (i = 1; i <= 5; i++) procs[i] = "agent " i
+    procs[6] = "radar"; procs[7] = "supervisor"
+    for (p = 1; p <= 7; p++) if (n[procs[p]] <= 0) { print "no foreign_writer rejects of " procs[p]; bad = 1 }
+    exit bad
+  }' "$work/run/summary.json" || fail "summary.json: not every process rejected the forgeries"
+"$skein" compare "$work/sim" "$work/run" > "$work/cmp.txt" ||
+  { cat "$work/cmp.txt"; fail "the flight changed (forger with agent 2's certificate)"; }
+echo "ok   agent 2's certificate cannot speak for agent 3"
+check_no_processes "$domain"
+
+# 2. No certificate at all.
+"$skein" run "$scenario" --out "$work/run2" --no-plots --domain "$domain" --loopback \
+  --stall-timeout 10 --secure "$work/pki" "$@" > "$work/run2.log" 2>&1 &
+run_pid=$!
+"$skein" inject --forge 3 --scenario "$scenario" --domain "$domain" --loopback \
+  --startup-timeout 15 "$@" > "$work/inject2.log" 2>&1
+inject_rc=$?
+wait "$run_pid"
+rc=$?
+run_pid=""
+cat "$work/inject2.log"
+[ $rc -eq 0 ] || { show_log "$work/run2.log" 40; fail "skein run --secure exited $rc"; }
+[ $inject_rc -ne 0 ] || fail "the forger without a certificate said it forged"
+grep -q "no sample of agent 3 seen" "$work/inject2.log" || fail "the forger without a certificate heard agent 3"
+! grep -q "foreign_writer" "$work/run2.log" "$work/run2/summary.json" ||
+  { grep "foreign_writer" "$work/run2.log" | head; fail "a sample of the forger reached a gate"; }
+"$skein" compare "$work/sim" "$work/run2" > "$work/cmp2.txt" ||
+  { cat "$work/cmp2.txt"; fail "the flight changed (forger without a certificate)"; }
+echo "ok   a participant without a certificate sees nothing and injects nothing"
+check_no_processes "$domain"
+echo "forged_states_secure: every forgery failed, the flight is skein sim's"
