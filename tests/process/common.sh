@@ -241,3 +241,19 @@ check_no_hosts_left() {
   left=$(hosts_left "$1")
   [ -z "$left" ] || fail "$2: left behind: $(echo $left)"
 }
+
+# every_process_counted REASON SUMMARY_JSON: true when every process of a 5-agent swarm (agents
+# 1..5, the radar, the supervisor) counted at least one reject of REASON in summary.json;
+# otherwise prints which did not.
+every_process_counted() {
+  awk -v reason="$1" '
+    /"rejects": \{/ { in_rejects = 1 }
+    in_rejects && match($0, /"(agent [0-9]+|radar|supervisor)": \{/) { proc = substr($0, RSTART + 1, RLENGTH - 5) }
+    in_rejects && proc != "" && $0 ~ "\"" reason "\": [0-9]+" { match($0, /: [0-9]+/); n[proc] = substr($0, RSTART + 2, RLENGTH - 2) + 0 }
+    END {
+      for (i = 1; i <= 5; i++) procs[i] = "agent " i
+      procs[6] = "radar"; procs[7] = "supervisor"
+      for (p = 1; p <= 7; p++) if (n[procs[p]] <= 0) { print "no " reason " rejects of " procs[p]; bad = 1 }
+      exit bad
+    }' "$2"
+}

@@ -33,16 +33,8 @@ grep -q "rejected agent_state (foreign_writer" "$work/run.log" || fail "no forei
 ! grep -q "rejected agent_state (tick_backwards" "$work/run.log" || fail "a forgery advanced a tick log (tick_backwards after it)"
 grep -q '"complete": true' "$work/run/summary.json" || fail "the supervisor's record is not complete"
 # Every reader of agent states counted foreign_writer rejects (summary.json, per process).
-awk '
-  /"rejects": \{/ { in_rejects = 1 }
-  in_rejects && match($0, /"(agent [0-9]+|radar|supervisor)": \{/) { proc = substr($0, RSTART + 1, RLENGTH - 5) }
-  in_rejects && proc != "" && /"foreign_writer": [0-9]+/ { match($0, /[0-9]+/); n[proc] = substr($0, RSTART, RLENGTH) + 0 }
-  END {
-    for (i = 1; i <= 5; i++) procs[i] = "agent " i
-    procs[6] = "radar"; procs[7] = "supervisor"
-    for (p = 1; p <= 7; p++) if (n[procs[p]] <= 0) { print "no foreign_writer rejects of " procs[p]; bad = 1 }
-    exit bad
-  }' "$work/run/summary.json" || fail "summary.json rejects: not every process counted the forgeries"
+every_process_counted foreign_writer "$work/run/summary.json" ||
+  fail "summary.json rejects: not every process counted the forgeries"
 echo "ok   every process rejected the forgeries (foreign_writer)"
 if [ "$mode" = realtime ]; then
   "$skein" compare --decisions "$work/sim" "$work/run" > "$work/cmp.txt" ||

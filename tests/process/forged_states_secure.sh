@@ -28,16 +28,8 @@ grep -q "rejected agent_state (foreign_writer.*is not authenticated as agent 3" 
   fail "no foreign_writer rejection naming the authenticated identity"
 ! grep -q "asking to rejoin" "$work/run.log" || fail "an agent was made to believe it was dropped"
 grep -q '"complete": true' "$work/run/summary.json" || fail "the supervisor's record is not complete"
-awk '
-  /"rejects": \{/ { in_rejects = 1 }
-  in_rejects && match($0, /"(agent [0-9]+|radar|supervisor)": \{/) { proc = substr($0, RSTART + 1, RLENGTH - 5) }
-  in_rejects && proc != "" && /"foreign_writer": [0-9]+/ { match($0, /[0-9]+/); n[proc] = substr($0, RSTART, RLENGTH) + 0 }
-  END {
-    for (i = 1; i <= 5; i++) procs[i] = "agent " i
-    procs[6] = "radar"; procs[7] = "supervisor"
-    for (p = 1; p <= 7; p++) if (n[procs[p]] <= 0) { print "no foreign_writer rejects of " procs[p]; bad = 1 }
-    exit bad
-  }' "$work/run/summary.json" || fail "summary.json: not every process rejected the forgeries"
+every_process_counted foreign_writer "$work/run/summary.json" ||
+  fail "summary.json: not every process rejected the forgeries"
 "$skein" compare "$work/sim" "$work/run" > "$work/cmp.txt" ||
   { cat "$work/cmp.txt"; fail "the flight changed (forger with agent 2's certificate)"; }
 echo "ok   agent 2's certificate cannot speak for agent 3"
