@@ -35,16 +35,22 @@ every_process_counted foreign_writer "$work/run/summary.json" ||
 echo "ok   agent 2's certificate cannot speak for agent 3"
 check_no_processes "$domain"
 
-# 2. No certificate at all.
-"$skein" run "$scenario" --out "$work/run2" --no-plots --domain "$domain" --loopback \
-  --stall-timeout 10 --secure "$work/pki" "$@" > "$work/run2.log" 2>&1 &
-run_pid=$!
-"$skein" inject --forge 3 --scenario "$scenario" --domain "$domain" --loopback \
-  --startup-timeout 15 "$@" > "$work/inject2.log" 2>&1
-inject_rc=$?
-wait "$run_pid"
-rc=$?
-run_pid=""
+# 2. No certificate at all. A failed start is retried once, as run_beside_injector does (a
+# secure start stalls now and then: docs/known-problems.md#secure-discovery-needs-staggered-starts).
+for attempt in 1 2; do
+  "$skein" run "$scenario" --out "$work/run2" --force --no-plots --domain "$domain" --loopback \
+    --stall-timeout 10 --secure "$work/pki" "$@" > "$work/run2.log" 2>&1 &
+  run_pid=$!
+  "$skein" inject --forge 3 --scenario "$scenario" --domain "$domain" --loopback \
+    --startup-timeout 15 "$@" > "$work/inject2.log" 2>&1
+  inject_rc=$?
+  wait "$run_pid"
+  rc=$?
+  run_pid=""
+  if [ $rc -eq 0 ] || [ $attempt -eq 2 ]; then break; fi
+  echo "RETRY: attempt $attempt: skein run --secure exited $rc; the run's log:"
+  show_log "$work/run2.log" 25
+done
 cat "$work/inject2.log"
 [ $rc -eq 0 ] || { show_log "$work/run2.log" 40; fail "skein run --secure exited $rc"; }
 [ $inject_rc -ne 0 ] || fail "the forger without a certificate said it forged"
