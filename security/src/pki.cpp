@@ -383,9 +383,12 @@ std::vector<std::string> init_pki(const fs::path& dir, const InitOptions& o) {
   const Validity v{.from_s = from, .to_s = from + static_cast<std::int64_t>(o.days) * 86400};
 
   // Made beside dir, then moved into place: a failure leaves dir as it was.
-  const fs::path abs = fs::absolute(dir).lexically_normal();
-  const fs::path parent = abs.has_filename() ? abs.parent_path() : abs.parent_path().parent_path();
-  const std::string base = (abs.has_filename() ? abs : abs.parent_path()).filename().string();
+  fs::path abs = fs::absolute(dir).lexically_normal();
+  if (!abs.has_filename()) {
+    abs = abs.parent_path();  // "pki/" is "pki"
+  }
+  const fs::path parent = abs.parent_path();
+  const std::string base = abs.filename().string();
   std::error_code ec;
   fs::create_directories(parent, ec);
   const fs::path fresh = parent / ("." + base + ".new-" + std::to_string(::getpid()));
@@ -428,7 +431,12 @@ std::vector<std::string> init_pki(const fs::path& dir, const InitOptions& o) {
     if (fs::exists(abs)) {
       const fs::path old = parent / ("." + base + ".old-" + std::to_string(::getpid()));
       fs::rename(abs, old);
-      fs::rename(fresh, abs);
+      try {
+        fs::rename(fresh, abs);
+      } catch (...) {
+        fs::rename(old, abs, ec);  // put the old PKI back
+        throw;
+      }
       fs::remove_all(old, ec);
     } else {
       fs::rename(fresh, abs);

@@ -17,8 +17,31 @@ on_exit() { [ -n "$run_pid" ] && kill "$run_pid" 2> /dev/null; wait 2> /dev/null
 "$skein" pki init "$work/pki" --agents 5 > /dev/null || fail "skein pki init failed"
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || fail "skein sim failed"
 
-# 1. agent 2's certificate, agent 3's states.
-run_beside_injector "--forge 3 --identity agent-2" --secure "$work/pki" "$@"
+# 1. agent 2's certificate, agent 3's states. The forger starts once every agent's discovery is
+# complete: a secure participant that joins while the swarm's own handshakes run can be left
+# unmatched with some (Fast DDS 2.9.1: docs/known-problems.md#secure-discovery-needs-staggered-starts),
+# and the check below needs it matched with all. A failed attempt is shown and retried once.
+for attempt in 1 2; do
+  "$skein" run "$scenario" --out "$work/run" --force --no-plots --domain "$domain" --loopback \
+    --stall-timeout 10 --secure "$work/pki" "$@" > "$work/run.log" 2>&1 &
+  run_pid=$!
+  for _ in $(seq 1 600); do
+    [ "$(grep -c ": discovery complete" "$work/run.log")" -ge 5 ] && break
+    kill -0 "$run_pid" 2> /dev/null || break
+    sleep 0.1
+  done
+  "$skein" inject --forge 3 --identity agent-2 --secure "$work/pki" --scenario "$scenario" \
+    --domain "$domain" --loopback "$@" > "$work/inject.log" 2>&1
+  inject_rc=$?
+  cat "$work/inject.log"
+  wait "$run_pid"
+  rc=$?
+  run_pid=""
+  counted=$(every_process_counted foreign_writer "$work/run/summary.json" 2>&1)
+  if { [ $rc -eq 0 ] && [ $inject_rc -eq 0 ] && [ -z "$counted" ]; } || [ $attempt -eq 2 ]; then break; fi
+  echo "RETRY: attempt $attempt: skein run --secure exited $rc, skein inject $inject_rc; $counted"
+  show_log "$work/run.log" 25
+done
 [ $inject_rc -eq 0 ] || fail "skein inject --forge with agent 2's certificate failed"
 [ $rc -eq 0 ] || { show_log "$work/run.log" 40; fail "skein run --secure exited $rc"; }
 grep -q "DDS Security" "$work/run.log" || fail "the run did not say it was secure"
@@ -28,8 +51,7 @@ grep -q "rejected agent_state (foreign_writer.*is not authenticated as agent 3" 
   fail "no foreign_writer rejection naming the authenticated identity"
 ! grep -q "asking to rejoin" "$work/run.log" || fail "an agent was made to believe it was dropped"
 grep -q '"complete": true' "$work/run/summary.json" || fail "the supervisor's record is not complete"
-every_process_counted foreign_writer "$work/run/summary.json" ||
-  fail "summary.json: not every process rejected the forgeries"
+[ -z "$counted" ] || { echo "$counted"; fail "summary.json: not every process rejected the forgeries"; }
 "$skein" compare "$work/sim" "$work/run" > "$work/cmp.txt" ||
   { cat "$work/cmp.txt"; fail "the flight changed (forger with agent 2's certificate)"; }
 echo "ok   agent 2's certificate cannot speak for agent 3"
