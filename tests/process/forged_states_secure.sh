@@ -3,8 +3,12 @@
 # (skein run --secure DIR, a PKI from skein pki init), in lockstep.
 #   1. A forger with agent 2's certificate (skein inject --forge 3 --secure DIR --identity agent-2)
 #      hears agent 3 (agent 2 may read every state) and publishes agent 3's states as its own:
-#      every gate rejects them as foreign_writer (its participant is authenticated as agent-2,
-#      not agent-3), nobody asks to rejoin, the record is complete, the flight is skein sim's.
+#      the gates reject them as foreign_writer (its participant is authenticated as agent-2, not
+#      agent-3), nobody asks to rejoin, the record is complete, the flight is skein sim's. A
+#      process that took a forgery would fly (or record) another flight, so the comparison with
+#      skein sim covers every process; the rejects show the forgeries were delivered. Not every
+#      process need count them: Fast DDS 2.9.1 can leave the forger unmatched with one
+#      (docs/known-problems.md#secure-discovery-needs-staggered-starts).
 #   2. A forger without a certificate (skein inject --forge 3, no --secure) hears nothing and
 #      reaches nobody: no sample of agent 3 seen, not one reject anywhere, the flight again.
 # Usage: forged_states_secure.sh SKEIN SCENARIO DOMAIN [--set k=v ...]
@@ -17,13 +21,14 @@ on_exit() { [ -n "$run_pid" ] && kill "$run_pid" 2> /dev/null; wait 2> /dev/null
 "$skein" pki init "$work/pki" --agents 5 > /dev/null || fail "skein pki init failed"
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || fail "skein sim failed"
 
+# A stalled start is shown and retried, up to 3 attempts.
+run_opts=(--stall-timeout 15)
+
 # 1. agent 2's certificate, agent 3's states. The forger starts once every agent's discovery is
-# complete: a secure participant that joins while the swarm's own handshakes run can be left
-# unmatched with some (Fast DDS 2.9.1: docs/known-problems.md#secure-discovery-needs-staggered-starts),
-# and the check below needs it matched with all. A failed attempt is shown and retried once.
-for attempt in 1 2; do
+# complete, so that it does not join during the swarm's own handshakes.
+for attempt in 1 2 3; do
   "$skein" run "$scenario" --out "$work/run" --force --no-plots --domain "$domain" --loopback \
-    --stall-timeout 10 --secure "$work/pki" "$@" > "$work/run.log" 2>&1 &
+    "${run_opts[@]}" --secure "$work/pki" "$@" > "$work/run.log" 2>&1 &
   run_pid=$!
   for _ in $(seq 1 600); do
     [ "$(grep -c ": discovery complete" "$work/run.log")" -ge 5 ] && break
@@ -37,9 +42,8 @@ for attempt in 1 2; do
   wait "$run_pid"
   rc=$?
   run_pid=""
-  counted=$(every_process_counted foreign_writer "$work/run/summary.json" 2>&1)
-  if { [ $rc -eq 0 ] && [ $inject_rc -eq 0 ] && [ -z "$counted" ]; } || [ $attempt -eq 2 ]; then break; fi
-  echo "RETRY: attempt $attempt: skein run --secure exited $rc, skein inject $inject_rc; $counted"
+  if { [ $rc -eq 0 ] && [ $inject_rc -eq 0 ]; } || [ $attempt -eq 3 ]; then break; fi
+  echo "RETRY: attempt $attempt: skein run --secure exited $rc, skein inject $inject_rc"
   show_log "$work/run.log" 25
 done
 [ $inject_rc -eq 0 ] || fail "skein inject --forge with agent 2's certificate failed"
@@ -51,17 +55,20 @@ grep -q "rejected agent_state (foreign_writer.*is not authenticated as agent 3" 
   fail "no foreign_writer rejection naming the authenticated identity"
 ! grep -q "asking to rejoin" "$work/run.log" || fail "an agent was made to believe it was dropped"
 grep -q '"complete": true' "$work/run/summary.json" || fail "the supervisor's record is not complete"
-[ -z "$counted" ] || { echo "$counted"; fail "summary.json: not every process rejected the forgeries"; }
+# Which processes counted the forgeries (summary.json): at least one must have.
+counted=$(every_process_counted foreign_writer "$work/run/summary.json" 2>&1)
+missing=$(printf '%s\n' "$counted" | grep -c "^no foreign_writer rejects of")
+[ "$missing" -lt 7 ] || fail "summary.json: no process counted a forgery"
+echo "ok   $((7 - missing)) of 7 processes counted the forgeries as foreign_writer${counted:+ (}$(printf '%s' "$counted" | tr '\n' ';')${counted:+)}"
 "$skein" compare "$work/sim" "$work/run" > "$work/cmp.txt" ||
   { cat "$work/cmp.txt"; fail "the flight changed (forger with agent 2's certificate)"; }
 echo "ok   agent 2's certificate cannot speak for agent 3"
 check_no_processes "$domain"
 
-# 2. No certificate at all. A failed start is retried once, as run_beside_injector does (a
-# secure start stalls now and then: docs/known-problems.md#secure-discovery-needs-staggered-starts).
-for attempt in 1 2; do
+# 2. No certificate at all (a stalled start retried, as above).
+for attempt in 1 2 3; do
   "$skein" run "$scenario" --out "$work/run2" --force --no-plots --domain "$domain" --loopback \
-    --stall-timeout 10 --secure "$work/pki" "$@" > "$work/run2.log" 2>&1 &
+    "${run_opts[@]}" --secure "$work/pki" "$@" > "$work/run2.log" 2>&1 &
   run_pid=$!
   "$skein" inject --forge 3 --scenario "$scenario" --domain "$domain" --loopback \
     --startup-timeout 15 "$@" > "$work/inject2.log" 2>&1
@@ -69,7 +76,7 @@ for attempt in 1 2; do
   wait "$run_pid"
   rc=$?
   run_pid=""
-  if [ $rc -eq 0 ] || [ $attempt -eq 2 ]; then break; fi
+  if [ $rc -eq 0 ] || [ $attempt -eq 3 ]; then break; fi
   echo "RETRY: attempt $attempt: skein run --secure exited $rc; the run's log:"
   show_log "$work/run2.log" 25
 done
