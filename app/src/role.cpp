@@ -88,6 +88,14 @@ std::optional<double> per_tick_heartbeat_s(const CommonOptions& o) {
   return o.mode == TimeMode::kRealtime ? std::optional<double>(kRealtimeHeartbeatS) : std::nullopt;
 }
 
+void check_secure_options(const CommonOptions& o) {
+  if (!o.secure_dir.empty() && o.discovery.server) {
+    throw std::invalid_argument(
+        "--secure with --discovery server: not supported yet (the server would need an "
+        "identity of its own; docs/security.md#what-is-not-there-yet)");
+  }
+}
+
 std::string identity_of(const CommonOptions& o, const std::string& role, std::uint32_t id) {
   if (!o.identity.empty()) {
     return o.identity;
@@ -125,11 +133,7 @@ transport::ParticipantOptions participant_options(const CommonOptions& o, const 
     po.discovery_server = transport::parse_server_address(o.discovery.address);
   }
   if (!o.secure_dir.empty()) {
-    if (o.discovery.server) {
-      throw std::invalid_argument(
-          "--secure with --discovery server: not supported yet (the server would need an "
-          "identity of its own; docs/security.md#what-is-not-there-yet)");
-    }
+    check_secure_options(o);
     const security::Files f = security::files_of(o.secure_dir, identity_of(o, role, id));
     security::verify(f);  // refused here, said clearly, before Fast DDS refuses it in its log
     po.security_properties = security::dds_properties(f);

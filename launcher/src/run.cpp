@@ -181,18 +181,8 @@ int run_swarm(const RunOptions& opts) {
     o.common.secure_dir = dir.string();
   }
   if (!o.common.secure_dir.empty()) {
-    if (o.common.discovery.server) {
-      std::fprintf(stderr,
-                   "error: --secure with --discovery server: not supported yet "
-                   "(docs/security.md#what-is-not-there-yet)\n");
-      return app::kExitBadInput;
-    }
-    std::vector<std::string> ids{std::string(security::kSupervisor), std::string(security::kRadar),
-                                 std::string(security::kWatcher)};
-    for (const guidance::AgentSpec& a : ls.s.agents) {
-      ids.push_back(security::agent_identity(a.id));
-    }
-    for (const std::string& id : ids) {
+    app::check_secure_options(o.common);  // throws std::invalid_argument
+    for (const std::string& id : security::swarm_identities(app::agent_ids(ls.s))) {
       security::verify(security::files_of(o.common.secure_dir, id));  // throws, naming the file
     }
     if (!o.start_gap_given) {

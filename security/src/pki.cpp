@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iomanip>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -276,15 +277,6 @@ std::string xml_time(std::int64_t offset_s) {
   return buf;
 }
 
-std::vector<std::string> identities(std::uint32_t agents) {
-  std::vector<std::string> out{std::string(kRadar), std::string(kSupervisor),
-                               std::string(kWatcher)};
-  for (std::uint32_t a = 1; a <= agents; ++a) {
-    out.push_back(agent_identity(a));
-  }
-  return out;
-}
-
 // The files of the manifest of dir (relative names), or nullopt when it has none.
 std::optional<std::set<std::string>> manifest_of(const fs::path& dir) {
   std::ifstream in(dir / kManifest);
@@ -341,6 +333,15 @@ void check_replaceable(const fs::path& dir, bool force) {
 // ---- names -----------------------------------------------------------------------------------
 
 std::string agent_identity(std::uint32_t agent) { return "agent-" + std::to_string(agent); }
+
+std::vector<std::string> swarm_identities(const std::vector<std::uint32_t>& agents) {
+  std::vector<std::string> out{std::string(kRadar), std::string(kSupervisor),
+                               std::string(kWatcher)};
+  for (std::uint32_t a : agents) {
+    out.push_back(agent_identity(a));
+  }
+  return out;
+}
 
 void check_identity_name(std::string_view name) {
   if (name == kRadar || name == kSupervisor || name == kWatcher) {
@@ -410,7 +411,9 @@ std::vector<std::string> init_pki(const fs::path& dir, const InitOptions& o) {
     put("governance.xml", gov, false);
     put("governance.p7s", smime_sign(gov, ca.get(), ca_key.get()), false);
     const std::string not_before = xml_time(v.from_s), not_after = xml_time(v.to_s);
-    for (const std::string& id : identities(o.agents)) {
+    std::vector<std::uint32_t> agents(o.agents);
+    std::iota(agents.begin(), agents.end(), 1U);
+    for (const std::string& id : swarm_identities(agents)) {
       fs::create_directory(fresh / id);
       Key k = new_key();
       const Name n = make_name(id);

@@ -90,16 +90,30 @@ start_run_until_tick() {
 # $domain, into $work/run, log $work/run.log) in the background while `skein inject
 # INJECT_OPTIONS --scenario $scenario --domain $domain --loopback ARGS...` publishes on the same
 # domain (log $work/inject.log, printed); INJECT_OPTIONS is one word list ("" for none). A failed
-# start is shown and retried once. Leaves the exit codes in $rc and $inject_rc; the caller's
-# on_exit kills $run_pid if the test ends early.
+# attempt (either exits non-zero) is shown and retried once. Leaves the exit codes in $rc and
+# $inject_rc; the caller's on_exit kills $run_pid if the test ends early. Set before the call
+# (and unset after) to change that:
+#   beside_attempts=N         N attempts instead of 2
+#   beside_run_args=(...)     more arguments for skein run only
+#   beside_inject_after=N     start skein inject once N processes logged "discovery complete"
+#   beside_inject_may_fail=1  an attempt succeeds when skein run exits 0, whatever inject did
 run_beside_injector() {
   local inject_options=$1
   shift
-  local attempt
-  for attempt in 1 2; do
+  local attempt attempts=${beside_attempts:-2}
+  local -a run_args=()
+  [ -n "${beside_run_args+x}" ] && run_args=("${beside_run_args[@]}")
+  for ((attempt = 1; attempt <= attempts; attempt++)); do
     "$skein" run "$scenario" --out "$work/run" --force --no-plots --domain "$domain" --loopback \
-      --stall-timeout 10 "$@" > "$work/run.log" 2>&1 &
+      --stall-timeout 10 "${run_args[@]}" "$@" > "$work/run.log" 2>&1 &
     run_pid=$!
+    if [ "${beside_inject_after:-0}" -gt 0 ]; then
+      for _ in $(seq 1 600); do
+        [ "$(grep -c ": discovery complete" "$work/run.log")" -ge "$beside_inject_after" ] && break
+        kill -0 "$run_pid" 2> /dev/null || break
+        sleep 0.1
+      done
+    fi
     # shellcheck disable=SC2086  # the options are words
     "$skein" inject $inject_options --scenario "$scenario" --domain "$domain" --loopback "$@" \
       > "$work/inject.log" 2>&1
@@ -108,7 +122,8 @@ run_beside_injector() {
     wait "$run_pid"
     rc=$?
     run_pid=""
-    if { [ $rc -eq 0 ] && [ $inject_rc -eq 0 ]; } || [ $attempt -eq 2 ]; then break; fi
+    if { [ $rc -eq 0 ] && { [ $inject_rc -eq 0 ] || [ "${beside_inject_may_fail:-0}" = 1 ]; }; } ||
+      [ $attempt -eq "$attempts" ]; then break; fi
     echo "RETRY: attempt $attempt: skein run exited $rc, skein inject $inject_rc; the run's log:"
     show_log "$work/run.log" 25
   done

@@ -22,30 +22,13 @@ on_exit() { [ -n "$run_pid" ] && kill "$run_pid" 2> /dev/null; wait 2> /dev/null
 "$skein" sim "$scenario" --out "$work/sim" --no-plots --quiet "$@" || fail "skein sim failed"
 
 # A stalled start is shown and retried, up to 3 attempts.
-run_opts=(--stall-timeout 15)
+beside_attempts=3
 
 # 1. agent 2's certificate, agent 3's states. The forger starts once every agent's discovery is
 # complete, so that it does not join during the swarm's own handshakes.
-for attempt in 1 2 3; do
-  "$skein" run "$scenario" --out "$work/run" --force --no-plots --domain "$domain" --loopback \
-    "${run_opts[@]}" --secure "$work/pki" "$@" > "$work/run.log" 2>&1 &
-  run_pid=$!
-  for _ in $(seq 1 600); do
-    [ "$(grep -c ": discovery complete" "$work/run.log")" -ge 5 ] && break
-    kill -0 "$run_pid" 2> /dev/null || break
-    sleep 0.1
-  done
-  "$skein" inject --forge 3 --identity agent-2 --secure "$work/pki" --scenario "$scenario" \
-    --domain "$domain" --loopback "$@" > "$work/inject.log" 2>&1
-  inject_rc=$?
-  cat "$work/inject.log"
-  wait "$run_pid"
-  rc=$?
-  run_pid=""
-  if { [ $rc -eq 0 ] && [ $inject_rc -eq 0 ]; } || [ $attempt -eq 3 ]; then break; fi
-  echo "RETRY: attempt $attempt: skein run --secure exited $rc, skein inject $inject_rc"
-  show_log "$work/run.log" 25
-done
+beside_inject_after=5
+run_beside_injector "--forge 3 --identity agent-2" --secure "$work/pki" "$@"
+unset beside_inject_after
 [ $inject_rc -eq 0 ] || fail "skein inject --forge with agent 2's certificate failed"
 [ $rc -eq 0 ] || { show_log "$work/run.log" 40; fail "skein run --secure exited $rc"; }
 grep -q "DDS Security" "$work/run.log" || fail "the run did not say it was secure"
@@ -65,28 +48,16 @@ echo "ok   $((7 - missing)) of 7 processes counted the forgeries as foreign_writ
 echo "ok   agent 2's certificate cannot speak for agent 3"
 check_no_processes "$domain"
 
-# 2. No certificate at all (a stalled start retried, as above).
-for attempt in 1 2 3; do
-  "$skein" run "$scenario" --out "$work/run2" --force --no-plots --domain "$domain" --loopback \
-    "${run_opts[@]}" --secure "$work/pki" "$@" > "$work/run2.log" 2>&1 &
-  run_pid=$!
-  "$skein" inject --forge 3 --scenario "$scenario" --domain "$domain" --loopback \
-    --startup-timeout 15 "$@" > "$work/inject2.log" 2>&1
-  inject_rc=$?
-  wait "$run_pid"
-  rc=$?
-  run_pid=""
-  if [ $rc -eq 0 ] || [ $attempt -eq 3 ]; then break; fi
-  echo "RETRY: attempt $attempt: skein run --secure exited $rc; the run's log:"
-  show_log "$work/run2.log" 25
-done
-cat "$work/inject2.log"
-[ $rc -eq 0 ] || { show_log "$work/run2.log" 40; fail "skein run --secure exited $rc"; }
+# 2. No certificate at all (a stalled start retried, as above): only the run has --secure.
+beside_run_args=(--secure "$work/pki")
+beside_inject_may_fail=1
+run_beside_injector "--forge 3 --startup-timeout 15" "$@"
+[ $rc -eq 0 ] || { show_log "$work/run.log" 40; fail "skein run --secure exited $rc"; }
 [ $inject_rc -ne 0 ] || fail "the forger without a certificate said it forged"
-grep -q "no sample of agent 3 seen" "$work/inject2.log" || fail "the forger without a certificate heard agent 3"
-! grep -q "foreign_writer" "$work/run2.log" "$work/run2/summary.json" ||
-  { grep "foreign_writer" "$work/run2.log" | head; fail "a sample of the forger reached a gate"; }
-"$skein" compare "$work/sim" "$work/run2" > "$work/cmp2.txt" ||
+grep -q "no sample of agent 3 seen" "$work/inject.log" || fail "the forger without a certificate heard agent 3"
+! grep -q "foreign_writer" "$work/run.log" "$work/run/summary.json" ||
+  { grep "foreign_writer" "$work/run.log" | head; fail "a sample of the forger reached a gate"; }
+"$skein" compare "$work/sim" "$work/run" > "$work/cmp2.txt" ||
   { cat "$work/cmp2.txt"; fail "the flight changed (forger without a certificate)"; }
 echo "ok   a participant without a certificate sees nothing and injects nothing"
 check_no_processes "$domain"

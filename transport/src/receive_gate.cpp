@@ -588,7 +588,10 @@ std::optional<Verdict> ReceiveGate::check_participant_id(TopicId s,
                                                          std::optional<std::uint32_t> agent,
                                                          std::string_view participant,
                                                          const From& from) {
-  const std::string whose = agent ? "agent " + std::to_string(*agent) : std::string("the radar");
+  // Built only for a rejection: this runs for every sample.
+  const auto whose = [&] {
+    return agent ? "agent " + std::to_string(*agent) : std::string("the radar");
+  };
   if (!config_.agent_identity.empty() || config_.radar_identity) {
     const GateConfig::IdentityBits* expected = nullptr;
     if (agent) {
@@ -601,8 +604,8 @@ std::optional<Verdict> ReceiveGate::check_participant_id(TopicId s,
       return std::nullopt;
     }
     return reject(s, RejectReason::kForeignWriter,
-                  from() + ": participant " + std::string(participant_of(participant)) +
-                      " is not authenticated as " + whose);
+                  from() + ": participant " + std::string(participant) +
+                      " is not authenticated as " + whose());
   }
   const std::optional<std::uint32_t> expected =
       agent ? (config_.agent_participant_id
@@ -618,7 +621,7 @@ std::optional<Verdict> ReceiveGate::check_participant_id(TopicId s,
   }
   return reject(s, RejectReason::kForeignWriter,
                 from() + ": participant id " + (got ? std::to_string(*got) : std::string("?")) +
-                    ", the port plan's for " + whose + " is " + std::to_string(*expected));
+                    ", the port plan's for " + whose() + " is " + std::to_string(*expected));
 }
 
 std::size_t ReceiveGate::on_writer_lost(std::string_view writer, const GateTime& now) {

@@ -64,6 +64,8 @@ transport::Participant make_participant(const CommonOptions& o, const std::strin
 // of the port plan's participant ids.
 transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmulation link = {},
                                   bool secure = false);
+// Throws std::invalid_argument for what --secure cannot be combined with (--discovery server).
+void check_secure_options(const CommonOptions& o);
 // The PKI identity a role's process speaks as with --secure: o.identity, else agent-<id>,
 // radar, supervisor, or watcher for the launcher; std::invalid_argument for other roles.
 std::string identity_of(const CommonOptions& o, const std::string& role, std::uint32_t id);

@@ -33,6 +33,8 @@ inline constexpr std::string_view kRadar = "radar";
 inline constexpr std::string_view kSupervisor = "supervisor";
 inline constexpr std::string_view kWatcher = "watcher";  // the launcher's participant
 std::string agent_identity(std::uint32_t agent);         // "agent-3"
+// Every identity of a swarm with these agent ids: radar, supervisor, watcher, agent-<id>...
+std::vector<std::string> swarm_identities(const std::vector<std::uint32_t>& agents);
 // Throws SecurityError unless name is agent-<1..> or one of the three above.
 void check_identity_name(std::string_view name);
 
