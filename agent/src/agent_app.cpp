@@ -10,6 +10,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -37,8 +38,12 @@ void sleep_until_realtime(std::int64_t t_ns) {
 // One agent process: its DDS endpoints and receive path around AgentCore, and the two time modes.
 class AgentProcess {
  public:
-  explicit AgentProcess(const AgentOptions& o)
+  // rebuilds: participants this process built and dropped before (StuckDiscovery); started:
+  // when the first one was built.
+  AgentProcess(const AgentOptions& o, int rebuilds, Clock::time_point started)
       : o_(o),
+        rebuilds_(rebuilds),
+        started_(started),
         ls_(app::load(o.common)),
         core_(app::core_scenario(o.common, ls_), o.id,
               realtime() ? Pace::kRealtime : Pace::kLockstep),
@@ -71,8 +76,8 @@ class AgentProcess {
       std::fprintf(stderr, "%s: --rejoin works in lockstep only\n", who_.c_str());
       return app::kExitBadInput;
     }
-    if (!discover()) {
-      return app::kExitInternal;
+    if (const Discovery d = discover(); d != Discovery::kComplete) {
+      return d == Discovery::kRebuild ? app::kRebuildParticipant : app::kExitInternal;
     }
     PeerState first = core_.initial_state();
     if (o_.rejoin) {
@@ -93,11 +98,12 @@ class AgentProcess {
 
   // Every agent's state writer (ours included), the radar, and the readers of all peers, the
   // radar and (if expected) the supervisor. A discovery that takes longer than a second says
-  // where it stands, and again whenever that changes.
-  bool discover() {
+  // where it stands, and again whenever that changes. kRebuild: a secure discovery that stopped
+  // moving (app::StuckDiscovery), before this agent wrote anything.
+  enum class Discovery { kComplete, kTimedOut, kRebuild };
+  Discovery discover() {
     const int writers_needed = static_cast<int>(n_);
-    const int readers_needed = static_cast<int>(n_) + 1 + (o_.expect_supervisor ? 1 : 0);
-    const app::Clock::time_point start = app::Clock::now();
+    const int readers_needed = state_readers_needed();
     std::string said;
     const auto progress = [&] {
       return std::to_string(inbox_.states_matched()) + " of " + std::to_string(writers_needed) +
@@ -105,25 +111,45 @@ class AgentProcess {
              std::to_string(state_w_.writer().matched()) + " of " + std::to_string(readers_needed) +
              " state readers matched";
     };
-    if (inbox_.wait_until(o_.common.startup_timeout_s, [&] {
-          if (app::seconds_since(start) > 1.0) {
-            if (std::string now = progress(); now != said) {
-              said = std::move(now);
-              std::fprintf(stderr, "%s: discovery: %s\n", who_.c_str(), said.c_str());
-            }
+    const auto complete = [&] {
+      return inbox_.states_matched() >= writers_needed && inbox_.tracks_matched() >= 1 &&
+             state_w_.writer().matched() >= readers_needed;
+    };
+    app::StuckDiscovery stuck(part_.secure(), who_, rebuilds_);
+    bool rebuild = false;
+    const double left_s = o_.common.startup_timeout_s - app::seconds_since(started_);
+    if (inbox_.wait_until(left_s, [&] {
+          std::string now = progress();
+          if (app::seconds_since(started_) > 1.0 && now != said) {
+            said = now;
+            std::fprintf(stderr, "%s: discovery: %s\n", who_.c_str(), said.c_str());
           }
-          return inbox_.states_matched() >= writers_needed && inbox_.tracks_matched() >= 1 &&
-                 state_w_.writer().matched() >= readers_needed;
+          rebuild = stuck.stuck(now, complete());
+          return rebuild || complete();
         })) {
+      if (rebuild) {
+        std::fprintf(stderr, "%s: %s\n", who_.c_str(), stuck.why().c_str());
+        return Discovery::kRebuild;
+      }
       // One stable line per agent: the figure discovery is measured by (docs/distributed.md).
-      std::fprintf(stderr, "%s: discovery complete after %.2f s (%s discovery): %s\n", who_.c_str(),
-                   app::seconds_since(start), o_.common.discovery.server ? "server" : "simple",
-                   progress().c_str());
-      return true;
+      const std::string after = rebuilds_ == 0
+                                    ? std::string{}
+                                    : ", after " + std::to_string(rebuilds_) +
+                                          " participant rebuild" + (rebuilds_ > 1 ? "s" : "");
+      std::fprintf(stderr, "%s: discovery complete after %.2f s (%s discovery): %s%s\n",
+                   who_.c_str(), app::seconds_since(started_),
+                   o_.common.discovery.server ? "server" : "simple", progress().c_str(),
+                   after.c_str());
+      return Discovery::kComplete;
     }
     std::fprintf(stderr, "%s: discovery timed out after %.0f s: %s (domain %d)\n", who_.c_str(),
                  o_.common.startup_timeout_s, progress().c_str(), o_.common.domain_id);
-    return false;
+    return Discovery::kTimedOut;
+  }
+
+  // The state readers of the swarm: every agent's, the radar's, the supervisor's if expected.
+  int state_readers_needed() const {
+    return static_cast<int>(n_) + 1 + (o_.expect_supervisor ? 1 : 0);
   }
 
   // Waits until every reader our state writer matched has acknowledged our first sample (tick 0).
@@ -134,26 +160,41 @@ class AgentProcess {
   // the samples lost and its record stalled at tick 0 (docs/known-problems.md). The supervisor is
   // outside the lockstep barrier, so nothing else held the swarm back for it. A reader
   // acknowledges only once it has matched our writer, so from here on every reader has tick 0.
+  // With --secure a peer can rebuild its participant (app::StuckDiscovery): its reader leaves and
+  // another comes, so every reader of the swarm must be matched again as well, or a rebuilt
+  // supervisor would find the swarm gone on without it.
   bool first_state_acknowledged() {
     const app::Clock::time_point start = app::Clock::now();
     bool said = false;
-    while (!state_w_.writer().wait_for_acknowledgments(std::chrono::milliseconds(100))) {
+    const auto all_acknowledged = [&] {
+      if (!state_w_.writer().wait_for_acknowledgments(std::chrono::milliseconds(100))) {
+        return false;
+      }
+      if (!part_.secure() || state_w_.writer().matched() >= state_readers_needed()) {
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a reader to come back
+      return false;
+    };
+    while (!all_acknowledged()) {
       state_w_.keep_alive();  // a long wait must not look like a dead agent to the peers
       const double waited = app::seconds_since(start);
       if (waited > o_.common.startup_timeout_s) {
         std::fprintf(stderr,
                      "%s: tick 0 not acknowledged by every one of the %d state readers matched "
-                     "after %.0f s (a reader that never matched this agent's writer: domain %d)\n",
-                     who_.c_str(), state_w_.writer().matched(), o_.common.startup_timeout_s,
-                     o_.common.domain_id);
+                     "(of %d) after %.0f s (a reader that never matched this agent's writer: "
+                     "domain %d)\n",
+                     who_.c_str(), state_w_.writer().matched(), state_readers_needed(),
+                     o_.common.startup_timeout_s, o_.common.domain_id);
         return false;
       }
       if (!said && waited > 1.0) {
         said = true;
         std::fprintf(stderr,
                      "%s: tick 0 not yet acknowledged by every one of the %d state readers "
-                     "matched: waiting (up to %.0f s)\n",
-                     who_.c_str(), state_w_.writer().matched(), o_.common.startup_timeout_s);
+                     "matched (of %d): waiting (up to %.0f s)\n",
+                     who_.c_str(), state_w_.writer().matched(), state_readers_needed(),
+                     o_.common.startup_timeout_s);
       }
     }
     if (said) {
@@ -593,6 +634,8 @@ class AgentProcess {
   }
 
   const AgentOptions o_;
+  const int rebuilds_;
+  const Clock::time_point started_;
   const app::LoadedScenario ls_;
   AgentCore core_;
   const std::size_t n_;
@@ -616,8 +659,13 @@ class AgentProcess {
 }  // namespace
 
 int run_agent(const AgentOptions& o) {
-  AgentProcess p(o);
-  return p.run();
+  const Clock::time_point started = Clock::now();
+  for (int rebuilds = 0;; ++rebuilds) {
+    AgentProcess p(o, rebuilds, started);
+    if (const int rc = p.run(); rc != app::kRebuildParticipant) {
+      return rc;
+    }
+  }
 }
 
 }  // namespace skein::agent

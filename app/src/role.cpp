@@ -1,7 +1,9 @@
 #include "skein/app/role.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <random>
 #include <stdexcept>
@@ -30,6 +32,47 @@ std::string number_text(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", x);
   return buf;
+}
+
+namespace {
+
+bool named_in_test_rebuild(const std::string& who) {
+  const char* v = std::getenv("SKEIN_TEST_REBUILD");  // NOLINT(concurrency-mt-unsafe): at setup
+  if (v == nullptr) {
+    return false;
+  }
+  const std::string list = std::string(",") + v + ",";
+  return list.find("," + who + ",") != std::string::npos;
+}
+
+}  // namespace
+
+StuckDiscovery::StuckDiscovery(bool secure, const std::string& who, int rebuilds)
+    : secure_(secure),
+      forced_(secure && rebuilds == 0 && named_in_test_rebuild(who)),
+      rebuilds_(rebuilds) {}
+
+bool StuckDiscovery::stuck(const std::string& progress, bool complete, Clock::time_point now) {
+  if (forced_) {
+    progress_ = progress + " (forced by SKEIN_TEST_REBUILD)";
+    return complete || now - built_ > std::chrono::seconds(1);
+  }
+  if (complete) {
+    return false;
+  }
+  if (progress != progress_) {
+    progress_ = progress;
+    since_ = now;
+    return false;
+  }
+  return secure_ && rebuilds_ < kMaxRebuilds &&
+         std::chrono::duration<double>(now - since_).count() > kStuckS;
+}
+
+std::string StuckDiscovery::why() const {
+  return "rebuilding its participant (" + std::to_string(rebuilds_ + 1) + " of " +
+         std::to_string(kMaxRebuilds) + "): secure discovery stuck for " + number_text(kStuckS) +
+         " s at " + progress_;
 }
 
 LoadedScenario load(const CommonOptions& o) {
@@ -113,6 +156,18 @@ std::string identity_of(const CommonOptions& o, const std::string& role, std::ui
                               " has no identity of its own: name one with --identity");
 }
 
+int unicast_discovery_ids(const CommonOptions& o, const scenario::Scenario& s,
+                          const std::string& role) {
+  if (!o.loopback || o.discovery.server || (o.secure_dir.empty() && role != "inject")) {
+    return 0;
+  }
+  int top = *swarm_participant_id("radar", 0);
+  for (const guidance::AgentId a : agent_ids(s)) {
+    top = std::max(top, *swarm_participant_id("agent", a));
+  }
+  return top + 1 + kAutomaticIdHeadroom;
+}
+
 namespace {
 
 transport::ParticipantOptions participant_options(const CommonOptions& o, const std::string& role,
@@ -147,6 +202,7 @@ transport::Participant make_participant(const CommonOptions& o, const LoadedScen
                                         const std::string& role, std::uint32_t id) {
   transport::ParticipantOptions po = participant_options(o, role, id);
   po.liveliness_lease_s = ls.s.faults.lease_s;
+  po.unicast_discovery_ids = unicast_discovery_ids(o, ls.s, role);
   if (o.link_layer == LinkLayer::kDds && role == "agent") {
     po.datagram_draw = dds_link(ls.s, id, o.mode == TimeMode::kRealtime ? o.speedup : 1.0);
   }

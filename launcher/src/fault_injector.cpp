@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 namespace skein::launcher {
 namespace {
@@ -14,12 +15,17 @@ std::string process_of(const scenario::Fault& f) {
 
 }  // namespace
 
+FaultInjector::Watcher::Watcher(const app::CommonOptions& common, const app::LoadedScenario& ls)
+    : part(app::make_participant(common, ls, "launcher", 0)),
+      states_r(part.make_reader<msg::AgentState>(
+          {.max_instances = ls.s.agents.size() + app::kUnknownInstanceHeadroom})),
+      events_r(part.make_reader<msg::Event>({})) {}
+
 FaultInjector::FaultInjector(const app::CommonOptions& common, const app::LoadedScenario& ls)
     : ls_(ls),
-      part_(app::make_participant(common, ls, "launcher", 0)),
-      states_r_(part_.make_reader<msg::AgentState>(
-          {.max_instances = ls.s.agents.size() + app::kUnknownInstanceHeadroom})),
-      events_r_(part_.make_reader<msg::Event>({})) {
+      common_(common),
+      watcher_(std::in_place, common, ls),
+      stuck_(watcher_->part.secure(), "watcher", 0) {
   for (const scenario::Fault& f : ls.s.faults.plan) {
     if (f.action == scenario::FaultAction::kRestart && f.target == "radar") {
       throw std::invalid_argument("fault " + f.text +
@@ -38,16 +44,34 @@ void FaultInjector::restartable(const std::string& process, std::vector<std::str
   restart_argv_[process] = std::move(argv);
 }
 
+void FaultInjector::rebuild_if_stuck() {
+  const int n = static_cast<int>(ls_.s.agents.size());
+  if (tick_ > 0 || !watcher_->part.secure()) {
+    return;
+  }
+  const std::string progress =
+      std::to_string(watcher_->states_r.matched()) + " of " + std::to_string(n) + " agents";
+  if (!stuck_.stuck(progress, watcher_->states_r.matched() >= n)) {
+    return;
+  }
+  std::fprintf(stderr, "skein run: the watcher: %s\n", stuck_.why().c_str());
+  watcher_.reset();
+  watcher_.emplace(common_, ls_);
+  ++rebuilds_;
+  stuck_ = app::StuckDiscovery(true, "watcher", rebuilds_);
+}
+
 void FaultInjector::pump() {
+  rebuild_if_stuck();
   states_.clear();
-  states_r_.drain(states_);
+  watcher_->states_r.drain(states_);
   for (const auto& s : states_) {
     if (s.msg.scenario_hash() == ls_.hash && !s.msg.last_sample()) {
       tick_ = std::max<std::uint64_t>(tick_, s.msg.tick());
     }
   }
   events_.clear();
-  events_r_.drain(events_);
+  watcher_->events_r.drain(events_);
   const std::int64_t now = app::realtime_ns();
   for (const auto& e : events_) {
     const std::optional<membership::FaultEvent> type =

@@ -149,6 +149,27 @@ void stop_swarm(ProcessGroup& pg, bool interrupted = false) {
   pg.stop_all(std::chrono::seconds(3), "supervisor", std::chrono::seconds(60));
 }
 
+// How long the other processes may take to end once the supervisor has written the run folder:
+// each only waits for its last samples to be acknowledged (seconds at most). A process still
+// running then is stuck on its way out; with DDS Security, Fast DDS 2.9.1 can deadlock there
+// (docs/known-problems.md#secure-exit-deadlock). The run folder is complete, so the run keeps its
+// exit status; the process table shows the signal.
+constexpr auto kExitGrace = std::chrono::seconds(15);
+
+void stop_stragglers(ProcessGroup& pg) {
+  for (const Child& c : pg.children()) {
+    if (c.running) {
+      std::fprintf(stderr,
+                   "skein run: %s still running %lld s after the supervisor wrote the run "
+                   "folder: stopping it\n",
+                   c.name.c_str(),
+                   static_cast<long long>(
+                       std::chrono::duration_cast<std::chrono::seconds>(kExitGrace).count()));
+    }
+  }
+  pg.stop_all(std::chrono::seconds(3));
+}
+
 }  // namespace
 
 int run_swarm(const RunOptions& opts) {
@@ -185,7 +206,7 @@ int run_swarm(const RunOptions& opts) {
     for (const std::string& id : security::swarm_identities(app::agent_ids(ls.s))) {
       security::verify(security::files_of(o.common.secure_dir, id));  // throws, naming the file
     }
-    if (!o.start_gap_given) {
+    if (!o.start_gap_given && app::unicast_discovery_ids(o.common, ls.s, "agent") == 0) {
       o.start_gap_ms = kSecureStartGapMs;
     }
   }
@@ -415,7 +436,12 @@ int run_swarm(const RunOptions& opts) {
     }
     bool interrupted = false;
     auto last_memory_sample = Clock::now();
+    std::optional<Clock::time_point> record_written;  // when the supervisor ended well
     while (!pg.all_done()) {
+      if (record_written && Clock::now() - *record_written > kExitGrace) {
+        stop_stragglers(pg);
+        break;
+      }
       const std::string ended =
           pg.wait_any(std::chrono::milliseconds(faults ? 5 : 500), &interrupted);
       if (faults) {
@@ -449,6 +475,8 @@ int run_swarm(const RunOptions& opts) {
           std::fprintf(stderr, "skein run: the supervisor failed (exit %d): stopping the swarm\n",
                        code);
           stop_swarm(pg);
+        } else {
+          record_written = Clock::now();
         }
       } else if (code != 0) {
         std::fprintf(stderr, "skein run: %s failed (exit %d): stopping the swarm\n", ended.c_str(),

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "skein/app/exit_codes.hpp"
@@ -17,8 +18,11 @@ namespace {
 // The radar process: the agents' states in, their tracks out.
 class RadarProcess {
  public:
-  explicit RadarProcess(const RadarOptions& o)
+  // rebuilds: participants this process built and dropped before (app::StuckDiscovery).
+  RadarProcess(const RadarOptions& o, int rebuilds, app::Clock::time_point started)
       : o_(o),
+        rebuilds_(rebuilds),
+        started_(started),
         ls_(app::load(o.common)),
         model_(scenario::radar_model(ls_.s)),
         ids_(app::agent_ids(ls_.s)),
@@ -34,12 +38,24 @@ class RadarProcess {
 
   int run() {
     const int n = static_cast<int>(ids_.size());  // every agent writes states and reads tracks
-    if (!inbox_.wait_until(o_.common.startup_timeout_s, [&] {
-          return inbox_.states_matched() >= n && tracks_w_.writer().matched() >= n;
+    const auto progress = [&] {
+      return std::to_string(inbox_.states_matched()) + " of " + std::to_string(n) + " agents, " +
+             std::to_string(tracks_w_.writer().matched()) + " of " + std::to_string(n) +
+             " track readers";
+    };
+    app::StuckDiscovery stuck(part_.secure(), "radar", rebuilds_);
+    bool rebuild = false;
+    if (!inbox_.wait_until(o_.common.startup_timeout_s - app::seconds_since(started_), [&] {
+          const bool complete = inbox_.states_matched() >= n && tracks_w_.writer().matched() >= n;
+          rebuild = stuck.stuck(progress(), complete);
+          return rebuild || complete;
         })) {
-      std::fprintf(stderr, "radar: discovery timed out: %d of %d agents, %d of %d track readers\n",
-                   inbox_.states_matched(), n, tracks_w_.writer().matched(), n);
+      std::fprintf(stderr, "radar: discovery timed out: %s\n", progress().c_str());
       return app::kExitInternal;
+    }
+    if (rebuild) {  // nothing written yet
+      std::fprintf(stderr, "radar: %s\n", stuck.why().c_str());
+      return app::kRebuildParticipant;
     }
     app::Clock::time_point last_sample = app::Clock::now();
     while (remaining() > 0) {
@@ -136,6 +152,8 @@ class RadarProcess {
   }
 
   const RadarOptions o_;
+  const int rebuilds_;
+  const app::Clock::time_point started_;
   const app::LoadedScenario ls_;
   const guidance::RadarModel model_;
   const std::vector<guidance::AgentId> ids_;
@@ -150,8 +168,13 @@ class RadarProcess {
 }  // namespace
 
 int run_radar(const RadarOptions& o) {
-  RadarProcess p(o);
-  return p.run();
+  const app::Clock::time_point started = app::Clock::now();
+  for (int rebuilds = 0;; ++rebuilds) {
+    RadarProcess p(o, rebuilds, started);
+    if (const int rc = p.run(); rc != app::kRebuildParticipant) {
+      return rc;
+    }
+  }
 }
 
 }  // namespace skein::obstacle_sensor

@@ -179,11 +179,11 @@ class SupervisorProcess {
       replay = transport::read_journal(journal_file_);  // throws naming the file and offset
     }
     journal_.emplace(journal_file_, o_.resume);
-    part_.emplace(app::make_participant(o_.common, ls_, "supervisor", 0));
-    inbox_.emplace(*part_, ls_, "supervisor",
-                   app::Inbox::Topics{.tracks = true, .decisions = true, .events = true});
+    connect();
     if (o_.resume) {
       replay_journal(replay);
+    } else {
+      await_writers();
     }
     const app::Clock::time_point t_start = app::Clock::now();
     last_status_ = t_start;
@@ -194,6 +194,45 @@ class SupervisorProcess {
   }
 
  private:
+  void connect() {
+    inbox_.reset();
+    part_.reset();
+    part_.emplace(app::make_participant(o_.common, ls_, "supervisor", 0));
+    inbox_.emplace(*part_, ls_, "supervisor",
+                   app::Inbox::Topics{.tracks = true, .decisions = true, .events = true});
+  }
+
+  // A secure start (app::StuckDiscovery): until the agent_state reader has matched every agent's
+  // writer, no agent is past tick 0 (each waits for this reader to acknowledge its tick 0), and
+  // nothing has been taken from the readers yet. If the matches stop moving, the participant is
+  // rebuilt; its new readers get tick 0 again from the writers' histories (transient local).
+  // Without security, or once every writer matched, this returns at once.
+  void await_writers() {
+    if (!part_->secure()) {
+      return;
+    }
+    const int n = static_cast<int>(ls_.s.agents.size());
+    const app::Clock::time_point start = app::Clock::now();
+    int rebuilds = 0;
+    app::StuckDiscovery stuck(true, "supervisor", rebuilds);
+    while (g_stop_signal == 0 && app::seconds_since(start) < o_.common.startup_timeout_s) {
+      const std::uint64_t gen = inbox_->generation();
+      const bool complete = inbox_->states_matched() >= n;
+      if (stuck.stuck(std::to_string(inbox_->states_matched()) + " of " + std::to_string(n) +
+                          " agent-state writers matched",
+                      complete)) {
+        std::fprintf(stderr, "supervisor: %s\n", stuck.why().c_str());
+        connect();
+        stuck = app::StuckDiscovery(true, "supervisor", ++rebuilds);
+        continue;
+      }
+      if (complete) {
+        return;
+      }
+      inbox_->wait(gen, std::chrono::milliseconds(20));
+    }
+  }
+
   void log_state(const msg::AgentState& m) {
     const membership::PeerState p = transport::from_msg(m);
     if (p.rejoin_agent != guidance::kNoAgent) {  // a lost agent is back from that tick on

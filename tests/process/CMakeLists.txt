@@ -66,14 +66,15 @@ add_test(NAME process.forged_states_secure
                  ${_scen}/paper_split.yaml 48 --set time.duration_s=30)
 set_tests_properties(process.forged_states_lockstep process.forged_states_realtime
                      PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
-# DISABLED: it fails for a real reason, Fast DDS 2.9.1's secure discovery
-# (docs/known-problems.md#secure-discovery-needs-staggered-starts). On two fresh clones
-# (2026-12-23) it failed both times: agents 4 and 5, then agent 5, never matched the forger, and
-# secure starts stalled at tick 0; idle here it passed 3 of 3, and with its forger started 1 s
-# apart it stalled in all 3 attempts once. Run it by hand with
-# `ctest --preset ci -R forged_states_secure -V` (it retries a stalled start up to 3 times).
 set_tests_properties(process.forged_states_secure
-                     PROPERTIES LABELS "process" TIMEOUT 600 RUN_SERIAL TRUE DISABLED TRUE)
+                     PROPERTIES LABELS "process" TIMEOUT 600 RUN_SERIAL TRUE)
+# A secure process that rebuilds its participant at the start (Fast DDS 2.9.1's secure discovery
+# race, docs/known-problems.md#secure-discovery-stalls), forced by the test hook: agent 3, the
+# radar and the supervisor, then the launcher's watcher; the flight is still skein sim's.
+add_test(NAME process.secure_rebuild
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_rebuild.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 49 --set time.duration_s=12)
+set_tests_properties(process.secure_rebuild PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
 # Real time at 50 Hz, speed-up 1 and 5: the same decisions as skein sim at that step, no
 # violation, the timing report in summary.json.
 function(skein_realtime_test name scenario domain speedup)

@@ -7,8 +7,8 @@
 #      agent-3), nobody asks to rejoin, the record is complete, the flight is skein sim's. A
 #      process that took a forgery would fly (or record) another flight, so the comparison with
 #      skein sim covers every process; the rejects show the forgeries were delivered. Not every
-#      process need count them: Fast DDS 2.9.1 can leave the forger unmatched with one
-#      (docs/known-problems.md#secure-discovery-needs-staggered-starts).
+#      process need count them: a process that has not matched the forger yet when it stops
+#      forging hears none (docs/known-problems.md#secure-discovery-stalls).
 #   2. A forger without a certificate (skein inject --forge 3, no --secure) hears nothing and
 #      reaches nobody: no sample of agent 3 seen, not one reject anywhere, the flight again.
 # Usage: forged_states_secure.sh SKEIN SCENARIO DOMAIN [--set k=v ...]

@@ -28,6 +28,11 @@
   1.1-1.2 s instead of 2.2-3.6 s (docs/distributed.md#discovery---discovery). Simple discovery
   does not use it.
 
+  With DDS Security and the loopback profiles (skein run --secure --loopback) the code replaces
+  the discovery locators: unicast on 127.0.0.1 only, announced to the port plan's discovery
+  ports (app::unicast_discovery_ids), so that one receive thread handles discovery; Fast DDS
+  2.9.1's secure discovery is not safe against two (docs/known-problems.md#secure-discovery-stalls).
+
   UDP sockets ask for a 4 MiB receive buffer (the kernel caps it at net.core.rmem_max; Fast DDS
   takes the system default otherwise, 208 KiB on Debian): a lockstep tick delivers every
   agent's state to every participant at once, and the default buffer overflowed. 32 agents in

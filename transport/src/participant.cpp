@@ -15,6 +15,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
 #include <fastdds/rtps/common/PortParameters.h>
+#include <fastrtps/utils/IPLocator.h>
 
 #include "skein/transport/checked_type.hpp"
 #include "skein/transport/topic_traits.hpp"
@@ -199,6 +200,24 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
     if (shims_.empty()) {
       throw std::invalid_argument("participant profile '" + options_.profile +
                                   "' has no user transport for the DDS-level link to wrap");
+    }
+  }
+  if (options_.unicast_discovery_ids > 0) {
+    // No multicast discovery locator, one unicast one (port 0: Fast DDS gives it the participant
+    // id's discovery port), and the port plan's discovery ports as the initial peers.
+    auto& b = pqos.wire_protocol().builtin;
+    b.metatrafficMulticastLocatorList.clear();
+    b.metatrafficUnicastLocatorList.clear();
+    b.initialPeersList.clear();
+    eprosima::fastrtps::rtps::Locator_t own;
+    own.kind = LOCATOR_KIND_UDPv4;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(own, 127, 0, 0, 1);
+    own.port = 0;
+    b.metatrafficUnicastLocatorList.push_back(own);
+    for (int i = 0; i < options_.unicast_discovery_ids; ++i) {
+      eprosima::fastrtps::rtps::Locator_t peer = own;
+      peer.port = static_cast<std::uint32_t>(port_plan(options_.domain_id, i).discovery_unicast);
+      b.initialPeersList.push_back(peer);
     }
   }
   for (const auto& [name, value] : options_.security_properties) {

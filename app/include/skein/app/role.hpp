@@ -60,6 +60,15 @@ transport::Participant make_participant(const CommonOptions& o, const LoadedScen
                                         const std::string& role, std::uint32_t id);
 transport::Participant make_participant(const CommonOptions& o, const std::string& role,
                                         std::uint32_t id);
+// With --secure and --loopback, discovery by unicast only (transport::ParticipantOptions::
+// unicast_discovery_ids): the swarm's participant ids (port plan) and kAutomaticIdHeadroom more
+// for the participants with automatic ids (the launcher's watcher, skein inject), which take
+// the first free ids above. `skein inject` (role "inject") announces itself that way with
+// --loopback even without --secure, as a rogue participant that knows the ports would, so that
+// a swarm that discovers by unicast still hears it. Otherwise 0, the profile's discovery.
+inline constexpr int kAutomaticIdHeadroom = 8;
+int unicast_discovery_ids(const CommonOptions& o, const scenario::Scenario& s,
+                          const std::string& role);
 // secure: the participants are authenticated (--secure): the gate checks their identities instead
 // of the port plan's participant ids.
 transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmulation link = {},
@@ -88,6 +97,40 @@ transport::DatagramDraw dds_link(const scenario::Scenario& s, guidance::AgentId 
 // reckoning of late states stays on).
 scenario::Scenario core_scenario(const CommonOptions& o, const LoadedScenario& ls);
 std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s);
+
+// A secure start that does not move (docs/known-problems.md#secure-discovery-stalls): with DDS
+// Security, Fast DDS 2.9.1 now and then leaves an endpoint pair unmatched for good (the pair's
+// key exchange never completes), and the swarm waits at tick 0. A new participant runs every
+// handshake and key exchange again. A role that has published nothing yet asks StuckDiscovery,
+// while it waits for its matches, whether to rebuild its participant: yes when the participant
+// is secure, its match counts (`progress`) have not changed for kStuckS, and fewer than
+// kMaxRebuilds rebuilds were made. Without security: never.
+// Test hook: with --secure, a process named in SKEIN_TEST_REBUILD (a comma-separated list of
+// "agent 3", "radar", "supervisor", "watcher") rebuilds its first participant once its matches
+// are complete, or 1 s after it was built if they are not (tests/process/secure_rebuild.sh,
+// tests/unit/app/secure_start_test.cpp).
+class StuckDiscovery {
+ public:
+  static constexpr double kStuckS = 3.0;
+  static constexpr int kMaxRebuilds = 3;
+  // who: the process, as SKEIN_TEST_REBUILD names it; rebuilds: how many it made already.
+  StuckDiscovery(bool secure, const std::string& who, int rebuilds);
+  // Call with the current match counts, and whether they are all there, while waiting.
+  bool stuck(const std::string& progress, bool complete, Clock::time_point now = Clock::now());
+  // "rebuilding its participant (1 of 3): secure discovery stuck for 3 s at <progress>"
+  std::string why() const;
+
+ private:
+  bool secure_;
+  bool forced_;
+  int rebuilds_;
+  std::string progress_;
+  Clock::time_point built_ = Clock::now();
+  Clock::time_point since_ = built_;
+};
+// What a role's run() returns to ask its caller for a new process object, participant and all
+// (never an exit status: those are >= 0).
+inline constexpr int kRebuildParticipant = -1;
 
 // Keyed readers keep this many instances beyond the swarm, so that samples with unknown agent
 // ids reach the receive gate (and are rejected and counted there) instead of being dropped

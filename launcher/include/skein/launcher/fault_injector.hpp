@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,9 +62,20 @@ class FaultInjector {
 
   const app::LoadedScenario& ls_;
   std::vector<Planned> faults_;
-  transport::Participant part_;
-  transport::Reader<msg::AgentState> states_r_;
-  transport::Reader<msg::Event> events_r_;
+  // The watcher's participant and readers: rebuilt when a secure start stops moving
+  // (app::StuckDiscovery), since a reader of it that never matches an agent's writer never
+  // acknowledges that agent's tick 0, and the swarm waits.
+  struct Watcher {
+    Watcher(const app::CommonOptions& common, const app::LoadedScenario& ls);
+    transport::Participant part;
+    transport::Reader<msg::AgentState> states_r;
+    transport::Reader<msg::Event> events_r;
+  };
+  void rebuild_if_stuck();
+  const app::CommonOptions common_;
+  std::optional<Watcher> watcher_;
+  int rebuilds_ = 0;
+  app::StuckDiscovery stuck_;
   std::map<std::string, std::vector<std::string>> restart_argv_;
   std::uint64_t tick_ = 0;  // the newest tick any agent reached
   std::vector<transport::Sample<msg::AgentState>> states_;

@@ -21,7 +21,7 @@ struct RunOptions {
   std::string faults;  // a fault plan ("kill:4@30s,stop:1@25s+5s"), added to faults.plan
   std::string start_order = "default";  // default | agents-first | reverse | random
   int start_gap_ms = 0;                 // pause between two starts (makes the order matter)
-  bool start_gap_given = false;         // --start-gap-ms given (else: kSecureStartGapMs if secure)
+  bool start_gap_given = false;         // --start-gap-ms given (else: kSecureStartGapMs, see there)
   // --secure without a folder: a PKI made for this run in a scratch folder, removed at the end.
   bool secure_throwaway = false;
   std::string self_exe;    // the skein binary (default /proc/self/exe)
@@ -29,9 +29,10 @@ struct RunOptions {
   KernelLink kernel_link;  // --hosts: tbf and random loss on every host
 };
 
-// With DDS Security the processes start this far apart unless --start-gap-ms says otherwise:
-// Fast DDS 2.9.1 leaves some endpoints of participants whose handshakes overlap unmatched for
-// good (docs/known-problems.md#secure-discovery-needs-staggered-starts).
+// With DDS Security and discovery by multicast (not --loopback, where the swarm discovers by
+// unicast: app::unicast_discovery_ids), the processes start this far apart unless
+// --start-gap-ms says otherwise: Fast DDS 2.9.1 then leaves some endpoint pairs of participants
+// whose handshakes overlap unmatched for good (docs/known-problems.md#secure-discovery-stalls).
 inline constexpr int kSecureStartGapMs = 300;
 
 int run_swarm(const RunOptions& o);

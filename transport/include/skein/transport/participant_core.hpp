@@ -63,6 +63,13 @@ struct ParticipantOptions {
   std::optional<int> participant_id{};
   // DDS Security: the participant's dds.sec.* properties (security::dds_properties). Empty: off.
   std::vector<std::pair<std::string, std::string>> security_properties{};
+  // Discovery by unicast on 127.0.0.1 only (> 0): the participant's discovery traffic comes in
+  // on one socket, so one receive thread handles it all, and it announces itself to the
+  // discovery ports (port_plan) of participant ids 0..unicast_discovery_ids - 1, which learn its
+  // own port from that. 0: the profile's discovery (multicast and unicast, two receive threads).
+  // With DDS Security, Fast DDS 2.9.1's SecurityManager is not safe against two receive threads
+  // discovering participants at once (docs/known-problems.md#secure-discovery-stalls).
+  int unicast_discovery_ids = 0;
 };
 
 // The ports of participant `participant_id` on `domain` (RTPS defaults: PB 7400, DG 250, PG 2):

@@ -1,0 +1,106 @@
+// A secure start: when a role rebuilds its participant (app::StuckDiscovery: a secure discovery
+// whose match counts stopped moving, with the clock given, so nothing here waits), and who
+// discovers by unicast (app::unicast_discovery_ids).
+#include <cstdlib>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "skein/app/role.hpp"
+
+namespace skein::app {
+namespace {
+
+using std::chrono::milliseconds;
+
+TEST(StuckDiscovery, GivenSecureCountsThatStopMovingThenStuckAfterTheGraceAndNotBefore) {
+  StuckDiscovery s(/*secure=*/true, "agent 3", 0);
+  const Clock::time_point t0 = Clock::now();
+  EXPECT_FALSE(s.stuck("6 of 7", false, t0));
+  EXPECT_FALSE(s.stuck("6 of 7", false, t0 + milliseconds(2900)));
+  EXPECT_TRUE(s.stuck("6 of 7", false, t0 + milliseconds(3100)));
+  EXPECT_EQ(s.why(),
+            "rebuilding its participant (1 of 3): secure discovery stuck for 3 s at 6 of 7");
+}
+
+TEST(StuckDiscovery, GivenCountsThatMoveThenTheGraceStartsAgain) {
+  StuckDiscovery s(true, "radar", 0);
+  const Clock::time_point t0 = Clock::now();
+  EXPECT_FALSE(s.stuck("4 of 7", false, t0));
+  EXPECT_FALSE(s.stuck("5 of 7", false, t0 + milliseconds(2500)));
+  EXPECT_FALSE(s.stuck("5 of 7", false, t0 + milliseconds(5000)));
+  EXPECT_TRUE(s.stuck("5 of 7", false, t0 + milliseconds(5600)));
+}
+
+TEST(StuckDiscovery, GivenCompleteCountsOrNoSecurityOrNoRebuildLeftThenNeverStuck) {
+  const Clock::time_point t0 = Clock::now();
+  StuckDiscovery complete(true, "agent 1", 0);
+  EXPECT_FALSE(complete.stuck("7 of 7", true, t0));
+  EXPECT_FALSE(complete.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
+  StuckDiscovery plain(false, "agent 1", 0);
+  EXPECT_FALSE(plain.stuck("6 of 7", false, t0));
+  EXPECT_FALSE(plain.stuck("6 of 7", false, t0 + std::chrono::seconds(60)));
+  StuckDiscovery last(true, "agent 1", StuckDiscovery::kMaxRebuilds);
+  EXPECT_FALSE(last.stuck("6 of 7", false, t0));
+  EXPECT_FALSE(last.stuck("6 of 7", false, t0 + std::chrono::seconds(60)));
+  StuckDiscovery second(true, "agent 1", StuckDiscovery::kMaxRebuilds - 1);
+  EXPECT_FALSE(second.stuck("6 of 7", false, t0));
+  EXPECT_TRUE(second.stuck("6 of 7", false, t0 + std::chrono::seconds(4)));
+  EXPECT_EQ(second.why().rfind("rebuilding its participant (3 of 3)", 0), 0U) << second.why();
+}
+
+TEST(StuckDiscovery, GivenTheTestHookThenOnlyTheNamedSecureProcessRebuildsOnce) {
+  setenv("SKEIN_TEST_REBUILD", "agent 2,supervisor", 1);
+  const Clock::time_point t0 = Clock::now();
+  StuckDiscovery named(true, "agent 2", 0);  // when complete, or after 1 s
+  EXPECT_FALSE(named.stuck("6 of 7", false, t0));
+  EXPECT_TRUE(named.stuck("6 of 7", false, t0 + milliseconds(1100)));
+  EXPECT_NE(named.why().find("forced by SKEIN_TEST_REBUILD"), std::string::npos) << named.why();
+  StuckDiscovery early(true, "supervisor", 0);
+  EXPECT_TRUE(early.stuck("7 of 7", true, t0));
+  StuckDiscovery again(true, "agent 2", 1);  // the rebuilt participant: not forced again
+  EXPECT_FALSE(again.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
+  StuckDiscovery other(true, "agent 21", 0);  // names match whole
+  EXPECT_FALSE(other.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
+  StuckDiscovery plain(false, "supervisor", 0);  // only with --secure
+  EXPECT_FALSE(plain.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
+  unsetenv("SKEIN_TEST_REBUILD");
+}
+
+}  // namespace
+}  // namespace skein::app
+
+namespace skein::app {
+namespace {
+
+scenario::Scenario agents(std::initializer_list<guidance::AgentId> ids) {
+  scenario::Scenario s;
+  for (const guidance::AgentId id : ids) {
+    guidance::AgentSpec a;
+    a.id = id;
+    s.agents.push_back(a);
+  }
+  return s;
+}
+
+TEST(UnicastDiscovery, GivenSecureLoopbackThenTheSwarmsIdsAndTheHeadroomElseTheProfilesDiscovery) {
+  CommonOptions o;
+  o.loopback = true;
+  o.secure_dir = "/pki";
+  // Agent k has participant id 1 + k: ids 0..6 for agents 1..5, and 8 more for automatic ids.
+  EXPECT_EQ(unicast_discovery_ids(o, agents({1, 2, 3, 4, 5}), "agent"), 7 + kAutomaticIdHeadroom);
+  EXPECT_EQ(unicast_discovery_ids(o, agents({2, 9}), "supervisor"), 11 + kAutomaticIdHeadroom);
+  CommonOptions network = o;  // between hosts: multicast discovery, as the profile has it
+  network.loopback = false;
+  EXPECT_EQ(unicast_discovery_ids(network, agents({1, 2}), "agent"), 0);
+  CommonOptions server = o;
+  server.discovery.server = true;
+  EXPECT_EQ(unicast_discovery_ids(server, agents({1, 2}), "agent"), 0);
+  CommonOptions plain = o;  // without security only skein inject announces itself by unicast
+  plain.secure_dir.clear();
+  EXPECT_EQ(unicast_discovery_ids(plain, agents({1, 2}), "agent"), 0);
+  EXPECT_EQ(unicast_discovery_ids(plain, agents({1, 2}), "inject"), 4 + kAutomaticIdHeadroom);
+}
+
+}  // namespace
+}  // namespace skein::app
