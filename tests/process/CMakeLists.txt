@@ -200,7 +200,8 @@ add_test(NAME process.dds_link
 set_tests_properties(process.dds_link PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
 # Real containers (podman): the README's container section, command by command; lockstep in 7
 # containers equals skein sim, real time is clean, podman kill of an agent is the fault matrix's
-# kill; no container, network, volume or image of the test is left. Skipped (77) only where
+# kill, and with docker/compose.secure.yaml (DDS Security) lockstep equals skein sim again; no
+# container, network, volume or image of the test is left. Skipped (77) only where
 # podman cannot run (not root, not installed). The first run also makes the cached base image
 # (debootstrap, about a minute).
 add_test(NAME process.containers

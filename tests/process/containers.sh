@@ -11,7 +11,11 @@
 #   2. real time at 50 Hz x5, the first 60 s (through the avoidance): 0 violations;
 #   3. lockstep with `podman kill` of agent 4's container at t >= 30 s: the fault matrix's kill
 #      outcome (check_kill_outcome: every survivor reports it lost, its rows end, the survivors
-#      reach the goal), and 0 violations.
+#      reach the goal), and 0 violations;
+#   4. with DDS Security: the same commands with docker/compose.secure.yaml on top and a PKI of
+#      `skein pki init` (SKEIN_PKI), 20 s of lockstep: every container runs with SKEIN_SECURE and
+#      the PKI mounted, and the run folder equals skein sim's. A start that Fast DDS 2.9.1's race
+#      stalls rebuilds its participant (docs/known-problems.md#secure-discovery-stalls).
 # After each flight, and on any exit, nothing of the test's is left: containers, networks,
 # volumes, the test's image; a check proves it. The base image localhost/debian:12 is a cache and
 # is kept. Skipped (exit 77), saying why, only where podman cannot run a container.
@@ -83,6 +87,7 @@ fly() {
   sup_code=""
   # (The steps come in on fd 3 and every command gets /dev/null as stdin: podman healthcheck
   # and podman-compose read stdin, and would eat the rest of the steps.)
+  local steps=${fly_steps:-$work/steps.sh}
   while IFS= read -r line <&3; do
     case "$line" in
       "./skein image"*) [ $built = 1 ] && continue ;;
@@ -104,7 +109,7 @@ fly() {
         ;;
       *) [ $rc = 0 ] || fail "'$line' exited $rc" ;;
     esac
-  done 3< "$work/steps.sh"
+  done 3< "$steps"
   [ -z "$(leftovers | grep -v '^image ')" ] || fail "left after the README's commands: $(leftovers | tr '\n' ' ')"
   echo "ok   nothing left but the image after the README's last command"
   show_log "$work/$name.supervisor.log" 6
@@ -153,6 +158,32 @@ check_kill_outcome "$work/runs/kill" 4
 [ "$(violations "$work/runs/kill")" = 0 ] || fail "kill: violations in summary.json"
 echo "ok   podman kill of agent 4: the fault matrix's outcome, 0 violations"
 
+# 4. DDS Security: the compose file for it on top, a PKI made here, 20 s of lockstep.
+"$skein" pki init "$work/pki" --agents 5 > /dev/null || fail "skein pki init failed"
+sed "s|-f docker/compose.yaml |-f docker/compose.yaml -f docker/compose.secure.yaml |" \
+  "$work/steps.sh" > "$work/steps-secure.sh"
+grep -q "compose.secure.yaml.*up -d" "$work/steps-secure.sh" || fail "no secure compose up in the steps"
+"$skein" sim "$root/scenarios/paper_split.yaml" --out "$work/sim20" --no-plots --quiet \
+  --set time.duration_s=20 || fail "skein sim failed"
+# Every container of the project runs its role with --secure /pki (SKEIN_SECURE), the PKI mounted.
+secure_env() {
+  local c n=0
+  for c in $(podman ps -a --filter "label=$label" --format '{{.Names}}'); do
+    podman inspect --format '{{range .Config.Env}}{{println .}}{{end}}' "$c" | grep -qx "SKEIN_SECURE=/pki" ||
+      fail "$c runs without SKEIN_SECURE=/pki"
+    podman inspect --format '{{range .Mounts}}{{.Destination}} {{end}}' "$c" | grep -qw "/pki" ||
+      fail "$c has no /pki mount"
+    n=$((n + 1))
+  done
+  [ "$n" -eq 7 ] || fail "$n containers, not 7"
+  echo "  7 containers, each with SKEIN_SECURE=/pki and the PKI mounted"
+}
+SKEIN_PKI="$work/pki" SKEIN_SET=time.duration_s=20 fly_steps="$work/steps-secure.sh" fly secure secure_env
+[ "$sup_code" = 0 ] || fail "secure: the supervisor exited '$sup_code'"
+"$skein" compare "$work/sim20" "$work/runs/secure" > "$work/cmp-secure.txt" ||
+  { cat "$work/cmp-secure.txt"; fail "secure lockstep in 7 containers differs from skein sim"; }
+echo "ok   lockstep with DDS Security in 7 containers equals skein sim"
+
 on_exit
 [ -z "$(leftovers)" ] || fail "left behind: $(leftovers | tr '\n' ' ')"
-echo "containers: the README's commands; lockstep = skein sim, real time clean, a killed container handled; nothing left"
+echo "containers: the README's commands; lockstep = skein sim, real time clean, a killed container handled, secure lockstep = skein sim; nothing left"
