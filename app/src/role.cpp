@@ -156,16 +156,20 @@ std::string identity_of(const CommonOptions& o, const std::string& role, std::ui
                               " has no identity of its own: name one with --identity");
 }
 
+int watcher_participant_id(const scenario::Scenario& s) {
+  int top = *swarm_participant_id("radar", 0);
+  for (const guidance::AgentId a : agent_ids(s)) {
+    top = std::max(top, *swarm_participant_id("agent", a));
+  }
+  return top + 1;
+}
+
 int unicast_discovery_ids(const CommonOptions& o, const scenario::Scenario& s,
                           const std::string& role) {
   if (!o.loopback || o.discovery.server || (o.secure_dir.empty() && role != "inject")) {
     return 0;
   }
-  int top = *swarm_participant_id("radar", 0);
-  for (const guidance::AgentId a : agent_ids(s)) {
-    top = std::max(top, *swarm_participant_id("agent", a));
-  }
-  return top + 1 + kAutomaticIdHeadroom;
+  return watcher_participant_id(s) + 1 + kAutomaticIdHeadroom;
 }
 
 namespace {
@@ -201,6 +205,9 @@ transport::ParticipantOptions participant_options(const CommonOptions& o, const 
 transport::Participant make_participant(const CommonOptions& o, const LoadedScenario& ls,
                                         const std::string& role, std::uint32_t id) {
   transport::ParticipantOptions po = participant_options(o, role, id);
+  if (role == "launcher") {
+    po.participant_id = watcher_participant_id(ls.s);
+  }
   po.liveliness_lease_s = ls.s.faults.lease_s;
   po.unicast_discovery_ids = unicast_discovery_ids(o, ls.s, role);
   if (o.link_layer == LinkLayer::kDds && role == "agent") {

@@ -76,6 +76,10 @@ pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string
     if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) {
       _exit(127);
     }
+    // Nothing of the launcher's but stdio reaches the child: its watcher's or its Discovery
+    // Server's sockets, inherited, would keep their ports held while the child runs. Every
+    // descriptor from 3 up closes at exec (the pipe below does already).
+    (void)close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);
     if (!netns.empty()) {
       const int fd = open(netns.c_str(), O_RDONLY | O_CLOEXEC);
       if (fd < 0 || setns(fd, CLONE_NEWNET) != 0) {

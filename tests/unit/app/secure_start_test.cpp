@@ -87,9 +87,12 @@ TEST(UnicastDiscovery, GivenSecureLoopbackThenTheSwarmsIdsAndTheHeadroomElseTheP
   CommonOptions o;
   o.loopback = true;
   o.secure_dir = "/pki";
-  // Agent k has participant id 1 + k: ids 0..6 for agents 1..5, and 8 more for automatic ids.
-  EXPECT_EQ(unicast_discovery_ids(o, agents({1, 2, 3, 4, 5}), "agent"), 7 + kAutomaticIdHeadroom);
-  EXPECT_EQ(unicast_discovery_ids(o, agents({2, 9}), "supervisor"), 11 + kAutomaticIdHeadroom);
+  // Agent k has participant id 1 + k: ids 0..6 for agents 1..5, the watcher 7, and 8 more for
+  // automatic ids.
+  EXPECT_EQ(watcher_participant_id(agents({1, 2, 3, 4, 5})), 7);
+  EXPECT_EQ(unicast_discovery_ids(o, agents({1, 2, 3, 4, 5}), "agent"), 8 + kAutomaticIdHeadroom);
+  EXPECT_EQ(watcher_participant_id(agents({2, 9})), 11);
+  EXPECT_EQ(unicast_discovery_ids(o, agents({2, 9}), "supervisor"), 12 + kAutomaticIdHeadroom);
   CommonOptions network = o;  // between hosts: multicast discovery, as the profile has it
   network.loopback = false;
   EXPECT_EQ(unicast_discovery_ids(network, agents({1, 2}), "agent"), 0);
@@ -99,7 +102,7 @@ TEST(UnicastDiscovery, GivenSecureLoopbackThenTheSwarmsIdsAndTheHeadroomElseTheP
   CommonOptions plain = o;  // without security only skein inject announces itself by unicast
   plain.secure_dir.clear();
   EXPECT_EQ(unicast_discovery_ids(plain, agents({1, 2}), "agent"), 0);
-  EXPECT_EQ(unicast_discovery_ids(plain, agents({1, 2}), "inject"), 4 + kAutomaticIdHeadroom);
+  EXPECT_EQ(unicast_discovery_ids(plain, agents({1, 2}), "inject"), 5 + kAutomaticIdHeadroom);
 }
 
 }  // namespace

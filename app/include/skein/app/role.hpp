@@ -60,10 +60,15 @@ transport::Participant make_participant(const CommonOptions& o, const LoadedScen
                                         const std::string& role, std::uint32_t id);
 transport::Participant make_participant(const CommonOptions& o, const std::string& role,
                                         std::uint32_t id);
+// The participant id of the launcher's watcher (role "launcher", with a scenario): the one
+// above the swarm's, so that it takes no port of the plan. It is made before the swarm starts,
+// and with Fast DDS's automatic id (0 in every process) it held the supervisor's ports, which
+// moved every process after it to the next one's.
+int watcher_participant_id(const scenario::Scenario& s);
 // With --secure and --loopback, discovery by unicast only (transport::ParticipantOptions::
-// unicast_discovery_ids): the swarm's participant ids (port plan) and kAutomaticIdHeadroom more
-// for the participants with automatic ids (the launcher's watcher, skein inject), which take
-// the first free ids above. `skein inject` (role "inject") announces itself that way with
+// unicast_discovery_ids): the swarm's participant ids (port plan), the watcher's, and
+// kAutomaticIdHeadroom more for participants with automatic ids (skein inject), which take the
+// first free discovery port. `skein inject` (role "inject") announces itself that way with
 // --loopback even without --secure, as a rogue participant that knows the ports would, so that
 // a swarm that discovers by unicast still hears it. Otherwise 0, the profile's discovery.
 inline constexpr int kAutomaticIdHeadroom = 8;
