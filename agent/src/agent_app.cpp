@@ -115,7 +115,8 @@ class AgentProcess {
       return inbox_.states_matched() >= writers_needed && inbox_.tracks_matched() >= 1 &&
              state_w_.writer().matched() >= readers_needed;
     };
-    app::StuckDiscovery stuck(part_.secure(), who_, rebuilds_);
+    app::StuckDiscovery stuck(app::StuckDiscovery::setup_of(o_.common, ls_.s, part_.secure()), who_,
+                              rebuilds_);
     bool rebuild = false;
     const double left_s = o_.common.startup_timeout_s - app::seconds_since(started_);
     if (inbox_.wait_until(left_s, [&] {

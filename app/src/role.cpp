@@ -47,10 +47,21 @@ bool named_in_test_rebuild(const std::string& who) {
 
 }  // namespace
 
-StuckDiscovery::StuckDiscovery(bool secure, const std::string& who, int rebuilds)
-    : secure_(secure),
-      forced_(secure && rebuilds == 0 && named_in_test_rebuild(who)),
-      rebuilds_(rebuilds) {}
+StuckDiscovery::Setup StuckDiscovery::setup_of(const CommonOptions& o, const scenario::Scenario& s,
+                                               bool secure) {
+  return Setup{.secure = secure,
+               .multicast = unicast_discovery_ids(o, s, "agent") == 0,
+               .participants = s.agents.size() + 3};
+}
+
+StuckDiscovery::StuckDiscovery(const Setup& setup, const std::string& who, int rebuilds)
+    : natural_(setup.secure && setup.multicast),
+      forced_(setup.secure && rebuilds == 0 && named_in_test_rebuild(who)),
+      rebuilds_(rebuilds),
+      stuck_s_(kStuckS + kStuckPerParticipantS *
+                             static_cast<double>(setup.participants > kStuckParticipants
+                                                     ? setup.participants - kStuckParticipants
+                                                     : 0)) {}
 
 bool StuckDiscovery::stuck(const std::string& progress, bool complete, Clock::time_point now) {
   if (forced_) {
@@ -65,13 +76,13 @@ bool StuckDiscovery::stuck(const std::string& progress, bool complete, Clock::ti
     since_ = now;
     return false;
   }
-  return secure_ && rebuilds_ < kMaxRebuilds &&
-         std::chrono::duration<double>(now - since_).count() > kStuckS;
+  return natural_ && rebuilds_ < kMaxRebuilds &&
+         std::chrono::duration<double>(now - since_).count() > stuck_s_;
 }
 
 std::string StuckDiscovery::why() const {
   return "rebuilding its participant (" + std::to_string(rebuilds_ + 1) + " of " +
-         std::to_string(kMaxRebuilds) + "): secure discovery stuck for " + number_text(kStuckS) +
+         std::to_string(kMaxRebuilds) + "): secure discovery stuck for " + number_text(stuck_s_) +
          " s at " + progress_;
 }
 

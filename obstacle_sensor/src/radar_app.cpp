@@ -43,7 +43,8 @@ class RadarProcess {
              std::to_string(tracks_w_.writer().matched()) + " of " + std::to_string(n) +
              " track readers";
     };
-    app::StuckDiscovery stuck(part_.secure(), "radar", rebuilds_);
+    app::StuckDiscovery stuck(app::StuckDiscovery::setup_of(o_.common, ls_.s, part_.secure()),
+                              "radar", rebuilds_);
     bool rebuild = false;
     if (!inbox_.wait_until(o_.common.startup_timeout_s - app::seconds_since(started_), [&] {
           const bool complete = inbox_.states_matched() >= n && tracks_w_.writer().matched() >= n;

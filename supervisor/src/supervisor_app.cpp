@@ -214,7 +214,8 @@ class SupervisorProcess {
     const int n = static_cast<int>(ls_.s.agents.size());
     const app::Clock::time_point start = app::Clock::now();
     int rebuilds = 0;
-    app::StuckDiscovery stuck(true, "supervisor", rebuilds);
+    const app::StuckDiscovery::Setup setup = app::StuckDiscovery::setup_of(o_.common, ls_.s, true);
+    app::StuckDiscovery stuck(setup, "supervisor", rebuilds);
     while (g_stop_signal == 0 && app::seconds_since(start) < o_.common.startup_timeout_s) {
       const std::uint64_t gen = inbox_->generation();
       const bool complete = inbox_->states_matched() >= n;
@@ -223,7 +224,7 @@ class SupervisorProcess {
                       complete)) {
         std::fprintf(stderr, "supervisor: %s\n", stuck.why().c_str());
         connect();
-        stuck = app::StuckDiscovery(true, "supervisor", ++rebuilds);
+        stuck = app::StuckDiscovery(setup, "supervisor", ++rebuilds);
         continue;
       }
       if (complete) {

@@ -13,8 +13,13 @@ namespace {
 
 using std::chrono::milliseconds;
 
+// Secure, multicast discovery, 8 participants (5 agents, radar, supervisor, watcher): a 3 s grace.
+const StuckDiscovery::Setup kMulticast{.secure = true, .multicast = true, .participants = 8};
+const StuckDiscovery::Setup kPlain{.secure = false, .multicast = true, .participants = 8};
+const StuckDiscovery::Setup kUnicast{.secure = true, .multicast = false, .participants = 8};
+
 TEST(StuckDiscovery, GivenSecureCountsThatStopMovingThenStuckAfterTheGraceAndNotBefore) {
-  StuckDiscovery s(/*secure=*/true, "agent 3", 0);
+  StuckDiscovery s(kMulticast, "agent 3", 0);
   const Clock::time_point t0 = Clock::now();
   EXPECT_FALSE(s.stuck("6 of 7", false, t0));
   EXPECT_FALSE(s.stuck("6 of 7", false, t0 + milliseconds(2900)));
@@ -24,7 +29,7 @@ TEST(StuckDiscovery, GivenSecureCountsThatStopMovingThenStuckAfterTheGraceAndNot
 }
 
 TEST(StuckDiscovery, GivenCountsThatMoveThenTheGraceStartsAgain) {
-  StuckDiscovery s(true, "radar", 0);
+  StuckDiscovery s(kMulticast, "radar", 0);
   const Clock::time_point t0 = Clock::now();
   EXPECT_FALSE(s.stuck("4 of 7", false, t0));
   EXPECT_FALSE(s.stuck("5 of 7", false, t0 + milliseconds(2500)));
@@ -34,35 +39,49 @@ TEST(StuckDiscovery, GivenCountsThatMoveThenTheGraceStartsAgain) {
 
 TEST(StuckDiscovery, GivenCompleteCountsOrNoSecurityOrNoRebuildLeftThenNeverStuck) {
   const Clock::time_point t0 = Clock::now();
-  StuckDiscovery complete(true, "agent 1", 0);
+  StuckDiscovery complete(kMulticast, "agent 1", 0);
   EXPECT_FALSE(complete.stuck("7 of 7", true, t0));
   EXPECT_FALSE(complete.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
-  StuckDiscovery plain(false, "agent 1", 0);
+  StuckDiscovery plain(kPlain, "agent 1", 0);
   EXPECT_FALSE(plain.stuck("6 of 7", false, t0));
   EXPECT_FALSE(plain.stuck("6 of 7", false, t0 + std::chrono::seconds(60)));
-  StuckDiscovery last(true, "agent 1", StuckDiscovery::kMaxRebuilds);
+  StuckDiscovery last(kMulticast, "agent 1", StuckDiscovery::kMaxRebuilds);
   EXPECT_FALSE(last.stuck("6 of 7", false, t0));
   EXPECT_FALSE(last.stuck("6 of 7", false, t0 + std::chrono::seconds(60)));
-  StuckDiscovery second(true, "agent 1", StuckDiscovery::kMaxRebuilds - 1);
+  StuckDiscovery second(kMulticast, "agent 1", StuckDiscovery::kMaxRebuilds - 1);
   EXPECT_FALSE(second.stuck("6 of 7", false, t0));
   EXPECT_TRUE(second.stuck("6 of 7", false, t0 + std::chrono::seconds(4)));
   EXPECT_EQ(second.why().rfind("rebuilding its participant (3 of 3)", 0), 0U) << second.why();
 }
 
+TEST(StuckDiscovery, GivenUnicastDiscoveryOrALargeSwarmThenNoRebuildOrALongerGrace) {
+  const Clock::time_point t0 = Clock::now();
+  StuckDiscovery unicast(kUnicast, "agent 1", 0);  // it does not race: never on its own
+  EXPECT_FALSE(unicast.stuck("1 of 16", false, t0));
+  EXPECT_FALSE(unicast.stuck("1 of 16", false, t0 + std::chrono::seconds(60)));
+  // 19 participants (16 agents): 3 s + 0.5 s for each of the 11 beyond 8.
+  StuckDiscovery large({.secure = true, .multicast = true, .participants = 19}, "agent 1", 0);
+  EXPECT_DOUBLE_EQ(large.stuck_s(), 8.5);
+  EXPECT_FALSE(large.stuck("1 of 16", false, t0));
+  EXPECT_FALSE(large.stuck("1 of 16", false, t0 + milliseconds(8400)));
+  EXPECT_TRUE(large.stuck("1 of 16", false, t0 + milliseconds(8600)));
+  EXPECT_NE(large.why().find("stuck for 8.5 s"), std::string::npos) << large.why();
+}
+
 TEST(StuckDiscovery, GivenTheTestHookThenOnlyTheNamedSecureProcessRebuildsOnce) {
   setenv("SKEIN_TEST_REBUILD", "agent 2,supervisor", 1);
   const Clock::time_point t0 = Clock::now();
-  StuckDiscovery named(true, "agent 2", 0);  // when complete, or after 1 s
+  StuckDiscovery named(kUnicast, "agent 2", 0);  // when complete, or after 1 s
   EXPECT_FALSE(named.stuck("6 of 7", false, t0));
   EXPECT_TRUE(named.stuck("6 of 7", false, t0 + milliseconds(1100)));
   EXPECT_NE(named.why().find("forced by SKEIN_TEST_REBUILD"), std::string::npos) << named.why();
-  StuckDiscovery early(true, "supervisor", 0);
+  StuckDiscovery early(kMulticast, "supervisor", 0);
   EXPECT_TRUE(early.stuck("7 of 7", true, t0));
-  StuckDiscovery again(true, "agent 2", 1);  // the rebuilt participant: not forced again
+  StuckDiscovery again(kMulticast, "agent 2", 1);  // the rebuilt participant: not forced again
   EXPECT_FALSE(again.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
-  StuckDiscovery other(true, "agent 21", 0);  // names match whole
+  StuckDiscovery other(kMulticast, "agent 21", 0);  // names match whole
   EXPECT_FALSE(other.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
-  StuckDiscovery plain(false, "supervisor", 0);  // only with --secure
+  StuckDiscovery plain(kPlain, "supervisor", 0);  // only with --secure
   EXPECT_FALSE(plain.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
   unsetenv("SKEIN_TEST_REBUILD");
 }

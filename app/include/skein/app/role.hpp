@@ -104,31 +104,48 @@ scenario::Scenario core_scenario(const CommonOptions& o, const LoadedScenario& l
 std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s);
 
 // A secure start that does not move (docs/known-problems.md#secure-discovery-stalls): with DDS
-// Security, Fast DDS 2.9.1 now and then leaves an endpoint pair unmatched for good (the pair's
-// key exchange never completes), and the swarm waits at tick 0. A new participant runs every
-// handshake and key exchange again. A role that has published nothing yet asks StuckDiscovery,
-// while it waits for its matches, whether to rebuild its participant: yes when the participant
-// is secure, its match counts (`progress`) have not changed for kStuckS, and fewer than
-// kMaxRebuilds rebuilds were made. Without security: never.
+// Security and discovery by multicast (between hosts, in containers), Fast DDS 2.9.1 now and
+// then leaves an endpoint pair unmatched for good (the pair's key exchange never completes),
+// and the swarm waits at tick 0. A new participant runs every handshake and key exchange again.
+// A role that has published nothing yet asks StuckDiscovery, while it waits for its matches,
+// whether to rebuild its participant: yes when the participant is secure and discovers by
+// multicast, its match counts (`progress`) have not changed for stuck_s(), and fewer than
+// kMaxRebuilds rebuilds were made. Discovery by unicast (--secure --loopback:
+// unicast_discovery_ids) does not race, and never rebuilds on its own: the handshakes of a
+// large swarm can hold the counts still for seconds (16 agents: "1 of 16" after 3 s), and a
+// rebuild there only adds handshakes (27 rebuilds, and the start failed).
 // Test hook: with --secure, a process named in SKEIN_TEST_REBUILD (a comma-separated list of
 // "agent 3", "radar", "supervisor", "watcher") rebuilds its first participant once its matches
 // are complete, or 1 s after it was built if they are not (tests/process/secure_rebuild.sh,
 // tests/unit/app/secure_start_test.cpp).
 class StuckDiscovery {
  public:
+  // The grace: kStuckS up to kStuckParticipants participants, kStuckPerParticipantS more for
+  // each one beyond (every one is a handshake more for everybody).
   static constexpr double kStuckS = 3.0;
+  static constexpr std::size_t kStuckParticipants = 8;
+  static constexpr double kStuckPerParticipantS = 0.5;
   static constexpr int kMaxRebuilds = 3;
-  // who: the process, as SKEIN_TEST_REBUILD names it; rebuilds: how many it made already.
-  StuckDiscovery(bool secure, const std::string& who, int rebuilds);
+  struct Setup {
+    bool secure = false;
+    bool multicast = false;        // discovery by multicast (else by unicast: no rebuild)
+    std::size_t participants = 0;  // the swarm's: agents, radar, supervisor, watcher
+  };
+  // The setup of a role of the swarm of scenario s with these options.
+  static Setup setup_of(const CommonOptions& o, const scenario::Scenario& s, bool secure);
+  // rebuilds: how many this process made already.
+  StuckDiscovery(const Setup& setup, const std::string& who, int rebuilds);
   // Call with the current match counts, and whether they are all there, while waiting.
   bool stuck(const std::string& progress, bool complete, Clock::time_point now = Clock::now());
+  double stuck_s() const { return stuck_s_; }
   // "rebuilding its participant (1 of 3): secure discovery stuck for 3 s at <progress>"
   std::string why() const;
 
  private:
-  bool secure_;
+  bool natural_;  // may rebuild when stuck
   bool forced_;
   int rebuilds_;
+  double stuck_s_;
   std::string progress_;
   Clock::time_point built_ = Clock::now();
   Clock::time_point since_ = built_;
