@@ -659,14 +659,6 @@ class AgentProcess {
 
 }  // namespace
 
-int run_agent(const AgentOptions& o) {
-  const Clock::time_point started = Clock::now();
-  for (int rebuilds = 0;; ++rebuilds) {
-    AgentProcess p(o, rebuilds, started);
-    if (const int rc = p.run(); rc != app::kRebuildParticipant) {
-      return rc;
-    }
-  }
-}
+int run_agent(const AgentOptions& o) { return app::run_with_rebuilds<AgentProcess>(o); }
 
 }  // namespace skein::agent

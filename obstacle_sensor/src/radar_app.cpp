@@ -168,14 +168,6 @@ class RadarProcess {
 
 }  // namespace
 
-int run_radar(const RadarOptions& o) {
-  const app::Clock::time_point started = app::Clock::now();
-  for (int rebuilds = 0;; ++rebuilds) {
-    RadarProcess p(o, rebuilds, started);
-    if (const int rc = p.run(); rc != app::kRebuildParticipant) {
-      return rc;
-    }
-  }
-}
+int run_radar(const RadarOptions& o) { return app::run_with_rebuilds<RadarProcess>(o); }
 
 }  // namespace skein::obstacle_sensor

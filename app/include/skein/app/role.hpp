@@ -153,6 +153,18 @@ class StuckDiscovery {
 // What a role's run() returns to ask its caller for a new process object, participant and all
 // (never an exit status: those are >= 0).
 inline constexpr int kRebuildParticipant = -1;
+// Runs a role's process object, Process(o, rebuilds, started), until its run() returns an exit
+// status: each kRebuildParticipant drops the object, participant and all, and builds the next.
+template <class Process, class Options>
+int run_with_rebuilds(const Options& o) {
+  const Clock::time_point started = Clock::now();
+  for (int rebuilds = 0;; ++rebuilds) {
+    Process p(o, rebuilds, started);
+    if (const int rc = p.run(); rc != kRebuildParticipant) {
+      return rc;
+    }
+  }
+}
 
 // Keyed readers keep this many instances beyond the swarm, so that samples with unknown agent
 // ids reach the receive gate (and are rejected and counted there) instead of being dropped
