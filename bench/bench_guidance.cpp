@@ -2,6 +2,9 @@
 //   BM_AgentStep        ns per agent-step of the full guidance + dynamics update  [≤ 1 µs]
 //   BM_PaperScenario    the 90 s five-UAV scenario at 100 Hz, wall time           [≤ 50 ms]
 //   BM_MonteCarloRun    one random encounter                                      [10,000 ≤ 60 s]
+//   BM_ScaleScenario    the shipped scale scenarios (64, 128 and 256 UAVs) through Simulator::run,
+//                       without recording: simulated seconds per wall second  [256 UAVs ≥ 100×]
+//                       (32x8_scan: the 256 without guidance::SeparationIndex, for the ratio)
 // Run: ./skein bench   (or build/release/bin/bench_guidance)
 #include <string>
 #include <vector>
@@ -101,6 +104,32 @@ void BM_PaperScenario(benchmark::State& state) {
   state.SetLabel(record ? "recording states, separations, events" : "no recording");
 }
 BENCHMARK(BM_PaperScenario)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// A shipped scale scenario flown whole (until every UAV has arrived) through Simulator::run, no
+// recording: sim_s_per_wall_s is the speed against real time.
+void BM_ScaleScenario(benchmark::State& state, const char* name, bool index) {
+  const Scenario s =
+      skein::scenario::load_scenario(std::string(SKEIN_SCENARIO_DIR) + "/" + name + ".yaml");
+  const skein::sim::Simulator sim(s);
+  double flown_s = 0.0;
+  std::uint64_t ticks = 0;
+  for (auto _ : state) {
+    const skein::sim::RunRecord r = sim.run(skein::sim::SimOptions{false, index});
+    flown_s = r.end_time;
+    ticks = r.ticks;
+    benchmark::DoNotOptimize(r.ticks);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(ticks * s.agents.size()));
+  state.counters["agents"] = static_cast<double>(s.agents.size());
+  state.SetLabel(index ? "separation index" : "separation by scanning all agents");
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * flown_s, benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_ScaleScenario, v64, "scale_v64", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ScaleScenario, 16x8, "scale_16x8", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ScaleScenario, 32x8, "scale_32x8", true)->Unit(benchmark::kMillisecond);
+// The same without the index, for the ratio.
+BENCHMARK_CAPTURE(BM_ScaleScenario, 32x8_scan, "scale_32x8", false)->Unit(benchmark::kMillisecond);
 
 // One Monte-Carlo encounter (the mix of geometries of `skein montecarlo`).
 void BM_MonteCarloRun(benchmark::State& state) {

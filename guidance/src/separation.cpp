@@ -72,66 +72,221 @@ Side separation_side(const AgentSnapshot& a, const AgentSnapshot& b, double tie_
   return sigma > 0.0 ? Side::kLeft : Side::kRight;
 }
 
-SeparationThreat separation_threat(const AgentSnapshot& self, std::span<const AgentSnapshot> agents,
-                                   std::span<const AgentId> own_group, const SeparationParams& sp,
-                                   const AvoidanceParams& ap) {
-  SeparationThreat best;
-  if (!finite_snapshot(self) || self.arrived || !self.alive) {
-    return best;
-  }
-  const double r_g = guidance_radius(ap, sp.radius);
-  std::optional<Eigen::Vector3d> v_own;  // computed for the first candidate only
-  // Group members are sorted by id (Group::members): a binary search, not a scan, per other
-  // agent (a scan made this cubic in the swarm size); a scan for an unsorted list all the same.
-  const bool sorted = std::is_sorted(own_group.begin(), own_group.end());
-  const auto in_own_group = [&](AgentId id) {
-    return sorted ? std::binary_search(own_group.begin(), own_group.end(), id)
-                  : std::find(own_group.begin(), own_group.end(), id) != own_group.end();
-  };
-  for (const AgentSnapshot& other : agents) {
+namespace {
+
+// One agent's search for its most urgent conflict, fed the other agents in the order of
+// `agents`, from the scan of all of them or from the index's cells (the same sequence, less the
+// agents the index knows are out of reach).
+class ThreatSearch {
+ public:
+  ThreatSearch(const AgentSnapshot& self, std::span<const AgentId> own_group,
+               const SeparationParams& sp, const AvoidanceParams& ap)
+      : self_(self),
+        own_group_(own_group),
+        sp_(sp),
+        ap_(ap),
+        r_g_(guidance_radius(ap, sp.radius)),
+        // Group members are sorted by id (Group::members): a binary search, not a scan, per
+        // other agent (a scan made this cubic in the swarm size); a scan for an unsorted list
+        // all the same.
+        sorted_(std::is_sorted(own_group.begin(), own_group.end())) {}
+
+  // Whether self can be in conflict at all (finite, alive, not arrived).
+  bool active() const { return finite_snapshot(self_) && !self_.arrived && self_.alive; }
+
+  // Self's velocity_W(), when the caller has it already (the same value).
+  void set_own_velocity(const Eigen::Vector3d& v) { v_own_ = v; }
+
+  // One other agent, agents[j]; v_other: its agent_velocity_W(), or null to compute it here.
+  void consider(const AgentSnapshot& other, std::size_t j, const Eigen::Vector3d* v_other) {
     // The cheap tests first: this runs for every pair of agents and tick.
-    if (other.id == self.id || !other.alive) {
-      continue;
+    if (other.id == self_.id || !other.alive) {
+      return;
     }
-    const Eigen::Vector3d r = other.state.p_W - self.state.p_W;
+    const Eigen::Vector3d r = other.state.p_W - self_.state.p_W;
     // Out of reach even at the largest closing speed |V_self| + |V_other| (|v_r| cannot exceed
     // it), with a margin far above rounding: the horizon test below would skip it too, so the
     // result is the same, without the other's velocity (sin, cos) or a square root for most
     // pairs. A non-finite other is never skipped here (NaN compares false): the test after is.
     const double closing_max =
-        std::abs(self.state.V) + (other.arrived ? 0.0 : std::abs(other.state.V));
-    const double reach = (r_g + closing_max * sp.horizon * (1.0 + 1e-9)) * (1.0 + 1e-9);
+        std::abs(self_.state.V) + (other.arrived ? 0.0 : std::abs(other.state.V));
+    const double reach = (r_g_ + closing_max * sp_.horizon * (1.0 + 1e-9)) * (1.0 + 1e-9);
     if (r.squaredNorm() > reach * reach) {
-      continue;
+      return;
     }
     if ((!other.arrived && in_own_group(other.id)) || !finite_snapshot(other)) {
-      continue;
+      return;
     }
-    if (!v_own) {
-      v_own = velocity_W(self.state);
+    if (!v_own_) {
+      v_own_ = velocity_W(self_.state);
     }
-    const Eigen::Vector3d& v_self = *v_own;
-    const Eigen::Vector3d v_r = v_self - agent_velocity_W(other);
-    if (r.norm() - r_g > v_r.norm() * sp.horizon) {
-      continue;  // cannot reach R_g within the horizon: no cone needed
+    const Eigen::Vector3d& v_self = *v_own_;
+    const Eigen::Vector3d v_r = v_self - (v_other != nullptr ? *v_other : agent_velocity_W(other));
+    if (r.norm() - r_g_ > v_r.norm() * sp_.horizon) {
+      return;  // cannot reach R_g within the horizon: no cone needed
     }
-    const ConeResult c = analyze_cone(r, v_r, r_g);
+    const ConeResult c = analyze_cone(r, v_r, r_g_);
     if (!c.conflict) {
-      continue;  // clear, or inside R_g and receding
+      return;  // clear, or inside R_g and receding
     }
-    const double t_in = time_to_enter(c, v_r.norm(), r_g);
-    if (t_in > sp.horizon || (best.other != kNoAgent && !(t_in < best.t_in))) {
-      continue;
+    // Never NaN (time_to_enter's max), so the smallest (t_in, j) is one agent whatever the
+    // order the agents come in: the first of the smallest t_in in the order of `agents`.
+    const double t_in = time_to_enter(c, v_r.norm(), r_g_);
+    if (t_in > sp_.horizon ||
+        (best_.other != kNoAgent && !(t_in < best_.t_in || (t_in == best_.t_in && j < best_j_)))) {
+      return;
     }
-    best.other = other.id;
-    best.t_in = t_in;
-    best.d = c.d;
-    best.side = separation_side(self, other, sp.tie_band);
+    best_j_ = j;
+    best_.other = other.id;
+    best_.t_in = t_in;
+    best_.d = c.d;
+    best_.side = separation_side(self_, other, sp_.tie_band);
     // Reciprocal: the other agent, seeing the same pair, takes the other half (an arrived agent
     // does not move: this one takes all of it).
-    best.v_des_W = desired_velocity(r, v_self, v_r, r_g, best.side, other.arrived ? 1.0 : 0.5, ap);
+    best_.v_des_W =
+        desired_velocity(r, v_self, v_r, r_g_, best_.side, other.arrived ? 1.0 : 0.5, ap_);
   }
-  return best;
+
+  const SeparationThreat& best() const { return best_; }
+
+ private:
+  bool in_own_group(AgentId id) const {
+    return sorted_ ? std::binary_search(own_group_.begin(), own_group_.end(), id)
+                   : std::find(own_group_.begin(), own_group_.end(), id) != own_group_.end();
+  }
+
+  const AgentSnapshot& self_;
+  std::span<const AgentId> own_group_;
+  const SeparationParams& sp_;
+  const AvoidanceParams& ap_;
+  double r_g_;
+  bool sorted_;
+  std::optional<Eigen::Vector3d> v_own_;  // computed for the first candidate only
+  SeparationThreat best_;
+  std::size_t best_j_ = 0;  // index in `agents` of best_.other
+};
+
+// The largest number of grid cells per agent: a wider grid (agents far apart, small reach)
+// takes wider cells instead, which only adds candidates.
+constexpr double kCellsPerAgent = 4.0;
+
+}  // namespace
+
+SeparationThreat separation_threat(const AgentSnapshot& self, std::span<const AgentSnapshot> agents,
+                                   std::span<const AgentId> own_group, const SeparationParams& sp,
+                                   const AvoidanceParams& ap) {
+  ThreatSearch search(self, own_group, sp, ap);
+  if (!search.active()) {
+    return search.best();
+  }
+  for (std::size_t j = 0; j < agents.size(); ++j) {
+    search.consider(agents[j], j, nullptr);
+  }
+  return search.best();
+}
+
+SeparationThreat separation_threat(std::size_t self_index, std::span<const AgentSnapshot> agents,
+                                   const SeparationIndex& index, std::span<const AgentId> own_group,
+                                   const SeparationParams& sp, const AvoidanceParams& ap) {
+  if (self_index >= agents.size()) {
+    return SeparationThreat{};
+  }
+  if (!index.covers(agents)) {
+    return separation_threat(agents[self_index], agents, own_group, sp, ap);
+  }
+  const AgentSnapshot& self = agents[self_index];
+  ThreatSearch search(self, own_group, sp, ap);
+  if (!search.active()) {
+    return search.best();
+  }
+  search.set_own_velocity(index.velocity(self_index));  // agent_velocity_W: self has not arrived
+  // The largest reach of ThreatSearch::consider's first test from self: its closing speed is at
+  // most |V_self| + the largest |V| in the index (the same arithmetic, so never below it).
+  const double radius = (guidance_radius(ap, sp.radius) +
+                         (std::abs(self.state.V) + index.max_speed()) * sp.horizon * (1.0 + 1e-9)) *
+                        (1.0 + 1e-9);
+  const bool searched = index.for_each_near(self_index, radius, [&](std::size_t j) {
+    search.consider(agents[j], j, &index.velocity(j));
+  });
+  if (!searched) {
+    for (std::size_t j = 0; j < agents.size(); ++j) {
+      search.consider(agents[j], j, &index.velocity(j));
+    }
+  }
+  return search.best();
+}
+
+void SeparationIndex::build(std::span<const AgentSnapshot> agents, const SeparationParams& sp,
+                            const AvoidanceParams& ap) {
+  agents_ = agents;
+  const std::size_t n = agents.size();
+  velocity_.assign(n, Eigen::Vector3d::Zero());
+  in_cell_.assign(n, 0);
+  any_arrived_ = false;
+  usable_ = false;
+  v_max_ = 0.0;
+  double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
+  bool any = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const AgentSnapshot& a = agents[i];
+    any_arrived_ = any_arrived_ || a.arrived;
+    if (!a.alive || !finite_snapshot(a)) {
+      continue;  // skipped by every search: in no cell, its velocity never read
+    }
+    in_cell_[i] = 1;
+    velocity_[i] = agent_velocity_W(a);
+    v_max_ = std::max(v_max_, std::abs(a.state.V));
+    const double x = a.state.p_W.x();
+    const double y = a.state.p_W.y();
+    x_min = any ? std::min(x_min, x) : x;
+    x_max = any ? std::max(x_max, x) : x;
+    y_min = any ? std::min(y_min, y) : y;
+    y_max = any ? std::max(y_max, y) : y;
+    any = true;
+  }
+  // Cells half as wide as a typical search radius (R_g + 2 V_max × horizon): a search then looks
+  // at about 5 × 5 of them. The width only decides how many agents a search looks at, never
+  // which it finds.
+  const double width = x_max - x_min;
+  const double height = y_max - y_min;
+  double cell = 0.5 * (guidance_radius(ap, sp.radius) + 2.0 * v_max_ * sp.horizon);
+  if (!any || !std::isfinite(cell) || !std::isfinite(width) || !std::isfinite(height)) {
+    return;  // no agent to find, or no usable width: the searches scan everyone
+  }
+  // At most kCellsPerAgent cells per agent: agents spread far apart take wider cells.
+  const double max_cells = kCellsPerAgent * static_cast<double>(n) + 16.0;
+  cell = std::max({cell, width / max_cells, height / max_cells, 1e-3});
+  while ((width / cell + 1.0) * (height / cell + 1.0) > max_cells) {
+    cell *= 1.5;
+  }
+  cell_ = cell;
+  x0_ = x_min;
+  y0_ = y_min;
+  nx_ = static_cast<std::int64_t>(width / cell) + 1;
+  ny_ = static_cast<std::int64_t>(height / cell) + 1;
+  const auto cells = static_cast<std::size_t>(nx_ * ny_);
+  const auto cell_of = [&](const AgentSnapshot& a) {
+    const auto cx = std::min(nx_ - 1, static_cast<std::int64_t>((a.state.p_W.x() - x0_) / cell));
+    const auto cy = std::min(ny_ - 1, static_cast<std::int64_t>((a.state.p_W.y() - y0_) / cell));
+    return static_cast<std::size_t>(cy * nx_ + cx);
+  };
+  cell_start_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (in_cell_[i] != 0) {
+      ++cell_start_[cell_of(agents[i]) + 1];
+    }
+  }
+  for (std::size_t c = 0; c < cells; ++c) {
+    cell_start_[c + 1] += cell_start_[c];
+  }
+  members_.assign(cell_start_[cells], 0);
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (in_cell_[i] != 0) {
+      members_[fill_[cell_of(agents[i])]++] = static_cast<std::uint32_t>(i);
+    }
+  }
+  usable_ = true;
 }
 
 }  // namespace skein::guidance

@@ -41,7 +41,13 @@ bool finite_state(const VehicleState& x) {
   return x.p_W.allFinite() && std::isfinite(x.V) && std::isfinite(x.gamma) && std::isfinite(x.psi);
 }
 
-const TrackSet* find_tracks(std::span<const TrackSet> tracks, AgentId id) {
+// The tracks of agent `id`, whose index in the spec is `hint` (or −1): callers that keep one
+// TrackSet per agent in spec order (the simulator, the agent) are found there without a scan.
+const TrackSet* find_tracks(std::span<const TrackSet> tracks, AgentId id, int hint) {
+  if (hint >= 0 && static_cast<std::size_t>(hint) < tracks.size() &&
+      tracks[static_cast<std::size_t>(hint)].agent_id == id) {
+    return &tracks[static_cast<std::size_t>(hint)];
+  }
   for (const TrackSet& t : tracks) {
     if (t.agent_id == id) {
       return &t;
@@ -97,6 +103,11 @@ const FormationSpec& SwarmGuidance::formation_of(AgentId id) const {
 }
 
 int SwarmGuidance::index_of(AgentId id) const {
+  // Ids are usually 1..N in spec order (scenario files number them so): no search then.
+  if (id >= 1 && static_cast<std::size_t>(id) <= spec_.agents.size() &&
+      spec_.agents[static_cast<std::size_t>(id) - 1].id == id) {
+    return static_cast<int>(id) - 1;
+  }
   const auto it = std::lower_bound(spec_.agents.begin(), spec_.agents.end(), id,
                                    [](const AgentSpec& a, AgentId v) { return a.id < v; });
   if (it == spec_.agents.end() || it->id != id) {
@@ -246,7 +257,7 @@ GroupTable SwarmGuidance::rejoin(const GroupTable& prev, AgentId agent, GroupId 
 SwarmGuidance::Knowledge SwarmGuidance::gather(const Group& g, const StepInput& in) const {
   Knowledge k;
   for (AgentId m : g.members) {
-    const TrackSet* set = find_tracks(in.tracks, m);
+    const TrackSet* set = find_tracks(in.tracks, m, index_of(m));
     if (set == nullptr) {
       continue;
     }
@@ -286,7 +297,8 @@ DgInput SwarmGuidance::dg_input(const Group& g, AgentId vehicle, const Knowledge
   // §4.6: the commanding vehicle's position, the group's reference (leader's) velocity.
   d.p_W = c != nullptr ? c->state.p_W : Eigen::Vector3d::Constant(std::nan(""));
   d.v_ref_W = l != nullptr ? velocity_W(l->state) : Eigen::Vector3d::Constant(std::nan(""));
-  const ObstacleTrack* own = find_track(find_tracks(in.tracks, vehicle), g.obstacle);
+  const ObstacleTrack* own =
+      find_track(find_tracks(in.tracks, vehicle, index_of(vehicle)), g.obstacle);
   const Knowledge::Entry* e = k.find(g.obstacle);
   const ObstacleTrack* tr =
       (own != nullptr && finite_track(*own)) ? own : (e != nullptr ? &e->track : nullptr);
@@ -759,9 +771,12 @@ void SwarmGuidance::separate(AgentId id, const Group& g, const StepInput& in,
   const SeparationParams& sp = spec_.params.separation;
   // The common case, first and cheaply: the whole swarm in this agent's group and nobody
   // arrived leaves nobody to separate from (a formation that holds costs nothing here).
+  const SeparationIndex* index =
+      in.separation != nullptr && in.separation->covers(in.agents) ? in.separation : nullptr;
   if (!sp.same_group && g.members.size() == in.agents.size() &&
-      std::none_of(in.agents.begin(), in.agents.end(),
-                   [](const AgentSnapshot& a) { return a.arrived; })) {
+      (index != nullptr ? !index->any_arrived()
+                        : std::none_of(in.agents.begin(), in.agents.end(),
+                                       [](const AgentSnapshot& a) { return a.arrived; }))) {
     return;
   }
   const AgentSnapshot* self = snapshot(in, id);
@@ -769,9 +784,12 @@ void SwarmGuidance::separate(AgentId id, const Group& g, const StepInput& in,
   if (self == nullptr || si < 0 || self->arrived) {
     return;
   }
-  const SeparationThreat threat = separation_threat(
-      *self, in.agents, sp.same_group ? std::span<const AgentId>{} : std::span(g.members), sp,
-      spec_.params.avoidance);
+  const std::span<const AgentId> own =
+      sp.same_group ? std::span<const AgentId>{} : std::span(g.members);
+  const SeparationThreat threat =
+      index != nullptr ? separation_threat(static_cast<std::size_t>(self - in.agents.data()),
+                                           in.agents, *index, own, sp, spec_.params.avoidance)
+                       : separation_threat(*self, in.agents, own, sp, spec_.params.avoidance);
   const double speed = threat.v_des_W.head<2>().norm();
   if (threat.other == kNoAgent || !(speed > kTinySpeed)) {
     return;
@@ -869,7 +887,7 @@ OwnDgCommands SwarmGuidance::own_dg_commands(AgentId id, const GroupTable& table
     Group probe = g;
     if (probe.obstacle == kNoObstacle) {
       // Not avoiding: the nearest obstacle this agent's radar reports.
-      const TrackSet* set = find_tracks(in.tracks, id);
+      const TrackSet* set = find_tracks(in.tracks, id, index_of(id));
       double best = 0.0;
       if (set != nullptr) {
         for (const ObstacleTrack& tr : set->tracks) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "skein/guidance/sensing.hpp"
+#include "skein/guidance/separation.hpp"
 #include "skein/sim/separations.hpp"
 
 namespace skein::sim {
@@ -24,6 +25,8 @@ RunRecord Simulator::run(const SimOptions& options, const TickObserver& observer
   std::vector<guidance::GuidanceEvent> events;
   std::vector<std::size_t> group_of(n, 0);
   ViolationMonitor monitor(scenario_);
+  guidance::SeparationIndex separation;
+  const guidance::GuidanceParams& params = guidance_.spec().params;
 
   const double dt = scenario_.dt;
   const std::uint64_t last_tick = scenario::last_tick(scenario_);
@@ -46,7 +49,11 @@ RunRecord Simulator::run(const SimOptions& options, const TickObserver& observer
         tracks[i].tracks.clear();
       }
     }
-    const guidance::StepInput in{k, t, agents, tracks};
+    const bool index = options.separation_index && params.separation.enabled;
+    if (index) {
+      separation.build(agents, params.separation, params.avoidance);
+    }
+    const guidance::StepInput in{k, t, agents, tracks, index ? &separation : nullptr};
     events.clear();
     table = guidance_.update_groups(table, in, &events);
     group_cmds.resize(table.groups.size());

@@ -55,6 +55,40 @@ TEST(ShippedScenarios, SixteenCrossingFormationsKeepTheirSeparation) {
   }
 }
 
+// The simulator's separation through guidance::SeparationIndex (the agents near each one) flies
+// every state, command and event of the scan of all agents, bit for bit: scenarios where groups
+// meet and separate (crossing_groups, four_formations, the 64 after their split). The 128 and 256
+// of scale_16x8 and scale_32x8 are left to the ci tier's lockstep tests and the benchmark.
+TEST(ShippedScenarios, SeparationIndexFliesWhatTheScanFlies) {
+  for (const char* name : {"crossing_groups", "four_formations", "scale_v64"}) {
+    const scenario::Scenario s = load(name);
+    const Simulator sim(s);
+    std::size_t separating = 0;  // agent-ticks whose command separation took over
+    const RunRecord with = sim.run(SimOptions{true, true}, [&](const TickView& v) {
+      for (const guidance::AgentOutput& o : *v.outputs) {
+        separating += o.separating_from != guidance::kNoAgent ? 1 : 0;
+      }
+    });
+    const RunRecord without = sim.run(SimOptions{true, false});
+    EXPECT_GT(separating, 0U) << name << ": no agent separated; the comparison would show nothing";
+    ASSERT_EQ(with.states.size(), without.states.size()) << name;
+    for (std::size_t i = 0; i < with.states.size(); ++i) {
+      const AgentTickRecord& a = with.states[i];
+      const AgentTickRecord& b = without.states[i];
+      ASSERT_TRUE(a.id == b.id && a.tick == b.tick && a.state.p_W == b.state.p_W &&
+                  a.state.psi == b.state.psi && a.state.V == b.state.V &&
+                  a.command.psi_c == b.command.psi_c && a.command.V_c == b.command.V_c &&
+                  a.omega_cmd == b.omega_cmd && a.group == b.group)
+          << name << ": row " << i << " (agent " << a.id << ", tick " << a.tick << ")";
+    }
+    ASSERT_EQ(with.events.size(), without.events.size()) << name;
+    for (std::size_t i = 0; i < with.events.size(); ++i) {
+      EXPECT_EQ(with.events[i].type, without.events[i].type) << name << ": event " << i;
+      EXPECT_EQ(with.events[i].tick, without.events[i].tick) << name << ": event " << i;
+    }
+  }
+}
+
 // One formation of 64 past an obstacle: it splits into its branches, safely.
 TEST(ShippedScenarios, AVOf64SplitsSafely) {
   const Flight f = fly(load("scale_v64"));

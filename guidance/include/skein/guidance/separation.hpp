@@ -10,7 +10,11 @@
 // simulator and every distributed agent compute the same.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <span>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -50,5 +54,87 @@ Eigen::Vector3d agent_velocity_W(const AgentSnapshot& a);
 SeparationThreat separation_threat(const AgentSnapshot& self, std::span<const AgentSnapshot> agents,
                                    std::span<const AgentId> own_group, const SeparationParams& sp,
                                    const AvoidanceParams& ap);
+
+// A grid over the agents' horizontal positions and their velocities, built once per tick over
+// the whole swarm, so that each agent's separation_threat looks only at the agents in the cells
+// around it instead of at all N (N² pairs a tick in the reference simulator). Exact: the cells
+// searched for an agent cover the largest reach of separation_threat's first test from it (R_g
+// plus its speed and the largest other speed, times the horizon), so every agent that passes
+// that test is among them; each velocity is the one agent_velocity_W() gives; and the most urgent
+// conflict is the one of smallest (t_in, index in `agents`), whatever the order the cells give
+// the agents in. So the threat is the one the scan of all agents finds, bit for bit. Agents that
+// are not alive or not finite are in no cell (the scan skips them too).
+class SeparationIndex {
+ public:
+  // Over `agents` (kept by reference: they must outlive the index and not change while it is
+  // used). Allocates; rebuilding reuses the storage.
+  void build(std::span<const AgentSnapshot> agents, const SeparationParams& sp,
+             const AvoidanceParams& ap);
+  // Built over these agents (the same span).
+  bool covers(std::span<const AgentSnapshot> agents) const {
+    return agents.data() == agents_.data() && agents.size() == agents_.size();
+  }
+  bool any_arrived() const { return any_arrived_; }
+
+  // Calls f(j) for the index j into `agents` of every agent in the cells within `radius` [m] of
+  // agent i (horizontally; i itself included), in no particular order. Whether it was a cell
+  // search: false when agent i is in no cell or the grid could not be built (no finite width),
+  // and then f was not called.
+  template <class F>
+  bool for_each_near(std::size_t i, double radius, F&& f) const;
+
+  const Eigen::Vector3d& velocity(std::size_t j) const { return velocity_[j]; }
+  double max_speed() const { return v_max_; }  // the largest |V| of an agent in a cell [m/s]
+
+ private:
+  std::span<const AgentSnapshot> agents_;
+  std::vector<Eigen::Vector3d> velocity_;  // agent_velocity_W() of each agent (zero if not finite)
+  std::vector<std::uint8_t> in_cell_;      // 1: alive and finite, in a cell
+  std::vector<std::uint32_t> cell_start_;  // cells' ranges in members_, row by row (cells + 1)
+  std::vector<std::uint32_t> members_;     // agent indices, by cell
+  std::vector<std::uint32_t> fill_;        // build()'s scratch
+  double x0_ = 0.0, y0_ = 0.0, cell_ = 0.0, v_max_ = 0.0;
+  std::int64_t nx_ = 0, ny_ = 0;
+  bool any_arrived_ = false;
+  bool usable_ = false;
+};
+
+template <class F>
+bool SeparationIndex::for_each_near(std::size_t i, double radius, F&& f) const {
+  if (!usable_ || i >= in_cell_.size() || in_cell_[i] == 0 || !(radius >= 0.0)) {
+    return false;
+  }
+  // The cells that the square of half-side radius around agent i touches (the radius widened far
+  // above the rounding of the cell arithmetic), clamped to the grid: a row's cells are
+  // consecutive in members_, so each row is one range.
+  const double r = radius * (1.0 + 1e-6) + 1e-6;
+  const double x = agents_[i].state.p_W.x() - x0_;
+  const double y = agents_[i].state.p_W.y() - y0_;
+  const auto lo = [&](double v, std::int64_t n) {
+    return std::clamp<double>(std::floor((v - r) / cell_), 0.0, static_cast<double>(n - 1));
+  };
+  const auto hi = [&](double v, std::int64_t n) {
+    return std::clamp<double>(std::floor((v + r) / cell_), 0.0, static_cast<double>(n - 1));
+  };
+  const auto x_lo = static_cast<std::int64_t>(lo(x, nx_));
+  const auto x_hi = static_cast<std::int64_t>(hi(x, nx_));
+  const auto y_lo = static_cast<std::int64_t>(lo(y, ny_));
+  const auto y_hi = static_cast<std::int64_t>(hi(y, ny_));
+  for (std::int64_t row = y_lo; row <= y_hi; ++row) {
+    const auto first = static_cast<std::size_t>(row * nx_ + x_lo);
+    const auto last = static_cast<std::size_t>(row * nx_ + x_hi) + 1;
+    for (std::uint32_t q = cell_start_[first]; q < cell_start_[last]; ++q) {
+      f(static_cast<std::size_t>(members_[q]));
+    }
+  }
+  return true;
+}
+
+// separation_threat() with the index built over `agents` this tick (self is agents[self_index]):
+// the same result, from the agents near self only. Falls back to the scan of all agents when the
+// index does not cover `agents`. Never throws, never allocates.
+SeparationThreat separation_threat(std::size_t self_index, std::span<const AgentSnapshot> agents,
+                                   const SeparationIndex& index, std::span<const AgentId> own_group,
+                                   const SeparationParams& sp, const AvoidanceParams& ap);
 
 }  // namespace skein::guidance

@@ -31,11 +31,19 @@ enum class Status : std::uint8_t {
 
 const char* to_string(Status s);
 
+class SeparationIndex;  // separation.hpp
+
 struct StepInput {
   std::uint64_t tick = 0;
   double t = 0.0;                         // sim time [s]
   std::span<const AgentSnapshot> agents;  // every agent of the spec, in spec order
-  std::span<const TrackSet> tracks;       // radar tracks of this tick, any order, may miss agents
+  // Radar tracks of this tick: at most one TrackSet per agent, any order (fastest in spec order),
+  // may miss agents.
+  std::span<const TrackSet> tracks;
+  // Optional: built over `agents` this tick (SeparationIndex::build with this spec's params), for
+  // a caller that commands many agents (the simulator); agent_command then finds the same
+  // separation threat from the agents near each one. Null, or built over other agents: the scan.
+  const SeparationIndex* separation = nullptr;
 };
 
 // The group-level command, the same for every member.

@@ -16,6 +16,9 @@ namespace skein::sim {
 
 struct SimOptions {
   bool record = true;  // keep states, separations and events (off for benchmarks)
+  // Agent-to-agent separation through guidance::SeparationIndex (the agents near each one) rather
+  // than a scan of all agents per agent: the same flight, bit for bit; off only to test that.
+  bool separation_index = true;
 };
 
 // Per-tick hook for tests: called after commands are computed, before integration.
