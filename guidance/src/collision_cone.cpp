@@ -44,14 +44,11 @@ const char* to_string(ConeVerdict v) {
   return "?";
 }
 
-ConeResult analyze_cone(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius) {
+ConeResult cone_test(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius) {
   ConeResult c;
   c.d = r.norm();
   c.closing = r.dot(v_r);
-  const double cross = r.cross(v_r).norm();
-  c.eta = std::atan2(cross, c.closing);
   c.inside = c.d <= radius;
-  c.alpha = c.inside ? kPi / 2.0 : std::asin(radius / c.d);
   const double vr2 = v_r.squaredNorm();
   if (const std::optional<bool> edge = degenerate_conflict(c.d, vr2, radius)) {
     c.t_cpa = 0.0;
@@ -61,9 +58,16 @@ ConeResult analyze_cone(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, do
     return c;
   }
   c.t_cpa = c.closing / vr2;
-  c.d_miss = c.t_cpa > 0.0 ? cross / std::sqrt(vr2) : c.d;
+  c.d_miss = c.t_cpa > 0.0 ? r.cross(v_r).norm() / std::sqrt(vr2) : c.d;
   c.conflict = c.t_cpa > 0.0 && c.d_miss < radius;
   c.verdict = verdict_of(c);
+  return c;
+}
+
+ConeResult analyze_cone(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius) {
+  ConeResult c = cone_test(r, v_r, radius);
+  c.eta = std::atan2(r.cross(v_r).norm(), c.closing);
+  c.alpha = c.inside ? kPi / 2.0 : std::asin(radius / c.d);
   return c;
 }
 

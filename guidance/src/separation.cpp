@@ -122,10 +122,18 @@ class ThreatSearch {
     }
     const Eigen::Vector3d& v_self = *v_own_;
     const Eigen::Vector3d v_r = v_self - (v_other != nullptr ? *v_other : agent_velocity_W(other));
+    // Beyond reach at this relative velocity, decided without a square root where the margin
+    // is wide: (R_g + |v_r| h)² ≤ 2 (R_g² + |v_r|² h²), so a squared range above twice that
+    // (and a little more, for rounding) fails the test below for certain.
+    const double r2 = r.squaredNorm();
+    const double vh2 = v_r.squaredNorm() * sp_.horizon * sp_.horizon;
+    if (r2 > 2.0 * (r_g_ * r_g_ + vh2) * (1.0 + 1e-6)) {
+      return;
+    }
     if (r.norm() - r_g_ > v_r.norm() * sp_.horizon) {
       return;  // cannot reach R_g within the horizon: no cone needed
     }
-    const ConeResult c = analyze_cone(r, v_r, r_g_);
+    const ConeResult c = cone_test(r, v_r, r_g_);
     if (!c.conflict) {
       return;  // clear, or inside R_g and receding
     }

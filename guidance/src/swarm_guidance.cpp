@@ -1,6 +1,7 @@
 #include "skein/guidance/swarm_guidance.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -256,24 +257,41 @@ GroupTable SwarmGuidance::rejoin(const GroupTable& prev, AgentId agent, GroupId 
 
 SwarmGuidance::Knowledge SwarmGuidance::gather(const Group& g, const StepInput& in) const {
   Knowledge k;
+  // The entry of each obstacle id below kDirect (ids are usually 1..N), found without a scan of
+  // the entries per track; other ids by the scan.
+  constexpr std::size_t kDirect = 64;
+  std::array<int, kDirect> entry_of;
+  entry_of.fill(-1);
   for (AgentId m : g.members) {
     const TrackSet* set = find_tracks(in.tracks, m, index_of(m));
     if (set == nullptr) {
       continue;
     }
+    if (k.entries.empty()) {
+      k.entries.reserve(set->tracks.size());
+    }
     for (const ObstacleTrack& tr : set->tracks) {
       if (!finite_track(tr)) {
         continue;
       }
-      bool found = false;
-      for (Knowledge::Entry& e : k.entries) {
-        if (e.track.obstacle_id == tr.obstacle_id) {
-          e.zeta = e.zeta || tr.zeta;
-          found = true;
-          break;
+      Knowledge::Entry* found = nullptr;
+      if (tr.obstacle_id < kDirect) {
+        const int at = entry_of[tr.obstacle_id];
+        found = at < 0 ? nullptr : &k.entries[static_cast<std::size_t>(at)];
+      } else {
+        for (Knowledge::Entry& e : k.entries) {
+          if (e.track.obstacle_id == tr.obstacle_id) {
+            found = &e;
+            break;
+          }
         }
       }
-      if (!found) {
+      if (found != nullptr) {
+        found->zeta = found->zeta || tr.zeta;
+      } else {
+        if (tr.obstacle_id < kDirect) {
+          entry_of[tr.obstacle_id] = static_cast<int>(k.entries.size());
+        }
         k.entries.push_back(Knowledge::Entry{tr, tr.zeta, true});
       }
     }
@@ -487,6 +505,8 @@ bool SwarmGuidance::exit_reason(const Group& g, const Knowledge& k, const StepIn
   // Goal-safe: would every member be conflict-free (R_exit) flying the leader's goal bearing?
   const Eigen::Vector3d to_goal = g.goal_W - lead->state.p_W;
   const double lambda_g = std::atan2(to_goal.y(), to_goal.x());
+  const double cos_g = std::cos(lambda_g);
+  const double sin_g = std::sin(lambda_g);
   bool goal_safe = true;
   bool path_clear = true;
   bool intrusion = false;  // a member inside R_p of an obstacle the group knows (§3.2)
@@ -495,18 +515,17 @@ bool SwarmGuidance::exit_reason(const Group& g, const Knowledge& k, const StepIn
     if (a == nullptr || !a->alive || a->arrived) {
       continue;
     }
-    const Eigen::Vector3d v_goal(a->state.V * std::cos(lambda_g), a->state.V * std::sin(lambda_g),
-                                 0.0);
+    const Eigen::Vector3d v_goal(a->state.V * cos_g, a->state.V * sin_g, 0.0);
     const Eigen::Vector3d v = velocity_W(a->state);
     for (const Knowledge::Entry& e : k.entries) {
       const Eigen::Vector3d r = e.track.p_W - a->state.p_W;
       const double r_exit = p.exit_margin * guidance_radius(p, e.track.safety_radius);
-      if (analyze_cone(r, v_goal - e.track.v_W, r_exit).conflict) {
+      if (cone_test(r, v_goal - e.track.v_W, r_exit).conflict) {
         goal_safe = false;
       }
       // The current velocity against R_p: inside R_p (closing or receding) is an intrusion,
       // not clear; for the avoided obstacle, nor is a straight path that penetrates R_p.
-      const ConeVerdict now = analyze_cone(r, v - e.track.v_W, e.track.safety_radius).verdict;
+      const ConeVerdict now = cone_test(r, v - e.track.v_W, e.track.safety_radius).verdict;
       if (now == ConeVerdict::kIntrusion) {
         intrusion = true;
       }
@@ -668,7 +687,7 @@ ObstacleId SwarmGuidance::conflict_obstacle(const Group& g, const Knowledge& k,
         continue;
       }
       const ConeResult c =
-          analyze_cone(e.track.p_W - a->state.p_W, velocity_W(a->state) - e.track.v_W, r_g);
+          cone_test(e.track.p_W - a->state.p_W, velocity_W(a->state) - e.track.v_W, r_g);
       if (c.conflict && (chosen == kNoObstacle || c.t_cpa < chosen_t)) {
         chosen = e.track.obstacle_id;
         chosen_t = c.t_cpa;
@@ -849,7 +868,11 @@ AgentOutput SwarmGuidance::formation_command(AgentId id, const Group& g, const G
   }
   SlotInput si_in;
   si_in.leader = lead->state;
-  si_in.leader_v_W = lead->arrived ? Eigen::Vector3d::Zero() : velocity_W(lead->state);
+  // agent_velocity_W(*lead); the tick's index has it already (the same value).
+  const auto lead_index = static_cast<std::size_t>(lead - in.agents.data());
+  const bool indexed = in.separation != nullptr && in.separation->covers(in.agents) &&
+                       in.separation->in_cell(lead_index);
+  si_in.leader_v_W = indexed ? in.separation->velocity(lead_index) : agent_velocity_W(*lead);
   si_in.leader_rate = lead->arrived ? 0.0 : gc.omega;
   si_in.slot_L = slot_rel(id, g.leader);
   si_in.self = x;

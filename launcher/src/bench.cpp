@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -21,6 +24,7 @@
 #include "skein/launcher/raw_bench.hpp"
 #include "skein/launcher/run.hpp"
 #include "skein/sim/output_paths.hpp"
+#include "skein/sim/plots.hpp"
 #include "skein/sim/summary.hpp"
 #include "skein/supervisor/timing_report.hpp"
 
@@ -292,6 +296,23 @@ nlohmann::json raw_comparison(const SwarmBenchOptions& o, const RunFigures& l5,
             {"cpu_ratio", ratio(skein_rt_us, rrt)}}}};
 }
 
+// One number of a point, NaN (a gap in the plot) where it is missing or negative (not measured).
+double plotted(const nlohmann::json& p, const char* key) {
+  const auto it = p.find(key);
+  if (it == p.end() || !it->is_number() || it->get<double>() < 0.0) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return it->get<double>();
+}
+
+// The 6 panels of plot_scale: column of the .dat, title, y label, a target line (or none).
+struct Panel {
+  int column;
+  const char* title;
+  const char* ylabel;
+  double target;  // NaN: none
+};
+
 int run_scale(const SwarmBenchOptions& o, const std::filesystem::path& work) {
   nlohmann::json points = nlohmann::json::array();
   for (const int n : o.scale) {
@@ -317,10 +338,104 @@ int run_scale(const SwarmBenchOptions& o, const std::filesystem::path& work) {
     sim::write_file_atomically(o.out, nlohmann::json{{"scale", points}}.dump(2) + "\n");
     std::printf("  written to %s\n", o.out.c_str());
   }
+  if (!o.plot.empty()) {
+    plot_scale(points, o.plot);
+    std::printf("  plotted in %s\n", o.plot.c_str());
+  }
   return app::kExitOk;
 }
 
+// The files --plot writes: the image, its data and its script.
+std::vector<std::string> plot_files(const std::string& png) {
+  return {png, png + ".dat", png + ".gp"};
+}
+
 }  // namespace
+
+void plot_scale(const nlohmann::json& points, const std::string& png) {
+  if (!points.is_array() || points.empty()) {
+    throw std::invalid_argument(
+        "no cost-curve points to plot (a --scale report has a non-empty "
+        "\"scale\" array)");
+  }
+  std::ostringstream dat;
+  dat << "# agents us_per_agent_tick cores p99_age_periods missed_percent rss_mb pss_mb "
+         "first_tick_s failed\n";
+  double rate = 0.0;
+  int n_min = 0;
+  int n_max = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const nlohmann::json& p = points[i];
+    if (!p.is_object() || !p.contains("agents") || !p.at("agents").is_number_integer()) {
+      throw std::invalid_argument("cost-curve point " + std::to_string(i) +
+                                  " has no integer \"agents\"");
+    }
+    rate = plotted(p, "rate_hz");
+    const int n = p.at("agents").get<int>();
+    n_min = i == 0 ? n : std::min(n_min, n);
+    n_max = i == 0 ? n : std::max(n_max, n);
+    dat << n;
+    for (const char* key :
+         {"cpu_us_per_agent_tick", "cores", "state_age_periods_p99", "missed_deadlines_percent",
+          "agent_max_rss_mb", "agent_max_pss_mb", "launch_to_first_tick_s"}) {
+      const double v = plotted(p, key);
+      dat << ' ' << (std::isnan(v) ? std::string("NaN") : std::to_string(v));
+    }
+    dat << ' ' << (p.value("exit_code", 0) != 0 ? 1 : 0) << '\n';
+  }
+  const std::filesystem::path path(png);
+  const std::string dir = path.has_parent_path() ? path.parent_path().string() : ".";
+  const std::string name = path.filename().string();
+  const Panel panels[] = {
+      {2, "CPU per agent-tick", "us", std::numeric_limits<double>::quiet_NaN()},
+      {3, "cores in use, all processes", "cores", std::numeric_limits<double>::quiet_NaN()},
+      {4, "p99 state age", "periods", 1.5},
+      {5, "missed deadlines", "% of agent-ticks", 1.0},
+      {6, "memory per agent (largest)", "MB", std::numeric_limits<double>::quiet_NaN()},
+      {8, "launch to first tick (discovery in it)", "s", std::numeric_limits<double>::quiet_NaN()},
+  };
+  std::ostringstream gp;
+  gp << "# skein swarm-bench --scale: the cost curves against the swarm size (gnuplot " << name
+     << ".gp renders " << name << " again)\n"
+     << "set terminal pngcairo size 1500,900\nset output '" << name << "'\n"
+     << "set datafile missing 'NaN'\nset grid\nset key top left\nset logscale x 2\n"
+     << "set xlabel 'agents'\nset xrange [" << n_min / 1.25 << ":" << n_max * 1.25 << "]\n"
+     << "set multiplot layout 2,3 title 'skein swarm-bench --scale, real time at "
+     << (std::isnan(rate) ? std::string("?") : std::to_string(static_cast<int>(rate)))
+     << " Hz (dashed: the target)'\n";
+  const std::string data = "'" + name + ".dat'";
+  for (const Panel& panel : panels) {
+    // The state age spans one period to seconds when the swarm collapses: a log scale.
+    gp << (panel.column == 4 ? "set logscale y\nset yrange [*:*]\n"
+                             : "unset logscale y\nset yrange [0:*]\n");
+    gp << "set title '" << panel.title << "'\nset ylabel '" << panel.ylabel << "'\n";
+    gp << "plot " << data << " using 1:" << panel.column << " with linespoints lw 2 pt 7 title '"
+       << (panel.column == 6 ? "RSS" : "measured") << "'";
+    if (panel.column == 6) {
+      gp << ", " << data << " using 1:7 with linespoints lw 2 pt 5 title 'PSS'";
+    }
+    gp << ", " << data << " using 1:($9 > 0 ? $" << panel.column
+       << " : NaN) with points pt 2 ps 2.5 lc rgb 'black' title 'run failed'";
+    if (!std::isnan(panel.target)) {
+      gp << ", " << panel.target << " with lines dt 2 lc rgb 'red' title 'target'";
+    }
+    gp << "\n";
+  }
+  gp << "unset multiplot\n";
+  try {
+    sim::write_file_atomically(png + ".dat", dat.str());
+    sim::write_file_atomically(png + ".gp", gp.str());
+    sim::run_gnuplot_script(dir, name + ".gp");
+  } catch (...) {
+    // Nothing half-written: gnuplot may have begun the image. (These are the files the caller
+    // checked were new, or may be replaced.)
+    std::error_code ec;
+    for (const std::string& f : plot_files(png)) {
+      std::filesystem::remove(f, ec);
+    }
+    throw;
+  }
+}
 
 std::string default_scenarios_dir() {
   for (const char* dir : {SKEIN_SCENARIOS_INSTALL_DIR, SKEIN_SCENARIOS_SOURCE_DIR}) {
@@ -334,6 +449,39 @@ std::string default_scenarios_dir() {
 }
 
 int run_swarm_bench(const SwarmBenchOptions& o) {
+  if (!o.plot.empty() && o.scale.empty() && o.plot_from.empty()) {
+    throw std::invalid_argument(
+        "--plot draws the cost curves: give it with --scale N,... or "
+        "--plot-from FILE");
+  }
+  if (!o.plot_from.empty() && (o.plot.empty() || !o.scale.empty() || o.raw || !o.out.empty())) {
+    throw std::invalid_argument(
+        "--plot-from FILE plots an earlier --scale report: give it with "
+        "--plot PNG only");
+  }
+  if (!o.plot.empty()) {
+    if (!sim::gnuplot_available()) {
+      throw std::invalid_argument("--plot needs gnuplot: install the Debian package gnuplot-nox");
+    }
+    for (const std::string& f : plot_files(o.plot)) {
+      sim::prepare_output_file(f, o.force);  // before minutes of measuring
+    }
+  }
+  if (!o.plot_from.empty()) {
+    nlohmann::json report;
+    try {
+      report = sim::read_json(o.plot_from);
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(e.what());  // the user's file: bad input
+    }
+    if (!report.is_object() || !report.contains("scale")) {
+      throw std::invalid_argument(o.plot_from +
+                                  ": not a swarm-bench --scale report (no \"scale\")");
+    }
+    plot_scale(report.at("scale"), o.plot);
+    std::printf("swarm-bench: plotted %s in %s\n", o.plot_from.c_str(), o.plot.c_str());
+    return app::kExitOk;
+  }
   if (!o.out.empty()) {
     sim::prepare_output_file(o.out, o.force);  // before a minute of measuring
   }

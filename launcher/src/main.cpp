@@ -395,7 +395,7 @@ int main(int argc, char** argv) {
   sb->add_option("--scenarios", sb_opts.scenarios_dir,
                  "Folder of the scenario files (default: the project's own)");
   sb->add_option("--out", sb_opts.out, "Also write the figures to this JSON file");
-  sb->add_flag("--force", sb_opts.force, "Replace an existing --out file");
+  sb->add_flag("--force", sb_opts.force, "Replace an existing --out file, and the --plot files");
   sb->add_option("--domain", sb_opts.domain_id, "First of the four DDS domain ids it uses")
       ->check(CLI::Range(0, 98));
   sb->add_option("--realtime-s", sb_opts.realtime_s,
@@ -407,6 +407,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   sb->add_option("--rate", sb_opts.scale_rate_hz, "Tick rate of the --scale runs [Hz]")
       ->check(CLI::Range(1.0, 200.0));
+  sb->add_option("--plot", sb_opts.plot,
+                 "With --scale: also plot the cost curves into this PNG (with PNG.dat and PNG.gp "
+                 "beside it)");
+  sb->add_option("--plot-from", sb_opts.plot_from,
+                 "Plot the cost curves of an earlier --scale --out FILE into --plot PNG instead "
+                 "of measuring");
   sb->add_flag("--raw", sb_opts.raw,
                "Also run a bare program of the same topology, QoS and sample sizes without "
                "guidance (the lockstep barrier with 5 and 16 agents, all-to-all at 50 Hz) and "

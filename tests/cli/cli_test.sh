@@ -139,5 +139,43 @@ for d in d1 d2 d3 d4 d5 d6; do
   [ ! -e "$work/$d" ] || { echo "FAIL a refused run wrote $d"; fail=1; }
 done
 
+# swarm-bench --plot (docs/benchmarks.md#cost-curves-skein-swarm-bench---scale): the cost curves
+# of a --scale report drawn from it (--plot-from), refusals before anything is measured or written.
+cat > "$work/scale.json" <<'JSON'
+{"scale": [
+ {"agents": 5, "rate_hz": 20, "exit_code": 0, "cpu_us_per_agent_tick": 910, "cores": 0.12,
+  "state_age_ms_p99": 50.5, "state_age_periods_p99": 1.01, "missed_deadlines": 0,
+  "missed_deadlines_percent": 0, "agent_max_rss_mb": 20.0, "agent_max_pss_mb": 6.1,
+  "launch_to_first_tick_s": 0.4},
+ {"agents": 48, "rate_hz": 20, "exit_code": 1, "cpu_us_per_agent_tick": 2555, "cores": 1.96,
+  "state_age_ms_p99": 12808, "state_age_periods_p99": 256, "missed_deadlines": 3000,
+  "missed_deadlines_percent": 20, "agent_max_rss_mb": 73.5, "agent_max_pss_mb": 55.7,
+  "launch_to_first_tick_s": -1}
+]}
+JSON
+"$skein" swarm-bench --plot-from "$work/scale.json" --plot "$work/plot/curves.png" > "$work/p.txt" 2>&1
+check "swarm-bench --plot-from draws the cost curves" 0 $?
+for f in curves.png curves.png.dat curves.png.gp; do
+  [ -s "$work/plot/$f" ] || { echo "FAIL swarm-bench --plot wrote no $f"; fail=1; }
+done
+head -c 8 "$work/plot/curves.png" | od -An -c | grep -q "P   N   G" ||
+  { echo "FAIL swarm-bench --plot: curves.png is not a PNG"; fail=1; }
+grep -q "^48 2555.* 1$" "$work/plot/curves.png.dat" ||
+  { echo "FAIL swarm-bench --plot: the failed 48-agent run is not in the data: $(cat "$work/plot/curves.png.dat")"; fail=1; }
+before=$(md5sum < "$work/plot/curves.png")
+expect_refused "swarm-bench --plot over an existing image" "exists (choose another name, or pass --force" \
+  "$skein" swarm-bench --plot-from "$work/scale.json" --plot "$work/plot/curves.png"
+[ "$(md5sum < "$work/plot/curves.png")" = "$before" ] || { echo "FAIL a refused --plot changed the image"; fail=1; }
+expect_refused "swarm-bench --plot without --scale" "give it with --scale N,... or --plot-from FILE" \
+  "$skein" swarm-bench --plot "$work/plot/other.png"
+echo '{"rtt_us": {}}' > "$work/not-scale.json"
+expect_refused "swarm-bench --plot-from a report without scale" "not a swarm-bench --scale report" \
+  "$skein" swarm-bench --plot-from "$work/not-scale.json" --plot "$work/plot/other.png"
+echo '{"scale": [' > "$work/broken.json"
+expect_refused "swarm-bench --plot-from broken JSON" "broken.json: not valid JSON" \
+  "$skein" swarm-bench --plot-from "$work/broken.json" --plot "$work/plot/other.png"
+[ ! -e "$work/plot/other.png" ] && [ ! -e "$work/plot/other.png.dat" ] ||
+  { echo "FAIL a refused --plot wrote files"; fail=1; }
+
 if [ $fail -ne 0 ]; then echo "cli_test: FAILED"; exit 1; fi
 echo "cli_test: all checks passed"

@@ -247,5 +247,33 @@ TEST(RateBound, BoundsTangentRateAndIsTight) {
               1e-12);
 }
 
+// cone_test is analyze_cone without the angles: every other field the same, bit for bit, over
+// random geometries and the edge cases (inside, d < ε, no relative motion, receding).
+TEST(ConeTest, EqualsAnalyzeConeWithoutTheAngles) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ang(-kPi, kPi);
+  std::uniform_real_distribution<double> dist(0.0, 300.0);
+  std::uniform_real_distribution<double> speed(0.0, 40.0);
+  const auto same = [](const ConeResult& a, const ConeResult& b) {
+    return a.d == b.d && a.closing == b.closing && a.t_cpa == b.t_cpa && a.d_miss == b.d_miss &&
+           a.conflict == b.conflict && a.inside == b.inside && a.verdict == b.verdict;
+  };
+  int conflicts = 0;
+  for (int i = 0; i < 20000; ++i) {
+    Vector3d r = polar(dist(rng), ang(rng));
+    Vector3d v = polar(speed(rng), ang(rng));
+    r.z() = i % 3 == 0 ? 0.0 : 0.1 * dist(rng);
+    if (i % 101 == 0) r = Vector3d(1e-12, 0, 0);  // d < ε
+    if (i % 103 == 0) v = Vector3d::Zero();       // no relative motion
+    const ConeResult full = analyze_cone(r, v, 44.0);
+    const ConeResult test = cone_test(r, v, 44.0);
+    ASSERT_TRUE(same(full, test)) << "r " << r.transpose() << " v " << v.transpose();
+    EXPECT_EQ(test.alpha, 0.0);
+    EXPECT_EQ(test.eta, 0.0);
+    conflicts += full.conflict ? 1 : 0;
+  }
+  EXPECT_GT(conflicts, 1000);
+}
+
 }  // namespace
 }  // namespace skein::guidance

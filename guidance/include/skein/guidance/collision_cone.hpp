@@ -43,6 +43,10 @@ struct ConeResult {
 // r = p_o − p_u, v_r = v_u − v_o.
 ConeResult analyze_cone(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius);
 
+// analyze_cone() without the angles (alpha and eta left 0, no atan2 or asin): the same d,
+// closing, t_cpa, d_miss, conflict, inside and verdict, for the tests that need only those.
+ConeResult cone_test(const Eigen::Vector3d& r, const Eigen::Vector3d& v_r, double radius);
+
 // The conflict flag of analyze_cone in the polar form of Chakravarthy & Ghose (planar: uses
 // x, y only): V_R < 0 and d² V_θ² < R² (V_R² + V_θ²). It shares analyze_cone's edge cases
 // (d < ε: conflict; |v_r| < ε: conflict iff d < R), so for planar inputs the two agree

@@ -83,7 +83,9 @@ class SeparationIndex {
   template <class F>
   bool for_each_near(std::size_t i, double radius, F&& f) const;
 
+  // agent_velocity_W() of agents[j], for an agent in a cell (alive and finite; zero otherwise).
   const Eigen::Vector3d& velocity(std::size_t j) const { return velocity_[j]; }
+  bool in_cell(std::size_t j) const { return j < in_cell_.size() && in_cell_[j] != 0; }
   double max_speed() const { return v_max_; }  // the largest |V| of an agent in a cell [m/s]
 
  private:

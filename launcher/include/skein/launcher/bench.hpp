@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "skein/app/role.hpp"
 
 namespace skein::launcher {
@@ -48,8 +50,19 @@ struct SwarmBenchOptions {
   // --raw: also the bare program of raw_bench.hpp (lockstep barrier with 5 and 16 agents,
   // all-to-all at 50 Hz with 5), and Skein's figures as a ratio of it.
   bool raw = false;
+  // --plot PNG: the cost curves of --scale against N, in one image (with its PNG.dat and PNG.gp
+  // beside it: `gnuplot NAME.gp` in that folder renders it again). --plot-from JSON: plot the
+  // points of an earlier --scale --out file instead of measuring.
+  std::string plot;
+  std::string plot_from;
 };
 int run_swarm_bench(const SwarmBenchOptions& o);
+
+// Writes png (its folder must exist) with png + ".dat" and png + ".gp" beside it: the cost
+// curves of the --scale points (the "scale" array of a --scale --out file) against N. Throws
+// std::invalid_argument naming the problem for points that are not such an array, and
+// std::runtime_error when gnuplot is missing or fails.
+void plot_scale(const nlohmann::json& points, const std::string& png);
 
 // The project's scenario folder: the installed one, else the source tree's (the build knows
 // both); throws std::runtime_error naming both when neither exists.
