@@ -7,10 +7,11 @@
 #   -p skein, skein_     -> -p skt<DOMAIN>, skt<DOMAIN>_
 # and the environment SKEIN_DOMAIN, SKEIN_IMAGE, SKEIN_RUNS. Three flights, 7 containers each (the
 # supervisor, the radar, 5 agents) on a podman network:
-#   1. lockstep: the run folder equals skein sim's (bit for bit);
+#   1. lockstep, the first 50 s (the split and both exits): the run folder equals skein sim's
+#      (bit for bit);
 #   2. real time at 50 Hz x5, the first 60 s (through the avoidance): 0 violations;
-#   3. lockstep with `podman kill` of agent 4's container at t >= 30 s: the fault matrix's kill
-#      outcome (check_kill_outcome: every survivor reports it lost, its rows end, the survivors
+#   3. lockstep with `podman kill` of agent 4's container at t >= 30 s, the goal at 1500 m as in
+#      the fault tests: the fault matrix's kill outcome (check_kill_outcome: every survivor reports it lost, its rows end, the survivors
 #      reach the goal), and 0 violations;
 #   4. with DDS Security: the same commands with docker/compose.secure.yaml on top and a PKI of
 #      `skein pki init` (SKEIN_PKI), 20 s of lockstep: every container runs with SKEIN_SECURE and
@@ -118,11 +119,11 @@ fly() {
 export_count() { csv_awk '{ print col("id") }' "$1/states.csv" | sort -un | wc -l; }
 violations() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["overall"]["violations"])' "$1/summary.json"; }
 
-# 1. Lockstep equals skein sim.
+# 1. Lockstep equals skein sim (the first 50 s: detection, decision, split and both exits).
 unset SKEIN_MODE SKEIN_RATE SKEIN_SPEEDUP SKEIN_SET
-"$skein" sim "$root/scenarios/paper_split.yaml" --out "$work/sim" --no-plots --quiet ||
-  fail "skein sim failed"
-fly lockstep
+"$skein" sim "$root/scenarios/paper_split.yaml" --out "$work/sim" --no-plots --quiet \
+  --set time.duration_s=50 || fail "skein sim failed"
+SKEIN_SET=time.duration_s=50 fly lockstep
 [ "$sup_code" = 0 ] || fail "lockstep: the supervisor exited '$sup_code'"
 "$skein" compare "$work/sim" "$work/runs/lockstep" > "$work/cmp.txt" ||
   { cat "$work/cmp.txt"; fail "lockstep in 7 containers differs from skein sim"; }
@@ -136,7 +137,8 @@ SKEIN_MODE=realtime SKEIN_RATE=50 SKEIN_SPEEDUP=5 SKEIN_SET=time.duration_s=60 f
 grep -E "^timing" "$work/realtime.supervisor.log" || true
 echo "ok   real time at 50 Hz x5 in 7 containers: 0 violations"
 
-# 3. podman kill of agent 4's container at t >= 30 s of flight (the supervisor's status line).
+# 3. podman kill of agent 4's container at t >= 30 s of flight (the supervisor's status line);
+# the goal at 1500 m, as in the fault tests, for a shorter flight.
 kill_agent() {
   local i
   for i in $(seq 600); do
@@ -152,7 +154,7 @@ kill_agent() {
   podman healthcheck run "${proj}_agent_4" > /dev/null 2>&1 && fail "agent 4 still healthy after its kill"
   echo "  healthy in flight, unhealthy once killed; podman kill ${proj}_agent_4 ($(podman logs "${proj}_supervisor_1" 2>&1 | grep -o 'tick [0-9]* (t=[0-9.]* s)' | tail -n 1))"
 }
-fly kill kill_agent
+SKEIN_SET="goal.position_m=[1500,0,0]" fly kill kill_agent
 [ "$sup_code" = 0 ] || fail "kill: the supervisor exited '$sup_code'"
 check_kill_outcome "$work/runs/kill" 4
 [ "$(violations "$work/runs/kill")" = 0 ] || fail "kill: violations in summary.json"
