@@ -160,9 +160,11 @@ std::string scenarios_dir(const SwarmBenchOptions& o) {
   return o.scenarios_dir.empty() ? default_scenarios_dir() : o.scenarios_dir;
 }
 
+// A failed run (exit other than 0 and 3) throws, unless keep_failed and it wrote its run folder:
+// then its figures are returned with its exit code (a --scale point past the machine's limit).
 RunFigures fly(const SwarmBenchOptions& o, const std::string& scenario,
                const std::vector<std::string>& sets, app::TimeMode mode, double rate, int domain,
-               const std::filesystem::path& out) {
+               const std::filesystem::path& out, bool keep_failed = false) {
   RunOptions r;
   r.common.scenario_path = scenarios_dir(o) + "/" + scenario + ".yaml";
   r.common.sets = sets;
@@ -180,11 +182,14 @@ RunFigures fly(const SwarmBenchOptions& o, const std::string& scenario,
   std::fflush(stdout);
   RunFigures f;
   f.rc = run_swarm(r);
-  if (f.rc != 0 && f.rc != 3) {
+  std::error_code ec;
+  const bool written = std::filesystem::exists(out / "summary.json", ec) &&
+                       std::filesystem::exists(out / "processes.json", ec);
+  if (f.rc != 0 && f.rc != 3 && !(keep_failed && written)) {
     throw std::runtime_error("skein run " + scenario + " failed (exit " + std::to_string(f.rc) +
                              ")");
   }
-  f.timing = sim::read_json(out / "summary.json").at("timing");
+  f.timing = sim::read_json(out / "summary.json").value("timing", nlohmann::json::object());
   f.processes = sim::read_json(out / "processes.json");
   return f;
 }
@@ -229,8 +234,13 @@ nlohmann::json scale_point(const SwarmBenchOptions& o, int n, int domain,
   const RunFigures f = fly(
       o, "paper_preserved",
       {"formation.count=" + std::to_string(n), "time.duration_s=" + std::to_string(o.realtime_s)},
-      app::TimeMode::kRealtime, o.scale_rate_hz, domain, out);
+      app::TimeMode::kRealtime, o.scale_rate_hz, domain, out, true);
+  if (f.rc != 0 && f.rc != 3) {
+    std::printf("swarm-bench: %d agents: the run failed (exit %d); its figures are kept, marked\n",
+                n, f.rc);
+  }
   const ProcessFigures pf = process_figures(f.processes);
+  const nlohmann::json age = f.timing.value("state_age_ms", nlohmann::json::object());
   // Agent-ticks the agents flew: every agent, every tick of the run (the CPU of start-up and
   // discovery is in it too: it is what an agent costs).
   const double agent_ticks = n * o.scale_rate_hz * o.realtime_s;
@@ -241,8 +251,9 @@ nlohmann::json scale_point(const SwarmBenchOptions& o, int n, int domain,
       {"exit_code", f.rc},
       {"cpu_us_per_agent_tick", agent_ticks > 0 ? 1e6 * pf.agent_cpu_s_sum / agent_ticks : -1.0},
       {"cores", pf.wall_s > 0 ? pf.cpu_s_all / pf.wall_s : -1.0},
-      {"state_age_ms_p99", num(f.timing.at("state_age_ms"), "p99")},
-      {"state_age_periods_p99", num(f.timing.at("state_age_ms"), "p99") * o.scale_rate_hz / 1000.0},
+      {"state_age_ms_p99", num(age, "p99")},
+      {"state_age_periods_p99",
+       num(age, "p99") > 0 ? num(age, "p99") * o.scale_rate_hz / 1000.0 : -1.0},
       {"missed_deadlines", missed},
       {"missed_deadlines_percent", missed >= 0 ? 100.0 * missed / agent_ticks : -1.0},
       {"agent_max_rss_mb", pf.agent_rss_max_mb},
