@@ -48,6 +48,13 @@ Eigen::Vector3d desired_velocity(const Eigen::Vector3d& r, const Eigen::Vector3d
   return Eigen::Vector3d(v.x(), v.y(), 0.0);
 }
 
+// How far apart two agents closing at most at closing_max can be and still reach R_g within the
+// horizon, with a margin far above rounding. One formula for ThreatSearch::consider's first test
+// and the index's search radius, so that the radius is never below a pair's reach.
+double reach_of(double r_g, double closing_max, double horizon) {
+  return (r_g + closing_max * horizon * (1.0 + 1e-9)) * (1.0 + 1e-9);
+}
+
 }  // namespace
 
 Eigen::Vector3d agent_velocity_W(const AgentSnapshot& a) {
@@ -110,7 +117,7 @@ class ThreatSearch {
     // pairs. A non-finite other is never skipped here (NaN compares false): the test after is.
     const double closing_max =
         std::abs(self_.state.V) + (other.arrived ? 0.0 : std::abs(other.state.V));
-    const double reach = (r_g_ + closing_max * sp_.horizon * (1.0 + 1e-9)) * (1.0 + 1e-9);
+    const double reach = reach_of(r_g_, closing_max, sp_.horizon);
     if (r.squaredNorm() > reach * reach) {
       return;
     }
@@ -209,10 +216,9 @@ SeparationThreat separation_threat(std::size_t self_index, std::span<const Agent
   }
   search.set_own_velocity(index.velocity(self_index));  // agent_velocity_W: self has not arrived
   // The largest reach of ThreatSearch::consider's first test from self: its closing speed is at
-  // most |V_self| + the largest |V| in the index (the same arithmetic, so never below it).
-  const double radius = (guidance_radius(ap, sp.radius) +
-                         (std::abs(self.state.V) + index.max_speed()) * sp.horizon * (1.0 + 1e-9)) *
-                        (1.0 + 1e-9);
+  // most |V_self| + the largest |V| in the index.
+  const double radius = reach_of(guidance_radius(ap, sp.radius),
+                                 std::abs(self.state.V) + index.max_speed(), sp.horizon);
   const bool searched = index.for_each_near(self_index, radius, [&](std::size_t j) {
     search.consider(agents[j], j, &index.velocity(j));
   });

@@ -69,6 +69,11 @@ const ObstacleTrack* find_track(const TrackSet* set, ObstacleId id) {
   return nullptr;
 }
 
+// The tick's SeparationIndex when the caller built one over these agents, else null.
+const SeparationIndex* tick_index(const StepInput& in) {
+  return in.separation != nullptr && in.separation->covers(in.agents) ? in.separation : nullptr;
+}
+
 bool finite_track(const ObstacleTrack& t) {
   return t.p_W.allFinite() && t.v_W.allFinite() && std::isfinite(t.safety_radius) &&
          t.safety_radius > 0.0;
@@ -790,8 +795,7 @@ void SwarmGuidance::separate(AgentId id, const Group& g, const StepInput& in,
   const SeparationParams& sp = spec_.params.separation;
   // The common case, first and cheaply: the whole swarm in this agent's group and nobody
   // arrived leaves nobody to separate from (a formation that holds costs nothing here).
-  const SeparationIndex* index =
-      in.separation != nullptr && in.separation->covers(in.agents) ? in.separation : nullptr;
+  const SeparationIndex* index = tick_index(in);
   if (!sp.same_group && g.members.size() == in.agents.size() &&
       (index != nullptr ? !index->any_arrived()
                         : std::none_of(in.agents.begin(), in.agents.end(),
@@ -870,9 +874,9 @@ AgentOutput SwarmGuidance::formation_command(AgentId id, const Group& g, const G
   si_in.leader = lead->state;
   // agent_velocity_W(*lead); the tick's index has it already (the same value).
   const auto lead_index = static_cast<std::size_t>(lead - in.agents.data());
-  const bool indexed = in.separation != nullptr && in.separation->covers(in.agents) &&
-                       in.separation->in_cell(lead_index);
-  si_in.leader_v_W = indexed ? in.separation->velocity(lead_index) : agent_velocity_W(*lead);
+  const SeparationIndex* index = tick_index(in);
+  si_in.leader_v_W = index != nullptr && index->in_cell(lead_index) ? index->velocity(lead_index)
+                                                                    : agent_velocity_W(*lead);
   si_in.leader_rate = lead->arrived ? 0.0 : gc.omega;
   si_in.slot_L = slot_rel(id, g.leader);
   si_in.self = x;

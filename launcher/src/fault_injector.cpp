@@ -25,7 +25,8 @@ FaultInjector::FaultInjector(const app::CommonOptions& common, const app::Loaded
     : ls_(ls),
       common_(common),
       watcher_(std::in_place, common, ls),
-      stuck_(app::StuckDiscovery::setup_of(common, ls.s, watcher_->part.secure()), "watcher", 0) {
+      stuck_setup_(app::StuckDiscovery::setup_of(common, ls.s, watcher_->part.secure())),
+      stuck_(stuck_setup_, "watcher", 0) {
   for (const scenario::Fault& f : ls.s.faults.plan) {
     if (f.action == scenario::FaultAction::kRestart && f.target == "radar") {
       throw std::invalid_argument("fault " + f.text +
@@ -58,8 +59,7 @@ void FaultInjector::rebuild_if_stuck() {
   watcher_.reset();
   watcher_.emplace(common_, ls_);
   ++rebuilds_;
-  stuck_ = app::StuckDiscovery(app::StuckDiscovery::setup_of(common_, ls_.s, true), "watcher",
-                               rebuilds_);
+  stuck_ = app::StuckDiscovery(stuck_setup_, "watcher", rebuilds_);
 }
 
 void FaultInjector::pump() {

@@ -27,6 +27,7 @@ RunRecord Simulator::run(const SimOptions& options, const TickObserver& observer
   ViolationMonitor monitor(scenario_);
   guidance::SeparationIndex separation;
   const guidance::GuidanceParams& params = guidance_.spec().params;
+  const bool index = options.separation_index && params.separation.enabled;
 
   const double dt = scenario_.dt;
   const std::uint64_t last_tick = scenario::last_tick(scenario_);
@@ -49,7 +50,6 @@ RunRecord Simulator::run(const SimOptions& options, const TickObserver& observer
         tracks[i].tracks.clear();
       }
     }
-    const bool index = options.separation_index && params.separation.enabled;
     if (index) {
       separation.build(agents, params.separation, params.avoidance);
     }

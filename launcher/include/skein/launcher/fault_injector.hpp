@@ -75,6 +75,7 @@ class FaultInjector {
   const app::CommonOptions common_;
   std::optional<Watcher> watcher_;
   int rebuilds_ = 0;
+  app::StuckDiscovery::Setup stuck_setup_;  // the watcher's, the same for every rebuild
   app::StuckDiscovery stuck_;
   std::map<std::string, std::vector<std::string>> restart_argv_;
   std::uint64_t tick_ = 0;  // the newest tick any agent reached
