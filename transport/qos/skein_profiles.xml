@@ -52,8 +52,12 @@
   of the 100 datagrams of a lockstep tick (5 agents), and lockstep ran 25 % faster without them.
   A lost sample is still repaired by the periodic heartbeat: a lockstep barrier waiting for it
   could not have had it sooner, since the next write of that writer needs the barrier passed.
-  Every reader requests what its writer offers (RxO: offered lease ≤ requested lease, offered
-  deadline ≤ requested deadline).
+  Every reader requests what its writer offers (RxO: offered lease ≤ requested lease).
+  No endpoint has a DEADLINE. Until 2026-12-24 agent_state and radar_track had 1 s; nothing in
+  Skein acted on a missed deadline (a silent writer is found by its liveliness lease), every
+  sample restarted the reader's deadline timer, and STATIC endpoint discovery cannot describe a
+  deadline (its XML has none, so a reader with one refuses every writer it describes:
+  docs/distributed.md#static-endpoint-discovery).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -266,12 +270,6 @@
             <nanosec>500000000</nanosec>
           </lease_duration>
         </liveliness>
-        <deadline>
-          <period>
-            <sec>1</sec>
-            <nanosec>0</nanosec>
-          </period>
-        </deadline>
         <data_sharing>
           <kind>OFF</kind>
         </data_sharing>
@@ -305,12 +303,6 @@
             <nanosec>500000000</nanosec>
           </lease_duration>
         </liveliness>
-        <deadline>
-          <period>
-            <sec>1</sec>
-            <nanosec>0</nanosec>
-          </period>
-        </deadline>
         <data_sharing>
           <kind>OFF</kind>
         </data_sharing>
@@ -320,8 +312,7 @@
     <!-- skein/radar_track: the radar's frames, one per tick with every agent's tracks (one
          writer, not keyed; RadarTrack.idl says why). Liveliness MANUAL_BY_TOPIC like agent_state
          (the radar asserts it while it waits): a killed or frozen radar is reported within the
-         lease (the scenario's faults.lease_s overrides it). The deadline reports a silent radar
-         too. A frame's bound (64 agents × 16 obstacles) is far above what it carries, so its
+         lease (the scenario's faults.lease_s overrides it). A frame's bound (64 agents × 16 obstacles) is far above what it carries, so its
          history allocates each sample at its real size (DYNAMIC_REUSABLE) instead of
          preallocating the bound: preallocated, an agent's RSS grew from 19 to 26 MB. -->
     <data_writer profile_name="skein_radar_track_writer">
@@ -349,12 +340,6 @@
             <nanosec>500000000</nanosec>
           </lease_duration>
         </liveliness>
-        <deadline>
-          <period>
-            <sec>1</sec>
-            <nanosec>0</nanosec>
-          </period>
-        </deadline>
         <data_sharing>
           <kind>OFF</kind>
         </data_sharing>
@@ -393,12 +378,6 @@
             <nanosec>500000000</nanosec>
           </lease_duration>
         </liveliness>
-        <deadline>
-          <period>
-            <sec>1</sec>
-            <nanosec>0</nanosec>
-          </period>
-        </deadline>
         <data_sharing>
           <kind>OFF</kind>
         </data_sharing>

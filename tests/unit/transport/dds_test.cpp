@@ -249,13 +249,14 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_EQ(w.history().depth, 32);
     EXPECT_EQ(w.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
     EXPECT_EQ(w.liveliness().lease_duration, half_s);
-    EXPECT_EQ(w.deadline().period, one_s);
+    // No deadline: nothing acts on one, and STATIC endpoint discovery cannot describe it.
+    EXPECT_EQ(w.deadline().period, eprosima::fastrtps::c_TimeInfinite);
     EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, hb);
     EXPECT_TRUE(w.reliable_writer_qos().disable_heartbeat_piggyback);
     EXPECT_EQ(w.data_sharing().kind(), dds::OFF);
     EXPECT_EQ(r.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
     EXPECT_EQ(r.liveliness().lease_duration, half_s);
-    EXPECT_EQ(r.deadline().period, one_s);
+    EXPECT_EQ(r.deadline().period, eprosima::fastrtps::c_TimeInfinite);
     EXPECT_EQ(r.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
     // Sized from the swarm: 30 agents × depth 32.
     EXPECT_EQ(r.resource_limits().max_instances, 30);
@@ -263,8 +264,8 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_EQ(r.resource_limits().max_samples, 30 * 32);
     // Options override the profile's deadline.
     const dds::DataReaderQos r2 =
-        p.reader_qos<msg::AgentState>({.max_instances = 2, .deadline_s = 0.0});
-    EXPECT_EQ(r2.deadline().period, eprosima::fastrtps::c_TimeInfinite);
+        p.reader_qos<msg::AgentState>({.max_instances = 2, .deadline_s = 1.0});
+    EXPECT_EQ(r2.deadline().period, one_s);
     // And the heartbeat period (real time's, app::per_tick_heartbeat_s).
     const dds::DataWriterQos w2 =
         p.writer_qos<msg::AgentState>({.max_instances = 1, .heartbeat_period_s = 0.25});
@@ -280,8 +281,8 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_EQ(w.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
     EXPECT_EQ(w.history().depth, 32);
     EXPECT_EQ(r.history().depth, 32);
-    EXPECT_EQ(w.deadline().period, one_s);
-    EXPECT_EQ(r.deadline().period, one_s);
+    EXPECT_EQ(w.deadline().period, eprosima::fastrtps::c_TimeInfinite);
+    EXPECT_EQ(r.deadline().period, eprosima::fastrtps::c_TimeInfinite);
     EXPECT_EQ(w.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
     EXPECT_TRUE(w.reliable_writer_qos().disable_heartbeat_piggyback);
     // Samples at their real size, not the frame's bound (RSS).
