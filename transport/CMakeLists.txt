@@ -1,6 +1,7 @@
 # The DDS adapters (Fast DDS 2.9): IDL ⇄ core conversion (pure), the receive gate (pure), RAII
 # participant / writer / reader with mailboxes, topic names, and the QoS XML profiles.
 find_package(fastrtps REQUIRED)
+find_package(tinyxml2 CONFIG REQUIRED)  # libtinyxml2-dev, which Fast DDS uses too
 include(GNUInstallDirs)
 
 add_library(skein_transport
@@ -12,11 +13,13 @@ add_library(skein_transport
   src/qos_profiles.cpp
   src/reader.cpp
   src/receive_gate.cpp
+  src/static_edp.cpp
   src/wire.cpp)
 add_library(skein::transport ALIAS skein_transport)
 target_include_directories(skein_transport PUBLIC include)
 target_compile_features(skein_transport PUBLIC cxx_std_20)
 target_link_libraries(skein_transport PUBLIC skein_idl skein_guidance skein_membership skein_record fastrtps
+                      PRIVATE tinyxml2::tinyxml2
                       PRIVATE skein_warnings)
 
 # Where profiles_path() looks for the XML (after $SKEIN_QOS_FILE): the installed copy, then the

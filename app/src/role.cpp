@@ -193,6 +193,7 @@ transport::ParticipantOptions participant_options(const CommonOptions& o, const 
   po.role = role;
   po.id = id;
   po.participant_id = swarm_participant_id(role, id);
+  po.static_edp_file = o.static_edp_file;
   if (o.discovery.server) {
     if (o.discovery.address.empty()) {
       throw std::invalid_argument(

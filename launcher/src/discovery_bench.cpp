@@ -23,6 +23,7 @@
 #include "skein/launcher/processes.hpp"
 #include "skein/sim/output_paths.hpp"
 #include "skein/transport/discovery.hpp"
+#include "skein/transport/static_edp.hpp"
 
 namespace skein::launcher {
 namespace {
@@ -40,18 +41,49 @@ Clock::time_point after(double s) {
          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
-app::CommonOptions probe_common(int domain, const std::string& server) {
+app::CommonOptions probe_common(const DiscoveryBenchOptions& o) {
   app::CommonOptions c;
-  c.domain_id = domain;
+  c.domain_id = o.domain_id;
   c.loopback = true;
-  if (!server.empty()) {
-    c.discovery = {.server = true, .address = server};
+  if (!o.probe_server.empty()) {
+    c.discovery = {.server = true, .address = o.probe_server};
   }
+  c.static_edp_file = o.probe_static;
   return c;
 }
 
+// A probe's endpoints, as run_probe makes them (for the static endpoint discovery file).
+std::vector<transport::StaticEndpoint> probe_endpoints() {
+  using transport::TopicId;
+  return {{TopicId::kAgentState, true},
+          {TopicId::kAgentState, false},
+          {TopicId::kGroupDecision, true},
+          {TopicId::kGroupDecision, false},
+          {TopicId::kEvent, true}};
+}
+
+// The static endpoint discovery file of probes 1..n (agents 1..n of the port plan).
+std::string probes_static_xml(int n, int domain) {
+  std::vector<transport::StaticParticipant> ps;
+  for (int k = 1; k <= n; ++k) {
+    const auto id = static_cast<std::uint32_t>(k);
+    ps.push_back({.role = "agent",
+                  .id = id,
+                  .participant_id = *app::swarm_participant_id("agent", id),
+                  .endpoints = probe_endpoints()});
+  }
+  transport::StaticEdpOptions so;
+  so.domain_id = domain;
+  so.profile = std::string(transport::kLoopbackProfile);
+  return transport::static_edp_xml(ps, so);
+}
+
+const char* discovery_name(const DiscoveryBenchOptions& o) {
+  return o.server ? "server" : o.static_edp ? "static" : "simple";
+}
+
 // One probe: an agent's participant (its fixed id, or Fast DDS's automatic one) with an agent's
-// endpoints on agent_state, group_decision and event, and no data.
+// endpoints on agent_state, group_decision and event (probe_endpoints), and no data.
 int run_probe(const DiscoveryBenchOptions& o) {
   prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive the measuring side
   if (getppid() == 1) {
@@ -60,8 +92,20 @@ int run_probe(const DiscoveryBenchOptions& o) {
   const auto n = static_cast<std::size_t>(o.probe_agents);
   const auto id = static_cast<std::uint32_t>(o.probe);
   try {
-    transport::Participant part = app::make_participant(probe_common(o.domain_id, o.probe_server),
-                                                        o.auto_ids ? "probe" : "agent", id);
+    transport::Participant part = [&] {
+      if (o.probe_static.empty()) {
+        return app::make_participant(probe_common(o), o.auto_ids ? "probe" : "agent", id);
+      }
+      transport::ParticipantOptions po;
+      po.domain_id = o.domain_id;
+      po.profile = std::string(transport::kLoopbackProfile);
+      po.role = "agent";
+      po.id = id;
+      po.participant_id = app::swarm_participant_id("agent", id);
+      po.static_edp_file = o.probe_static;
+      po.unicast_discovery_ids = o.probe_agents + 2;
+      return transport::Participant(po);
+    }();
     auto state_w = part.make_writer<msg::AgentState>({.max_instances = 1});
     auto state_r =
         part.make_reader<msg::AgentState>({.max_instances = n + app::kUnknownInstanceHeadroom});
@@ -134,6 +178,10 @@ nlohmann::json measure(const DiscoveryBenchOptions& o, int n, const std::filesys
     server.emplace(o.domain_id, std::string(transport::kLoopbackProfile), at);
     server_text = at.text();
   }
+  const std::filesystem::path static_file = dir / "static_edp.xml";
+  if (o.static_edp) {  // written before the clock starts: a swarm's launcher knows it in advance
+    sim::write_file_atomically(static_file.string(), probes_static_xml(n, o.domain_id));
+  }
   const std::int64_t t0 = steady_ns();
   for (int k = 1; k <= n; ++k) {
     std::vector<std::string> argv{self,
@@ -153,6 +201,9 @@ nlohmann::json measure(const DiscoveryBenchOptions& o, int n, const std::filesys
     }
     if (o.auto_ids) {
       argv.emplace_back("--auto-ids");
+    }
+    if (o.static_edp) {
+      argv.insert(argv.end(), {"--probe-static", static_file.string()});
     }
     pg.spawn("probe " + std::to_string(k), argv);
   }
@@ -210,7 +261,7 @@ nlohmann::json measure(const DiscoveryBenchOptions& o, int n, const std::filesys
     failed = "timed out";
   }
   nlohmann::json j = {{"agents", n},
-                      {"discovery", o.server ? "server" : "simple"},
+                      {"discovery", discovery_name(o)},
                       {"participant_ids", o.auto_ids ? "automatic" : "fixed"},
                       {"discovered", discovered},
                       {"all_discovered_s", all_s ? nlohmann::json(*all_s) : nlohmann::json()},
@@ -237,7 +288,7 @@ int run_discovery_bench(const DiscoveryBenchOptions& o) {
     const nlohmann::json p = measure(o, n, work / ("n" + std::to_string(n)));
     all_ok = all_ok && p.at("failed").get<std::string>().empty();
     std::printf("discovery-bench: %3d agents (%s discovery, %s participant ids): ", n,
-                o.server ? "server" : "simple", o.auto_ids ? "automatic" : "fixed");
+                discovery_name(o), o.auto_ids ? "automatic" : "fixed");
     if (p.at("all_discovered_s").is_null()) {
       std::printf("%d of %d discovered every probe (%s)\n", p.at("discovered").get<int>(), n,
                   p.at("failed").get<std::string>().c_str());

@@ -439,8 +439,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   db->add_flag("--server", db_opts.server,
                "Through a Discovery Server in this process (default: simple discovery)");
-  db->add_flag("--auto-ids", db_opts.auto_ids,
-               "Fast DDS's automatic participant ids instead of the port plan's fixed ones");
+  CLI::Option* db_auto =
+      db->add_flag("--auto-ids", db_opts.auto_ids,
+                   "Fast DDS's automatic participant ids instead of the port plan's fixed ones");
+  db->add_flag("--static", db_opts.static_edp,
+               "STATIC endpoint discovery: every probe's endpoints described in a file written "
+               "before they start (default: simple endpoint discovery)")
+      ->excludes(db_auto)
+      ->excludes("--server");
   db->add_option("--domain", db_opts.domain_id, "DDS domain id")->check(CLI::Range(0, 101));
   db->add_option("--timeout", db_opts.timeout_s, "Longest wait per swarm size [s]")
       ->check(CLI::Range(1.0, 3600.0));
@@ -452,6 +458,7 @@ int main(int argc, char** argv) {
   db->add_option("--probe-agents", db_opts.probe_agents)->group("");
   db->add_option("--probe-dir", db_opts.probe_dir)->group("");
   db->add_option("--probe-server", db_opts.probe_server)->group("");
+  db->add_option("--probe-static", db_opts.probe_static)->group("");
 
   skein::launcher::FaultsMatrixOptions fm_opts;
   CLI::App* fm = app.add_subcommand(

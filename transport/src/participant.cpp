@@ -18,6 +18,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "skein/transport/checked_type.hpp"
+#include "skein/transport/static_edp.hpp"
 #include "skein/transport/topic_traits.hpp"
 
 namespace skein::transport {
@@ -220,6 +221,30 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
       b.initialPeersList.push_back(peer);
     }
   }
+  if (!options_.static_edp_file.empty()) {
+    if (!options_.participant_id || options_.discovery_server ||
+        !options_.security_properties.empty()) {
+      throw std::invalid_argument("static endpoint discovery (" + options_.static_edp_file +
+                                  ") needs a fixed participant "
+                                  "id, and works with neither a Discovery Server nor DDS Security");
+    }
+    // One receive thread for discovery: Fast DDS 2.9.1's EDPStatic reads a remote participant's
+    // endpoint list while another receive thread replaces it with a newer announcement's, and
+    // crashes (strlen in EDPStatic::assignRemoteEndpoints: 2 of 12 runs of 8 processes with
+    // multicast and unicast discovery, none in 12 with unicast alone).
+    if (options_.unicast_discovery_ids == 0) {
+      throw std::invalid_argument("static endpoint discovery (" + options_.static_edp_file +
+                                  ") needs discovery by unicast (unicast_discovery_ids > 0)");
+    }
+    auto& d = pqos.wire_protocol().builtin.discovery_config;
+    d.use_SIMPLE_EndpointDiscoveryProtocol = false;
+    d.use_STATIC_EndpointDiscoveryProtocol = true;
+    d.static_edp_xml_config(("file://" + options_.static_edp_file).c_str());
+    // Announcements list each endpoint as "EDS_WA_<user id>" instead of
+    // "eProsimaEDPStatic_Writer_ALIVE_ID_<user id>": smaller participant announcements.
+    pqos.properties().properties().emplace_back("dds.discovery.static_edp.exchange_format",
+                                                "v1_Reduced");
+  }
   for (const auto& [name, value] : options_.security_properties) {
     pqos.properties().properties().emplace_back(name, value);
   }
@@ -353,6 +378,10 @@ dds::DataWriterQos ParticipantCore::writer_qos(TopicId topic, bool keyed,
   if (keyed) {
     size_resource_limits(qos.history(), qos.resource_limits(), options.max_instances);
   }
+  if (!options_.static_edp_file.empty()) {
+    qos.endpoint().user_defined_id =
+        static_user_id(*options_.participant_id, {.topic = topic, .writer = true});
+  }
   return qos;
 }
 
@@ -396,6 +425,10 @@ dds::DataReaderQos ParticipantCore::reader_qos(TopicId topic, bool keyed,
   if (!reader_multicast_.empty() && qos.endpoint().unicast_locator_list.empty() &&
       qos.endpoint().multicast_locator_list.empty()) {
     qos.endpoint().multicast_locator_list = reader_multicast_;  // see the constructor
+  }
+  if (!options_.static_edp_file.empty()) {
+    qos.endpoint().user_defined_id =
+        static_user_id(*options_.participant_id, {.topic = topic, .writer = false});
   }
   return qos;
 }

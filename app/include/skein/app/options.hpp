@@ -51,6 +51,9 @@ struct CommonOptions {
   bool shm = false;       // shared memory as well as UDP (the *_shm profiles)
   LinkLayer link_layer = LinkLayer::kApp;
   Discovery discovery;  // how participants find each other (default simple)
+  // STATIC endpoint discovery's XML file (transport/static_edp.hpp); empty: simple endpoint
+  // discovery. Only skein discovery-bench --static sets it so far.
+  std::string static_edp_file;
   // Heartbeat period of the writers that write every tick [s]; unset: per_tick_heartbeat_s()'s
   // default for the time mode (role.hpp).
   std::optional<double> heartbeat_s;

@@ -11,6 +11,7 @@ struct DiscoveryBenchOptions {
   std::vector<int> agents{5, 32};  // swarm sizes, one run each
   bool server = false;             // through a Discovery Server in this process (else simple)
   bool auto_ids = false;           // Fast DDS's automatic participant ids (the ceiling's cause)
+  bool static_edp = false;  // STATIC endpoint discovery from a generated file (static_edp.hpp)
   int domain_id = 93;
   double timeout_s = 120.0;  // per swarm size: longest wait for every probe to discover all
   double idle_s = 5.0;       // then the probes' CPU over this long, discovered and idle
@@ -24,6 +25,7 @@ struct DiscoveryBenchOptions {
   int probe_agents = 0;
   std::string probe_dir;
   std::string probe_server;  // IP:PORT of the server; empty: simple discovery
+  std::string probe_static;  // the static endpoint discovery file; empty: simple
 };
 
 // The exit code: 0 when every probe of every size discovered every other within the timeout.

@@ -70,6 +70,12 @@ struct ParticipantOptions {
   // With DDS Security, Fast DDS 2.9.1's SecurityManager is not safe against two receive threads
   // discovering participants at once (docs/known-problems.md#secure-discovery-stalls).
   int unicast_discovery_ids = 0;
+  // STATIC endpoint discovery (static_edp.hpp): the XML file describing every participant of the
+  // swarm, this one by its name and participant_id (which must be set). Every endpoint then
+  // gets its user id in the file (static_user_id). Needs unicast_discovery_ids > 0 (Fast DDS
+  // 2.9.1 crashes otherwise: participant.cpp) and no server or security. Empty: simple endpoint
+  // discovery.
+  std::string static_edp_file;
 };
 
 // The ports of participant `participant_id` on `domain` (RTPS defaults: PB 7400, DG 250, PG 2):
