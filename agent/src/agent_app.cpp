@@ -139,8 +139,10 @@ class AgentProcess {
                                           " participant rebuild" + (rebuilds_ > 1 ? "s" : "");
       std::fprintf(stderr, "%s: discovery complete after %.2f s (%s discovery): %s%s\n",
                    who_.c_str(), app::seconds_since(started_),
-                   o_.common.discovery.server ? "server" : "simple", progress().c_str(),
-                   after.c_str());
+                   o_.common.discovery.server       ? "server"
+                   : o_.common.discovery.static_edp ? "static"
+                                                    : "simple",
+                   progress().c_str(), after.c_str());
       return Discovery::kComplete;
     }
     std::fprintf(stderr, "%s: discovery timed out after %.0f s: %s (domain %d)\n", who_.c_str(),

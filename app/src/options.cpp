@@ -48,6 +48,9 @@ LinkLayer link_layer_from(const std::string& option, const std::string& text) {
 }
 
 std::string to_string(const Discovery& d) {
+  if (d.static_edp) {
+    return d.static_file.empty() ? "static" : "static=" + d.static_file;
+  }
   if (!d.server) {
     return "simple";
   }
@@ -59,15 +62,36 @@ Discovery discovery_from(const std::string& option, const std::string& text) {
     return {};
   }
   if (text == "server") {
-    return {.server = true, .address = {}};
+    Discovery d;
+    d.server = true;
+    return d;
+  }
+  if (text == "static") {
+    Discovery d;
+    d.static_edp = true;
+    return d;
+  }
+  if (const std::string file_prefix = "static="; text.rfind(file_prefix, 0) == 0) {
+    if (text.size() == file_prefix.size()) {
+      throw CLI::ValidationError(option,
+                                 "static= needs a file (or plain static: skein run "
+                                 "writes one)");
+    }
+    Discovery d;
+    d.static_edp = true;
+    d.static_file = text.substr(file_prefix.size());
+    return d;
   }
   const std::string prefix = "server=";
   if (text.rfind(prefix, 0) != 0) {
-    throw CLI::ValidationError(option, text + " is not one of simple, server, server=IP:PORT");
+    throw CLI::ValidationError(
+        option, text + " is not one of simple, server, server=IP:PORT, static, static=FILE");
   }
   try {
-    return {.server = true,
-            .address = transport::parse_server_address(text.substr(prefix.size())).text()};
+    Discovery d;
+    d.server = true;
+    d.address = transport::parse_server_address(text.substr(prefix.size())).text();
+    return d;
   } catch (const std::invalid_argument& e) {
     throw CLI::ValidationError(option, e.what());
   }
@@ -115,7 +139,8 @@ void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional)
        [&o](const std::string& v) { o.discovery = discovery_from("--discovery", v); },
        "simple (multicast, the default), or server=IP:PORT: every participant a Fast DDS "
        "Discovery Server client of the server there; plain server: skein run starts the "
-       "server itself")
+       "server itself; static: STATIC endpoint discovery from a file skein run writes (with "
+       "--loopback, without --secure)")
       ->envname("SKEIN_DISCOVERY");
   c.add_option("--startup-timeout", o.startup_timeout_s, "Discovery wait before tick 0 [s] (> 0)");
   c.add_option("--heartbeat-s", o.heartbeat_s,

@@ -177,10 +177,58 @@ int watcher_participant_id(const scenario::Scenario& s) {
 
 int unicast_discovery_ids(const CommonOptions& o, const scenario::Scenario& s,
                           const std::string& role) {
-  if (!o.loopback || o.discovery.server || (o.secure_dir.empty() && role != "inject")) {
+  if (!o.loopback || o.discovery.server ||
+      (o.secure_dir.empty() && role != "inject" && !o.discovery.static_edp)) {
     return 0;
   }
   return watcher_participant_id(s) + 1 + kAutomaticIdHeadroom;
+}
+
+std::vector<transport::StaticEndpoint> static_endpoints(const std::string& role) {
+  using transport::TopicId;
+  // Writers true, readers false. The readers are Inbox's (Inbox::Topics of each role).
+  if (role == "agent") {
+    return {{TopicId::kAgentState, true},    {TopicId::kEvent, true},
+            {TopicId::kGroupDecision, true}, {TopicId::kAgentState, false},
+            {TopicId::kRadarTrack, false},   {TopicId::kGroupDecision, false}};
+  }
+  if (role == "radar") {
+    return {{TopicId::kRadarTrack, true}, {TopicId::kAgentState, false}};
+  }
+  if (role == "supervisor") {
+    return {{TopicId::kAgentState, false},
+            {TopicId::kRadarTrack, false},
+            {TopicId::kGroupDecision, false},
+            {TopicId::kEvent, false}};
+  }
+  if (role == "launcher") {  // the watcher (FaultInjector)
+    return {{TopicId::kAgentState, false}, {TopicId::kEvent, false}};
+  }
+  throw std::invalid_argument("--discovery static: a " + role +
+                              " is not part of a swarm's static endpoint discovery file");
+}
+
+std::string swarm_static_xml(const CommonOptions& o, const LoadedScenario& ls, bool watcher) {
+  std::vector<transport::StaticParticipant> ps;
+  const auto add = [&ps](const std::string& role, std::uint32_t id, int participant_id) {
+    ps.push_back({.role = role,
+                  .id = id,
+                  .participant_id = participant_id,
+                  .endpoints = static_endpoints(role)});
+  };
+  add("supervisor", 0, *swarm_participant_id("supervisor", 0));
+  add("radar", 0, *swarm_participant_id("radar", 0));
+  for (const guidance::AgentSpec& a : ls.s.agents) {
+    add("agent", a.id, *swarm_participant_id("agent", a.id));
+  }
+  if (watcher) {
+    add("launcher", 0, watcher_participant_id(ls.s));
+  }
+  transport::StaticEdpOptions so;
+  so.domain_id = o.domain_id;
+  so.profile = participant_profile(o);
+  so.liveliness_lease_s = ls.s.faults.lease_s;
+  return transport::static_edp_xml(ps, so);
 }
 
 namespace {
@@ -193,7 +241,19 @@ transport::ParticipantOptions participant_options(const CommonOptions& o, const 
   po.role = role;
   po.id = id;
   po.participant_id = swarm_participant_id(role, id);
-  po.static_edp_file = o.static_edp_file;
+  if (o.discovery.static_edp) {
+    if (o.discovery.static_file.empty()) {
+      throw std::invalid_argument("--discovery static: a " + role +
+                                  " needs the file, static=FILE (only skein run writes one "
+                                  "itself)");
+    }
+    if (!o.loopback || !o.secure_dir.empty() || o.shm) {
+      throw std::invalid_argument(
+          "--discovery static works with --loopback only, and without --secure or --shm "
+          "(docs/distributed.md#static-endpoint-discovery)");
+    }
+    po.static_edp_file = o.discovery.static_file;
+  }
   if (o.discovery.server) {
     if (o.discovery.address.empty()) {
       throw std::invalid_argument(

@@ -46,9 +46,9 @@ app::CommonOptions probe_common(const DiscoveryBenchOptions& o) {
   c.domain_id = o.domain_id;
   c.loopback = true;
   if (!o.probe_server.empty()) {
-    c.discovery = {.server = true, .address = o.probe_server};
+    c.discovery.server = true;
+    c.discovery.address = o.probe_server;
   }
-  c.static_edp_file = o.probe_static;
   return c;
 }
 

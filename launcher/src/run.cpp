@@ -22,6 +22,7 @@
 #include "skein/launcher/net_hosts.hpp"
 #include "skein/launcher/processes.hpp"
 #include "skein/security/pki.hpp"
+#include "skein/sim/output_paths.hpp"
 #include "skein/supervisor/supervisor_app.hpp"
 #include "skein/transport/discovery.hpp"
 
@@ -239,6 +240,13 @@ int run_swarm(const RunOptions& opts) {
   // The launcher's own participants (the fault injector's, the discovery server) with --hosts
   // live on a host of their own.
   const bool launcher_host = !ls.s.faults.plan.empty() || own_server;
+  if (o.common.discovery.static_edp &&
+      (!o.common.loopback || !o.common.secure_dir.empty() || o.common.shm || !o.hosts.empty())) {
+    std::fprintf(stderr,
+                 "error: --discovery static works with --loopback only, and without --secure, "
+                 "--shm or --hosts (docs/distributed.md#static-endpoint-discovery)\n");
+    return app::kExitBadInput;
+  }
   if (o.common.discovery.server && !own_server && !o.hosts.empty()) {
     std::fprintf(stderr,
                  "error: --discovery server=%s with --hosts: the hosts' bridge reaches nothing "
@@ -345,6 +353,16 @@ int run_swarm(const RunOptions& opts) {
       return app::kExitBadInput;
     }
   }
+  // --discovery static: the file describing every process of the swarm, written before any
+  // starts, kept until the run ends (a restarted process reads it again).
+  std::optional<ScratchDir> static_dir;
+  if (o.common.discovery.static_edp && o.common.discovery.static_file.empty()) {
+    static_dir.emplace("skein-static-edp");
+    const std::filesystem::path file = static_dir->path() / "static_edp.xml";
+    sim::write_file_atomically(file.string(),
+                               app::swarm_static_xml(o.common, ls, !ls.s.faults.plan.empty()));
+    o.common.discovery.static_file = file.string();
+  }
   const std::vector<std::string> common = app::to_args(o.common);
   auto with = [&](std::vector<std::string> head) {
     head.insert(head.begin(), exe);
@@ -395,6 +413,10 @@ int run_swarm(const RunOptions& opts) {
         std::fprintf(stderr, "error: %s\n", e.what());
         return app::kExitBadInput;
       }
+    }
+    if (o.common.discovery.static_edp) {
+      std::printf("skein run: static endpoint discovery from %s\n",
+                  o.common.discovery.static_file.c_str());
     }
     if (o.common.discovery.server) {
       std::printf("skein run: discovery through the Discovery Server at %s (%s)\n",

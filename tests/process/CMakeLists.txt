@@ -218,3 +218,10 @@ add_test(NAME process.discovery_server
                  ${_scen}/paper_split.yaml 59)
 set_tests_properties(process.discovery_server PROPERTIES LABELS "process" TIMEOUT 300
                      RUN_SERIAL TRUE)
+# STATIC endpoint discovery: lockstep equals skein sim with the launcher's file, a restarted agent
+# rejoins, what it cannot do is refused by name.
+add_test(NAME process.static_discovery
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/static_discovery.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 64)
+set_tests_properties(process.static_discovery PROPERTIES LABELS "process" TIMEOUT 300
+                     RUN_SERIAL TRUE)

@@ -236,6 +236,7 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
       throw std::invalid_argument("static endpoint discovery (" + options_.static_edp_file +
                                   ") needs discovery by unicast (unicast_discovery_ids > 0)");
     }
+    described_ = described_user_ids(options_.static_edp_file, name_);  // throws
     auto& d = pqos.wire_protocol().builtin.discovery_config;
     d.use_SIMPLE_EndpointDiscoveryProtocol = false;
     d.use_STATIC_EndpointDiscoveryProtocol = true;
@@ -294,6 +295,17 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
 }
 
 ParticipantCore::~ParticipantCore() { close(); }
+
+std::int16_t ParticipantCore::described_user_id(TopicId topic, bool writer) const {
+  const std::int16_t id = static_user_id(*options_.participant_id, {topic, writer});
+  if (described_.count(id) == 0) {
+    throw std::runtime_error(
+        name_ + ": its " + (writer ? "writer" : "reader") + " on " + topic_names_[index(topic)] +
+        " is not in the static endpoint discovery file " + options_.static_edp_file +
+        ", so no other participant would ever match it");
+  }
+  return id;
+}
 
 std::optional<DatagramCounts> ParticipantCore::datagram_counts() const {
   if (shims_.empty()) {
@@ -379,8 +391,7 @@ dds::DataWriterQos ParticipantCore::writer_qos(TopicId topic, bool keyed,
     size_resource_limits(qos.history(), qos.resource_limits(), options.max_instances);
   }
   if (!options_.static_edp_file.empty()) {
-    qos.endpoint().user_defined_id =
-        static_user_id(*options_.participant_id, {.topic = topic, .writer = true});
+    qos.endpoint().user_defined_id = described_user_id(topic, true);
   }
   return qos;
 }
@@ -427,8 +438,7 @@ dds::DataReaderQos ParticipantCore::reader_qos(TopicId topic, bool keyed,
     qos.endpoint().multicast_locator_list = reader_multicast_;  // see the constructor
   }
   if (!options_.static_edp_file.empty()) {
-    qos.endpoint().user_defined_id =
-        static_user_id(*options_.participant_id, {.topic = topic, .writer = false});
+    qos.endpoint().user_defined_id = described_user_id(topic, false);
   }
   return qos;
 }

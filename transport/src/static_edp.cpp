@@ -232,4 +232,34 @@ std::string static_edp_xml(const std::vector<StaticParticipant>& participants,
   return p.CStr();
 }
 
+std::set<std::int16_t> described_user_ids(const std::string& file, const std::string& name) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(file.c_str()) != tinyxml2::XML_SUCCESS) {
+    throw std::runtime_error("cannot read the static endpoint discovery file " + file + ": " +
+                             doc.ErrorStr());
+  }
+  const tinyxml2::XMLElement* root = doc.FirstChildElement("staticdiscovery");
+  if (root == nullptr) {
+    throw std::runtime_error(file + " is no static endpoint discovery file (no <staticdiscovery>)");
+  }
+  for (const auto* p = root->FirstChildElement("participant"); p != nullptr;
+       p = p->NextSiblingElement("participant")) {
+    const tinyxml2::XMLElement* n = p->FirstChildElement("name");
+    if (n == nullptr || n->GetText() == nullptr || name != n->GetText()) {
+      continue;
+    }
+    std::set<std::int16_t> ids;
+    for (const auto* e = p->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+      const tinyxml2::XMLElement* u = e->FirstChildElement("userId");
+      int id = 0;
+      if (u != nullptr && u->QueryIntText(&id) == tinyxml2::XML_SUCCESS) {
+        ids.insert(static_cast<std::int16_t>(id));
+      }
+    }
+    return ids;
+  }
+  throw std::runtime_error("the static endpoint discovery file " + file +
+                           " does not describe participant " + name);
+}
+
 }  // namespace skein::transport

@@ -51,7 +51,8 @@ TEST(CommonOptions, ToArgsParsesBackToTheSameOptions) {
   o.shm = true;
   o.startup_timeout_s = 12.25;
   o.stall_timeout_s = 0.1;
-  o.discovery = {.server = true, .address = "10.77.118.9:7405"};
+  o.discovery = {
+      .server = true, .address = "10.77.118.9:7405", .static_edp = false, .static_file = {}};
   o.heartbeat_s = 0.3;
   expect_same(parse(to_args(o)), o);
   CommonOptions defaults;
@@ -100,14 +101,29 @@ TEST(CommonOptions, GivenDiscoveryValuesWhenParsedThenSimpleServerOrItsAddress) 
   EXPECT_EQ(parse({"--scenario", "a.yaml"}).discovery, Discovery{});  // simple is the default
   EXPECT_EQ(parse({"--scenario", "a.yaml", "--discovery", "simple"}).discovery, Discovery{});
   EXPECT_EQ(parse({"--scenario", "a.yaml", "--discovery", "server"}).discovery,
-            (Discovery{.server = true, .address = {}}));
-  EXPECT_EQ(parse({"--scenario", "a.yaml", "--discovery", "server=127.0.0.1:11811"}).discovery,
-            (Discovery{.server = true, .address = "127.0.0.1:11811"}));
+            (Discovery{.server = true, .address = {}, .static_edp = false, .static_file = {}}));
+  EXPECT_EQ(
+      parse({"--scenario", "a.yaml", "--discovery", "server=127.0.0.1:11811"}).discovery,
+      (Discovery{
+          .server = true, .address = "127.0.0.1:11811", .static_edp = false, .static_file = {}}));
   EXPECT_EQ(to_string(Discovery{}), "simple");
-  EXPECT_EQ(to_string(Discovery{.server = true, .address = {}}), "server");
+  EXPECT_EQ(
+      to_string(Discovery{.server = true, .address = {}, .static_edp = false, .static_file = {}}),
+      "server");
   EXPECT_EQ(
       to_string(parse({"--scenario", "a.yaml", "--discovery", "server=10.0.0.1:7405"}).discovery),
       "server=10.0.0.1:7405");
+  // Static endpoint discovery: plain (skein run writes the file) or with the file, both ways.
+  const Discovery plain = parse({"--scenario", "a.yaml", "--discovery", "static"}).discovery;
+  EXPECT_TRUE(plain.static_edp);
+  EXPECT_FALSE(plain.server);
+  EXPECT_EQ(plain.static_file, "");
+  EXPECT_EQ(to_string(plain), "static");
+  const Discovery file =
+      parse({"--scenario", "a.yaml", "--discovery", "static=/tmp/x/static_edp.xml"}).discovery;
+  EXPECT_TRUE(file.static_edp);
+  EXPECT_EQ(file.static_file, "/tmp/x/static_edp.xml");
+  EXPECT_EQ(to_string(file), "static=/tmp/x/static_edp.xml");
 }
 
 TEST(CommonOptions, GivenABadDiscoveryValueWhenParsedThenRefusedNamingIt) {
@@ -119,9 +135,13 @@ TEST(CommonOptions, GivenABadDiscoveryValueWhenParsedThenRefusedNamingIt) {
     }
     return "";
   };
-  EXPECT_NE(error_of("multicast").find("multicast is not one of simple, server, server=IP:PORT"),
-            std::string::npos)
+  EXPECT_NE(
+      error_of("multicast")
+          .find("multicast is not one of simple, server, server=IP:PORT, static, static=FILE"),
+      std::string::npos)
       << error_of("multicast");
+  EXPECT_NE(error_of("static=").find("static= needs a file"), std::string::npos)
+      << error_of("static=");
   EXPECT_NE(error_of("server=").find("no port"), std::string::npos) << error_of("server=");
   EXPECT_NE(error_of("server=host:11811").find("'host' is not an IPv4 address"), std::string::npos);
   EXPECT_NE(error_of("server=1.2.3.4:99999").find("port '99999'"), std::string::npos);
@@ -133,7 +153,10 @@ TEST(CommonOptions, GivenSkeinDiscoveryInTheEnvironmentThenItIsUsedUnlessTheComm
   const CommonOptions from_env = parse({"--scenario", "a.yaml"});
   const CommonOptions from_cli = parse({"--scenario", "a.yaml", "--discovery", "simple"});
   unsetenv("SKEIN_DISCOVERY");
-  EXPECT_EQ(from_env.discovery, (Discovery{.server = true, .address = "10.1.2.3:7405"}));
+  EXPECT_EQ(
+      from_env.discovery,
+      (Discovery{
+          .server = true, .address = "10.1.2.3:7405", .static_edp = false, .static_file = {}}));
   EXPECT_EQ(from_cli.discovery, Discovery{});
   // A child always gets its discovery explicitly, so that its environment cannot change it.
   const std::vector<std::string> args = to_args(from_cli);

@@ -1,7 +1,7 @@
 // In-process DDS tests of STATIC endpoint discovery (static_edp.hpp) on the UDP loopback
 // profile: participants described in one file match each other's endpoints and a sample goes
-// through; a writer never matches a reader the file does not describe, so the matching really
-// comes from the file and not from simple endpoint discovery.
+// through; an endpoint or a participant the file does not describe is refused by name, since
+// no other participant would ever match it.
 #include <unistd.h>
 
 #include <chrono>
@@ -89,27 +89,36 @@ TEST_F(StaticEdpDds, GivenParticipantsInTheFileWhenOneWritesThenTheOtherMatchesA
   }
 }
 
-TEST_F(StaticEdpDds, GivenAnEndpointTheFileDoesNotDescribeThenNobodyMatchesIt) {
-  // The file gives both participants an event writer and reader, but no agent_state reader.
-  describe(2, {{TopicId::kEvent, true}, {TopicId::kEvent, false}, {TopicId::kAgentState, true}});
+TEST_F(StaticEdpDds, GivenAnEndpointTheFileDoesNotDescribeThenItIsRefusedByName) {
+  // The file gives the participants an event writer and reader, and no agent_state reader:
+  // nobody would ever match one, so making it is an error that names it.
+  describe(2, {{TopicId::kEvent, true}, {TopicId::kEvent, false}});
   Participant a(member(1));
   Participant b(member(2));
-  auto aw = a.make_writer<msg::AgentState>({.max_instances = 1});
   auto ew = a.make_writer<msg::Event>({});
   auto er = b.make_reader<msg::Event>({});
-  auto br = b.make_reader<msg::AgentState>({.max_instances = 4});  // not in the file
   ASSERT_TRUE(er.wait_matched(1, 10s)) << "the described endpoints did not match";
-  ASSERT_TRUE(ew.wait_matched(1, 10s));
-  // By now participant 1 has seen participant 2's announcement (its event reader matched), and
-  // that announcement lists the agent_state reader too: without a description it stays out.
-  EXPECT_FALSE(aw.wait_matched(1, 2s)) << "an undescribed reader was matched";
-  // Matching is one-sided: the reader knows the writer from the file (and may count it), but
-  // the writer does not know the reader, so nothing reaches it.
-  msg::AgentState m;
-  m.version(msg::AGENT_STATE_VERSION);
-  m.agent_id(1);
-  ASSERT_TRUE(aw.write(m));
-  EXPECT_FALSE(br.take(1s).has_value()) << "a sample reached a reader its writer never matched";
+  try {
+    auto r = b.make_reader<msg::AgentState>({.max_instances = 4});
+    FAIL() << "made an agent_state reader the file does not describe";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("skein/test/2: its reader on skein/agent_state" + suffix_ +
+                                         " is not in the static endpoint discovery file"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(StaticEdpDds, GivenAParticipantTheFileDoesNotDescribeThenItIsRefusedByName) {
+  describe(1, {{TopicId::kEvent, true}});
+  try {
+    const Participant p(member(2));
+    FAIL() << "created a participant the file does not describe";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("does not describe participant skein/test/2"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(StaticEdpOptions, GivenNoUnicastDiscoveryOrNoFixedIdThenTheParticipantIsRefused) {

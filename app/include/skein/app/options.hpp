@@ -27,16 +27,20 @@ const char* to_string(LinkLayer l);
 // "app", "dds" or "kernel"; else CLI::ValidationError naming `option`.
 LinkLayer link_layer_from(const std::string& option, const std::string& text);
 
-// --discovery simple|server[=IP:PORT] (transport/discovery.hpp,
-// docs/distributed.md#discovery---discovery).
+// --discovery simple|server[=IP:PORT]|static[=FILE] (transport/discovery.hpp,
+// transport/static_edp.hpp, docs/distributed.md#discovery---discovery).
 struct Discovery {
   bool server = false;  // false: simple discovery (the default)
   std::string address;  // server: the server's "IP:PORT"; empty: `skein run` starts one itself
+  // Static endpoint discovery from the XML file `static_file`; empty: `skein run` writes it.
+  bool static_edp = false;
+  std::string static_file;
   bool operator==(const Discovery&) const = default;
 };
-std::string to_string(const Discovery& d);  // "simple", "server", "server=10.0.0.1:11811"
-// "simple", "server" or "server=IP:PORT" (the address checked); else CLI::ValidationError naming
-// `option`.
+// "simple", "server", "server=10.0.0.1:11811", "static", "static=/tmp/x/static_edp.xml"
+std::string to_string(const Discovery& d);
+// "simple", "server", "server=IP:PORT" (the address checked), "static" or "static=FILE"; else
+// CLI::ValidationError naming `option`.
 Discovery discovery_from(const std::string& option, const std::string& text);
 
 struct CommonOptions {
@@ -51,9 +55,6 @@ struct CommonOptions {
   bool shm = false;       // shared memory as well as UDP (the *_shm profiles)
   LinkLayer link_layer = LinkLayer::kApp;
   Discovery discovery;  // how participants find each other (default simple)
-  // STATIC endpoint discovery's XML file (transport/static_edp.hpp); empty: simple endpoint
-  // discovery. Only skein discovery-bench --static sets it so far.
-  std::string static_edp_file;
   // Heartbeat period of the writers that write every tick [s]; unset: per_tick_heartbeat_s()'s
   // default for the time mode (role.hpp).
   std::optional<double> heartbeat_s;

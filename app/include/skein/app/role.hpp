@@ -22,6 +22,7 @@
 #include "skein/scenario/scenario.hpp"
 #include "skein/transport/participant.hpp"
 #include "skein/transport/receive_gate.hpp"
+#include "skein/transport/static_edp.hpp"
 #include "skein/transport/wire.hpp"
 
 namespace skein::app {
@@ -74,6 +75,14 @@ int watcher_participant_id(const scenario::Scenario& s);
 inline constexpr int kAutomaticIdHeadroom = 8;
 int unicast_discovery_ids(const CommonOptions& o, const scenario::Scenario& s,
                           const std::string& role);
+// --discovery static: the endpoints each role of a swarm makes ("supervisor", "radar", "agent",
+// "launcher": the watcher), as the STATIC endpoint discovery file describes them. A participant
+// refuses to make an endpoint the file does not describe (ParticipantCore), so a role whose
+// endpoints change without this list fails at its start, naming the endpoint.
+std::vector<transport::StaticEndpoint> static_endpoints(const std::string& role);
+// The file of a swarm: supervisor, radar, every agent, and the watcher when `watcher` (a fault
+// plan), each with its port-plan participant id and the scenario's liveliness lease.
+std::string swarm_static_xml(const CommonOptions& o, const LoadedScenario& ls, bool watcher);
 // secure: the participants are authenticated (--secure): the gate checks their identities instead
 // of the port plan's participant ids.
 transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmulation link = {},

@@ -5,6 +5,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <set>
 #include <shared_mutex>
 #include <string>
 #include <utility>
@@ -155,7 +156,11 @@ class ParticipantCore {
                ? options_.liveliness_lease_s
                : std::nullopt;
   }
+  // With static endpoint discovery: the user id of an endpoint on topic, after checking that
+  // the file describes it (throws std::runtime_error naming the endpoint otherwise).
+  std::int16_t described_user_id(TopicId topic, bool writer) const;
   ParticipantOptions options_;
+  std::set<std::int16_t> described_;  // the user ids the static file gives this participant
   std::vector<std::shared_ptr<DatagramShimDescriptor>> shims_;
   LoadedProfiles profiles_;
   std::string name_;

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -63,5 +64,9 @@ struct StaticEdpOptions {
 // profile is missing).
 std::string static_edp_xml(const std::vector<StaticParticipant>& participants,
                            const StaticEdpOptions& options);
+
+// The user ids `file` describes for the participant named `name`. Throws std::runtime_error
+// naming the file when it cannot be read or parsed, or does not describe `name`.
+std::set<std::int16_t> described_user_ids(const std::string& file, const std::string& name);
 
 }  // namespace skein::transport
