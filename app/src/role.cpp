@@ -150,6 +150,14 @@ void check_secure_options(const CommonOptions& o) {
   }
 }
 
+void check_static_options(const CommonOptions& o, bool hosts) {
+  if (o.discovery.static_edp && (!o.loopback || !o.secure_dir.empty() || o.shm || hosts)) {
+    throw std::invalid_argument(
+        "--discovery static works with --loopback only, and without --secure, --shm or --hosts "
+        "(docs/distributed.md#static-endpoint-discovery)");
+  }
+}
+
 std::string identity_of(const CommonOptions& o, const std::string& role, std::uint32_t id) {
   if (!o.identity.empty()) {
     return o.identity;
@@ -247,11 +255,7 @@ transport::ParticipantOptions participant_options(const CommonOptions& o, const 
                                   " needs the file, static=FILE (only skein run writes one "
                                   "itself)");
     }
-    if (!o.loopback || !o.secure_dir.empty() || o.shm) {
-      throw std::invalid_argument(
-          "--discovery static works with --loopback only, and without --secure or --shm "
-          "(docs/distributed.md#static-endpoint-discovery)");
-    }
+    check_static_options(o);
     po.static_edp_file = o.discovery.static_file;
   }
   if (o.discovery.server) {

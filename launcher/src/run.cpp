@@ -240,13 +240,7 @@ int run_swarm(const RunOptions& opts) {
   // The launcher's own participants (the fault injector's, the discovery server) with --hosts
   // live on a host of their own.
   const bool launcher_host = !ls.s.faults.plan.empty() || own_server;
-  if (o.common.discovery.static_edp &&
-      (!o.common.loopback || !o.common.secure_dir.empty() || o.common.shm || !o.hosts.empty())) {
-    std::fprintf(stderr,
-                 "error: --discovery static works with --loopback only, and without --secure, "
-                 "--shm or --hosts (docs/distributed.md#static-endpoint-discovery)\n");
-    return app::kExitBadInput;
-  }
+  app::check_static_options(o.common, !o.hosts.empty());  // throws std::invalid_argument
   if (o.common.discovery.server && !own_server && !o.hosts.empty()) {
     std::fprintf(stderr,
                  "error: --discovery server=%s with --hosts: the hosts' bridge reaches nothing "

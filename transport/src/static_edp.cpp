@@ -30,26 +30,30 @@ namespace xml = eprosima::fastrtps::xmlparser;
 // Slots per participant: a writer and a reader per topic.
 constexpr int kSlots = 2 * static_cast<int>(kTopicCount);
 
+// A topic's type name and key, from its TopicTraits.
+struct TopicFacts {
+  std::string type;
+  bool keyed = false;
+};
+
 template <class Msg>
-std::string type_name_of() {
-  return typename TopicTraits<Msg>::PubSubType().getName();
+TopicFacts facts_of() {
+  return {typename TopicTraits<Msg>::PubSubType().getName(), TopicTraits<Msg>::kKeyed};
 }
 
-std::string type_name(TopicId t) {
+TopicFacts topic_facts(TopicId t) {
   switch (t) {
     case TopicId::kAgentState:
-      return type_name_of<msg::AgentState>();
+      return facts_of<msg::AgentState>();
     case TopicId::kRadarTrack:
-      return type_name_of<msg::RadarTrack>();
+      return facts_of<msg::RadarTrack>();
     case TopicId::kGroupDecision:
-      return type_name_of<msg::GroupDecision>();
+      return facts_of<msg::GroupDecision>();
     case TopicId::kEvent:
-      return type_name_of<msg::Event>();
+      return facts_of<msg::Event>();
   }
   throw std::invalid_argument("unknown topic");
 }
-
-bool keyed(TopicId t) { return t == TopicId::kAgentState || t == TopicId::kGroupDecision; }
 
 // What the file can say about an endpoint, from its profile.
 struct Described {
@@ -164,10 +168,7 @@ std::string static_edp_xml(const std::vector<StaticParticipant>& participants,
     }
     group.push_back(l);
   }
-  std::map<StaticEndpoint, Described, decltype([](StaticEndpoint a, StaticEndpoint b) {
-             return std::pair(a.topic, a.writer) < std::pair(b.topic, b.writer);
-           })>
-      cache;
+  std::map<std::pair<TopicId, bool>, Described> cache;  // one profile lookup per endpoint kind
   std::set<int> ids;
   std::set<std::string> names;
   tinyxml2::XMLPrinter p(nullptr, /*compact=*/false);
@@ -185,21 +186,23 @@ std::string static_edp_xml(const std::vector<StaticParticipant>& participants,
     text_element(p, "name", name);
     std::set<std::pair<TopicId, bool>> seen;
     for (const StaticEndpoint e : sp.endpoints) {
-      if (!seen.insert({e.topic, e.writer}).second) {
+      const std::pair<TopicId, bool> kind{e.topic, e.writer};
+      if (!seen.insert(kind).second) {
         throw std::invalid_argument("static endpoint discovery: " + name + " has two " +
                                     (e.writer ? "writers" : "readers") + " on " +
                                     std::string(topic_name(e.topic)));
       }
-      auto it = cache.find(e);
+      auto it = cache.find(kind);
       if (it == cache.end()) {
-        it = cache.emplace(e, described(e, o)).first;
+        it = cache.emplace(kind, described(e, o)).first;
       }
       const Described& d = it->second;
       p.OpenElement(e.writer ? "writer" : "reader");
       text_element(p, "userId", std::to_string(static_user_id(sp.participant_id, e)));
       text_element(p, "topicName", std::string(topic_name(e.topic)) + o.topic_suffix);
-      text_element(p, "topicDataType", type_name(e.topic));
-      text_element(p, "topicKind", keyed(e.topic) ? "WITH_KEY" : "NO_KEY");
+      const TopicFacts facts = topic_facts(e.topic);
+      text_element(p, "topicDataType", facts.type);
+      text_element(p, "topicKind", facts.keyed ? "WITH_KEY" : "NO_KEY");
       text_element(p, "reliabilityQos",
                    d.reliable ? "RELIABLE_RELIABILITY_QOS" : "BEST_EFFORT_RELIABILITY_QOS");
       text_element(p, "durabilityQos", d.durability);

@@ -89,6 +89,9 @@ transport::GateConfig gate_config(const LoadedScenario& ls, transport::LinkEmula
                                   bool secure = false);
 // Throws std::invalid_argument for what --secure cannot be combined with (--discovery server).
 void check_secure_options(const CommonOptions& o);
+// --discovery static needs --loopback and neither --secure, --shm nor (`skein run`'s) --hosts,
+// whose hosts leave loopback; else std::invalid_argument saying so.
+void check_static_options(const CommonOptions& o, bool hosts = false);
 // The PKI identity a role's process speaks as with --secure: o.identity, else agent-<id>,
 // radar, supervisor, or watcher for the launcher; std::invalid_argument for other roles.
 std::string identity_of(const CommonOptions& o, const std::string& role, std::uint32_t id);

@@ -33,7 +33,6 @@ namespace skein::transport {
 struct StaticEndpoint {
   TopicId topic = TopicId::kAgentState;
   bool writer = true;
-  bool operator==(const StaticEndpoint&) const = default;
 };
 
 // One participant of the swarm: the role and id it is created with (its name is
