@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -237,7 +238,6 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_TRUE(udp_loopback_only);
   }
 
-  const Duration_t half_s(0, 500000000);
   const Duration_t one_s(1, 0);
   const Duration_t hb(0, 100000000);
   {
@@ -247,15 +247,16 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_EQ(w.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
     EXPECT_EQ(w.history().kind, dds::KEEP_LAST_HISTORY_QOS);
     EXPECT_EQ(w.history().depth, 32);
-    EXPECT_EQ(w.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
-    EXPECT_EQ(w.liveliness().lease_duration, half_s);
+    // No DDS liveliness (the readers watch the writers' samples: writer_leases.hpp).
+    EXPECT_EQ(w.liveliness().kind, dds::AUTOMATIC_LIVELINESS_QOS);
+    EXPECT_EQ(w.liveliness().lease_duration, eprosima::fastrtps::c_TimeInfinite);
     // No deadline: nothing acts on one, and STATIC endpoint discovery cannot describe it.
     EXPECT_EQ(w.deadline().period, eprosima::fastrtps::c_TimeInfinite);
     EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, hb);
     EXPECT_TRUE(w.reliable_writer_qos().disable_heartbeat_piggyback);
     EXPECT_EQ(w.data_sharing().kind(), dds::OFF);
-    EXPECT_EQ(r.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
-    EXPECT_EQ(r.liveliness().lease_duration, half_s);
+    EXPECT_EQ(r.liveliness().kind, dds::AUTOMATIC_LIVELINESS_QOS);
+    EXPECT_EQ(r.liveliness().lease_duration, eprosima::fastrtps::c_TimeInfinite);
     EXPECT_EQ(r.deadline().period, eprosima::fastrtps::c_TimeInfinite);
     EXPECT_EQ(r.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
     // Sized from the swarm: 30 agents × depth 32.
@@ -283,7 +284,8 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
     EXPECT_EQ(r.history().depth, 32);
     EXPECT_EQ(w.deadline().period, eprosima::fastrtps::c_TimeInfinite);
     EXPECT_EQ(r.deadline().period, eprosima::fastrtps::c_TimeInfinite);
-    EXPECT_EQ(w.liveliness().kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
+    EXPECT_EQ(w.liveliness().lease_duration, eprosima::fastrtps::c_TimeInfinite);
+    EXPECT_EQ(r.liveliness().lease_duration, eprosima::fastrtps::c_TimeInfinite);
     EXPECT_TRUE(w.reliable_writer_qos().disable_heartbeat_piggyback);
     // Samples at their real size, not the frame's bound (RSS).
     EXPECT_EQ(w.endpoint().history_memory_policy,
@@ -316,18 +318,29 @@ TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
   }
 }
 
-TEST_F(DdsTest, GivenAParticipantLeaseThenEveryEndpointWithLivelinessHasIt) {
+TEST_F(DdsTest, GivenAParticipantLeaseThenNoEndpointGetsItAsDdsLivelinessAndABadOneIsRefused) {
   ParticipantOptions o = options("test", 1);
   o.liveliness_lease_s = 0.75;
   Participant p(o);
   record_shm();
-  const Duration_t lease(0, 750000000);
-  EXPECT_EQ(p.writer_qos<msg::AgentState>({.max_instances = 1}).liveliness().lease_duration, lease);
-  EXPECT_EQ(p.reader_qos<msg::AgentState>({.max_instances = 1}).liveliness().lease_duration, lease);
-  EXPECT_EQ(p.writer_qos<msg::RadarTrack>().liveliness().lease_duration, lease);
-  EXPECT_EQ(p.reader_qos<msg::RadarTrack>().liveliness().lease_duration, lease);
-  // Topics without MANUAL_BY_TOPIC liveliness keep their profile's.
-  EXPECT_NE(p.writer_qos<msg::Event>().liveliness().lease_duration, lease);
+  // The lease is the readers' own (writer_leases.hpp; its use is measured by the next test):
+  // DDS liveliness stays off everywhere.
+  EXPECT_EQ(p.writer_qos<msg::AgentState>({.max_instances = 1}).liveliness().lease_duration,
+            eprosima::fastrtps::c_TimeInfinite);
+  EXPECT_EQ(p.reader_qos<msg::AgentState>({.max_instances = 1}).liveliness().lease_duration,
+            eprosima::fastrtps::c_TimeInfinite);
+  EXPECT_EQ(p.reader_qos<msg::RadarTrack>().liveliness().lease_duration,
+            eprosima::fastrtps::c_TimeInfinite);
+  for (const double bad : {0.0, -1.0, std::numeric_limits<double>::infinity()}) {
+    ParticipantOptions b = options("test", 2);
+    b.liveliness_lease_s = bad;
+    try {
+      Participant never(b);
+      ADD_FAILURE() << "a lease of " << bad << " s was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("liveliness_lease_s"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST_F(DdsTest, GivenKeyedEndpointsWithoutMaxInstancesWhenMadeThenTheyThrow) {
@@ -368,47 +381,71 @@ TEST_F(DdsTest, GivenBadParticipantOptionsWhenConstructedThenThrowsNamingTheValu
 
 TEST_F(DdsTest, GivenALiveWriterWhenItStopsWritingThenLivelinessLostWithinTheLease) {
   Participant pub(options("agent", 4));
-  Participant sub(options("supervisor", 0));
+  ParticipantOptions so = options("supervisor", 0);
+  so.liveliness_lease_s = 0.75;  // the reader's participant sets the lease it watches for
+  Participant sub(so);
   auto writer = pub.make_writer<msg::AgentState>({.max_instances = 1});
   auto reader = sub.make_reader<msg::AgentState>({.max_instances = 4});
+  auto decisions = sub.make_reader<msg::GroupDecision>({.max_instances = 4});
+  auto decision_writer = pub.make_writer<msg::GroupDecision>({.max_instances = 4});
   record_shm();
   ASSERT_TRUE(reader.wait_matched(1, kMatchTimeout));
-  ASSERT_TRUE(writer.write(agent_state(4, 1)));
+  ASSERT_TRUE(decisions.wait_matched(1, kMatchTimeout));
+  std::uint64_t tick = 1;
+  ASSERT_TRUE(writer.write(agent_state(4, tick++)));
   EventLog seen;
   const std::optional<ReaderEvent> alive =
       wait_event(reader, ReaderEventKind::kWriterAlive, kDataTimeout, seen);
   ASSERT_TRUE(alive.has_value());
   EXPECT_EQ(alive->writer_guid, writer.guid());
+  EXPECT_EQ(alive->key, std::optional<std::uint32_t>(4U));
+  EXPECT_TRUE(alive->alive);
+  EXPECT_EQ(alive->count, 1);
 
-  // A writer that writes nothing but asserts its liveliness well within the lease (an agent
-  // waiting at a lockstep barrier) stays alive: no loss over three leases.
+  // A writer that writes well within the lease (an agent waiting at a lockstep barrier writes
+  // its last sample again: app::LiveWriter) stays alive: no loss over two leases.
   for (int i = 0; i < 15; ++i) {
-    ASSERT_TRUE(writer.assert_liveliness());
+    ASSERT_TRUE(writer.write(agent_state(4, tick)));
     EXPECT_FALSE(wait_event(reader, ReaderEventKind::kWriterLost, 100ms, seen).has_value())
-        << "lost although it asserted liveliness every 100 ms";
+        << "lost although it wrote every 100 ms";
   }
 
-  // MANUAL_BY_TOPIC, lease 0.5 s (profile): a writer that falls silent is lost ~0.5 s later.
-  const Clock::time_point last = Clock::now();  // the lease runs from the last assertion
-  ASSERT_TRUE(writer.assert_liveliness());
+  // Lease 0.75 s: a writer that falls silent is lost 0.75 s after its last sample came.
+  ASSERT_TRUE(writer.write(agent_state(4, tick)));
+  const std::optional<transport::Sample<msg::AgentState>> last_sample = reader.take(kDataTimeout);
+  ASSERT_TRUE(last_sample.has_value());
   const std::optional<ReaderEvent> lost =
       wait_event(reader, ReaderEventKind::kWriterLost, 5s, seen);
   ASSERT_TRUE(lost.has_value()) << "no liveliness loss within 5 s";
-  const double lost_ms = ms_since(last);
+  const double lost_ms = ms_since(last_sample->received);
   RecordProperty("liveliness_lost_ms", std::to_string(lost_ms));
-  std::printf("[ measured ] writer silent -> liveliness lost after %.1f ms (lease 500 ms)\n",
+  std::printf("[ measured ] writer silent -> liveliness lost after %.1f ms (lease 750 ms)\n",
               lost_ms);
-  EXPECT_GE(lost_ms, 450.0);   // never before the lease
+  EXPECT_GE(lost_ms, 749.0);   // never before the lease
   EXPECT_LE(lost_ms, 3000.0);  // generous: ctest -j on two busy cores
   EXPECT_EQ(lost->writer_guid, writer.guid());
   ASSERT_TRUE(lost->key.has_value());
   EXPECT_EQ(*lost->key, 4U);  // the agent id, through the writer → key map
   EXPECT_FALSE(lost->alive);
+  EXPECT_EQ(lost->count, 0);
+  EXPECT_FALSE(wait_event(reader, ReaderEventKind::kWriterLost, 300ms, seen).has_value())
+      << "one loss reported twice";
 
-  // Not checked here: that writing again brings the writer back. With both participants in
-  // one process, Fast DDS 2.9.1 reports the loss twice and then no recovery in about half the
-  // runs (across processes it reports one loss and the recovery at the next sample, see
-  // GivenAWriterProcessWhenKilledThenLivelinessLostWithinTheLease).
+  // Writing again brings it back, once.
+  ASSERT_TRUE(writer.write(agent_state(4, tick)));
+  const std::optional<ReaderEvent> back =
+      wait_event(reader, ReaderEventKind::kWriterAlive, kDataTimeout, seen);
+  ASSERT_TRUE(back.has_value()) << "not alive again after it wrote again";
+  EXPECT_EQ(back->writer_guid, writer.guid());
+
+  // Topics that are not watched report no liveliness at all.
+  ASSERT_TRUE(decision_writer.write(msg::GroupDecision{}));
+  ASSERT_TRUE(decisions.take(kDataTimeout).has_value());
+  std::vector<ReaderEvent> decision_events;
+  decisions.drain_events(decision_events);
+  for (const ReaderEvent& e : decision_events) {
+    EXPECT_NE(e.kind, ReaderEventKind::kWriterAlive) << "group_decision is not watched";
+  }
 }
 
 // The child process of the next test: this same binary, started with
@@ -547,7 +584,13 @@ TEST_F(DdsTest, GivenALiveWriterWhenItsParticipantIsDeletedThenTheReaderIsTold) 
               lost_ms);
   EXPECT_EQ(lost->writer_guid, guid);
   EXPECT_EQ(lost->key, std::optional<std::uint32_t>(2U));
-  EXPECT_TRUE(wait_event(reader, ReaderEventKind::kWriterUnmatched, 5s, seen).has_value());
+  // Unmatched as soon as the participant said goodbye, so usually before the loss, which comes
+  // a lease after its last sample.
+  const bool unmatched_before =
+      std::any_of(seen.all.begin(), seen.all.end(),
+                  [](const ReaderEvent& e) { return e.kind == ReaderEventKind::kWriterUnmatched; });
+  EXPECT_TRUE(unmatched_before ||
+              wait_event(reader, ReaderEventKind::kWriterUnmatched, 5s, seen).has_value());
 }
 
 TEST_F(DdsTest, GivenADeadlineWhenAnInstanceFallsSilentThenDeadlineMissedNamesItsKey) {
@@ -640,7 +683,6 @@ TEST_F(DdsTest, GivenWritersThatOutliveTheirParticipantWhenUsedThenInertNotCrash
   record_shm();
   p->close();
   EXPECT_FALSE(writer.write(agent_state(1, 1)));
-  EXPECT_FALSE(writer.assert_liveliness());
   EXPECT_FALSE(reader.take(10ms).has_value());
   p.reset();
   // writer and reader are destroyed after the participant: nothing to delete twice.

@@ -52,10 +52,9 @@ std::int16_t static_user_id(int participant_id, StaticEndpoint e);
 
 struct StaticEdpOptions {
   int domain_id = 0;
-  std::string profile{kLoopbackProfile};       // the participant profile every participant uses
-  std::string topic_suffix;                    // as ParticipantOptions::topic_suffix
-  std::string profiles_file;                   // as ParticipantOptions::profiles_file
-  std::optional<double> liveliness_lease_s{};  // as ParticipantOptions::liveliness_lease_s
+  std::string profile{kLoopbackProfile};  // the participant profile every participant uses
+  std::string topic_suffix;               // as ParticipantOptions::topic_suffix
+  std::string profiles_file;              // as ParticipantOptions::profiles_file
 };
 
 // The XML file describing `participants`. Throws std::invalid_argument (two participants with
