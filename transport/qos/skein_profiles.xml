@@ -55,7 +55,7 @@
   No endpoint has DDS liveliness (so all have the default, AUTOMATIC with an infinite lease).
   Until 2026-12-24 agent_state and radar_track had MANUAL_BY_TOPIC with the swarm's lease: Fast
   DDS 2.9 then restarts a liveliness timer, with two hand-offs to its event thread, for every
-  sample a reader receives and every write, and a 16-agent lockstep tick ran 17-19 % faster
+  sample a reader receives and every write, and lockstep ran 13-26 % faster (5 and 16 agents)
   without it. Their readers now watch each writer's samples for the lease themselves
   (transport/include/skein/transport/writer_leases.hpp), and a role waiting writes its last
   sample again (app::LiveWriter).

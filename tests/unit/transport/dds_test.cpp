@@ -410,18 +410,24 @@ TEST_F(DdsTest, GivenALiveWriterWhenItStopsWritingThenLivelinessLostWithinTheLea
         << "lost although it wrote every 100 ms";
   }
 
-  // Lease 0.75 s: a writer that falls silent is lost 0.75 s after its last sample came.
-  ASSERT_TRUE(writer.write(agent_state(4, tick)));
-  const std::optional<transport::Sample<msg::AgentState>> last_sample = reader.take(kDataTimeout);
-  ASSERT_TRUE(last_sample.has_value());
+  // Lease 0.75 s: a writer that falls silent is lost 0.75 s after its last sample came. The
+  // last sample is the one of a tick of its own, taken after everything before it.
+  const std::uint64_t last_tick = ++tick;
+  ASSERT_TRUE(writer.write(agent_state(4, last_tick)));
+  std::optional<transport::Sample<msg::AgentState>> last_sample;
+  while (!last_sample || last_sample->msg.tick() != last_tick) {
+    last_sample = reader.take(kDataTimeout);
+    ASSERT_TRUE(last_sample.has_value()) << "the last sample never came";
+  }
   const std::optional<ReaderEvent> lost =
       wait_event(reader, ReaderEventKind::kWriterLost, 5s, seen);
   ASSERT_TRUE(lost.has_value()) << "no liveliness loss within 5 s";
-  const double lost_ms = ms_since(last_sample->received);
+  const double lost_ms =
+      std::chrono::duration<double, std::milli>(lost->when - last_sample->received).count();
   RecordProperty("liveliness_lost_ms", std::to_string(lost_ms));
   std::printf("[ measured ] writer silent -> liveliness lost after %.1f ms (lease 750 ms)\n",
               lost_ms);
-  EXPECT_GE(lost_ms, 749.0);   // never before the lease
+  EXPECT_GE(lost_ms, 750.0);   // never before the lease
   EXPECT_LE(lost_ms, 3000.0);  // generous: ctest -j on two busy cores
   EXPECT_EQ(lost->writer_guid, writer.guid());
   ASSERT_TRUE(lost->key.has_value());
@@ -438,14 +444,19 @@ TEST_F(DdsTest, GivenALiveWriterWhenItStopsWritingThenLivelinessLostWithinTheLea
   ASSERT_TRUE(back.has_value()) << "not alive again after it wrote again";
   EXPECT_EQ(back->writer_guid, writer.guid());
 
-  // Topics that are not watched report no liveliness at all.
+  // Topics that are not watched report no liveliness at all: neither at the first sample nor
+  // more than a lease after it.
+  static_assert(!TopicTraits<msg::GroupDecision>::kLeased);
   ASSERT_TRUE(decision_writer.write(msg::GroupDecision{}));
   ASSERT_TRUE(decisions.take(kDataTimeout).has_value());
-  std::vector<ReaderEvent> decision_events;
-  decisions.drain_events(decision_events);
-  for (const ReaderEvent& e : decision_events) {
-    EXPECT_NE(e.kind, ReaderEventKind::kWriterAlive) << "group_decision is not watched";
-  }
+  const bool liveliness_event = decisions.wait_for(
+      [](const MailboxView<msg::GroupDecision>& v) {
+        return std::any_of(v.events.begin(), v.events.end(), [](const ReaderEvent& e) {
+          return e.kind == ReaderEventKind::kWriterAlive || e.kind == ReaderEventKind::kWriterLost;
+        });
+      },
+      1500ms);
+  EXPECT_FALSE(liveliness_event) << "group_decision is not watched";
 }
 
 // The child process of the next test: this same binary, started with

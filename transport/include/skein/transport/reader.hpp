@@ -96,13 +96,9 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
         if (info.valid_data) {
           std::string guid =
               remember(info.instance_handle, info.sample_identity.writer_guid(), Traits::key(msg));
-          const std::optional<int> alive = heard(guid, now);
-          std::string lease_guid = alive ? guid : std::string();
+          heard(guid, now);
           mailbox_->push(
               Sample<Msg>{msg, std::move(guid), to_nanoseconds(info.source_timestamp), now});
-          if (alive) {
-            liveliness_event(std::move(lease_guid), true, *alive, now);
-          }
         } else {
           push({.kind =
                     info.instance_state == eprosima::fastdds::dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE
@@ -192,41 +188,46 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
     mailbox_->push_event(std::move(e));
   }
 
-  // With a lease: notes a sample of guid; the number of alive writers when that made it alive.
-  std::optional<int> heard(const std::string& guid, SteadyTime now) {
+  // With a lease: notes a sample of guid, and reports it alive when that made it so. Events are
+  // pushed under lease_mutex_ (then keys_mutex_, then the mailbox's: nothing takes them the
+  // other way round), so a writer's Alive and Lost reach the mailbox in the order WriterLeases
+  // decided them: a sample landing between an expiry and its event cannot leave a Lost after
+  // the Alive that followed it.
+  void heard(const std::string& guid, SteadyTime now) {
     if (!leases_) {
-      return std::nullopt;
+      return;
     }
-    std::optional<int> alive;
+    bool became_alive = false;
     {
       const std::lock_guard<std::mutex> lock(lease_mutex_);
       if (leases_->heard(guid, now)) {
-        alive = leases_->alive();
+        became_alive = true;
+        liveliness_event(guid, true, leases_->alive(), now);
       }
     }
-    if (alive) {
+    if (became_alive) {
       lease_cv_.notify_all();  // the expiry thread may be waiting with nobody alive
     }
-    return alive;
   }
 
-  // kWriterAlive or kWriterLost of guid, `alive` writers alive after it.
-  void liveliness_event(std::string guid, bool is_alive, int alive, SteadyTime when) {
-    const std::optional<std::uint32_t> key = writer_key(guid);
+  // kWriterAlive or kWriterLost of guid, `alive` writers alive after it (under lease_mutex_).
+  void liveliness_event(const std::string& guid, bool is_alive, int alive, SteadyTime when) {
     push({.kind = is_alive ? ReaderEventKind::kWriterAlive : ReaderEventKind::kWriterLost,
-          .key = key,
-          .writer_guid = std::move(guid),
+          .key = writer_key(guid),
+          .writer_guid = guid,
           .alive = is_alive,
           .count = alive,
           .detail = "alive " + std::to_string(alive) + (is_alive ? " (+1)" : " (-1)")},
          when);
   }
 
-  // The lease thread: sleeps until the first alive writer could expire, reports the expired.
+  // The lease thread: sleeps until the first alive writer could expire, reports the expired
+  // (under lease_mutex_, as heard() does). An exception in one round is reported as a
+  // kListenerError and the next round goes on, so losses are never left unreported for good.
   void expire_leases() noexcept {
-    guarded([&] {
-      std::unique_lock<std::mutex> lock(lease_mutex_);
-      while (!stop_) {
+    std::unique_lock<std::mutex> lock(lease_mutex_);
+    while (!stop_) {
+      guarded([&] {
         if (const std::optional<SteadyTime> next = leases_->next_expiry()) {
           lease_cv_.wait_until(lock, *next);
         } else {
@@ -236,15 +237,13 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
           return;
         }
         const SteadyTime now = std::chrono::steady_clock::now();
-        std::vector<std::string> lost = leases_->expire(now);
+        const std::vector<std::string> lost = leases_->expire(now);
         int alive = leases_->alive() + static_cast<int>(lost.size());
-        lock.unlock();
-        for (std::string& guid : lost) {
-          liveliness_event(std::move(guid), false, --alive, now);
+        for (const std::string& guid : lost) {
+          liveliness_event(guid, false, --alive, now);
         }
-        lock.lock();
-      }
-    });
+      });
+    }
   }
 
   // The writer's GUID as text (formatted once per writer: an ostringstream per sample cost 4 % of

@@ -12,7 +12,7 @@
 // The file says, per endpoint: topic, type, key, reliability, durability, liveliness (kind and
 // lease), and its locators. It cannot say anything else (XMLEndpointParser.cpp): no deadline,
 // no history, no heartbeat period. The endpoints' QoS in it come from the same profiles the
-// endpoints are made from (skein_profiles.xml), with the swarm's liveliness lease; a reader
+// endpoints are made from (skein_profiles.xml; no DDS liveliness, so AUTOMATIC and INF); a reader
 // that requested a deadline would refuse every writer the file describes, which is why no
 // profile has one. The locators are the ones the participant gives its own endpoints: a
 // reader the profile's multicast group alone, a writer its participant's user unicast port

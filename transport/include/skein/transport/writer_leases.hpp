@@ -6,8 +6,8 @@
 // MANUAL_BY_TOPIC reader receives and on every write (LivelinessManager::assert_liveliness:
 // cancel_timer and restart_timer, each a hand-off to the event thread, after a scan of every
 // writer under a lock per writer). 81 % of the event thread's wake-ups in a 16-agent lockstep
-// flight came from there, and a lockstep tick ran 17-19 % faster without them
-// (docs/benchmarks.md#why-lockstep-stays-below-2000-ticks-s-here). Here a sample costs a map
+// flight came from there, and lockstep ran 13-26 % faster without them
+// (docs/benchmarks.md#why-lockstep-stays-below-2000-tickss-here). Here a sample costs a map
 // update under a mutex, and the expiry thread wakes only when a writer could have expired.
 #pragma once
 
