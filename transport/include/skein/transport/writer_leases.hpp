@@ -41,7 +41,6 @@ class WriterLeases {
 
   int alive() const { return alive_; }
   int lost() const { return static_cast<int>(writers_.size()) - alive_; }
-  std::chrono::nanoseconds lease() const { return lease_; }
 
  private:
   struct Writer {
