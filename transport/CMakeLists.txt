@@ -8,6 +8,7 @@ add_library(skein_transport
   src/datagram_shim.cpp
   src/dds_util.cpp
   src/discovery.cpp
+  src/guid_identity.cpp
   src/journal.cpp
   src/participant.cpp
   src/qos_profiles.cpp

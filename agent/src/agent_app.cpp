@@ -50,6 +50,7 @@ class AgentProcess {
         n_(ls_.s.agents.size()),
         who_("agent " + std::to_string(o.id)),
         part_(app::make_participant(o.common, ls_, "agent", o.id)),
+        state_seats_(ls_.s, part_.secure(), {.supervisor = o.expect_supervisor}),
         state_w_(
             part_.make_writer<msg::AgentState>(
                 {.max_instances = 1, .heartbeat_period_s = app::per_tick_heartbeat_s(o.common)}),
@@ -97,23 +98,22 @@ class AgentProcess {
   bool realtime() const { return o_.common.mode == app::TimeMode::kRealtime; }
 
   // Every agent's state writer (ours included), the radar, and the readers of all peers, the
-  // radar and (if expected) the supervisor. A discovery that takes longer than a second says
-  // where it stands, and again whenever that changes. kRebuild: a secure discovery that stopped
-  // moving (app::StuckDiscovery), before this agent wrote anything.
+  // radar and (if expected) the supervisor, each known by its participant (app::ReaderSeats: a
+  // bystander's reader does not stand in for a missing one). A discovery that takes longer than
+  // a second says where it stands, and again whenever that changes. kRebuild: a secure discovery
+  // that stopped moving (app::StuckDiscovery), before this agent wrote anything.
   enum class Discovery { kComplete, kTimedOut, kRebuild };
   Discovery discover() {
     const int writers_needed = static_cast<int>(n_);
-    const int readers_needed = state_readers_needed();
     std::string said;
     const auto progress = [&] {
       return std::to_string(inbox_.states_matched()) + " of " + std::to_string(writers_needed) +
              " agent-state writers, " + std::to_string(inbox_.tracks_matched()) + " of 1 radar, " +
-             std::to_string(state_w_.writer().matched()) + " of " + std::to_string(readers_needed) +
-             " state readers matched";
+             state_seats_.describe(state_w_.writer().matched_readers(), "state readers");
     };
     const auto complete = [&] {
       return inbox_.states_matched() >= writers_needed && inbox_.tracks_matched() >= 1 &&
-             state_w_.writer().matched() >= readers_needed;
+             all_state_readers_matched();
     };
     app::StuckDiscovery stuck(app::StuckDiscovery::setup_of(o_.common, ls_.s, part_.secure()), who_,
                               rebuilds_);
@@ -151,8 +151,9 @@ class AgentProcess {
   }
 
   // The state readers of the swarm: every agent's, the radar's, the supervisor's if expected.
-  int state_readers_needed() const {
-    return static_cast<int>(n_) + 1 + (o_.expect_supervisor ? 1 : 0);
+  int state_readers_needed() const { return static_cast<int>(state_seats_.size()); }
+  bool all_state_readers_matched() const {
+    return state_seats_.empty(state_w_.writer().matched_readers()).empty();
   }
 
   // Waits until every reader our state writer matched has acknowledged our first sample (tick 0).
@@ -173,7 +174,7 @@ class AgentProcess {
       if (!state_w_.writer().wait_for_acknowledgments(std::chrono::milliseconds(100))) {
         return false;
       }
-      if (!part_.secure() || state_w_.writer().matched() >= state_readers_needed()) {
+      if (!part_.secure() || all_state_readers_matched()) {
         return true;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a reader to come back
@@ -644,6 +645,7 @@ class AgentProcess {
   const std::size_t n_;
   const std::string who_;
   transport::Participant part_;
+  const app::ReaderSeats state_seats_;
   app::LiveWriter<msg::AgentState> state_w_;
   transport::Writer<msg::Event> event_w_;
   transport::Writer<msg::GroupDecision> decision_w_;

@@ -384,6 +384,61 @@ std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s) {
   return ids;
 }
 
+ReaderSeats::ReaderSeats(const scenario::Scenario& s, bool secure, Of of) {
+  const auto seat = [&](std::string name, const std::string& role, std::uint32_t id,
+                        std::string_view identity) {
+    Seat st{std::move(name), static_cast<std::uint32_t>(*swarm_participant_id(role, id)), {}};
+    if (secure) {
+      st.identity = security::guid_prefix_bits(identity);
+    }
+    seats_.push_back(std::move(st));
+  };
+  if (of.agents) {
+    for (const guidance::AgentSpec& a : s.agents) {
+      seat("agent " + std::to_string(a.id), "agent", a.id, security::agent_identity(a.id));
+    }
+  }
+  if (of.radar) {
+    seat("radar", "radar", 0, security::kRadar);
+  }
+  if (of.supervisor) {
+    seat("supervisor", "supervisor", 0, security::kSupervisor);
+  }
+}
+
+bool ReaderSeats::takes(const Seat& seat, const std::string& reader) const {
+  if (seat.identity) {
+    return transport::identity_matches(reader, *seat.identity);
+  }
+  return transport::participant_id_of(reader) == seat.participant_id;
+}
+
+std::vector<std::string> ReaderSeats::empty(const std::vector<std::string>& readers) const {
+  std::vector<std::string> out;
+  for (const Seat& seat : seats_) {
+    if (std::none_of(readers.begin(), readers.end(),
+                     [&](const std::string& r) { return takes(seat, r); })) {
+      out.push_back(seat.name);
+    }
+  }
+  return out;
+}
+
+std::string ReaderSeats::describe(const std::vector<std::string>& readers,
+                                  const std::string& what) const {
+  const std::vector<std::string> left = empty(readers);
+  std::string text = std::to_string(seats_.size() - left.size()) + " of " +
+                     std::to_string(seats_.size()) + " " + what + " matched";
+  if (!left.empty() && left.size() <= 3) {
+    text += " (not yet the ";
+    for (std::size_t i = 0; i < left.size(); ++i) {
+      text += (i == 0 ? "" : i + 1 == left.size() ? " and the " : ", the ") + left[i] + "'s";
+    }
+    text += ")";
+  }
+  return text;
+}
+
 transport::RejectLog reject_logger(const std::string& who) {
   return [who](const transport::Rejection& r) {
     if (r.reason == transport::RejectReason::kTickRepeated) {
@@ -424,15 +479,19 @@ std::string ReaderTally::describe() const {
 
 namespace {
 
-// Drains r (if the role reads it) and hands every sample to the gate; returns how many.
+// Drains r, if the role reads it, into buf (emptied first).
 template <class Msg>
-std::size_t drain_into(std::optional<transport::Reader<Msg>>& r,
-                       std::vector<transport::Sample<Msg>>& buf, transport::ReceiveGate& gate,
-                       const transport::GateTime& now) {
+void drain(std::optional<transport::Reader<Msg>>& r, std::vector<transport::Sample<Msg>>& buf) {
   buf.clear();
   if (r) {
     r->drain(buf);
   }
+}
+
+// Hands every sample of buf to the gate; returns how many.
+template <class Msg>
+std::size_t accept_all(const std::vector<transport::Sample<Msg>>& buf, transport::ReceiveGate& gate,
+                       const transport::GateTime& now) {
   for (const transport::Sample<Msg>& s : buf) {
     gate.accept(s.msg, now, s.writer_guid);
   }
@@ -468,11 +527,25 @@ const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> ti
   p.losses.clear();
   p.radar_changed = false;
   p.released.clear();
+  // Everything is taken first and the readers' liveliness events last, and the time of this
+  // read (which says whether this process was late: PeerWatch::note_read) after all of it. A
+  // process frozen in the middle of a pump (SIGSTOP) otherwise took the expiries decided when
+  // it resumed with a time from before the freeze, as if it had been on time, and declared its
+  // peers lost.
+  state_samples_.clear();
+  states_.drain(state_samples_);
+  drain(tracks_, track_samples_);
+  drain(decisions_, decision_samples_);
+  drain(events_, event_samples_);
+  reader_events_.clear();
+  states_.drain_events(reader_events_);
+  track_events_.clear();
+  if (tracks_) {
+    tracks_->drain_events(track_events_);
+  }
   const std::int64_t now_ns = realtime_ns();
   const transport::GateTime now{seconds_since(t_start_), tick, now_ns};
   const bool late = watch_.note_read(now_ns, lease_ns_) || self_late;
-  state_samples_.clear();
-  states_.drain(state_samples_);
   for (const transport::Sample<msg::AgentState>& s : state_samples_) {
     // A rejoin request does not make its writer the agent's current one: a restarted agent's
     // dead predecessor must still be declared lost (its expiry is the loss) before it rejoins.
@@ -487,11 +560,10 @@ const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> ti
       p.ahead.emplace_back(s.msg.agent_id(), s.msg.tick());
     }
   }
-  drain_into(tracks_, track_samples_, gate_, now);
-  p.received = state_samples_.size() + drain_into(decisions_, decision_samples_, gate_, now) +
-               drain_into(events_, event_samples_, gate_, now);
-  reader_events_.clear();
-  states_.drain_events(reader_events_);
+  accept_all(track_samples_, gate_, now);
+  p.received = state_samples_.size() + accept_all(decision_samples_, gate_, now) +
+               accept_all(event_samples_, gate_, now);
+  // In the order the leases decided them: an expiry, then (a sample came after it) alive again.
   for (const transport::ReaderEvent& e : reader_events_) {
     tally_.count(e);
     if (e.kind == transport::ReaderEventKind::kWriterLost) {
@@ -502,16 +574,16 @@ const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> ti
               watch_.on_writer_lost(e.key, e.writer_guid, now_ns, late)) {
         p.losses.push_back(*l);
       }
+    } else if (e.kind == transport::ReaderEventKind::kWriterAlive) {
+      watch_.on_writer_alive(e.key, e.writer_guid);
     }
   }
   for (const membership::Loss& l : watch_.expire_suspects(now_ns, lease_ns_)) {
     p.losses.push_back(l);
   }
   if (tracks_) {
-    reader_events_.clear();
-    tracks_->drain_events(reader_events_);
     const bool was_live = radar_.live();
-    for (const transport::ReaderEvent& e : reader_events_) {
+    for (const transport::ReaderEvent& e : track_events_) {
       if (e.kind == transport::ReaderEventKind::kWriterLost) {
         radar_.on_lost(now_ns, late);
       } else if (e.kind == transport::ReaderEventKind::kWriterAlive) {

@@ -82,6 +82,19 @@ std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,
   return std::nullopt;  // a writer we never accepted a sample from, or a dead predecessor
 }
 
+void PeerWatch::on_writer_alive(std::optional<std::uint32_t> key, const std::string& guid) {
+  for (auto& [id, p] : peers_) {
+    if (p.guid.empty() || p.guid != guid || (key && *key != id)) {
+      continue;
+    }
+    if (p.suspect_ns) {
+      p.suspect_ns.reset();
+      ++cleared_;
+    }
+    return;
+  }
+}
+
 void RadarWatch::on_lost(std::int64_t now_ns, bool self_late) {
   if (!live_ || suspect_ns_) {
     return;

@@ -27,6 +27,7 @@ class RadarProcess {
         model_(scenario::radar_model(ls_.s)),
         ids_(app::agent_ids(ls_.s)),
         part_(app::make_participant(o.common, ls_, "radar", 0)),
+        track_seats_(ls_.s, part_.secure(), {.radar = false, .supervisor = false}),
         tracks_w_(part_.make_writer<msg::RadarTrack>(
                       {.heartbeat_period_s = app::per_tick_heartbeat_s(o.common)}),
                   ls_.s.faults.lease_s),
@@ -40,14 +41,15 @@ class RadarProcess {
     const int n = static_cast<int>(ids_.size());  // every agent writes states and reads tracks
     const auto progress = [&] {
       return std::to_string(inbox_.states_matched()) + " of " + std::to_string(n) + " agents, " +
-             std::to_string(tracks_w_.writer().matched()) + " of " + std::to_string(n) +
-             " track readers";
+             track_seats_.describe(tracks_w_.writer().matched_readers(), "agents' track readers");
     };
     app::StuckDiscovery stuck(app::StuckDiscovery::setup_of(o_.common, ls_.s, part_.secure()),
                               "radar", rebuilds_);
     bool rebuild = false;
     if (!inbox_.wait_until(o_.common.startup_timeout_s - app::seconds_since(started_), [&] {
-          const bool complete = inbox_.states_matched() >= n && tracks_w_.writer().matched() >= n;
+          // Every agent's own track reader: the supervisor's is not one of them.
+          const bool complete = inbox_.states_matched() >= n &&
+                                track_seats_.empty(tracks_w_.writer().matched_readers()).empty();
           rebuild = stuck.stuck(progress(), complete);
           return rebuild || complete;
         })) {
@@ -159,6 +161,7 @@ class RadarProcess {
   const guidance::RadarModel model_;
   const std::vector<guidance::AgentId> ids_;
   transport::Participant part_;
+  const app::ReaderSeats track_seats_;
   app::LiveWriter<msg::RadarTrack> tracks_w_;
   app::Inbox inbox_;
   const std::uint64_t incarnation_;

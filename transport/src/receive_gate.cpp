@@ -1,11 +1,11 @@
 #include "skein/transport/receive_gate.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
+#include "skein/transport/guid_identity.hpp"
 #include "skein/transport/wire.hpp"
 
 namespace skein::transport {
@@ -16,54 +16,6 @@ static_assert(kRejectReasonCount <= msg::GATE_REJECT_REASONS);
 
 constexpr double kHalfPi = guidance::kPi / 2.0;
 constexpr double kAngleSlack = 1e-9;  // [rad]: ψ wrapped to (−π, π] may round a hair beyond π
-
-// The participant of a writer: its GUID's prefix ("<prefix>|<entity>").
-std::string_view participant_of(std::string_view writer) {
-  return writer.substr(0, writer.find('|'));
-}
-
-// The 12 bytes of a writer's GUID prefix, from its text ("01.0f.h.h.p.p.p.p.i0.i1.i2.i3|e.e.e.e").
-std::optional<std::array<std::uint8_t, 12>> prefix_bytes_of(std::string_view writer) {
-  const std::string_view prefix = participant_of(writer);
-  std::array<std::uint8_t, 12> bytes{};
-  std::size_t at = 0;
-  for (std::size_t byte = 0; byte < bytes.size(); ++byte) {
-    const std::size_t end = std::min(prefix.find('.', at), prefix.size());
-    const std::string_view hex = prefix.substr(at, end - at);
-    unsigned value = 0;
-    const auto [p, ec] = std::from_chars(hex.data(), hex.data() + hex.size(), value, 16);
-    if (ec != std::errc{} || p != hex.data() + hex.size() || hex.empty() || value > 0xFF) {
-      return std::nullopt;
-    }
-    bytes[byte] = static_cast<std::uint8_t>(value);
-    at = end + 1;
-    if (byte < 11 && end >= prefix.size()) {
-      return std::nullopt;
-    }
-  }
-  return bytes;
-}
-
-// The RTPS participant id in a writer's GUID: bytes 8..11 of the prefix, little endian (Fast DDS
-// 2.9, GuidUtils::guid_prefix_create).
-std::optional<std::uint32_t> participant_id_of(std::string_view writer) {
-  const auto bytes = prefix_bytes_of(writer);
-  if (!bytes) {
-    return std::nullopt;
-  }
-  std::uint32_t id = 0;
-  for (unsigned i = 0; i < 4; ++i) {
-    id |= static_cast<std::uint32_t>((*bytes)[8 + i]) << (8U * i);
-  }
-  return id;
-}
-
-// Whether a writer's GUID prefix starts with an identity's 47 bits (GateConfig::agent_identity).
-bool identity_matches(std::string_view writer, const GateConfig::IdentityBits& expected) {
-  const auto bytes = prefix_bytes_of(writer);
-  return bytes && std::equal(expected.begin(), expected.begin() + 5, bytes->begin()) &&
-         (expected[5] & 0xFEU) == ((*bytes)[5] & 0xFEU);
-}
 
 constexpr std::size_t kMaxHeld = 64;        // states held per agent from one rejoin candidate
 constexpr std::size_t kMaxCandidates = 8;   // participants that may ask to rejoin for one agent

@@ -88,6 +88,33 @@ TEST(PeerWatch, AGapInTheWatchersOwnReadsMakesItLateForALease) {
   EXPECT_FALSE(w.lost(2));
 }
 
+// A resumed watcher whose peers ran on without it: it took their queued samples in the same
+// read as their expiries, and everything after is ahead of it (held, never accepted). The
+// reader's "alive again" (a sample after the expiry) clears the suspicion; without it the peers
+// were declared lost a grace later and the watcher flew on alone.
+TEST(PeerWatch, AWriterAliveAgainAfterItsExpiryClearsTheSuspicionNotALoss) {
+  constexpr std::int64_t kLease = 500;
+  PeerWatch w({1, 2, 3});
+  w.on_sample(2, "g2", 10, 100, false);
+  w.on_sample(3, "g3", 10, 100, false);
+  EXPECT_FALSE(w.note_read(200, kLease));
+  EXPECT_TRUE(w.note_read(2'000, kLease));  // frozen for 1.8 s
+  EXPECT_FALSE(w.on_writer_lost(2U, "g2", 2'000, true).has_value());
+  EXPECT_FALSE(w.on_writer_lost(3U, "g3", 2'000, true).has_value());
+  EXPECT_EQ(w.suspected(), 2U);
+  w.on_writer_alive(2U, "g2");
+  w.on_writer_alive(std::nullopt, "g3");  // key unknown: by GUID
+  EXPECT_EQ(w.cleared(), 2U);
+  EXPECT_TRUE(w.expire_suspects(2'000 + kLease, kLease).empty());
+  EXPECT_EQ(w.live(), (std::set<guidance::AgentId>{1, 2, 3}));
+  // A stranger's or a dead predecessor's writer alive: nothing; a declared loss stays.
+  w.on_writer_alive(2U, "someone-else");
+  EXPECT_TRUE(w.on_writer_lost(2U, "g2", 9'000).has_value());
+  w.on_writer_alive(2U, "g2");
+  EXPECT_TRUE(w.lost(2));
+  EXPECT_EQ(w.cleared(), 2U);
+}
+
 TEST(PeerWatch, AFinishedAgentIsNeverLost) {
   PeerWatch w({1, 2});
   w.on_sample(2, "g", 100, 100, true);

@@ -37,6 +37,7 @@
 #include "dds_test_util.hpp"
 
 #include "skein/msg/AgentStatePubSubTypes.h"
+#include "skein/transport/guid_identity.hpp"
 #include "skein/transport/participant.hpp"
 #include "skein/transport/qos_profiles.hpp"
 #include "skein/transport/wire.hpp"
@@ -602,6 +603,39 @@ TEST_F(DdsTest, GivenALiveWriterWhenItsParticipantIsDeletedThenTheReaderIsTold) 
                   [](const ReaderEvent& e) { return e.kind == ReaderEventKind::kWriterUnmatched; });
   EXPECT_TRUE(unmatched_before ||
               wait_event(reader, ReaderEventKind::kWriterUnmatched, 5s, seen).has_value());
+}
+
+// Whose readers a writer matched: their GUIDs name their participants' RTPS ids (the port
+// plan's, which app::ReaderSeats checks), and one that goes is gone from the list.
+TEST_F(DdsTest, GivenReadersOfTwoParticipantsThenTheWriterKnowsWhoseTheyAre) {
+  ParticipantOptions po = options("agent", 2);
+  po.participant_id = 42;
+  ParticipantOptions so = options("supervisor", 0);
+  so.participant_id = 43;
+  Participant pub(po);
+  Participant sub(so);
+  auto writer = pub.make_writer<msg::AgentState>({.max_instances = 1});
+  auto own = pub.make_reader<msg::AgentState>({.max_instances = 4});
+  auto other = std::make_unique<Reader<msg::AgentState>>(
+      sub.make_reader<msg::AgentState>({.max_instances = 4}));
+  record_shm();
+  ASSERT_TRUE(writer.wait_matched(2, kMatchTimeout));
+  std::multiset<std::uint32_t> ids;
+  for (const std::string& g : writer.matched_readers()) {
+    ASSERT_TRUE(participant_id_of(g).has_value()) << g;
+    ids.insert(*participant_id_of(g));
+  }
+  EXPECT_EQ(ids, (std::multiset<std::uint32_t>{42U, 43U}));
+
+  other.reset();
+  const Clock::time_point deadline = Clock::now() + kMatchTimeout;
+  while (writer.matched_readers().size() > 1 && Clock::now() < deadline) {
+    std::this_thread::sleep_for(10ms);  // bounded: the unmatch comes from DDS's own thread
+  }
+  const std::vector<std::string> left = writer.matched_readers();
+  ASSERT_EQ(left.size(), 1U);
+  EXPECT_EQ(participant_id_of(left.front()), std::optional<std::uint32_t>(42U));
+  EXPECT_EQ(writer.matched(), 1);
 }
 
 TEST_F(DdsTest, GivenADeadlineWhenAnInstanceFallsSilentThenDeadlineMissedNamesItsKey) {

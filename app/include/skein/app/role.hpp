@@ -115,6 +115,40 @@ transport::DatagramDraw dds_link(const scenario::Scenario& s, guidance::AgentId 
 scenario::Scenario core_scenario(const CommonOptions& o, const LoadedScenario& ls);
 std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s);
 
+// The readers of the swarm a writer must have matched before it writes what none of them may
+// miss (an agent's tick 0 or its rejoin request, the radar's first frame): one per participant,
+// each known by its GUID (the port plan's participant id; with DDS Security the identity's 47
+// prefix bits, as the receive gate knows them). A count of matched readers was not enough: any
+// other reader on the domain (the launcher's fault watcher, a monitor) took the place of a
+// missing one. An agent restarted by a fault plan then counted "7 of 7 state readers" without
+// the supervisor's, went on, and the supervisor, matched a moment later, never saw its rejoin
+// request and stalled (CI, 2026-12-24).
+class ReaderSeats {
+ public:
+  struct Of {
+    bool agents = true;  // every agent of the scenario
+    bool radar = true;
+    bool supervisor = true;
+  };
+  ReaderSeats(const scenario::Scenario& s, bool secure, Of of);
+  std::size_t size() const { return seats_.size(); }
+  // The seats ("agent 3", "radar", "supervisor") that none of these reader GUIDs
+  // (Writer::matched_readers) takes, in the scenario's order.
+  std::vector<std::string> empty(const std::vector<std::string>& readers) const;
+  // "6 of 7 state readers matched", and the empty seats after it when there are 3 or fewer
+  // ("…, none yet of the supervisor").
+  std::string describe(const std::vector<std::string>& readers, const std::string& what) const;
+
+ private:
+  struct Seat {
+    std::string name;
+    std::uint32_t participant_id = 0;
+    std::optional<transport::IdentityBits> identity;  // secure: instead of the participant id
+  };
+  bool takes(const Seat& seat, const std::string& reader) const;
+  std::vector<Seat> seats_;
+};
+
 // A secure start that does not move (docs/known-problems.md#secure-discovery-stalls): with DDS
 // Security and discovery by multicast (between hosts, in containers), Fast DDS 2.9.1 now and
 // then leaves an endpoint pair unmatched for good (the pair's key exchange never completes),
@@ -244,6 +278,7 @@ class LiveWriter {
   }
   std::optional<Msg>& last() { return last_; }
   transport::Writer<Msg>& writer() { return w_; }
+  const transport::Writer<Msg>& writer() const { return w_; }
 
  private:
   transport::Writer<Msg> w_;
@@ -339,7 +374,8 @@ class Inbox {
   std::vector<transport::Sample<msg::RadarTrack>> track_samples_;
   std::vector<transport::Sample<msg::GroupDecision>> decision_samples_;
   std::vector<transport::Sample<msg::Event>> event_samples_;
-  std::vector<transport::ReaderEvent> reader_events_;
+  std::vector<transport::ReaderEvent> reader_events_;  // the agent_state reader's
+  std::vector<transport::ReaderEvent> track_events_;   // the radar_track reader's
 };
 
 }  // namespace skein::app

@@ -48,6 +48,14 @@ class PeerWatch {
   // peer's last sample said it was late or self_late (this process is late): then it is suspected.
   std::optional<Loss> on_writer_lost(std::optional<std::uint32_t> key, const std::string& guid,
                                      std::int64_t now_ns, bool self_late = false);
+  // The readers reported writer guid (of key, when known) alive again after a loss: a sample of
+  // it came after its lease expired. A suspicion of the agent it writes for is then cleared: the
+  // peer was heard again, even when that sample itself is not one the gate accepts now (a frozen
+  // agent's peers ran ahead: their samples are held as ahead) or was taken before the expiry was
+  // read (CI, 2026-12-24: a resumed agent took its peers' queued samples and their expiries in
+  // one pump, suspected them after the samples, heard nothing it could accept for a lease, and
+  // flew on alone). A declared loss stays.
+  void on_writer_alive(std::optional<std::uint32_t> key, const std::string& guid);
   // This process reads its inputs at now_ns (each pump). True from a gap of half a lease or more
   // since its previous read (it was frozen, or starved of CPU) until a lease after it: a lease
   // that expires then may have expired only in this process's view, with the peer's samples

@@ -48,6 +48,7 @@
 #include "skein/msg/Event.h"
 #include "skein/msg/GroupDecision.h"
 #include "skein/msg/RadarTrack.h"
+#include "skein/transport/guid_identity.hpp"
 #include "skein/transport/link_emulation.hpp"
 #include "skein/transport/topic_names.hpp"
 
@@ -142,7 +143,7 @@ struct GateConfig {
   // is hashed away. Agent k's states, decisions and events must come from a participant whose
   // prefix starts with agent_identity[k], radar tracks from radar_identity. An agent without an
   // entry: rejected. Empty and unset: not checked.
-  using IdentityBits = std::array<std::uint8_t, 6>;
+  using IdentityBits = transport::IdentityBits;
   std::map<std::uint32_t, IdentityBits> agent_identity;
   std::optional<IdentityBits> radar_identity;
   std::size_t log_first = 5;  // rejects reported per reason, the rest only counted

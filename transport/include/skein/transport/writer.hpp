@@ -8,10 +8,12 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <shared_mutex>
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -25,15 +27,26 @@ namespace skein::transport {
 
 namespace detail {
 
-// Counts matched readers for Writer::matched() / wait_matched(). Never throws.
+// Counts matched readers for Writer::matched() / wait_matched(), and keeps their GUIDs
+// (matched_readers()). Never throws out of the callback (an allocation failure only loses a
+// GUID: the count stays right).
 class WriterListener final : public eprosima::fastdds::dds::DataWriterListener {
  public:
   void on_publication_matched(
       eprosima::fastdds::dds::DataWriter* /*writer*/,
-      const eprosima::fastdds::dds::PublicationMatchedStatus& info) override {
+      const eprosima::fastdds::dds::PublicationMatchedStatus& info) noexcept override {
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       matched_ = info.current_count;
+      try {
+        std::string reader = guid_string(info.last_subscription_handle);
+        if (info.current_count_change > 0) {
+          readers_.insert(std::move(reader));
+        } else if (info.current_count_change < 0) {
+          readers_.erase(reader);
+        }
+      } catch (...) {  // NOLINT(bugprone-empty-catch): see above
+      }
     }
     cv_.notify_all();
   }
@@ -41,6 +54,11 @@ class WriterListener final : public eprosima::fastdds::dds::DataWriterListener {
   int matched() const {
     const std::lock_guard<std::mutex> lock(mutex_);
     return matched_;
+  }
+
+  std::vector<std::string> readers() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return {readers_.begin(), readers_.end()};
   }
 
   bool wait_matched(int n, std::chrono::nanoseconds timeout) const {
@@ -52,6 +70,7 @@ class WriterListener final : public eprosima::fastdds::dds::DataWriterListener {
   mutable std::mutex mutex_;
   mutable std::condition_variable cv_;
   int matched_ = 0;
+  std::set<std::string> readers_;
 };
 
 }  // namespace detail
@@ -117,6 +136,11 @@ class Writer {
 
   // Readers currently matched.
   int matched() const { return listener_ ? listener_->matched() : 0; }
+  // Their GUIDs (detail::guid_string notation), sorted: whose readers they are
+  // (guid_identity.hpp).
+  std::vector<std::string> matched_readers() const {
+    return listener_ ? listener_->readers() : std::vector<std::string>{};
+  }
   // Waits until at least n readers are matched, or timeout; true if they are.
   bool wait_matched(int n, std::chrono::nanoseconds timeout) const {
     return listener_ && listener_->wait_matched(n, timeout);

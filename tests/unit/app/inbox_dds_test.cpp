@@ -1,0 +1,153 @@
+// The receive path of a role (app::Inbox) against a real DDS writer, in process, on the loopback
+// profile: what a lease expiry becomes when this process itself did not read its inputs for a
+// while (frozen by SIGSTOP, starved) while its peers ran on. Every wait is on a DDS event or
+// sample (Inbox::wait), with a hard timeout; nothing sleeps to synchronise.
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "../transport/dds_test_util.hpp"
+
+#include "skein/app/role.hpp"
+#include "skein/transport/wire.hpp"
+
+namespace skein::app {
+namespace {
+
+using namespace std::chrono_literals;
+using SteadyClock = std::chrono::steady_clock;
+
+class InboxDdsTest : public ::testing::Test {
+ protected:
+  InboxDdsTest() : ls_(load_scenario()) {}
+
+  static LoadedScenario load_scenario() {
+    CommonOptions o;
+    o.scenario_path = SKEIN_SCENARIO_DIR "/paper_split.yaml";
+    return load(o);
+  }
+
+  // A participant of agent `id` on the port plan's participant id (the gate checks it), with
+  // the scenario's lease.
+  transport::ParticipantOptions agent_options(std::uint32_t id) const {
+    transport::ParticipantOptions o = transport::test::loopback(
+        "agent", id, ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    o.participant_id = swarm_participant_id("agent", id);
+    o.liveliness_lease_s = ls_.s.faults.lease_s;
+    return o;
+  }
+
+  msg::AgentState state_of(std::uint32_t id, std::uint64_t tick) const {
+    membership::PeerState p;
+    p.id = id;
+    p.tick = tick;
+    p.t = static_cast<double>(tick) * ls_.s.dt;
+    p.incarnation = 7;
+    p.group = 1;
+    p.leader = 1;
+    p.publish_ns = realtime_ns();
+    return transport::to_msg(p, ls_.hash);
+  }
+
+  // Pumps (at this receiver's tick) until pred(pumped) or timeout; the last pump's result.
+  template <class Pred>
+  static bool pump_until(Inbox& in, std::uint64_t tick, std::chrono::nanoseconds timeout,
+                         Pred pred) {
+    const SteadyClock::time_point deadline = SteadyClock::now() + timeout;
+    for (;;) {
+      const std::uint64_t gen = in.generation();
+      if (pred(in.pump(false, tick))) {
+        return true;
+      }
+      if (SteadyClock::now() >= deadline) {
+        return false;
+      }
+      in.wait(gen, 20ms);
+    }
+  }
+
+  // Waits, without pumping, for a sample or event of the inbox after generation gen (this
+  // process "frozen").
+  static bool wait_without_reading(Inbox& in, std::uint64_t gen,
+                                   std::chrono::milliseconds timeout) {
+    const SteadyClock::time_point t0 = SteadyClock::now();
+    while (in.generation() == gen && SteadyClock::now() - t0 < timeout) {
+      in.wait(gen, timeout);
+    }
+    return in.generation() != gen;
+  }
+
+  void TearDown() override { shm_.remove(shm_.leftovers()); }
+
+  LoadedScenario ls_;
+  transport::test::ShmFiles shm_;
+};
+
+// Agent 2 is heard at ticks 10 and 11; then this process reads nothing for longer than a lease,
+// while agent 2's lease expires and it runs on without this one: everything it sends now is far
+// ahead of this receiver's tick (held, never accepted). Its expiry is suspected (this process was
+// late), and the reader's "alive again" clears it: agent 2 is never lost. CI saw the opposite on
+// 2026-12-24: the suspicion waited for an accepted sample, none came, and the resumed agent
+// declared every peer lost and flew on alone.
+TEST_F(InboxDdsTest, GivenAPeerThatRanAheadWhileThisProcessWasFrozenThenItIsNotLost) {
+  transport::Participant own(agent_options(1));
+  transport::Participant peer(agent_options(2));
+  Inbox in(own, ls_, "agent 1", {});
+  auto w = peer.make_writer<msg::AgentState>({.max_instances = 1});
+  shm_.record_own();
+  ASSERT_TRUE(in.wait_until(10.0, [&] { return in.states_matched() >= 1; }));
+  ASSERT_TRUE(w.wait_matched(1, 10s));
+  ASSERT_TRUE(w.write(state_of(2, 10)));
+  ASSERT_TRUE(w.write(state_of(2, 11)));
+  ASSERT_TRUE(pump_until(in, 11, 10s, [](const Inbox::Pumped& p) { return !p.heard.empty(); }));
+
+  // "Frozen": the expiry comes (a reader event), nothing is read.
+  ASSERT_TRUE(wait_without_reading(in, in.generation(), 5000ms))
+      << "no expiry within 5 s of a 0.5 s lease";
+  const std::uint64_t gen = in.generation();
+  ASSERT_TRUE(w.write(state_of(2, 500)));  // the peer ran on
+  ASSERT_TRUE(wait_without_reading(in, gen, 5000ms));
+
+  const Inbox::Pumped& first = in.pump(false, 11);
+  EXPECT_TRUE(first.losses.empty());
+  EXPECT_TRUE(first.heard.empty());  // ahead: held, not accepted
+  EXPECT_EQ(in.watch().suspected(), 1U);
+  EXPECT_EQ(in.watch().cleared(), 1U);
+  // The peer goes on far ahead for two leases: still not lost.
+  const SteadyClock::time_point until = SteadyClock::now() + 1s;
+  std::uint64_t tick = 501;
+  while (SteadyClock::now() < until) {
+    ASSERT_TRUE(w.write(state_of(2, tick++)));
+    const std::uint64_t g = in.generation();
+    const Inbox::Pumped& p = in.pump(false, 11);
+    ASSERT_TRUE(p.losses.empty()) << "agent 2 declared lost after " << tick - 501 << " samples";
+    in.wait(g, 20ms);
+  }
+  EXPECT_FALSE(in.watch().lost(2));
+}
+
+// The control: the same expiry while this process was late, but the peer stays silent. The
+// suspicion is declared a lease later: agent 2 is lost.
+TEST_F(InboxDdsTest, GivenAPeerThatStaysSilentWhileThisProcessWasFrozenThenItIsLostALeaseLater) {
+  transport::Participant own(agent_options(1));
+  transport::Participant peer(agent_options(2));
+  Inbox in(own, ls_, "agent 1", {});
+  auto w = peer.make_writer<msg::AgentState>({.max_instances = 1});
+  shm_.record_own();
+  ASSERT_TRUE(in.wait_until(10.0, [&] { return in.states_matched() >= 1; }));
+  ASSERT_TRUE(w.wait_matched(1, 10s));
+  ASSERT_TRUE(w.write(state_of(2, 10)));
+  ASSERT_TRUE(pump_until(in, 10, 10s, [](const Inbox::Pumped& p) { return !p.heard.empty(); }));
+  // The expiry, a lease after the last read: half a lease and more without one.
+  ASSERT_TRUE(wait_without_reading(in, in.generation(), 5000ms));
+  EXPECT_TRUE(in.pump(false, 10).losses.empty());
+  EXPECT_EQ(in.watch().suspected(), 1U);
+  ASSERT_TRUE(pump_until(in, 10, 5s, [](const Inbox::Pumped& p) { return !p.losses.empty(); }));
+  EXPECT_TRUE(in.watch().lost(2));
+  EXPECT_EQ(in.watch().cleared(), 0U);
+}
+
+}  // namespace
+}  // namespace skein::app
