@@ -235,17 +235,28 @@ struct ReaderTally {
 
 // Writes m, retrying while the writer's history is full of samples a slow reliable reader
 // (typically the supervisor) has not acknowledged yet: lockstep samples must never be lost, so a
-// slow reader slows the writer down instead. false after timeout_s.
+// slow reader slows the writer down instead. Such a wait is backpressure, not an error: it is
+// said only when it lasted timeout_s and the write was given up (false). Other failures are
+// reported by the writer at once, and retried just the same.
 template <class Msg>
 bool write_reliably(transport::Writer<Msg>& w, const Msg& m, double timeout_s) {
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(timeout_s));
-  while (!w.write(m)) {
+  const auto start = Clock::now();
+  const auto deadline =
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  for (;;) {
+    const auto outcome = w.try_write(m);
+    if (outcome == transport::Writer<Msg>::Outcome::kWritten) {
+      return true;
+    }
     if (Clock::now() > deadline) {
+      w.report("write on " + w.topic_name() + " given up after " +
+               number_text(seconds_since(start)) + " s: " +
+               (outcome == transport::Writer<Msg>::Outcome::kTimedOut
+                    ? "a reliable reader acknowledged nothing meanwhile (the history stayed full)"
+                    : "it kept failing"));
       return false;
     }
   }
-  return true;
 }
 
 // A writer whose role renews its liveliness while it waits: its readers count a writer alive
@@ -270,9 +281,11 @@ class LiveWriter {
       rewrite();
     }
   }
+  // (Once: a history still full after max_blocking_time is a slow reader, and the next
+  // keep_alive() tries again; other failures are reported by the writer.)
   void rewrite() {
     if (last_) {
-      w_.write(*last_);
+      w_.try_write(*last_);
       last_write_ = Clock::now();
     }
   }

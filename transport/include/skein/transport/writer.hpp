@@ -112,6 +112,22 @@ class Writer {
     });
   }
 
+  // As write(), but a history still full of unacknowledged samples after max_blocking_time
+  // (RETCODE_TIMEOUT: a slow reliable reader) is kTimedOut, and not reported: the caller retries
+  // (app::write_reliably) and says so only if it gives up. Every other failure is reported.
+  enum class Outcome { kWritten, kTimedOut, kFailed };
+  Outcome try_write(const Msg& msg) {
+    bool timed_out = false;
+    const bool ok = call(
+        "write",
+        [&](eprosima::fastdds::dds::DataWriter* w) {
+          return w->write(const_cast<Msg*>(&msg),  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+                          eprosima::fastrtps::rtps::InstanceHandle_t{});
+        },
+        &timed_out);
+    return ok ? Outcome::kWritten : timed_out ? Outcome::kTimedOut : Outcome::kFailed;
+  }
+
   // Disposes the instance with msg's key (keyed topics): readers see kInstanceDisposed.
   bool dispose(const Msg& key_holder) {
     return Traits::kKeyed && call("dispose", [&](eprosima::fastdds::dds::DataWriter* w) {
@@ -148,13 +164,21 @@ class Writer {
 
   const std::string& guid() const { return guid_; }  // this writer's GUID, Fast DDS notation
   const std::string& topic_name() const { return core_->topic_name(Traits::kTopic); }
+  // Reports a failure of this writer to the participant's error sink (app::write_reliably: the
+  // retries it gave up).
+  void report(const std::string& message) const {
+    if (core_) {
+      detail::report(core_->error_sink(), message);
+    }
+  }
 
  private:
   // Runs f on the DataWriter under the participant's shared lock: false when the writer or the
   // participant is gone, or when f does not return OK (then, with a name, reported to the error
-  // sink as "<what> on <topic> failed: <code>").
+  // sink as "<what> on <topic> failed: <code>"). With timed_out, a RETCODE_TIMEOUT sets it
+  // instead of being reported.
   template <class F>
-  bool call(const char* what, F f) {
+  bool call(const char* what, F f, bool* timed_out = nullptr) {
     if (!core_) {
       return false;
     }
@@ -166,7 +190,9 @@ class Writer {
     static_assert(
         std::is_same_v<std::remove_const_t<decltype(rc)>, eprosima::fastrtps::types::ReturnCode_t>);
     if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (what != nullptr) {
+      if (timed_out != nullptr && rc == eprosima::fastrtps::types::ReturnCode_t::RETCODE_TIMEOUT) {
+        *timed_out = true;
+      } else if (what != nullptr) {
         detail::report(core_->error_sink(), std::string(what) + " on " + topic_name() +
                                                 " failed: " + detail::to_string(rc));
       }
