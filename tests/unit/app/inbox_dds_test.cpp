@@ -3,6 +3,7 @@
 // while (frozen by SIGSTOP, starved) while its peers ran on. Every wait is on a DDS event or
 // sample (Inbox::wait), with a hard timeout; nothing sleeps to synchronise.
 #include <chrono>
+#include <initializer_list>
 #include <optional>
 #include <string>
 
@@ -79,6 +80,31 @@ class InboxDdsTest : public ::testing::Test {
     return in.generation() != gen;
   }
 
+  // This process (agent 1: its inbox) and a peer (agent 2: its state writer).
+  struct Pair {
+    explicit Pair(const InboxDdsTest& t)
+        : own(t.agent_options(1)),
+          peer(t.agent_options(2)),
+          in(own, t.ls_, "agent 1", {}),
+          w(peer.make_writer<msg::AgentState>({.max_instances = 1})) {}
+    transport::Participant own;
+    transport::Participant peer;
+    Inbox in;
+    transport::Writer<msg::AgentState> w;
+  };
+
+  // Matched both ways, then agent 2 heard at these ticks (the receiver at the last of them).
+  void hear(Pair& p, std::initializer_list<std::uint64_t> ticks) {
+    shm_.record_own();
+    ASSERT_TRUE(p.in.wait_until(10.0, [&] { return p.in.states_matched() >= 1; }));
+    ASSERT_TRUE(p.w.wait_matched(1, 10s));
+    for (const std::uint64_t k : ticks) {
+      ASSERT_TRUE(p.w.write(state_of(2, k)));
+    }
+    ASSERT_TRUE(pump_until(p.in, *(ticks.end() - 1), 10s,
+                           [](const Inbox::Pumped& r) { return !r.heard.empty(); }));
+  }
+
   void TearDown() override { shm_.remove(shm_.leftovers()); }
 
   LoadedScenario ls_;
@@ -92,16 +118,10 @@ class InboxDdsTest : public ::testing::Test {
 // 2026-12-24: the suspicion waited for an accepted sample, none came, and the resumed agent
 // declared every peer lost and flew on alone.
 TEST_F(InboxDdsTest, GivenAPeerThatRanAheadWhileThisProcessWasFrozenThenItIsNotLost) {
-  transport::Participant own(agent_options(1));
-  transport::Participant peer(agent_options(2));
-  Inbox in(own, ls_, "agent 1", {});
-  auto w = peer.make_writer<msg::AgentState>({.max_instances = 1});
-  shm_.record_own();
-  ASSERT_TRUE(in.wait_until(10.0, [&] { return in.states_matched() >= 1; }));
-  ASSERT_TRUE(w.wait_matched(1, 10s));
-  ASSERT_TRUE(w.write(state_of(2, 10)));
-  ASSERT_TRUE(w.write(state_of(2, 11)));
-  ASSERT_TRUE(pump_until(in, 11, 10s, [](const Inbox::Pumped& p) { return !p.heard.empty(); }));
+  Pair pair(*this);
+  Inbox& in = pair.in;
+  auto& w = pair.w;
+  ASSERT_NO_FATAL_FAILURE(hear(pair, {10, 11}));
 
   // "Frozen": the expiry comes (a reader event), nothing is read.
   ASSERT_TRUE(wait_without_reading(in, in.generation(), 5000ms))
@@ -113,8 +133,9 @@ TEST_F(InboxDdsTest, GivenAPeerThatRanAheadWhileThisProcessWasFrozenThenItIsNotL
   const Inbox::Pumped& first = in.pump(false, 11);
   EXPECT_TRUE(first.losses.empty());
   EXPECT_TRUE(first.heard.empty());  // ahead: held, not accepted
-  EXPECT_EQ(in.watch().suspected(), 1U);
-  EXPECT_EQ(in.watch().cleared(), 1U);
+  // (More than one expiry only if this thread was descheduled for a lease meanwhile.)
+  EXPECT_GE(in.watch().suspected(), 1U);
+  EXPECT_EQ(in.watch().cleared(), in.watch().suspected());
   // The peer goes on far ahead for two leases: still not lost.
   const SteadyClock::time_point until = SteadyClock::now() + 1s;
   std::uint64_t tick = 501;
@@ -131,15 +152,9 @@ TEST_F(InboxDdsTest, GivenAPeerThatRanAheadWhileThisProcessWasFrozenThenItIsNotL
 // The control: the same expiry while this process was late, but the peer stays silent. The
 // suspicion is declared a lease later: agent 2 is lost.
 TEST_F(InboxDdsTest, GivenAPeerThatStaysSilentWhileThisProcessWasFrozenThenItIsLostALeaseLater) {
-  transport::Participant own(agent_options(1));
-  transport::Participant peer(agent_options(2));
-  Inbox in(own, ls_, "agent 1", {});
-  auto w = peer.make_writer<msg::AgentState>({.max_instances = 1});
-  shm_.record_own();
-  ASSERT_TRUE(in.wait_until(10.0, [&] { return in.states_matched() >= 1; }));
-  ASSERT_TRUE(w.wait_matched(1, 10s));
-  ASSERT_TRUE(w.write(state_of(2, 10)));
-  ASSERT_TRUE(pump_until(in, 10, 10s, [](const Inbox::Pumped& p) { return !p.heard.empty(); }));
+  Pair pair(*this);
+  Inbox& in = pair.in;
+  ASSERT_NO_FATAL_FAILURE(hear(pair, {10}));
   // The expiry, a lease after the last read: half a lease and more without one.
   ASSERT_TRUE(wait_without_reading(in, in.generation(), 5000ms));
   EXPECT_TRUE(in.pump(false, 10).losses.empty());
