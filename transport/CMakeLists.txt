@@ -15,8 +15,7 @@ add_library(skein_transport
   src/reader.cpp
   src/receive_gate.cpp
   src/static_edp.cpp
-  src/wire.cpp
-  src/writer_leases.cpp)
+  src/wire.cpp)
 add_library(skein::transport ALIAS skein_transport)
 target_include_directories(skein_transport PUBLIC include)
 target_compile_features(skein_transport PUBLIC cxx_std_20)

@@ -235,6 +235,7 @@ std::string swarm_static_xml(const CommonOptions& o, const LoadedScenario& ls, b
   transport::StaticEdpOptions so;
   so.domain_id = o.domain_id;
   so.profile = participant_profile(o);
+  so.liveliness_lease_s = ls.s.faults.lease_s;
   return transport::static_edp_xml(ps, so);
 }
 

@@ -52,13 +52,7 @@
   of the 100 datagrams of a lockstep tick (5 agents), and lockstep ran 25 % faster without them.
   A lost sample is still repaired by the periodic heartbeat: a lockstep barrier waiting for it
   could not have had it sooner, since the next write of that writer needs the barrier passed.
-  No endpoint has DDS liveliness (so all have the default, AUTOMATIC with an infinite lease).
-  Until 2026-12-24 agent_state and radar_track had MANUAL_BY_TOPIC with the swarm's lease: Fast
-  DDS 2.9 then restarts a liveliness timer, with two hand-offs to its event thread, for every
-  sample a reader receives and every write, and lockstep ran 13-26 % faster (5 and 16 agents)
-  without it. Their readers now watch each writer's samples for the lease themselves
-  (transport/include/skein/transport/writer_leases.hpp), and a role waiting writes its last
-  sample again (app::LiveWriter).
+  Every reader requests what its writer offers (RxO: offered lease ≤ requested lease).
   No endpoint has a DEADLINE. Until 2026-12-24 agent_state and radar_track had 1 s; nothing in
   Skein acted on a missed deadline (a silent writer is found by its liveliness lease), every
   sample restarted the reader's deadline timer, and STATIC endpoint discovery cannot describe a
@@ -248,11 +242,11 @@
       </rtps>
     </participant>
 
-    <!-- skein/agent_state: each agent's own state, keyed by agent_id. A writer that stops writing
-         (killed, hung, cut off) is reported lost by its readers within the swarm's lease, from
-         its samples (writer_leases.hpp, not DDS liveliness: see above; AUTOMATIC liveliness
-         would not report a killed writer in 2.9.1 while another participant of the domain
-         lives, upstream issue #4373). TRANSIENT_LOCAL (with the keep-last history):
+    <!-- skein/agent_state: each agent's own state, keyed by agent_id. Liveliness MANUAL_BY_TOPIC:
+         every write asserts it; a writer that stops writing (killed, hung, cut off) is reported
+         lost within the lease. AUTOMATIC liveliness does not report a killed writer in 2.9.1
+         while another participant of the domain lives (upstream issue #4373). Leases under
+         ~250 ms gave false losses under CPU load. TRANSIENT_LOCAL (with the keep-last history):
          a reader that matches late — a peer still in discovery, a late supervisor — still gets
          the samples written before the match, so no lockstep tick can be lost at start-up. -->
     <data_writer profile_name="skein_agent_state_writer">
@@ -269,6 +263,13 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </lease_duration>
+        </liveliness>
         <data_sharing>
           <kind>OFF</kind>
         </data_sharing>
@@ -295,6 +296,13 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </lease_duration>
+        </liveliness>
         <data_sharing>
           <kind>OFF</kind>
         </data_sharing>
@@ -302,9 +310,9 @@
     </data_reader>
 
     <!-- skein/radar_track: the radar's frames, one per tick with every agent's tracks (one
-         writer, not keyed; RadarTrack.idl says why). Watched like agent_state (the radar writes
-         its last frame again while it waits): a killed or frozen radar is reported within the
-         swarm's lease (faults.lease_s). A frame's bound (64 agents × 16 obstacles) is far above what it carries, so its
+         writer, not keyed; RadarTrack.idl says why). Liveliness MANUAL_BY_TOPIC like agent_state
+         (the radar asserts it while it waits): a killed or frozen radar is reported within the
+         lease (the scenario's faults.lease_s overrides it). A frame's bound (64 agents × 16 obstacles) is far above what it carries, so its
          history allocates each sample at its real size (DYNAMIC_REUSABLE) instead of
          preallocating the bound: preallocated, an agent's RSS grew from 19 to 26 MB. -->
     <data_writer profile_name="skein_radar_track_writer">
@@ -325,6 +333,13 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </lease_duration>
+        </liveliness>
         <data_sharing>
           <kind>OFF</kind>
         </data_sharing>
@@ -356,6 +371,13 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </lease_duration>
+        </liveliness>
         <data_sharing>
           <kind>OFF</kind>
         </data_sharing>

@@ -1,6 +1,5 @@
 #include "skein/transport/participant.hpp"
 
-#include <cmath>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -80,7 +79,15 @@ void register_type(dds::DomainParticipant* p, std::string& type_name) {
 }
 
 template <class Qos>
-void apply_deadline(Qos& qos, const std::optional<double>& deadline_s) {
+void apply_timing(Qos& qos, const std::optional<double>& lease_s,
+                  const std::optional<double>& deadline_s) {
+  if (lease_s) {
+    if (!(*lease_s > 0.0)) {
+      throw std::invalid_argument("liveliness_lease_s must be > 0, got " +
+                                  std::to_string(*lease_s));
+    }
+    qos.liveliness().lease_duration = duration_from_seconds(*lease_s);
+  }
   if (deadline_s) {
     qos.deadline().period = duration_from_seconds(*deadline_s);  // ≤ 0: none
   }
@@ -142,13 +149,6 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
   if (options_.role.empty()) {
     throw std::invalid_argument("participant role must not be empty");
   }
-  const double lease_s = options_.liveliness_lease_s.value_or(kDefaultLeaseS);
-  if (!(lease_s > 0.0) || !std::isfinite(lease_s)) {
-    throw std::invalid_argument("liveliness_lease_s must be > 0 and finite, got " +
-                                std::to_string(lease_s));
-  }
-  writer_lease_ =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(lease_s));
   name_ = participant_name(options_.role, options_.id);
   for (std::size_t i = 0; i < kTopicCount; ++i) {
     topic_names_[i] =
@@ -378,7 +378,7 @@ dds::DataWriterQos ParticipantCore::writer_qos(TopicId topic, bool keyed,
     throw std::runtime_error("no data writer profile '" + profile + "' in " + profiles_.file +
                              " (" + to_string(rc) + ")");
   }
-  apply_deadline(qos, options.deadline_s);
+  apply_timing(qos, lease_for(qos.liveliness()), options.deadline_s);
   if (options.heartbeat_period_s) {
     if (!(*options.heartbeat_period_s > 0.0)) {
       throw std::invalid_argument("heartbeat_period_s must be > 0, got " +
@@ -429,7 +429,7 @@ dds::DataReaderQos ParticipantCore::reader_qos(TopicId topic, bool keyed,
     throw std::runtime_error("no data reader profile '" + profile + "' in " + profiles_.file +
                              " (" + to_string(rc) + ")");
   }
-  apply_deadline(qos, options.deadline_s);
+  apply_timing(qos, lease_for(qos.liveliness()), options.deadline_s);
   if (keyed) {
     size_resource_limits(qos.history(), qos.resource_limits(), options.max_instances);
   }

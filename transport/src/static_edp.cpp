@@ -90,7 +90,7 @@ const char* liveliness_name(eprosima::fastrtps::LivelinessQosPolicyKind k) {
 }
 
 template <class Qos>
-Described describe(const Qos& q, const std::string& profile) {
+Described describe(const Qos& q, const StaticEdpOptions& o, const std::string& profile) {
   if (q.m_deadline.period != eprosima::fastrtps::c_TimeInfinite) {
     // The file has no deadline: a reader with one would refuse every writer it describes.
     throw std::invalid_argument("profile '" + profile +
@@ -101,14 +101,16 @@ Described describe(const Qos& q, const std::string& profile) {
   d.reliable = q.m_reliability.kind == eprosima::fastrtps::RELIABLE_RELIABILITY_QOS;
   d.durability = durability_name(q.m_durability.kind);
   d.liveliness_kind = liveliness_name(q.m_liveliness.kind);
-  // The profile's liveliness: none on Skein's (writer_leases.hpp), so AUTOMATIC, infinite.
-  if (q.m_liveliness.lease_duration != eprosima::fastrtps::c_TimeInfinite) {
+  if (q.m_liveliness.kind == eprosima::fastrtps::MANUAL_BY_TOPIC_LIVELINESS_QOS &&
+      o.liveliness_lease_s) {
+    d.lease_s = *o.liveliness_lease_s;  // as ParticipantCore::lease_for
+  } else if (q.m_liveliness.lease_duration != eprosima::fastrtps::c_TimeInfinite) {
     d.lease_s = static_cast<double>(q.m_liveliness.lease_duration.to_ns()) * 1e-9;
   }
   return d;
 }
 
-Described described(StaticEndpoint e) {
+Described described(StaticEndpoint e, const StaticEdpOptions& o) {
   const std::string profile(e.writer ? writer_profile(e.topic) : reader_profile(e.topic));
   if (e.writer) {
     eprosima::fastrtps::PublisherAttributes a;
@@ -116,14 +118,14 @@ Described described(StaticEndpoint e) {
         xml::XMLP_ret::XML_OK) {
       throw std::runtime_error("no data writer profile '" + profile + "'");
     }
-    return describe(a.qos, profile);
+    return describe(a.qos, o, profile);
   }
   eprosima::fastrtps::SubscriberAttributes a;
   if (xml::XMLProfileManager::fillSubscriberAttributes(profile, a, false) !=
       xml::XMLP_ret::XML_OK) {
     throw std::runtime_error("no data reader profile '" + profile + "'");
   }
-  return describe(a.qos, profile);
+  return describe(a.qos, o, profile);
 }
 
 void text_element(tinyxml2::XMLPrinter& p, const char* name, const std::string& text) {
@@ -192,7 +194,7 @@ std::string static_edp_xml(const std::vector<StaticParticipant>& participants,
       }
       auto it = cache.find(kind);
       if (it == cache.end()) {
-        it = cache.emplace(kind, described(e)).first;
+        it = cache.emplace(kind, described(e, o)).first;
       }
       const Described& d = it->second;
       p.OpenElement(e.writer ? "writer" : "reader");

@@ -35,6 +35,7 @@ StaticEdpOptions options(int domain) {
   StaticEdpOptions o;
   o.domain_id = domain;
   o.profile = std::string(kLoopbackProfile);
+  o.liveliness_lease_s = 0.7;
   return o;
 }
 
@@ -69,9 +70,13 @@ TEST(StaticEdp, GivenTwoParticipantsThenEachEndpointIsDescribedWithItsUserIdQosA
       EXPECT_EQ(child_text(e, "topicKind"), topic == "skein/agent_state" ? "WITH_KEY" : "NO_KEY");
       const tinyxml2::XMLElement* live = e->FirstChildElement("livelinessQos");
       ASSERT_NE(live, nullptr);
-      // No DDS liveliness on any endpoint (transport/writer_leases.hpp): the defaults.
-      EXPECT_STREQ(live->Attribute("kind"), "AUTOMATIC_LIVELINESS_QOS");
-      EXPECT_STREQ(live->Attribute("leaseDuration_ms"), "INF");
+      if (topic == "skein/agent_state" || topic == "skein/radar_track") {
+        // MANUAL_BY_TOPIC with the swarm's lease, as the participant sets it.
+        EXPECT_STREQ(live->Attribute("kind"), "MANUAL_BY_TOPIC_LIVELINESS_QOS");
+        EXPECT_STREQ(live->Attribute("leaseDuration_ms"), "700");
+      } else {
+        EXPECT_STREQ(live->Attribute("leaseDuration_ms"), "INF");
+      }
       if (kind == "writer") {
         // The writer's own unicast port (its ACKNACKs come back there), not the group.
         const tinyxml2::XMLElement* l = e->FirstChildElement("unicastLocator");

@@ -56,7 +56,7 @@ std::optional<int> swarm_participant_id(const std::string& role, std::uint32_t i
 inline constexpr double kRealtimeHeartbeatS = 0.25;
 std::optional<double> per_tick_heartbeat_s(const CommonOptions& o);
 // The participant of a role: its swarm_participant_id, the profile the options ask for, with the
-// scenario's lease for the writers its readers watch (without a scenario: kDefaultLeaseS).
+// scenario's lease on every endpoint with liveliness (without a scenario: the profiles' lease).
 transport::Participant make_participant(const CommonOptions& o, const LoadedScenario& ls,
                                         const std::string& role, std::uint32_t id);
 transport::Participant make_participant(const CommonOptions& o, const std::string& role,
@@ -81,7 +81,7 @@ int unicast_discovery_ids(const CommonOptions& o, const scenario::Scenario& s,
 // endpoints change without this list fails at its start, naming the endpoint.
 std::vector<transport::StaticEndpoint> static_endpoints(const std::string& role);
 // The file of a swarm: supervisor, radar, every agent, and the watcher when `watcher` (a fault
-// plan), each with its port-plan participant id.
+// plan), each with its port-plan participant id and the scenario's liveliness lease.
 std::string swarm_static_xml(const CommonOptions& o, const LoadedScenario& ls, bool watcher);
 // secure: the participants are authenticated (--secure): the gate checks their identities instead
 // of the port plan's participant ids.
@@ -259,12 +259,11 @@ bool write_reliably(transport::Writer<Msg>& w, const Msg& m, double timeout_s) {
   }
 }
 
-// A writer whose role renews its liveliness while it waits: its readers count a writer alive
-// while its samples come (transport/writer_leases.hpp), and a lockstep swarm waiting for a lost
-// peer writes nothing for up to a lease. So keep_alive() writes the last sample again: a
-// duplicate every reader ignores (same sender, same tick). (With DDS liveliness, before
-// 2026-12-24, DataWriter::assert_liveliness() alone did not renew it across processes either:
-// peers waiting for a killed agent were declared lost with it in 3 of 15 runs.)
+// A writer whose role renews its liveliness while it waits: MANUAL_BY_TOPIC liveliness is
+// renewed by every write, and a lockstep swarm waiting for a lost peer writes nothing for up to
+// a lease. DataWriter::assert_liveliness() alone did not renew it across processes here (peers
+// waiting for a killed agent were declared lost with it in 3 of 15 runs), so keep_alive() writes
+// the last sample again: a duplicate every reader ignores (same sender, same tick).
 template <class Msg>
 class LiveWriter {
  public:

@@ -1,12 +1,11 @@
 // Who of the swarm is still alive, as one process sees it (no DDS here: the app feeds it the
 // validated samples with their writer GUIDs and the readers' liveliness events).
 //
-// An agent is lost when the lease of its current writer expires (the reader reports a writer
-// lost once none of its samples came for a lease: transport/writer_leases.hpp; a waiting agent
-// writes its last sample again, so only a dead, frozen or cut-off agent goes silent for a whole
-// lease; DESIGN.md §4). Its current writer is the one whose samples were accepted last: a
-// restarted agent has a new writer GUID, so the expiry of its dead predecessor's lease — which
-// may be reported after the new one started — is not a loss.
+// An agent is lost when the liveliness of its current writer expires (MANUAL_BY_TOPIC: every
+// sample asserts it, and a waiting agent asserts it explicitly, so only a dead, frozen or cut-off
+// agent goes silent for a whole lease; DESIGN.md §4). Its current writer is the one whose samples
+// were accepted last: a restarted agent has a new writer GUID, so the expiry of its dead
+// predecessor's lease — which Fast DDS may report after the new one started — is not a loss.
 // An agent that ended its run normally (its final sample) is finished, never lost.
 //
 // Overload (real time): a process that cannot keep up says so in its samples (its steps' lateness,

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <array>
-#include <chrono>
 #include <memory>
 #include <optional>
 #include <set>
@@ -32,7 +31,6 @@
 #include "skein/transport/endpoint_options.hpp"
 #include "skein/transport/qos_profiles.hpp"
 #include "skein/transport/topic_names.hpp"
-#include "skein/transport/writer_leases.hpp"
 
 namespace skein::transport {
 
@@ -49,11 +47,9 @@ struct ParticipantOptions {
   std::string profiles_file;     // empty: profiles_path(); ignored when
                                  // FASTRTPS_DEFAULT_PROFILES_FILE is set
   ErrorSink on_error;            // errors that cannot be thrown; empty: error_to_stderr
-  // The lease [s] of the writers on a watched topic (TopicTraits::kLeased: agent_state,
-  // radar_track): every reader of this participant on such a topic reports a writer lost once
-  // none of its samples came for this long (writer_leases.hpp). Set once here, so no reader can
-  // miss it; unset: kDefaultLeaseS. Leases under ~0.25 s gave false losses under CPU load
-  // (DESIGN.md §4). Must be > 0 (the participant throws std::invalid_argument otherwise).
+  // The liveliness lease [s] of every writer and reader whose profile has MANUAL_BY_TOPIC
+  // liveliness (agent_state, radar_track): set once here, so no endpoint can miss it; unset:
+  // the profiles' (0.5 s). Leases under ~0.25 s gave false losses under CPU load (DESIGN.md §4).
   std::optional<double> liveliness_lease_s{};
   // The DDS-level link (datagram_shim.hpp): every datagram this participant receives passes
   // through these draws. Empty: off.
@@ -149,18 +145,21 @@ class ParticipantCore {
   eprosima::fastdds::dds::DomainParticipantQos participant_qos() const;
   // With ParticipantOptions::datagram_draw: what the DDS-level link did so far.
   std::optional<DatagramCounts> datagram_counts() const;
-  // The lease of the writers on a watched topic (ParticipantOptions::liveliness_lease_s).
-  std::chrono::nanoseconds writer_lease() const { return writer_lease_; }
 
  private:
   static std::size_t index(TopicId t) { return static_cast<std::size_t>(t); }
   void destroy() noexcept;  // with mutex_ held exclusively (or during construction)
 
+  // The participant's lease for an endpoint with this liveliness (MANUAL_BY_TOPIC only).
+  std::optional<double> lease_for(const eprosima::fastdds::dds::LivelinessQosPolicy& l) const {
+    return l.kind == eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS
+               ? options_.liveliness_lease_s
+               : std::nullopt;
+  }
   // With static endpoint discovery: the user id of an endpoint on topic, after checking that
   // the file describes it (throws std::runtime_error naming the endpoint otherwise).
   std::int16_t described_user_id(TopicId topic, bool writer) const;
   ParticipantOptions options_;
-  std::chrono::nanoseconds writer_lease_;
   std::set<std::int16_t> described_;  // the user ids the static file gives this participant
   std::vector<std::shared_ptr<DatagramShimDescriptor>> shims_;
   LoadedProfiles profiles_;

@@ -2,19 +2,13 @@
 // deletes the DataReader). Made by Participant::make_reader<Msg>().
 //
 // Its listener does nothing but copy: every valid sample goes into a mutex-guarded Mailbox with
-// its writer's GUID, and every status change (deadline, match, instance state, rejected or lost
-// samples) into the mailbox's event side channel. No exception leaves a listener (it becomes a
-// kListenerError event). The application takes both out on its own thread: take(timeout),
-// drain(), drain_events(), wait_for(predicate, timeout).
-//
-// On a topic whose writers are watched (TopicTraits::kLeased: agent_state, radar_track) the
-// reader reports each writer alive at its first sample and lost once no sample of it came for
-// the participant's lease (kWriterAlive, kWriterLost), from a thread of its own that wakes only
-// when a writer could have expired (writer_leases.hpp says why not DDS liveliness).
+// its writer's GUID, and every status change (liveliness, deadline, match, instance state,
+// rejected or lost samples) into the mailbox's event side channel. No exception leaves a
+// listener (it becomes a kListenerError event). The application takes both out on its own
+// thread: take(timeout), drain(), drain_events(), wait_for(predicate, timeout).
 #pragma once
 
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <exception>
 #include <functional>
@@ -23,7 +17,6 @@
 #include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -37,7 +30,6 @@
 #include "skein/transport/mailbox.hpp"
 #include "skein/transport/participant_core.hpp"
 #include "skein/transport/topic_traits.hpp"
-#include "skein/transport/writer_leases.hpp"
 
 namespace skein::transport {
 
@@ -53,29 +45,7 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
  public:
   using Traits = TopicTraits<Msg>;
 
-  // lease: watch every writer's samples for it (kWriterAlive, kWriterLost); nullopt: do not.
-  ReaderListener(std::shared_ptr<Mailbox<Msg>> mailbox,
-                 std::optional<std::chrono::nanoseconds> lease)
-      : mailbox_(std::move(mailbox)) {
-    if (lease) {
-      leases_.emplace(*lease);
-      lease_thread_ = std::thread([this] { expire_leases(); });
-    }
-  }
-  ~ReaderListener() override {
-    if (lease_thread_.joinable()) {
-      {
-        const std::lock_guard<std::mutex> lock(lease_mutex_);
-        stop_ = true;
-      }
-      lease_cv_.notify_all();
-      lease_thread_.join();
-    }
-  }
-  ReaderListener(const ReaderListener&) = delete;
-  ReaderListener& operator=(const ReaderListener&) = delete;
-  ReaderListener(ReaderListener&&) = delete;
-  ReaderListener& operator=(ReaderListener&&) = delete;
+  explicit ReaderListener(std::shared_ptr<Mailbox<Msg>> mailbox) : mailbox_(std::move(mailbox)) {}
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     guarded([&] {
@@ -96,7 +66,6 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
         if (info.valid_data) {
           std::string guid =
               remember(info.instance_handle, info.sample_identity.writer_guid(), Traits::key(msg));
-          heard(guid, now);
           mailbox_->push(
               Sample<Msg>{msg, std::move(guid), to_nanoseconds(info.source_timestamp), now});
         } else {
@@ -109,6 +78,26 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
                now);
         }
       }
+    });
+  }
+
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader* /*reader*/,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
+    guarded([&] {
+      if (s.alive_count_change == 0) {
+        return;  // only a not-alive writer went away: nothing changed for the application
+      }
+      std::string guid = guid_string(s.last_publication_handle);
+      push({.kind = s.alive_count_change > 0 ? ReaderEventKind::kWriterAlive
+                                             : ReaderEventKind::kWriterLost,
+            .key = writer_key(guid),
+            .writer_guid = std::move(guid),
+            .alive = s.alive_count_change > 0,
+            .count = s.alive_count,
+            .detail = "alive " + std::to_string(s.alive_count) + " (" +
+                      std::to_string(s.alive_count_change) + "), not alive " +
+                      std::to_string(s.not_alive_count) + " (" +
+                      std::to_string(s.not_alive_count_change) + ")"});
     });
   }
 
@@ -188,64 +177,6 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
     mailbox_->push_event(std::move(e));
   }
 
-  // With a lease: notes a sample of guid, and reports it alive when that made it so. Events are
-  // pushed under lease_mutex_ (then keys_mutex_, then the mailbox's: nothing takes them the
-  // other way round), so a writer's Alive and Lost reach the mailbox in the order WriterLeases
-  // decided them: a sample landing between an expiry and its event cannot leave a Lost after
-  // the Alive that followed it.
-  void heard(const std::string& guid, SteadyTime now) {
-    if (!leases_) {
-      return;
-    }
-    bool became_alive = false;
-    {
-      const std::lock_guard<std::mutex> lock(lease_mutex_);
-      if (leases_->heard(guid, now)) {
-        became_alive = true;
-        liveliness_event(guid, true, leases_->alive(), now);
-      }
-    }
-    if (became_alive) {
-      lease_cv_.notify_all();  // the expiry thread may be waiting with nobody alive
-    }
-  }
-
-  // kWriterAlive or kWriterLost of guid, `alive` writers alive after it (under lease_mutex_).
-  void liveliness_event(const std::string& guid, bool is_alive, int alive, SteadyTime when) {
-    push({.kind = is_alive ? ReaderEventKind::kWriterAlive : ReaderEventKind::kWriterLost,
-          .key = writer_key(guid),
-          .writer_guid = guid,
-          .alive = is_alive,
-          .count = alive,
-          .detail = "alive " + std::to_string(alive) + (is_alive ? " (+1)" : " (-1)")},
-         when);
-  }
-
-  // The lease thread: sleeps until the first alive writer could expire, reports the expired
-  // (under lease_mutex_, as heard() does). An exception in one round is reported as a
-  // kListenerError and the next round goes on, so losses are never left unreported for good.
-  void expire_leases() noexcept {
-    std::unique_lock<std::mutex> lock(lease_mutex_);
-    while (!stop_) {
-      guarded([&] {
-        if (const std::optional<SteadyTime> next = leases_->next_expiry()) {
-          lease_cv_.wait_until(lock, *next);
-        } else {
-          lease_cv_.wait(lock);
-        }
-        if (stop_) {
-          return;
-        }
-        const SteadyTime now = std::chrono::steady_clock::now();
-        const std::vector<std::string> lost = leases_->expire(now);
-        int alive = leases_->alive() + static_cast<int>(lost.size());
-        for (const std::string& guid : lost) {
-          liveliness_event(guid, false, --alive, now);
-        }
-      });
-    }
-  }
-
   // The writer's GUID as text (formatted once per writer: an ostringstream per sample cost 4 % of
   // a lockstep agent's CPU), remembering the keys it wrote.
   std::string remember(const eprosima::fastrtps::rtps::InstanceHandle_t& handle,
@@ -277,11 +208,6 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
   }
 
   std::shared_ptr<Mailbox<Msg>> mailbox_;
-  std::mutex lease_mutex_;  // guards leases_ and stop_
-  std::condition_variable lease_cv_;
-  std::optional<WriterLeases> leases_;
-  bool stop_ = false;
-  std::thread lease_thread_;  // started last, joined first (the destructor)
   mutable std::mutex keys_mutex_;
   // Instance handle → key (deadline, instance-state events) and writer GUID → the last key it
   // wrote (liveliness, match events): DataReader::get_key_value is unsupported in 2.9.
@@ -302,8 +228,7 @@ class Reader {
   Reader(std::shared_ptr<detail::ParticipantCore> core, const ReaderOptions& options)
       : core_(std::move(core)),
         mailbox_(std::make_shared<Mailbox<Msg>>(options.mailbox_capacity, options.wake)),
-        listener_(std::make_unique<detail::ReaderListener<Msg>>(
-            mailbox_, Traits::kLeased ? std::optional(core_->writer_lease()) : std::nullopt)),
+        listener_(std::make_unique<detail::ReaderListener<Msg>>(mailbox_)),
         reader_(core_->create_reader(Traits::kTopic, Traits::kKeyed, options, listener_.get(),
                                      status_mask())),
         guid_(detail::to_string(reader_->guid())) {}
@@ -347,14 +272,14 @@ class Reader {
   const std::string& topic_name() const { return core_->topic_name(Traits::kTopic); }
 
  private:
-  // Everything the listener reports: data, deadline, matches, lost / rejected samples and
-  // incompatible QoS (liveliness is its own: writer_leases.hpp).
+  // Everything the listener reports: data, liveliness, deadline, matches, lost / rejected
+  // samples and incompatible QoS.
   static eprosima::fastdds::dds::StatusMask status_mask() {
     namespace dds = eprosima::fastdds::dds;
     dds::StatusMask mask = dds::StatusMask::data_available();
-    mask << dds::StatusMask::requested_deadline_missed() << dds::StatusMask::subscription_matched()
-         << dds::StatusMask::sample_lost() << dds::StatusMask::sample_rejected()
-         << dds::StatusMask::requested_incompatible_qos();
+    mask << dds::StatusMask::liveliness_changed() << dds::StatusMask::requested_deadline_missed()
+         << dds::StatusMask::subscription_matched() << dds::StatusMask::sample_lost()
+         << dds::StatusMask::sample_rejected() << dds::StatusMask::requested_incompatible_qos();
     return mask;
   }
 

@@ -12,7 +12,7 @@
 // The file says, per endpoint: topic, type, key, reliability, durability, liveliness (kind and
 // lease), and its locators. It cannot say anything else (XMLEndpointParser.cpp): no deadline,
 // no history, no heartbeat period. The endpoints' QoS in it come from the same profiles the
-// endpoints are made from (skein_profiles.xml; no DDS liveliness, so AUTOMATIC and INF); a reader
+// endpoints are made from (skein_profiles.xml), with the swarm's liveliness lease; a reader
 // that requested a deadline would refuse every writer the file describes, which is why no
 // profile has one. The locators are the ones the participant gives its own endpoints: a
 // reader the profile's multicast group alone, a writer its participant's user unicast port
@@ -52,9 +52,10 @@ std::int16_t static_user_id(int participant_id, StaticEndpoint e);
 
 struct StaticEdpOptions {
   int domain_id = 0;
-  std::string profile{kLoopbackProfile};  // the participant profile every participant uses
-  std::string topic_suffix;               // as ParticipantOptions::topic_suffix
-  std::string profiles_file;              // as ParticipantOptions::profiles_file
+  std::string profile{kLoopbackProfile};       // the participant profile every participant uses
+  std::string topic_suffix;                    // as ParticipantOptions::topic_suffix
+  std::string profiles_file;                   // as ParticipantOptions::profiles_file
+  std::optional<double> liveliness_lease_s{};  // as ParticipantOptions::liveliness_lease_s
 };
 
 // The XML file describing `participants`. Throws std::invalid_argument (two participants with

@@ -23,8 +23,7 @@ template <>
 struct TopicTraits<msg::AgentState> {
   using PubSubType = msg::AgentStatePubSubType;
   static constexpr TopicId kTopic = TopicId::kAgentState;
-  static constexpr bool kKeyed = true;   // one instance per agent
-  static constexpr bool kLeased = true;  // readers watch each writer's samples (reader.hpp)
+  static constexpr bool kKeyed = true;  // one instance per agent
   static std::optional<std::uint32_t> key(const msg::AgentState& m) { return m.agent_id(); }
 };
 
@@ -33,7 +32,6 @@ struct TopicTraits<msg::RadarTrack> {
   using PubSubType = msg::RadarTrackPubSubType;
   static constexpr TopicId kTopic = TopicId::kRadarTrack;
   static constexpr bool kKeyed = false;  // one frame per tick, for many agents
-  static constexpr bool kLeased = true;  // the radar's liveliness
   static std::optional<std::uint32_t> key(const msg::RadarTrack& /*m*/) { return std::nullopt; }
 };
 
@@ -42,7 +40,6 @@ struct TopicTraits<msg::GroupDecision> {
   using PubSubType = msg::GroupDecisionPubSubType;
   static constexpr TopicId kTopic = TopicId::kGroupDecision;
   static constexpr bool kKeyed = true;  // one instance per group
-  static constexpr bool kLeased = false;
   static std::optional<std::uint32_t> key(const msg::GroupDecision& m) { return m.group_id(); }
 };
 
@@ -51,7 +48,6 @@ struct TopicTraits<msg::Event> {
   using PubSubType = msg::EventPubSubType;
   static constexpr TopicId kTopic = TopicId::kEvent;
   static constexpr bool kKeyed = false;
-  static constexpr bool kLeased = false;
   static std::optional<std::uint32_t> key(const msg::Event& /*m*/) { return std::nullopt; }
 };
 

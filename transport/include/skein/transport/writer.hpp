@@ -137,6 +137,13 @@ class Writer {
            });
   }
 
+  // Asserts liveliness without writing (MANUAL_BY_TOPIC: e.g. while a lockstep barrier waits
+  // longer than the lease). A write asserts it too.
+  bool assert_liveliness() {
+    return call("assert_liveliness",
+                [](eprosima::fastdds::dds::DataWriter* w) { return w->assert_liveliness(); });
+  }
+
   // Blocks until every matched reliable reader has acknowledged every sample written, or
   // timeout; true if they have (e.g. before a process exits after its last sample).
   bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) {
