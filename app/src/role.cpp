@@ -407,18 +407,23 @@ ReaderSeats::ReaderSeats(const scenario::Scenario& s, bool secure, Of of) {
   }
 }
 
-bool ReaderSeats::takes(const Seat& seat, const std::string& reader) const {
-  if (seat.identity) {
-    return transport::identity_matches(reader, *seat.identity);
-  }
-  return transport::participant_id_of(reader) == seat.participant_id;
+bool ReaderSeats::takes(const Seat& seat, const transport::PrefixBytes& reader) const {
+  return seat.identity ? transport::identity_matches(reader, *seat.identity)
+                       : transport::participant_id_of(reader) == seat.participant_id;
 }
 
 std::vector<std::string> ReaderSeats::empty(const std::vector<std::string>& readers) const {
+  std::vector<transport::PrefixBytes> prefixes;  // each GUID parsed once, not once per seat
+  prefixes.reserve(readers.size());
+  for (const std::string& r : readers) {
+    if (const std::optional<transport::PrefixBytes> b = transport::prefix_bytes_of(r)) {
+      prefixes.push_back(*b);
+    }
+  }
   std::vector<std::string> out;
   for (const Seat& seat : seats_) {
-    if (std::none_of(readers.begin(), readers.end(),
-                     [&](const std::string& r) { return takes(seat, r); })) {
+    if (std::none_of(prefixes.begin(), prefixes.end(),
+                     [&](const transport::PrefixBytes& b) { return takes(seat, b); })) {
       out.push_back(seat.name);
     }
   }

@@ -1,5 +1,7 @@
 #include "skein/membership/peer_watch.hpp"
 
+#include <algorithm>
+
 namespace skein::membership {
 
 PeerWatch::PeerWatch(const std::vector<guidance::AgentId>& ids) : live_(ids.begin(), ids.end()) {
@@ -62,36 +64,37 @@ std::vector<Loss> PeerWatch::expire_suspects(std::int64_t now_ns, std::int64_t g
   return out;
 }
 
+std::map<guidance::AgentId, PeerWatch::Peer>::iterator PeerWatch::current_writer(
+    std::optional<std::uint32_t> key, const std::string& guid) {
+  return std::find_if(peers_.begin(), peers_.end(), [&](const auto& e) {
+    return !e.second.guid.empty() && e.second.guid == guid && (!key || *key == e.first);
+  });
+}
+
 std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,
                                               const std::string& guid, std::int64_t now_ns,
                                               bool self_late) {
-  for (auto& [id, p] : peers_) {
-    if (p.guid.empty() || p.guid != guid || (key && *key != id)) {
-      continue;
-    }
-    if (p.final || lost_.count(id) > 0 || p.suspect_ns) {
-      return std::nullopt;
-    }
-    if (p.late || self_late) {
-      p.suspect_ns = now_ns;
-      ++suspected_;
-      return std::nullopt;
-    }
-    return declare(id, p, now_ns);
+  const auto it = current_writer(key, guid);
+  if (it == peers_.end()) {
+    return std::nullopt;  // a writer we never accepted a sample from, or a dead predecessor
   }
-  return std::nullopt;  // a writer we never accepted a sample from, or a dead predecessor
+  auto& [id, p] = *it;
+  if (p.final || lost_.count(id) > 0 || p.suspect_ns) {
+    return std::nullopt;
+  }
+  if (p.late || self_late) {
+    p.suspect_ns = now_ns;
+    ++suspected_;
+    return std::nullopt;
+  }
+  return declare(id, p, now_ns);
 }
 
 void PeerWatch::on_writer_alive(std::optional<std::uint32_t> key, const std::string& guid) {
-  for (auto& [id, p] : peers_) {
-    if (p.guid.empty() || p.guid != guid || (key && *key != id)) {
-      continue;
-    }
-    if (p.suspect_ns) {
-      p.suspect_ns.reset();
-      ++cleared_;
-    }
-    return;
+  const auto it = current_writer(key, guid);
+  if (it != peers_.end() && it->second.suspect_ns) {
+    it->second.suspect_ns.reset();
+    ++cleared_;
   }
 }
 

@@ -7,9 +7,9 @@ namespace skein::transport {
 
 std::string_view participant_of(std::string_view guid) { return guid.substr(0, guid.find('|')); }
 
-std::optional<std::array<std::uint8_t, 12>> prefix_bytes_of(std::string_view guid) {
+std::optional<PrefixBytes> prefix_bytes_of(std::string_view guid) {
   const std::string_view prefix = participant_of(guid);
-  std::array<std::uint8_t, 12> bytes{};
+  PrefixBytes bytes{};
   std::size_t at = 0;
   for (std::size_t byte = 0; byte < bytes.size(); ++byte) {
     const std::size_t end = std::min(prefix.find('.', at), prefix.size());
@@ -28,22 +28,27 @@ std::optional<std::array<std::uint8_t, 12>> prefix_bytes_of(std::string_view gui
   return bytes;
 }
 
-std::optional<std::uint32_t> participant_id_of(std::string_view guid) {
-  const auto bytes = prefix_bytes_of(guid);
-  if (!bytes) {
-    return std::nullopt;
-  }
+std::uint32_t participant_id_of(const PrefixBytes& prefix) {
   std::uint32_t id = 0;
   for (unsigned i = 0; i < 4; ++i) {
-    id |= static_cast<std::uint32_t>((*bytes)[8 + i]) << (8U * i);
+    id |= static_cast<std::uint32_t>(prefix[8 + i]) << (8U * i);
   }
   return id;
 }
 
+std::optional<std::uint32_t> participant_id_of(std::string_view guid) {
+  const auto bytes = prefix_bytes_of(guid);
+  return bytes ? std::optional<std::uint32_t>(participant_id_of(*bytes)) : std::nullopt;
+}
+
+bool identity_matches(const PrefixBytes& prefix, const IdentityBits& expected) {
+  return std::equal(expected.begin(), expected.begin() + 5, prefix.begin()) &&
+         (expected[5] & 0xFEU) == (prefix[5] & 0xFEU);
+}
+
 bool identity_matches(std::string_view guid, const IdentityBits& expected) {
   const auto bytes = prefix_bytes_of(guid);
-  return bytes && std::equal(expected.begin(), expected.begin() + 5, bytes->begin()) &&
-         (expected[5] & 0xFEU) == ((*bytes)[5] & 0xFEU);
+  return bytes && identity_matches(*bytes, expected);
 }
 
 }  // namespace skein::transport

@@ -111,46 +111,15 @@ class InboxDdsTest : public ::testing::Test {
   transport::test::ShmFiles shm_;
 };
 
-// Agent 2 is heard at ticks 10 and 11; then this process reads nothing for longer than a lease,
-// while agent 2's lease expires and it runs on without this one: everything it sends now is far
-// ahead of this receiver's tick (held, never accepted). Its expiry is suspected (this process was
-// late), and the reader's "alive again" clears it: agent 2 is never lost. CI saw the opposite on
-// 2026-12-24: the suspicion waited for an accepted sample, none came, and the resumed agent
-// declared every peer lost and flew on alone.
-TEST_F(InboxDdsTest, GivenAPeerThatRanAheadWhileThisProcessWasFrozenThenItIsNotLost) {
-  Pair pair(*this);
-  Inbox& in = pair.in;
-  auto& w = pair.w;
-  ASSERT_NO_FATAL_FAILURE(hear(pair, {10, 11}));
+// What this file first played here, a peer that ran ahead while this process was frozen and was
+// heard again only through DDS's "liveliness regained" (PeerWatch::on_writer_alive), is not
+// reliably reproducible in one process: Fast DDS 2.9.1 does not always report liveliness
+// regained between participants of one process (about 1 run in 5 under ctest -j2 here; between
+// processes the radar's recovery has relied on it since RadarWatch). The rule itself is
+// PeerWatch.AWriterAliveAgainAfterItsExpiryClearsTheSuspicionNotALoss.
 
-  // "Frozen": the expiry comes (a reader event), nothing is read.
-  ASSERT_TRUE(wait_without_reading(in, in.generation(), 5000ms))
-      << "no expiry within 5 s of a 0.5 s lease";
-  const std::uint64_t gen = in.generation();
-  ASSERT_TRUE(w.write(state_of(2, 500)));  // the peer ran on
-  ASSERT_TRUE(wait_without_reading(in, gen, 5000ms));
-
-  const Inbox::Pumped& first = in.pump(false, 11);
-  EXPECT_TRUE(first.losses.empty());
-  EXPECT_TRUE(first.heard.empty());  // ahead: held, not accepted
-  // (More than one expiry only if this thread was descheduled for a lease meanwhile.)
-  EXPECT_GE(in.watch().suspected(), 1U);
-  EXPECT_EQ(in.watch().cleared(), in.watch().suspected());
-  // The peer goes on far ahead for two leases: still not lost.
-  const SteadyClock::time_point until = SteadyClock::now() + 1s;
-  std::uint64_t tick = 501;
-  while (SteadyClock::now() < until) {
-    ASSERT_TRUE(w.write(state_of(2, tick++)));
-    const std::uint64_t g = in.generation();
-    const Inbox::Pumped& p = in.pump(false, 11);
-    ASSERT_TRUE(p.losses.empty()) << "agent 2 declared lost after " << tick - 501 << " samples";
-    in.wait(g, 20ms);
-  }
-  EXPECT_FALSE(in.watch().lost(2));
-}
-
-// The control: the same expiry while this process was late, but the peer stays silent. The
-// suspicion is declared a lease later: agent 2 is lost.
+// A peer that stays silent while this process was frozen: the expiry is only suspected, and
+// declared a lease later.
 TEST_F(InboxDdsTest, GivenAPeerThatStaysSilentWhileThisProcessWasFrozenThenItIsLostALeaseLater) {
   Pair pair(*this);
   Inbox& in = pair.in;

@@ -136,7 +136,7 @@ class ReaderSeats {
   // (Writer::matched_readers) takes, in the scenario's order.
   std::vector<std::string> empty(const std::vector<std::string>& readers) const;
   // "6 of 7 state readers matched", and the empty seats after it when there are 3 or fewer
-  // ("…, none yet of the supervisor").
+  // ("… matched (not yet the supervisor's)").
   std::string describe(const std::vector<std::string>& readers, const std::string& what) const;
 
  private:
@@ -145,7 +145,7 @@ class ReaderSeats {
     std::uint32_t participant_id = 0;
     std::optional<transport::IdentityBits> identity;  // secure: instead of the participant id
   };
-  bool takes(const Seat& seat, const std::string& reader) const;
+  bool takes(const Seat& seat, const transport::PrefixBytes& reader) const;
   std::vector<Seat> seats_;
 };
 

@@ -87,6 +87,9 @@ class PeerWatch {
     std::optional<std::int64_t> suspect_ns;  // its lease expired then; not declared yet
   };
   Loss declare(guidance::AgentId id, Peer& p, std::int64_t now_ns);
+  // The peer whose current writer guid is (of key, when known); end(): none.
+  std::map<guidance::AgentId, Peer>::iterator current_writer(std::optional<std::uint32_t> key,
+                                                             const std::string& guid);
   std::map<guidance::AgentId, Peer> peers_;
   std::set<guidance::AgentId> live_;
   std::set<guidance::AgentId> lost_;

@@ -19,11 +19,14 @@ using IdentityBits = std::array<std::uint8_t, 6>;
 // The participant of an endpoint: its GUID's prefix.
 std::string_view participant_of(std::string_view guid);
 // The 12 bytes of the prefix ("01.0f.h.h.p.p.p.p.i0.i1.i2.i3|e.e.e.e"); nullopt: not a GUID.
-std::optional<std::array<std::uint8_t, 12>> prefix_bytes_of(std::string_view guid);
+using PrefixBytes = std::array<std::uint8_t, 12>;
+std::optional<PrefixBytes> prefix_bytes_of(std::string_view guid);
 // The RTPS participant id: bytes 8..11 of the prefix, little endian (Fast DDS 2.9,
 // GuidUtils::guid_prefix_create). Meaningless under DDS Security (hashed away).
+std::uint32_t participant_id_of(const PrefixBytes& prefix);
 std::optional<std::uint32_t> participant_id_of(std::string_view guid);
 // Whether the prefix starts with an identity's 47 bits.
+bool identity_matches(const PrefixBytes& prefix, const IdentityBits& expected);
 bool identity_matches(std::string_view guid, const IdentityBits& expected);
 
 }  // namespace skein::transport

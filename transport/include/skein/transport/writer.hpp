@@ -101,16 +101,7 @@ class Writer {
 
   // Publishes msg. false: not written (the participant was closed, the history was full past
   // max_blocking_time, or a key beyond max_instances); the reason goes to the error sink.
-  bool write(const Msg& msg) {
-    // DataWriter::write takes void*; it does not modify the sample. Careful: in Fast DDS 2.9
-    // write(void*) returns bool, and ReturnCode_t converts implicitly from an integer, so
-    // `ReturnCode_t rc = w->write(p)` compiles and turns success into RETCODE_ERROR (1). The
-    // two-argument write returns a real ReturnCode_t (HANDLE_NIL: instance from the key).
-    return call("write", [&](eprosima::fastdds::dds::DataWriter* w) {
-      return w->write(const_cast<Msg*>(&msg),  // NOLINT(cppcoreguidelines-pro-type-const-cast)
-                      eprosima::fastrtps::rtps::InstanceHandle_t{});
-    });
-  }
+  bool write(const Msg& msg) { return write_sample(msg, nullptr); }
 
   // As write(), but a history still full of unacknowledged samples after max_blocking_time
   // (RETCODE_TIMEOUT: a slow reliable reader) is kTimedOut, and not reported: the caller retries
@@ -118,13 +109,7 @@ class Writer {
   enum class Outcome { kWritten, kTimedOut, kFailed };
   Outcome try_write(const Msg& msg) {
     bool timed_out = false;
-    const bool ok = call(
-        "write",
-        [&](eprosima::fastdds::dds::DataWriter* w) {
-          return w->write(const_cast<Msg*>(&msg),  // NOLINT(cppcoreguidelines-pro-type-const-cast)
-                          eprosima::fastrtps::rtps::InstanceHandle_t{});
-        },
-        &timed_out);
+    const bool ok = write_sample(msg, &timed_out);
     return ok ? Outcome::kWritten : timed_out ? Outcome::kTimedOut : Outcome::kFailed;
   }
 
@@ -180,6 +165,21 @@ class Writer {
   }
 
  private:
+  // write() and try_write(); timed_out as in call().
+  bool write_sample(const Msg& msg, bool* timed_out) {
+    // DataWriter::write takes void*; it does not modify the sample. Careful: in Fast DDS 2.9
+    // write(void*) returns bool, and ReturnCode_t converts implicitly from an integer, so
+    // `ReturnCode_t rc = w->write(p)` compiles and turns success into RETCODE_ERROR (1). The
+    // two-argument write returns a real ReturnCode_t (HANDLE_NIL: instance from the key).
+    return call(
+        "write",
+        [&](eprosima::fastdds::dds::DataWriter* w) {
+          return w->write(const_cast<Msg*>(&msg),  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+                          eprosima::fastrtps::rtps::InstanceHandle_t{});
+        },
+        timed_out);
+  }
+
   // Runs f on the DataWriter under the participant's shared lock: false when the writer or the
   // participant is gone, or when f does not return OK (then, with a name, reported to the error
   // sink as "<what> on <topic> failed: <code>"). With timed_out, a RETCODE_TIMEOUT sets it
