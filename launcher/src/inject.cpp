@@ -13,26 +13,31 @@ namespace skein::launcher {
 namespace {
 
 // --forge: copies of agent o.forge's samples, published as they come until its last one (or
-// 5 s without one).
+// 5 s without one). Its own reader also hears its own writer; those samples are skipped. Until
+// 2026-12-24 they were not: each forgery was heard and forged again, one tick further on, as fast
+// as the loop turned (683 forgeries while agent 3 flew 160 ticks), until the forger heard the last
+// sample it had forged itself and stopped, long before the flight's end. A process that had not
+// matched it by then heard no forgery at all (process.forged_states_secure failed so, under load).
 int run_forger(const InjectOptions& o, double dt, transport::Writer<msg::AgentState>& w,
                transport::Reader<msg::AgentState>& r, transport::WakeSignal& wake) {
   std::vector<transport::Sample<msg::AgentState>> got;
-  std::uint64_t shifted = 0, ahead = 0, last = 0;
+  std::uint64_t shifted = 0, ahead = 0, last = 0, end_tick = 0;
   auto heard = std::chrono::steady_clock::now();
   bool seen = false;
+  bool ended = false;
   for (;;) {
     const std::uint64_t gen = wake.generation();
     got.clear();
     r.drain(got);
-    bool ended = false;
     for (const auto& s : got) {
-      if (s.msg.agent_id() != o.forge || s.msg.rejoin_request()) {
+      if (s.msg.agent_id() != o.forge || s.msg.rejoin_request() || s.writer_guid == w.guid()) {
         continue;
       }
       seen = true;
       heard = std::chrono::steady_clock::now();
       if (s.msg.last_sample()) {
         ended = true;
+        end_tick = s.msg.tick();
         break;
       }
       msg::AgentState m = s.msg;  // the next tick, 400 m off
@@ -67,6 +72,12 @@ int run_forger(const InjectOptions& o, double dt, transport::Writer<msg::AgentSt
       "ahead, %llu last samples\n",
       o.forge, static_cast<unsigned long long>(shifted), static_cast<unsigned long long>(ahead),
       static_cast<unsigned long long>(last));
+  if (ended) {
+    std::printf("inject: stopped at agent %u's last sample, tick %llu\n", o.forge,
+                static_cast<unsigned long long>(end_tick));
+  } else if (seen) {
+    std::printf("inject: stopped after 5 s without a sample of agent %u\n", o.forge);
+  }
   if (!seen) {
     std::fprintf(stderr, "inject: no sample of agent %u seen on domain %d\n", o.forge,
                  o.common.domain_id);

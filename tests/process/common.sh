@@ -186,6 +186,19 @@ agent_ids() { csv_awk '{ print col("id") }' "$1" | sort -un; }
 # last_of STATES_CSV AGENT COLUMN: that agent's value of COLUMN on its last row.
 last_of() { csv_awk -v a="$2" -v c="$3" 'col("id") == a { x = col(c) } END { print x }' "$1"; }
 
+# forger_ran_to_the_end INJECT_LOG STATES_CSV AGENT: the forger of `skein inject --forge AGENT`
+# stopped at that agent's own last sample (it comes after the record's last tick), not before: a
+# forger that took its own forged last sample for the agent's stopped early (fixed 2026-12-24), and
+# a process that had not yet matched it heard no forgery at all.
+forger_ran_to_the_end() {
+  local stopped last
+  stopped=$(sed -n "s/^inject: stopped at agent $3's last sample, tick \([0-9]*\)$/\1/p" "$1")
+  last=$(last_of "$2" "$3" tick)
+  [ -n "$stopped" ] && [ -n "$last" ] && [ "$stopped" -ge "$last" ] ||
+    fail "the forger stopped at tick ${stopped:-?} ($(grep "^inject: stopped" "$1")), agent $3's last is ${last:-?}"
+  echo "ok   the forger forged until agent $3's last sample (tick $stopped; the record ends at $last)"
+}
+
 # has_event EVENTS_CSV EVENT AGENT DETAIL_END: some EVENT row names AGENT (column agent; "" for
 # any) and its detail ends with DETAIL_END ("" for any).
 has_event() {

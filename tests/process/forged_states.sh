@@ -28,6 +28,7 @@ run_beside_injector "--forge 3" "${rt_args[@]}" "$@"
 # The forger did send all three kinds.
 grep -qE "forged agent 3: [1-9][0-9]* samples one tick on and 400 m off, [1-9][0-9]* two ticks ahead, 1 last" \
   "$work/inject.log" || fail "the forger did not send every kind"
+forger_ran_to_the_end "$work/inject.log" "$work/run/states.csv" 3
 grep -q "rejected agent_state (foreign_writer" "$work/run.log" || fail "no foreign_writer rejection logged"
 ! grep -q "asking to rejoin" "$work/run.log" || { grep "asking to rejoin" "$work/run.log"; fail "an agent was made to believe it was dropped"; }
 ! grep -q "rejected agent_state (tick_backwards" "$work/run.log" || fail "a forgery advanced a tick log (tick_backwards after it)"

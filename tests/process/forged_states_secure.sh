@@ -34,6 +34,7 @@ unset beside_inject_after
 grep -q "DDS Security" "$work/run.log" || fail "the run did not say it was secure"
 grep -qE "forged agent 3: [1-9][0-9]* samples one tick on" "$work/inject.log" ||
   fail "the forger with a certificate sent nothing"
+forger_ran_to_the_end "$work/inject.log" "$work/run/states.csv" 3
 grep -q "rejected agent_state (foreign_writer.*is not authenticated as agent 3" "$work/run.log" ||
   fail "no foreign_writer rejection naming the authenticated identity"
 ! grep -q "asking to rejoin" "$work/run.log" || fail "an agent was made to believe it was dropped"

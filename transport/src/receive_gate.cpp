@@ -371,6 +371,16 @@ Verdict ReceiveGate::accept(const msg::AgentState& m, const GateTime& now,
       return *v;
     }
   }
+  // Whose participant it is comes before the order of ticks: it depends on nothing received, and
+  // a forgery that comes late is then still counted as what it is (foreign_writer), not as
+  // tick_backwards, which would look like the agent's own writer going back.
+  if (!writer.empty()) {
+    const std::string_view participant = participant_of(writer);
+    if (auto v = check_participant_id(kTopic, m.agent_id(), participant,
+                                      [&] { return state_from(m, participant); })) {
+      return *v;
+    }
+  }
   const auto key = std::make_pair(m.agent_id(), m.incarnation());
   // A rejoin request repeats its tick.
   if (auto v = out_of_order(kTopic, agent_ticks_, key, m.tick(), m.rejoin_request(), who)) {
@@ -411,17 +421,16 @@ Verdict ReceiveGate::admit_state(const msg::AgentState& m, const GateTime& now) 
                agent_states_);
 }
 
+std::string ReceiveGate::state_from(const msg::AgentState& m, std::string_view participant) {
+  return "agent_state for agent " + std::to_string(m.agent_id()) + " tick " +
+         std::to_string(m.tick()) + " from participant " + std::string(participant);
+}
+
 std::optional<Verdict> ReceiveGate::check_writer(const msg::AgentState& m,
                                                  std::string_view participant) {
   constexpr TopicId kTopic = TopicId::kAgentState;
   const std::uint32_t id = m.agent_id();
-  const auto from = [&] {
-    return "agent_state for agent " + std::to_string(id) + " tick " + std::to_string(m.tick()) +
-           " from participant " + std::string(participant);
-  };
-  if (auto v = check_participant_id(kTopic, m.agent_id(), participant, from)) {
-    return *v;
-  }
+  const auto from = [&] { return state_from(m, participant); };
   if (const auto it = bound_.find(participant); it != bound_.end() && it->second != id) {
     return reject(kTopic, RejectReason::kForeignWriter,
                   from() + ", which speaks for agent " + std::to_string(it->second));
@@ -704,6 +713,12 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now,
   }
   // Ticks go forward per group and publisher: the leader that split a group and the other
   // half's own leader both publish that half.
+  // Whose participant it is first, as for agent states.
+  if (!writer.empty()) {
+    if (auto v = check_participant_id(kTopic, m.publisher_id(), participant_of(writer), from)) {
+      return *v;
+    }
+  }
   const auto key = std::make_pair(m.group_id(), std::uint64_t{m.publisher_id()});
   if (auto v = out_of_order(kTopic, group_ticks_, key, m.tick(), /*repeat_ok=*/true, from)) {
     return *v;
@@ -712,9 +727,6 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now,
     return *v;
   }
   if (!writer.empty()) {
-    if (auto v = check_participant_id(kTopic, m.publisher_id(), participant_of(writer), from)) {
-      return *v;
-    }
     const auto it = bound_.find(participant_of(writer));
     if (it == bound_.end() || it->second != m.publisher_id()) {
       return reject(

@@ -575,6 +575,26 @@ TEST(ReceiveGateWriters, GivenThePortPlanThenOnlyTheAgentsOwnParticipantIdSpeaks
       << "publisher 1's participant is id 2";
 }
 
+// A forgery that comes after the agent's own later states (skein inject --forge copies a state
+// as the next tick, and may lag): refused as foreign_writer, its participant being another's,
+// not as tick_backwards, which says the agent's own writer went back. Its decision likewise.
+TEST(ReceiveGateWriters, GivenTheAgentAheadWhenALateForgeryComesThenForeignNotBackwards) {
+  GateConfig c = config();
+  c.agent_participant_id = [](std::uint32_t agent) { return 1 + agent; };
+  ReceiveGate gate(c);
+  constexpr const char* kId2 = "01.0f.aa.bb.cc.dd.ee.ff.02.00.00.00|0.0.1.3";  // agent 1's
+  constexpr const char* kId3 = "01.0f.aa.bb.cc.dd.ee.ff.03.00.00.00|0.0.1.3";  // agent 2's
+  constexpr const char* kId7 = "01.0f.aa.bb.cc.dd.ee.99.07.00.00.00|0.0.1.3";  // a forger's
+  ASSERT_TRUE(gate.accept(state(2, 9), {}, kId3).accepted());
+  EXPECT_EQ(gate.accept(state(2, 8), {}, kId7).reason, RejectReason::kForeignWriter);
+  ASSERT_TRUE(gate.accept(state(1, 9), {}, kId2).accepted());
+  ASSERT_TRUE(gate.accept(decision(1, 9), {}, kId2).accepted());  // publisher 1
+  EXPECT_EQ(gate.accept(decision(1, 8), {}, kId7).reason, RejectReason::kForeignWriter);
+  EXPECT_EQ(gate.rejected(RejectReason::kTickBackwards), 0U);
+  EXPECT_EQ(gate.accept(state(2, 8), {}, kId3).reason, RejectReason::kTickBackwards)
+      << "the agent's own participant going back";
+}
+
 // With DDS Security the first 47 bits of the prefix name the certificate (PKI-DH), the participant
 // id is hashed away: the identity rule replaces the port plan's, which must not apply any more.
 TEST(ReceiveGateWriters,

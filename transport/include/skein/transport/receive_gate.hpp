@@ -264,8 +264,11 @@ class ReceiveGate {
   template <class From>
   std::optional<Verdict> check_decision(TopicId s, const msg::GroupDecision& m, const From& from);
 
-  // Who may say what: nullopt when it may, else the rejection (or kHeld).
+  // Who may say what, once its participant is the agent's (check_participant_id): nullopt when
+  // it may, else the rejection (or kHeld).
   std::optional<Verdict> check_writer(const msg::AgentState& m, std::string_view participant);
+  // "agent_state for agent A tick K from participant P", for a rejection's message.
+  static std::string state_from(const msg::AgentState& m, std::string_view participant);
   // The port plan's participant id of agent (or, nullopt, of the radar) against the one in the
   // participant's GUID prefix; nullopt when it matches or is not checked.
   template <class From>
