@@ -1,11 +1,18 @@
-// The receive path of a role (app::Inbox) against a real DDS writer, in process, on the loopback
-// profile: what a lease expiry becomes when this process itself did not read its inputs for a
-// while (frozen by SIGSTOP, starved) while its peers ran on. Every wait is on a DDS event or
-// sample (Inbox::wait), with a hard timeout; nothing sleeps to synchronise.
+// The receive path of a role (app::Inbox) against a real DDS writer, in process or in a child
+// process, on the loopback profile: what a lease expiry becomes when this process itself did not
+// read its inputs for a while (frozen by SIGSTOP, starved) while its peers ran on. Every wait is on
+// a DDS event or sample (Inbox::wait) or a child's exit, with a hard timeout; nothing sleeps to
+// synchronise.
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <initializer_list>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -54,8 +61,8 @@ class InboxDdsTest : public ::testing::Test {
 
   // Pumps (at this receiver's tick) until pred(pumped) or timeout; the last pump's result.
   template <class Pred>
-  static bool pump_until(Inbox& in, std::uint64_t tick, std::chrono::nanoseconds timeout,
-                         Pred pred) {
+  static bool pump_until(Inbox& in, std::optional<std::uint64_t> tick,
+                         std::chrono::nanoseconds timeout, Pred pred) {
     const SteadyClock::time_point deadline = SteadyClock::now() + timeout;
     for (;;) {
       const std::uint64_t gen = in.generation();
@@ -131,6 +138,91 @@ TEST_F(InboxDdsTest, GivenAPeerThatStaysSilentWhileThisProcessWasFrozenThenItIsL
   ASSERT_TRUE(pump_until(in, 10, 5s, [](const Inbox::Pumped& p) { return !p.losses.empty(); }));
   EXPECT_TRUE(in.watch().lost(2));
   EXPECT_EQ(in.watch().cleared(), 0U);
+}
+
+// The writer process of the next test: this same binary, started with
+// --gtest_filter=InboxDdsTest.DISABLED_AgentTwoWritesUntilKilled and SKEIN_INBOX_CHILD_DOMAIN /
+// SKEIN_INBOX_CHILD_SUFFIX: agent 2's state writer on the port plan's participant id, a state
+// every 10 ms until it is killed (it stops by itself after 30 s).
+TEST_F(InboxDdsTest, DISABLED_AgentTwoWritesUntilKilled) {
+  const char* domain = std::getenv("SKEIN_INBOX_CHILD_DOMAIN");
+  const char* suffix = std::getenv("SKEIN_INBOX_CHILD_SUFFIX");
+  if (domain == nullptr || suffix == nullptr) {
+    GTEST_SKIP() << "only run by GivenThisProcessFrozenWhileAPeerProcessWritesOnThenItIsNotLost";
+  }
+  transport::ParticipantOptions o = agent_options(2);
+  o.domain_id = std::atoi(domain);
+  o.topic_suffix = suffix;
+  o.profile = std::string(transport::kLoopbackProfile);  // UDP, as a swarm: a SIGKILL leaves no
+                                                         // shared-memory files behind
+  transport::Participant peer(o);
+  transport::Writer<msg::AgentState> w = peer.make_writer<msg::AgentState>({.max_instances = 1});
+  ASSERT_TRUE(w.wait_matched(1, 20s));
+  const SteadyClock::time_point end = SteadyClock::now() + 30s;
+  for (std::uint64_t k = 10; SteadyClock::now() < end; ++k) {
+    w.write(state_of(2, k));
+    std::this_thread::sleep_for(10ms);  // the writer's own rate, not synchronisation
+  }
+}
+
+// Across processes, as in a lockstep swarm that went on without this agent: this process is
+// frozen (SIGSTOP, sent by a helper) for three leases while its peer, another process, writes on.
+// On resuming, its states are all ahead of this receiver's tick (held, not accepted), and Fast
+// DDS's timer thread may report the peer's lease expired before a receive thread has read the
+// states queued meanwhile, "liveliness regained" following. That is the race that failed
+// process.fault_long_stop_rejoins on 2026-12-24: a resumed agent declared every peer lost and
+// flew on alone. Whichever way the race goes, the peer must never be declared lost.
+TEST_F(InboxDdsTest, GivenThisProcessFrozenWhileAPeerProcessWritesOnThenItIsNotLost) {
+  transport::Participant own(agent_options(1));
+  Inbox in(own, ls_, "agent 1", {});
+  shm_.record_own();
+  const transport::ParticipantOptions o = agent_options(1);  // the domain and topic suffix
+  transport::test::ChildProcess writer(
+      transport::test::ChildProcess::self_test("InboxDdsTest.DISABLED_AgentTwoWritesUntilKilled"),
+      {"SKEIN_INBOX_CHILD_DOMAIN=" + std::to_string(o.domain_id),
+       "SKEIN_INBOX_CHILD_SUFFIX=" + o.topic_suffix});
+  ASSERT_TRUE(writer.started());
+  // This receiver follows agent 2's ticks for 20 of its states, then is frozen at the last.
+  std::uint64_t tick = 10;
+  std::size_t followed = 0;
+  const SteadyClock::time_point deadline = SteadyClock::now() + 20s;
+  while (followed < 20 && SteadyClock::now() < deadline) {
+    const std::uint64_t gen = in.generation();
+    for (const auto& [id, k] : in.pump(false, tick).heard) {
+      tick = std::max(tick, k);
+      ++followed;
+    }
+    in.wait(gen, 20ms);
+  }
+  ASSERT_GE(followed, 20U) << "agent 2's process was not heard";
+
+  const std::uint64_t starved = in.watch().starved();
+  transport::test::ChildProcess freezer(
+      {"/bin/sh", "-c", "kill -STOP \"$0\" && sleep 1.5 && kill -CONT \"$0\"",
+       std::to_string(::getpid())},
+      {});
+  ASSERT_TRUE(freezer.started());
+  const int status = freezer.wait();  // this process stops in here, and goes on once resumed
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the freeze failed: " << status;
+
+  std::size_t losses = 0;
+  std::size_t ahead = 0;
+  // Three leases of pumping at the tick of the freeze: an expiry only suspected, and not cleared,
+  // would be declared within one.
+  const auto window = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(3.0 * ls_.s.faults.lease_s));
+  pump_until(in, tick, window, [&](const Inbox::Pumped& p) {
+    losses += p.losses.size();
+    ahead += p.ahead.size();
+    return false;
+  });
+  EXPECT_GT(in.watch().starved(), starved) << "the pause was not seen as this process's own";
+  EXPECT_GT(ahead, 0U) << "agent 2's states after the freeze did not arrive";
+  EXPECT_EQ(losses, 0U);
+  EXPECT_FALSE(in.watch().lost(2));
+  std::printf("[ measured ] after the freeze: %llu expiries suspected, %llu cleared\n",
+              static_cast<unsigned long long>(in.watch().suspected()),
+              static_cast<unsigned long long>(in.watch().cleared()));
 }
 
 }  // namespace

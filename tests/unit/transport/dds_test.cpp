@@ -455,39 +455,12 @@ TEST_F(DdsTest, GivenAWriterProcessWhenKilledThenLivelinessLostWithinTheLease) {
     auto reader = sub.make_reader<msg::AgentState>({.max_instances = 8});
     record_shm();
     ParticipantOptions o = options("supervisor", 0);  // same domain and topic suffix
-    const std::string domain_env = "SKEIN_DDS_CHILD_DOMAIN=" + std::to_string(o.domain_id);
-    const std::string suffix_env = "SKEIN_DDS_CHILD_SUFFIX=" + o.topic_suffix;
-    std::vector<std::string> env_strings;
-    env_strings.reserve(64);
-    for (char** e = environ; *e != nullptr; ++e) {
-      env_strings.emplace_back(*e);
-    }
-    env_strings.push_back(domain_env);
-    env_strings.push_back(suffix_env);
-    std::vector<char*> envp;
-    envp.reserve(env_strings.size() + 1);
-    for (std::string& e : env_strings) {
-      envp.push_back(e.data());
-    }
-    envp.push_back(nullptr);
-    std::string exe = "/proc/self/exe";
-    std::string filter = "--gtest_filter=DdsChild.DISABLED_WriterUntilKilled";
-    std::string disabled = "--gtest_also_run_disabled_tests";
-    std::vector<char*> argv{exe.data(), filter.data(), disabled.data(), nullptr};
-    pid_t child = 0;
-    ASSERT_EQ(::posix_spawn(&child, exe.c_str(), nullptr, nullptr, argv.data(), envp.data()), 0);
-    struct Reap {  // never leave the child behind, whatever fails below
-      pid_t pid;
-      explicit Reap(pid_t p) : pid(p) {}
-      Reap(const Reap&) = delete;
-      Reap& operator=(const Reap&) = delete;
-      Reap(Reap&&) = delete;
-      Reap& operator=(Reap&&) = delete;
-      ~Reap() {
-        ::kill(pid, SIGKILL);
-        ::waitpid(pid, nullptr, 0);
-      }
-    } const reap(child);
+    test::ChildProcess child_process(
+        test::ChildProcess::self_test("DdsChild.DISABLED_WriterUntilKilled"),
+        {"SKEIN_DDS_CHILD_DOMAIN=" + std::to_string(o.domain_id),
+         "SKEIN_DDS_CHILD_SUFFIX=" + o.topic_suffix});
+    ASSERT_TRUE(child_process.started());
+    const pid_t child = child_process.pid();
 
     EventLog seen;
     const std::optional<ReaderEvent> alive =

@@ -3,14 +3,18 @@
 #pragma once
 
 #include <fcntl.h>
+#include <spawn.h>
 #include <sys/file.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "skein/transport/participant.hpp"
 
@@ -160,6 +164,62 @@ class ShmFiles {
   }
 
   std::set<std::string> own_;  // segment base names, e.g. fastrtps_port7413
+};
+
+// A child process of the test, started by posix_spawn with this process's environment and `env`
+// ("NAME=value") added, SIGKILLed and reaped when the handle goes (whatever failed before).
+// self_test(FILTER) is the argument list that runs only the (disabled) test FILTER of this same
+// binary: a peer process on the test's domain.
+class ChildProcess {
+ public:
+  ChildProcess(std::vector<std::string> argv, const std::vector<std::string>& env) {
+    std::vector<std::string> env_strings;
+    for (char** e = environ; *e != nullptr; ++e) {
+      env_strings.emplace_back(*e);
+    }
+    env_strings.insert(env_strings.end(), env.begin(), env.end());
+    std::vector<char*> envp;
+    for (std::string& e : env_strings) {
+      envp.push_back(e.data());
+    }
+    envp.push_back(nullptr);
+    std::vector<char*> args;
+    for (std::string& a : argv) {
+      args.push_back(a.data());
+    }
+    args.push_back(nullptr);
+    if (::posix_spawn(&pid_, args.front(), nullptr, nullptr, args.data(), envp.data()) != 0) {
+      pid_ = 0;
+    }
+  }
+  static std::vector<std::string> self_test(const std::string& filter) {
+    return {"/proc/self/exe", "--gtest_filter=" + filter, "--gtest_also_run_disabled_tests"};
+  }
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+  ChildProcess(ChildProcess&&) = delete;
+  ChildProcess& operator=(ChildProcess&&) = delete;
+  ~ChildProcess() {
+    if (pid_ > 0 && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+
+  bool started() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
+  // Waits for it to end by itself; its wait status (-1 if it was never started).
+  int wait() {
+    int status = -1;
+    if (pid_ > 0 && !reaped_ && ::waitpid(pid_, &status, 0) == pid_) {
+      reaped_ = true;
+    }
+    return status;
+  }
+
+ private:
+  pid_t pid_ = 0;
+  bool reaped_ = false;
 };
 
 }  // namespace skein::transport::test
