@@ -577,7 +577,7 @@ const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> ti
       // are admitted, and released below).
       gate_.on_writer_lost(e.writer_guid, now);
       if (const std::optional<membership::Loss> l =
-              watch_.on_writer_lost(e.key, e.writer_guid, now_ns, late)) {
+              watch_.on_writer_lost(e.key, e.writer_guid, now_ns, late, lease_ns_)) {
         p.losses.push_back(*l);
       }
     } else if (e.kind == transport::ReaderEventKind::kWriterAlive) {

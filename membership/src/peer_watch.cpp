@@ -73,7 +73,7 @@ std::map<guidance::AgentId, PeerWatch::Peer>::iterator PeerWatch::current_writer
 
 std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,
                                               const std::string& guid, std::int64_t now_ns,
-                                              bool self_late) {
+                                              bool self_late, std::int64_t lease_ns) {
   const auto it = current_writer(key, guid);
   if (it == peers_.end()) {
     return std::nullopt;  // a writer we never accepted a sample from, or a dead predecessor
@@ -82,7 +82,8 @@ std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,
   if (p.final || lost_.count(id) > 0 || p.suspect_ns) {
     return std::nullopt;
   }
-  if (p.late || self_late) {
+  const bool stale = lease_ns > 0 && now_ns - p.last_publish_ns < lease_ns;
+  if (p.late || self_late || stale) {
     p.suspect_ns = now_ns;
     ++suspected_;
     return std::nullopt;

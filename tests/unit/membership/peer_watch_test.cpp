@@ -61,6 +61,34 @@ TEST(PeerWatch, ALatePeersExpiryIsSuspectedThenClearedOrDeclared) {
   EXPECT_EQ(w.suspected(), 2U);
 }
 
+// An expiry reported less than a lease after the peer's newest accepted sample was published is
+// stale (that sample asserted its liveliness): suspected, cleared when DDS says the writer is
+// alive again, declared a grace later if the peer stays silent. A lease or more after it: a loss.
+TEST(PeerWatch, AnExpiryWithinALeaseOfTheNewestSampleIsStaleAndOnlySuspected) {
+  constexpr std::int64_t kLease = 500'000'000;
+  PeerWatch w({1, 2, 3});
+  w.on_sample(2, "g2", 1, 1'000'000'000, false);
+  EXPECT_FALSE(w.on_writer_lost(2U, "g2", 1'095'000'000, false, kLease).has_value())
+      << "95 ms after its sample";
+  EXPECT_EQ(w.suspected(), 1U);
+  w.on_writer_alive(2U, "g2");
+  EXPECT_EQ(w.cleared(), 1U);
+  EXPECT_TRUE(w.expire_suspects(2'000'000'000, kLease).empty());
+  EXPECT_FALSE(w.lost(2));
+  // Stale again, and then silent for the grace: lost, its silence counted from its sample.
+  w.on_sample(3, "g3", 1, 1'000'000'000, false);
+  EXPECT_FALSE(w.on_writer_lost(3U, "g3", 1'400'000'000, false, kLease).has_value());
+  EXPECT_TRUE(w.expire_suspects(1'899'999'999, kLease).empty());
+  const std::vector<Loss> l = w.expire_suspects(1'900'000'000, kLease);
+  ASSERT_EQ(l.size(), 1U);
+  EXPECT_EQ(l[0].id, 3U);
+  EXPECT_EQ(l[0].silence_ns, 900'000'000);
+  // A lease after its sample: lost at once, as before.
+  w.on_sample(1, "g1", 1, 1'000'000'000, false);
+  EXPECT_TRUE(w.on_writer_lost(1U, "g1", 1'500'000'000, false, kLease).has_value());
+  EXPECT_EQ(w.suspected(), 2U);
+}
+
 // A watcher that did not read its inputs for half a lease or more (SIGSTOP, or starved of CPU)
 // is late itself for a lease after that gap: the expiries it sees then are its own silence.
 TEST(PeerWatch, AGapInTheWatchersOwnReadsMakesItLateForALease) {

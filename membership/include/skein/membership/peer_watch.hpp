@@ -45,8 +45,15 @@ class PeerWatch {
   // The readers reported that writer guid (of key, when known) lost its liveliness at now_ns.
   // Returns the loss when it was the current writer of a live, unfinished agent, unless the
   // peer's last sample said it was late or self_late (this process is late): then it is suspected.
+  // It is suspected too when that agent's newest accepted sample was published less than lease_ns
+  // before now_ns (0: no such check): every sample asserts the writer's liveliness, so that
+  // expiry was decided before the sample came and is stale. Seen on a machine starved by 50
+  // processes: "agent 5 lost at tick 1: silent for 95 ms since its sample of tick 1 (lease
+  // 500 ms)". A writer that really died expires again a lease after its last sample, and a
+  // suspect still silent a grace later is declared (expire_suspects).
   std::optional<Loss> on_writer_lost(std::optional<std::uint32_t> key, const std::string& guid,
-                                     std::int64_t now_ns, bool self_late = false);
+                                     std::int64_t now_ns, bool self_late = false,
+                                     std::int64_t lease_ns = 0);
   // The readers reported writer guid (of key, when known) alive again after a loss: a sample of
   // it came after its lease expired. A suspicion of the agent it writes for is then cleared: the
   // peer was heard again, even when that sample itself is not one the gate accepts now (a frozen
