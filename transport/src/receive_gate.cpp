@@ -711,14 +711,14 @@ Verdict ReceiveGate::accept(const msg::GroupDecision& m, const GateTime& now,
     return reject(kTopic, RejectReason::kUnknownAgent,
                   from() + ": the publisher is not in the scenario");
   }
-  // Ticks go forward per group and publisher: the leader that split a group and the other
-  // half's own leader both publish that half.
   // Whose participant it is first, as for agent states.
   if (!writer.empty()) {
     if (auto v = check_participant_id(kTopic, m.publisher_id(), participant_of(writer), from)) {
       return *v;
     }
   }
+  // Ticks go forward per group and publisher: the leader that split a group and the other
+  // half's own leader both publish that half.
   const auto key = std::make_pair(m.group_id(), std::uint64_t{m.publisher_id()});
   if (auto v = out_of_order(kTopic, group_ticks_, key, m.tick(), /*repeat_ok=*/true, from)) {
     return *v;
