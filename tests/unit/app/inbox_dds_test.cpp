@@ -173,10 +173,10 @@ TEST_F(InboxDdsTest, DISABLED_AgentTwoWritesUntilKilled) {
 // process.fault_long_stop_rejoins on 2026-12-24: a resumed agent declared every peer lost and
 // flew on alone. Whichever way the race goes, the peer must never be declared lost.
 TEST_F(InboxDdsTest, GivenThisProcessFrozenWhileAPeerProcessWritesOnThenItIsNotLost) {
-  transport::Participant own(agent_options(1));
+  const transport::ParticipantOptions o = agent_options(1);  // the child takes its domain, suffix
+  transport::Participant own(o);
   Inbox in(own, ls_, "agent 1", {});
   shm_.record_own();
-  const transport::ParticipantOptions o = agent_options(1);  // the domain and topic suffix
   transport::test::ChildProcess writer(
       transport::test::ChildProcess::self_test("InboxDdsTest.DISABLED_AgentTwoWritesUntilKilled"),
       {"SKEIN_INBOX_CHILD_DOMAIN=" + std::to_string(o.domain_id),
