@@ -100,8 +100,8 @@ class AgentProcess {
   // Every agent's state writer (ours included), the radar, and the readers of all peers, the
   // radar and (if expected) the supervisor, each known by its participant (app::ReaderSeats: a
   // bystander's reader does not stand in for a missing one). A discovery that takes longer than
-  // a second says where it stands, and again whenever that changes. kRebuild: a secure discovery
-  // that stopped moving (app::StuckDiscovery), before this agent wrote anything.
+  // a second says where it stands, and again whenever that changes. kRebuild: a discovery that
+  // stopped moving (app::StuckDiscovery), before this agent wrote anything.
   enum class Discovery { kComplete, kTimedOut, kRebuild };
   Discovery discover() {
     const int writers_needed = static_cast<int>(n_);
@@ -164,17 +164,19 @@ class AgentProcess {
   // the samples lost and its record stalled at tick 0 (docs/known-problems.md). The supervisor is
   // outside the lockstep barrier, so nothing else held the swarm back for it. A reader
   // acknowledges only once it has matched our writer, so from here on every reader has tick 0.
-  // With --secure a peer can rebuild its participant (app::StuckDiscovery): its reader leaves and
-  // another comes, so every reader of the swarm must be matched again as well, or a rebuilt
-  // supervisor would find the swarm gone on without it.
+  // A peer can rebuild its participant (app::StuckDiscovery): its reader leaves and another
+  // comes, so every reader of the swarm must be matched again as well, or a rebuilt supervisor
+  // would find the swarm gone on without it.
   bool first_state_acknowledged() {
     const app::Clock::time_point start = app::Clock::now();
+    const bool peers_may_rebuild = app::StuckDiscovery::may_rebuild(
+        app::StuckDiscovery::setup_of(o_.common, ls_.s, part_.secure()));
     bool said = false;
     const auto all_acknowledged = [&] {
       if (!state_w_.writer().wait_for_acknowledgments(std::chrono::milliseconds(100))) {
         return false;
       }
-      if (!part_.secure() || all_state_readers_matched()) {
+      if (!peers_may_rebuild || all_state_readers_matched()) {
         return true;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a reader to come back

@@ -50,13 +50,14 @@ bool named_in_test_rebuild(const std::string& who) {
 StuckDiscovery::Setup StuckDiscovery::setup_of(const CommonOptions& o, const scenario::Scenario& s,
                                                bool secure) {
   return Setup{.secure = secure,
-               .multicast = unicast_discovery_ids(o, s, "agent") == 0,
+               .multicast = unicast_discovery_ids(o, s, "agent") == 0 && !o.discovery.server,
                .participants = s.agents.size() + 3};
 }
 
 StuckDiscovery::StuckDiscovery(const Setup& setup, const std::string& who, int rebuilds)
-    : natural_(setup.secure && setup.multicast),
-      forced_(setup.secure && rebuilds == 0 && named_in_test_rebuild(who)),
+    : natural_(setup.multicast),
+      secure_(setup.secure),
+      forced_(may_rebuild(setup) && rebuilds == 0 && named_in_test_rebuild(who)),
       rebuilds_(rebuilds),
       stuck_s_(kStuckS + kStuckPerParticipantS *
                              static_cast<double>(setup.participants > kStuckParticipants
@@ -82,8 +83,8 @@ bool StuckDiscovery::stuck(const std::string& progress, bool complete, Clock::ti
 
 std::string StuckDiscovery::why() const {
   return "rebuilding its participant (" + std::to_string(rebuilds_ + 1) + " of " +
-         std::to_string(kMaxRebuilds) + "): secure discovery stuck for " + number_text(stuck_s_) +
-         " s at " + progress_;
+         std::to_string(kMaxRebuilds) + "): " + (secure_ ? "secure " : "") +
+         "discovery stuck for " + number_text(stuck_s_) + " s at " + progress_;
 }
 
 LoadedScenario load(const CommonOptions& o) {

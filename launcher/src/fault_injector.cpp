@@ -47,7 +47,7 @@ void FaultInjector::restartable(const std::string& process, std::vector<std::str
 
 void FaultInjector::rebuild_if_stuck() {
   const int n = static_cast<int>(ls_.s.agents.size());
-  if (tick_ > 0 || !watcher_->part.secure()) {
+  if (tick_ > 0 || !app::StuckDiscovery::may_rebuild(stuck_setup_)) {
     return;
   }
   const std::string progress =

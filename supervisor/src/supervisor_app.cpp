@@ -202,19 +202,21 @@ class SupervisorProcess {
                    app::Inbox::Topics{.tracks = true, .decisions = true, .events = true});
   }
 
-  // A secure start (app::StuckDiscovery): until the agent_state reader has matched every agent's
-  // writer, no agent is past tick 0 (each waits for this reader to acknowledge its tick 0), and
-  // nothing has been taken from the readers yet. If the matches stop moving, the participant is
-  // rebuilt; its new readers get tick 0 again from the writers' histories (transient local).
-  // Without security, or once every writer matched, this returns at once.
+  // A start that may rebuild (app::StuckDiscovery): until the agent_state reader has matched
+  // every agent's writer, no agent is past tick 0 (each waits for this reader to acknowledge its
+  // tick 0), and nothing has been taken from the readers yet. If the matches stop moving, the
+  // participant is rebuilt; its new readers get tick 0 again from the writers' histories
+  // (transient local). Where no rebuild can happen (discovery by unicast without security, or
+  // through a server), or once every writer matched, this returns at once.
   void await_writers() {
-    if (!part_->secure()) {
+    const app::StuckDiscovery::Setup setup =
+        app::StuckDiscovery::setup_of(o_.common, ls_.s, part_->secure());
+    if (!app::StuckDiscovery::may_rebuild(setup)) {
       return;
     }
     const int n = static_cast<int>(ls_.s.agents.size());
     const app::Clock::time_point start = app::Clock::now();
     int rebuilds = 0;
-    const app::StuckDiscovery::Setup setup = app::StuckDiscovery::setup_of(o_.common, ls_.s, true);
     app::StuckDiscovery stuck(setup, "supervisor", rebuilds);
     while (g_stop_signal == 0 && app::seconds_since(start) < o_.common.startup_timeout_s) {
       const std::uint64_t gen = inbox_->generation();

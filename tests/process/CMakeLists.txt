@@ -68,13 +68,18 @@ set_tests_properties(process.forged_states_lockstep process.forged_states_realti
                      PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
 set_tests_properties(process.forged_states_secure
                      PROPERTIES LABELS "process" TIMEOUT 600 RUN_SERIAL TRUE)
-# A secure process that rebuilds its participant at the start (Fast DDS 2.9.1's secure discovery
-# race, docs/known-problems.md#secure-discovery-stalls), forced by the test hook: agent 3, the
-# radar and the supervisor, then the launcher's watcher; the flight is still skein sim's.
+# A process that rebuilds its participant at the start, forced by the test hook: agent 3, the
+# radar and the supervisor, then the launcher's watcher; the flight is still skein sim's. With
+# DDS Security (Fast DDS 2.9.1's secure discovery race, docs/known-problems.md#secure-discovery-
+# stalls) and without (its one-sided matches, docs/known-problems.md#one-sided-matches).
 add_test(NAME process.secure_rebuild
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_rebuild.sh $<TARGET_FILE:skein>
-                 ${_scen}/paper_split.yaml 49 --set time.duration_s=12)
-set_tests_properties(process.secure_rebuild PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rebuild.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 49 secure --set time.duration_s=12)
+add_test(NAME process.plain_rebuild
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rebuild.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 65 plain --set time.duration_s=12)
+set_tests_properties(process.secure_rebuild process.plain_rebuild
+                     PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
 # Real time at 50 Hz, speed-up 1 and 5: the same decisions as skein sim at that step, no
 # violation, the timing report in summary.json.
 function(skein_realtime_test name scenario domain speedup)

@@ -1,6 +1,6 @@
-// A secure start: when a role rebuilds its participant (app::StuckDiscovery: a secure discovery
-// whose match counts stopped moving, with the clock given, so nothing here waits), and who
-// discovers by unicast (app::unicast_discovery_ids).
+// A start that does not move: when a role rebuilds its participant (app::StuckDiscovery: a
+// discovery whose match counts stopped moving, with the clock given, so nothing here waits), and
+// who discovers by unicast (app::unicast_discovery_ids).
 #include <cstdlib>
 #include <string>
 
@@ -17,6 +17,8 @@ using std::chrono::milliseconds;
 const StuckDiscovery::Setup kMulticast{.secure = true, .multicast = true, .participants = 8};
 const StuckDiscovery::Setup kPlain{.secure = false, .multicast = true, .participants = 8};
 const StuckDiscovery::Setup kUnicast{.secure = true, .multicast = false, .participants = 8};
+// Without security, by unicast or through a Discovery Server: no rebuild at all.
+const StuckDiscovery::Setup kPlainUnicast{.secure = false, .multicast = false, .participants = 8};
 
 TEST(StuckDiscovery, GivenSecureCountsThatStopMovingThenStuckAfterTheGraceAndNotBefore) {
   StuckDiscovery s(kMulticast, "agent 3", 0);
@@ -28,6 +30,18 @@ TEST(StuckDiscovery, GivenSecureCountsThatStopMovingThenStuckAfterTheGraceAndNot
             "rebuilding its participant (1 of 3): secure discovery stuck for 3 s at 6 of 7");
 }
 
+// The one-sided match of Fast DDS 2.9.1 without security
+// (docs/known-problems.md#one-sided-matches).
+TEST(StuckDiscovery, GivenPlainMulticastCountsThatStopMovingThenStuckAfterTheGraceToo) {
+  StuckDiscovery s(kPlain, "agent 2", 0);
+  const Clock::time_point t0 = Clock::now();
+  const std::string at = "5 of 5 agent-state writers, 1 of 1 radar, 6 of 7 state readers matched";
+  EXPECT_FALSE(s.stuck(at, false, t0));
+  EXPECT_FALSE(s.stuck(at, false, t0 + milliseconds(2900)));
+  EXPECT_TRUE(s.stuck(at, false, t0 + milliseconds(3100)));
+  EXPECT_EQ(s.why(), "rebuilding its participant (1 of 3): discovery stuck for 3 s at " + at);
+}
+
 TEST(StuckDiscovery, GivenCountsThatMoveThenTheGraceStartsAgain) {
   StuckDiscovery s(kMulticast, "radar", 0);
   const Clock::time_point t0 = Clock::now();
@@ -37,14 +51,17 @@ TEST(StuckDiscovery, GivenCountsThatMoveThenTheGraceStartsAgain) {
   EXPECT_TRUE(s.stuck("5 of 7", false, t0 + milliseconds(5600)));
 }
 
-TEST(StuckDiscovery, GivenCompleteCountsOrNoSecurityOrNoRebuildLeftThenNeverStuck) {
+TEST(StuckDiscovery, GivenCompleteCountsOrPlainUnicastOrNoRebuildLeftThenNeverStuck) {
   const Clock::time_point t0 = Clock::now();
   StuckDiscovery complete(kMulticast, "agent 1", 0);
   EXPECT_FALSE(complete.stuck("7 of 7", true, t0));
   EXPECT_FALSE(complete.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
-  StuckDiscovery plain(kPlain, "agent 1", 0);
+  StuckDiscovery plain(kPlainUnicast, "agent 1", 0);
   EXPECT_FALSE(plain.stuck("6 of 7", false, t0));
   EXPECT_FALSE(plain.stuck("6 of 7", false, t0 + std::chrono::seconds(60)));
+  EXPECT_FALSE(StuckDiscovery::may_rebuild(kPlainUnicast));
+  EXPECT_TRUE(StuckDiscovery::may_rebuild(kPlain));
+  EXPECT_TRUE(StuckDiscovery::may_rebuild(kUnicast));  // forced by the test hook
   StuckDiscovery last(kMulticast, "agent 1", StuckDiscovery::kMaxRebuilds);
   EXPECT_FALSE(last.stuck("6 of 7", false, t0));
   EXPECT_FALSE(last.stuck("6 of 7", false, t0 + std::chrono::seconds(60)));
@@ -68,7 +85,7 @@ TEST(StuckDiscovery, GivenUnicastDiscoveryOrALargeSwarmThenNoRebuildOrALongerGra
   EXPECT_NE(large.why().find("stuck for 8.5 s"), std::string::npos) << large.why();
 }
 
-TEST(StuckDiscovery, GivenTheTestHookThenOnlyTheNamedSecureProcessRebuildsOnce) {
+TEST(StuckDiscovery, GivenTheTestHookThenOnlyTheNamedProcessRebuildsOnce) {
   setenv("SKEIN_TEST_REBUILD", "agent 2,supervisor", 1);
   const Clock::time_point t0 = Clock::now();
   StuckDiscovery named(kUnicast, "agent 2", 0);  // when complete, or after 1 s
@@ -81,8 +98,10 @@ TEST(StuckDiscovery, GivenTheTestHookThenOnlyTheNamedSecureProcessRebuildsOnce) 
   EXPECT_FALSE(again.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
   StuckDiscovery other(kMulticast, "agent 21", 0);  // names match whole
   EXPECT_FALSE(other.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
-  StuckDiscovery plain(kPlain, "supervisor", 0);  // only with --secure
-  EXPECT_FALSE(plain.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
+  StuckDiscovery plain(kPlain, "supervisor", 0);  // without security, by multicast: forced too
+  EXPECT_TRUE(plain.stuck("7 of 7", true, t0));
+  StuckDiscovery unicast(kPlainUnicast, "supervisor", 0);  // where no rebuild can be: never
+  EXPECT_FALSE(unicast.stuck("7 of 7", true, t0 + std::chrono::seconds(60)));
   unsetenv("SKEIN_TEST_REBUILD");
 }
 
@@ -122,6 +141,22 @@ TEST(UnicastDiscovery, GivenSecureLoopbackThenTheSwarmsIdsAndTheHeadroomElseTheP
   plain.secure_dir.clear();
   EXPECT_EQ(unicast_discovery_ids(plain, agents({1, 2}), "agent"), 0);
   EXPECT_EQ(unicast_discovery_ids(plain, agents({1, 2}), "inject"), 5 + kAutomaticIdHeadroom);
+}
+
+TEST(StuckDiscovery, GivenTheOptionsThenMulticastUnlessUnicastOrAServer) {
+  CommonOptions o;
+  o.loopback = true;
+  EXPECT_TRUE(StuckDiscovery::setup_of(o, agents({1, 2, 3}), false).multicast);
+  EXPECT_EQ(StuckDiscovery::setup_of(o, agents({1, 2, 3}), false).participants, 6U);
+  CommonOptions server = o;
+  server.discovery.server = true;
+  EXPECT_FALSE(StuckDiscovery::setup_of(server, agents({1, 2, 3}), false).multicast);
+  CommonOptions secure = o;  // --secure --loopback: by unicast
+  secure.secure_dir = "/pki";
+  EXPECT_FALSE(StuckDiscovery::setup_of(secure, agents({1, 2, 3}), true).multicast);
+  CommonOptions fixed = o;  // --discovery static: by unicast
+  fixed.discovery.static_edp = true;
+  EXPECT_FALSE(StuckDiscovery::setup_of(fixed, agents({1, 2, 3}), false).multicast);
 }
 
 }  // namespace

@@ -149,21 +149,28 @@ class ReaderSeats {
   std::vector<Seat> seats_;
 };
 
-// A secure start that does not move (docs/known-problems.md#secure-discovery-stalls): with DDS
-// Security and discovery by multicast (between hosts, in containers), Fast DDS 2.9.1 now and
-// then leaves an endpoint pair unmatched for good (the pair's key exchange never completes),
-// and the swarm waits at tick 0. A new participant runs every handshake and key exchange again.
-// A role that has published nothing yet asks StuckDiscovery, while it waits for its matches,
-// whether to rebuild its participant: yes when the participant is secure and discovers by
-// multicast, its match counts (`progress`) have not changed for stuck_s(), and fewer than
+// A start that does not move. Fast DDS 2.9.1 now and then leaves an endpoint pair unmatched
+// for good, and the swarm waits at tick 0:
+//  - with DDS Security and discovery by multicast (between hosts, in containers), the pair's key
+//    exchange never completes (docs/known-problems.md#secure-discovery-stalls);
+//  - without security too: one side of a match is missing and stays so. Seen in a fresh clone's
+//    `./skein demo` beside the test suite: agent 2's state writer never matched agent 1's reader
+//    in 20 s, while agent 1's reader had matched that writer and every other pair was complete;
+//    and at 104 probes, one writer missed one reader for 400 s. The discovery heartbeat (1 s)
+//    repaired neither (docs/known-problems.md#one-sided-matches).
+// A new participant is discovered by everybody again, and every peer's discovery writers send
+// it their whole history. A role that has published nothing yet asks StuckDiscovery, while it
+// waits for its matches, whether to rebuild its participant: yes when the participant discovers
+// by multicast, its match counts (`progress`) have not changed for stuck_s(), and fewer than
 // kMaxRebuilds rebuilds were made. Discovery by unicast (--secure --loopback:
 // unicast_discovery_ids) does not race, and never rebuilds on its own: the handshakes of a
 // large swarm can hold the counts still for seconds (16 agents: "1 of 16" after 3 s), and a
-// rebuild there only adds handshakes (27 rebuilds, and the start failed).
-// Test hook: with --secure, a process named in SKEIN_TEST_REBUILD (a comma-separated list of
-// "agent 3", "radar", "supervisor", "watcher") rebuilds its first participant once its matches
-// are complete, or 1 s after it was built if they are not (tests/process/secure_rebuild.sh,
-// tests/unit/app/secure_start_test.cpp).
+// rebuild there only adds handshakes (27 rebuilds, and the start failed). Nor does a client of
+// a Discovery Server, whose server would have to forget it first.
+// Test hook: a process named in SKEIN_TEST_REBUILD (a comma-separated list of "agent 3",
+// "radar", "supervisor", "watcher") rebuilds its first participant once its matches are
+// complete, or 1 s after it was built if they are not (tests/process/rebuild.sh,
+// tests/unit/app/secure_start_test.cpp); with --secure, or with multicast discovery.
 class StuckDiscovery {
  public:
   // The grace: kStuckS up to kStuckParticipants participants, kStuckPerParticipantS more for
@@ -174,21 +181,27 @@ class StuckDiscovery {
   static constexpr int kMaxRebuilds = 3;
   struct Setup {
     bool secure = false;
-    bool multicast = false;        // discovery by multicast (else by unicast: no rebuild)
+    bool multicast = false;        // discovery by multicast (else by unicast or a server)
     std::size_t participants = 0;  // the swarm's: agents, radar, supervisor, watcher
   };
   // The setup of a role of the swarm of scenario s with these options.
   static Setup setup_of(const CommonOptions& o, const scenario::Scenario& s, bool secure);
   // rebuilds: how many this process made already.
   StuckDiscovery(const Setup& setup, const std::string& who, int rebuilds);
+  // Whether a role of a swarm with this setup can rebuild its participant at the start (by
+  // itself, or forced by the test hook): then its peers must see its new endpoints matched
+  // before they count it as there.
+  static bool may_rebuild(const Setup& setup) { return setup.secure || setup.multicast; }
   // Call with the current match counts, and whether they are all there, while waiting.
   bool stuck(const std::string& progress, bool complete, Clock::time_point now = Clock::now());
   double stuck_s() const { return stuck_s_; }
-  // "rebuilding its participant (1 of 3): secure discovery stuck for 3 s at <progress>"
+  // "rebuilding its participant (1 of 3): discovery stuck for 3 s at <progress>" ("secure
+  // discovery" with --secure)
   std::string why() const;
 
  private:
   bool natural_;  // may rebuild when stuck
+  bool secure_;
   bool forced_;
   int rebuilds_;
   double stuck_s_;
