@@ -561,13 +561,25 @@ const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> ti
       watch_.on_sample(s.msg.agent_id(), s.writer_guid, s.msg.tick(), s.msg.publish_time_ns(),
                        s.msg.last_sample(), s.msg.deadline_missed());
       p.heard.emplace_back(s.msg.agent_id(), s.msg.tick());
-    } else if (v.kind == transport::Verdict::Kind::kAhead ||
-               (v.kind == transport::Verdict::Kind::kRejected &&
-                v.reason == transport::RejectReason::kTickAhead)) {
+      continue;
+    }
+    // Not taken now (held as ahead, a repeated tick while the peer waits at the barrier), but if
+    // it came from the writer this agent is followed by, that writer is alive. Fast DDS does not
+    // always say so after an expiry (an expiry and no "alive" after it: 1 of 6 runs of
+    // InboxDdsTest's freeze test with another DDS test beside it), and a peer whose states are
+    // all ahead would otherwise never be heard again. Another writer's sample (a forger's, a
+    // restarted agent's) clears nothing (PeerWatch::on_writer_alive).
+    watch_.on_writer_alive(s.msg.agent_id(), s.writer_guid);
+    if (v.kind == transport::Verdict::Kind::kAhead ||
+        (v.kind == transport::Verdict::Kind::kRejected &&
+         v.reason == transport::RejectReason::kTickAhead)) {
       p.ahead.emplace_back(s.msg.agent_id(), s.msg.tick());
     }
   }
-  accept_all(track_samples_, gate_, now);
+  bool track_taken = false;
+  for (const transport::Sample<msg::RadarTrack>& s : track_samples_) {
+    track_taken = gate_.accept(s.msg, now, s.writer_guid).accepted() || track_taken;
+  }
   p.received = state_samples_.size() + accept_all(decision_samples_, gate_, now) +
                accept_all(event_samples_, gate_, now);
   // In the order the leases decided them: an expiry, then (a sample came after it) alive again.
@@ -590,6 +602,9 @@ const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> ti
   }
   if (tracks_) {
     const bool was_live = radar_.live();
+    if (track_taken) {  // a frame the gate took is the radar's: alive, as for a peer above
+      radar_.on_alive();
+    }
     for (const transport::ReaderEvent& e : track_events_) {
       if (e.kind == transport::ReaderEventKind::kWriterLost) {
         radar_.on_lost(now_ns, late);

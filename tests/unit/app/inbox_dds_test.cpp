@@ -182,15 +182,22 @@ TEST_F(InboxDdsTest, GivenThisProcessFrozenWhileAPeerProcessWritesOnThenItIsNotL
       {"SKEIN_INBOX_CHILD_DOMAIN=" + std::to_string(o.domain_id),
        "SKEIN_INBOX_CHILD_SUFFIX=" + o.topic_suffix});
   ASSERT_TRUE(writer.started());
-  // This receiver follows agent 2's ticks for 20 of its states, then is frozen at the last.
+  // This receiver follows agent 2's ticks for 20 of its states, then is frozen at the last. A
+  // receiver that fell behind the writer by more than the gate's allowance (a few ticks, 10 ms
+  // each) finds the next states held as ahead: it catches up to them (once, under load, it
+  // heard 4 states in 20 s without this).
   std::uint64_t tick = 10;
   std::size_t followed = 0;
   const SteadyClock::time_point deadline = SteadyClock::now() + 20s;
   while (followed < 20 && SteadyClock::now() < deadline) {
     const std::uint64_t gen = in.generation();
-    for (const auto& [id, k] : in.pump(false, tick).heard) {
+    const Inbox::Pumped& p = in.pump(false, tick);
+    for (const auto& [id, k] : p.heard) {
       tick = std::max(tick, k);
       ++followed;
+    }
+    for (const auto& [id, k] : p.ahead) {
+      tick = std::max(tick, k);
     }
     in.wait(gen, 20ms);
   }

@@ -60,7 +60,8 @@ class PeerWatch {
   // agent's peers ran ahead: their samples are held as ahead) or was taken before the expiry was
   // read (CI, 2026-12-24: a resumed agent took its peers' queued samples and their expiries in
   // one pump, suspected them after the samples, heard nothing it could accept for a lease, and
-  // flew on alone). A declared loss stays.
+  // flew on alone). A declared loss stays. Also called for each sample of that writer that the
+  // gate does not take now (app::Inbox::pump): Fast DDS does not always report the writer alive.
   void on_writer_alive(std::optional<std::uint32_t> key, const std::string& guid);
   // This process reads its inputs at now_ns (each pump). True from a gap of half a lease or more
   // since its previous read (it was frozen, or starved of CPU) until a lease after it: a lease
