@@ -51,6 +51,8 @@ class AgentProcess {
         who_("agent " + std::to_string(o.id)),
         part_(app::make_participant(o.common, ls_, "agent", o.id)),
         state_seats_(ls_.s, part_.secure(), {.supervisor = o.expect_supervisor}),
+        supervisor_seat_(ls_.s, part_.secure(),
+                         {.agents = false, .radar = false, .supervisor = o.expect_supervisor}),
         state_w_(
             part_.make_writer<msg::AgentState>(
                 {.max_instances = 1, .heartbeat_period_s = app::per_tick_heartbeat_s(o.common)}),
@@ -164,19 +166,39 @@ class AgentProcess {
   // the samples lost and its record stalled at tick 0 (docs/known-problems.md). The supervisor is
   // outside the lockstep barrier, so nothing else held the swarm back for it. A reader
   // acknowledges only once it has matched our writer, so from here on every reader has tick 0.
-  // A peer can rebuild its participant (app::StuckDiscovery): its reader leaves and another
-  // comes, so every reader of the swarm must be matched again as well, or a rebuilt supervisor
-  // would find the swarm gone on without it.
+  // A process can rebuild its participant at the start (app::StuckDiscovery): its reader leaves
+  // and another comes. A rebuilt agent or radar holds the swarm at tick 0 by itself (the
+  // barrier waits for its state or its frame), but the supervisor is outside the barrier: its
+  // reader must be matched again, or it would find the swarm gone on without it. Only the
+  // supervisor's: an agent killed at the start (a fault at 0 s) never comes back, and waiting
+  // for its reader would fail the start. Nor does a supervisor killed there (`kill:supervisor`,
+  // which the swarm is to fly through): a seat empty for longer than a rebuild takes (the
+  // rebuild's grace and 10 s more) is given up, saying so.
   bool first_state_acknowledged() {
     const app::Clock::time_point start = app::Clock::now();
-    const bool peers_may_rebuild = app::StuckDiscovery::may_rebuild(
-        app::StuckDiscovery::setup_of(o_.common, ls_.s, part_.secure()));
+    const app::StuckDiscovery::Setup setup =
+        app::StuckDiscovery::setup_of(o_.common, ls_.s, part_.secure());
+    const bool peers_may_rebuild = app::StuckDiscovery::may_rebuild(setup);
+    const double back_s = app::StuckDiscovery(setup, who_, rebuilds_).stuck_s() + 10.0;
+    std::optional<app::Clock::time_point> seat_empty_since;
+    bool given_up = false;
     bool said = false;
     const auto all_acknowledged = [&] {
       if (!state_w_.writer().wait_for_acknowledgments(std::chrono::milliseconds(100))) {
         return false;
       }
-      if (!peers_may_rebuild || all_state_readers_matched()) {
+      if (!peers_may_rebuild || given_up ||
+          supervisor_seat_.empty(state_w_.writer().matched_readers()).empty()) {
+        return true;
+      }
+      if (!seat_empty_since) {
+        seat_empty_since = app::Clock::now();
+      } else if (app::seconds_since(*seat_empty_since) > back_s) {
+        std::fprintf(stderr,
+                     "%s: the supervisor's state reader left and has not come back in %.0f s: "
+                     "flying on without it\n",
+                     who_.c_str(), back_s);
+        given_up = true;
         return true;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a reader to come back
@@ -648,6 +670,7 @@ class AgentProcess {
   const std::string who_;
   transport::Participant part_;
   const app::ReaderSeats state_seats_;
+  const app::ReaderSeats supervisor_seat_;  // none without a supervisor
   app::LiveWriter<msg::AgentState> state_w_;
   transport::Writer<msg::Event> event_w_;
   transport::Writer<msg::GroupDecision> decision_w_;
