@@ -69,6 +69,10 @@ void FaultInjector::pump() {
   for (const auto& s : states_) {
     if (s.msg.scenario_hash() == ls_.hash && !s.msg.last_sample()) {
       tick_ = std::max<std::uint64_t>(tick_, s.msg.tick());
+      if (!flying_ && s.msg.tick() >= 1) {
+        heard_.insert(s.msg.agent_id());
+        flying_ = heard_.size() >= ls_.s.agents.size();
+      }
     }
   }
   events_.clear();
@@ -97,7 +101,11 @@ void FaultInjector::poll(ProcessGroup& pg) {
   const double t = static_cast<double>(tick_) * ls_.s.dt;
   const std::int64_t now = app::realtime_ns();
   for (Planned& p : faults_) {
-    if (!p.fired && t + 1e-9 >= p.fault.at_s) {
+    // Not before every agent has flown its first tick, and so is past its start: a fault at 0 s
+    // fired before then struck a swarm still discovering itself (whose agents then waited for
+    // the killed agent until their startup timeout), or agents still waiting for their tick 0
+    // to be acknowledged, which a killed reader does not do before its participant's lease.
+    if (!p.fired && flying_ && t + 1e-9 >= p.fault.at_s) {
       const int sig = p.fault.action == scenario::FaultAction::kStop ? SIGSTOP : SIGKILL;
       p.pid = pg.signal(p.process, sig);
       p.fired = true;

@@ -127,6 +127,9 @@ endfunction()
 skein_fault_test(fault_kill_follower_split paper_split 31 4 27)
 skein_fault_test(fault_kill_leader_preserved paper_preserved 32 1 28)
 set_tests_properties(process.fault_kill_leader_preserved PROPERTIES ENVIRONMENT EXPECT_LEADER_CHANGE=1)
+# A kill at 0 s: fired once every agent has flown its first tick (before, it struck a swarm still
+# discovering itself, and the start failed).
+skein_fault_test(fault_kill_at_start paper_split 66 3 0)
 # A stop shorter than the lease is no loss: nothing is declared and the run still equals skein sim.
 skein_process_test(fault_short_stop_is_no_loss paper_split 33 default --set time.duration_s=30
                    --set "faults.plan=[\"stop:2@20s+0.2s\"]")

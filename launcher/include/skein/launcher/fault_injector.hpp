@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -78,7 +79,9 @@ class FaultInjector {
   app::StuckDiscovery::Setup stuck_setup_;  // the watcher's, the same for every rebuild
   app::StuckDiscovery stuck_;
   std::map<std::string, std::vector<std::string>> restart_argv_;
-  std::uint64_t tick_ = 0;  // the newest tick any agent reached
+  std::uint64_t tick_ = 0;         // the newest tick any agent reached
+  std::set<std::uint32_t> heard_;  // the agents heard past tick 0 so far, until all are
+  bool flying_ = false;            // every agent wrote a state past tick 0
   std::vector<transport::Sample<msg::AgentState>> states_;
   std::vector<transport::Sample<msg::Event>> events_;
 };
