@@ -53,6 +53,7 @@ class AgentProcess {
         state_seats_(ls_.s, part_.secure(), {.supervisor = o.expect_supervisor}),
         supervisor_seat_(ls_.s, part_.secure(),
                          {.agents = false, .radar = false, .supervisor = o.expect_supervisor}),
+        stuck_setup_(app::StuckDiscovery::setup_of(o.common, ls_.s, part_.secure())),
         state_w_(
             part_.make_writer<msg::AgentState>(
                 {.max_instances = 1, .heartbeat_period_s = app::per_tick_heartbeat_s(o.common)}),
@@ -117,8 +118,7 @@ class AgentProcess {
       return inbox_.states_matched() >= writers_needed && inbox_.tracks_matched() >= 1 &&
              all_state_readers_matched();
     };
-    app::StuckDiscovery stuck(app::StuckDiscovery::setup_of(o_.common, ls_.s, part_.secure()), who_,
-                              rebuilds_);
+    app::StuckDiscovery stuck(stuck_setup_, who_, rebuilds_);
     bool rebuild = false;
     const double left_s = o_.common.startup_timeout_s - app::seconds_since(started_);
     if (inbox_.wait_until(left_s, [&] {
@@ -176,10 +176,8 @@ class AgentProcess {
   // rebuild's grace and 10 s more) is given up, saying so.
   bool first_state_acknowledged() {
     const app::Clock::time_point start = app::Clock::now();
-    const app::StuckDiscovery::Setup setup =
-        app::StuckDiscovery::setup_of(o_.common, ls_.s, part_.secure());
-    const bool peers_may_rebuild = app::StuckDiscovery::may_rebuild(setup);
-    const double back_s = app::StuckDiscovery(setup, who_, rebuilds_).stuck_s() + 10.0;
+    const bool peers_may_rebuild = app::StuckDiscovery::may_rebuild(stuck_setup_);
+    const double back_s = app::StuckDiscovery::grace_s(stuck_setup_) + 10.0;
     std::optional<app::Clock::time_point> seat_empty_since;
     bool given_up = false;
     bool said = false;
@@ -670,7 +668,8 @@ class AgentProcess {
   const std::string who_;
   transport::Participant part_;
   const app::ReaderSeats state_seats_;
-  const app::ReaderSeats supervisor_seat_;  // none without a supervisor
+  const app::ReaderSeats supervisor_seat_;        // none without a supervisor
+  const app::StuckDiscovery::Setup stuck_setup_;  // the swarm's, for every rebuild
   app::LiveWriter<msg::AgentState> state_w_;
   transport::Writer<msg::Event> event_w_;
   transport::Writer<msg::GroupDecision> decision_w_;

@@ -59,10 +59,14 @@ StuckDiscovery::StuckDiscovery(const Setup& setup, const std::string& who, int r
       secure_(setup.secure),
       forced_(may_rebuild(setup) && rebuilds == 0 && named_in_test_rebuild(who)),
       rebuilds_(rebuilds),
-      stuck_s_(kStuckS + kStuckPerParticipantS *
-                             static_cast<double>(setup.participants > kStuckParticipants
-                                                     ? setup.participants - kStuckParticipants
-                                                     : 0)) {}
+      stuck_s_(grace_s(setup)) {}
+
+double StuckDiscovery::grace_s(const Setup& setup) {
+  return kStuckS +
+         kStuckPerParticipantS * static_cast<double>(setup.participants > kStuckParticipants
+                                                         ? setup.participants - kStuckParticipants
+                                                         : 0);
+}
 
 bool StuckDiscovery::stuck(const std::string& progress, bool complete, Clock::time_point now) {
   if (forced_) {

@@ -69,9 +69,8 @@ void FaultInjector::pump() {
   for (const auto& s : states_) {
     if (s.msg.scenario_hash() == ls_.hash && !s.msg.last_sample()) {
       tick_ = std::max<std::uint64_t>(tick_, s.msg.tick());
-      if (!flying_ && s.msg.tick() >= 1) {
-        heard_.insert(s.msg.agent_id());
-        flying_ = heard_.size() >= ls_.s.agents.size();
+      if (s.msg.tick() >= 1) {
+        flown_.insert(s.msg.agent_id());
       }
     }
   }
@@ -105,7 +104,7 @@ void FaultInjector::poll(ProcessGroup& pg) {
     // fired before then struck a swarm still discovering itself (whose agents then waited for
     // the killed agent until their startup timeout), or agents still waiting for their tick 0
     // to be acknowledged, which a killed reader does not do before its participant's lease.
-    if (!p.fired && flying_ && t + 1e-9 >= p.fault.at_s) {
+    if (!p.fired && flown_.size() >= ls_.s.agents.size() && t + 1e-9 >= p.fault.at_s) {
       const int sig = p.fault.action == scenario::FaultAction::kStop ? SIGSTOP : SIGKILL;
       p.pid = pg.signal(p.process, sig);
       p.fired = true;

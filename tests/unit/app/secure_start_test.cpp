@@ -79,6 +79,8 @@ TEST(StuckDiscovery, GivenUnicastDiscoveryOrALargeSwarmThenNoRebuildOrALongerGra
   // 19 participants (16 agents): 3 s + 0.5 s for each of the 11 beyond 8.
   StuckDiscovery large({.secure = true, .multicast = true, .participants = 19}, "agent 1", 0);
   EXPECT_DOUBLE_EQ(large.stuck_s(), 8.5);
+  EXPECT_DOUBLE_EQ(StuckDiscovery::grace_s({.participants = 19}), 8.5);
+  EXPECT_DOUBLE_EQ(StuckDiscovery::grace_s(kPlain), 3.0);
   EXPECT_FALSE(large.stuck("1 of 16", false, t0));
   EXPECT_FALSE(large.stuck("1 of 16", false, t0 + milliseconds(8400)));
   EXPECT_TRUE(large.stuck("1 of 16", false, t0 + milliseconds(8600)));

@@ -188,6 +188,8 @@ class StuckDiscovery {
   static Setup setup_of(const CommonOptions& o, const scenario::Scenario& s, bool secure);
   // rebuilds: how many this process made already.
   StuckDiscovery(const Setup& setup, const std::string& who, int rebuilds);
+  // How long match counts that do not move are taken for progress (the grace above).
+  static double grace_s(const Setup& setup);
   // Whether a role of a swarm with this setup can rebuild its participant at the start (by
   // itself, or forced by the test hook): then its peers must see its new endpoints matched
   // before they count it as there.

@@ -80,8 +80,7 @@ class FaultInjector {
   app::StuckDiscovery stuck_;
   std::map<std::string, std::vector<std::string>> restart_argv_;
   std::uint64_t tick_ = 0;         // the newest tick any agent reached
-  std::set<std::uint32_t> heard_;  // the agents heard past tick 0 so far, until all are
-  bool flying_ = false;            // every agent wrote a state past tick 0
+  std::set<std::uint32_t> flown_;  // the agents heard past tick 0
   std::vector<transport::Sample<msg::AgentState>> states_;
   std::vector<transport::Sample<msg::Event>> events_;
 };
