@@ -23,22 +23,62 @@ Percentiles percentiles(std::vector<double> values) {
   return p;
 }
 
+void MicrosCounts::add(std::int64_t us, std::size_t times) {
+  counts_[us] += times;
+  count_ += times;
+}
+
+void MicrosCounts::merge(const MicrosCounts& other) {
+  for (const auto& [us, n] : other.counts_) {
+    add(us, n);
+  }
+}
+
+Percentiles MicrosCounts::percentiles() const {
+  Percentiles p;
+  p.count = count_;
+  if (count_ == 0) {
+    return p;
+  }
+  // Nearest rank, as percentiles(): the value at sorted position ceil(q·n) − 1.
+  const auto rank = [&](double q) {
+    const std::size_t i = std::min(
+        static_cast<std::size_t>(std::ceil(q * static_cast<double>(count_))) - 1, count_ - 1);
+    std::size_t below = 0;
+    for (const auto& [us, n] : counts_) {
+      below += n;
+      if (i < below) {
+        return static_cast<double>(us) / 1e3;
+      }
+    }
+    return static_cast<double>(counts_.rbegin()->first) / 1e3;
+  };
+  p.p50 = rank(0.50);
+  p.p99 = rank(0.99);
+  p.max = static_cast<double>(counts_.rbegin()->first) / 1e3;
+  return p;
+}
+
 void TimingReport::add(const membership::PeerState& p) {
   const membership::TickTiming& s = p.timing;
   if (p.tick == 0) {
     return;  // the initial state: no step behind it
   }
   PerAgent& a = agents_[p.id];
-  if (!a.seen.insert(p.tick).second) {
+  if (a.seen.size() <= p.tick) {
+    a.seen.resize(p.tick + 1);
+  }
+  if (a.seen[p.tick]) {
     return;
   }
+  a.seen[p.tick] = true;
   for (std::uint32_t us : s.state_age_us) {
-    a.state_age_ms.push_back(us / 1e3);
+    a.state_age.add(us);
   }
   if (s.track_age_us != membership::kNoAge) {
-    a.track_age_ms.push_back(s.track_age_us / 1e3);
+    a.track_age.add(s.track_age_us);
   }
-  a.lateness_ms.push_back(static_cast<double>(s.lateness_us) / 1e3);
+  a.lateness.add(s.lateness_us);
   ++a.ticks;
   a.stale += s.stale_states;
   a.missed += s.deadline_missed ? 1 : 0;
@@ -64,23 +104,23 @@ nlohmann::json TimingReport::report() const {
   out["mode"] = setup_.mode;
   out["rate_hz"] = 1.0 / setup_.dt_s;
   out["speedup"] = setup_.mode == "realtime" ? json(setup_.speedup) : json(nullptr);
-  std::vector<double> all_state;
-  std::vector<double> all_track;
-  std::vector<double> all_late;
+  MicrosCounts all_state;
+  MicrosCounts all_track;
+  MicrosCounts all_late;
   std::size_t ticks = 0;
   std::size_t stale = 0;
   std::size_t missed = 0;
   std::size_t mismatches = 0;
   json per_agent = json::array();
   for (const auto& [id, a] : agents_) {
-    all_state.insert(all_state.end(), a.state_age_ms.begin(), a.state_age_ms.end());
-    all_track.insert(all_track.end(), a.track_age_ms.begin(), a.track_age_ms.end());
-    all_late.insert(all_late.end(), a.lateness_ms.begin(), a.lateness_ms.end());
+    all_state.merge(a.state_age);
+    all_track.merge(a.track_age);
+    all_late.merge(a.lateness);
     ticks += a.ticks;
     stale += a.stale;
     missed += a.missed;
     mismatches += a.mismatches;
-    const Percentiles sa = percentiles(a.state_age_ms);
+    const Percentiles sa = a.state_age.percentiles();
     per_agent.push_back({{"id", id},
                          {"ticks", a.ticks},
                          {"state_age_ms_p50", sa.p50},
@@ -89,9 +129,9 @@ nlohmann::json TimingReport::report() const {
                          {"missed_deadlines", a.missed},
                          {"decision_mismatches", a.mismatches}});
   }
-  out["state_age_ms"] = to_json(percentiles(all_state));
-  out["track_age_ms"] = to_json(percentiles(all_track));
-  out["tick_lateness_ms"] = to_json(percentiles(all_late));
+  out["state_age_ms"] = to_json(all_state.percentiles());
+  out["track_age_ms"] = to_json(all_track.percentiles());
+  out["tick_lateness_ms"] = to_json(all_late.percentiles());
   out["agent_ticks"] = ticks;
   out["stale_states"] = stale;
   out["missed_deadlines"] = missed;

@@ -1,6 +1,8 @@
 // The supervisor's timing report: percentiles, per-agent counts, pace and launch → first tick.
 #include "skein/supervisor/timing_report.hpp"
 
+#include <random>
+
 #include <gtest/gtest.h>
 
 namespace skein::supervisor {
@@ -18,6 +20,46 @@ TEST(Percentiles, NearestRank) {
   EXPECT_EQ(p.count, 100U);
   EXPECT_EQ(percentiles({}).count, 0U);
   EXPECT_EQ(percentiles({7.0}).p99, 7.0);
+}
+
+// The counts give the percentiles of the values themselves, whatever their order and repeats.
+TEST(MicrosCounts, GivenAnyValuesThenThePercentilesOfTheSortedValues) {
+  std::mt19937_64 rng(14);
+  for (const int range : {1, 3, 50, 100000}) {
+    for (const std::size_t n : {1U, 2U, 99U, 100U, 101U, 5000U}) {
+      std::uniform_int_distribution<std::int64_t> us(-2, range);
+      MicrosCounts halves[2];
+      std::vector<double> ms;
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::int64_t v = us(rng);
+        halves[i % 2].add(v);
+        ms.push_back(static_cast<double>(v) / 1e3);
+      }
+      MicrosCounts all;
+      all.merge(halves[0]);
+      all.merge(halves[1]);
+      const Percentiles want = percentiles(ms);
+      const Percentiles got = all.percentiles();
+      SCOPED_TRACE("range " + std::to_string(range) + ", " + std::to_string(n) + " values");
+      EXPECT_EQ(got.p50, want.p50);
+      EXPECT_EQ(got.p99, want.p99);
+      EXPECT_EQ(got.max, want.max);
+      EXPECT_EQ(got.count, n);
+    }
+  }
+  EXPECT_EQ(MicrosCounts{}.percentiles().count, 0U);
+}
+
+// A long run holds one entry per distinct age, not one per sample (the supervisor's memory grew
+// by about 0.8 KB per agent-tick with 16 agents before).
+TEST(MicrosCounts, GivenManyTicksOfFewDistinctAgesThenFewEntries) {
+  MicrosCounts c;
+  for (int i = 0; i < 1'000'000; ++i) {
+    c.add(1000 + i % 7);
+  }
+  EXPECT_EQ(c.count(), 1'000'000U);
+  EXPECT_EQ(c.distinct(), 7U);
+  EXPECT_EQ(c.percentiles().max, 1.006);
 }
 
 membership::PeerState sample(guidance::AgentId id, std::uint64_t tick, std::int64_t publish_ns,

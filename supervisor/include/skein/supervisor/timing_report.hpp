@@ -9,7 +9,6 @@
 
 #include <cstdint>
 #include <map>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -36,6 +35,23 @@ struct Percentiles {
 };
 Percentiles percentiles(std::vector<double> values);
 
+// A distribution of whole microseconds kept as a count per distinct value, so that a long or
+// large run holds as many entries as there are distinct ages, not one per sample: a state age
+// per peer and tick grows as N² × ticks (64 agents at 20 Hz for 10 minutes: 48 million). The
+// percentiles are those of percentiles() over the same values in milliseconds, exactly.
+class MicrosCounts {
+ public:
+  void add(std::int64_t us, std::size_t times = 1);
+  void merge(const MicrosCounts& other);
+  Percentiles percentiles() const;  // in ms
+  std::size_t count() const { return count_; }
+  std::size_t distinct() const { return counts_.size(); }
+
+ private:
+  std::map<std::int64_t, std::size_t> counts_;
+  std::size_t count_ = 0;
+};
+
 class TimingReport {
  public:
   explicit TimingReport(TimingSetup setup) : setup_(std::move(setup)) {}
@@ -49,14 +65,14 @@ class TimingReport {
 
  private:
   struct PerAgent {
-    std::vector<double> state_age_ms;
-    std::vector<double> track_age_ms;
-    std::vector<double> lateness_ms;
+    MicrosCounts state_age;
+    MicrosCounts track_age;
+    MicrosCounts lateness;
     std::size_t ticks = 0;
     std::size_t stale = 0;
     std::size_t missed = 0;
     std::uint32_t mismatches = 0;
-    std::set<std::uint64_t> seen;
+    std::vector<bool> seen;  // by tick
   };
   TimingSetup setup_;
   std::map<guidance::AgentId, PerAgent> agents_;
