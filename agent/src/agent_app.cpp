@@ -66,6 +66,7 @@ class AgentProcess {
                    : transport::LinkEmulation{}),
         incarnation_(app::random_incarnation()),
         rejoin_(o.id) {
+    inbox_.set_start_grace(app::start_grace_s(o.common));
     if (realtime()) {
       // Real time: peers step by their clocks, so a peer can lead by what clocks and a start
       // differ: a second of ticks, beyond the lockstep allowance.

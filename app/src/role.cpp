@@ -593,8 +593,8 @@ const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> ti
       // A participant that asked to rejoin for the agent may speak for it now (its held states
       // are admitted, and released below).
       gate_.on_writer_lost(e.writer_guid, now);
-      if (const std::optional<membership::Loss> l =
-              watch_.on_writer_lost(e.key, e.writer_guid, now_ns, late, lease_ns_)) {
+      if (const std::optional<membership::Loss> l = watch_.on_writer_lost(
+              e.key, e.writer_guid, now_ns, late, lease_ns_, start_grace_ns_)) {
         p.losses.push_back(*l);
       }
     } else if (e.kind == transport::ReaderEventKind::kWriterAlive) {

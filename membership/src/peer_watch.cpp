@@ -57,7 +57,7 @@ bool PeerWatch::note_read(std::int64_t now_ns, std::int64_t lease_ns) {
 std::vector<Loss> PeerWatch::expire_suspects(std::int64_t now_ns, std::int64_t grace_ns) {
   std::vector<Loss> out;
   for (auto& [id, p] : peers_) {
-    if (p.suspect_ns && now_ns - *p.suspect_ns >= grace_ns) {
+    if (p.suspect_ns && now_ns - *p.suspect_ns >= std::max(grace_ns, p.start_grace_ns)) {
       out.push_back(declare(id, p, now_ns));
     }
   }
@@ -73,7 +73,8 @@ std::map<guidance::AgentId, PeerWatch::Peer>::iterator PeerWatch::current_writer
 
 std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,
                                               const std::string& guid, std::int64_t now_ns,
-                                              bool self_late, std::int64_t lease_ns) {
+                                              bool self_late, std::int64_t lease_ns,
+                                              std::int64_t start_grace_ns) {
   const auto it = current_writer(key, guid);
   if (it == peers_.end()) {
     return std::nullopt;  // a writer we never accepted a sample from, or a dead predecessor
@@ -83,12 +84,21 @@ std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,
     return std::nullopt;
   }
   const bool stale = lease_ns > 0 && now_ns - p.last_publish_ns < lease_ns;
-  if (p.late || self_late || stale) {
+  const bool at_start = start_grace_ns > 0 && (p.last_tick == 0 || !started());
+  if (p.late || self_late || stale || at_start) {
     p.suspect_ns = now_ns;
+    p.start_grace_ns = at_start ? start_grace_ns : 0;
     ++suspected_;
     return std::nullopt;
   }
   return declare(id, p, now_ns);
+}
+
+bool PeerWatch::started() {
+  started_ = started_ || std::all_of(live_.begin(), live_.end(), [&](guidance::AgentId id) {
+               return peers_.at(id).last_tick > 0;
+             });
+  return started_;
 }
 
 void PeerWatch::on_writer_alive(std::optional<std::uint32_t> key, const std::string& guid) {

@@ -35,7 +35,9 @@ class RadarProcess {
         incarnation_(app::random_incarnation()),
         // Lockstep: one frame per tick, once every live agent's state of the tick is in. Real
         // time: a frame of whatever came since the radar last woke.
-        frames_(ids_, o.common.mode == app::TimeMode::kLockstep) {}
+        frames_(ids_, o.common.mode == app::TimeMode::kLockstep) {
+    inbox_.set_start_grace(app::start_grace_s(o.common));
+  }
 
   int run() {
     const int n = static_cast<int>(ids_.size());  // every agent writes states and reads tracks

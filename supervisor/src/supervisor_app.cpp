@@ -200,6 +200,7 @@ class SupervisorProcess {
     part_.emplace(app::make_participant(o_.common, ls_, "supervisor", 0));
     inbox_.emplace(*part_, ls_, "supervisor",
                    app::Inbox::Topics{.tracks = true, .decisions = true, .events = true});
+    inbox_->set_start_grace(app::start_grace_s(o_.common));
   }
 
   // A start that may rebuild (app::StuckDiscovery): until the agent_state reader has matched

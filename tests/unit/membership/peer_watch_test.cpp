@@ -143,6 +143,46 @@ TEST(PeerWatch, AWriterAliveAgainAfterItsExpiryClearsTheSuspicionNotALoss) {
   EXPECT_EQ(w.cleared(), 2U);
 }
 
+// The start: while a peer is still at tick 0, an expiry (its own, or that of a peer waiting for
+// it at tick 1) is only suspected, for the start grace (the swarm waits at the tick-0 barrier,
+// and a starting swarm starves its processes). Once every live peer has been heard past tick 0,
+// a lease decides again; without a start grace nothing changes.
+TEST(PeerWatch, GivenAPeerAtTick0WhenALeaseExpiresThenALossOnlyAfterTheStartGrace) {
+  constexpr std::int64_t kLease = 500'000'000;
+  constexpr std::int64_t kStart = 10'000'000'000;
+  PeerWatch w({1, 2, 3, 4});
+  for (guidance::AgentId id : {1U, 2U, 3U, 4U}) {
+    w.on_sample(id, "guid-" + std::to_string(id), 0, 1'000'000'000, false);
+  }
+  w.on_sample(1, "guid-1", 1, 1'100'000'000, false);
+  w.on_sample(4, "guid-4", 1, 1'100'000'000, false);
+  EXPECT_FALSE(w.on_writer_lost(2U, "guid-2", 3'000'000'000, false, kLease, kStart).has_value());
+  EXPECT_FALSE(w.on_writer_lost(3U, "guid-3", 3'000'000'000, false, kLease, kStart).has_value());
+  // Agent 4 is past tick 0, but waits at tick 1 for agents 2 and 3: still the start.
+  EXPECT_FALSE(w.on_writer_lost(4U, "guid-4", 3'000'000'000, false, kLease, kStart).has_value());
+  EXPECT_EQ(w.suspected(), 3U);
+  // A lease later all three are still only suspects. Agent 3 is heard past tick 0, agent 4
+  // again (its keep-alive: a repeated tick the gate does not take): both cleared.
+  EXPECT_TRUE(w.expire_suspects(3'600'000'000, kLease).empty());
+  w.on_sample(3, "guid-3", 1, 3'700'000'000, false);
+  w.on_writer_alive(4U, "guid-4");
+  EXPECT_EQ(w.cleared(), 2U);
+  EXPECT_TRUE(w.expire_suspects(12'999'000'000, kLease).empty());
+  // Agent 2, silent for the whole start grace, really died at tick 0: lost.
+  const std::vector<Loss> l = w.expire_suspects(13'000'000'000, kLease);
+  ASSERT_EQ(l.size(), 1U);
+  EXPECT_EQ(l[0].id, 2U);
+  EXPECT_EQ(l[0].last_tick, 0U);
+  EXPECT_EQ(l[0].silence_ns, 12'000'000'000);
+  EXPECT_EQ(w.live(), (std::set<guidance::AgentId>{1, 3, 4}));
+  // Every live peer is past tick 0: the start is over, and a lease decides.
+  EXPECT_TRUE(w.on_writer_lost(4U, "guid-4", 14'000'000'000, false, kLease, kStart).has_value());
+  // Without a start grace, an expiry at tick 0 is a loss at once.
+  PeerWatch plain({1, 2});
+  plain.on_sample(2, "guid-2", 0, 1'000'000'000, false);
+  EXPECT_TRUE(plain.on_writer_lost(2U, "guid-2", 3'000'000'000, false, kLease).has_value());
+}
+
 TEST(PeerWatch, AFinishedAgentIsNeverLost) {
   PeerWatch w({1, 2});
   w.on_sample(2, "g", 100, 100, true);

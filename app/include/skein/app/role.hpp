@@ -314,6 +314,11 @@ class LiveWriter {
   Clock::time_point last_write_ = Clock::now();
 };
 
+// The start grace of every role's Inbox: half its stall timeout, so that a peer that really died
+// at tick 0 is still declared lost, and the swarm flies on without it, before anyone gives up
+// waiting at the barrier.
+inline double start_grace_s(const CommonOptions& o) { return o.stall_timeout_s / 2.0; }
+
 class Inbox {
  public:
   struct Topics {
@@ -352,6 +357,9 @@ class Inbox {
   void set_ahead_policy(std::uint64_t max_ticks, bool hold) {
     gate_.set_ahead_policy(max_ticks, hold);
   }
+  // Peers still at tick 0 whose lease expires are declared lost only this much later if still
+  // silent (PeerWatch::on_writer_lost); 0, the default: at their lease like any other.
+  void set_start_grace(double s) { start_grace_ns_ = static_cast<std::int64_t>(s * 1e9); }
 
   // Sleeps until `samples` samples or any status event came since generation seen (remember
   // generation() before pump()), or timeout.
@@ -394,6 +402,7 @@ class Inbox {
   transport::ReceiveGate gate_;
   membership::PeerWatch watch_;
   std::int64_t lease_ns_;  // the grace of a suspected loss
+  std::int64_t start_grace_ns_ = 0;
   ReaderTally tally_;
   membership::RadarWatch radar_;  // the radar's liveliness (its writer's lease)
   Pumped pumped_;

@@ -51,9 +51,17 @@ class PeerWatch {
   // processes: "agent 5 lost at tick 1: silent for 95 ms since its sample of tick 1 (lease
   // 500 ms)". A writer that really died expires again a lease after its last sample, and a
   // suspect still silent a grace later is declared (expire_suspects).
+  // The start: with start_grace_ns > 0, an expiry while the swarm is at its start (a peer whose
+  // newest sample is of tick 0, or any peer until every live one has been heard past tick 0)
+  // is suspected too, and declared only start_grace_ns later if the peer is still silent. Tick
+  // 0 is a barrier in both time modes, so nobody has moved while a peer is there, and a swarm
+  // still discovering itself starves its processes: with 48 agents on 2 cores every start
+  // declared hundreds of such losses, of peers that were keeping themselves alive at tick 0 or
+  // waiting at tick 1 for those (silent 0.5–3.6 s as their readers saw it, against a 0.5 s
+  // lease).
   std::optional<Loss> on_writer_lost(std::optional<std::uint32_t> key, const std::string& guid,
                                      std::int64_t now_ns, bool self_late = false,
-                                     std::int64_t lease_ns = 0);
+                                     std::int64_t lease_ns = 0, std::int64_t start_grace_ns = 0);
   // The readers reported writer guid (of key, when known) alive again after a loss: a sample of
   // it came after its lease expired. A suspicion of the agent it writes for is then cleared: the
   // peer was heard again, even when that sample itself is not one the gate accepts now (a frozen
@@ -69,7 +77,8 @@ class PeerWatch {
   // still queued behind its own absence, so the expiry is suspected, not declared.
   bool note_read(std::int64_t now_ns, std::int64_t lease_ns);
   std::uint64_t starved() const { return starved_; }  // such gaps so far
-  // The suspects still silent grace_ns after their lease expired: declared lost now.
+  // The suspects still silent grace_ns after their lease expired (a suspect of the start: its
+  // start grace, if longer): declared lost now.
   std::vector<Loss> expire_suspects(std::int64_t now_ns, std::int64_t grace_ns);
   // How many lease expiries were suspected instead of declared, and how many of those were
   // heard again in time (false losses avoided).
@@ -93,11 +102,15 @@ class PeerWatch {
     bool final = false;
     bool late = false;                       // its last sample said its step was late
     std::optional<std::int64_t> suspect_ns;  // its lease expired then; not declared yet
+    std::int64_t start_grace_ns = 0;         // of that suspicion, when it came at the start
   };
   Loss declare(guidance::AgentId id, Peer& p, std::int64_t now_ns);
   // The peer whose current writer guid is (of key, when known); end(): none.
   std::map<guidance::AgentId, Peer>::iterator current_writer(std::optional<std::uint32_t> key,
                                                              const std::string& guid);
+  // Every live peer has been heard past tick 0 (once true, for good): the start is over.
+  bool started();
+  bool started_ = false;
   std::map<guidance::AgentId, Peer> peers_;
   std::set<guidance::AgentId> live_;
   std::set<guidance::AgentId> lost_;
