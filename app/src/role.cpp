@@ -529,6 +529,12 @@ Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const
   if (topics.events) {
     events_.emplace(part.make_reader<msg::Event>({.wake = wake_}));
   }
+  // The readers exist from now on: a first pump long after this (a discovery, an agent waiting
+  // for its tick 0 to be acknowledged) comes after a gap in this process's reads, and the
+  // expiries queued meanwhile are suspected, not declared (PeerWatch::note_read). Without this,
+  // a 48-agent start declared hundreds of peers lost on the first pump of agents that had
+  // waited seconds for acknowledgements, while those peers were waiting for them at tick 1.
+  watch_.note_read(realtime_ns(), lease_ns_);
 }
 
 const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> tick) {
