@@ -153,8 +153,6 @@ class AgentProcess {
     return Discovery::kTimedOut;
   }
 
-  // The state readers of the swarm: every agent's, the radar's, the supervisor's if expected.
-  int state_readers_needed() const { return static_cast<int>(state_seats_.size()); }
   bool all_state_readers_matched() const {
     return state_seats_.empty(state_w_.writer().matched_readers()).empty();
   }
@@ -203,25 +201,36 @@ class AgentProcess {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a reader to come back
       return false;
     };
+    // "the 8 readers its state writer matched (7 of 7 state readers matched, and 1 other)": the
+    // swarm's seats, and readers outside them (the launcher's watcher, a bystander).
+    const auto readers = [&] {
+      const std::vector<std::string> matched = state_w_.writer().matched_readers();
+      const std::size_t seated = state_seats_.size() - state_seats_.empty(matched).size();
+      const std::size_t others = matched.size() > seated ? matched.size() - seated : 0;
+      return "the " + std::to_string(matched.size()) + " readers its state writer matched (" +
+             state_seats_.describe(matched, "state readers") +
+             (others == 0   ? std::string{}
+              : others == 1 ? std::string{", and 1 other"}
+                            : ", and " + std::to_string(others) + " others") +
+             ")";
+    };
     while (!all_acknowledged()) {
       state_w_.keep_alive();  // a long wait must not look like a dead agent to the peers
       const double waited = app::seconds_since(start);
       if (waited > o_.common.startup_timeout_s) {
         std::fprintf(stderr,
-                     "%s: tick 0 not acknowledged by every one of the %d state readers matched "
-                     "(of %d) after %.0f s (a reader that never matched this agent's writer: "
-                     "domain %d)\n",
-                     who_.c_str(), state_w_.writer().matched(), state_readers_needed(),
-                     o_.common.startup_timeout_s, o_.common.domain_id);
+                     "%s: tick 0 not acknowledged by every one of %s after %.0f s (a reader that "
+                     "never matched this agent's writer: domain %d)\n",
+                     who_.c_str(), readers().c_str(), o_.common.startup_timeout_s,
+                     o_.common.domain_id);
         return false;
       }
       if (!said && waited > 1.0) {
         said = true;
         std::fprintf(stderr,
-                     "%s: tick 0 not yet acknowledged by every one of the %d state readers "
-                     "matched (of %d): waiting (up to %.0f s)\n",
-                     who_.c_str(), state_w_.writer().matched(), state_readers_needed(),
-                     o_.common.startup_timeout_s);
+                     "%s: tick 0 not yet acknowledged by every one of %s: waiting (up to %.0f "
+                     "s)\n",
+                     who_.c_str(), readers().c_str(), o_.common.startup_timeout_s);
       }
     }
     if (said) {
