@@ -23,18 +23,64 @@ Percentiles percentiles(std::vector<double> values) {
   return p;
 }
 
-void MicrosCounts::add(std::int64_t us, std::size_t times) {
-  counts_[us] += times;
-  count_ += times;
-}
-
-void MicrosCounts::merge(const MicrosCounts& other) {
-  for (const auto& [us, n] : other.counts_) {
-    add(us, n);
+void MicrosCounts::add(std::int64_t us) {
+  batch_.push_back(us);
+  ++count_;
+  if (batch_.size() >= std::max(kMinBatch, counts_.size())) {
+    flush();
   }
 }
 
+void MicrosCounts::merge_into(Counts& into, const Counts& from) {
+  Counts out;
+  out.reserve(into.size() + from.size());
+  auto a = into.begin();
+  auto b = from.begin();
+  while (a != into.end() || b != from.end()) {
+    if (b == from.end() || (a != into.end() && a->first < b->first)) {
+      out.push_back(*a++);
+    } else if (a == into.end() || b->first < a->first) {
+      out.push_back(*b++);
+    } else {
+      out.emplace_back(a->first, a->second + b->second);
+      ++a;
+      ++b;
+    }
+  }
+  into.swap(out);
+}
+
+void MicrosCounts::flush() const {
+  if (batch_.empty()) {
+    return;
+  }
+  std::sort(batch_.begin(), batch_.end());
+  Counts runs;
+  for (const std::int64_t us : batch_) {
+    if (!runs.empty() && runs.back().first == us) {
+      ++runs.back().second;
+    } else {
+      runs.emplace_back(us, 1);
+    }
+  }
+  batch_.clear();
+  merge_into(counts_, runs);
+}
+
+void MicrosCounts::merge(const MicrosCounts& other) {
+  other.flush();
+  flush();
+  merge_into(counts_, other.counts_);
+  count_ += other.count_;
+}
+
+std::size_t MicrosCounts::distinct() const {
+  flush();
+  return counts_.size();
+}
+
 Percentiles MicrosCounts::percentiles() const {
+  flush();
   Percentiles p;
   p.count = count_;
   if (count_ == 0) {

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -38,17 +39,26 @@ Percentiles percentiles(std::vector<double> values);
 // A distribution of whole microseconds kept as a count per distinct value, so that a long or
 // large run holds as many entries as there are distinct ages, not one per sample: a state age
 // per peer and tick grows as N² × ticks (64 agents at 20 Hz for 10 minutes: 48 million). The
-// percentiles are those of percentiles() over the same values in milliseconds, exactly.
+// percentiles are those of percentiles() over the same values in milliseconds, exactly. Values
+// are appended to a batch, and a batch as long as the counts (at least kMinBatch) is sorted and
+// merged into them: a std::map of the counts made the supervisor of 16 agents spend a fifth
+// more CPU, a tree walk and often a node per value.
 class MicrosCounts {
  public:
-  void add(std::int64_t us, std::size_t times = 1);
+  void add(std::int64_t us);
   void merge(const MicrosCounts& other);
   Percentiles percentiles() const;  // in ms
   std::size_t count() const { return count_; }
-  std::size_t distinct() const { return counts_.size(); }
+  std::size_t distinct() const;
 
  private:
-  std::map<std::int64_t, std::size_t> counts_;
+  static constexpr std::size_t kMinBatch = 1024;
+  using Counts = std::vector<std::pair<std::int64_t, std::size_t>>;  // by value, ascending
+  // Sorts the batch into the counts.
+  void flush() const;
+  static void merge_into(Counts& into, const Counts& from);
+  mutable Counts counts_;
+  mutable std::vector<std::int64_t> batch_;
   std::size_t count_ = 0;
 };
 
