@@ -243,8 +243,8 @@ check_kill_outcome() {
       fail "agent $a did not report agent $victim lost (events.csv)"
   done
   echo "ok   every survivor reported agent $victim lost"
-  last_all=$(csv_awk '{ if (col("tick") > m) m = col("tick") } END { print m }' "$states")
-  last_victim=$(csv_awk -v v="$victim" 'col("id") == v { if (col("tick") > m) m = col("tick") } END { print m }' \
+  last_all=$(csv_awk '{ if (col("tick") > m) m = col("tick") } END { print m + 0 }' "$states")
+  last_victim=$(csv_awk -v v="$victim" 'col("id") == v { if (col("tick") > m) m = col("tick") } END { print m + 0 }' \
     "$states")
   [ "$last_victim" -lt "$last_all" ] || fail "agent $victim's rows do not end (last $last_victim of $last_all)"
   echo "ok   agent $victim's rows end at tick $last_victim (the run at $last_all)"
