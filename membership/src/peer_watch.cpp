@@ -84,7 +84,8 @@ std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,
     return std::nullopt;
   }
   const bool stale = lease_ns > 0 && now_ns - p.last_publish_ns < lease_ns;
-  const bool at_start = start_grace_ns > 0 && (p.last_tick == 0 || !started());
+  // p is live, so while its newest sample is of tick 0 the start is not over either.
+  const bool at_start = start_grace_ns > 0 && !started();
   if (p.late || self_late || stale || at_start) {
     p.suspect_ns = now_ns;
     p.start_grace_ns = at_start ? start_grace_ns : 0;

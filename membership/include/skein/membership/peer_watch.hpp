@@ -51,9 +51,9 @@ class PeerWatch {
   // processes: "agent 5 lost at tick 1: silent for 95 ms since its sample of tick 1 (lease
   // 500 ms)". A writer that really died expires again a lease after its last sample, and a
   // suspect still silent a grace later is declared (expire_suspects).
-  // The start: with start_grace_ns > 0, an expiry while the swarm is at its start (a peer whose
-  // newest sample is of tick 0, or any peer until every live one has been heard past tick 0)
-  // is suspected too, and declared only start_grace_ns later if the peer is still silent. Tick
+  // The start: with start_grace_ns > 0, an expiry while the swarm is at its start (until every
+  // live peer has been heard past tick 0: the peer itself, or one it waits for at tick 1) is
+  // suspected too, and declared only start_grace_ns later if the peer is still silent. Tick
   // 0 is a barrier in both time modes, so nobody has moved while a peer is there, and a swarm
   // still discovering itself starves its processes: with 48 agents on 2 cores every start
   // declared hundreds of such losses, of peers that were keeping themselves alive at tick 0 or
