@@ -339,15 +339,13 @@ class AgentProcess {
       if (l.id == o_.id) {
         continue;
       }
-      std::fprintf(stderr,
-                   "%s: agent %u lost at tick %llu: silent for %.0f ms since its sample of "
-                   "tick %llu (lease %.0f ms)\n",
-                   who_.c_str(), l.id, static_cast<unsigned long long>(core_.tick()),
-                   static_cast<double>(l.silence_ns) / 1e6,
-                   static_cast<unsigned long long>(l.last_tick), ls_.s.faults.lease_s * 1e3);
+      std::fprintf(stderr, "%s: agent %u lost at tick %llu: %s (lease %.0f ms)\n", who_.c_str(),
+                   l.id, static_cast<unsigned long long>(core_.tick()),
+                   membership::describe_silence(l).c_str(), ls_.s.faults.lease_s * 1e3);
       sim::EventRecord ev = fault_event(membership::FaultEvent::kAgentLost);
       ev.agent = l.id;
-      ev.detail = "silent_ms=" + std::to_string(l.silence_ns / 1'000'000) +
+      ev.detail = (l.heard ? "silent_ms=" + std::to_string(l.silence_ns / 1'000'000)
+                           : std::string("never_heard")) +
                   " last_tick=" + std::to_string(l.last_tick) + " by " + who_;
       publish_event(ev, membership::kFaultEventIndexBase + o_.id + 1000U * fault_events_++);
     }

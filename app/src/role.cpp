@@ -537,6 +537,12 @@ Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const
   watch_.note_read(realtime_ns(), lease_ns_);
 }
 
+void Inbox::suspect_unheard(const std::string& writer, std::int64_t now_ns) {
+  if (const std::optional<std::uint32_t> a = gate_.agent_of(writer)) {
+    watch_.on_unheard_writer_lost(*a, now_ns, start_grace_ns_);
+  }
+}
+
 const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> tick) {
   Pumped& p = pumped_;
   p.heard.clear();
@@ -603,6 +609,9 @@ const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> ti
               e.key, e.writer_guid, now_ns, late, lease_ns_, start_grace_ns_)) {
         p.losses.push_back(*l);
       }
+      suspect_unheard(e.writer_guid, now_ns);
+    } else if (e.kind == transport::ReaderEventKind::kWriterUnmatched) {
+      suspect_unheard(e.writer_guid, now_ns);
     } else if (e.kind == transport::ReaderEventKind::kWriterAlive) {
       watch_.on_writer_alive(e.key, e.writer_guid);
     }

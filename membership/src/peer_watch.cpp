@@ -4,6 +4,14 @@
 
 namespace skein::membership {
 
+std::string describe_silence(const Loss& l) {
+  if (!l.heard) {
+    return "never heard: its state writer went away before any sample of it came";
+  }
+  return "silent for " + std::to_string(l.silence_ns / 1'000'000) +
+         " ms since its sample of tick " + std::to_string(l.last_tick);
+}
+
 PeerWatch::PeerWatch(const std::vector<guidance::AgentId>& ids) : live_(ids.begin(), ids.end()) {
   for (guidance::AgentId id : ids) {
     peers_[id] = Peer{};
@@ -40,7 +48,8 @@ Loss PeerWatch::declare(guidance::AgentId id, Peer& p, std::int64_t now_ns) {
   p.suspect_ns.reset();
   lost_.insert(id);
   live_.erase(id);
-  Loss l{id, p.last_tick, p.last_publish_ns, now_ns - p.last_publish_ns};
+  const bool heard = !p.guid.empty();
+  Loss l{id, p.last_tick, p.last_publish_ns, heard ? now_ns - p.last_publish_ns : 0, heard};
   losses_.push_back(l);
   return l;
 }
@@ -69,6 +78,21 @@ std::map<guidance::AgentId, PeerWatch::Peer>::iterator PeerWatch::current_writer
   return std::find_if(peers_.begin(), peers_.end(), [&](const auto& e) {
     return !e.second.guid.empty() && e.second.guid == guid && (!key || *key == e.first);
   });
+}
+
+void PeerWatch::on_unheard_writer_lost(guidance::AgentId id, std::int64_t now_ns,
+                                       std::int64_t start_grace_ns) {
+  const auto it = peers_.find(id);
+  if (it == peers_.end()) {
+    return;
+  }
+  Peer& p = it->second;
+  if (!p.guid.empty() || p.final || lost_.count(id) > 0 || p.suspect_ns) {
+    return;
+  }
+  p.suspect_ns = now_ns;
+  p.start_grace_ns = start_grace_ns;
+  ++suspected_;
 }
 
 std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,

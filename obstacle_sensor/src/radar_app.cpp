@@ -67,8 +67,8 @@ class RadarProcess {
       const std::uint64_t gen = inbox_.generation();
       const app::Inbox::Pumped& in = inbox_.pump();
       for (const membership::Loss& l : in.losses) {
-        std::fprintf(stderr, "radar: agent %u lost (silent %.0f ms): no more tracks for it\n", l.id,
-                     static_cast<double>(l.silence_ns) / 1e6);
+        std::fprintf(stderr, "radar: agent %u lost (%s): no more tracks for it\n", l.id,
+                     membership::describe_silence(l).c_str());
       }
       // The radar writes only when agents step: while the swarm waits, it renews its liveliness.
       tracks_w_.keep_alive();

@@ -368,9 +368,7 @@ class SupervisorProcess {
     // A lost agent is no longer expected from its last sample on: its rows end there.
     for (const membership::Loss& l : in.losses) {
       as_.mark_lost(l.id, l.last_tick);
-      std::printf("LOST agent %u after its sample of tick %llu (silent %.0f ms)\n", l.id,
-                  static_cast<unsigned long long>(l.last_tick),
-                  static_cast<double>(l.silence_ns) / 1e6);
+      std::printf("LOST agent %u (%s)\n", l.id, membership::describe_silence(l).c_str());
     }
     as_.flush();
     report_reader();

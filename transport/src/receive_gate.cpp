@@ -585,6 +585,25 @@ std::optional<Verdict> ReceiveGate::check_participant_id(TopicId s,
                     ", the port plan's for " + whose() + " is " + std::to_string(*expected));
 }
 
+std::optional<std::uint32_t> ReceiveGate::agent_of(std::string_view writer) const {
+  const std::optional<PrefixBytes> prefix = prefix_bytes_of(writer);
+  if (!prefix) {
+    return std::nullopt;
+  }
+  for (const guidance::AgentSpec& a : config_.agents) {
+    if (!config_.agent_identity.empty()) {
+      const auto it = config_.agent_identity.find(a.id);
+      if (it != config_.agent_identity.end() && identity_matches(*prefix, it->second)) {
+        return a.id;
+      }
+    } else if (config_.agent_participant_id &&
+               config_.agent_participant_id(a.id) == participant_id_of(*prefix)) {
+      return a.id;
+    }
+  }
+  return std::nullopt;
+}
+
 std::size_t ReceiveGate::on_writer_lost(std::string_view writer, const GateTime& now) {
   const auto b = bound_.find(participant_of(writer));
   if (b == bound_.end()) {

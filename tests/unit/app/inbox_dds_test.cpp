@@ -140,6 +140,60 @@ TEST_F(InboxDdsTest, GivenAPeerThatStaysSilentWhileThisProcessWasFrozenThenItIsL
   EXPECT_EQ(in.watch().cleared(), 0U);
 }
 
+// A peer whose state writer this process matched but never heard from, and which went away (an
+// agent SIGKILLed just after its first write, whose sample reached other peers only): its writer
+// is no current writer, but the port plan's participant id names its agent, which is suspected
+// and declared after the start grace. The same agent rebuilding its participant before its first
+// write leaves such a writer too: its new writer's first sample clears the suspicion.
+TEST_F(InboxDdsTest, GivenAPeerNeverHeardWhenItsWriterGoesAwayThenLostAfterTheStartGrace) {
+  transport::Participant own(agent_options(1));
+  Inbox in(own, ls_, "agent 1", {});
+  in.set_start_grace(0.2);  // shorter than the lease: a lease decides, as in the rule
+  shm_.record_own();
+  const auto go_away = [&](std::uint32_t id) {
+    std::optional<transport::Participant> peer(std::in_place, agent_options(id));
+    std::optional<transport::Writer<msg::AgentState>> w(
+        peer->make_writer<msg::AgentState>({.max_instances = 1}));
+    shm_.record_own();
+    ASSERT_TRUE(w->wait_matched(1, 10s));
+    ASSERT_TRUE(in.wait_until(10.0, [&] { return in.states_matched() >= 1; }));
+    w.reset();
+    peer.reset();  // left: its writer is unmatched here
+  };
+  ASSERT_NO_FATAL_FAILURE(go_away(2));
+  ASSERT_TRUE(
+      pump_until(in, 0, 10s, [&](const Inbox::Pumped&) { return in.watch().suspected() >= 1; }))
+      << "agent 2's writer did not go away here: " << in.tally().describe();
+  ASSERT_TRUE(pump_until(in, 0, 10s, [](const Inbox::Pumped& p) { return !p.losses.empty(); }));
+  ASSERT_EQ(in.watch().losses().size(), 1U);
+  const membership::Loss& l = in.watch().losses()[0];
+  EXPECT_EQ(l.id, 2U);
+  EXPECT_FALSE(l.heard);
+  EXPECT_EQ(l.last_tick, 0U);
+
+  // Agent 3 rebuilds: its first participant goes away unheard, its second one writes tick 0.
+  ASSERT_NO_FATAL_FAILURE(go_away(3));
+  ASSERT_TRUE(pump_until(in, 0, 10s, [&](const Inbox::Pumped&) {
+    return in.watch().suspected() >= 2;
+  })) << "agent 3's first writer did not go away here";
+  transport::Participant rebuilt(agent_options(3));
+  transport::Writer<msg::AgentState> w = rebuilt.make_writer<msg::AgentState>({.max_instances = 1});
+  ASSERT_TRUE(w.wait_matched(1, 10s));
+  ASSERT_TRUE(w.write(state_of(3, 0)));
+  ASSERT_TRUE(pump_until(in, 0, 10s, [](const Inbox::Pumped& p) { return !p.heard.empty(); }));
+  EXPECT_EQ(in.watch().cleared(), 1U);
+  // Two leases more, agent 3 keeping itself alive at tick 0 as a waiting agent does: the
+  // suspicion, cleared, is never declared.
+  const auto window = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(2.0 * ls_.s.faults.lease_s));
+  pump_until(in, 0, window, [&](const Inbox::Pumped&) {
+    w.assert_liveliness();
+    return false;
+  });
+  EXPECT_FALSE(in.watch().lost(3));
+  EXPECT_EQ(in.watch().losses().size(), 1U);
+}
+
 // The writer process of the next test: this same binary, started with
 // --gtest_filter=InboxDdsTest.DISABLED_AgentTwoWritesUntilKilled and SKEIN_INBOX_CHILD_DOMAIN /
 // SKEIN_INBOX_CHILD_SUFFIX: agent 2's state writer on the port plan's participant id, a state

@@ -183,6 +183,54 @@ TEST(PeerWatch, GivenAPeerAtTick0WhenALeaseExpiresThenALossOnlyAfterTheStartGrac
   EXPECT_TRUE(plain.on_writer_lost(2U, "guid-2", 3'000'000'000, false, kLease).has_value());
 }
 
+// An agent killed just after its first write: a peer that never heard it gets only its writer
+// going away. That is a suspicion, declared after the start grace unless the agent is heard
+// (an agent that rebuilt its participant before writing); an agent already heard is judged by
+// its current writer's lease alone.
+TEST(PeerWatch, GivenAnAgentNeverHeardWhenItsWriterGoesAwayThenALossAfterTheStartGrace) {
+  constexpr std::int64_t kLease = 500'000'000;
+  constexpr std::int64_t kStart = 10'000'000'000;
+  PeerWatch w({1, 2, 3, 4});
+  w.on_sample(1, "guid-1", 0, 1'000'000'000, false);
+  w.on_sample(2, "guid-2", 0, 1'000'000'000, false);
+  w.on_unheard_writer_lost(3, 4'000'000'000, kStart);
+  w.on_unheard_writer_lost(4, 4'000'000'000, kStart);
+  w.on_unheard_writer_lost(2, 4'000'000'000, kStart);  // heard: not this rule's to judge
+  w.on_unheard_writer_lost(9, 4'000'000'000, kStart);  // not in the scenario
+  EXPECT_EQ(w.suspected(), 2U);
+  w.on_unheard_writer_lost(3, 4'500'000'000, kStart);  // a second reader's report: one suspicion
+  EXPECT_EQ(w.suspected(), 2U);
+  EXPECT_TRUE(w.expire_suspects(13'999'000'000, kLease).empty());
+  // Agent 4 rebuilt its participant: its new writer's first sample clears the suspicion.
+  w.on_sample(4, "guid-4b", 0, 5'000'000'000, false);
+  EXPECT_EQ(w.cleared(), 1U);
+  const std::vector<Loss> l = w.expire_suspects(14'000'000'000, kLease);
+  ASSERT_EQ(l.size(), 1U);
+  EXPECT_EQ(l[0].id, 3U);
+  EXPECT_FALSE(l[0].heard);
+  EXPECT_EQ(l[0].last_tick, 0U);
+  EXPECT_EQ(l[0].silence_ns, 0);
+  EXPECT_EQ(describe_silence(l[0]),
+            "never heard: its state writer went away before any sample of it came");
+  EXPECT_EQ(w.live(), (std::set<guidance::AgentId>{1, 2, 4}));
+  w.on_unheard_writer_lost(3, 15'000'000'000, kStart);  // lost already: nothing more
+  EXPECT_EQ(w.losses().size(), 1U);
+  // Without a start grace the suspicion still lasts a lease: never declared at once.
+  PeerWatch plain({1, 2});
+  plain.on_unheard_writer_lost(2, 1'000'000'000, 0);
+  EXPECT_TRUE(plain.expire_suspects(1'499'000'000, kLease).empty());
+  EXPECT_EQ(plain.expire_suspects(1'500'000'000, kLease).size(), 1U);
+}
+
+TEST(PeerWatch, AHeardLossDescribesItsSilence) {
+  PeerWatch w({1, 2});
+  w.on_sample(2, "g", 7, 1'000'000'000, false);
+  const std::optional<Loss> l = w.on_writer_lost(2U, "g", 1'600'000'000);
+  ASSERT_TRUE(l.has_value());
+  EXPECT_TRUE(l->heard);
+  EXPECT_EQ(describe_silence(*l), "silent for 600 ms since its sample of tick 7");
+}
+
 TEST(PeerWatch, AFinishedAgentIsNeverLost) {
   PeerWatch w({1, 2});
   w.on_sample(2, "g", 100, 100, true);

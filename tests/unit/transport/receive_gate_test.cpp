@@ -636,6 +636,28 @@ TEST(ReceiveGateWriters,
   EXPECT_EQ(gate.accept(decision(3, 0), {}, kAgent2Cert).reason, RejectReason::kForeignWriter);
 }
 
+// Whose a writer is, without a sample of it (a writer a reader matched, never heard, and saw go
+// away): the agent of its participant's port-plan id, or with security of its identity.
+TEST(ReceiveGateWriters, GivenAWritersGuidThenItsOwnerByThePortPlanOrTheIdentity) {
+  GateConfig c = config();
+  EXPECT_EQ(ReceiveGate(c).agent_of(kAgent1), std::nullopt) << "nothing configured to tell";
+  c.agent_participant_id = [](std::uint32_t agent) { return 1 + agent; };
+  c.radar_participant_id = 1;
+  const ReceiveGate plain(c);
+  EXPECT_EQ(plain.agent_of("01.0f.aa.bb.cc.dd.ee.ff.03.00.00.00|0.0.1.3"), 2U);
+  EXPECT_EQ(plain.agent_of("01.0f.aa.bb.cc.dd.ee.77.04.00.00.00|0.0.3.3"), 3U) << "any entity";
+  EXPECT_EQ(plain.agent_of("01.0f.aa.bb.cc.dd.ee.ff.01.00.00.00|0.0.2.3"), std::nullopt)
+      << "the radar's";
+  EXPECT_EQ(plain.agent_of("01.0f.aa.bb.cc.dd.ee.ff.63.00.00.00|0.0.1.3"), std::nullopt)
+      << "id 99: no agent of the scenario";
+  EXPECT_EQ(plain.agent_of("not a guid"), std::nullopt);
+  c.agent_identity[2] = {0x9a, 0x11, 0x22, 0x33, 0x44, 0x55};
+  const ReceiveGate secure(c);
+  EXPECT_EQ(secure.agent_of("9a.11.22.33.44.55.de.ad.be.ef.07.00|0.0.1.3"), 2U);
+  EXPECT_EQ(secure.agent_of("01.0f.aa.bb.cc.dd.ee.ff.03.00.00.00|0.0.1.3"), std::nullopt)
+      << "the port plan's id says nothing with security";
+}
+
 TEST(ReceiveGatePhysics, GivenATeleportWhenAcceptedThenDiscontinuousAndTheLastFixKept) {
   ReceiveGate gate(physical_config());  // v_max 25 m/s, dt 0.01 s: 0.5 m per tick, + 1 m
   ASSERT_TRUE(gate.accept(state(1, 10), {}).accepted());

@@ -337,8 +337,9 @@ class Inbox {
     // States of bound writers too far ahead of this receiver's tick, held or rejected (id,
     // tick): a swarm that moved on without this agent (RejoinTracker), or one agent that lies.
     std::vector<std::pair<guidance::AgentId, std::uint64_t>> ahead;
-    std::vector<membership::Loss> losses;  // agents whose state writer went silent for a lease
-    bool radar_changed = false;            // radar_live() changed
+    // Agents whose state writer went silent for a lease (or went away before it was heard).
+    std::vector<membership::Loss> losses;
+    bool radar_changed = false;  // radar_live() changed
     // Samples drained, valid or not, of every topic but radar_track (the radar writes its last
     // frame again while it waits: that is no sign of the swarm's progress).
     std::size_t received = 0;
@@ -393,6 +394,10 @@ class Inbox {
   int tracks_matched() const { return tracks_ ? tracks_->matched() : 0; }
 
  private:
+  // A state writer that went away (its liveliness lost, or unmatched) of an agent never heard
+  // here: suspected by the agent it belongs to (PeerWatch::on_unheard_writer_lost).
+  void suspect_unheard(const std::string& writer, std::int64_t now_ns);
+
   Clock::time_point t_start_ = Clock::now();
   std::shared_ptr<transport::WakeSignal> wake_;
   transport::Reader<msg::AgentState> states_;

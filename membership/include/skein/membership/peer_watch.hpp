@@ -33,7 +33,15 @@ struct Loss {
   std::uint64_t last_tick = 0;       // tick of its last sample received
   std::int64_t last_publish_ns = 0;  // when that sample was published (CLOCK_REALTIME)
   std::int64_t silence_ns = 0;       // from that publish to the detection
+  // False: no sample of it was ever accepted here (PeerWatch::on_unheard_writer_lost); the
+  // publish time and silence above are then 0.
+  bool heard = true;
 };
+
+// How the loss came about, for a log line: "silent for 4063 ms since its sample of tick 0", or
+// for an agent never heard "never heard: its state writer went away before any sample of it
+// came".
+std::string describe_silence(const Loss& l);
 
 class PeerWatch {
  public:
@@ -62,6 +70,19 @@ class PeerWatch {
   std::optional<Loss> on_writer_lost(std::optional<std::uint32_t> key, const std::string& guid,
                                      std::int64_t now_ns, bool self_late = false,
                                      std::int64_t lease_ns = 0, std::int64_t start_grace_ns = 0);
+  // The readers reported that a state writer of agent id's own participant (the port plan's id,
+  // or its authenticated identity: ReceiveGate::agent_of) lost its liveliness or went away
+  // (unmatched: its participant's lease expired, or it left) while no sample of id was ever
+  // accepted here. That writer is no current writer, so on_writer_lost ignores it, yet it is the
+  // agent's only one: an agent SIGKILLed just after its first write reached some peers only,
+  // and the others, never hearing it, waited at tick 0 for it until the stall timeout (4 of 5
+  // such runs by hand, 2026-12-24), and the swarm with them. The loss is suspected and declared
+  // start_grace_ns later (a lease, at least) if the agent is still not heard, as a peer at the
+  // start is: an agent that rebuilds its participant before its first write (StuckDiscovery)
+  // leaves such an unmatched writer behind too, and its new one's first sample clears the
+  // suspicion. No effect once a sample of id was accepted, or when it is lost or finished.
+  void on_unheard_writer_lost(guidance::AgentId id, std::int64_t now_ns,
+                              std::int64_t start_grace_ns);
   // The readers reported writer guid (of key, when known) alive again after a loss: a sample of
   // it came after its lease expired. A suspicion of the agent it writes for is then cleared: the
   // peer was heard again, even when that sample itself is not one the gate accepts now (a frozen

@@ -198,6 +198,12 @@ class ReceiveGate {
   // first one whose samples are held does at once (they are admitted now). Returns how many
   // held samples were admitted.
   std::size_t on_writer_lost(std::string_view writer, const GateTime& now);
+  // The agent whose own participant writer's is: the one of the port plan's id
+  // (GateConfig::agent_participant_id), or with DDS Security of the authenticated identity
+  // (agent_identity). nullopt: neither is configured, or it is no agent's. Whether that
+  // participant ever spoke is not asked: a writer a reader matched but never heard from has an
+  // owner too (PeerWatch::on_unheard_writer_lost).
+  std::optional<std::uint32_t> agent_of(std::string_view writer) const;
   // Counts a rejection found by the application (kNotCoordinator: it knows who coordinates).
   void count_reject(TopicId s, RejectReason r, const std::string& message) {
     reject(s, r, message);
