@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <set>
@@ -208,6 +209,9 @@ struct ProcessFigures {
   double agent_cpu_percent_max = 0.0;
   double agent_rss_max_mb = 0.0;
   double agent_pss_max_mb = 0.0;
+  // The supervisor's (-1: none): its record grows with agents × ticks.
+  double supervisor_rss_mb = -1.0;
+  double supervisor_pss_mb = -1.0;
 };
 
 ProcessFigures process_figures(const nlohmann::json& processes) {
@@ -215,7 +219,12 @@ ProcessFigures process_figures(const nlohmann::json& processes) {
   for (const nlohmann::json& p : processes) {
     f.cpu_s_all += num(p, "cpu_s");
     f.wall_s = std::max(f.wall_s, num(p, "wall_s"));
-    if (p.at("name").get<std::string>().rfind("agent", 0) != 0) {
+    const std::string name = p.at("name").get<std::string>();
+    if (name == "supervisor") {
+      f.supervisor_rss_mb = num(p, "max_rss_mb");
+      f.supervisor_pss_mb = num(p, "max_pss_mb");
+    }
+    if (name.rfind("agent", 0) != 0) {
       continue;
     }
     ++f.agents;
@@ -258,6 +267,8 @@ nlohmann::json scale_point(const SwarmBenchOptions& o, int n, int domain,
       {"missed_deadlines_percent", missed >= 0 ? 100.0 * missed / agent_ticks : -1.0},
       {"agent_max_rss_mb", pf.agent_rss_max_mb},
       {"agent_max_pss_mb", pf.agent_pss_max_mb},
+      {"supervisor_max_rss_mb", pf.supervisor_rss_mb},
+      {"supervisor_max_pss_mb", pf.supervisor_pss_mb},
       {"launch_to_first_tick_s", num(f.timing, "launch_to_first_tick_s")}};
 }
 
@@ -334,15 +345,18 @@ int run_scale(const SwarmBenchOptions& o, const std::filesystem::path& work) {
       "\nswarm-bench --scale: real time at %.0f Hz, %.0f s each, paper_preserved, loopback "
       "profile (targets: p99 <= 1.5 periods, < 1 %% missed)\n",
       o.scale_rate_hz, o.realtime_s);
-  std::printf("  %6s %8s %7s %12s %9s %10s %8s %8s %12s\n", "agents", "us/tick", "cores",
-              "p99 age ms", "periods", "missed %", "RSS MB", "PSS MB", "first tick s");
+  std::printf("  %6s %8s %7s %12s %9s %10s %8s %8s %8s %8s %12s\n", "agents", "us/tick", "cores",
+              "p99 age ms", "periods", "missed %", "RSS MB", "PSS MB", "sup RSS", "sup PSS",
+              "first tick s");
   for (const nlohmann::json& p : points) {
     std::printf(
-        "  %6d %8.0f %7.2f %12.1f %9.2f %10.2f %8.1f %8.1f %12.2f%s\n", p.at("agents").get<int>(),
-        p.at("cpu_us_per_agent_tick").get<double>(), p.at("cores").get<double>(),
-        p.at("state_age_ms_p99").get<double>(), p.at("state_age_periods_p99").get<double>(),
-        p.at("missed_deadlines_percent").get<double>(), p.at("agent_max_rss_mb").get<double>(),
-        p.at("agent_max_pss_mb").get<double>(), p.at("launch_to_first_tick_s").get<double>(),
+        "  %6d %8.0f %7.2f %12.1f %9.2f %10.2f %8.1f %8.1f %8.1f %8.1f %12.2f%s\n",
+        p.at("agents").get<int>(), p.at("cpu_us_per_agent_tick").get<double>(),
+        p.at("cores").get<double>(), p.at("state_age_ms_p99").get<double>(),
+        p.at("state_age_periods_p99").get<double>(), p.at("missed_deadlines_percent").get<double>(),
+        p.at("agent_max_rss_mb").get<double>(), p.at("agent_max_pss_mb").get<double>(),
+        p.at("supervisor_max_rss_mb").get<double>(), p.at("supervisor_max_pss_mb").get<double>(),
+        p.at("launch_to_first_tick_s").get<double>(),
         p.at("exit_code").get<int>() == 0 ? "" : "  (run failed)");
   }
   if (!o.out.empty()) {
@@ -371,7 +385,7 @@ void plot_scale(const nlohmann::json& points, const std::string& png) {
   }
   std::ostringstream dat;
   dat << "# agents us_per_agent_tick cores p99_age_periods missed_percent rss_mb pss_mb "
-         "first_tick_s failed\n";
+         "first_tick_s failed supervisor_rss_mb supervisor_pss_mb\n";
   double rate = 0.0;
   int n_min = 0;
   int n_max = 0;
@@ -385,14 +399,19 @@ void plot_scale(const nlohmann::json& points, const std::string& png) {
     const int n = p.at("agents").get<int>();
     n_min = i == 0 ? n : std::min(n_min, n);
     n_max = i == 0 ? n : std::max(n_max, n);
+    const auto put = [&](std::initializer_list<const char*> keys) {
+      for (const char* key : keys) {
+        const double v = plotted(p, key);
+        dat << ' ' << (std::isnan(v) ? std::string("NaN") : std::to_string(v));
+      }
+    };
     dat << n;
-    for (const char* key :
-         {"cpu_us_per_agent_tick", "cores", "state_age_periods_p99", "missed_deadlines_percent",
-          "agent_max_rss_mb", "agent_max_pss_mb", "launch_to_first_tick_s"}) {
-      const double v = plotted(p, key);
-      dat << ' ' << (std::isnan(v) ? std::string("NaN") : std::to_string(v));
-    }
-    dat << ' ' << (p.value("exit_code", 0) != 0 ? 1 : 0) << '\n';
+    put({"cpu_us_per_agent_tick", "cores", "state_age_periods_p99", "missed_deadlines_percent",
+         "agent_max_rss_mb", "agent_max_pss_mb", "launch_to_first_tick_s"});
+    dat << ' ' << (p.value("exit_code", 0) != 0 ? 1 : 0);
+    // After the failure flag: a report written before the supervisor was measured has none.
+    put({"supervisor_max_rss_mb", "supervisor_max_pss_mb"});
+    dat << '\n';
   }
   const std::filesystem::path path(png);
   const std::string dir = path.has_parent_path() ? path.parent_path().string() : ".";
@@ -402,7 +421,8 @@ void plot_scale(const nlohmann::json& points, const std::string& png) {
       {3, "cores in use, all processes", "cores", std::numeric_limits<double>::quiet_NaN()},
       {4, "p99 state age", "periods", 1.5},
       {5, "missed deadlines", "% of agent-ticks", 1.0},
-      {6, "memory per agent (largest)", "MB", std::numeric_limits<double>::quiet_NaN()},
+      {6, "memory: the largest agent, the supervisor", "MB",
+       std::numeric_limits<double>::quiet_NaN()},
       {8, "launch to first tick (discovery in it)", "s", std::numeric_limits<double>::quiet_NaN()},
   };
   std::ostringstream gp;
@@ -423,7 +443,9 @@ void plot_scale(const nlohmann::json& points, const std::string& png) {
     gp << "plot " << data << " using 1:" << panel.column << " with linespoints lw 2 pt 7 title '"
        << (panel.column == 6 ? "RSS" : "measured") << "'";
     if (panel.column == 6) {
-      gp << ", " << data << " using 1:7 with linespoints lw 2 pt 5 title 'PSS'";
+      gp << ", " << data << " using 1:7 with linespoints lw 2 pt 5 title 'PSS'"
+         << ", " << data << " using 1:10 with linespoints lw 2 dt 3 pt 7 title 'supervisor RSS'"
+         << ", " << data << " using 1:11 with linespoints lw 2 dt 3 pt 5 title 'supervisor PSS'";
     }
     gp << ", " << data << " using 1:($9 > 0 ? $" << panel.column
        << " : NaN) with points pt 2 ps 2.5 lc rgb 'black' title 'run failed'";

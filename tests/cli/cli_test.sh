@@ -146,7 +146,7 @@ cat > "$work/scale.json" <<'JSON'
  {"agents": 5, "rate_hz": 20, "exit_code": 0, "cpu_us_per_agent_tick": 910, "cores": 0.12,
   "state_age_ms_p99": 50.5, "state_age_periods_p99": 1.01, "missed_deadlines": 0,
   "missed_deadlines_percent": 0, "agent_max_rss_mb": 20.0, "agent_max_pss_mb": 6.1,
-  "launch_to_first_tick_s": 0.4},
+  "supervisor_max_rss_mb": 31.5, "supervisor_max_pss_mb": 12.25, "launch_to_first_tick_s": 0.4},
  {"agents": 48, "rate_hz": 20, "exit_code": 1, "cpu_us_per_agent_tick": 2555, "cores": 1.96,
   "state_age_ms_p99": 12808, "state_age_periods_p99": 256, "missed_deadlines": 3000,
   "missed_deadlines_percent": 20, "agent_max_rss_mb": 73.5, "agent_max_pss_mb": 55.7,
@@ -160,8 +160,10 @@ for f in curves.png curves.png.dat curves.png.gp; do
 done
 head -c 8 "$work/plot/curves.png" | od -An -c | grep -q "P   N   G" ||
   { echo "FAIL swarm-bench --plot: curves.png is not a PNG"; fail=1; }
-grep -q "^48 2555.* 1$" "$work/plot/curves.png.dat" ||
-  { echo "FAIL swarm-bench --plot: the failed 48-agent run is not in the data: $(cat "$work/plot/curves.png.dat")"; fail=1; }
+grep -q "^48 2555.* 1 NaN NaN$" "$work/plot/curves.png.dat" ||
+  { echo "FAIL swarm-bench --plot: the failed 48-agent run (no supervisor figures: an older report) is not in the data: $(cat "$work/plot/curves.png.dat")"; fail=1; }
+grep -q "^5 .* 0 31.500000 12.250000$" "$work/plot/curves.png.dat" ||
+  { echo "FAIL swarm-bench --plot: the supervisor's memory is not in the data: $(cat "$work/plot/curves.png.dat")"; fail=1; }
 before=$(md5sum < "$work/plot/curves.png")
 expect_refused "swarm-bench --plot over an existing image" "exists (choose another name, or pass --force" \
   "$skein" swarm-bench --plot-from "$work/scale.json" --plot "$work/plot/curves.png"
