@@ -69,6 +69,7 @@ void FaultInjector::pump() {
   for (const auto& s : states_) {
     if (s.msg.scenario_hash() == ls_.hash && !s.msg.last_sample()) {
       tick_ = std::max<std::uint64_t>(tick_, s.msg.tick());
+      written_.insert(s.msg.agent_id());
       if (s.msg.tick() >= 1) {
         flown_.insert(s.msg.agent_id());
       }
@@ -104,12 +105,19 @@ void FaultInjector::poll(ProcessGroup& pg) {
     // fired before then struck a swarm still discovering itself (whose agents then waited for
     // the killed agent until their startup timeout), or agents still waiting for their tick 0
     // to be acknowledged, which a killed reader does not do before its participant's lease.
-    if (!p.fired && flown_.size() >= ls_.s.agents.size() && t + 1e-9 >= p.fault.at_s) {
+    // A kill at the start is the exception: at the victim's first write, whatever the others do
+    // (and an agent it killed never flies its first tick: the others' faults do not wait for it).
+    const bool due = p.fault.at_start ? written_.count(p.fault.agent) > 0
+                                      : past_start() && t + 1e-9 >= p.fault.at_s;
+    if (!p.fired && due) {
       const int sig = p.fault.action == scenario::FaultAction::kStop ? SIGSTOP : SIGKILL;
       p.pid = pg.signal(p.process, sig);
       p.fired = true;
       p.fired_tick = tick_;
       p.fired_ns = app::realtime_ns();
+      if (p.fault.action == scenario::FaultAction::kKill && p.fault.agent != 0) {
+        killed_.insert(p.fault.agent);
+      }
       const bool restart = p.fault.action == scenario::FaultAction::kRestart;
       std::printf("FAULT %s: %s (pid %d) at tick %llu (t=%.2f s)%s\n", p.fault.text.c_str(),
                   sig == SIGSTOP ? "SIGSTOP" : "SIGKILL", static_cast<int>(p.pid),
@@ -145,6 +153,12 @@ void FaultInjector::poll(ProcessGroup& pg) {
       std::fflush(stdout);
     }
   }
+}
+
+bool FaultInjector::past_start() const {
+  return std::all_of(ls_.s.agents.begin(), ls_.s.agents.end(), [&](const guidance::AgentSpec& a) {
+    return flown_.count(a.id) > 0 || killed_.count(a.id) > 0;
+  });
 }
 
 bool FaultInjector::affected(const std::string& child) const {

@@ -45,6 +45,16 @@ std::string seconds_text(double x) {
   throw std::invalid_argument(message);
 }
 
+// A "+DURATION" given to an action that takes none (kill, restart).
+[[noreturn]] void fail_duration(std::string_view item, std::string_view action,
+                                std::string_view duration) {
+  std::string what(action);
+  what += " takes no duration '+";
+  what += duration;
+  what += "' (only stop has one)";
+  fail(item, what);
+}
+
 // "30s", "30", "2.5s": a number of seconds with an optional unit s. name is "time" or
 // "duration", for messages.
 double parse_seconds(std::string_view item, std::string_view text, std::string_view name) {
@@ -123,6 +133,10 @@ std::string to_string(const Fault& f) {
   out += ':';
   out += f.target;
   out += '@';
+  if (f.at_start) {
+    out += "start";
+    return out;
+  }
   out += seconds_text(f.at_s);
   out += 's';
   if (f.action == FaultAction::kStop) {
@@ -203,6 +217,19 @@ Fault parse_fault(const std::string& item_text, int agent_count) {
   const std::string_view when = rest.substr(at + 1);
   const std::size_t plus = duration_sign(when);
   const std::string_view time = when.substr(0, plus);
+  if (time == "start") {
+    if (f.action != FaultAction::kKill || f.agent == 0) {
+      fail(item,
+           "@start is for killing an agent only (kill:ID@start: SIGKILL as soon as its first "
+           "state, of tick 0, is heard)");
+    }
+    if (plus != std::string_view::npos) {
+      fail_duration(item, action, when.substr(plus + 1));
+    }
+    f.at_start = true;
+    f.text = to_string(f);
+    return f;
+  }
   f.at_s = parse_seconds(item, time, "time");
   if (f.at_s < 0.0) {
     std::string what = "time '";
@@ -225,11 +252,7 @@ Fault parse_fault(const std::string& item_text, int agent_count) {
       fail(item, what);
     }
   } else if (plus != std::string_view::npos) {
-    std::string what = action == "kill" ? "kill" : "restart";
-    what += " takes no duration '+";
-    what += when.substr(plus + 1);
-    what += "' (only stop has one)";
-    fail(item, what);
+    fail_duration(item, action, when.substr(plus + 1));
   }
   f.text = to_string(f);
   return f;

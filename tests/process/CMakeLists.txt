@@ -130,6 +130,14 @@ set_tests_properties(process.fault_kill_leader_preserved PROPERTIES ENVIRONMENT 
 # A kill at 0 s: fired once every agent has flown its first tick (before, it struck a swarm still
 # discovering itself, and the start failed).
 skein_fault_test(fault_kill_at_start paper_split 66 3 0)
+# A kill at the victim's first write (kill:3@start): some peers may never get its state of tick
+# 0. Each survivor still declares it (those that never heard it when its writer goes away, after
+# the start grace), with no retry of the start: by hand, 4 of 5 such starts stalled at tick 0
+# before that rule. The stall timeout (20 s) leaves room for the start grace (10 s) after the
+# participant's lease (4 s).
+skein_fault_test(fault_kill_at_first_write paper_split 67 3 start)
+set_tests_properties(process.fault_kill_at_first_write PROPERTIES
+                     ENVIRONMENT "STALL_TIMEOUT=20;NO_RETRY=1")
 # A stop shorter than the lease is no loss: nothing is declared and the run still equals skein sim.
 skein_process_test(fault_short_stop_is_no_loss paper_split 33 default --set time.duration_s=30
                    --set "faults.plan=[\"stop:2@20s+0.2s\"]")

@@ -51,15 +51,17 @@ reap_roles() {
 }
 
 # run_skein_with_retry LOG ARGS...: `$skein run ARGS... > LOG 2>&1`, once more if it failed with
-# anything but 0 or 3 (a violation is a verdict, not a stall). Leaves the exit code in $rc.
+# anything but 0 or 3 (a violation is a verdict, not a stall), unless NO_RETRY=1 (a test of the
+# start itself, where a stall is what it looks for). Leaves the exit code in $rc.
 run_skein_with_retry() {
   local log=$1
   shift
-  local attempt
-  for attempt in 1 2; do
+  local attempt last=2
+  [ "${NO_RETRY:-0}" = 1 ] && last=1
+  for attempt in $(seq $last); do
     "$skein" run "$@" > "$log" 2>&1
     rc=$?
-    if [ $rc -eq 0 ] || [ $rc -eq 3 ] || [ $attempt -eq 2 ]; then break; fi
+    if [ $rc -eq 0 ] || [ $rc -eq 3 ] || [ $attempt -eq $last ]; then break; fi
     echo "RETRY: attempt $attempt of skein run exited $rc (stalled start); its log:"
     show_log "$log" 25
   done

@@ -5,12 +5,16 @@
 # reach the goal with no violation of R_p (exit code 0), the dead agent's rows must end, and a
 # killed leader must get a successor (leader_changed). Wall-clock figures (detection latency) are
 # printed, never asserted: `skein faults` measures them.
+# TIME "start": the kill strikes at the victim's first write (kill:ID@start), before some peers
+# may have its state of tick 0; those that never heard it must still declare it (the stall
+# timeout in STALL_TIMEOUT, 10 s unless set, must leave room for the start grace, half of it).
 # Usage: fault_kill.sh SKEIN SCENARIO DOMAIN AGENT TIME [--set k=v ...]
 skein=$1 scenario=$2 domain=$3 victim=$4 at=$5
 shift 5
 . "$(dirname "$0")/common.sh"
 
-fly_with_faults 10 "kill:$victim@${at}s" "$@"
+if [ "$at" = start ]; then fault="kill:$victim@start"; else fault="kill:$victim@${at}s"; fi
+fly_with_faults "${STALL_TIMEOUT:-10}" "$fault" "$@"
 grep -q "^FAULT kill:$victim@" "$work/run.log" || fail "the fault was not fired"
 [ -f "$work/run/faults.json" ] || fail "no faults.json in the run folder"
 check_kill_outcome "$work/run" "$victim"
@@ -19,5 +23,6 @@ if [ "${EXPECT_LEADER_CHANGE:-0}" = 1 ]; then
   echo "ok   a new leader took over"
 fi
 grep -E "^fault " "$work/run.log" || true
+echo "     survivors that never heard agent $victim: $(grep -c "agent $victim lost at tick [0-9]*: never heard" "$work/run.log")"
 check_no_processes "$domain"
 echo "fault_kill: agent $victim killed at ${at} s: detected by all, survivors at the goal"

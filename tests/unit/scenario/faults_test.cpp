@@ -70,6 +70,34 @@ TEST(FaultParse, KillOfAnAgent) {
   EXPECT_EQ(f.text, "kill:4@30s");
 }
 
+// At the start: SIGKILL as soon as the agent's first state is heard, whatever the others do.
+TEST(FaultParse, KillOfAnAgentAtItsFirstWrite) {
+  const Fault f = parse_fault(" kill:03@start", kAgents);
+  EXPECT_EQ(f.action, FaultAction::kKill);
+  EXPECT_EQ(f.agent, 3U);
+  EXPECT_TRUE(f.at_start);
+  EXPECT_EQ(f.at_s, 0.0);
+  EXPECT_EQ(f.text, "kill:3@start");
+  EXPECT_FALSE(parse_fault("kill:3@0s", kAgents).at_start);
+  const std::vector<Fault> plan = parse_fault_plan("restart:3@5s, kill:3@start", kAgents);
+  ASSERT_EQ(plan.size(), 2U);
+  EXPECT_EQ(plan[0].text, "kill:3@start");
+  EXPECT_CONTAINS(plan_error("kill:3@start, kill:3@2s"), "agent 3 is already killed at 0 s");
+}
+
+TEST(FaultParseErrors, StartIsForKillingAnAgentOnly) {
+  const std::string why =
+      "@start is for killing an agent only (kill:ID@start: SIGKILL as soon as its first state, "
+      "of tick 0, is heard)";
+  EXPECT_EQ(fault_error("stop:3@start"), "fault 'stop:3@start': " + why);
+  EXPECT_EQ(fault_error("restart:3@start"), "fault 'restart:3@start': " + why);
+  EXPECT_EQ(fault_error("kill:radar@start"), "fault 'kill:radar@start': " + why);
+  EXPECT_EQ(fault_error("kill:3@start+1s"),
+            "fault 'kill:3@start+1s': kill takes no duration '+1s' (only stop has one)");
+  EXPECT_CONTAINS(fault_error("kill:3@starts"), "time 'starts' is not a number of seconds");
+  EXPECT_CONTAINS(fault_error("kill:9@start"), "agent id 9 is out of range");
+}
+
 TEST(FaultParse, StopWithADuration) {
   const Fault f = parse_fault("stop:1@25s+5s", kAgents);
   EXPECT_EQ(f.action, FaultAction::kStop);

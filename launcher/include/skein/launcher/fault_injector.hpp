@@ -79,8 +79,12 @@ class FaultInjector {
   app::StuckDiscovery::Setup stuck_setup_;  // the watcher's, the same for every rebuild
   app::StuckDiscovery stuck_;
   std::map<std::string, std::vector<std::string>> restart_argv_;
-  std::uint64_t tick_ = 0;         // the newest tick any agent reached
-  std::set<std::uint32_t> flown_;  // the agents heard past tick 0
+  std::uint64_t tick_ = 0;           // the newest tick any agent reached
+  std::set<std::uint32_t> flown_;    // the agents heard past tick 0
+  std::set<std::uint32_t> written_;  // the agents heard at all (their first write came)
+  std::set<std::uint32_t> killed_;   // the agents a fired kill struck
+  // Every agent has flown its first tick, or was killed: timed faults may fire.
+  bool past_start() const;
   std::vector<transport::Sample<msg::AgentState>> states_;
   std::vector<transport::Sample<msg::Event>> events_;
 };

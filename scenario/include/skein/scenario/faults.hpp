@@ -2,9 +2,10 @@
 //
 // A fault plan is a list of items "ACTION:TARGET@TIME[+DURATION]", TIME in simulated time, e.g.
 // "kill:4@30s" (SIGKILL agent 4 at t = 30 s), "stop:1@25s+5s" (SIGSTOP agent 1 at 25 s, SIGCONT 5 s
-// later), "restart:4@40s" (start agent 4 again). The targets are agent ids 1..N, "radar" and
-// "supervisor". The parsers check each item and the order of the whole plan; they never look at
-// processes: carrying the plan out is the launcher's job.
+// later), "restart:4@40s" (start agent 4 again), "kill:3@start" (SIGKILL agent 3 as soon as its
+// first state, of tick 0, is heard: it dies right after its first write). The targets are agent
+// ids 1..N, "radar" and "supervisor". The parsers check each item and the order of the whole plan;
+// they never look at processes: carrying the plan out is the launcher's job.
 #pragma once
 
 #include <cstddef>
@@ -27,8 +28,11 @@ struct Fault {
   std::string target;           // "4" (an agent id), "radar" or "supervisor"
   guidance::AgentId agent = 0;  // the agent id when the target is an agent, else 0
   double at_s = 0.0;            // simulated time of the fault [s]
-  double duration_s = 0.0;      // stop only: how long until SIGCONT [s] (> 0); 0 otherwise
-  std::string text;             // canonical text, e.g. "stop:1@25s+5s"
+  // kill of an agent only ("@start"): at the agent's first write instead (its state of tick 0
+  // heard), whatever the others do; at_s is 0.
+  bool at_start = false;
+  double duration_s = 0.0;  // stop only: how long until SIGCONT [s] (> 0); 0 otherwise
+  std::string text;         // canonical text, e.g. "stop:1@25s+5s"
 };
 
 struct FaultConfig {
@@ -39,9 +43,9 @@ struct FaultConfig {
 };
 
 // Parses one item ("kill:4@30s", "stop:1@25s+5s", "restart:3@40s", "kill:radar@20s",
-// "kill:supervisor@10s", "restart:supervisor@15s"; the unit "s" is optional, numbers may have
-// decimals) or a comma-separated list of items (spaces around the items are ignored; an empty or
-// blank text is an empty plan). agent_count: N, agent targets must be 1..N.
+// "kill:supervisor@10s", "restart:supervisor@15s", "kill:3@start"; the unit "s" is optional,
+// numbers may have decimals) or a comma-separated list of items (spaces around the items are
+// ignored; an empty or blank text is an empty plan). agent_count: N, agent targets must be 1..N.
 // Throws std::invalid_argument with a message naming the item and what is wrong
 // (e.g. "fault 'kil:4@30s': unknown action 'kil' (kill, stop, restart)").
 // parse_fault checks the item alone; parse_fault_plan also checks the order rules of
