@@ -150,8 +150,12 @@ class DatagramShim : public rtps::ChainingTransport {
         cv_.wait(lock);
         continue;
       }
-      if (Clock::now() < held_.top().due) {
-        cv_.wait_until(lock, held_.top().due);
+      // A copy: wait_until reads the time again after waking, and receive() may have pushed
+      // meanwhile, moving the queue's storage (ASan: heap-use-after-free in this wait, a fresh
+      // clone's DatagramShim.WhatIsHeldForAChannelThatClosesIsNeverHandedOn, 2026-12-25).
+      const Clock::time_point due = held_.top().due;
+      if (Clock::now() < due) {
+        cv_.wait_until(lock, due);
         continue;
       }
       Held h = held_.top();
