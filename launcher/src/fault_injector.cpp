@@ -105,9 +105,12 @@ void FaultInjector::poll(ProcessGroup& pg) {
     // fired before then struck a swarm still discovering itself (whose agents then waited for
     // the killed agent until their startup timeout), or agents still waiting for their tick 0
     // to be acknowledged, which a killed reader does not do before its participant's lease.
-    // A kill at the start is the exception: at the victim's first write, whatever the others do
-    // (and an agent it killed never flies its first tick: the others' faults do not wait for it).
-    const bool due = p.fault.at_start ? written_.count(p.fault.agent) > 0
+    // A kill at the start is the exception: once every agent's first state (of tick 0) is heard,
+    // before anyone steps on. Not at the victim's own first write: an agent still discovering
+    // its peers then waited for the dead one's writer until its startup timeout (2 of 6 runs of
+    // kill:3@start so). An agent it killed never flies its first tick: the other faults do not
+    // wait for it.
+    const bool due = p.fault.at_start ? written_.size() >= ls_.s.agents.size()
                                       : past_start() && t + 1e-9 >= p.fault.at_s;
     if (!p.fired && due) {
       const int sig = p.fault.action == scenario::FaultAction::kStop ? SIGSTOP : SIGKILL;

@@ -220,8 +220,8 @@ Fault parse_fault(const std::string& item_text, int agent_count) {
   if (time == "start") {
     if (f.action != FaultAction::kKill || f.agent == 0) {
       fail(item,
-           "@start is for killing an agent only (kill:ID@start: SIGKILL as soon as its first "
-           "state, of tick 0, is heard)");
+           "@start is for killing an agent only (kill:ID@start: SIGKILL once every agent's "
+           "state of tick 0 is heard)");
     }
     if (plus != std::string_view::npos) {
       fail_duration(item, action, when.substr(plus + 1));

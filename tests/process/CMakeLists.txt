@@ -130,11 +130,10 @@ set_tests_properties(process.fault_kill_leader_preserved PROPERTIES ENVIRONMENT 
 # A kill at 0 s: fired once every agent has flown its first tick (before, it struck a swarm still
 # discovering itself, and the start failed).
 skein_fault_test(fault_kill_at_start paper_split 66 3 0)
-# A kill at the victim's first write (kill:3@start): some peers may never get its state of tick
-# 0. Each survivor still declares it (those that never heard it when its writer goes away, after
-# the start grace), with no retry of the start: by hand, 4 of 5 such starts stalled at tick 0
-# before that rule. The stall timeout (20 s) leaves room for the start grace (10 s) after the
-# participant's lease (4 s).
+# A kill at the start (kill:3@start: once every agent's state of tick 0 is heard), with no retry
+# of the start: each survivor declares agent 3 lost after the start grace (one that never heard
+# its state of tick 0 when its writer goes away) and flies on. The stall timeout (20 s) leaves
+# room for the start grace (10 s) after the participant's lease (4 s).
 skein_fault_test(fault_kill_at_first_write paper_split 67 3 start)
 set_tests_properties(process.fault_kill_at_first_write PROPERTIES
                      ENVIRONMENT "STALL_TIMEOUT=20;NO_RETRY=1")

@@ -5,9 +5,10 @@
 # reach the goal with no violation of R_p (exit code 0), the dead agent's rows must end, and a
 # killed leader must get a successor (leader_changed). Wall-clock figures (detection latency) are
 # printed, never asserted: `skein faults` measures them.
-# TIME "start": the kill strikes at the victim's first write (kill:ID@start), before some peers
-# may have its state of tick 0; those that never heard it must still declare it (the stall
-# timeout in STALL_TIMEOUT, 10 s unless set, must leave room for the start grace, half of it).
+# TIME "start": the kill strikes at the start (kill:ID@start, once every agent's state of tick 0
+# is heard), when a peer may not have the victim's yet; every survivor must still declare it (the
+# stall timeout in STALL_TIMEOUT, 10 s unless set, must leave room for the start grace, half of
+# it).
 # Usage: fault_kill.sh SKEIN SCENARIO DOMAIN AGENT TIME [--set k=v ...]
 skein=$1 scenario=$2 domain=$3 victim=$4 at=$5
 shift 5

@@ -70,7 +70,7 @@ TEST(FaultParse, KillOfAnAgent) {
   EXPECT_EQ(f.text, "kill:4@30s");
 }
 
-// At the start: SIGKILL as soon as the agent's first state is heard, whatever the others do.
+// At the start: SIGKILL once every agent's state of tick 0 is heard, before anyone steps on.
 TEST(FaultParse, KillOfAnAgentAtItsFirstWrite) {
   const Fault f = parse_fault(" kill:03@start", kAgents);
   EXPECT_EQ(f.action, FaultAction::kKill);
@@ -87,8 +87,8 @@ TEST(FaultParse, KillOfAnAgentAtItsFirstWrite) {
 
 TEST(FaultParseErrors, StartIsForKillingAnAgentOnly) {
   const std::string why =
-      "@start is for killing an agent only (kill:ID@start: SIGKILL as soon as its first state, "
-      "of tick 0, is heard)";
+      "@start is for killing an agent only (kill:ID@start: SIGKILL once every agent's state of "
+      "tick 0 is heard)";
   EXPECT_EQ(fault_error("stop:3@start"), "fault 'stop:3@start': " + why);
   EXPECT_EQ(fault_error("restart:3@start"), "fault 'restart:3@start': " + why);
   EXPECT_EQ(fault_error("kill:radar@start"), "fault 'kill:radar@start': " + why);

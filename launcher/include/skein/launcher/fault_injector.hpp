@@ -81,7 +81,7 @@ class FaultInjector {
   std::map<std::string, std::vector<std::string>> restart_argv_;
   std::uint64_t tick_ = 0;           // the newest tick any agent reached
   std::set<std::uint32_t> flown_;    // the agents heard past tick 0
-  std::set<std::uint32_t> written_;  // the agents heard at all (their first write came)
+  std::set<std::uint32_t> written_;  // the agents heard at all (their state of tick 0 came)
   std::set<std::uint32_t> killed_;   // the agents a fired kill struck
   // Every agent has flown its first tick, or was killed: timed faults may fire.
   bool past_start() const;

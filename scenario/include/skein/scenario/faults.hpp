@@ -2,8 +2,8 @@
 //
 // A fault plan is a list of items "ACTION:TARGET@TIME[+DURATION]", TIME in simulated time, e.g.
 // "kill:4@30s" (SIGKILL agent 4 at t = 30 s), "stop:1@25s+5s" (SIGSTOP agent 1 at 25 s, SIGCONT 5 s
-// later), "restart:4@40s" (start agent 4 again), "kill:3@start" (SIGKILL agent 3 as soon as its
-// first state, of tick 0, is heard: it dies right after its first write). The targets are agent
+// later), "restart:4@40s" (start agent 4 again), "kill:3@start" (SIGKILL agent 3 as soon as every
+// agent's first state, of tick 0, is heard: it dies at the start, before anyone steps on). The targets are agent
 // ids 1..N, "radar" and "supervisor". The parsers check each item and the order of the whole plan;
 // they never look at processes: carrying the plan out is the launcher's job.
 #pragma once
@@ -28,8 +28,8 @@ struct Fault {
   std::string target;           // "4" (an agent id), "radar" or "supervisor"
   guidance::AgentId agent = 0;  // the agent id when the target is an agent, else 0
   double at_s = 0.0;            // simulated time of the fault [s]
-  // kill of an agent only ("@start"): at the agent's first write instead (its state of tick 0
-  // heard), whatever the others do; at_s is 0.
+  // kill of an agent only ("@start"): at the start instead, once every agent's state of tick 0
+  // is heard (before anyone steps on); at_s is 0.
   bool at_start = false;
   double duration_s = 0.0;  // stop only: how long until SIGCONT [s] (> 0); 0 otherwise
   std::string text;         // canonical text, e.g. "stop:1@25s+5s"
