@@ -3,9 +3,9 @@
 // A fault plan is a list of items "ACTION:TARGET@TIME[+DURATION]", TIME in simulated time, e.g.
 // "kill:4@30s" (SIGKILL agent 4 at t = 30 s), "stop:1@25s+5s" (SIGSTOP agent 1 at 25 s, SIGCONT 5 s
 // later), "restart:4@40s" (start agent 4 again), "kill:3@start" (SIGKILL agent 3 as soon as every
-// agent's first state, of tick 0, is heard: it dies at the start, before anyone steps on). The targets are agent
-// ids 1..N, "radar" and "supervisor". The parsers check each item and the order of the whole plan;
-// they never look at processes: carrying the plan out is the launcher's job.
+// agent's first state, of tick 0, is heard: it dies at the start, before anyone steps on). The
+// targets are agent ids 1..N, "radar" and "supervisor". The parsers check each item and the order
+// of the whole plan; they never look at processes: carrying the plan out is the launcher's job.
 #pragma once
 
 #include <cstddef>
