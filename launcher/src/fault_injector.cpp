@@ -100,6 +100,7 @@ void FaultInjector::poll(ProcessGroup& pg) {
   pump();
   const double t = static_cast<double>(tick_) * ls_.s.dt;
   const std::int64_t now = app::realtime_ns();
+  const bool started = past_start();
   for (Planned& p : faults_) {
     // Not before every agent has flown its first tick, and so is past its start: a fault at 0 s
     // fired before then struck a swarm still discovering itself (whose agents then waited for
@@ -111,16 +112,13 @@ void FaultInjector::poll(ProcessGroup& pg) {
     // kill:3@start so). An agent it killed never flies its first tick: the other faults do not
     // wait for it.
     const bool due = p.fault.at_start ? written_.size() >= ls_.s.agents.size()
-                                      : past_start() && t + 1e-9 >= p.fault.at_s;
+                                      : started && t + 1e-9 >= p.fault.at_s;
     if (!p.fired && due) {
       const int sig = p.fault.action == scenario::FaultAction::kStop ? SIGSTOP : SIGKILL;
       p.pid = pg.signal(p.process, sig);
       p.fired = true;
       p.fired_tick = tick_;
       p.fired_ns = app::realtime_ns();
-      if (p.fault.action == scenario::FaultAction::kKill && p.fault.agent != 0) {
-        killed_.insert(p.fault.agent);
-      }
       const bool restart = p.fault.action == scenario::FaultAction::kRestart;
       std::printf("FAULT %s: %s (pid %d) at tick %llu (t=%.2f s)%s\n", p.fault.text.c_str(),
                   sig == SIGSTOP ? "SIGSTOP" : "SIGKILL", static_cast<int>(p.pid),
@@ -159,8 +157,13 @@ void FaultInjector::poll(ProcessGroup& pg) {
 }
 
 bool FaultInjector::past_start() const {
+  const auto killed = [&](guidance::AgentId id) {
+    return std::any_of(faults_.begin(), faults_.end(), [&](const Planned& p) {
+      return p.fired && p.fault.action == scenario::FaultAction::kKill && p.fault.agent == id;
+    });
+  };
   return std::all_of(ls_.s.agents.begin(), ls_.s.agents.end(), [&](const guidance::AgentSpec& a) {
-    return flown_.count(a.id) > 0 || killed_.count(a.id) > 0;
+    return flown_.count(a.id) > 0 || killed(a.id);
   });
 }
 

@@ -590,14 +590,20 @@ std::optional<std::uint32_t> ReceiveGate::agent_of(std::string_view writer) cons
   if (!prefix) {
     return std::nullopt;
   }
-  for (const guidance::AgentSpec& a : config_.agents) {
-    if (!config_.agent_identity.empty()) {
-      const auto it = config_.agent_identity.find(a.id);
-      if (it != config_.agent_identity.end() && identity_matches(*prefix, it->second)) {
-        return a.id;
+  if (!config_.agent_identity.empty()) {
+    for (const auto& [id, bits] : config_.agent_identity) {
+      if (identity_matches(*prefix, bits)) {
+        return id;
       }
-    } else if (config_.agent_participant_id &&
-               config_.agent_participant_id(a.id) == participant_id_of(*prefix)) {
+    }
+    return std::nullopt;
+  }
+  if (!config_.agent_participant_id) {
+    return std::nullopt;
+  }
+  const std::uint32_t participant = participant_id_of(*prefix);
+  for (const guidance::AgentSpec& a : config_.agents) {
+    if (config_.agent_participant_id(a.id) == participant) {
       return a.id;
     }
   }

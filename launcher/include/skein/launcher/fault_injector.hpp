@@ -82,8 +82,7 @@ class FaultInjector {
   std::uint64_t tick_ = 0;           // the newest tick any agent reached
   std::set<std::uint32_t> flown_;    // the agents heard past tick 0
   std::set<std::uint32_t> written_;  // the agents heard at all (their state of tick 0 came)
-  std::set<std::uint32_t> killed_;   // the agents a fired kill struck
-  // Every agent has flown its first tick, or was killed: timed faults may fire.
+  // Every agent has flown its first tick, or a fired kill struck it: timed faults may fire.
   bool past_start() const;
   std::vector<transport::Sample<msg::AgentState>> states_;
   std::vector<transport::Sample<msg::Event>> events_;

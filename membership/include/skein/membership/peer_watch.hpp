@@ -76,7 +76,7 @@ class PeerWatch {
   // accepted here. That writer is no current writer, so on_writer_lost ignores it, yet it is the
   // agent's only one: an agent SIGKILLed just after its first write reached some peers only,
   // and the others, never hearing it, waited at tick 0 for it until the stall timeout (4 of 5
-  // such runs by hand, 2026-12-24), and the swarm with them. The loss is suspected and declared
+  // such runs by hand, 2026-12-25), and the swarm with them. The loss is suspected and declared
   // start_grace_ns later (a lease, at least) if the agent is still not heard, as a peer at the
   // start is: an agent that rebuilds its participant before its first write (StuckDiscovery)
   // leaves such an unmatched writer behind too, and its new one's first sample clears the
