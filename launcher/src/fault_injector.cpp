@@ -73,6 +73,17 @@ void FaultInjector::pump() {
       if (s.msg.tick() >= 1) {
         flown_.insert(s.msg.agent_id());
       }
+      // A restarted agent is back once it writes a state that is no rejoin request, of a tick
+      // after its restart (its predecessor died before): the rejoin tick. Its agent_rejoined
+      // event is no sign: it is written once, at once, and this reader may not have matched
+      // the new process's event writer yet.
+      for (Planned& p : faults_) {
+        if (p.fired && p.fault.action == scenario::FaultAction::kRestart && p.fault.agent != 0 &&
+            p.fault.agent == s.msg.agent_id() && !s.msg.rejoin_request() &&
+            s.msg.tick() > p.fired_tick && !p.rejoined_tick) {
+          p.rejoined_tick = s.msg.tick();
+        }
+      }
     }
   }
   events_.clear();
@@ -84,13 +95,16 @@ void FaultInjector::pump() {
     if (!type) {
       continue;
     }
+    const std::string by = e.msg.source().to_string();
     for (Planned& p : faults_) {
       const bool about_it = *type == membership::FaultEvent::kAgentLost
                                 ? p.fault.agent != 0 && e.msg.agent_id() == p.fault.agent
                                 : p.fault.target == "radar";
-      if (p.fired && about_it) {
-        p.detections.push_back(Detection{e.msg.source().to_string(), e.msg.tick(),
-                                         static_cast<double>(now - p.fired_ns) / 1e6});
+      const bool again = std::any_of(p.detections.begin(), p.detections.end(),
+                                     [&](const Detection& x) { return x.by == by; });
+      if (p.fired && about_it && !again) {
+        p.detections.push_back(
+            Detection{by, e.msg.tick(), static_cast<double>(now - p.fired_ns) / 1e6});
       }
     }
   }
@@ -179,15 +193,19 @@ nlohmann::json FaultInjector::report() const {
     for (const Detection& x : p.detections) {
       d.push_back({{"by", x.by}, {"tick", x.tick}, {"latency_ms", x.latency_ms}});
     }
-    out.push_back({{"fault", p.fault.text},
-                   {"process", p.process},
-                   {"fired", p.fired},
-                   {"fired_tick", p.fired_tick},
-                   {"fired_t_s", static_cast<double>(p.fired_tick) * ls_.s.dt},
-                   {"pid", p.pid},
-                   {"restarted_pid", p.new_pid},
-                   {"lease_s", ls_.s.faults.lease_s},
-                   {"detections", d}});
+    out.push_back(
+        {{"fault", p.fault.text},
+         {"process", p.process},
+         {"fired", p.fired},
+         {"fired_tick", p.fired_tick},
+         {"fired_t_s", static_cast<double>(p.fired_tick) * ls_.s.dt},
+         {"pid", p.pid},
+         {"restarted_pid", p.new_pid},
+         {"rejoined_t_s", p.rejoined_tick
+                              ? nlohmann::json(static_cast<double>(*p.rejoined_tick) * ls_.s.dt)
+                              : nlohmann::json(nullptr)},
+         {"lease_s", ls_.s.faults.lease_s},
+         {"detections", d}});
   }
   return out;
 }
@@ -195,12 +213,21 @@ nlohmann::json FaultInjector::report() const {
 void FaultInjector::print_report() const {
   for (const Planned& p : faults_) {
     if (p.fault.action == scenario::FaultAction::kRestart) {
+      char rejoined[96];
+      if (p.rejoined_tick) {
+        std::snprintf(rejoined, sizeof rejoined,
+                      "started again with --rejoin; rejoined at t=%.2f s",
+                      static_cast<double>(*p.rejoined_tick) * ls_.s.dt);
+      } else {
+        std::snprintf(rejoined, sizeof rejoined,
+                      "started again with --rejoin, but it never rejoined");
+      }
       std::printf("fault %-22s fired at t=%.2f s; %s\n", p.fault.text.c_str(),
                   static_cast<double>(p.fired_tick) * ls_.s.dt,
-                  p.new_pid < 0 ? "not started again"
-                  : p.fault.agent != 0
-                      ? "started again with --rejoin (see its agent_rejoined event)"
-                      : "started again with --resume (see the run folder's missing ticks)");
+                  p.new_pid < 0        ? "not started again"
+                  : p.fault.agent != 0 ? rejoined
+                                       : "started again with --resume (see the run folder's "
+                                         "missing ticks)");
       continue;
     }
     if (p.fault.agent == 0 && p.fault.target == "supervisor") {

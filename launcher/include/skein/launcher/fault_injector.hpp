@@ -57,6 +57,11 @@ class FaultInjector {
     pid_t pid = -1;
     bool resumed = false;  // stop: SIGCONT sent; restart: started again
     pid_t new_pid = -1;    // restart: the new process
+    // Restart: the tick its agent rejoined at (its first state after the restart that is no
+    // rejoin request), once one came.
+    std::optional<std::uint64_t> rejoined_tick{};
+    // One per process that reported the loss, the first report of each: a restarted agent's
+    // late report of a loss its predecessor saw is not a second detection.
     std::vector<Detection> detections{};
   };
   void pump();
