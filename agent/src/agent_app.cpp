@@ -106,6 +106,13 @@ class AgentProcess {
   // bystander's reader does not stand in for a missing one). A discovery that takes longer than
   // a second says where it stands, and again whenever that changes. kRebuild: a discovery that
   // stopped moving (app::StuckDiscovery), before this agent wrote anything.
+  // Lockstep: a discovery that stopped moving while the swarm flies on without this agent ends
+  // without the agents it still waits for (flown_on_without()), instead of a rebuild: those
+  // agents are gone, and their endpoints will never match. Seen twice: an agent whose peer was
+  // SIGKILLed before it had matched the peer's writer rebuilt three times and timed out
+  // (docs/known-problems.md#dies-during-discovery), and an agent restarted after another
+  // agent's loss waited for the lost one's writer (`kill:2@1s,kill:3@2s,restart:3@4s`: it never
+  // rejoined). Such an agent is lost to the others, and asks to rejoin once it sees them ahead.
   enum class Discovery { kComplete, kTimedOut, kRebuild };
   Discovery discover() {
     const int writers_needed = static_cast<int>(n_);
@@ -121,6 +128,7 @@ class AgentProcess {
     };
     app::StuckDiscovery stuck(stuck_setup_, who_, rebuilds_);
     bool rebuild = false;
+    std::vector<guidance::AgentId> without;
     const double left_s = o_.common.startup_timeout_s - app::seconds_since(started_);
     if (inbox_.wait_until(left_s, [&] {
           std::string now = progress();
@@ -128,9 +136,32 @@ class AgentProcess {
             said = now;
             std::fprintf(stderr, "%s: discovery: %s\n", who_.c_str(), said.c_str());
           }
-          rebuild = stuck.stuck(now, complete());
-          return rebuild || complete();
+          const bool done = complete();
+          rebuild = stuck.stuck(now, done);
+          if (!done && stuck.unchanged_s() > stuck.stuck_s()) {
+            if (std::optional<std::vector<guidance::AgentId>> gone = flown_on_without()) {
+              without = std::move(*gone);
+              rebuild = false;
+              return true;
+            }
+          }
+          return rebuild || done;
         })) {
+      if (!without.empty()) {
+        std::string ids;
+        for (guidance::AgentId id : without) {
+          ids += (ids.empty() ? "" : ",") + std::to_string(id);
+        }
+        std::fprintf(stderr,
+                     "%s: discovery complete after %.2f s without agents %s: the swarm flew on "
+                     "without them (peers at tick %llu) and their endpoints did not match for "
+                     "%.0f s (%s): each is lost a lease from now unless heard\n",
+                     who_.c_str(), app::seconds_since(started_), ids.c_str(),
+                     static_cast<unsigned long long>(newest_waiting_tick()), stuck.stuck_s(),
+                     progress().c_str());
+        inbox_.give_up_on(without);
+        return Discovery::kComplete;
+      }
       if (rebuild) {
         std::fprintf(stderr, "%s: %s\n", who_.c_str(), stuck.why().c_str());
         return Discovery::kRebuild;
@@ -155,6 +186,44 @@ class AgentProcess {
 
   bool all_state_readers_matched() const {
     return state_seats_.empty(state_w_.writer().matched_readers()).empty();
+  }
+
+  // The agents whose endpoints this agent's discovery still waits for, when the swarm has flown
+  // on without them (and without this agent): at least half of the peers whose states wait in
+  // the reader are past tick 1, which in lockstep no peer can be while an agent is at tick 0
+  // unless it stopped waiting for it (RejoinTracker's rule). nullopt: not so, or something
+  // besides agents' endpoints is missing (the radar's and the supervisor's are waited for as
+  // before), or this agent's own. Lockstep only: real time has no rejoin.
+  std::optional<std::vector<guidance::AgentId>> flown_on_without() const {
+    if (realtime() || inbox_.tracks_matched() < 1) {
+      return std::nullopt;
+    }
+    RejoinTracker peers(o_.id);
+    for (const auto& [id, tick] : inbox_.newest_waiting_ticks()) {
+      peers.on_sample(id, tick, /*lost=*/false);
+    }
+    if (!peers.left_behind(0)) {
+      return std::nullopt;
+    }
+    std::optional<std::vector<guidance::AgentId>> readers =
+        state_seats_.empty_agent_seats(state_w_.writer().matched_readers());
+    if (!readers) {
+      return std::nullopt;
+    }
+    std::set<guidance::AgentId> missing = inbox_.agents_unmatched();
+    missing.insert(readers->begin(), readers->end());
+    if (missing.empty() || missing.count(o_.id) > 0) {
+      return std::nullopt;
+    }
+    return std::vector<guidance::AgentId>(missing.begin(), missing.end());
+  }
+
+  std::uint64_t newest_waiting_tick() const {
+    std::uint64_t t = 0;
+    for (const auto& [id, tick] : inbox_.newest_waiting_ticks()) {
+      t = std::max(t, tick);
+    }
+    return t;
   }
 
   // Waits until every reader our state writer matched has acknowledged our first sample (tick 0).
@@ -264,8 +333,14 @@ class AgentProcess {
       if (p.tick == 0) {
         latest_tick0_ns_ = std::max(latest_tick0_ns_, p.publish_ns);
       }
-      if (p.rejoin_request && p.id != o_.id && inbox_.watch().lost(p.id)) {
-        core_.request_rejoin(p.id);  // only the coordinator's core answers
+      if (p.rejoin_request && p.id != o_.id) {
+        if (const std::optional<membership::Loss> l =
+                inbox_.watch().on_rejoin_request(p.id, app::realtime_ns())) {
+          report_loss(*l);
+        }
+        if (inbox_.watch().lost(p.id)) {
+          core_.request_rejoin(p.id);  // only the coordinator's core answers
+        }
       }
       rejoin_.on_released(p, core_.tick());
       core_.offer_state(p);
@@ -336,18 +411,7 @@ class AgentProcess {
   // the barrier stops waiting for them, and every detection is logged and published as an event.
   void report_liveliness(const app::Inbox::Pumped& in) {
     for (const membership::Loss& l : in.losses) {
-      if (l.id == o_.id) {
-        continue;
-      }
-      std::fprintf(stderr, "%s: agent %u lost at tick %llu: %s (lease %.0f ms)\n", who_.c_str(),
-                   l.id, static_cast<unsigned long long>(core_.tick()),
-                   membership::describe_silence(l).c_str(), ls_.s.faults.lease_s * 1e3);
-      sim::EventRecord ev = fault_event(membership::FaultEvent::kAgentLost);
-      ev.agent = l.id;
-      ev.detail = (l.heard ? "silent_ms=" + std::to_string(l.silence_ns / 1'000'000)
-                           : std::string("never_heard")) +
-                  " last_tick=" + std::to_string(l.last_tick) + " by " + who_;
-      publish_event(ev, membership::kFaultEventIndexBase + o_.id + 1000U * fault_events_++);
+      report_loss(l);
     }
     if (!in.radar_changed) {
       return;
@@ -364,6 +428,22 @@ class AgentProcess {
                  ls_.s.faults.radar_hold_s);
     sim::EventRecord ev = fault_event(membership::FaultEvent::kRadarSilent);
     ev.detail = "hold_s=" + app::number_text(ls_.s.faults.radar_hold_s) + " by " + who_;
+    publish_event(ev, membership::kFaultEventIndexBase + o_.id + 1000U * fault_events_++);
+  }
+
+  void report_loss(const membership::Loss& l) {
+    if (l.id == o_.id) {
+      return;
+    }
+    std::fprintf(stderr, "%s: agent %u lost at tick %llu: %s (lease %.0f ms)\n", who_.c_str(), l.id,
+                 static_cast<unsigned long long>(core_.tick()),
+                 membership::describe_silence(l).c_str(), ls_.s.faults.lease_s * 1e3);
+    sim::EventRecord ev = fault_event(membership::FaultEvent::kAgentLost);
+    ev.agent = l.id;
+    ev.detail = (l.asked_to_rejoin ? std::string("asked_to_rejoin")
+                 : l.heard         ? "silent_ms=" + std::to_string(l.silence_ns / 1'000'000)
+                                   : std::string("never_heard")) +
+                " last_tick=" + std::to_string(l.last_tick) + " by " + who_;
     publish_event(ev, membership::kFaultEventIndexBase + o_.id + 1000U * fault_events_++);
   }
 

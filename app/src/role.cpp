@@ -393,7 +393,10 @@ std::vector<guidance::AgentId> agent_ids(const scenario::Scenario& s) {
 ReaderSeats::ReaderSeats(const scenario::Scenario& s, bool secure, Of of) {
   const auto seat = [&](std::string name, const std::string& role, std::uint32_t id,
                         std::string_view identity) {
-    Seat st{std::move(name), static_cast<std::uint32_t>(*swarm_participant_id(role, id)), {}};
+    Seat st{std::move(name),
+            role == "agent" ? id : guidance::kNoAgent,
+            static_cast<std::uint32_t>(*swarm_participant_id(role, id)),
+            {}};
     if (secure) {
       st.identity = security::guid_prefix_bits(identity);
     }
@@ -417,7 +420,8 @@ bool ReaderSeats::takes(const Seat& seat, const transport::PrefixBytes& reader) 
                        : transport::participant_id_of(reader) == seat.participant_id;
 }
 
-std::vector<std::string> ReaderSeats::empty(const std::vector<std::string>& readers) const {
+std::vector<const ReaderSeats::Seat*> ReaderSeats::empty_seats(
+    const std::vector<std::string>& readers) const {
   std::vector<transport::PrefixBytes> prefixes;  // each GUID parsed once, not once per seat
   prefixes.reserve(readers.size());
   for (const std::string& r : readers) {
@@ -425,12 +429,32 @@ std::vector<std::string> ReaderSeats::empty(const std::vector<std::string>& read
       prefixes.push_back(*b);
     }
   }
-  std::vector<std::string> out;
+  std::vector<const Seat*> out;
   for (const Seat& seat : seats_) {
     if (std::none_of(prefixes.begin(), prefixes.end(),
                      [&](const transport::PrefixBytes& b) { return takes(seat, b); })) {
-      out.push_back(seat.name);
+      out.push_back(&seat);
     }
+  }
+  return out;
+}
+
+std::vector<std::string> ReaderSeats::empty(const std::vector<std::string>& readers) const {
+  std::vector<std::string> out;
+  for (const Seat* seat : empty_seats(readers)) {
+    out.push_back(seat->name);
+  }
+  return out;
+}
+
+std::optional<std::vector<guidance::AgentId>> ReaderSeats::empty_agent_seats(
+    const std::vector<std::string>& readers) const {
+  std::vector<guidance::AgentId> out;
+  for (const Seat* seat : empty_seats(readers)) {
+    if (seat->agent == guidance::kNoAgent) {
+      return std::nullopt;
+    }
+    out.push_back(seat->agent);
   }
   return out;
 }
@@ -513,11 +537,13 @@ std::size_t accept_all(const std::vector<transport::Sample<Msg>>& buf, transport
 
 Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const std::string& who,
              Topics topics, transport::LinkEmulation link)
-    : wake_(std::make_shared<transport::WakeSignal>()),
+    : ids_(agent_ids(ls.s)),
+      hash_(ls.hash),
+      wake_(std::make_shared<transport::WakeSignal>()),
       states_(part.make_reader<msg::AgentState>(
           {.max_instances = ls.s.agents.size() + kUnknownInstanceHeadroom, .wake = wake_})),
       gate_(gate_config(ls, std::move(link), part.secure()), reject_logger(who)),
-      watch_(agent_ids(ls.s)),
+      watch_(ids_),
       lease_ns_(static_cast<std::int64_t>(ls.s.faults.lease_s * 1e9)) {
   if (topics.tracks) {
     tracks_.emplace(part.make_reader<msg::RadarTrack>({.wake = wake_}));
@@ -540,6 +566,37 @@ Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const
 void Inbox::suspect_unheard(const std::string& writer, std::int64_t now_ns) {
   if (const std::optional<std::uint32_t> a = gate_.agent_of(writer)) {
     watch_.on_unheard_writer_lost(*a, now_ns, start_grace_ns_);
+  }
+}
+
+std::set<guidance::AgentId> Inbox::agents_unmatched() const {
+  std::set<guidance::AgentId> left(ids_.begin(), ids_.end());
+  for (const std::string& w : states_.matched_writers()) {
+    if (const std::optional<std::uint32_t> a = gate_.agent_of(w)) {
+      left.erase(*a);
+    }
+  }
+  return left;
+}
+
+std::map<guidance::AgentId, std::uint64_t> Inbox::newest_waiting_ticks() const {
+  std::map<guidance::AgentId, std::uint64_t> newest;
+  states_.look([&](const transport::MailboxView<msg::AgentState>& v) {
+    for (const transport::Sample<msg::AgentState>& s : v.samples) {
+      if (s.msg.scenario_hash() != hash_ || gate_.agent_of(s.writer_guid) != s.msg.agent_id()) {
+        continue;
+      }
+      std::uint64_t& t = newest[s.msg.agent_id()];
+      t = std::max(t, s.msg.tick());
+    }
+  });
+  return newest;
+}
+
+void Inbox::give_up_on(const std::vector<guidance::AgentId>& ids) {
+  const std::int64_t now_ns = realtime_ns();
+  for (guidance::AgentId id : ids) {
+    watch_.on_unheard_writer_lost(id, now_ns, 0);
   }
 }
 

@@ -5,6 +5,9 @@
 namespace skein::membership {
 
 std::string describe_silence(const Loss& l) {
+  if (l.asked_to_rejoin) {
+    return "it asks to rejoin: it is out of the swarm";
+  }
   if (!l.heard) {
     return "never heard: its state writer went away before any sample of it came";
   }
@@ -78,6 +81,17 @@ std::map<guidance::AgentId, PeerWatch::Peer>::iterator PeerWatch::current_writer
   return std::find_if(peers_.begin(), peers_.end(), [&](const auto& e) {
     return !e.second.guid.empty() && e.second.guid == guid && (!key || *key == e.first);
   });
+}
+
+std::optional<Loss> PeerWatch::on_rejoin_request(guidance::AgentId id, std::int64_t now_ns) {
+  const auto it = peers_.find(id);
+  if (it == peers_.end() || it->second.final || lost_.count(id) > 0) {
+    return std::nullopt;
+  }
+  Loss l = declare(id, it->second, now_ns);
+  l.asked_to_rejoin = true;
+  losses_.back().asked_to_rejoin = true;
+  return l;
 }
 
 void PeerWatch::on_unheard_writer_lost(guidance::AgentId id, std::int64_t now_ns,

@@ -172,6 +172,15 @@ add_test(NAME process.fault_restart_rejoins
                  ${_scen}/paper_split.yaml 38 3 kill:3@15s,restart:3@17s --set time.duration_s=45)
 set_tests_properties(process.fault_restart_rejoins PROPERTIES LABELS "process" TIMEOUT 300
                      RUN_SERIAL TRUE)
+# A restart after another agent's loss: the restarted agent's discovery can never match the lost
+# one, and completes without it once it sees the swarm flown on (it timed out before, and never
+# rejoined). The whole flight (147 s, about 13 s of wall time): the discovery gives up on the lost
+# agent only after its matches stood still for the stuck grace (3 s).
+add_test(NAME process.fault_restart_after_a_loss
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_rejoin.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 68 3 kill:2@10s,kill:3@15s,restart:3@17s)
+set_tests_properties(process.fault_restart_after_a_loss PROPERTIES LABELS "process" TIMEOUT 300
+                     RUN_SERIAL TRUE)
 # The binary removed mid-run (a rebuild replaces it): a later restart still starts, from the
 # launcher's own image.
 add_test(NAME process.binary_replaced_mid_run

@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <initializer_list>
+#include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -192,6 +194,43 @@ TEST_F(InboxDdsTest, GivenAPeerNeverHeardWhenItsWriterGoesAwayThenLostAfterTheSt
   });
   EXPECT_FALSE(in.watch().lost(3));
   EXPECT_EQ(in.watch().losses().size(), 1U);
+}
+
+// A start the swarm flew on from (agent::AgentProcess's discovery): before anything is pumped,
+// the inbox names the agents whose state writer it has not matched, and the newest tick waiting
+// of each agent whose states came, counting only states from their agent's own participant. The
+// agents given up are lost a lease later unless heard, and a state heard meanwhile clears that.
+TEST_F(InboxDdsTest, GivenAStartTheSwarmFlewOnFromThenTheUnmatchedAndTheTicksAheadAreKnown) {
+  transport::Participant own(agent_options(1));
+  Inbox in(own, ls_, "agent 1", {});
+  in.set_start_grace(20.0);  // given up at the start: no start grace, a lease
+  transport::Participant peer2(agent_options(2));
+  transport::Participant peer4(agent_options(4));
+  transport::Writer<msg::AgentState> w2 = peer2.make_writer<msg::AgentState>({.max_instances = 1});
+  // Agent 4's participant claims agent 5 too (two instances): that state is not counted.
+  transport::Writer<msg::AgentState> w4 = peer4.make_writer<msg::AgentState>({.max_instances = 2});
+  shm_.record_own();
+  ASSERT_TRUE(in.wait_until(10.0, [&] { return in.states_matched() >= 2; }));
+  ASSERT_TRUE(w2.wait_matched(1, 10s));
+  ASSERT_TRUE(w4.wait_matched(1, 10s));
+  EXPECT_EQ(in.agents_unmatched(), (std::set<guidance::AgentId>{1, 3, 5}));
+  ASSERT_TRUE(w2.write(state_of(2, 40)));
+  ASSERT_TRUE(w2.write(state_of(2, 41)));
+  ASSERT_TRUE(w4.write(state_of(5, 90)));
+  ASSERT_TRUE(w4.write(state_of(4, 39)));  // after the claim: one writer's samples come in order
+  const std::map<guidance::AgentId, std::uint64_t> want{{2, 41}, {4, 39}};
+  ASSERT_TRUE(in.wait_until(10.0, [&] { return in.newest_waiting_ticks() == want; }))
+      << "the claim of agent 5 was counted, or a state did not come";
+  EXPECT_EQ(in.newest_waiting_ticks(), want) << "looking takes nothing";
+
+  in.give_up_on({3, 2});
+  EXPECT_EQ(in.watch().suspected(), 2U);
+  // Agent 2 is heard (its states, taken now): cleared. Agent 3 stays silent: lost a lease later.
+  ASSERT_TRUE(pump_until(in, 40, 10s, [](const Inbox::Pumped& p) { return !p.losses.empty(); }));
+  EXPECT_TRUE(in.watch().lost(3));
+  EXPECT_FALSE(in.watch().lost(2));
+  ASSERT_EQ(in.watch().losses().size(), 1U);
+  EXPECT_FALSE(in.watch().losses()[0].heard);
 }
 
 // The writer process of the next test: this same binary, started with

@@ -55,6 +55,17 @@ TEST(ReaderSeats, GivenABystanderInsteadOfTheSupervisorThenItsSeatStaysEmpty) {
   EXPECT_EQ(seats.describe(readers, "state readers"), "5 of 5 state readers matched");
 }
 
+TEST(ReaderSeats, GivenOnlyAgentsSeatsEmptyThenTheirIdsElseNone) {
+  const ReaderSeats seats(three_agents(), false, {});
+  // Agent 2's seat and the supervisor's empty: not only agents'.
+  std::vector<std::string> readers{reader_of(2), reader_of(4), reader_of(1)};
+  EXPECT_FALSE(seats.empty_agent_seats(readers).has_value());
+  readers.push_back(reader_of(0));
+  EXPECT_EQ(seats.empty_agent_seats(readers), std::vector<guidance::AgentId>{2});
+  readers.push_back(reader_of(3));
+  EXPECT_EQ(seats.empty_agent_seats(readers), std::vector<guidance::AgentId>{});
+}
+
 TEST(ReaderSeats, GivenTwoReadersOfOneParticipantThenTheyTakeOneSeat) {
   const ReaderSeats seats(three_agents(), false, {.supervisor = false});
   ASSERT_EQ(seats.size(), 4U);

@@ -58,6 +58,34 @@ TEST(Mailbox, GivenAnotherThreadWhenItPushesThenWaitForAndWakeSignalSeeIt) {
   EXPECT_FALSE(box.wait_for([](const MailboxView<int>& v) { return v.samples.size() > 3; }, 10ms));
 }
 
+TEST(Mailbox, GivenMatchEventsThenTheMatchedWritersAreKnownWhetherDrainedOrNot) {
+  Mailbox<int> box(16);
+  box.push_event({ReaderEventKind::kWriterMatched, std::nullopt, "b", true, 1, "", {}});
+  box.push_event({ReaderEventKind::kWriterMatched, std::nullopt, "a", true, 2, "", {}});
+  box.push_event({ReaderEventKind::kWriterLost, std::nullopt, "a", false, 1, "", {}});
+  EXPECT_EQ(box.matched_writer_guids(), (std::vector<std::string>{"a", "b"}));
+  std::vector<ReaderEvent> events;
+  box.drain_events(events);
+  box.push_event({ReaderEventKind::kWriterUnmatched, std::nullopt, "b", false, 1, "", {}});
+  EXPECT_EQ(box.matched_writer_guids(), (std::vector<std::string>{"a"}));
+  EXPECT_EQ(box.matched_writers(), 1);
+}
+
+TEST(Mailbox, GivenSamplesWhenLookedAtThenTheyStayForTheNextTake) {
+  Mailbox<int> box(8);
+  box.push({7, "w", 0, {}});
+  box.push({8, "w", 0, {}});
+  int sum = 0;
+  box.look([&](const MailboxView<int>& v) {
+    for (const Sample<int>& s : v.samples) {
+      sum += s.msg;
+    }
+  });
+  EXPECT_EQ(sum, 15);
+  EXPECT_EQ(box.size(), 2U);
+  EXPECT_EQ(box.take(0ms)->msg, 7);
+}
+
 TEST(WakeSignal, GivenAWaiterNeedingThreeSamplesThenTwoDoNotWakeItAndAnEventDoes) {
   auto wake = std::make_shared<WakeSignal>();
   Mailbox<int> box(16, wake);

@@ -10,8 +10,10 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -135,6 +137,9 @@ class ReaderSeats {
   // The seats ("agent 3", "radar", "supervisor") that none of these reader GUIDs
   // (Writer::matched_readers) takes, in the scenario's order.
   std::vector<std::string> empty(const std::vector<std::string>& readers) const;
+  // Of those, the agents' seats; nullopt when a seat that is not an agent's is empty too.
+  std::optional<std::vector<guidance::AgentId>> empty_agent_seats(
+      const std::vector<std::string>& readers) const;
   // "6 of 7 state readers matched", and the empty seats after it when there are 3 or fewer
   // ("… matched (not yet the supervisor's)").
   std::string describe(const std::vector<std::string>& readers, const std::string& what) const;
@@ -142,10 +147,12 @@ class ReaderSeats {
  private:
   struct Seat {
     std::string name;
+    guidance::AgentId agent = guidance::kNoAgent;  // an agent's seat: its id
     std::uint32_t participant_id = 0;
     std::optional<transport::IdentityBits> identity;  // secure: instead of the participant id
   };
   bool takes(const Seat& seat, const transport::PrefixBytes& reader) const;
+  std::vector<const Seat*> empty_seats(const std::vector<std::string>& readers) const;
   std::vector<Seat> seats_;
 };
 
@@ -197,6 +204,11 @@ class StuckDiscovery {
   // Call with the current match counts, and whether they are all there, while waiting.
   bool stuck(const std::string& progress, bool complete, Clock::time_point now = Clock::now());
   double stuck_s() const { return stuck_s_; }
+  // How long the progress last passed to stuck() has stood (since this object was built, if it
+  // never changed).
+  double unchanged_s(Clock::time_point now = Clock::now()) const {
+    return std::chrono::duration<double>(now - since_).count();
+  }
   // "rebuilding its participant (1 of 3): discovery stuck for 3 s at <progress>" ("secure
   // discovery" with --secure)
   std::string why() const;
@@ -393,12 +405,27 @@ class Inbox {
   int states_matched() const { return states_.matched(); }
   int tracks_matched() const { return tracks_ ? tracks_->matched() : 0; }
 
+  // For a start the swarm flew on from (the agent's discovery), before anything is pumped:
+  // the agents of the scenario whose state writer the states reader has not matched (by its
+  // owner: ReceiveGate::agent_of), and the newest tick of each agent whose states wait in the
+  // reader, not taken yet. Only states of this scenario from a writer of their agent's own
+  // participant count (what the gate checks first), so no other writer can claim that the swarm
+  // is ahead.
+  std::set<guidance::AgentId> agents_unmatched() const;
+  std::map<guidance::AgentId, std::uint64_t> newest_waiting_ticks() const;
+  // Agents this process stops waiting for at its start: each is suspected as never heard
+  // (PeerWatch::on_unheard_writer_lost, with no start grace) and declared lost a lease later
+  // unless a sample of it is accepted first.
+  void give_up_on(const std::vector<guidance::AgentId>& ids);
+
  private:
   // A state writer that went away (its liveliness lost, or unmatched) of an agent never heard
   // here: suspected by the agent it belongs to (PeerWatch::on_unheard_writer_lost).
   void suspect_unheard(const std::string& writer, std::int64_t now_ns);
 
   Clock::time_point t_start_ = Clock::now();
+  std::vector<guidance::AgentId> ids_;  // the scenario's agents
+  std::uint64_t hash_;                  // the scenario's, on the wire
   std::shared_ptr<transport::WakeSignal> wake_;
   transport::Reader<msg::AgentState> states_;
   std::optional<transport::Reader<msg::RadarTrack>> tracks_;

@@ -36,11 +36,13 @@ struct Loss {
   // False: no sample of it was ever accepted here (PeerWatch::on_unheard_writer_lost); the
   // publish time and silence above are then 0.
   bool heard = true;
+  // It asked to rejoin (PeerWatch::on_rejoin_request): declared for what it said, not a silence.
+  bool asked_to_rejoin = false;
 };
 
 // How the loss came about, for a log line: "silent for 4063 ms since its sample of tick 0", or
 // for an agent never heard "never heard: its state writer went away before any sample of it
-// came".
+// came", or "it asks to rejoin: it is out of the swarm".
 std::string describe_silence(const Loss& l);
 
 class PeerWatch {
@@ -83,6 +85,15 @@ class PeerWatch {
   // suspicion. No effect once a sample of id was accepted, or when it is lost or finished.
   void on_unheard_writer_lost(guidance::AgentId id, std::int64_t now_ns,
                               std::int64_t start_grace_ns);
+  // Agent id asks to rejoin (a sample of it says so, AgentState.rejoin_request): it is out of
+  // the swarm, whatever its writer's lease says, since it keeps asserting that lease while it
+  // waits for the answer. Declared lost now (asked_to_rejoin) when live and unfinished. Only a
+  // swarm that stopped waiting for it makes it ask (agent::RejoinTracker), so an agent that
+  // still counts it live is held at the tick its loss would come at anyway; without this, such
+  // an agent waited for it until the stall timeout. Seen: two agents that both rejoined at once
+  // after their start (a peer died during their discovery); the first one back waited for the
+  // second, which was still asking.
+  std::optional<Loss> on_rejoin_request(guidance::AgentId id, std::int64_t now_ns);
   // The readers reported writer guid (of key, when known) alive again after a loss: a sample of
   // it came after its lease expired. A suspicion of the agent it writes for is then cleared: the
   // peer was heard again, even when that sample itself is not one the gate accepts now (a frozen

@@ -14,6 +14,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -99,9 +100,12 @@ class Mailbox {
         events_.pop_front();
         ++overflow_;
       }
-      if (e.kind == ReaderEventKind::kWriterMatched ||
-          e.kind == ReaderEventKind::kWriterUnmatched) {
+      if (e.kind == ReaderEventKind::kWriterMatched) {
         matched_ = e.count;
+        matched_guids_.insert(e.writer_guid);
+      } else if (e.kind == ReaderEventKind::kWriterUnmatched) {
+        matched_ = e.count;
+        matched_guids_.erase(e.writer_guid);
       }
       events_.push_back(std::move(e));
     }
@@ -146,6 +150,13 @@ class Mailbox {
     });
   }
 
+  // Calls f(view) once over what is held now, without taking it (under the lock, as above).
+  template <class F>
+  void look(F&& f) const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::forward<F>(f)(MailboxView<Msg>{samples_, events_, matched_});
+  }
+
   std::size_t size() const {
     const std::lock_guard<std::mutex> lock(mutex_);
     return samples_.size();
@@ -153,6 +164,11 @@ class Mailbox {
   int matched_writers() const {
     const std::lock_guard<std::mutex> lock(mutex_);
     return matched_;
+  }
+  // The GUIDs of the writers matched now, sorted (from the match events pushed, drained or not).
+  std::vector<std::string> matched_writer_guids() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return {matched_guids_.begin(), matched_guids_.end()};
   }
   std::uint64_t received() const {  // samples pushed so far
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -192,6 +208,7 @@ class Mailbox {
   std::deque<Sample<Msg>> samples_;
   std::deque<ReaderEvent> events_;
   int matched_ = 0;
+  std::set<std::string> matched_guids_;
   std::uint64_t received_ = 0;
   std::uint64_t overflow_ = 0;
 };

@@ -258,6 +258,11 @@ class Reader {
                 std::chrono::nanoseconds timeout) {
     return mailbox_->wait_for(pred, timeout);
   }
+  // Call f(view) once over the samples and events not taken yet, leaving them there.
+  template <class F>
+  void look(F&& f) const {
+    mailbox_->look(std::forward<F>(f));
+  }
   // Wait until at least n writers are matched, or timeout.
   bool wait_matched(int n, std::chrono::nanoseconds timeout) {
     return mailbox_->wait_for([n](const MailboxView<Msg>& v) { return v.matched_writers >= n; },
@@ -265,6 +270,9 @@ class Reader {
   }
 
   int matched() const { return mailbox_->matched_writers(); }
+  // Their GUIDs (detail::guid_string notation), sorted: whose writers they are
+  // (guid_identity.hpp, ReceiveGate::agent_of).
+  std::vector<std::string> matched_writers() const { return mailbox_->matched_writer_guids(); }
   std::size_t pending() const { return mailbox_->size(); }         // samples not taken yet
   std::uint64_t received() const { return mailbox_->received(); }  // samples received in all
   std::uint64_t overflow() const { return mailbox_->overflow(); }  // dropped: mailbox full
