@@ -193,19 +193,21 @@ nlohmann::json FaultInjector::report() const {
     for (const Detection& x : p.detections) {
       d.push_back({{"by", x.by}, {"tick", x.tick}, {"latency_ms", x.latency_ms}});
     }
-    out.push_back(
-        {{"fault", p.fault.text},
-         {"process", p.process},
-         {"fired", p.fired},
-         {"fired_tick", p.fired_tick},
-         {"fired_t_s", static_cast<double>(p.fired_tick) * ls_.s.dt},
-         {"pid", p.pid},
-         {"restarted_pid", p.new_pid},
-         {"rejoined_t_s", p.rejoined_tick
+    nlohmann::json f = {{"fault", p.fault.text},
+                        {"process", p.process},
+                        {"fired", p.fired},
+                        {"fired_tick", p.fired_tick},
+                        {"fired_t_s", static_cast<double>(p.fired_tick) * ls_.s.dt},
+                        {"pid", p.pid},
+                        {"restarted_pid", p.new_pid},
+                        {"lease_s", ls_.s.faults.lease_s},
+                        {"detections", d}};
+    if (p.fault.action == scenario::FaultAction::kRestart && p.fault.agent != 0) {
+      f["rejoined_t_s"] = p.rejoined_tick
                               ? nlohmann::json(static_cast<double>(*p.rejoined_tick) * ls_.s.dt)
-                              : nlohmann::json(nullptr)},
-         {"lease_s", ls_.s.faults.lease_s},
-         {"detections", d}});
+                              : nlohmann::json(nullptr);
+    }
+    out.push_back(std::move(f));
   }
   return out;
 }

@@ -38,7 +38,8 @@ class FaultInjector {
   // Whether this child was hit by a fault (its exit, whatever the code, is expected).
   bool affected(const std::string& child) const;
 
-  // [{fault, process, fired_tick, fired_t_s, pid, detections: [{by, tick, latency_ms}]}]
+  // [{fault, process, fired, fired_tick, fired_t_s, pid, restarted_pid, lease_s,
+  //   detections: [{by, tick, latency_ms}]}], and a restart's rejoined_t_s (null: never).
   nlohmann::json report() const;
   void print_report() const;
 
