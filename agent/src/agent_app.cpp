@@ -67,6 +67,7 @@ class AgentProcess {
         incarnation_(app::random_incarnation()),
         rejoin_(o.id) {
     inbox_.set_start_grace(app::start_grace_s(o.common));
+    inbox_.set_lost_on_rejoin_request(!realtime());
     if (realtime()) {
       // Real time: peers step by their clocks, so a peer can lead by what clocks and a start
       // differ: a second of ticks, beyond the lockstep allowance.
@@ -129,6 +130,7 @@ class AgentProcess {
     app::StuckDiscovery stuck(stuck_setup_, who_, rebuilds_);
     bool rebuild = false;
     std::vector<guidance::AgentId> without;
+    app::Clock::time_point last_look{};
     const double left_s = o_.common.startup_timeout_s - app::seconds_since(started_);
     if (inbox_.wait_until(left_s, [&] {
           std::string now = progress();
@@ -138,7 +140,10 @@ class AgentProcess {
           }
           const bool done = complete();
           rebuild = stuck.stuck(now, done);
-          if (!done && stuck.unchanged_s() > stuck.stuck_s()) {
+          // At most every 200 ms: the peers' ticks are read from every state waiting.
+          if (!done && stuck.unchanged_s() > stuck.stuck_s() &&
+              app::seconds_since(last_look) > 0.2) {
+            last_look = app::Clock::now();
             if (std::optional<std::vector<guidance::AgentId>> gone = flown_on_without()) {
               without = std::move(*gone);
               rebuild = false;
@@ -191,11 +196,25 @@ class AgentProcess {
   // The agents whose endpoints this agent's discovery still waits for, when the swarm has flown
   // on without them (and without this agent): at least half of the peers whose states wait in
   // the reader are past tick 1, which in lockstep no peer can be while an agent is at tick 0
-  // unless it stopped waiting for it (RejoinTracker's rule). nullopt: not so, or something
+  // unless it stopped waiting for it (RejoinTracker's rule). nullopt: not so; or something
   // besides agents' endpoints is missing (the radar's and the supervisor's are waited for as
-  // before), or this agent's own. Lockstep only: real time has no rejoin.
+  // before), or this agent's own; or an agent is missing on one side only (its writer matched
+  // and its reader not, or the other way): that is a one-sided match of a live peer
+  // (docs/known-problems.md#one-sided-matches), which a rebuild repairs, not a dead one. Lockstep
+  // only: real time has no rejoin; nor with a link model, unless this agent is a restarted one,
+  // since there "left behind" is no tick gap and only a restarted agent asks without it.
   std::optional<std::vector<guidance::AgentId>> flown_on_without() const {
-    if (realtime() || inbox_.tracks_matched() < 1) {
+    if (realtime() || (ls_.s.network.enabled && !o_.rejoin) || inbox_.tracks_matched() < 1) {
+      return std::nullopt;
+    }
+    const std::optional<std::vector<guidance::AgentId>> readers =
+        state_seats_.empty_agent_seats(state_w_.writer().matched_readers());
+    if (!readers || readers->empty()) {
+      return std::nullopt;
+    }
+    const std::set<guidance::AgentId> writers = inbox_.agents_unmatched();
+    if (writers != std::set<guidance::AgentId>(readers->begin(), readers->end()) ||
+        writers.count(o_.id) > 0) {
       return std::nullopt;
     }
     RejoinTracker peers(o_.id);
@@ -205,17 +224,7 @@ class AgentProcess {
     if (!peers.left_behind(0)) {
       return std::nullopt;
     }
-    std::optional<std::vector<guidance::AgentId>> readers =
-        state_seats_.empty_agent_seats(state_w_.writer().matched_readers());
-    if (!readers) {
-      return std::nullopt;
-    }
-    std::set<guidance::AgentId> missing = inbox_.agents_unmatched();
-    missing.insert(readers->begin(), readers->end());
-    if (missing.empty() || missing.count(o_.id) > 0) {
-      return std::nullopt;
-    }
-    return std::vector<guidance::AgentId>(missing.begin(), missing.end());
+    return *readers;
   }
 
   std::uint64_t newest_waiting_tick() const {
@@ -333,14 +342,9 @@ class AgentProcess {
       if (p.tick == 0) {
         latest_tick0_ns_ = std::max(latest_tick0_ns_, p.publish_ns);
       }
-      if (p.rejoin_request && p.id != o_.id) {
-        if (const std::optional<membership::Loss> l =
-                inbox_.watch().on_rejoin_request(p.id, app::realtime_ns())) {
-          report_loss(*l);
-        }
-        if (inbox_.watch().lost(p.id)) {
-          core_.request_rejoin(p.id);  // only the coordinator's core answers
-        }
+      // A live peer's own request is its loss (Inbox::set_lost_on_rejoin_request), already.
+      if (p.rejoin_request && p.id != o_.id && inbox_.watch().lost(p.id)) {
+        core_.request_rejoin(p.id);  // only the coordinator's core answers
       }
       rejoin_.on_released(p, core_.tick());
       core_.offer_state(p);

@@ -198,6 +198,7 @@ void AgentCore::offer_state(const PeerState& s) {
     return;
   }
   if (s.tick < tick_) {
+    take_late_announcement(s);
     // Too late for lockstep, but in real time still the newest news of that agent.
     const int idx = guidance_.index_of(s.id);
     if (idx >= 0) {
@@ -324,6 +325,16 @@ void AgentCore::read_announcements(const TickInbox& box) {
   }
 }
 
+void AgentCore::take_late_announcement(const PeerState& s) {
+  const guidance::AgentId who = s.rejoin_agent;
+  if (!partial_table_ || who == guidance::kNoAgent || who == self_ || rejoins_.count(who) > 0 ||
+      guidance_.index_of(who) < 0 || guidance::group_of(table_, who) != nullptr) {
+    return;  // not one, or known already (a group of it: it rejoined here)
+  }
+  rejoins_[who] = Rejoin{std::max(s.rejoin_tick, tick_), s.rejoin_group};
+  table_.next_id = std::max(table_.next_id, s.rejoin_group + 1);
+}
+
 PeerState AgentCore::rejoin_self(const PeerState& answer) {
   const std::uint64_t tick = answer.rejoin_tick;
   own_ = answer.rejoin_state;
@@ -334,8 +345,13 @@ PeerState AgentCore::rejoin_self(const PeerState& answer) {
   rejoin_requests_.clear();
   rejoins_.clear();
   rejoins_[self_] = Rejoin{tick, answer.rejoin_group};
-  inbox_.erase(inbox_.begin(), inbox_.lower_bound(tick));
   tick_ = tick;
+  for (auto it = inbox_.begin(); it != inbox_.end() && it->first < tick; ++it) {
+    for (const auto& [id, st] : it->second.states) {
+      take_late_announcement(st);
+    }
+  }
+  inbox_.erase(inbox_.begin(), inbox_.lower_bound(tick));
   PeerState p;
   p.id = self_;
   p.tick = tick;

@@ -581,9 +581,14 @@ std::set<guidance::AgentId> Inbox::agents_unmatched() const {
 
 std::map<guidance::AgentId, std::uint64_t> Inbox::newest_waiting_ticks() const {
   std::map<guidance::AgentId, std::uint64_t> newest;
+  std::map<std::string, std::optional<std::uint32_t>> owners;  // each writer's GUID parsed once
   states_.look([&](const transport::MailboxView<msg::AgentState>& v) {
     for (const transport::Sample<msg::AgentState>& s : v.samples) {
-      if (s.msg.scenario_hash() != hash_ || gate_.agent_of(s.writer_guid) != s.msg.agent_id()) {
+      auto owner = owners.find(s.writer_guid);
+      if (owner == owners.end()) {
+        owner = owners.emplace(s.writer_guid, gate_.agent_of(s.writer_guid)).first;
+      }
+      if (s.msg.scenario_hash() != hash_ || owner->second != s.msg.agent_id()) {
         continue;
       }
       std::uint64_t& t = newest[s.msg.agent_id()];
@@ -643,6 +648,12 @@ const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> ti
     // all ahead would otherwise never be heard again. Another writer's sample (a forger's, a
     // restarted agent's) clears nothing (PeerWatch::on_writer_alive).
     watch_.on_writer_alive(s.msg.agent_id(), s.writer_guid);
+    if (lost_on_rejoin_request_ && v.accepted() && s.msg.rejoin_request()) {
+      if (const std::optional<membership::Loss> l =
+              watch_.on_rejoin_request(s.msg.agent_id(), s.writer_guid, now_ns)) {
+        p.losses.push_back(*l);
+      }
+    }
     if (v.kind == transport::Verdict::Kind::kAhead ||
         (v.kind == transport::Verdict::Kind::kRejected &&
          v.reason == transport::RejectReason::kTickAhead)) {

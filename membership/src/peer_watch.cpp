@@ -83,9 +83,11 @@ std::map<guidance::AgentId, PeerWatch::Peer>::iterator PeerWatch::current_writer
   });
 }
 
-std::optional<Loss> PeerWatch::on_rejoin_request(guidance::AgentId id, std::int64_t now_ns) {
+std::optional<Loss> PeerWatch::on_rejoin_request(guidance::AgentId id, const std::string& guid,
+                                                 std::int64_t now_ns) {
   const auto it = peers_.find(id);
-  if (it == peers_.end() || it->second.final || lost_.count(id) > 0) {
+  if (it == peers_.end() || it->second.final || lost_.count(id) > 0 ||
+      (!it->second.guid.empty() && it->second.guid != guid)) {
     return std::nullopt;
   }
   Loss l = declare(id, it->second, now_ns);

@@ -214,6 +214,49 @@ TEST(AgentCore, ARejoinAnnouncementFromANonCoordinatorIsIgnored) {
   }
 }
 
+// Two agents let back one tick apart: each announcement but the returning agent's own comes in
+// a sample below its rejoin tick, which it never steps through. It keeps them: the one let back
+// before it (announced in a sample it held when it took its answer) is live from its own rejoin
+// tick, and the one let back after it (announced in a sample that comes after) from its rejoin
+// tick. A repeat of an announcement already taken changes nothing, nor does one about itself.
+TEST(AgentCore, AReturningAgentKeepsTheRejoinsAnnouncedBelowItsRejoinTick) {
+  const scenario::Scenario s = load("paper_split");
+  AgentCore back(s, 4);
+  const AgentCore coord(s, 1);
+  const auto announcing = [&](std::uint64_t tick, guidance::AgentId who, std::uint64_t at,
+                              guidance::GroupId group) {
+    PeerState p = coord.initial_state();
+    p.tick = tick;
+    p.rejoin_agent = who;
+    p.rejoin_tick = at;
+    p.rejoin_group = group;
+    return p;
+  };
+  back.offer_state(announcing(40, 5, 42, 7));  // agent 5, let back just before
+  const PeerState first = back.rejoin_self(announcing(41, 4, 43, 8));
+  EXPECT_EQ(first.tick, 43U);
+  back.offer_state(announcing(42, 3, 44, 9));  // agent 3, just after: a sample below tick 43
+  back.offer_state(announcing(42, 3, 44, 9));
+  back.offer_state(announcing(42, 4, 44, 9));
+  back.offer_state(first);
+  const std::set<guidance::AgentId> live{1, 2, 4};  // 3 and 5 asked to rejoin: lost here
+  EXPECT_EQ(back.missing(live, false), (std::vector<guidance::AgentId>{1, 2, 5}))
+      << "agent 5 is live from this agent's rejoin tick";
+  for (guidance::AgentId id : {1U, 2U, 5U}) {
+    PeerState p = AgentCore(s, id).initial_state();
+    p.tick = 43;
+    back.offer_state(p);
+  }
+  ASSERT_TRUE(back.ready(live, false));
+  back.offer_state(back.step(live, false).next);
+  std::vector<guidance::AgentId> rejoined = back.take_rejoined();
+  std::sort(rejoined.begin(), rejoined.end());
+  EXPECT_EQ(rejoined, (std::vector<guidance::AgentId>{4, 5}));
+  EXPECT_EQ(back.missing({1, 2, 4, 5}, false), (std::vector<guidance::AgentId>{1, 2, 3, 5}))
+      << "agent 3 is live from its rejoin tick, 44";
+  EXPECT_EQ(back.groups().groups.size(), 2U) << "its own group and agent 5's";
+}
+
 TEST(AgentCore, BarrierWaitsForEveryLiveAgentAndTheRadar) {
   const scenario::Scenario s = load("paper_split");
   AgentCore c(s, 3);

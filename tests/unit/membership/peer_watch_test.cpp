@@ -234,11 +234,14 @@ TEST(PeerWatch, AHeardLossDescribesItsSilence) {
 }
 
 // A peer that asks to rejoin is out of the swarm: lost at once, however alive its writer is,
-// and only once; a finished or unknown agent is not; a rejoin brings it back.
+// and only once; not when another writer asks for it (a restarted agent's new process, a
+// forger), nor for a finished or unknown agent; a rejoin brings it back.
 TEST(PeerWatch, GivenAPeerAskingToRejoinThenItIsLostAtOnce) {
   PeerWatch w({1, 2, 3});
   w.on_sample(2, "g2", 0, 1'000'000'000, false);
-  const std::optional<Loss> l = w.on_rejoin_request(2, 1'100'000'000);
+  EXPECT_FALSE(w.on_rejoin_request(2, "other", 1'100'000'000).has_value()) << "not its writer";
+  EXPECT_FALSE(w.lost(2));
+  const std::optional<Loss> l = w.on_rejoin_request(2, "g2", 1'100'000'000);
   ASSERT_TRUE(l.has_value());
   EXPECT_TRUE(l->asked_to_rejoin);
   EXPECT_EQ(l->last_tick, 0U);
@@ -247,14 +250,14 @@ TEST(PeerWatch, GivenAPeerAskingToRejoinThenItIsLostAtOnce) {
   EXPECT_EQ(w.live(), (std::set<guidance::AgentId>{1, 3}));
   ASSERT_EQ(w.losses().size(), 1U);
   EXPECT_TRUE(w.losses()[0].asked_to_rejoin);
-  EXPECT_FALSE(w.on_rejoin_request(2, 1'200'000'000).has_value()) << "lost already";
+  EXPECT_FALSE(w.on_rejoin_request(2, "g2", 1'200'000'000).has_value()) << "lost already";
   w.on_sample(3, "g3", 5, 1'000'000'000, /*final=*/true);
-  EXPECT_FALSE(w.on_rejoin_request(3, 1'200'000'000).has_value()) << "finished";
-  EXPECT_FALSE(w.on_rejoin_request(9, 1'200'000'000).has_value()) << "no such agent";
+  EXPECT_FALSE(w.on_rejoin_request(3, "g3", 1'200'000'000).has_value()) << "finished";
+  EXPECT_FALSE(w.on_rejoin_request(9, "g9", 1'200'000'000).has_value()) << "no such agent";
   w.revive(2);
   EXPECT_FALSE(w.lost(2));
   // Never heard, asking at once (an agent that started after the swarm flew on): lost too.
-  EXPECT_TRUE(w.on_rejoin_request(1, 1'300'000'000).has_value());
+  EXPECT_TRUE(w.on_rejoin_request(1, "g1", 1'300'000'000).has_value());
   EXPECT_FALSE(w.losses().back().heard);
 }
 

@@ -148,6 +148,8 @@ class AgentCore {
   // the agent's last sample (a frozen agent would compute the same; a restarted one has no
   // other). It keeps only its own group (partial_table(): it never saw the others' decisions
   // meanwhile) and is at the rejoin tick. Returns the sample of that tick, to publish.
+  // The rejoins announced in the samples it holds below that tick are kept, each from the
+  // rejoin tick on at the earliest (take_late_announcement).
   PeerState rejoin_self(const PeerState& answer);
   bool partial_table() const { return partial_table_; }
   // With a link model: the peer states drawn so far and how many of them the model lost
@@ -230,6 +232,13 @@ class AgentCore {
   void for_each_live_input(const std::set<guidance::AgentId>& live, bool radar_live, F&& f) const;
   // Lockstep, tick tick_: the announcements in this tick's samples.
   void read_announcements(const TickInbox& box);
+  // A rejoin announced in sample s of a tick below this agent's, which it will never step
+  // through: only an agent that rejoined meets one. The coordinator answers one request a tick,
+  // so the agent let back just after this one was announced in a sample below this one's rejoin
+  // tick, and the one let back just before it too; this agent, rejoining, had declared both
+  // lost (they asked to rejoin), and without this would have counted them lost for good. Taken
+  // as from this agent's tick on at the earliest.
+  void take_late_announcement(const PeerState& s);
 
   // The last tracks are still usable at tick_: the radar was lost at most radar_hold_s ago.
   bool track_held() const;

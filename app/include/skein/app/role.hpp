@@ -373,6 +373,9 @@ class Inbox {
   // Peers still at tick 0 whose lease expires are declared lost only this much later if still
   // silent (PeerWatch::on_writer_lost); 0, the default: at their lease like any other.
   void set_start_grace(double s) { start_grace_ns_ = static_cast<std::int64_t>(s * 1e9); }
+  // Lockstep agents: a peer's accepted rejoin request is its loss (PeerWatch::on_rejoin_request),
+  // in Pumped::losses. Off by default.
+  void set_lost_on_rejoin_request(bool on) { lost_on_rejoin_request_ = on; }
 
   // Sleeps until `samples` samples or any status event came since generation seen (remember
   // generation() before pump()), or timeout.
@@ -435,6 +438,7 @@ class Inbox {
   membership::PeerWatch watch_;
   std::int64_t lease_ns_;  // the grace of a suspected loss
   std::int64_t start_grace_ns_ = 0;
+  bool lost_on_rejoin_request_ = false;
   ReaderTally tally_;
   membership::RadarWatch radar_;  // the radar's liveliness (its writer's lease)
   Pumped pumped_;

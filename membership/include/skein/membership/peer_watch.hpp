@@ -85,15 +85,18 @@ class PeerWatch {
   // suspicion. No effect once a sample of id was accepted, or when it is lost or finished.
   void on_unheard_writer_lost(guidance::AgentId id, std::int64_t now_ns,
                               std::int64_t start_grace_ns);
-  // Agent id asks to rejoin (a sample of it says so, AgentState.rejoin_request): it is out of
-  // the swarm, whatever its writer's lease says, since it keeps asserting that lease while it
-  // waits for the answer. Declared lost now (asked_to_rejoin) when live and unfinished. Only a
-  // swarm that stopped waiting for it makes it ask (agent::RejoinTracker), so an agent that
-  // still counts it live is held at the tick its loss would come at anyway; without this, such
-  // an agent waited for it until the stall timeout. Seen: two agents that both rejoined at once
-  // after their start (a peer died during their discovery); the first one back waited for the
-  // second, which was still asking.
-  std::optional<Loss> on_rejoin_request(guidance::AgentId id, std::int64_t now_ns);
+  // Agent id asks to rejoin (a sample of it from writer guid says so, AgentState.rejoin_request):
+  // it is out of the swarm, whatever its writer's lease says, since it keeps asserting that
+  // lease while it waits for the answer. Declared lost now (asked_to_rejoin) when live and
+  // unfinished, and only when guid is its current writer, or it was never heard: another
+  // writer's request (a restarted agent's, whose dead predecessor is still lost by its lease as
+  // before; a forger's) declares nothing. Only a swarm that stopped waiting for it makes it ask
+  // (agent::RejoinTracker), so an agent that still counts it live is held at the tick its loss
+  // would come at anyway; without this, such an agent waited for it until the stall timeout.
+  // Seen: two agents that both rejoined at once after their start (a peer died during their
+  // discovery); the first one back waited for the second, which was still asking.
+  std::optional<Loss> on_rejoin_request(guidance::AgentId id, const std::string& guid,
+                                        std::int64_t now_ns);
   // The readers reported writer guid (of key, when known) alive again after a loss: a sample of
   // it came after its lease expired. A suspicion of the agent it writes for is then cleared: the
   // peer was heard again, even when that sample itself is not one the gate accepts now (a frozen
