@@ -129,7 +129,7 @@ class AgentProcess {
     };
     app::StuckDiscovery stuck(stuck_setup_, who_, rebuilds_);
     bool rebuild = false;
-    std::vector<guidance::AgentId> without;
+    std::optional<FlownOn> without;
     app::Clock::time_point last_look{};
     const double left_s = o_.common.startup_timeout_s - app::seconds_since(started_);
     if (inbox_.wait_until(left_s, [&] {
@@ -144,17 +144,17 @@ class AgentProcess {
           if (!done && stuck.unchanged_s() > stuck.stuck_s() &&
               app::seconds_since(last_look) > 0.2) {
             last_look = app::Clock::now();
-            if (std::optional<std::vector<guidance::AgentId>> gone = flown_on_without()) {
-              without = std::move(*gone);
+            without = flown_on_without();
+            if (without) {
               rebuild = false;
               return true;
             }
           }
           return rebuild || done;
         })) {
-      if (!without.empty()) {
+      if (without) {
         std::string ids;
-        for (guidance::AgentId id : without) {
+        for (guidance::AgentId id : without->agents) {
           ids += (ids.empty() ? "" : ",") + std::to_string(id);
         }
         std::fprintf(stderr,
@@ -162,9 +162,9 @@ class AgentProcess {
                      "without them (peers at tick %llu) and their endpoints did not match for "
                      "%.0f s (%s): each is lost a lease from now unless heard\n",
                      who_.c_str(), app::seconds_since(started_), ids.c_str(),
-                     static_cast<unsigned long long>(newest_waiting_tick()), stuck.stuck_s(),
+                     static_cast<unsigned long long>(without->peers_at), stuck.stuck_s(),
                      progress().c_str());
-        inbox_.give_up_on(without);
+        inbox_.give_up_on(without->agents);
         return Discovery::kComplete;
       }
       if (rebuild) {
@@ -203,7 +203,11 @@ class AgentProcess {
   // (docs/known-problems.md#one-sided-matches), which a rebuild repairs, not a dead one. Lockstep
   // only: real time has no rejoin; nor with a link model, unless this agent is a restarted one,
   // since there "left behind" is no tick gap and only a restarted agent asks without it.
-  std::optional<std::vector<guidance::AgentId>> flown_on_without() const {
+  struct FlownOn {
+    std::vector<guidance::AgentId> agents;  // given up
+    std::uint64_t peers_at = 0;             // the newest tick of a peer waiting here
+  };
+  std::optional<FlownOn> flown_on_without() const {
     if (realtime() || (ls_.s.network.enabled && !o_.rejoin) || inbox_.tracks_matched() < 1) {
       return std::nullopt;
     }
@@ -224,15 +228,7 @@ class AgentProcess {
     if (!peers.left_behind(0)) {
       return std::nullopt;
     }
-    return *readers;
-  }
-
-  std::uint64_t newest_waiting_tick() const {
-    std::uint64_t t = 0;
-    for (const auto& [id, tick] : inbox_.newest_waiting_ticks()) {
-      t = std::max(t, tick);
-    }
-    return t;
+    return FlownOn{*readers, peers.newest_peer_tick()};
   }
 
   // Waits until every reader our state writer matched has acknowledged our first sample (tick 0).

@@ -319,8 +319,7 @@ void AgentCore::read_announcements(const TickInbox& box) {
       foreign_announcements_.emplace_back(id, who);
       continue;
     }
-    rejoins_[who] = Rejoin{st.rejoin_tick, st.rejoin_group};
-    table_.next_id = std::max(table_.next_id, st.rejoin_group + 1);  // reserved now, by all
+    reserve_rejoin(who, st.rejoin_tick, st.rejoin_group);  // now, by all
     rejoin_requests_.erase(who);
   }
 }
@@ -331,8 +330,12 @@ void AgentCore::take_late_announcement(const PeerState& s) {
       guidance_.index_of(who) < 0 || guidance::group_of(table_, who) != nullptr) {
     return;  // not one, or known already (a group of it: it rejoined here)
   }
-  rejoins_[who] = Rejoin{std::max(s.rejoin_tick, tick_), s.rejoin_group};
-  table_.next_id = std::max(table_.next_id, s.rejoin_group + 1);
+  reserve_rejoin(who, std::max(s.rejoin_tick, tick_), s.rejoin_group);
+}
+
+void AgentCore::reserve_rejoin(guidance::AgentId who, std::uint64_t tick, guidance::GroupId group) {
+  rejoins_[who] = Rejoin{tick, group};
+  table_.next_id = std::max(table_.next_id, group + 1);
 }
 
 PeerState AgentCore::rejoin_self(const PeerState& answer) {

@@ -90,10 +90,9 @@ std::optional<Loss> PeerWatch::on_rejoin_request(guidance::AgentId id, const std
       (!it->second.guid.empty() && it->second.guid != guid)) {
     return std::nullopt;
   }
-  Loss l = declare(id, it->second, now_ns);
-  l.asked_to_rejoin = true;
+  declare(id, it->second, now_ns);
   losses_.back().asked_to_rejoin = true;
-  return l;
+  return losses_.back();
 }
 
 void PeerWatch::on_unheard_writer_lost(guidance::AgentId id, std::int64_t now_ns,

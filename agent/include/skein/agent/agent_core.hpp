@@ -239,6 +239,8 @@ class AgentCore {
   // lost (they asked to rejoin), and without this would have counted them lost for good. Taken
   // as from this agent's tick on at the earliest.
   void take_late_announcement(const PeerState& s);
+  // Agent who is live again from tick, as group `group`, whose id is reserved from now on.
+  void reserve_rejoin(guidance::AgentId who, std::uint64_t tick, guidance::GroupId group);
 
   // The last tracks are still usable at tick_: the radar was lost at most radar_hold_s ago.
   bool track_held() const;
