@@ -7,8 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -272,50 +274,134 @@ nlohmann::json scale_point(const SwarmBenchOptions& o, int n, int domain,
       {"launch_to_first_tick_s", num(f.timing, "launch_to_first_tick_s")}};
 }
 
+// The median of xs (which it sorts); -1 when empty.
+double median(std::vector<double>& xs) {
+  if (xs.empty()) {
+    return -1.0;
+  }
+  std::sort(xs.begin(), xs.end());
+  const std::size_t m = xs.size() / 2;
+  return xs.size() % 2 == 1 ? xs[m] : (xs[m - 1] + xs[m]) / 2.0;
+}
+
+double ratio(double a, double b) { return a > 0 && b > 0 ? a / b : -1.0; }
+
+std::string raw_failure(const nlohmann::json& raw) {
+  const std::string f = raw.at("failed").get<std::string>();
+  return f.empty() ? f : "  (raw: " + f + ")";
+}
+
+// One lockstep comparison, o.raw_rounds times in turn: Skein's run (the first one given, the
+// others flown by `again`), then the bare program over as many ticks as that run flew. Taking
+// them in turn puts both in the same minutes of this machine's drifting speed, and the median of
+// the rounds' ratios is the figure (ticks/s; the CPU per tick of every process beside it).
+nlohmann::json raw_lockstep(const SwarmBenchOptions& o, const char* label, int agents,
+                            const RunFigures& first, const std::function<RunFigures(int)>& again) {
+  const std::string self = self_exe(o.self_exe);
+  const int domain = o.domain_id + 4;
+  constexpr double kTimeoutS = 60.0;
+  nlohmann::json rounds = nlohmann::json::array();
+  std::vector<double> ratios, cpu_ratios;
+  std::string line;
+  // Per role over every round: CPU seconds and ticks, Skein's and raw's.
+  std::map<std::string, double> skein_role_s, raw_role_s;
+  double all_ticks = 0.0;
+  for (int r = 0; r < o.raw_rounds; ++r) {
+    const RunFigures s = r == 0 ? first : again(r);
+    const double sk = num(s.timing, "ticks_per_s");
+    const double wall = num(s.timing, "wall_s");
+    const int ticks =
+        sk > 0 && wall > 0 ? std::max(100, static_cast<int>(std::lround(sk * wall))) : 500;
+    std::printf("swarm-bench: the raw program, %d agents, %d ticks ...\n", agents, ticks);
+    std::fflush(stdout);
+    const nlohmann::json raw = run_raw(self, agents, ticks, 0.0, domain, kTimeoutS);
+    const double rw = num(raw, "ticks_per_s");
+    const double sk_cpu_ms = 1e3 * process_figures(s.processes).cpu_s_all / ticks;
+    const double raw_cpu_ms = 1e3 * num(raw, "cpu_s_all") / ticks;
+    const double q = ratio(sk, rw);
+    if (raw.at("failed").get<std::string>().empty()) {
+      all_ticks += ticks;
+      for (const nlohmann::json& p : s.processes) {
+        const std::string name = p.at("name").get<std::string>();
+        skein_role_s[name.rfind("agent", 0) == 0 ? "agents" : name] += num(p, "cpu_s");
+      }
+      for (const auto& [role, cpu] : raw.at("cpu_s").items()) {
+        raw_role_s[role] += cpu.get<double>();
+      }
+    }
+    if (q > 0) {
+      ratios.push_back(q);
+      cpu_ratios.push_back(ratio(sk_cpu_ms, raw_cpu_ms));
+    }
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s%.0f/%.0f = %.2f%s", r == 0 ? "" : ", ", sk, rw, q,
+                  raw_failure(raw).c_str());
+    line += buf;
+    rounds.push_back({{"skein_ticks_per_s", sk},
+                      {"skein_cpu_ms_per_tick", sk_cpu_ms},
+                      {"raw", raw},
+                      {"raw_cpu_ms_per_tick", raw_cpu_ms},
+                      {"ratio", q}});
+  }
+  const double lo = ratios.empty() ? -1.0 : *std::min_element(ratios.begin(), ratios.end());
+  const double hi = ratios.empty() ? -1.0 : *std::max_element(ratios.begin(), ratios.end());
+  const double med = median(ratios);
+  const double cpu_med = median(cpu_ratios);
+  std::printf("  %-30s median %.2f of raw (%.2f-%.2f); every process's CPU per tick %.2fx raw\n",
+              label, med, lo, hi, cpu_med);
+  std::printf("  %-30s Skein/raw ticks/s per round: %s\n", "", line.c_str());
+  nlohmann::json by_role;
+  std::string roles;
+  for (const char* role : {"supervisor", "radar", "agents"}) {
+    const double sk_ms = all_ticks > 0 ? 1e3 * skein_role_s[role] / all_ticks : -1.0;
+    const double raw_ms = all_ticks > 0 ? 1e3 * raw_role_s[role] / all_ticks : -1.0;
+    by_role[role] = {{"skein_cpu_ms_per_tick", sk_ms}, {"raw_cpu_ms_per_tick", raw_ms}};
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%s %.2f/%.2f", roles.empty() ? "" : ", ", role, sk_ms,
+                  raw_ms);
+    roles += buf;
+  }
+  std::printf("  %-30s Skein/raw CPU ms per tick: %s\n", "", roles.c_str());
+  return {{"rounds", rounds}, {"cpu_ms_per_tick_by_role", by_role},
+          {"ratio", med},     {"ratio_min", lo},
+          {"ratio_max", hi},  {"cpu_per_tick_ratio", cpu_med}};
+}
+
 // --raw: the bare program beside Skein's runs, and Skein's figures as a ratio of it. Skein's
-// 16-agent lockstep run is flown here (paper_preserved with formation.count=16).
+// 16-agent lockstep runs are flown here (paper_preserved with formation.count=16).
 nlohmann::json raw_comparison(const SwarmBenchOptions& o, const RunFigures& l5,
                               const RunFigures& rt, const std::filesystem::path& work) {
   const std::string self = self_exe(o.self_exe);
-  const int domain = o.domain_id + 4;
-  constexpr int kRawTicks = 500;
-  constexpr double kTimeoutS = 60.0;
-  std::printf("swarm-bench: the raw program ...\n");
+  std::printf(
+      "\nswarm-bench --raw (the bare program: the same processes, QoS and sample sizes, no "
+      "guidance; target >= 0.9; %d rounds, Skein and raw in turn)\n",
+      o.raw_rounds);
   std::fflush(stdout);
-  const nlohmann::json raw5 = run_raw(self, 5, kRawTicks, 0.0, domain, kTimeoutS);
-  const RunFigures l16 = fly(o, "paper_preserved", {"formation.count=16", "time.duration_s=30"},
-                             app::TimeMode::kLockstep, 0.0, o.domain_id + 5, work / "l16");
-  const nlohmann::json raw16 = run_raw(self, 16, kRawTicks, 0.0, domain, kTimeoutS);
+  const auto l5_again = [&](int r) {
+    return fly(o, "paper_split", {"time.duration_s=50"}, app::TimeMode::kLockstep, 0.0,
+               o.domain_id + 1, work / ("l5-" + std::to_string(r)));
+  };
+  const auto l16 = [&](int r) {
+    return fly(o, "paper_preserved", {"formation.count=16", "time.duration_s=30"},
+               app::TimeMode::kLockstep, 0.0, o.domain_id + 5, work / ("l16-" + std::to_string(r)));
+  };
+  nlohmann::json report;
+  report["lockstep_5"] = raw_lockstep(o, "lockstep, 5 agents", 5, l5, l5_again);
+  report["lockstep_16"] = raw_lockstep(o, "lockstep, 16 agents", 16, l16(0), l16);
   const int rt_ticks = static_cast<int>(50.0 * o.realtime_s);
-  const nlohmann::json raw_rt = run_raw(self, 5, rt_ticks, 50.0, domain, kTimeoutS);
+  const nlohmann::json raw_rt = run_raw(self, 5, rt_ticks, 50.0, o.domain_id + 4, 60.0);
   const ProcessFigures pf = process_figures(rt.processes);
   const double skein_rt_us =
       pf.agents > 0 ? 1e6 * pf.agent_cpu_s_sum / (pf.agents * rt_ticks) : -1.0;
-  const auto ratio = [](double a, double b) { return a > 0 && b > 0 ? a / b : -1.0; };
-  const auto why = [](const nlohmann::json& raw) {
-    const std::string f = raw.at("failed").get<std::string>();
-    return f.empty() ? f : "  (raw: " + f + ")";
-  };
-  const double s5 = num(l5.timing, "ticks_per_s"), s16 = num(l16.timing, "ticks_per_s");
-  const double r5 = num(raw5, "ticks_per_s"), r16 = num(raw16, "ticks_per_s");
   const double rrt = num(raw_rt, "agent_process_cpu_us_per_tick");
-  std::printf(
-      "\nswarm-bench --raw (the bare program: the same processes, QoS and sample sizes, no "
-      "guidance; target >= 0.9)\n");
-  std::printf("  lockstep, 5 agents             Skein %.0f ticks/s, raw %.0f: %.2f of raw%s\n", s5,
-              r5, ratio(s5, r5), why(raw5).c_str());
-  std::printf("  lockstep, 16 agents            Skein %.0f ticks/s, raw %.0f: %.2f of raw%s\n", s16,
-              r16, ratio(s16, r16), why(raw16).c_str());
   std::printf(
       "  real time 50 Hz, 5 agents      Skein %.0f us CPU per agent-tick, raw %.0f: %.2fx "
       "raw%s\n",
-      skein_rt_us, rrt, ratio(skein_rt_us, rrt), why(raw_rt).c_str());
-  return {{"lockstep_5", {{"skein_ticks_per_s", s5}, {"raw", raw5}, {"ratio", ratio(s5, r5)}}},
-          {"lockstep_16", {{"skein_ticks_per_s", s16}, {"raw", raw16}, {"ratio", ratio(s16, r16)}}},
-          {"realtime_50hz_5",
-           {{"skein_agent_cpu_us_per_tick", skein_rt_us},
-            {"raw", raw_rt},
-            {"cpu_ratio", ratio(skein_rt_us, rrt)}}}};
+      skein_rt_us, rrt, ratio(skein_rt_us, rrt), raw_failure(raw_rt).c_str());
+  report["realtime_50hz_5"] = {{"skein_agent_cpu_us_per_tick", skein_rt_us},
+                               {"raw", raw_rt},
+                               {"cpu_ratio", ratio(skein_rt_us, rrt)}};
+  return report;
 }
 
 // One number of a point, NaN (a gap in the plot) where it is missing or negative (not measured).

@@ -413,10 +413,16 @@ int main(int argc, char** argv) {
   sb->add_option("--plot-from", sb_opts.plot_from,
                  "Plot the cost curves of an earlier --scale --out FILE into --plot PNG instead "
                  "of measuring");
-  sb->add_flag("--raw", sb_opts.raw,
-               "Also run a bare program of the same topology, QoS and sample sizes without "
-               "guidance (the lockstep barrier with 5 and 16 agents, all-to-all at 50 Hz) and "
-               "print Skein's figures as a ratio of it");
+  CLI::Option* raw_flag =
+      sb->add_flag("--raw", sb_opts.raw,
+                   "Also run a bare program of the same topology, QoS and sample sizes without "
+                   "guidance (the lockstep barrier with 5 and 16 agents, all-to-all at 50 Hz) and "
+                   "print Skein's figures as a ratio of it");
+  sb->add_option("--raw-rounds", sb_opts.raw_rounds,
+                 "With --raw: each lockstep comparison this many times, Skein and raw in turn "
+                 "(the median ratio is the figure)")
+      ->check(CLI::Range(1, 20))
+      ->needs(raw_flag);
 
   skein::launcher::RawPeerOptions raw_opts;
   CLI::App* raw = app.add_subcommand("raw-peer", "A process of swarm-bench --raw")->group("");

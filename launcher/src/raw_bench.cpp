@@ -311,7 +311,13 @@ nlohmann::json run_raw(const std::string& self_exe, int agents, int ticks, doubl
   if (failed.empty() && done < agents) {
     failed = "timed out";
   }
-  double slowest = -1.0, cpu_sum = 0.0, age_p99 = -1.0, proc_cpu_s = 0.0;
+  double slowest = -1.0, cpu_sum = 0.0, age_p99 = -1.0, proc_cpu_s = 0.0, all_cpu_s = 0.0;
+  nlohmann::json role_cpu_s = {{"supervisor", 0.0}, {"radar", 0.0}, {"agents", 0.0}};
+  for (const Child& c : pg.children()) {
+    all_cpu_s += c.cpu_s;
+    const std::string role = c.name.rfind("agent", 0) == 0 ? "agents" : c.name;
+    role_cpu_s[role] = role_cpu_s[role].get<double>() + c.cpu_s;
+  }
   for (int k = 1; k <= agents && failed.empty(); ++k) {
     const nlohmann::json j = sim::read_json(dir / (std::to_string(k) + ".json"));
     const double tps = j.at("ticks_per_s").get<double>();
@@ -330,6 +336,9 @@ nlohmann::json run_raw(const std::string& self_exe, int agents, int ticks, doubl
           {"agent_process_cpu_us_per_tick",
            agents > 0 && ticks > 0 ? 1e6 * proc_cpu_s / (agents * ticks) : -1.0},
           {"state_age_ms_p99", age_p99},
+          // Every process of the run (the relay and the sink too), start-up included.
+          {"cpu_s_all", all_cpu_s},
+          {"cpu_s", role_cpu_s},
           {"failed", failed}};
 }
 

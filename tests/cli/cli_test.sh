@@ -168,6 +168,10 @@ before=$(md5sum < "$work/plot/curves.png")
 expect_refused "swarm-bench --plot over an existing image" "exists (choose another name, or pass --force" \
   "$skein" swarm-bench --plot-from "$work/scale.json" --plot "$work/plot/curves.png"
 [ "$(md5sum < "$work/plot/curves.png")" = "$before" ] || { echo "FAIL a refused --plot changed the image"; fail=1; }
+expect_refused "swarm-bench --raw-rounds without --raw" "raw-rounds requires --raw" \
+  "$skein" swarm-bench --raw-rounds 2
+expect_refused "swarm-bench --raw-rounds 0" "raw-rounds: Value 0 not in range 1 to 20" \
+  "$skein" swarm-bench --raw --raw-rounds 0
 expect_refused "swarm-bench --plot without --scale" "give it with --scale N,... or --plot-from FILE" \
   "$skein" swarm-bench --plot "$work/plot/other.png"
 echo '{"rtt_us": {}}' > "$work/not-scale.json"

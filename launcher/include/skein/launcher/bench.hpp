@@ -50,6 +50,8 @@ struct SwarmBenchOptions {
   // --raw: also the bare program of raw_bench.hpp (lockstep barrier with 5 and 16 agents,
   // all-to-all at 50 Hz with 5), and Skein's figures as a ratio of it.
   bool raw = false;
+  // --raw-rounds R: each lockstep comparison R times, Skein and raw in turn; the median ratio.
+  int raw_rounds = 3;
   // --plot PNG: the cost curves of --scale against N, in one image (with its PNG.dat and PNG.gp
   // beside it: `gnuplot NAME.gp` in that folder renders it again). --plot-from JSON: plot the
   // points of an earlier --scale --out file instead of measuring.

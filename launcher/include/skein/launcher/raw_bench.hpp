@@ -33,7 +33,8 @@ int run_raw_peer(const RawPeerOptions& o);
 
 // Runs agents + 2 raw processes on domain_id until every agent finished `ticks`; returns
 // {"agents", "mode", "ticks_per_s" (barrier: the slowest agent's), "agent_cpu_us_per_tick",
-// "state_age_ms_p99" (rate), "failed"}.
+// "state_age_ms_p99" (rate), "cpu_s_all" (every process's CPU seconds), "cpu_s" (per role:
+// "supervisor", "radar", "agents"), "failed"}.
 nlohmann::json run_raw(const std::string& self_exe, int agents, int ticks, double rate_hz,
                        int domain_id, double timeout_s);
 
