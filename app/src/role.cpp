@@ -564,9 +564,18 @@ Inbox::Inbox(const transport::Participant& part, const LoadedScenario& ls, const
 }
 
 void Inbox::suspect_unheard(const std::string& writer, std::int64_t now_ns) {
-  if (const std::optional<std::uint32_t> a = gate_.agent_of(writer)) {
-    watch_.on_unheard_writer_lost(*a, now_ns, start_grace_ns_);
+  const std::optional<std::uint32_t> a = gate_.agent_of(writer);
+  if (!a) {
+    return;
   }
+  // Another state writer of its participant still matched (a rebuilt participant's, matched
+  // before the first one's going away was reported): the agent is there.
+  for (const std::string& w : states_.matched_writers()) {
+    if (w != writer && gate_.agent_of(w) == a) {
+      return;
+    }
+  }
+  watch_.on_unheard_writer_lost(*a, now_ns, start_grace_ns_);
 }
 
 std::set<guidance::AgentId> Inbox::agents_unmatched() const {
@@ -680,6 +689,10 @@ const Inbox::Pumped& Inbox::pump(bool self_late, std::optional<std::uint64_t> ti
       suspect_unheard(e.writer_guid, now_ns);
     } else if (e.kind == transport::ReaderEventKind::kWriterUnmatched) {
       suspect_unheard(e.writer_guid, now_ns);
+    } else if (e.kind == transport::ReaderEventKind::kWriterMatched) {
+      if (const std::optional<std::uint32_t> a = gate_.agent_of(e.writer_guid)) {
+        watch_.on_unheard_writer_matched(*a);
+      }
     } else if (e.kind == transport::ReaderEventKind::kWriterAlive) {
       watch_.on_writer_alive(e.key, e.writer_guid);
     }

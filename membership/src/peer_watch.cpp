@@ -110,6 +110,17 @@ void PeerWatch::on_unheard_writer_lost(guidance::AgentId id, std::int64_t now_ns
   ++suspected_;
 }
 
+void PeerWatch::on_unheard_writer_matched(guidance::AgentId id) {
+  const auto it = peers_.find(id);
+  if (it == peers_.end() || !it->second.guid.empty() || lost_.count(id) > 0 ||
+      !it->second.suspect_ns) {
+    return;
+  }
+  it->second.suspect_ns.reset();
+  it->second.start_grace_ns = 0;
+  ++cleared_;
+}
+
 std::optional<Loss> PeerWatch::on_writer_lost(std::optional<std::uint32_t> key,
                                               const std::string& guid, std::int64_t now_ns,
                                               bool self_late, std::int64_t lease_ns,

@@ -146,7 +146,8 @@ TEST_F(InboxDdsTest, GivenAPeerThatStaysSilentWhileThisProcessWasFrozenThenItIsL
 // agent SIGKILLed just after its first write, whose sample reached other peers only): its writer
 // is no current writer, but the port plan's participant id names its agent, which is suspected
 // and declared after the start grace. The same agent rebuilding its participant before its first
-// write leaves such a writer too: its new writer's first sample clears the suspicion.
+// write leaves such a writer too: its new writer's first sample clears the suspicion, and so
+// does that writer's match alone.
 TEST_F(InboxDdsTest, GivenAPeerNeverHeardWhenItsWriterGoesAwayThenLostAfterTheStartGrace) {
   transport::Participant own(agent_options(1));
   Inbox in(own, ls_, "agent 1", {});
@@ -194,6 +195,31 @@ TEST_F(InboxDdsTest, GivenAPeerNeverHeardWhenItsWriterGoesAwayThenLostAfterTheSt
   });
   EXPECT_FALSE(in.watch().lost(3));
   EXPECT_EQ(in.watch().losses().size(), 1U);
+
+  // Agent 4 rebuilds too, and its rebuilt participant does not write for longer than the start
+  // grace (its discovery is slow: a peer died during everyone's discovery). Its new writer's
+  // match clears the suspicion: it is not declared. When that writer goes away as well, still
+  // unheard, it is suspected again and declared.
+  ASSERT_NO_FATAL_FAILURE(go_away(4));
+  ASSERT_TRUE(pump_until(in, 0, 10s, [&](const Inbox::Pumped&) {
+    return in.watch().suspected() >= 3;
+  })) << "agent 4's first writer did not go away here";
+  {
+    transport::Participant slow(agent_options(4));
+    transport::Writer<msg::AgentState> w4 = slow.make_writer<msg::AgentState>({.max_instances = 1});
+    ASSERT_TRUE(w4.wait_matched(1, 10s));
+    ASSERT_TRUE(pump_until(in, 0, 10s, [&](const Inbox::Pumped&) {
+      return in.watch().cleared() >= 2;
+    })) << "the rebuilt writer's match did not clear the suspicion";
+    pump_until(in, 0, window, [&](const Inbox::Pumped&) {
+      w.assert_liveliness();
+      return false;
+    });
+    EXPECT_FALSE(in.watch().lost(4)) << "declared while its rebuilt participant was there";
+  }
+  ASSERT_TRUE(pump_until(in, 0, 10s, [&](const Inbox::Pumped&) { return in.watch().lost(4); }))
+      << "agent 4's rebuilt writer went away unheard, and it was not declared lost";
+  EXPECT_FALSE(in.watch().losses().back().heard);
 }
 
 // A start the swarm flew on from (agent::AgentProcess's discovery): before anything is pumped,

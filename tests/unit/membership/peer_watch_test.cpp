@@ -224,6 +224,38 @@ TEST(PeerWatch, GivenAnAgentNeverHeardWhenItsWriterGoesAwayThenALossAfterTheStar
   EXPECT_EQ(plain.expire_suspects(1'500'000'000, kLease).size(), 1U);
 }
 
+// A never-heard agent whose participant is rebuilt: its new state writer matching clears the
+// suspicion, however long its first sample takes; the suspicion comes back when that writer too
+// goes away unheard. A heard, lost or unknown agent is unaffected.
+TEST(PeerWatch, GivenANeverHeardAgentWhoseNewWriterMatchesThenItIsNoLongerSuspected) {
+  constexpr std::int64_t kLease = 500'000'000;
+  constexpr std::int64_t kStart = 10'000'000'000;
+  PeerWatch w({1, 2, 3});
+  w.on_unheard_writer_lost(2, 1'000'000'000, kStart);
+  w.on_unheard_writer_lost(3, 1'000'000'000, kStart);
+  w.on_unheard_writer_matched(2);
+  w.on_unheard_writer_matched(9);  // not in the scenario
+  EXPECT_EQ(w.cleared(), 1U);
+  const std::vector<Loss> l = w.expire_suspects(60'000'000'000, kLease);
+  ASSERT_EQ(l.size(), 1U);
+  EXPECT_EQ(l[0].id, 3U);
+  EXPECT_TRUE(w.live().count(2) > 0);
+  w.on_unheard_writer_matched(3);  // lost already: it stays lost
+  EXPECT_TRUE(w.lost(3));
+  EXPECT_EQ(w.cleared(), 1U);
+  // The rebuilt writer goes away too, still unheard: suspected again, declared a start grace on.
+  w.on_unheard_writer_lost(2, 61'000'000'000, kStart);
+  EXPECT_TRUE(w.expire_suspects(61'000'000'000 + kStart - 1, kLease).empty());
+  ASSERT_EQ(w.expire_suspects(61'000'000'000 + kStart, kLease).size(), 1U);
+  EXPECT_TRUE(w.lost(2));
+  // A heard agent's suspicion is a lease expiry: a match of another writer does not clear it.
+  PeerWatch heard({1, 2});
+  heard.on_sample(2, "g2", 3, 1'000'000'000, false, /*late=*/true);
+  EXPECT_FALSE(heard.on_writer_lost(2U, "g2", 1'600'000'000).has_value());  // late: suspected
+  heard.on_unheard_writer_matched(2);
+  EXPECT_EQ(heard.cleared(), 0U);
+}
+
 TEST(PeerWatch, AHeardLossDescribesItsSilence) {
   PeerWatch w({1, 2});
   w.on_sample(2, "g", 7, 1'000'000'000, false);

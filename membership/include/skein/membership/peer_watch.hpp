@@ -85,6 +85,13 @@ class PeerWatch {
   // suspicion. No effect once a sample of id was accepted, or when it is lost or finished.
   void on_unheard_writer_lost(guidance::AgentId id, std::int64_t now_ns,
                               std::int64_t start_grace_ns);
+  // A state writer of agent id's own participant matched while id was never heard: the agent is
+  // there again, so a suspicion of on_unheard_writer_lost is cleared. That is a rebuilt
+  // participant, whose first sample may still be many seconds away: when a peer died during
+  // everyone's discovery, every agent rebuilt, and the radar declared all five lost at the start
+  // grace (their first writers had gone away, their new ones had not written yet) and left.
+  // A declared loss stays; an agent heard, lost or finished is unaffected.
+  void on_unheard_writer_matched(guidance::AgentId id);
   // Agent id asks to rejoin (a sample of it from writer guid says so, AgentState.rejoin_request):
   // it is out of the swarm, whatever its writer's lease says, since it keeps asserting that
   // lease while it waits for the answer. Declared lost now (asked_to_rejoin) when live and
