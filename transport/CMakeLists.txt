@@ -10,6 +10,7 @@ add_library(skein_transport
   src/discovery.cpp
   src/guid_identity.cpp
   src/journal.cpp
+  src/peer_directory.cpp
   src/participant.cpp
   src/qos_profiles.cpp
   src/reader.cpp

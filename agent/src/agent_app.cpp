@@ -145,6 +145,9 @@ class AgentProcess {
               app::seconds_since(last_look) > 0.2) {
             last_look = app::Clock::now();
             without = flown_on_without();
+            if (!without) {
+              without = gone_without();
+            }
             if (without) {
               rebuild = false;
               return true;
@@ -157,13 +160,17 @@ class AgentProcess {
         for (guidance::AgentId id : without->agents) {
           ids += (ids.empty() ? "" : ",") + std::to_string(id);
         }
+        const std::string why =
+            without->gone ? "their participants are gone (left, or their leases expired, " +
+                                app::number_text(app::kGoneS) + " s ago or more)"
+                          : "the swarm flew on without them (peers at tick " +
+                                std::to_string(without->peers_at) + ")";
         std::fprintf(stderr,
-                     "%s: discovery complete after %.2f s without agents %s: the swarm flew on "
-                     "without them (peers at tick %llu) and their endpoints did not match for "
-                     "%.0f s (%s): each is lost a lease from now unless heard\n",
-                     who_.c_str(), app::seconds_since(started_), ids.c_str(),
-                     static_cast<unsigned long long>(without->peers_at), stuck.stuck_s(),
-                     progress().c_str());
+                     "%s: discovery complete after %.2f s without agents %s: %s and their "
+                     "endpoints did not match for %.0f s (%s): each is lost a lease from now "
+                     "unless heard\n",
+                     who_.c_str(), app::seconds_since(started_), ids.c_str(), why.c_str(),
+                     stuck.stuck_s(), progress().c_str());
         inbox_.give_up_on(without->agents);
         return Discovery::kComplete;
       }
@@ -184,8 +191,10 @@ class AgentProcess {
                    progress().c_str(), after.c_str());
       return Discovery::kComplete;
     }
-    std::fprintf(stderr, "%s: discovery timed out after %.0f s: %s (domain %d)\n", who_.c_str(),
-                 o_.common.startup_timeout_s, progress().c_str(), o_.common.domain_id);
+    const std::string known = app::participants_of(part_, inbox_.agents_unmatched());
+    std::fprintf(stderr, "%s: discovery timed out after %.0f s: %s (domain %d)%s%s\n", who_.c_str(),
+                 o_.common.startup_timeout_s, progress().c_str(), o_.common.domain_id,
+                 known.empty() ? "" : "; ", known.c_str());
     return Discovery::kTimedOut;
   }
 
@@ -206,19 +215,11 @@ class AgentProcess {
   struct FlownOn {
     std::vector<guidance::AgentId> agents;  // given up
     std::uint64_t peers_at = 0;             // the newest tick of a peer waiting here
+    bool gone = false;                      // gone_without(): their participants are gone
   };
   std::optional<FlownOn> flown_on_without() const {
-    if (realtime() || (ls_.s.network.enabled && !o_.rejoin) || inbox_.tracks_matched() < 1) {
-      return std::nullopt;
-    }
-    const std::optional<std::vector<guidance::AgentId>> readers =
-        state_seats_.empty_agent_seats(state_w_.writer().matched_readers());
-    if (!readers || readers->empty()) {
-      return std::nullopt;
-    }
-    const std::set<guidance::AgentId> writers = inbox_.agents_unmatched();
-    if (writers != std::set<guidance::AgentId>(readers->begin(), readers->end()) ||
-        writers.count(o_.id) > 0) {
+    const std::optional<std::vector<guidance::AgentId>> missing = missing_agents();
+    if (!missing) {
       return std::nullopt;
     }
     RejoinTracker peers(o_.id);
@@ -228,7 +229,38 @@ class AgentProcess {
     if (!peers.left_behind(0)) {
       return std::nullopt;
     }
-    return FlownOn{*readers, peers.newest_peer_tick()};
+    return FlownOn{*missing, peers.newest_peer_tick()};
+  }
+  // The same where nobody flew on: the agents it waits for are gone (app::all_gone: their
+  // participants were discovered here, then left or their leases expired, kGoneS ago or more).
+  // Seen: a peer SIGKILLed while every process was still discovering held them all: each
+  // rebuilt three times and timed out (docs/known-problems.md#dies-during-discovery). An agent
+  // never discovered is waited for as before: it may be one that has not started yet.
+  std::optional<FlownOn> gone_without() const {
+    const std::optional<std::vector<guidance::AgentId>> missing = missing_agents();
+    if (!missing || !app::all_gone(part_, *missing)) {
+      return std::nullopt;
+    }
+    return FlownOn{*missing, 0, /*gone=*/true};
+  }
+  // The agents whose endpoints are all that this agent's discovery still waits for, each missing
+  // on both sides; nullopt otherwise, and where giving up on them is not for this agent to do
+  // (the conditions of flown_on_without above).
+  std::optional<std::vector<guidance::AgentId>> missing_agents() const {
+    if (realtime() || (ls_.s.network.enabled && !o_.rejoin) || inbox_.tracks_matched() < 1) {
+      return std::nullopt;
+    }
+    std::optional<std::vector<guidance::AgentId>> readers =
+        state_seats_.empty_agent_seats(state_w_.writer().matched_readers());
+    if (!readers || readers->empty()) {
+      return std::nullopt;
+    }
+    const std::set<guidance::AgentId> writers = inbox_.agents_unmatched();
+    if (writers != std::set<guidance::AgentId>(readers->begin(), readers->end()) ||
+        writers.count(o_.id) > 0) {
+      return std::nullopt;
+    }
+    return readers;
   }
 
   // Waits until every reader our state writer matched has acknowledged our first sample (tick 0).

@@ -249,6 +249,7 @@ namespace {
 transport::ParticipantOptions participant_options(const CommonOptions& o, const std::string& role,
                                                   std::uint32_t id) {
   transport::ParticipantOptions po;
+  po.peers = process_peers();
   po.domain_id = o.domain_id;
   po.profile = participant_profile(o);
   po.role = role;
@@ -282,6 +283,37 @@ transport::ParticipantOptions participant_options(const CommonOptions& o, const 
 }
 
 }  // namespace
+
+const std::shared_ptr<transport::PeerDirectory>& process_peers() {
+  static const std::shared_ptr<transport::PeerDirectory> peers =
+      std::make_shared<transport::PeerDirectory>();
+  return peers;
+}
+
+bool all_gone(const transport::Participant& part, const std::vector<guidance::AgentId>& agents) {
+  const transport::PeerDirectory::Clock::time_point now = transport::PeerDirectory::Clock::now();
+  return !agents.empty() && std::all_of(agents.begin(), agents.end(), [&](guidance::AgentId id) {
+    const std::optional<double> s =
+        part.peers().gone_s(transport::participant_name("agent", id), now);
+    return s && *s >= kGoneS;
+  });
+}
+
+std::string participants_of(const transport::Participant& part,
+                            const std::set<guidance::AgentId>& agents) {
+  const transport::PeerDirectory::Clock::time_point now = transport::PeerDirectory::Clock::now();
+  std::string out;
+  for (guidance::AgentId id : agents) {
+    const std::string name = transport::participant_name("agent", id);
+    const std::optional<double> gone = part.peers().gone_s(name, now);
+    out += (out.empty() ? "agent " + std::to_string(id) + "'s participant: "
+                        : "; agent " + std::to_string(id) + "'s: ") +
+           (gone ? "gone " + number_text(std::round(*gone * 10) / 10) + " s ago"
+            : part.peers().present(name) ? std::string("there")
+                                         : std::string("never discovered"));
+  }
+  return out;
+}
 
 transport::Participant make_participant(const CommonOptions& o, const LoadedScenario& ls,
                                         const std::string& role, std::uint32_t id) {

@@ -48,15 +48,37 @@ class RadarProcess {
     app::StuckDiscovery stuck(app::StuckDiscovery::setup_of(o_.common, ls_.s, part_.secure()),
                               "radar", rebuilds_);
     bool rebuild = false;
+    std::vector<guidance::AgentId> gone;
     if (!inbox_.wait_until(o_.common.startup_timeout_s - app::seconds_since(started_), [&] {
           // Every agent's own track reader: the supervisor's is not one of them.
           const bool complete = inbox_.states_matched() >= n &&
                                 track_seats_.empty(tracks_w_.writer().matched_readers()).empty();
           rebuild = stuck.stuck(progress(), complete);
+          if (!complete && stuck.unchanged_s() > stuck.stuck_s()) {
+            gone = gone_agents();
+            if (!gone.empty()) {
+              rebuild = false;
+              return true;
+            }
+          }
           return rebuild || complete;
         })) {
       std::fprintf(stderr, "radar: discovery timed out: %s\n", progress().c_str());
       return app::kExitInternal;
+    }
+    if (!gone.empty()) {
+      std::string ids;
+      for (guidance::AgentId id : gone) {
+        ids += (ids.empty() ? "" : ",") + std::to_string(id);
+      }
+      std::fprintf(stderr,
+                   "radar: discovery complete after %.2f s without agents %s: their participants "
+                   "are gone (left, or their leases expired, %s s ago or more) and their "
+                   "endpoints did not match for %.0f s (%s): each is lost a lease from now unless "
+                   "heard\n",
+                   app::seconds_since(started_), ids.c_str(), app::number_text(app::kGoneS).c_str(),
+                   stuck.stuck_s(), progress().c_str());
+      inbox_.give_up_on(gone);
     }
     if (rebuild) {  // nothing written yet
       std::fprintf(stderr, "radar: %s\n", stuck.why().c_str());
@@ -100,6 +122,25 @@ class RadarProcess {
   }
 
  private:
+  // Lockstep: the agents this discovery waits for when each is missing on both sides (its state
+  // writer and its track reader) and its participant is gone (app::all_gone), as an agent's
+  // discovery gives up on them (agent_app.cpp, gone_without); empty otherwise. Seen: the radar
+  // still waiting for a dead agent's track reader rebuilt three times and timed out, and the
+  // agents that had started waited at tick 0 for its frames.
+  std::vector<guidance::AgentId> gone_agents() const {
+    if (o_.common.mode != app::TimeMode::kLockstep) {
+      return {};
+    }
+    const std::optional<std::vector<guidance::AgentId>> readers =
+        track_seats_.empty_agent_seats(tracks_w_.writer().matched_readers());
+    if (!readers || readers->empty() ||
+        inbox_.agents_unmatched() !=
+            std::set<guidance::AgentId>(readers->begin(), readers->end()) ||
+        !app::all_gone(part_, *readers)) {
+      return {};
+    }
+    return *readers;
+  }
   // The agents whose states a frame still waits for: not finished and not lost.
   FrameAssembler::WaitedFor waited_for() const {
     return

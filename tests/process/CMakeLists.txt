@@ -80,6 +80,14 @@ add_test(NAME process.plain_rebuild
                  ${_scen}/paper_split.yaml 65 plain --set time.duration_s=12)
 set_tests_properties(process.secure_rebuild process.plain_rebuild
                      PROPERTIES LABELS "process" TIMEOUT 300 RUN_SERIAL TRUE)
+# A peer that dies while every process is still discovering: the roles started by hand, all but
+# agent 3 rebuilding at the start (the test hook), agent 3 SIGKILLed at the first rebuild. Each
+# completes its discovery without agent 3 once its participant is gone, and the swarm flies on.
+add_test(NAME process.dies_during_discovery
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dies_during_discovery.sh $<TARGET_FILE:skein>
+                 ${_scen}/paper_split.yaml 69 --set time.duration_s=20)
+set_tests_properties(process.dies_during_discovery PROPERTIES LABELS "process" TIMEOUT 300
+                     RUN_SERIAL TRUE)
 # Real time at 50 Hz, speed-up 1 and 5: the same decisions as skein sim at that step, no
 # violation, the timing report in summary.json.
 function(skein_realtime_test name scenario domain speedup)

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
@@ -15,6 +16,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
 #include <fastdds/rtps/common/PortParameters.h>
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include "skein/transport/checked_type.hpp"
@@ -139,6 +141,27 @@ class ExplicitIds {
 
 }  // namespace
 
+// Only participant discovery: with StatusMask::none() every endpoint status still goes to the
+// endpoint's own listener.
+struct ParticipantCore::DirectoryListener : dds::DomainParticipantListener {
+  explicit DirectoryListener(std::shared_ptr<PeerDirectory> d)
+      : dir(std::move(d)), self(dir->join()) {}
+  void on_participant_discovery(
+      dds::DomainParticipant* /*participant*/,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    const std::string guid = to_string(info.info.m_guid);
+    if (info.status == Info::DISCOVERED_PARTICIPANT) {
+      dir->discovered(self, info.info.m_participantName.to_string(), guid);
+    } else if (info.status == Info::REMOVED_PARTICIPANT ||
+               info.status == Info::DROPPED_PARTICIPANT) {
+      dir->removed(self, guid, PeerDirectory::Clock::now());
+    }
+  }
+  std::shared_ptr<PeerDirectory> dir;
+  PeerDirectory::Observer self;
+};
+
 ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::move(options)) {
   if (options_.domain_id < kMinDomainId || options_.domain_id > kMaxDomainId) {
     throw std::invalid_argument("domain id must be in " + std::to_string(kMinDomainId) + ".." +
@@ -252,8 +275,10 @@ ParticipantCore::ParticipantCore(ParticipantOptions options) : options_(std::mov
   if (options_.participant_id) {
     ExplicitIds::claim(options_.domain_id, *options_.participant_id, name_);
   }
+  peers_ = options_.peers ? options_.peers : std::make_shared<PeerDirectory>();
+  listener_ = std::make_unique<DirectoryListener>(peers_);
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options_.domain_id), pqos,
-                                             nullptr, dds::StatusMask::none());
+                                             listener_.get(), dds::StatusMask::none());
   if (participant_ == nullptr) {
     if (options_.participant_id) {
       ExplicitIds::release(options_.domain_id, *options_.participant_id);
@@ -355,6 +380,9 @@ void ParticipantCore::destroy() noexcept {
     report(options_.on_error, name_ + ": delete_participant failed: " + to_string(rc));
   }
   participant_ = nullptr;
+  if (listener_) {  // no callback comes any more
+    peers_->closed(listener_->self, PeerDirectory::Clock::now());
+  }
   if (options_.participant_id) {
     ExplicitIds::release(options_.domain_id, *options_.participant_id);
   }

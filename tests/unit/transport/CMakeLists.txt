@@ -12,6 +12,7 @@ skein_add_test_executable(transport_test
     discovery_test.cpp
     checked_type_test.cpp
     static_edp_test.cpp
+    peer_directory_test.cpp
   OWN_UNIT journal_test.cpp  # its state() is receive_gate_test's
   LINK skein_transport tinyxml2::tinyxml2
   TIMEOUT 60 DISCOVERY_TIMEOUT 60)

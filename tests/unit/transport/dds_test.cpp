@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -38,6 +39,7 @@
 #include "skein/msg/AgentStatePubSubTypes.h"
 #include "skein/transport/guid_identity.hpp"
 #include "skein/transport/participant.hpp"
+#include "skein/transport/peer_directory.hpp"
 #include "skein/transport/qos_profiles.hpp"
 #include "skein/transport/wire.hpp"
 
@@ -191,6 +193,40 @@ TEST_F(DdsTest, GivenAReaderSizedForTenWhenTwelveAgentsPublishThenTwoAreRejected
 
 // The shipped XML as Fast DDS 2.9.1's own parser reads it (strict: an unknown element or value
 // fails the whole file), value by value. The Debian package ships no XSD; see the report.
+// A participant's directory of the others (ParticipantOptions::peers, what app::all_gone
+// reads): another participant, once discovered, is there; once it left, its name is gone. The
+// directory outlives the participant: closing it makes what only it saw gone too.
+TEST_F(DdsTest, GivenAParticipantThatLeavesThenItIsGoneInTheOthersDirectory) {
+  const auto dir = std::make_shared<PeerDirectory>();
+  ParticipantOptions oa = options("agent", 1);
+  oa.peers = dir;
+  std::optional<Participant> a(std::in_place, oa);
+  std::optional<Participant> b(std::in_place, options("agent", 3));
+  std::optional<Participant> c(std::in_place, options("agent", 4));
+  record_shm();
+  const auto wait = [](auto pred) {
+    const Clock::time_point deadline = Clock::now() + kMatchTimeout;
+    while (!pred()) {
+      if (Clock::now() >= deadline) {
+        return false;
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    return true;
+  };
+  ASSERT_TRUE(wait([&] { return dir->present(b->name()) && dir->present(c->name()); }))
+      << b->name() << " or " << c->name() << " was not discovered";
+  EXPECT_FALSE(dir->gone_s(b->name(), Clock::now()).has_value());
+  EXPECT_EQ(&a->peers(), dir.get());
+  b.reset();  // left
+  ASSERT_TRUE(wait([&] { return dir->gone_s("skein/agent/3", Clock::now()).has_value(); }))
+      << "agent 3 left, and is not gone in the directory";
+  EXPECT_FALSE(dir->present("skein/agent/3"));
+  EXPECT_FALSE(dir->gone_s(c->name(), Clock::now()).has_value());
+  a.reset();  // this process's only participant closed: agent 4, still there, is gone for it
+  EXPECT_TRUE(dir->gone_s(c->name(), Clock::now()).has_value());
+}
+
 TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {
   namespace dds = eprosima::fastdds::dds;
   using eprosima::fastrtps::Duration_t;

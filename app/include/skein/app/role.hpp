@@ -63,6 +63,22 @@ transport::Participant make_participant(const CommonOptions& o, const LoadedScen
                                         const std::string& role, std::uint32_t id);
 transport::Participant make_participant(const CommonOptions& o, const std::string& role,
                                         std::uint32_t id);
+// The participants this process's role participants discovered, and those gone since
+// (transport::PeerDirectory): one per process, kept across the rebuilds of StuckDiscovery, so
+// that a rebuilt participant still knows who went before it was built.
+const std::shared_ptr<transport::PeerDirectory>& process_peers();
+// How long an agent's participant must have been gone before a discovery stops waiting for that
+// agent (all_gone): two participant leases, so that an agent rebuilding its participant, whose
+// new one is rediscovered within about a second, is not taken for a dead one.
+inline constexpr double kGoneS = 8.0;
+// True when agents is not empty and each one's participant ("skein/agent/<id>") was discovered
+// by this process and has been gone for kGoneS or more (left, or its 4 s lease expired). An
+// agent never discovered is not gone: it may not have started yet (a container started late).
+bool all_gone(const transport::Participant& part, const std::vector<guidance::AgentId>& agents);
+// What this process knows of each agent's participant, for a discovery that timed out: "agent
+// 3's participant: gone 4.2 s ago; agent 5's: there; agent 6's: never discovered" ("" for none).
+std::string participants_of(const transport::Participant& part,
+                            const std::set<guidance::AgentId>& agents);
 // The participant id of the launcher's watcher (role "launcher", with a scenario): the one
 // above the swarm's, so that it takes no port of the plan. It is made before the swarm starts,
 // and with Fast DDS's automatic id (0 in every process) it held the supervisor's ports, which

@@ -74,6 +74,8 @@ class Participant {
   const std::string& topic_name(TopicId id) const { return core_->topic_name(id); }
   const LoadedProfiles& profiles() const { return core_->profiles(); }
   std::optional<DatagramCounts> datagram_counts() const { return core_->datagram_counts(); }
+  // The participants it discovered, and those gone since (ParticipantOptions::peers).
+  const PeerDirectory& peers() const { return core_->peers(); }
 
  private:
   std::shared_ptr<detail::ParticipantCore> core_;

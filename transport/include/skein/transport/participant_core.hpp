@@ -29,6 +29,7 @@
 #include "skein/transport/dds_util.hpp"
 #include "skein/transport/discovery.hpp"
 #include "skein/transport/endpoint_options.hpp"
+#include "skein/transport/peer_directory.hpp"
 #include "skein/transport/qos_profiles.hpp"
 #include "skein/transport/topic_names.hpp"
 
@@ -57,6 +58,9 @@ struct ParticipantOptions {
   // Discovery (discovery.hpp): unset, the profile's (simple discovery; refused while
   // ROS_DISCOVERY_SERVER is set); set, a Discovery Server CLIENT of the server at this address.
   std::optional<ServerAddress> discovery_server{};
+  // Where this participant reports the participants it discovers and loses (shared by the
+  // participants a process builds in turn, so that a rebuild remembers who went); empty: its own.
+  std::shared_ptr<PeerDirectory> peers{};
   // The RTPS participant id, which fixes the participant's unicast ports (port_plan below).
   // Unset: Fast DDS's automatic id, which starts at 0 in every process and walks the ports up
   // to 100 times: 110 such processes on one host never discovered each other
@@ -145,6 +149,8 @@ class ParticipantCore {
   eprosima::fastdds::dds::DomainParticipantQos participant_qos() const;
   // With ParticipantOptions::datagram_draw: what the DDS-level link did so far.
   std::optional<DatagramCounts> datagram_counts() const;
+  // The participants discovered and lost (ParticipantOptions::peers).
+  const PeerDirectory& peers() const { return *peers_; }
 
  private:
   static std::size_t index(TopicId t) { return static_cast<std::size_t>(t); }
@@ -159,7 +165,10 @@ class ParticipantCore {
   // With static endpoint discovery: the user id of an endpoint on topic, after checking that
   // the file describes it (throws std::runtime_error naming the endpoint otherwise).
   std::int16_t described_user_id(TopicId topic, bool writer) const;
+  struct DirectoryListener;  // feeds peers_ from Fast DDS's participant discovery
   ParticipantOptions options_;
+  std::shared_ptr<PeerDirectory> peers_;
+  std::unique_ptr<DirectoryListener> listener_;  // outlives participant_ (deleted in destroy())
   std::set<std::int16_t> described_;  // the user ids the static file gives this participant
   std::vector<std::shared_ptr<DatagramShimDescriptor>> shims_;
   LoadedProfiles profiles_;
