@@ -145,7 +145,7 @@ class AgentProcess {
               app::seconds_since(last_look) > 0.2) {
             last_look = app::Clock::now();
             without = flown_on_without();
-            if (!without) {
+            if (!without && !rebuild) {  // a rebuild still due is tried first
               without = gone_without();
             }
             if (without) {
@@ -156,15 +156,10 @@ class AgentProcess {
           return rebuild || done;
         })) {
       if (without) {
-        std::string ids;
-        for (guidance::AgentId id : without->agents) {
-          ids += (ids.empty() ? "" : ",") + std::to_string(id);
-        }
-        const std::string why =
-            without->gone ? "their participants are gone (left, or their leases expired, " +
-                                app::number_text(app::kGoneS) + " s ago or more)"
-                          : "the swarm flew on without them (peers at tick " +
-                                std::to_string(without->peers_at) + ")";
+        const std::string ids = app::id_list(without->agents);
+        const std::string why = without->gone ? app::gone_reason()
+                                              : "the swarm flew on without them (peers at tick " +
+                                                    std::to_string(without->peers_at) + ")";
         std::fprintf(stderr,
                      "%s: discovery complete after %.2f s without agents %s: %s and their "
                      "endpoints did not match for %.0f s (%s): each is lost a lease from now "
@@ -191,7 +186,7 @@ class AgentProcess {
                    progress().c_str(), after.c_str());
       return Discovery::kComplete;
     }
-    const std::string known = app::participants_of(part_, inbox_.agents_unmatched());
+    const std::string known = app::participants_of(part_, inbox_, inbox_.agents_unmatched());
     std::fprintf(stderr, "%s: discovery timed out after %.0f s: %s (domain %d)%s%s\n", who_.c_str(),
                  o_.common.startup_timeout_s, progress().c_str(), o_.common.domain_id,
                  known.empty() ? "" : "; ", known.c_str());
@@ -238,7 +233,7 @@ class AgentProcess {
   // never discovered is waited for as before: it may be one that has not started yet.
   std::optional<FlownOn> gone_without() const {
     const std::optional<std::vector<guidance::AgentId>> missing = missing_agents();
-    if (!missing || !app::all_gone(part_, *missing)) {
+    if (!missing || !app::all_gone(part_, inbox_, *missing)) {
       return std::nullopt;
     }
     return FlownOn{*missing, 0, /*gone=*/true};
@@ -247,7 +242,7 @@ class AgentProcess {
   // on both sides; nullopt otherwise, and where giving up on them is not for this agent to do
   // (the conditions of flown_on_without above).
   std::optional<std::vector<guidance::AgentId>> missing_agents() const {
-    if (realtime() || (ls_.s.network.enabled && !o_.rejoin) || inbox_.tracks_matched() < 1) {
+    if (!app::may_give_up_at_start(o_.common, ls_.s, o_.rejoin) || inbox_.tracks_matched() < 1) {
       return std::nullopt;
     }
     std::optional<std::vector<guidance::AgentId>> readers =

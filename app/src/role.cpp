@@ -290,27 +290,82 @@ const std::shared_ptr<transport::PeerDirectory>& process_peers() {
   return peers;
 }
 
-bool all_gone(const transport::Participant& part, const std::vector<guidance::AgentId>& agents) {
-  const transport::PeerDirectory::Clock::time_point now = transport::PeerDirectory::Clock::now();
+namespace {
+
+// What this process knows of an agent's participants (PeerDirectory, each participant's GUID
+// prefix mapped to its agent by the gate: the port plan's id, or the authenticated identity).
+struct Seen {
+  bool there = false;                                               // one is there now
+  std::optional<transport::PeerDirectory::Clock::time_point> gone;  // when the last one went
+};
+std::map<guidance::AgentId, Seen> seen_agents(const transport::Participant& part, const Inbox& in) {
+  std::map<guidance::AgentId, Seen> out;
+  for (const transport::PeerDirectory::Entry& e : part.peers().entries()) {
+    const std::optional<std::uint32_t> a = in.agent_of(e.guid);
+    if (!a) {
+      continue;
+    }
+    Seen& s = out[*a];
+    if (!e.gone) {
+      s.there = true;
+    } else if (!s.gone || *e.gone > *s.gone) {
+      s.gone = e.gone;
+    }
+  }
+  return out;
+}
+
+double seconds_between(transport::PeerDirectory::Clock::time_point a,
+                       transport::PeerDirectory::Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+}  // namespace
+
+bool all_gone(const transport::Participant& part, const Inbox& in,
+              const std::vector<guidance::AgentId>& agents) {
+  const auto now = transport::PeerDirectory::Clock::now();
+  const std::map<guidance::AgentId, Seen> seen = seen_agents(part, in);
   return !agents.empty() && std::all_of(agents.begin(), agents.end(), [&](guidance::AgentId id) {
-    const std::optional<double> s =
-        part.peers().gone_s(transport::participant_name("agent", id), now);
-    return s && *s >= kGoneS;
+    const auto it = seen.find(id);
+    return it != seen.end() && !it->second.there && it->second.gone &&
+           seconds_between(*it->second.gone, now) >= kGoneS;
   });
 }
 
-std::string participants_of(const transport::Participant& part,
+bool may_give_up_at_start(const CommonOptions& o, const scenario::Scenario& s, bool restarted) {
+  return o.mode == TimeMode::kLockstep && (!s.network.enabled || restarted);
+}
+
+std::string id_list(const std::vector<guidance::AgentId>& ids) {
+  std::string out;
+  for (guidance::AgentId id : ids) {
+    out += (out.empty() ? "" : ",") + std::to_string(id);
+  }
+  return out;
+}
+
+std::string gone_reason() {
+  return "their participants are gone (left, or their leases expired, " + number_text(kGoneS) +
+         " s ago or more)";
+}
+
+std::string participants_of(const transport::Participant& part, const Inbox& in,
                             const std::set<guidance::AgentId>& agents) {
-  const transport::PeerDirectory::Clock::time_point now = transport::PeerDirectory::Clock::now();
+  const auto now = transport::PeerDirectory::Clock::now();
+  const std::map<guidance::AgentId, Seen> seen = seen_agents(part, in);
   std::string out;
   for (guidance::AgentId id : agents) {
-    const std::string name = transport::participant_name("agent", id);
-    const std::optional<double> gone = part.peers().gone_s(name, now);
+    const auto it = seen.find(id);
+    const std::string what =
+        it == seen.end() ? std::string("never discovered")
+        : it->second.there
+            ? std::string("there")
+            : "gone " + number_text(std::round(seconds_between(*it->second.gone, now) * 10) / 10) +
+                  " s ago";
     out += (out.empty() ? "agent " + std::to_string(id) + "'s participant: "
                         : "; agent " + std::to_string(id) + "'s: ") +
-           (gone ? "gone " + number_text(std::round(*gone * 10) / 10) + " s ago"
-            : part.peers().present(name) ? std::string("there")
-                                         : std::string("never discovered"));
+           what;
   }
   return out;
 }
@@ -642,7 +697,7 @@ std::map<guidance::AgentId, std::uint64_t> Inbox::newest_waiting_ticks() const {
 void Inbox::give_up_on(const std::vector<guidance::AgentId>& ids) {
   const std::int64_t now_ns = realtime_ns();
   for (guidance::AgentId id : ids) {
-    watch_.on_unheard_writer_lost(id, now_ns, 0);
+    watch_.give_up(id, now_ns);
   }
 }
 

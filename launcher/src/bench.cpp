@@ -291,12 +291,13 @@ std::string raw_failure(const nlohmann::json& raw) {
   return f.empty() ? f : "  (raw: " + f + ")";
 }
 
-// One lockstep comparison, o.raw_rounds times in turn: Skein's run (the first one given, the
-// others flown by `again`), then the bare program over as many ticks as that run flew. Taking
-// them in turn puts both in the same minutes of this machine's drifting speed, and the median of
-// the rounds' ratios is the figure (ticks/s; the CPU per tick of every process beside it).
+// One lockstep comparison, o.raw_rounds times in turn: Skein's run (flown by `fly_round`), then
+// the bare program over as many ticks as that run flew. Taking them in turn puts both in the same
+// minutes of this machine's drifting speed, and the median of the rounds' ratios is the figure
+// (ticks/s; the CPU per tick of the roles' processes beside it: Skein's launcher, whose watcher
+// runs in this process, is not counted, nor is anything of this process for raw).
 nlohmann::json raw_lockstep(const SwarmBenchOptions& o, const char* label, int agents,
-                            const RunFigures& first, const std::function<RunFigures(int)>& again) {
+                            const std::function<RunFigures(int)>& fly_round) {
   const std::string self = self_exe(o.self_exe);
   const int domain = o.domain_id + 4;
   constexpr double kTimeoutS = 60.0;
@@ -307,7 +308,7 @@ nlohmann::json raw_lockstep(const SwarmBenchOptions& o, const char* label, int a
   std::map<std::string, double> skein_role_s, raw_role_s;
   double all_ticks = 0.0;
   for (int r = 0; r < o.raw_rounds; ++r) {
-    const RunFigures s = r == 0 ? first : again(r);
+    const RunFigures s = fly_round(r);
     const double sk = num(s.timing, "ticks_per_s");
     const double wall = num(s.timing, "wall_s");
     const int ticks =
@@ -319,7 +320,7 @@ nlohmann::json raw_lockstep(const SwarmBenchOptions& o, const char* label, int a
     const double sk_cpu_ms = 1e3 * process_figures(s.processes).cpu_s_all / ticks;
     const double raw_cpu_ms = 1e3 * num(raw, "cpu_s_all") / ticks;
     const double q = ratio(sk, rw);
-    if (raw.at("failed").get<std::string>().empty()) {
+    if (q > 0) {  // both measured: this round counts
       all_ticks += ticks;
       for (const nlohmann::json& p : s.processes) {
         const std::string name = p.at("name").get<std::string>();
@@ -331,7 +332,9 @@ nlohmann::json raw_lockstep(const SwarmBenchOptions& o, const char* label, int a
     }
     if (q > 0) {
       ratios.push_back(q);
-      cpu_ratios.push_back(ratio(sk_cpu_ms, raw_cpu_ms));
+      if (const double c = ratio(sk_cpu_ms, raw_cpu_ms); c > 0) {
+        cpu_ratios.push_back(c);
+      }
     }
     char buf[160];
     std::snprintf(buf, sizeof buf, "%s%.0f/%.0f = %.2f%s", r == 0 ? "" : ", ", sk, rw, q,
@@ -369,15 +372,15 @@ nlohmann::json raw_lockstep(const SwarmBenchOptions& o, const char* label, int a
 
 // --raw: the bare program beside Skein's runs, and Skein's figures as a ratio of it. Skein's
 // 16-agent lockstep runs are flown here (paper_preserved with formation.count=16).
-nlohmann::json raw_comparison(const SwarmBenchOptions& o, const RunFigures& l5,
-                              const RunFigures& rt, const std::filesystem::path& work) {
+nlohmann::json raw_comparison(const SwarmBenchOptions& o, const RunFigures& rt,
+                              const std::filesystem::path& work) {
   const std::string self = self_exe(o.self_exe);
   std::printf(
       "\nswarm-bench --raw (the bare program: the same processes, QoS and sample sizes, no "
       "guidance; target >= 0.9; %d rounds, Skein and raw in turn)\n",
       o.raw_rounds);
   std::fflush(stdout);
-  const auto l5_again = [&](int r) {
+  const auto l5 = [&](int r) {
     return fly(o, "paper_split", {"time.duration_s=50"}, app::TimeMode::kLockstep, 0.0,
                o.domain_id + 1, work / ("l5-" + std::to_string(r)));
   };
@@ -386,8 +389,8 @@ nlohmann::json raw_comparison(const SwarmBenchOptions& o, const RunFigures& l5,
                app::TimeMode::kLockstep, 0.0, o.domain_id + 5, work / ("l16-" + std::to_string(r)));
   };
   nlohmann::json report;
-  report["lockstep_5"] = raw_lockstep(o, "lockstep, 5 agents", 5, l5, l5_again);
-  report["lockstep_16"] = raw_lockstep(o, "lockstep, 16 agents", 16, l16(0), l16);
+  report["lockstep_5"] = raw_lockstep(o, "lockstep, 5 agents", 5, l5);
+  report["lockstep_16"] = raw_lockstep(o, "lockstep, 16 agents", 16, l16);
   const int rt_ticks = static_cast<int>(50.0 * o.realtime_s);
   const nlohmann::json raw_rt = run_raw(self, 5, rt_ticks, 50.0, o.domain_id + 4, 60.0);
   const ProcessFigures pf = process_figures(rt.processes);
@@ -666,7 +669,7 @@ int run_swarm_bench(const SwarmBenchOptions& o) {
               num(rt.timing.at("state_age_ms"), "p50"), num(rt.timing.at("state_age_ms"), "p99"),
               rt.timing.value("missed_deadlines", -1));
   if (o.raw) {
-    report["raw"] = raw_comparison(o, l5, rt, work);
+    report["raw"] = raw_comparison(o, rt, work);
   }
   if (!o.out.empty()) {
     sim::write_file_atomically(o.out, report.dump(2) + "\n");

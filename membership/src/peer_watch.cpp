@@ -110,6 +110,22 @@ void PeerWatch::on_unheard_writer_lost(guidance::AgentId id, std::int64_t now_ns
   ++suspected_;
 }
 
+void PeerWatch::give_up(guidance::AgentId id, std::int64_t now_ns) {
+  const auto it = peers_.find(id);
+  if (it == peers_.end()) {
+    return;
+  }
+  Peer& p = it->second;
+  if (!p.guid.empty() || p.final || lost_.count(id) > 0) {
+    return;
+  }
+  if (!p.suspect_ns) {
+    ++suspected_;
+  }
+  p.suspect_ns = now_ns;
+  p.start_grace_ns = 0;
+}
+
 void PeerWatch::on_unheard_writer_matched(guidance::AgentId id) {
   const auto it = peers_.find(id);
   if (it == peers_.end() || !it->second.guid.empty() || lost_.count(id) > 0 ||

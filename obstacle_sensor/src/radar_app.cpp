@@ -54,8 +54,8 @@ class RadarProcess {
           const bool complete = inbox_.states_matched() >= n &&
                                 track_seats_.empty(tracks_w_.writer().matched_readers()).empty();
           rebuild = stuck.stuck(progress(), complete);
-          if (!complete && stuck.unchanged_s() > stuck.stuck_s()) {
-            gone = gone_agents();
+          if (!complete && !rebuild && stuck.unchanged_s() > stuck.stuck_s()) {
+            gone = gone_agents();  // once no rebuild is due
             if (!gone.empty()) {
               rebuild = false;
               return true;
@@ -63,21 +63,18 @@ class RadarProcess {
           }
           return rebuild || complete;
         })) {
-      std::fprintf(stderr, "radar: discovery timed out: %s\n", progress().c_str());
+      const std::string known = app::participants_of(part_, inbox_, inbox_.agents_unmatched());
+      std::fprintf(stderr, "radar: discovery timed out: %s%s%s\n", progress().c_str(),
+                   known.empty() ? "" : "; ", known.c_str());
       return app::kExitInternal;
     }
     if (!gone.empty()) {
-      std::string ids;
-      for (guidance::AgentId id : gone) {
-        ids += (ids.empty() ? "" : ",") + std::to_string(id);
-      }
       std::fprintf(stderr,
-                   "radar: discovery complete after %.2f s without agents %s: their participants "
-                   "are gone (left, or their leases expired, %s s ago or more) and their "
+                   "radar: discovery complete after %.2f s without agents %s: %s and their "
                    "endpoints did not match for %.0f s (%s): each is lost a lease from now unless "
                    "heard\n",
-                   app::seconds_since(started_), ids.c_str(), app::number_text(app::kGoneS).c_str(),
-                   stuck.stuck_s(), progress().c_str());
+                   app::seconds_since(started_), app::id_list(gone).c_str(),
+                   app::gone_reason().c_str(), stuck.stuck_s(), progress().c_str());
       inbox_.give_up_on(gone);
     }
     if (rebuild) {  // nothing written yet
@@ -128,7 +125,7 @@ class RadarProcess {
   // still waiting for a dead agent's track reader rebuilt three times and timed out, and the
   // agents that had started waited at tick 0 for its frames.
   std::vector<guidance::AgentId> gone_agents() const {
-    if (o_.common.mode != app::TimeMode::kLockstep) {
+    if (!app::may_give_up_at_start(o_.common, ls_.s, /*restarted=*/false)) {
       return {};
     }
     const std::optional<std::vector<guidance::AgentId>> readers =
@@ -136,7 +133,7 @@ class RadarProcess {
     if (!readers || readers->empty() ||
         inbox_.agents_unmatched() !=
             std::set<guidance::AgentId>(readers->begin(), readers->end()) ||
-        !app::all_gone(part_, *readers)) {
+        !app::all_gone(part_, inbox_, *readers)) {
       return {};
     }
     return *readers;

@@ -223,26 +223,6 @@ class SupervisorProcess {
     while (g_stop_signal == 0 && app::seconds_since(start) < o_.common.startup_timeout_s) {
       const std::uint64_t gen = inbox_->generation();
       const bool complete = inbox_->states_matched() >= n;
-      // The agents whose writers are missing are all gone (app::all_gone), as the agents' and
-      // the radar's discoveries give up on them: no rebuild brings them back.
-      if (!complete && stuck.unchanged_s() > stuck.stuck_s()) {
-        const std::set<guidance::AgentId> missing = inbox_->agents_unmatched();
-        const std::vector<guidance::AgentId> ids(missing.begin(), missing.end());
-        if (app::all_gone(*part_, ids)) {
-          std::string list;
-          for (guidance::AgentId id : ids) {
-            list += (list.empty() ? "" : ",") + std::to_string(id);
-          }
-          std::fprintf(stderr,
-                       "supervisor: discovery complete without agents %s: their participants "
-                       "are gone (left, or their leases expired, %s s ago or more) and their "
-                       "agent_state writers did not match: each is lost a lease from now unless "
-                       "heard\n",
-                       list.c_str(), app::number_text(app::kGoneS).c_str());
-          inbox_->give_up_on(ids);
-          return;
-        }
-      }
       if (stuck.stuck(std::to_string(inbox_->states_matched()) + " of " + std::to_string(n) +
                           " agent-state writers matched",
                       complete)) {
@@ -250,6 +230,23 @@ class SupervisorProcess {
         connect();
         stuck = app::StuckDiscovery(setup, "supervisor", ++rebuilds);
         continue;
+      }
+      // The agents whose writers are missing are all gone (app::all_gone), as the agents' and
+      // the radar's discoveries give up on them, once no rebuild is due (StuckDiscovery's
+      // rebuilds come first): no rebuild brings them back.
+      if (!complete && app::may_give_up_at_start(o_.common, ls_.s, /*restarted=*/false) &&
+          stuck.unchanged_s() > stuck.stuck_s()) {
+        const std::set<guidance::AgentId> missing = inbox_->agents_unmatched();
+        const std::vector<guidance::AgentId> ids(missing.begin(), missing.end());
+        if (app::all_gone(*part_, *inbox_, ids)) {
+          std::fprintf(stderr,
+                       "supervisor: discovery complete without agents %s: %s and their "
+                       "agent_state writers did not match: each is lost a lease from now unless "
+                       "heard\n",
+                       app::id_list(ids).c_str(), app::gone_reason().c_str());
+          inbox_->give_up_on(ids);
+          return;
+        }
       }
       if (complete) {
         return;

@@ -86,7 +86,7 @@ set_tests_properties(process.secure_rebuild process.plain_rebuild
 add_test(NAME process.dies_during_discovery
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dies_during_discovery.sh $<TARGET_FILE:skein>
                  ${_scen}/paper_split.yaml 69 --set time.duration_s=20)
-set_tests_properties(process.dies_during_discovery PROPERTIES LABELS "process" TIMEOUT 300
+set_tests_properties(process.dies_during_discovery PROPERTIES LABELS "process" TIMEOUT 600
                      RUN_SERIAL TRUE)
 # Real time at 50 Hz, speed-up 1 and 5: the same decisions as skein sim at that step, no
 # violation, the timing report in summary.json.

@@ -26,33 +26,58 @@ echo " $(echo $ids) " | grep -q " $dead " || fail "the scenario has no agent $de
 
 rebuild="radar,supervisor"
 for id in $ids; do [ "$id" = "$dead" ] || rebuild="$rebuild,agent $id"; done
-SKEIN_TEST_REBUILD="$rebuild" "$skein" supervisor "${common[@]}" --out "$work/run" --no-plots \
-  > "$work/supervisor.log" 2>&1 &
-pids+=($!)
-SKEIN_TEST_REBUILD="$rebuild" "$skein" radar "${common[@]}" > "$work/radar.log" 2>&1 &
-pids+=($!)
-survivor_logs=("$work/supervisor.log" "$work/radar.log")
-for id in $ids; do
-  if [ "$id" = "$dead" ]; then
-    "$skein" agent "${common[@]}" --id "$id" > "$work/dead.log" 2>&1 &
-    dead_pid=$!
-  else
-    SKEIN_TEST_REBUILD="$rebuild" "$skein" agent "${common[@]}" --id "$id" > "$work/agent$id.log" 2>&1 &
-    pids+=($!)
-    survivor_logs+=("$work/agent$id.log")
+# attempt N: one start as above, in $work/N; leaves the survivors' logs in survivor_logs and
+# their exit codes in codes.
+attempt() {
+  local dir="$work/$1" id dead_pid deadline
+  mkdir -p "$dir"
+  SKEIN_TEST_REBUILD="$rebuild" "$skein" supervisor "${common[@]}" --out "$dir/run" --no-plots \
+    > "$dir/supervisor.log" 2>&1 &
+  pids+=($!)
+  SKEIN_TEST_REBUILD="$rebuild" "$skein" radar "${common[@]}" > "$dir/radar.log" 2>&1 &
+  pids+=($!)
+  survivor_logs=("$dir/supervisor.log" "$dir/radar.log")
+  for id in $ids; do
+    if [ "$id" = "$dead" ]; then
+      "$skein" agent "${common[@]}" --id "$id" > "$dir/dead.log" 2>&1 &
+      dead_pid=$!
+    else
+      SKEIN_TEST_REBUILD="$rebuild" "$skein" agent "${common[@]}" --id "$id" > "$dir/agent$id.log" 2>&1 &
+      pids+=($!)
+      survivor_logs+=("$dir/agent$id.log")
+    fi
+  done
+  deadline=$((SECONDS + 60))
+  until grep -q "rebuilding its participant" "${survivor_logs[@]}" 2> /dev/null; do
+    [ $SECONDS -lt $deadline ] || { show_logs "${survivor_logs[@]}"; fail "nobody rebuilt within 60 s"; }
+    sleep 0.005
+  done
+  kill -9 "$dead_pid"
+  wait "$dead_pid" 2> /dev/null
+  echo "ok   agent $dead SIGKILLed as the first process rebuilt its participant (attempt $1)"
+  codes=()
+  for p in "${pids[@]}"; do
+    wait "$p"
+    codes+=($?)
+  done
+  pids=()
+  for log in "${survivor_logs[@]}"; do show_log "$log" 3 | sed "s|^|$(basename "$log"): |"; done
+}
+# A survivor whose participants never discovered agent 3 before it died (a lost announcement:
+# 1 of 15 runs by hand) cannot tell it from an agent not started yet, waits and times out, saying
+# so: that start is tried again, up to 5 times. Any other failure fails the test.
+for n in 1 2 3 4 5; do
+  attempt "$n"
+  run="$work/$n/run"
+  bad=0
+  for c in "${codes[@]}"; do [ "$c" -eq 0 ] || bad=1; done
+  [ "$bad" = 0 ] && break
+  if [ "$n" -lt 5 ] && grep -q "agent $dead's participant: never discovered" "${survivor_logs[@]}"; then
+    echo "note a survivor never discovered agent $dead before it died: trying again"
+    continue
   fi
-done
-deadline=$((SECONDS + 60))
-until grep -q "rebuilding its participant" "${survivor_logs[@]}" 2> /dev/null; do
-  [ $SECONDS -lt $deadline ] || { show_logs "${survivor_logs[@]}"; fail "nobody rebuilt within 60 s"; }
-  sleep 0.005
-done
-kill -9 "$dead_pid"
-wait "$dead_pid" 2> /dev/null
-echo "ok   agent $dead SIGKILLed as the first process rebuilt its participant"
-reap_roles
-for c in "${codes[@]}"; do
-  [ "$c" -eq 0 ] || fail "exit codes (supervisor, radar, agents): ${codes[*]}"
+  grep -h "timed out\|waited" "${survivor_logs[@]}"
+  fail "exit codes (supervisor, radar, agents): ${codes[*]}"
 done
 echo "ok   every survivor exited 0"
 # A process whose rebuilt participant still matched agent 3 before the SIGKILL (the first one to
@@ -64,10 +89,10 @@ gave_up=$(grep -l "discovery complete .*without agents $dead: their participants
 echo "ok   $gave_up of ${#survivor_logs[@]} survivors completed their discovery without agent $dead, gone"
 for id in $ids; do
   [ "$id" = "$dead" ] && continue
-  has_event "$work/run/events.csv" agent_lost "$dead" "never_heard last_tick=0 by agent $id" ||
+  has_event "$run/events.csv" agent_lost "$dead" "never_heard last_tick=0 by agent $id" ||
     fail "agent $id did not report agent $dead lost (never heard)"
   want=$(last_of "$work/sim/states.csv" "$id" tick)
-  got=$(last_of "$work/run/states.csv" "$id" tick)
+  got=$(last_of "$run/states.csv" "$id" tick)
   [ "$got" = "$want" ] || fail "agent $id's record ends at tick ${got:-none}, skein sim's at $want"
 done
 echo "ok   every other agent declared agent $dead lost at tick 0 and flew to the end ($want ticks)"

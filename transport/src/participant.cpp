@@ -152,7 +152,7 @@ struct ParticipantCore::DirectoryListener : dds::DomainParticipantListener {
     using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
     const std::string guid = to_string(info.info.m_guid);
     if (info.status == Info::DISCOVERED_PARTICIPANT) {
-      dir->discovered(self, info.info.m_participantName.to_string(), guid);
+      dir->discovered(self, guid);
     } else if (info.status == Info::REMOVED_PARTICIPANT ||
                info.status == Info::DROPPED_PARTICIPANT) {
       dir->removed(self, guid, PeerDirectory::Clock::now());
@@ -378,11 +378,13 @@ void ParticipantCore::destroy() noexcept {
   rc = dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   if (!ok(rc)) {
     report(options_.on_error, name_ + ": delete_participant failed: " + to_string(rc));
-  }
-  participant_ = nullptr;
-  if (listener_) {  // no callback comes any more
+    // Still alive, it may call its listener: leave it to the process's end, and what it
+    // discovered in the directory.
+    static_cast<void>(listener_.release());
+  } else if (listener_) {  // no callback comes any more
     peers_->closed(listener_->self, PeerDirectory::Clock::now());
   }
+  participant_ = nullptr;
   if (options_.participant_id) {
     ExplicitIds::release(options_.domain_id, *options_.participant_id);
   }

@@ -1,7 +1,7 @@
 #include "skein/transport/peer_directory.hpp"
 
 #include <algorithm>
-#include <vector>
+#include <set>
 
 namespace skein::transport {
 
@@ -10,62 +10,56 @@ PeerDirectory::Observer PeerDirectory::join() {
   return next_++;
 }
 
-void PeerDirectory::discovered(Observer o, const std::string& name, const std::string& guid) {
+void PeerDirectory::discovered(Observer o, const std::string& guid) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  present_[{o, guid}] = name;
-  gone_since_.erase(name);
+  present_[{o, guid}] = true;
+  gone_since_.erase(guid);
 }
 
 void PeerDirectory::removed(Observer o, const std::string& guid, Clock::time_point now) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = present_.find({o, guid});
-  if (it == present_.end()) {
-    return;
+  if (present_.erase({o, guid}) > 0 && !present_nts(guid)) {
+    gone_since_.emplace(guid, now);  // keeps an earlier time
   }
-  const std::string name = it->second;
-  present_.erase(it);
-  went_nts(name, now);
 }
 
 void PeerDirectory::closed(Observer o, Clock::time_point now) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<std::string> names;
+  std::vector<std::string> guids;
   for (auto it = present_.begin(); it != present_.end();) {
     if (it->first.first == o) {
-      names.push_back(it->second);
+      guids.push_back(it->first.second);
       it = present_.erase(it);
     } else {
       ++it;
     }
   }
-  for (const std::string& name : names) {
-    went_nts(name, now);
+  for (const std::string& guid : guids) {
+    if (!present_nts(guid)) {
+      gone_since_.emplace(guid, now);
+    }
   }
 }
 
-std::optional<double> PeerDirectory::gone_s(const std::string& name, Clock::time_point now) const {
+std::vector<PeerDirectory::Entry> PeerDirectory::entries() const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = gone_since_.find(name);
-  if (it == gone_since_.end()) {
-    return std::nullopt;
+  std::set<std::string> there;
+  for (const auto& [key, unused] : present_) {
+    there.insert(key.second);
   }
-  return std::chrono::duration<double>(now - it->second).count();
+  std::vector<Entry> out;
+  for (const std::string& guid : there) {
+    out.push_back({guid, std::nullopt});
+  }
+  for (const auto& [guid, since] : gone_since_) {
+    out.push_back({guid, since});
+  }
+  return out;
 }
 
-bool PeerDirectory::present(const std::string& name) const {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  return present_nts(name);
-}
-
-bool PeerDirectory::present_nts(const std::string& name) const {
+bool PeerDirectory::present_nts(const std::string& guid) const {
   return std::any_of(present_.begin(), present_.end(),
-                     [&](const auto& e) { return e.second == name; });
-}
-
-void PeerDirectory::went_nts(const std::string& name, Clock::time_point now) {
-  if (!present_nts(name)) {
-    gone_since_.emplace(name, now);  // keeps an earlier time
-  }
+                     [&](const auto& e) { return e.first.second == guid; });
 }
 
 }  // namespace skein::transport

@@ -256,6 +256,27 @@ TEST(PeerWatch, GivenANeverHeardAgentWhoseNewWriterMatchesThenItIsNoLongerSuspec
   EXPECT_EQ(heard.cleared(), 0U);
 }
 
+// A process that stops waiting for an agent at its start: lost a lease later unless heard, also
+// when that agent was already suspected with the (longer) start grace.
+TEST(PeerWatch, GivenAnAgentGivenUpAtTheStartThenItIsLostALeaseLater) {
+  constexpr std::int64_t kLease = 500'000'000;
+  constexpr std::int64_t kStart = 10'000'000'000;
+  PeerWatch w({1, 2, 3, 4});
+  w.on_sample(4, "g4", 0, 1'000'000'000, false);
+  w.on_unheard_writer_lost(3, 1'000'000'000, kStart);  // its writer went: the start grace
+  w.give_up(2, 5'000'000'000);
+  w.give_up(3, 5'000'000'000);
+  w.give_up(4, 5'000'000'000);  // heard: not given up
+  EXPECT_EQ(w.suspected(), 2U);
+  EXPECT_TRUE(w.expire_suspects(5'000'000'000 + kLease - 1, kLease).empty());
+  const std::vector<Loss> l = w.expire_suspects(5'000'000'000 + kLease, kLease);
+  ASSERT_EQ(l.size(), 2U);
+  EXPECT_EQ(l[0].id, 2U);
+  EXPECT_EQ(l[1].id, 3U);
+  EXPECT_FALSE(l[1].heard);
+  EXPECT_FALSE(w.lost(4));
+}
+
 TEST(PeerWatch, AHeardLossDescribesItsSilence) {
   PeerWatch w({1, 2});
   w.on_sample(2, "g", 7, 1'000'000'000, false);

@@ -194,8 +194,8 @@ TEST_F(DdsTest, GivenAReaderSizedForTenWhenTwelveAgentsPublishThenTwoAreRejected
 // The shipped XML as Fast DDS 2.9.1's own parser reads it (strict: an unknown element or value
 // fails the whole file), value by value. The Debian package ships no XSD; see the report.
 // A participant's directory of the others (ParticipantOptions::peers, what app::all_gone
-// reads): another participant, once discovered, is there; once it left, its name is gone. The
-// directory outlives the participant: closing it makes what only it saw gone too.
+// reads): another participant, once discovered, is there by its GUID; once it left, it is
+// gone. The directory outlives the participant: closing it makes what only it saw gone too.
 TEST_F(DdsTest, GivenAParticipantThatLeavesThenItIsGoneInTheOthersDirectory) {
   const auto dir = std::make_shared<PeerDirectory>();
   ParticipantOptions oa = options("agent", 1);
@@ -204,9 +204,18 @@ TEST_F(DdsTest, GivenAParticipantThatLeavesThenItIsGoneInTheOthersDirectory) {
   std::optional<Participant> b(std::in_place, options("agent", 3));
   std::optional<Participant> c(std::in_place, options("agent", 4));
   record_shm();
-  const auto wait = [](auto pred) {
+  const std::string gb = b->guid(), gc = c->guid();
+  // GUID -> there (true) or gone (false); absent: never discovered.
+  const auto known = [&] {
+    std::map<std::string, bool> out;
+    for (const PeerDirectory::Entry& e : dir->entries()) {
+      out[e.guid] = !e.gone.has_value();
+    }
+    return out;
+  };
+  const auto wait = [&](const std::map<std::string, bool>& want) {
     const Clock::time_point deadline = Clock::now() + kMatchTimeout;
-    while (!pred()) {
+    while (known() != want) {
       if (Clock::now() >= deadline) {
         return false;
       }
@@ -214,17 +223,12 @@ TEST_F(DdsTest, GivenAParticipantThatLeavesThenItIsGoneInTheOthersDirectory) {
     }
     return true;
   };
-  ASSERT_TRUE(wait([&] { return dir->present(b->name()) && dir->present(c->name()); }))
-      << b->name() << " or " << c->name() << " was not discovered";
-  EXPECT_FALSE(dir->gone_s(b->name(), Clock::now()).has_value());
+  ASSERT_TRUE(wait({{gb, true}, {gc, true}})) << "agent 3 or 4 was not discovered";
   EXPECT_EQ(&a->peers(), dir.get());
   b.reset();  // left
-  ASSERT_TRUE(wait([&] { return dir->gone_s("skein/agent/3", Clock::now()).has_value(); }))
-      << "agent 3 left, and is not gone in the directory";
-  EXPECT_FALSE(dir->present("skein/agent/3"));
-  EXPECT_FALSE(dir->gone_s(c->name(), Clock::now()).has_value());
+  ASSERT_TRUE(wait({{gb, false}, {gc, true}})) << "agent 3 left, and is not gone in the directory";
   a.reset();  // this process's only participant closed: agent 4, still there, is gone for it
-  EXPECT_TRUE(dir->gone_s(c->name(), Clock::now()).has_value());
+  EXPECT_EQ(known(), (std::map<std::string, bool>{{gb, false}, {gc, false}}));
 }
 
 TEST_F(DdsTest, GivenTheShippedProfilesWhenLoadedThenEveryQosIsAsDocumented) {

@@ -1,9 +1,12 @@
-// transport::PeerDirectory: which participants a process discovered, over its participants'
-// rebuilds, and since when one that was there is gone (the rule that a discovery stops waiting
-// for a dead agent: app::all_gone).
+// transport::PeerDirectory: which participants a process discovered, by GUID, over its
+// participants' rebuilds, and since when one that was there is gone (the rule that a discovery
+// stops waiting for a dead agent: app::all_gone).
 #include "skein/transport/peer_directory.hpp"
 
 #include <chrono>
+#include <map>
+#include <optional>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -13,36 +16,30 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = PeerDirectory::Clock;
 
+// GUID -> seconds gone at `now` (-1: there).
+std::map<std::string, double> state_at(const PeerDirectory& d, Clock::time_point now) {
+  std::map<std::string, double> out;
+  for (const PeerDirectory::Entry& e : d.entries()) {
+    out[e.guid] = e.gone ? std::chrono::duration<double>(now - *e.gone).count() : -1.0;
+  }
+  return out;
+}
+
 TEST(PeerDirectory, GivenAParticipantThatLeftThenItIsGoneSinceThenUntilDiscoveredAgain) {
   PeerDirectory d;
   const Clock::time_point t0 = Clock::now();
   const PeerDirectory::Observer me = d.join();
-  EXPECT_FALSE(d.gone_s("skein/agent/3", t0).has_value()) << "never discovered: not gone";
-  d.discovered(me, "skein/agent/3", "g3");
-  d.discovered(me, "skein/agent/2", "g2");
-  EXPECT_FALSE(d.gone_s("skein/agent/3", t0).has_value());
+  EXPECT_TRUE(d.entries().empty()) << "nothing discovered: nothing known";
+  d.discovered(me, "g3");
+  d.discovered(me, "g2");
+  EXPECT_EQ(state_at(d, t0), (std::map<std::string, double>{{"g2", -1.0}, {"g3", -1.0}}));
   d.removed(me, "g3", t0);
   d.removed(me, "g-unknown", t0);  // never discovered: nothing
-  EXPECT_DOUBLE_EQ(d.gone_s("skein/agent/3", t0 + 5s).value(), 5.0);
-  EXPECT_FALSE(d.gone_s("skein/agent/2", t0 + 5s).has_value());
+  EXPECT_EQ(state_at(d, t0 + 5s), (std::map<std::string, double>{{"g2", -1.0}, {"g3", 5.0}}));
   d.removed(me, "g3", t0 + 3s);  // a second report keeps the first time
-  EXPECT_DOUBLE_EQ(d.gone_s("skein/agent/3", t0 + 5s).value(), 5.0);
-  d.discovered(me, "skein/agent/3", "g3b");  // restarted: there again
-  EXPECT_FALSE(d.gone_s("skein/agent/3", t0 + 6s).has_value());
-}
-
-// A rebuilt agent's new participant discovered before its old one's going away is read: the
-// name stays there.
-TEST(PeerDirectory, GivenTwoParticipantsOfOneNameThenItIsGoneOnlyWhenBothAre) {
-  PeerDirectory d;
-  const Clock::time_point t0 = Clock::now();
-  const PeerDirectory::Observer me = d.join();
-  d.discovered(me, "skein/agent/4", "old");
-  d.discovered(me, "skein/agent/4", "new");
-  d.removed(me, "old", t0);
-  EXPECT_FALSE(d.gone_s("skein/agent/4", t0 + 9s).has_value());
-  d.removed(me, "new", t0 + 1s);
-  EXPECT_DOUBLE_EQ(d.gone_s("skein/agent/4", t0 + 9s).value(), 8.0);
+  EXPECT_DOUBLE_EQ(state_at(d, t0 + 5s).at("g3"), 5.0);
+  d.discovered(me, "g3");  // there again
+  EXPECT_DOUBLE_EQ(state_at(d, t0 + 6s).at("g3"), -1.0);
 }
 
 // This process rebuilt its participant: what only the closed one had discovered is gone from
@@ -53,19 +50,21 @@ TEST(PeerDirectory, GivenAClosedParticipantThenWhatOnlyItSawIsGoneUntilSeenAgain
   const Clock::time_point t0 = Clock::now();
   const PeerDirectory::Observer first = d.join();
   const PeerDirectory::Observer other = d.join();
-  d.discovered(first, "skein/agent/2", "g2");
-  d.discovered(first, "skein/agent/3", "g3");
-  d.discovered(first, "skein/radar/0", "gr");
-  d.discovered(other, "skein/radar/0", "gr");
+  d.discovered(first, "g2");
+  d.discovered(first, "g3");
+  d.discovered(first, "gr");
+  d.discovered(other, "gr");
   d.closed(first, t0);
   const PeerDirectory::Observer rebuilt = d.join();
   EXPECT_NE(rebuilt, first);
-  d.discovered(rebuilt, "skein/agent/2", "g2");
-  EXPECT_FALSE(d.gone_s("skein/agent/2", t0 + 10s).has_value());
-  EXPECT_DOUBLE_EQ(d.gone_s("skein/agent/3", t0 + 10s).value(), 10.0);
-  EXPECT_FALSE(d.gone_s("skein/radar/0", t0 + 10s).has_value()) << "the other participant has it";
+  d.discovered(rebuilt, "g2");
+  EXPECT_EQ(state_at(d, t0 + 10s),
+            (std::map<std::string, double>{{"g2", -1.0}, {"g3", 10.0}, {"gr", -1.0}}))
+      << "g2 seen again by the rebuilt one; gr there for the other participant";
   d.removed(first, "g2", t0 + 11s);  // a late report of the closed one: nothing
-  EXPECT_FALSE(d.gone_s("skein/agent/2", t0 + 12s).has_value());
+  EXPECT_DOUBLE_EQ(state_at(d, t0 + 12s).at("g2"), -1.0);
+  d.removed(other, "gr", t0 + 12s);
+  EXPECT_DOUBLE_EQ(state_at(d, t0 + 13s).at("gr"), 1.0);
 }
 
 }  // namespace

@@ -71,14 +71,16 @@ const std::shared_ptr<transport::PeerDirectory>& process_peers();
 // agent (all_gone): two participant leases, so that an agent rebuilding its participant, whose
 // new one is rediscovered within about a second, is not taken for a dead one.
 inline constexpr double kGoneS = 8.0;
-// True when agents is not empty and each one's participant ("skein/agent/<id>") was discovered
-// by this process and has been gone for kGoneS or more (left, or its 4 s lease expired). An
-// agent never discovered is not gone: it may not have started yet (a container started late).
-bool all_gone(const transport::Participant& part, const std::vector<guidance::AgentId>& agents);
-// What this process knows of each agent's participant, for a discovery that timed out: "agent
-// 3's participant: gone 4.2 s ago; agent 5's: there; agent 6's: never discovered" ("" for none).
-std::string participants_of(const transport::Participant& part,
-                            const std::set<guidance::AgentId>& agents);
+// Whether a role may stop waiting at its start for agents the swarm will not see again
+// (an agent's flown_on_without and gone_without, the radar's and the supervisor's gone rule):
+// lockstep only (real time has no rejoin), and with a link model only for a restarted agent
+// (there "left behind" is no tick gap, and only a restarted agent asks to rejoin without it).
+bool may_give_up_at_start(const CommonOptions& o, const scenario::Scenario& s, bool restarted);
+// "3,5": agent ids for a log line.
+std::string id_list(const std::vector<guidance::AgentId>& ids);
+// Why a discovery gave up on agents all_gone found: "their participants are gone (left, or
+// their leases expired, 8 s ago or more)".
+std::string gone_reason();
 // The participant id of the launcher's watcher (role "launcher", with a scenario): the one
 // above the swarm's, so that it takes no port of the plan. It is made before the swarm starts,
 // and with Fast DDS's automatic id (0 in every process) it held the supervisor's ports, which
@@ -436,6 +438,10 @@ class Inbox {
   // (PeerWatch::on_unheard_writer_lost, with no start grace) and declared lost a lease later
   // unless a sample of it is accepted first.
   void give_up_on(const std::vector<guidance::AgentId>& ids);
+  // The agent a writer or participant GUID speaks for (ReceiveGate::agent_of).
+  std::optional<std::uint32_t> agent_of(const std::string& guid) const {
+    return gate_.agent_of(guid);
+  }
 
  private:
   // A state writer that went away (its liveliness lost, or unmatched) of an agent never heard
@@ -465,5 +471,18 @@ class Inbox {
   std::vector<transport::ReaderEvent> reader_events_;  // the agent_state reader's
   std::vector<transport::ReaderEvent> track_events_;   // the radar_track reader's
 };
+
+// True when agents is not empty and each one's participants were discovered by this process
+// (transport::PeerDirectory; a participant's agent is what in's gate makes of its GUID prefix:
+// the port plan's participant id, or the authenticated identity, never the name it announces),
+// and none is there now, the last having gone kGoneS or more ago (left, or its 4 s lease
+// expired). An agent never discovered is not gone: it may not have started yet (a container
+// started late).
+bool all_gone(const transport::Participant& part, const Inbox& in,
+              const std::vector<guidance::AgentId>& agents);
+// What this process knows of each agent's participant, for a discovery that timed out: "agent
+// 3's participant: gone 4.2 s ago; agent 5's: there; agent 6's: never discovered" ("" for none).
+std::string participants_of(const transport::Participant& part, const Inbox& in,
+                            const std::set<guidance::AgentId>& agents);
 
 }  // namespace skein::app

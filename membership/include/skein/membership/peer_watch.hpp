@@ -92,6 +92,12 @@ class PeerWatch {
   // grace (their first writers had gone away, their new ones had not written yet) and left.
   // A declared loss stays; an agent heard, lost or finished is unaffected.
   void on_unheard_writer_matched(guidance::AgentId id);
+  // This process stops waiting for agent id at its start (app::Inbox::give_up_on: the swarm
+  // flew on without it, or its participant is gone): suspected now and declared a lease later
+  // unless heard. A never-heard suspicion already running, with its start grace, restarts as
+  // this one, so that the loss comes when the process said it would. No effect once a sample of
+  // id was accepted, or when it is lost or finished.
+  void give_up(guidance::AgentId id, std::int64_t now_ns);
   // Agent id asks to rejoin (a sample of it from writer guid says so, AgentState.rejoin_request):
   // it is out of the swarm, whatever its writer's lease says, since it keeps asserting that
   // lease while it waits for the answer. Declared lost now (asked_to_rejoin) when live and
