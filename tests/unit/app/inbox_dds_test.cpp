@@ -200,22 +200,25 @@ TEST_F(InboxDdsTest, GivenAPeerNeverHeardWhenItsWriterGoesAwayThenLostAfterTheSt
   // grace (its discovery is slow: a peer died during everyone's discovery). Its new writer's
   // match clears the suspicion: it is not declared. When that writer goes away as well, still
   // unheard, it is suspected again and declared.
+  in.set_start_grace(20.0);  // a slow machine's rebuild must not outlast it here
   ASSERT_NO_FATAL_FAILURE(go_away(4));
+  // (Agent 3, no longer kept alive, may be suspected by its lease meanwhile: look at agent 4.)
   ASSERT_TRUE(pump_until(in, 0, 10s, [&](const Inbox::Pumped&) {
-    return in.watch().suspected() >= 3;
+    return in.watch().is_suspected(4);
   })) << "agent 4's first writer did not go away here";
   {
     transport::Participant slow(agent_options(4));
     transport::Writer<msg::AgentState> w4 = slow.make_writer<msg::AgentState>({.max_instances = 1});
     ASSERT_TRUE(w4.wait_matched(1, 10s));
     ASSERT_TRUE(pump_until(in, 0, 10s, [&](const Inbox::Pumped&) {
-      return in.watch().cleared() >= 2;
+      return !in.watch().is_suspected(4);
     })) << "the rebuilt writer's match did not clear the suspicion";
     pump_until(in, 0, window, [&](const Inbox::Pumped&) {
       w.assert_liveliness();
       return false;
     });
     EXPECT_FALSE(in.watch().lost(4)) << "declared while its rebuilt participant was there";
+    in.set_start_grace(0.2);
   }
   ASSERT_TRUE(pump_until(in, 0, 10s, [&](const Inbox::Pumped&) { return in.watch().lost(4); }))
       << "agent 4's rebuilt writer went away unheard, and it was not declared lost";

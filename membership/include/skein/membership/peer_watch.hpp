@@ -131,6 +131,11 @@ class PeerWatch {
   // How many lease expiries were suspected instead of declared, and how many of those were
   // heard again in time (false losses avoided).
   std::uint64_t suspected() const { return suspected_; }
+  // Whether agent id is suspected now (not declared yet).
+  bool is_suspected(guidance::AgentId id) const {
+    const auto it = peers_.find(id);
+    return it != peers_.end() && it->second.suspect_ns.has_value();
+  }
   std::uint64_t cleared() const { return cleared_; }
 
   // A lost agent that rejoined: live again, and lost again when its writer's lease next expires.
