@@ -55,13 +55,8 @@ attempt() {
   kill -9 "$dead_pid"
   wait "$dead_pid" 2> /dev/null
   echo "ok   agent $dead SIGKILLed as the first process rebuilt its participant (attempt $1)"
-  codes=()
-  for p in "${pids[@]}"; do
-    wait "$p"
-    codes+=($?)
-  done
-  pids=()
-  for log in "${survivor_logs[@]}"; do show_log "$log" 3 | sed "s|^|$(basename "$log"): |"; done
+  reap_roles  # (it shows $work/*.log: none; the attempt's logs follow)
+  show_logs "${survivor_logs[@]}"
 }
 # A survivor whose participants never discovered agent 3 before it died (a lost announcement:
 # 1 of 15 runs by hand) cannot tell it from an agent not started yet, waits and times out, saying
