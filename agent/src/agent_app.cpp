@@ -245,17 +245,12 @@ class AgentProcess {
     if (!app::may_give_up_at_start(o_.common, ls_.s, o_.rejoin) || inbox_.tracks_matched() < 1) {
       return std::nullopt;
     }
-    std::optional<std::vector<guidance::AgentId>> readers =
-        state_seats_.empty_agent_seats(state_w_.writer().matched_readers());
-    if (!readers || readers->empty()) {
+    std::optional<std::vector<guidance::AgentId>> missing =
+        app::missing_on_both_sides(state_seats_, state_w_.writer().matched_readers(), inbox_);
+    if (!missing || std::count(missing->begin(), missing->end(), o_.id) > 0) {
       return std::nullopt;
     }
-    const std::set<guidance::AgentId> writers = inbox_.agents_unmatched();
-    if (writers != std::set<guidance::AgentId>(readers->begin(), readers->end()) ||
-        writers.count(o_.id) > 0) {
-      return std::nullopt;
-    }
-    return readers;
+    return missing;
   }
 
   // Waits until every reader our state writer matched has acknowledged our first sample (tick 0).

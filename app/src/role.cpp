@@ -315,22 +315,26 @@ std::map<guidance::AgentId, Seen> seen_agents(const transport::Participant& part
   return out;
 }
 
-double seconds_between(transport::PeerDirectory::Clock::time_point a,
-                       transport::PeerDirectory::Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
-
 }  // namespace
 
 bool all_gone(const transport::Participant& part, const Inbox& in,
               const std::vector<guidance::AgentId>& agents) {
-  const auto now = transport::PeerDirectory::Clock::now();
   const std::map<guidance::AgentId, Seen> seen = seen_agents(part, in);
   return !agents.empty() && std::all_of(agents.begin(), agents.end(), [&](guidance::AgentId id) {
     const auto it = seen.find(id);
     return it != seen.end() && !it->second.there && it->second.gone &&
-           seconds_between(*it->second.gone, now) >= kGoneS;
+           seconds_since(*it->second.gone) >= kGoneS;
   });
+}
+
+std::optional<std::vector<guidance::AgentId>> missing_on_both_sides(
+    const ReaderSeats& seats, const std::vector<std::string>& matched_readers, const Inbox& in) {
+  std::optional<std::vector<guidance::AgentId>> readers = seats.empty_agent_seats(matched_readers);
+  if (!readers || readers->empty() ||
+      in.agents_unmatched() != std::set<guidance::AgentId>(readers->begin(), readers->end())) {
+    return std::nullopt;
+  }
+  return readers;
 }
 
 bool may_give_up_at_start(const CommonOptions& o, const scenario::Scenario& s, bool restarted) {
@@ -352,7 +356,6 @@ std::string gone_reason() {
 
 std::string participants_of(const transport::Participant& part, const Inbox& in,
                             const std::set<guidance::AgentId>& agents) {
-  const auto now = transport::PeerDirectory::Clock::now();
   const std::map<guidance::AgentId, Seen> seen = seen_agents(part, in);
   std::string out;
   for (guidance::AgentId id : agents) {
@@ -361,7 +364,7 @@ std::string participants_of(const transport::Participant& part, const Inbox& in,
         it == seen.end() ? std::string("never discovered")
         : it->second.there
             ? std::string("there")
-            : "gone " + number_text(std::round(seconds_between(*it->second.gone, now) * 10) / 10) +
+            : "gone " + number_text(std::round(seconds_since(*it->second.gone) * 10) / 10) +
                   " s ago";
     out += (out.empty() ? "agent " + std::to_string(id) + "'s participant: "
                         : "; agent " + std::to_string(id) + "'s: ") +

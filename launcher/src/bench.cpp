@@ -286,6 +286,8 @@ double median(std::vector<double>& xs) {
 
 double ratio(double a, double b) { return a > 0 && b > 0 ? a / b : -1.0; }
 
+constexpr double kRawTimeoutS = 60.0;  // a raw process's discovery and its longest wait
+
 std::string raw_failure(const nlohmann::json& raw) {
   const std::string f = raw.at("failed").get<std::string>();
   return f.empty() ? f : "  (raw: " + f + ")";
@@ -300,7 +302,6 @@ nlohmann::json raw_lockstep(const SwarmBenchOptions& o, const char* label, int a
                             const std::function<RunFigures(int)>& fly_round) {
   const std::string self = self_exe(o.self_exe);
   const int domain = o.domain_id + 4;
-  constexpr double kTimeoutS = 60.0;
   nlohmann::json rounds = nlohmann::json::array();
   std::vector<double> ratios, cpu_ratios;
   std::string line;
@@ -315,12 +316,16 @@ nlohmann::json raw_lockstep(const SwarmBenchOptions& o, const char* label, int a
         sk > 0 && wall > 0 ? std::max(100, static_cast<int>(std::lround(sk * wall))) : 500;
     std::printf("swarm-bench: the raw program, %d agents, %d ticks ...\n", agents, ticks);
     std::fflush(stdout);
-    const nlohmann::json raw = run_raw(self, agents, ticks, 0.0, domain, kTimeoutS);
+    const nlohmann::json raw = run_raw(self, agents, ticks, 0.0, domain, kRawTimeoutS);
     const double rw = num(raw, "ticks_per_s");
     const double sk_cpu_ms = 1e3 * process_figures(s.processes).cpu_s_all / ticks;
     const double raw_cpu_ms = 1e3 * num(raw, "cpu_s_all") / ticks;
     const double q = ratio(sk, rw);
     if (q > 0) {  // both measured: this round counts
+      ratios.push_back(q);
+      if (const double c = ratio(sk_cpu_ms, raw_cpu_ms); c > 0) {
+        cpu_ratios.push_back(c);
+      }
       all_ticks += ticks;
       for (const nlohmann::json& p : s.processes) {
         const std::string name = p.at("name").get<std::string>();
@@ -328,12 +333,6 @@ nlohmann::json raw_lockstep(const SwarmBenchOptions& o, const char* label, int a
       }
       for (const auto& [role, cpu] : raw.at("cpu_s").items()) {
         raw_role_s[role] += cpu.get<double>();
-      }
-    }
-    if (q > 0) {
-      ratios.push_back(q);
-      if (const double c = ratio(sk_cpu_ms, raw_cpu_ms); c > 0) {
-        cpu_ratios.push_back(c);
       }
     }
     char buf[160];
@@ -392,7 +391,7 @@ nlohmann::json raw_comparison(const SwarmBenchOptions& o, const RunFigures& rt,
   report["lockstep_5"] = raw_lockstep(o, "lockstep, 5 agents", 5, l5);
   report["lockstep_16"] = raw_lockstep(o, "lockstep, 16 agents", 16, l16);
   const int rt_ticks = static_cast<int>(50.0 * o.realtime_s);
-  const nlohmann::json raw_rt = run_raw(self, 5, rt_ticks, 50.0, o.domain_id + 4, 60.0);
+  const nlohmann::json raw_rt = run_raw(self, 5, rt_ticks, 50.0, o.domain_id + 4, kRawTimeoutS);
   const ProcessFigures pf = process_figures(rt.processes);
   const double skein_rt_us =
       pf.agents > 0 ? 1e6 * pf.agent_cpu_s_sum / (pf.agents * rt_ticks) : -1.0;

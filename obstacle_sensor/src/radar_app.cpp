@@ -128,15 +128,12 @@ class RadarProcess {
     if (!app::may_give_up_at_start(o_.common, ls_.s, /*restarted=*/false)) {
       return {};
     }
-    const std::optional<std::vector<guidance::AgentId>> readers =
-        track_seats_.empty_agent_seats(tracks_w_.writer().matched_readers());
-    if (!readers || readers->empty() ||
-        inbox_.agents_unmatched() !=
-            std::set<guidance::AgentId>(readers->begin(), readers->end()) ||
-        !app::all_gone(part_, inbox_, *readers)) {
+    const std::optional<std::vector<guidance::AgentId>> missing =
+        app::missing_on_both_sides(track_seats_, tracks_w_.writer().matched_readers(), inbox_);
+    if (!missing || !app::all_gone(part_, inbox_, *missing)) {
       return {};
     }
-    return *readers;
+    return *missing;
   }
   // The agents whose states a frame still waits for: not finished and not lost.
   FrameAssembler::WaitedFor waited_for() const {

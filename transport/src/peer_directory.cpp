@@ -12,7 +12,7 @@ PeerDirectory::Observer PeerDirectory::join() {
 
 void PeerDirectory::discovered(Observer o, const std::string& guid) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  present_[{o, guid}] = true;
+  present_.emplace(o, guid);
   gone_since_.erase(guid);
 }
 
@@ -27,8 +27,8 @@ void PeerDirectory::closed(Observer o, Clock::time_point now) {
   const std::lock_guard<std::mutex> lock(mutex_);
   std::vector<std::string> guids;
   for (auto it = present_.begin(); it != present_.end();) {
-    if (it->first.first == o) {
-      guids.push_back(it->first.second);
+    if (it->first == o) {
+      guids.push_back(it->second);
       it = present_.erase(it);
     } else {
       ++it;
@@ -44,8 +44,8 @@ void PeerDirectory::closed(Observer o, Clock::time_point now) {
 std::vector<PeerDirectory::Entry> PeerDirectory::entries() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   std::set<std::string> there;
-  for (const auto& [key, unused] : present_) {
-    there.insert(key.second);
+  for (const auto& [observer, guid] : present_) {
+    there.insert(guid);
   }
   std::vector<Entry> out;
   for (const std::string& guid : there) {
@@ -59,7 +59,7 @@ std::vector<PeerDirectory::Entry> PeerDirectory::entries() const {
 
 bool PeerDirectory::present_nts(const std::string& guid) const {
   return std::any_of(present_.begin(), present_.end(),
-                     [&](const auto& e) { return e.first.second == guid; });
+                     [&](const auto& e) { return e.second == guid; });
 }
 
 }  // namespace skein::transport

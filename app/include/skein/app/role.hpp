@@ -435,8 +435,8 @@ class Inbox {
   std::set<guidance::AgentId> agents_unmatched() const;
   std::map<guidance::AgentId, std::uint64_t> newest_waiting_ticks() const;
   // Agents this process stops waiting for at its start: each is suspected as never heard
-  // (PeerWatch::on_unheard_writer_lost, with no start grace) and declared lost a lease later
-  // unless a sample of it is accepted first.
+  // (PeerWatch::give_up) and declared lost a lease later unless a sample of it is accepted
+  // first.
   void give_up_on(const std::vector<guidance::AgentId>& ids);
   // The agent a writer or participant GUID speaks for (ReceiveGate::agent_of).
   std::optional<std::uint32_t> agent_of(const std::string& guid) const {
@@ -484,5 +484,12 @@ bool all_gone(const transport::Participant& part, const Inbox& in,
 // 3's participant: gone 4.2 s ago; agent 5's: there; agent 6's: never discovered" ("" for none).
 std::string participants_of(const transport::Participant& part, const Inbox& in,
                             const std::set<guidance::AgentId>& agents);
+// The agents a discovery still waits for when that is all it waits for, each on both sides: the
+// agents' seats of `seats` that matched_readers leaves empty (a writer's readers), exactly the
+// agents whose state writers in has not matched. nullopt otherwise: something else is missing
+// (a seat that is no agent's), or an agent on one side only (a live peer's one-sided match,
+// docs/known-problems.md#one-sided-matches, which a rebuild repairs).
+std::optional<std::vector<guidance::AgentId>> missing_on_both_sides(
+    const ReaderSeats& seats, const std::vector<std::string>& matched_readers, const Inbox& in);
 
 }  // namespace skein::app

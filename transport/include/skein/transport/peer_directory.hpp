@@ -17,6 +17,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,8 +50,8 @@ class PeerDirectory {
 
   mutable std::mutex mutex_;
   Observer next_ = 0;
-  std::map<std::pair<Observer, std::string>, bool> present_;  // (observer, GUID)
-  std::map<std::string, Clock::time_point> gone_since_;       // GUID -> when it went
+  std::set<std::pair<Observer, std::string>> present_;   // (observer, GUID)
+  std::map<std::string, Clock::time_point> gone_since_;  // GUID -> when it went
 };
 
 }  // namespace skein::transport
