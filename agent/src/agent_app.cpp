@@ -128,6 +128,7 @@ class AgentProcess {
              all_state_readers_matched();
     };
     app::StuckDiscovery stuck(stuck_setup_, who_, rebuilds_);
+    app::GoneLook gone_look(stuck_setup_);
     bool rebuild = false;
     std::optional<FlownOn> without;
     app::Clock::time_point last_look{};
@@ -140,32 +141,37 @@ class AgentProcess {
           }
           const bool done = complete();
           rebuild = stuck.stuck(now, done);
+          if (done) {
+            return true;
+          }
+          const bool settled = stuck.unchanged_s() > stuck.stuck_s();
           // At most every 200 ms: the peers' ticks are read from every state waiting.
-          if (!done && stuck.unchanged_s() > stuck.stuck_s() &&
-              app::seconds_since(last_look) > 0.2) {
+          if (settled && app::seconds_since(last_look) > 0.2) {
             last_look = app::Clock::now();
             without = flown_on_without();
-            if (!without && !rebuild) {  // a rebuild still due is tried first
-              without = gone_without();
-            }
-            if (without) {
-              rebuild = false;
-              return true;
-            }
           }
-          return rebuild || done;
+          if (!without && gone_look.due(rebuild, settled)) {
+            without = gone_without();
+          }
+          if (without) {
+            rebuild = false;
+            return true;
+          }
+          return rebuild;
         })) {
       if (without) {
         const std::string ids = app::id_list(without->agents);
-        const std::string why = without->gone ? app::gone_reason()
+        const std::string why = without->gone ? app::gone_reason(app::gone_s(stuck_setup_)) +
+                                                    " and their endpoints did not match"
                                               : "the swarm flew on without them (peers at tick " +
-                                                    std::to_string(without->peers_at) + ")";
+                                                    std::to_string(without->peers_at) +
+                                                    ") and their endpoints did not match for " +
+                                                    app::number_text(stuck.stuck_s()) + " s";
         std::fprintf(stderr,
-                     "%s: discovery complete after %.2f s without agents %s: %s and their "
-                     "endpoints did not match for %.0f s (%s): each is lost a lease from now "
-                     "unless heard\n",
+                     "%s: discovery complete after %.2f s without agents %s: %s (%s): each is "
+                     "lost a lease from now unless heard\n",
                      who_.c_str(), app::seconds_since(started_), ids.c_str(), why.c_str(),
-                     stuck.stuck_s(), progress().c_str());
+                     progress().c_str());
         inbox_.give_up_on(without->agents);
         return Discovery::kComplete;
       }
@@ -227,13 +233,13 @@ class AgentProcess {
     return FlownOn{*missing, peers.newest_peer_tick()};
   }
   // The same where nobody flew on: the agents it waits for are gone (app::all_gone: their
-  // participants were discovered here, then left or their leases expired, kGoneS ago or more).
+  // participants were discovered here, then left or their leases expired, app::gone_s ago or more).
   // Seen: a peer SIGKILLed while every process was still discovering held them all: each
   // rebuilt three times and timed out (docs/known-problems.md#dies-during-discovery). An agent
   // never discovered is waited for as before: it may be one that has not started yet.
   std::optional<FlownOn> gone_without() const {
     const std::optional<std::vector<guidance::AgentId>> missing = missing_agents();
-    if (!missing || !app::all_gone(part_, inbox_, *missing)) {
+    if (!missing || !app::all_gone(part_, inbox_, *missing, app::gone_s(stuck_setup_))) {
       return std::nullopt;
     }
     return FlownOn{*missing, 0, /*gone=*/true};

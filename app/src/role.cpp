@@ -318,13 +318,28 @@ std::map<guidance::AgentId, Seen> seen_agents(const transport::Participant& part
 }  // namespace
 
 bool all_gone(const transport::Participant& part, const Inbox& in,
-              const std::vector<guidance::AgentId>& agents) {
+              const std::vector<guidance::AgentId>& agents, double gone_s) {
   const std::map<guidance::AgentId, Seen> seen = seen_agents(part, in);
   return !agents.empty() && std::all_of(agents.begin(), agents.end(), [&](guidance::AgentId id) {
     const auto it = seen.find(id);
     return it != seen.end() && !it->second.there && it->second.gone &&
-           seconds_since(*it->second.gone) >= kGoneS;
+           seconds_since(*it->second.gone) >= gone_s;
   });
+}
+
+double gone_s(const StuckDiscovery::Setup& setup) {
+  return std::max(kGoneS, StuckDiscovery::grace_s(setup));
+}
+
+bool GoneLook::due(bool rebuild_due, bool settled, Clock::time_point now) {
+  if (rebuild_first_ && (rebuild_due || !settled)) {
+    return false;
+  }
+  if (last_ && std::chrono::duration<double>(now - *last_).count() < kEveryS) {
+    return false;
+  }
+  last_ = now;
+  return true;
 }
 
 std::optional<std::vector<guidance::AgentId>> missing_on_both_sides(
@@ -349,8 +364,8 @@ std::string id_list(const std::vector<guidance::AgentId>& ids) {
   return out;
 }
 
-std::string gone_reason() {
-  return "their participants are gone (left, or their leases expired, " + number_text(kGoneS) +
+std::string gone_reason(double gone_s) {
+  return "their participants are gone (left, or their leases expired, " + number_text(gone_s) +
          " s ago or more)";
 }
 

@@ -45,8 +45,10 @@ class RadarProcess {
       return std::to_string(inbox_.states_matched()) + " of " + std::to_string(n) + " agents, " +
              track_seats_.describe(tracks_w_.writer().matched_readers(), "agents' track readers");
     };
-    app::StuckDiscovery stuck(app::StuckDiscovery::setup_of(o_.common, ls_.s, part_.secure()),
-                              "radar", rebuilds_);
+    const app::StuckDiscovery::Setup setup =
+        app::StuckDiscovery::setup_of(o_.common, ls_.s, part_.secure());
+    app::StuckDiscovery stuck(setup, "radar", rebuilds_);
+    app::GoneLook gone_look(setup);
     bool rebuild = false;
     std::vector<guidance::AgentId> gone;
     if (!inbox_.wait_until(o_.common.startup_timeout_s - app::seconds_since(started_), [&] {
@@ -54,8 +56,9 @@ class RadarProcess {
           const bool complete = inbox_.states_matched() >= n &&
                                 track_seats_.empty(tracks_w_.writer().matched_readers()).empty();
           rebuild = stuck.stuck(progress(), complete);
-          if (!complete && !rebuild && stuck.unchanged_s() > stuck.stuck_s()) {
-            gone = gone_agents();  // once no rebuild is due
+          if (!complete &&
+              gone_look.due(rebuild, /*settled=*/stuck.unchanged_s() > stuck.stuck_s())) {
+            gone = gone_agents(app::gone_s(setup));
             if (!gone.empty()) {
               rebuild = false;
               return true;
@@ -71,10 +74,9 @@ class RadarProcess {
     if (!gone.empty()) {
       std::fprintf(stderr,
                    "radar: discovery complete after %.2f s without agents %s: %s and their "
-                   "endpoints did not match for %.0f s (%s): each is lost a lease from now unless "
-                   "heard\n",
+                   "endpoints did not match (%s): each is lost a lease from now unless heard\n",
                    app::seconds_since(started_), app::id_list(gone).c_str(),
-                   app::gone_reason().c_str(), stuck.stuck_s(), progress().c_str());
+                   app::gone_reason(app::gone_s(setup)).c_str(), progress().c_str());
       inbox_.give_up_on(gone);
     }
     if (rebuild) {  // nothing written yet
@@ -124,13 +126,13 @@ class RadarProcess {
   // discovery gives up on them (agent_app.cpp, gone_without); empty otherwise. Seen: the radar
   // still waiting for a dead agent's track reader rebuilt three times and timed out, and the
   // agents that had started waited at tick 0 for its frames.
-  std::vector<guidance::AgentId> gone_agents() const {
+  std::vector<guidance::AgentId> gone_agents(double gone_s) const {
     if (!app::may_give_up_at_start(o_.common, ls_.s, /*restarted=*/false)) {
       return {};
     }
     const std::optional<std::vector<guidance::AgentId>> missing =
         app::missing_on_both_sides(track_seats_, tracks_w_.writer().matched_readers(), inbox_);
-    if (!missing || !app::all_gone(part_, inbox_, *missing)) {
+    if (!missing || !app::all_gone(part_, inbox_, *missing, gone_s)) {
       return {};
     }
     return *missing;

@@ -220,33 +220,36 @@ class SupervisorProcess {
     const app::Clock::time_point start = app::Clock::now();
     int rebuilds = 0;
     app::StuckDiscovery stuck(setup, "supervisor", rebuilds);
+    app::GoneLook gone_look(setup);
     while (g_stop_signal == 0 && app::seconds_since(start) < o_.common.startup_timeout_s) {
       const std::uint64_t gen = inbox_->generation();
       const bool complete = inbox_->states_matched() >= n;
-      if (stuck.stuck(std::to_string(inbox_->states_matched()) + " of " + std::to_string(n) +
-                          " agent-state writers matched",
-                      complete)) {
-        std::fprintf(stderr, "supervisor: %s\n", stuck.why().c_str());
-        connect();
-        stuck = app::StuckDiscovery(setup, "supervisor", ++rebuilds);
-        continue;
-      }
+      const bool rebuild = stuck.stuck(std::to_string(inbox_->states_matched()) + " of " +
+                                           std::to_string(n) + " agent-state writers matched",
+                                       complete);
       // The agents whose writers are missing are all gone (app::all_gone), as the agents' and
-      // the radar's discoveries give up on them, once no rebuild is due (StuckDiscovery's
-      // rebuilds come first): no rebuild brings them back.
+      // the radar's discoveries give up on them (app::GoneLook says when to look: without
+      // --secure ahead of a rebuild, which cannot bring them back).
       if (!complete && app::may_give_up_at_start(o_.common, ls_.s, /*restarted=*/false) &&
-          stuck.unchanged_s() > stuck.stuck_s()) {
+          gone_look.due(rebuild, /*settled=*/stuck.unchanged_s() > stuck.stuck_s())) {
         const std::set<guidance::AgentId> missing = inbox_->agents_unmatched();
         const std::vector<guidance::AgentId> ids(missing.begin(), missing.end());
-        if (app::all_gone(*part_, *inbox_, ids)) {
+        if (app::all_gone(*part_, *inbox_, ids, app::gone_s(setup))) {
           std::fprintf(stderr,
                        "supervisor: discovery complete without agents %s: %s and their "
                        "agent_state writers did not match: each is lost a lease from now unless "
                        "heard\n",
-                       app::id_list(ids).c_str(), app::gone_reason().c_str());
+                       app::id_list(ids).c_str(), app::gone_reason(app::gone_s(setup)).c_str());
           inbox_->give_up_on(ids);
           return;
         }
+      }
+      if (rebuild) {
+        std::fprintf(stderr, "supervisor: %s\n", stuck.why().c_str());
+        connect();
+        stuck = app::StuckDiscovery(setup, "supervisor", ++rebuilds);
+        gone_look = app::GoneLook(setup);
+        continue;
       }
       if (complete) {
         return;

@@ -86,14 +86,11 @@ set_tests_properties(process.secure_rebuild process.plain_rebuild
 add_test(NAME process.dies_during_discovery
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dies_during_discovery.sh $<TARGET_FILE:skein>
                  ${_scen}/paper_split.yaml 69 --set time.duration_s=20)
-# DISABLED: it passes on an idle machine (the fresh clone's suite, 2026-12-25), but failed 4 of 4
-# runs beside two busy loops: with every process rebuilding, discovery did not converge within
-# the 30 s startup timeout (agent 1 had 2 of 5 writers), and agents missing only agent 3, gone
-# for 26-30 s, did not give up (docs/known-problems.md#dies-during-discovery). Run it by hand with
-# `bash tests/process/dies_during_discovery.sh build/ci/bin/skein scenarios/paper_split.yaml 69
-# --set time.duration_s=20`.
+# Until 2026-12-25 it was disabled: beside two busy loops 4 of 4 runs failed, the processes
+# rebuilding and waiting for their match counts to stand still before they looked for gone agents
+# (docs/known-problems.md#dies-during-discovery). With app::GoneLook it passed 16 of 16 so.
 set_tests_properties(process.dies_during_discovery PROPERTIES LABELS "process" TIMEOUT 600
-                     RUN_SERIAL TRUE DISABLED TRUE)
+                     RUN_SERIAL TRUE)
 # Real time at 50 Hz, speed-up 1 and 5: the same decisions as skein sim at that step, no
 # violation, the timing report in summary.json.
 function(skein_realtime_test name scenario domain speedup)

@@ -107,6 +107,38 @@ TEST(StuckDiscovery, GivenTheTestHookThenOnlyTheNamedProcessRebuildsOnce) {
   unsetenv("SKEIN_TEST_REBUILD");
 }
 
+// When a start looks for gone agents (docs/network.md#gone): without security at once, ahead of
+// a rebuild and whatever the other counts do, at most every 200 ms; with security only once
+// the counts stood for the grace and no rebuild is due.
+TEST(GoneLook, GivenPlainDiscoveryThenItLooksAheadOfARebuildEvery200Ms) {
+  GoneLook look(kPlain);
+  const Clock::time_point t0 = Clock::now();
+  EXPECT_TRUE(look.due(/*rebuild_due=*/true, /*settled=*/false, t0));
+  EXPECT_FALSE(look.due(false, false, t0 + milliseconds(150)));
+  EXPECT_TRUE(look.due(false, false, t0 + milliseconds(250)));
+  EXPECT_FALSE(look.due(true, true, t0 + milliseconds(400)));
+  EXPECT_TRUE(look.due(true, true, t0 + milliseconds(460)));
+}
+
+// Two leases, or the stuck grace of a large swarm (66 participants: 64 agents).
+TEST(GoneLook, GivenTheSwarmSizeThenGoneAfterTwoLeasesOrTheStuckGrace) {
+  EXPECT_DOUBLE_EQ(gone_s(kPlain), kGoneS);
+  EXPECT_DOUBLE_EQ(gone_s({.multicast = true, .participants = 19}), 8.5);
+  EXPECT_DOUBLE_EQ(gone_s({.multicast = true, .participants = 66}), 32.0);
+  EXPECT_EQ(gone_reason(8.5),
+            "their participants are gone (left, or their leases expired, 8.5 s ago or more)");
+}
+
+TEST(GoneLook, GivenSecureDiscoveryThenARebuildAndTheGraceComeFirst) {
+  GoneLook look(kMulticast);
+  const Clock::time_point t0 = Clock::now();
+  EXPECT_FALSE(look.due(/*rebuild_due=*/false, /*settled=*/false, t0));
+  EXPECT_FALSE(look.due(true, true, t0 + milliseconds(300)));
+  EXPECT_TRUE(look.due(false, true, t0 + milliseconds(600)));
+  EXPECT_FALSE(look.due(false, true, t0 + milliseconds(700)));
+  EXPECT_TRUE(look.due(false, true, t0 + milliseconds(900)));
+}
+
 }  // namespace
 }  // namespace skein::app
 

@@ -69,7 +69,8 @@ transport::Participant make_participant(const CommonOptions& o, const std::strin
 const std::shared_ptr<transport::PeerDirectory>& process_peers();
 // How long an agent's participant must have been gone before a discovery stops waiting for that
 // agent (all_gone): two participant leases, so that an agent rebuilding its participant, whose
-// new one is rediscovered within about a second, is not taken for a dead one.
+// new one is rediscovered within about a second, is not taken for a dead one; in a large swarm
+// the stuck grace, where that is longer (gone_s).
 inline constexpr double kGoneS = 8.0;
 // Whether a role may stop waiting at its start for agents the swarm will not see again
 // (an agent's flown_on_without and gone_without, the radar's and the supervisor's gone rule):
@@ -78,9 +79,9 @@ inline constexpr double kGoneS = 8.0;
 bool may_give_up_at_start(const CommonOptions& o, const scenario::Scenario& s, bool restarted);
 // "3,5": agent ids for a log line.
 std::string id_list(const std::vector<guidance::AgentId>& ids);
-// Why a discovery gave up on agents all_gone found: "their participants are gone (left, or
-// their leases expired, 8 s ago or more)".
-std::string gone_reason();
+// Why a discovery gave up on agents all_gone found, gone_s as given to it: "their participants
+// are gone (left, or their leases expired, 8 s ago or more)".
+std::string gone_reason(double gone_s);
 // The participant id of the launcher's watcher (role "launcher", with a scenario): the one
 // above the swarm's, so that it takes no port of the plan. It is made before the swarm starts,
 // and with Fast DDS's automatic id (0 in every process) it held the supervisor's ports, which
@@ -475,11 +476,36 @@ class Inbox {
 // True when agents is not empty and each one's participants were discovered by this process
 // (transport::PeerDirectory; a participant's agent is what in's gate makes of its GUID prefix:
 // the port plan's participant id, or the authenticated identity, never the name it announces),
-// and none is there now, the last having gone kGoneS or more ago (left, or its 4 s lease
+// and none is there now, the last having gone gone_s or more ago (left, or its 4 s lease
 // expired). An agent never discovered is not gone: it may not have started yet (a container
 // started late).
 bool all_gone(const transport::Participant& part, const Inbox& in,
-              const std::vector<guidance::AgentId>& agents);
+              const std::vector<guidance::AgentId>& agents, double gone_s);
+// The gone_s of a swarm with this setup: kGoneS, or StuckDiscovery's grace where that is longer
+// (from 19 participants: 16 agents). In a large swarm a rebuilt participant takes longer to be
+// discovered again (64 agents: about 50 s of discovery), and before GoneLook a role looked only
+// once its counts had stood for that grace.
+double gone_s(const StuckDiscovery::Setup& setup);
+// When a role's start looks for agents whose participants are gone (all_gone), while it waits
+// for its matches: at most every kEveryS. Without --secure, whether or not the other match counts
+// moved, and ahead of a rebuild StuckDiscovery asks for: no rebuild brings a gone participant
+// back, and under load the peers' own rebuilds kept the counts moving, and this process
+// rebuilding, until the startup timeout (docs/known-problems.md#dies-during-discovery). With
+// --secure, a gone agent's new participant may be held in a handshake with this one, which a
+// rebuild repairs: there a role looks only once the counts stood for the stuck grace and no
+// rebuild is due.
+class GoneLook {
+ public:
+  static constexpr double kEveryS = 0.2;
+  explicit GoneLook(const StuckDiscovery::Setup& setup) : rebuild_first_(setup.secure) {}
+  // rebuild_due: what StuckDiscovery::stuck() just said; settled: its counts stood for its grace
+  // (StuckDiscovery::unchanged_s() > stuck_s()).
+  bool due(bool rebuild_due, bool settled, Clock::time_point now = Clock::now());
+
+ private:
+  bool rebuild_first_;
+  std::optional<Clock::time_point> last_;
+};
 // What this process knows of each agent's participant, for a discovery that timed out: "agent
 // 3's participant: gone 4.2 s ago; agent 5's: there; agent 6's: never discovered" ("" for none).
 std::string participants_of(const transport::Participant& part, const Inbox& in,
