@@ -56,7 +56,8 @@ class AgentProcess {
         stuck_setup_(app::StuckDiscovery::setup_of(o.common, ls_.s, part_.secure())),
         state_w_(
             part_.make_writer<msg::AgentState>(
-                {.max_instances = 1, .heartbeat_period_s = app::per_tick_heartbeat_s(o.common)}),
+                {.max_instances = 1,
+                 .heartbeat_period_s = app::per_tick_heartbeat_s(o.common, ls_.s.agents.size())}),
             ls_.s.faults.lease_s),
         event_w_(part_.make_writer<msg::Event>({})),
         decision_w_(part_.make_writer<msg::GroupDecision>({.max_instances = app::kGroupInstances})),

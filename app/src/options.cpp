@@ -144,8 +144,9 @@ void add_common_options(CLI::App& c, CommonOptions& o, bool scenario_positional)
       ->envname("SKEIN_DISCOVERY");
   c.add_option("--startup-timeout", o.startup_timeout_s, "Discovery wait before tick 0 [s] (> 0)");
   c.add_option("--heartbeat-s", o.heartbeat_s,
-               "Heartbeat period of the writers that write every tick [s] (default: 0.1 in "
-               "lockstep, 0.25 in real time; docs/distributed.md#heartbeats-per-time-mode)")
+               "Heartbeat period of the writers that write every tick [s] (default: in lockstep "
+               "0.1, and 0.1 per 16 agents beyond 16, at most 1; 0.25 in real time; "
+               "docs/distributed.md#heartbeats-per-time-mode)")
       ->check(CLI::Range(0.01, 10.0))
       ->envname("SKEIN_HEARTBEAT_S");
   c.add_option("--stall-timeout", o.stall_timeout_s,

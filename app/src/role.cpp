@@ -140,11 +140,18 @@ std::optional<int> swarm_participant_id(const std::string& role, std::uint32_t i
   return std::nullopt;
 }
 
-std::optional<double> per_tick_heartbeat_s(const CommonOptions& o) {
+std::optional<double> per_tick_heartbeat_s(const CommonOptions& o, std::size_t agents) {
   if (o.heartbeat_s) {
     return o.heartbeat_s;
   }
-  return o.mode == TimeMode::kRealtime ? std::optional<double>(kRealtimeHeartbeatS) : std::nullopt;
+  if (o.mode == TimeMode::kRealtime) {
+    return kRealtimeHeartbeatS;
+  }
+  if (agents <= kLockstepHeartbeatAgents) {
+    return std::nullopt;  // the profiles' kLockstepHeartbeatS
+  }
+  return std::min(kLockstepHeartbeatMaxS, kLockstepHeartbeatS * static_cast<double>(agents) /
+                                              static_cast<double>(kLockstepHeartbeatAgents));
 }
 
 void check_secure_options(const CommonOptions& o) {

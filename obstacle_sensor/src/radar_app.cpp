@@ -28,9 +28,10 @@ class RadarProcess {
         ids_(app::agent_ids(ls_.s)),
         part_(app::make_participant(o.common, ls_, "radar", 0)),
         track_seats_(ls_.s, part_.secure(), {.radar = false, .supervisor = false}),
-        tracks_w_(part_.make_writer<msg::RadarTrack>(
-                      {.heartbeat_period_s = app::per_tick_heartbeat_s(o.common)}),
-                  ls_.s.faults.lease_s),
+        tracks_w_(
+            part_.make_writer<msg::RadarTrack>(
+                {.heartbeat_period_s = app::per_tick_heartbeat_s(o.common, ls_.s.agents.size())}),
+            ls_.s.faults.lease_s),
         inbox_(part_, ls_, "radar", {}),
         incarnation_(app::random_incarnation()),
         // Lockstep: one frame per tick, once every live agent's state of the tick is in. Real

@@ -60,15 +60,23 @@ TEST(CommonOptions, ToArgsParsesBackToTheSameOptions) {
   expect_same(parse(to_args(defaults)), defaults);
 }
 
-// The per-tick writers' heartbeat follows the time mode unless --heartbeat-s says otherwise; the
-// swarm's roles have fixed participant ids (the port plan), others Fast DDS's automatic one.
-TEST(Role, HeartbeatPerTimeModeAndParticipantIdsPerRole) {
+// The per-tick writers' heartbeat follows the time mode, and in lockstep the swarm's size, unless
+// --heartbeat-s says otherwise; the swarm's roles have fixed participant ids (the port plan),
+// others Fast DDS's automatic one.
+TEST(Role, HeartbeatPerTimeModeAndSizeAndParticipantIdsPerRole) {
   CommonOptions o;
-  EXPECT_EQ(per_tick_heartbeat_s(o), std::nullopt);  // lockstep: the profiles' 100 ms
+  EXPECT_EQ(per_tick_heartbeat_s(o, 5), std::nullopt);  // lockstep: the profiles' 100 ms
+  EXPECT_EQ(per_tick_heartbeat_s(o, 16), std::nullopt);
+  EXPECT_DOUBLE_EQ(per_tick_heartbeat_s(o, 48).value_or(0.0), 0.3);  // 100 ms per 16 agents
+  EXPECT_DOUBLE_EQ(per_tick_heartbeat_s(o, 64).value_or(0.0), 0.4);
+  EXPECT_DOUBLE_EQ(per_tick_heartbeat_s(o, 256).value_or(0.0), kLockstepHeartbeatMaxS);
   o.mode = TimeMode::kRealtime;
-  EXPECT_EQ(per_tick_heartbeat_s(o), kRealtimeHeartbeatS);
+  EXPECT_EQ(per_tick_heartbeat_s(o, 5), kRealtimeHeartbeatS);
+  EXPECT_EQ(per_tick_heartbeat_s(o, 64), kRealtimeHeartbeatS);
   o.heartbeat_s = 0.05;
-  EXPECT_EQ(per_tick_heartbeat_s(o), 0.05);
+  EXPECT_EQ(per_tick_heartbeat_s(o, 64), 0.05);
+  o.mode = TimeMode::kLockstep;
+  EXPECT_EQ(per_tick_heartbeat_s(o, 64), 0.05);
   EXPECT_THROW(parse({"--scenario", "a.yaml", "--heartbeat-s", "0"}), CLI::ValidationError);
 
   EXPECT_EQ(swarm_participant_id("supervisor", 0), 0);

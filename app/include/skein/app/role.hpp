@@ -52,11 +52,18 @@ std::string participant_profile(const CommonOptions& o);
 // other). Other roles (the launcher, skein inject, skein rtt): nullopt, Fast DDS's automatic id.
 std::optional<int> swarm_participant_id(const std::string& role, std::uint32_t id);
 // The heartbeat period of the writers that write every tick (agent_state, radar_track) in this
-// time mode: lockstep keeps the profiles' 100 ms, since a barrier waits for a lost sample's
-// repair; real time kRealtimeHeartbeatS, since every heartbeat is answered by every reader
-// (docs/distributed.md#heartbeats-per-time-mode); --heartbeat-s overrides both.
+// time mode, for a swarm of `agents`. Every heartbeat is answered by every reader, so the control
+// traffic is writers x readers / period (docs/distributed.md#heartbeats-per-time-mode).
+// Lockstep: the profiles' 100 ms up to kLockstepHeartbeatAgents agents, since a barrier waits for
+// a lost sample's repair; beyond, 100 ms for every kLockstepHeartbeatAgents agents, up to
+// kLockstepHeartbeatMaxS (48 agents: 0.3 s), where a tick takes longer than that anyway and the
+// heartbeats and their ACKNACKs held the swarm to half its pace. Real time kRealtimeHeartbeatS.
+// --heartbeat-s overrides both.
 inline constexpr double kRealtimeHeartbeatS = 0.25;
-std::optional<double> per_tick_heartbeat_s(const CommonOptions& o);
+inline constexpr double kLockstepHeartbeatS = 0.1;  // the profiles' (skein_profiles.xml)
+inline constexpr std::size_t kLockstepHeartbeatAgents = 16;
+inline constexpr double kLockstepHeartbeatMaxS = 1.0;
+std::optional<double> per_tick_heartbeat_s(const CommonOptions& o, std::size_t agents);
 // The participant of a role: its swarm_participant_id, the profile the options ask for, with the
 // scenario's lease on every endpoint with liveliness (without a scenario: the profiles' lease).
 transport::Participant make_participant(const CommonOptions& o, const LoadedScenario& ls,
