@@ -73,10 +73,8 @@ int raw_agent(const RawPeerOptions& o) {
   transport::Participant part =
       app::make_participant(raw_common(o), "agent", static_cast<std::uint32_t>(o.id));
   auto wake = std::make_shared<transport::WakeSignal>();
-  auto w =
-      part.make_writer<msg::AgentState>({.max_instances = 1,
-                                         .heartbeat_period_s = app::per_tick_heartbeat_s(
-                                             raw_common(o), static_cast<std::size_t>(o.agents))});
+  auto w = part.make_writer<msg::AgentState>(
+      {.max_instances = 1, .heartbeat_period_s = app::per_tick_heartbeat_s(raw_common(o), n)});
   auto states = part.make_reader<msg::AgentState>(
       {.max_instances = n + app::kUnknownInstanceHeadroom, .wake = wake});
   auto frames = part.make_reader<msg::RadarTrack>({.wake = wake});
@@ -184,9 +182,8 @@ int raw_radar(const RawPeerOptions& o) {
   const auto n = static_cast<std::size_t>(o.agents);
   transport::Participant part = app::make_participant(raw_common(o), "radar", 0);
   auto wake = std::make_shared<transport::WakeSignal>();
-  auto w =
-      part.make_writer<msg::RadarTrack>({.heartbeat_period_s = app::per_tick_heartbeat_s(
-                                             raw_common(o), static_cast<std::size_t>(o.agents))});
+  auto w = part.make_writer<msg::RadarTrack>(
+      {.heartbeat_period_s = app::per_tick_heartbeat_s(raw_common(o), n)});
   auto states = part.make_reader<msg::AgentState>(
       {.max_instances = n + app::kUnknownInstanceHeadroom, .wake = wake});
   std::map<std::uint64_t, std::size_t> count;  // per tick: agents heard
